@@ -1,0 +1,1 @@
+add_library(cemdem_coupling INTERFACE)

@@ -1,0 +1,47 @@
+#pragma once
+// Unbonded Hertz–Mindlin spheres: the pair law of the DEM core.
+
+#include "dem/pair_interaction.h"
+
+namespace cemdem {
+
+// Contact geometry and kinematics of a touching pair, shared by every law that
+// has a Hertz–Mindlin contact at its core.
+struct PairContact {
+  ContactKinematics kin;
+  Vec3 branch_i; // contact point minus centre i [m]
+  Vec3 branch_j; // contact point minus centre j [m]
+};
+
+// Fills `c` for the pair; returns false when the spheres do not touch.
+inline bool touching_pair(const Particles& p, const PairGeometry& g, PairContact& c) {
+  const double ri = p.radius[g.i], rj = p.radius[g.j];
+  const double rs = ri + rj;
+  if (g.dist2 >= rs * rs)
+    return false;
+  const double dist = std::sqrt(g.dist2);
+  const Vec3 n = g.d / dist;
+  const double overlap = rs - dist;
+  c.branch_i = (ri - 0.5 * overlap) * n;
+  c.branch_j = -(rj - 0.5 * overlap) * n;
+  c.kin.n = n;
+  c.kin.overlap = overlap;
+  c.kin.r_eff = ri * rj / rs;
+  const double mi = p.mass[g.i], mj = p.mass[g.j];
+  c.kin.m_eff = mi * mj / (mi + mj);
+  c.kin.v_rel = (p.v[g.j] + cross(p.w[g.j], c.branch_j)) - (p.v[g.i] + cross(p.w[g.i], c.branch_i));
+  c.kin.twist_rate = 0.5 * dot(p.w[g.i] + p.w[g.j], n);
+  return true;
+}
+
+class HertzMindlinLaw : public PairInteraction {
+public:
+  std::string name() const override { return "hertz-mindlin"; }
+  void compute(const Particles& p, const Domain& domain, const MaterialTable& materials,
+               PairList& pairs, double dt, std::span<PairOutput> out,
+               EnergyTally& dissipated) override;
+  double strain_energy(const Particles& p, const Domain& domain, const MaterialTable& materials,
+                       const PairList& pairs) const override;
+};
+
+} // namespace cemdem

@@ -1,0 +1,316 @@
+#include "dem/neighbor_search.h"
+
+#include "dem/error.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace cemdem {
+
+namespace {
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+constexpr std::size_t kChunk = 512;
+
+struct Grid {
+  Vec3 lo;
+  std::array<double, 3> inv_size{};
+  std::array<long, 3> n{1, 1, 1};
+  std::array<bool, 3> periodic{};
+
+  std::size_t cells() const { return static_cast<std::size_t>(n[0] * n[1] * n[2]); }
+
+  std::array<long, 3> coords(const Vec3& x) const {
+    std::array<long, 3> c{};
+    for (int k = 0; k < 3; ++k) {
+      long ck = static_cast<long>(std::floor((x[k] - lo[k]) * inv_size[k]));
+      c[k] = std::clamp(ck, 0L, n[k] - 1);
+    }
+    return c;
+  }
+  std::size_t index(long cx, long cy, long cz) const {
+    return static_cast<std::size_t>((cz * n[1] + cy) * n[0] + cx);
+  }
+
+  // The distinct cells around (and including) cell c.
+  int stencil(const std::array<long, 3>& c, std::array<std::size_t, 27>& out) const {
+    std::array<std::array<long, 3>, 3> opts{};
+    std::array<int, 3> nopts{};
+    for (int k = 0; k < 3; ++k) {
+      nopts[k] = 0;
+      for (long d = -1; d <= 1; ++d) {
+        long ck = c[k] + d;
+        if (periodic[k])
+          ck = (ck + n[k]) % n[k];
+        else if (ck < 0 || ck >= n[k])
+          continue;
+        bool seen = false;
+        for (int q = 0; q < nopts[k]; ++q)
+          seen = seen || opts[k][q] == ck;
+        if (!seen)
+          opts[k][nopts[k]++] = ck;
+      }
+    }
+    int m = 0;
+    for (int a = 0; a < nopts[2]; ++a)
+      for (int b = 0; b < nopts[1]; ++b)
+        for (int e = 0; e < nopts[0]; ++e)
+          out[m++] = index(opts[0][e], opts[1][b], opts[2][a]);
+    return m;
+  }
+};
+
+Grid make_grid(const Particles& p, const Domain& domain, double cutoff) {
+  Grid g;
+  Vec3 lo, hi;
+  for (int k = 0; k < 3; ++k) {
+    g.periodic[k] = domain.periodic[k];
+    if (domain.periodic[k]) {
+      lo[k] = domain.lo[k];
+      hi[k] = domain.hi[k];
+      if (hi[k] - lo[k] < 2.0 * cutoff)
+        throw Error("periodic box edge " + std::to_string(hi[k] - lo[k]) +
+                    " m is shorter than twice the interaction range " + std::to_string(cutoff) +
+                    " m (2 x largest radius + skin) in direction " + "xyz"[k]);
+    } else {
+      lo[k] = std::numeric_limits<double>::max();
+      hi[k] = std::numeric_limits<double>::lowest();
+      for (const Vec3& x : p.x) {
+        lo[k] = std::min(lo[k], x[k]);
+        hi[k] = std::max(hi[k], x[k]);
+      }
+    }
+  }
+  // At most about one cell per particle, so that particles thrown far away do
+  // not blow up the grid.
+  double size = cutoff;
+  const double max_cells = std::max<double>(27.0, 2.0 * static_cast<double>(p.size()));
+  for (;;) {
+    double cells = 1;
+    for (int k = 0; k < 3; ++k)
+      cells *= std::max(1.0, std::floor((hi[k] - lo[k]) / size));
+    if (cells <= max_cells)
+      break;
+    size *= 1.26;
+  }
+  g.lo = lo;
+  for (int k = 0; k < 3; ++k) {
+    const double len = hi[k] - lo[k];
+    g.n[k] = std::max(1L, static_cast<long>(std::floor(len / size)));
+    // In periodic directions the cells tile the box exactly; elsewhere the last
+    // cell absorbs the remainder.
+    g.inv_size[k] = len > 0 ? static_cast<double>(g.n[k]) / len : 0.0;
+  }
+  return g;
+}
+
+struct OldPair {
+  std::uint32_t a, b;
+  PairState state;
+};
+
+} // namespace
+
+bool NeighborSearch::needs_rebuild(const Particles& p) const {
+  if (x_at_build_.size() != p.size())
+    return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  const std::size_t n = p.size();
+  int moved = 0;
+#pragma omp parallel for reduction(| : moved) schedule(static)
+  for (std::size_t k = 0; k < n; ++k)
+    // Written so that a NaN position also triggers a rebuild (and its check).
+    if (!(norm2(p.x[k] - x_at_build_[k]) <= limit2))
+      moved |= 1;
+  return moved != 0;
+}
+
+void NeighborSearch::sort_particles(Particles& p, const std::vector<std::size_t>& cell_of) {
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cell_of[a] < cell_of[b]; });
+  p.reorder(order);
+}
+
+bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) {
+  const std::size_t n = p.size();
+  if (n > std::numeric_limits<std::uint32_t>::max() - 1)
+    throw Error("more particles than the pair list can index");
+
+  // Keep the history of the old list by global ids before anything moves.
+  std::vector<std::pair<std::array<GlobalId, 2>, PairState>> kept;
+  kept.reserve(pairs.size());
+  for (std::size_t q = 0; q < pairs.size(); ++q)
+    if (pairs.state[q].carries_history())
+      kept.push_back({{p.id[pairs.i[q]], p.id[pairs.j[q]]}, pairs.state[q]});
+
+  if (domain.any_periodic())
+    for (Vec3& x : p.x)
+      x = domain.wrap(x);
+
+  double rmax = 0;
+  for (double r : p.radius)
+    rmax = std::max(rmax, r);
+  const double cutoff = 2.0 * rmax + skin_;
+  const Grid grid = make_grid(p, domain, cutoff);
+
+  std::vector<std::size_t> cell_of(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto c = grid.coords(p.x[k]);
+    cell_of[k] = grid.index(c[0], c[1], c[2]);
+  }
+
+  bool reordered = false;
+  if (sort_every_ > 0 && builds_ % static_cast<std::size_t>(sort_every_) == 0 && n > 1) {
+    sort_particles(p, cell_of);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto c = grid.coords(p.x[k]);
+      cell_of[k] = grid.index(c[0], c[1], c[2]);
+    }
+    reordered = true;
+  }
+  ++builds_;
+
+  // Particles of each cell, in index order.
+  std::vector<std::uint32_t> cell_start(grid.cells() + 1, 0), cell_members(n);
+  for (std::size_t k = 0; k < n; ++k)
+    ++cell_start[cell_of[k] + 1];
+  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+      cell_members[fill[cell_of[k]]++] = static_cast<std::uint32_t>(k);
+  }
+
+  // Old history, now in the new local indices, oriented a < b, sorted.
+  GlobalId max_gid = 0;
+  for (GlobalId g : p.id)
+    max_gid = std::max(max_gid, g);
+  std::vector<std::uint32_t> index_of(n ? max_gid + 1 : 0, kNone);
+  for (std::size_t k = 0; k < n; ++k)
+    index_of[p.id[k]] = static_cast<std::uint32_t>(k);
+  std::vector<OldPair> old;
+  old.reserve(kept.size());
+  for (auto& [g, s] : kept) {
+    if (g[0] > max_gid || g[1] > max_gid)
+      continue;
+    std::uint32_t a = index_of[g[0]], b = index_of[g[1]];
+    if (a == kNone || b == kNone)
+      continue;
+    if (a > b) {
+      std::swap(a, b);
+      s.shear.fs = -s.shear.fs;
+      s.shear.n = -s.shear.n;
+    }
+    old.push_back({a, b, s});
+  }
+  std::sort(old.begin(), old.end(),
+            [](const OldPair& u, const OldPair& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
+  std::vector<std::uint32_t> old_begin(n + 1, 0);
+  for (const OldPair& o : old)
+    ++old_begin[o.a + 1];
+  std::partial_sum(old_begin.begin(), old_begin.end(), old_begin.begin());
+
+  // Candidate pairs, chunk by chunk; chunks are concatenated in order.
+  const std::size_t nchunks = (n + kChunk - 1) / kChunk;
+  std::vector<std::vector<std::uint32_t>> chunk_j(nchunks);
+  std::vector<std::vector<PairState>> chunk_state(nchunks);
+  std::vector<std::uint32_t> count(n, 0);
+  const double skin = skin_;
+
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    std::vector<std::uint32_t>& js = chunk_j[c];
+    std::vector<PairState>& st = chunk_state[c];
+    std::array<std::size_t, 27> cells{};
+    std::vector<std::uint32_t> mine;
+    const std::size_t end = std::min(n, (c + 1) * kChunk);
+    for (std::size_t i = c * kChunk; i < end; ++i) {
+      mine.clear();
+      const Vec3 xi = p.x[i];
+      const double ri = p.radius[i];
+      const int m = grid.stencil(grid.coords(xi), cells);
+      for (int s = 0; s < m; ++s) {
+        for (std::uint32_t q = cell_start[cells[s]]; q < cell_start[cells[s] + 1]; ++q) {
+          const std::uint32_t jj = cell_members[q];
+          if (jj <= i)
+            continue;
+          const Vec3 d = domain.minimum_image(p.x[jj] - xi);
+          const double rc = ri + p.radius[jj] + skin;
+          if (norm2(d) < rc * rc)
+            mine.push_back(jj);
+        }
+      }
+      // Bonded pairs stay whatever their separation.
+      for (std::uint32_t q = old_begin[i]; q < old_begin[i + 1]; ++q)
+        if (old[q].state.bond >= 0)
+          mine.push_back(old[q].b);
+      std::sort(mine.begin(), mine.end());
+      mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+      // Merge with the old history of this particle (both sorted by partner).
+      std::uint32_t q = old_begin[i];
+      for (std::uint32_t jj : mine) {
+        while (q < old_begin[i + 1] && old[q].b < jj)
+          ++q;
+        st.push_back(q < old_begin[i + 1] && old[q].b == jj ? old[q].state : PairState{});
+        js.push_back(jj);
+      }
+      count[i] = static_cast<std::uint32_t>(mine.size());
+    }
+  }
+
+  pairs.begin.assign(n + 1, 0);
+  for (std::size_t k = 0; k < n; ++k)
+    pairs.begin[k + 1] = pairs.begin[k] + count[k];
+  const std::size_t np = pairs.begin[n];
+  pairs.i.resize(np);
+  pairs.j.resize(np);
+  pairs.state.resize(np);
+  std::vector<std::size_t> chunk_offset(nchunks + 1, 0);
+  for (std::size_t c = 0; c < nchunks; ++c)
+    chunk_offset[c + 1] = chunk_offset[c] + chunk_j[c].size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    std::copy(chunk_j[c].begin(), chunk_j[c].end(), pairs.j.begin() + chunk_offset[c]);
+    std::copy(chunk_state[c].begin(), chunk_state[c].end(),
+              pairs.state.begin() + chunk_offset[c]);
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    std::fill(pairs.i.begin() + pairs.begin[k], pairs.i.begin() + pairs.begin[k + 1],
+              static_cast<std::uint32_t>(k));
+
+  // Transpose: the pairs of each particle as j, in pair order.
+  pairs.tbegin.assign(n + 1, 0);
+  for (std::size_t q = 0; q < np; ++q)
+    ++pairs.tbegin[pairs.j[q] + 1];
+  std::partial_sum(pairs.tbegin.begin(), pairs.tbegin.end(), pairs.tbegin.begin());
+  pairs.tpair.resize(np);
+  {
+    std::vector<std::uint32_t> fill(pairs.tbegin.begin(), pairs.tbegin.end() - 1);
+    for (std::size_t q = 0; q < np; ++q)
+      pairs.tpair[fill[pairs.j[q]]++] = static_cast<std::uint32_t>(q);
+  }
+
+  x_at_build_ = p.x;
+  return reordered;
+}
+
+std::vector<std::pair<GlobalId, GlobalId>> brute_force_pairs(const Particles& p,
+                                                             const Domain& domain, double skin) {
+  std::vector<std::pair<GlobalId, GlobalId>> out;
+  for (std::size_t a = 0; a < p.size(); ++a)
+    for (std::size_t b = a + 1; b < p.size(); ++b) {
+      const Vec3 d = domain.minimum_image(p.x[b] - p.x[a]);
+      const double rc = p.radius[a] + p.radius[b] + skin;
+      if (norm2(d) < rc * rc)
+        out.emplace_back(std::min(p.id[a], p.id[b]), std::max(p.id[a], p.id[b]));
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+} // namespace cemdem

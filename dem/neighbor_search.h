@@ -1,0 +1,52 @@
+#pragma once
+// Verlet list with a skin, built on a uniform cell grid.
+//
+// A pair enters the list when its surfaces are closer than the skin. The list
+// stays valid until some particle has moved more than half the skin since the
+// build: then no pair outside the list can have come into contact. At a rebuild
+// the particles may be re-sorted along the grid for memory locality, and the
+// pair history is carried over by the global ids of the two particles.
+
+#include "dem/domain.h"
+#include "dem/pair_list.h"
+#include "dem/particles.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace cemdem {
+
+class NeighborSearch {
+public:
+  explicit NeighborSearch(double skin = 0.0, int sort_every = 20)
+      : skin_(skin), sort_every_(sort_every) {}
+
+  double skin() const { return skin_; }
+  void set_skin(double s) { skin_ = s; }
+  void set_sort_interval(int rebuilds) { sort_every_ = rebuilds; }
+
+  // True when the list may have missed a contact.
+  bool needs_rebuild(const Particles& p) const;
+
+  // Rebuilds `pairs`, keeping the history of pairs that persist. Wraps
+  // positions into the periodic box and, every `sort_every` rebuilds, reorders
+  // the particles along the cell grid. Returns true when particles were reordered.
+  bool build(Particles& p, const Domain& domain, PairList& pairs);
+
+  std::size_t builds() const { return builds_; }
+
+private:
+  void sort_particles(Particles& p, const std::vector<std::size_t>& cell_of);
+
+  double skin_;
+  int sort_every_;
+  std::size_t builds_ = 0;
+  std::vector<Vec3> x_at_build_;
+};
+
+// Every pair closer than `skin`, by brute force: the reference the grid search is
+// tested against.
+std::vector<std::pair<GlobalId, GlobalId>> brute_force_pairs(const Particles& p,
+                                                             const Domain& domain, double skin);
+
+} // namespace cemdem

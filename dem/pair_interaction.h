@@ -1,0 +1,93 @@
+#pragma once
+// The particle–particle force loop and the interface of the laws it runs.
+//
+// A law is chosen once per run (Hertz–Mindlin; Hertz–Mindlin with parallel
+// bonds; named model extensions) and called once per step through a virtual
+// function; inside, `for_each_pair` runs the law's kernel over the flat pair
+// array in chunks, so the per-contact call is inlined and the loop itself is
+// written once for every law.
+
+#include "dem/boundary.h"
+#include "dem/domain.h"
+#include "dem/material.h"
+#include "dem/pair_list.h"
+#include "dem/particles.h"
+
+#include <span>
+#include <vector>
+
+namespace cemdem {
+
+// Geometry of one pair in the step, computed by the loop for the kernel.
+struct PairGeometry {
+  std::uint32_t i, j;
+  Vec3 d;        // minimum-image vector from centre i to centre j [m]
+  double dist2;  // |d|^2 [m^2]
+};
+
+// Everything a kernel may read.
+struct PairContext {
+  const Particles& p;
+  const MaterialTable& materials;
+  double dt;
+};
+
+class PairInteraction {
+public:
+  virtual ~PairInteraction() = default;
+  virtual std::string name() const = 0;
+
+  // Computes every pair of the list into `out` (one entry per pair) and adds
+  // the energy dissipated in this step to `dissipated`.
+  virtual void compute(const Particles& p, const Domain& domain, const MaterialTable& materials,
+                       PairList& pairs, double dt, std::span<PairOutput> out,
+                       EnergyTally& dissipated) = 0;
+
+  // Elastic energy stored in all pairs now [J].
+  virtual double strain_energy(const Particles& p, const Domain& domain,
+                               const MaterialTable& materials, const PairList& pairs) const = 0;
+
+  // Stiffest translational spring per unit mass over all pairs, for the time
+  // step (bonds add their own) [1/s^2]; 0 when the law adds nothing beyond Hertz.
+  virtual double max_stiffness_per_mass(const Particles&, const PairList&) const { return 0; }
+};
+
+// Runs `kernel(geometry, state, tally) -> PairOutput` over all pairs. Chunks of
+// fixed size keep the energy sums independent of the thread count.
+template <typename Kernel>
+void for_each_pair(const Particles& p, const Domain& domain, PairList& pairs,
+                   std::span<PairOutput> out, EnergyTally& dissipated, Kernel&& kernel) {
+  constexpr std::size_t chunk = 2048;
+  const std::size_t np = pairs.size();
+  const std::size_t nchunks = (np + chunk - 1) / chunk;
+  std::vector<EnergyTally> partial(nchunks);
+  const bool periodic = domain.any_periodic();
+  const Vec3* x = p.x.data();
+  const std::uint32_t* pi = pairs.i.data();
+  const std::uint32_t* pj = pairs.j.data();
+  PairState* st = pairs.state.data();
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    EnergyTally local;
+    const std::size_t end = std::min(np, (c + 1) * chunk);
+    for (std::size_t q = c * chunk; q < end; ++q) {
+      PairGeometry g;
+      g.i = pi[q];
+      g.j = pj[q];
+      g.d = x[g.j] - x[g.i];
+      if (periodic)
+        g.d = domain.minimum_image(g.d);
+      g.dist2 = norm2(g.d);
+      out[q] = kernel(g, st[q], local);
+    }
+    partial[c] = local;
+  }
+  for (const EnergyTally& e : partial)
+    dissipated += e;
+}
+
+// Adds the pair forces to the particles in a fixed order per particle.
+void gather_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p);
+
+} // namespace cemdem

@@ -1,0 +1,199 @@
+#include "dem/simulation.h"
+
+#include "dem/error.h"
+#include "dem/hertz_mindlin_law.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace cemdem {
+
+namespace {
+constexpr std::size_t kChunk = 4096;
+
+// Sum of f(k) over [0, n) in fixed-size chunks: the same bits for any thread count.
+template <typename F>
+double chunked_sum(std::size_t n, F&& f) {
+  const std::size_t nchunks = (n + kChunk - 1) / kChunk;
+  std::vector<double> part(nchunks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    double s = 0;
+    const std::size_t end = std::min(n, (c + 1) * kChunk);
+    for (std::size_t k = c * kChunk; k < end; ++k)
+      s += f(k);
+    part[c] = s;
+  }
+  double s = 0;
+  for (double v : part)
+    s += v;
+  return s;
+}
+} // namespace
+
+Simulation::Simulation() : law_(std::make_unique<HertzMindlinLaw>()) {}
+
+Boundary& Simulation::add_boundary(std::unique_ptr<Boundary> b) {
+  boundaries_.push_back(std::move(b));
+  return *boundaries_.back();
+}
+
+double Simulation::rayleigh_time_step() const {
+  double dt = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    const Material& m = materials[particles.material[k]];
+    const double r = particles.radius[k];
+    const double rho = particles.mass[k] / (4.0 / 3.0 * std::numbers::pi * r * r * r);
+    dt = std::min(dt, std::numbers::pi * r * std::sqrt(rho / m.shear_modulus) /
+                          (0.1631 * m.poisson_ratio + 0.8766));
+  }
+  return dt;
+}
+
+double Simulation::stable_time_step() const {
+  double dt = rayleigh_time_step();
+  const double k_per_m = law_->max_stiffness_per_mass(particles, pairs_);
+  if (k_per_m > 0)
+    dt = std::min(dt, 2.0 / std::sqrt(k_per_m));
+  return dt;
+}
+
+void Simulation::set_time_step(double dt) {
+  if (!(dt > 0))
+    throw Error("time step must be positive, got " + std::to_string(dt) + " s");
+  const double limit = stable_time_step();
+  if (dt > limit) {
+    std::ostringstream s;
+    s << "time step " << dt << " s is above the stable limit " << limit
+      << " s (Rayleigh step of the smallest particle" << (density_scaling_ != 1 ? ", with density scaling" : "")
+      << "); use at most " << limit << " s, typically 0.1-0.3 of it";
+    throw Error(s.str());
+  }
+  dt_ = dt;
+}
+
+void Simulation::set_density_scaling(double factor) {
+  if (!(factor > 0))
+    throw Error("density scaling factor must be positive");
+  const double ratio = factor / density_scaling_;
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    particles.mass[k] *= ratio;
+    particles.inertia[k] *= ratio;
+  }
+  density_scaling_ = factor;
+}
+
+void Simulation::initialise() {
+  if (dt_ <= 0)
+    set_time_step(0.2 * stable_time_step());
+  search_.build(particles, domain, pairs_);
+  compute_forces();
+  const EnergyBalance e = energy();
+  energy_initial_ = e.kinetic_translational + e.kinetic_rotational + e.strain_pairs +
+                    e.strain_boundaries;
+  initialised_ = true;
+}
+
+void Simulation::compute_forces() {
+  particles.zero_forces();
+  out_.resize(pairs_.size());
+  law_->compute(particles, domain, materials, pairs_, dt_, out_, dissipated_);
+  gather_pair_forces(pairs_, out_, particles);
+  for (auto& b : boundaries_)
+    b->add_forces(particles, materials, dt_, dissipated_);
+  if (norm2(gravity) > 0) {
+    const std::size_t n = particles.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k)
+      particles.f[k] += particles.mass[k] * gravity;
+  }
+}
+
+void Simulation::step() {
+  if (!initialised_)
+    initialise();
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  const double dt = dt_, h = 0.5 * dt_;
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    if (p.fixed[k])
+      continue;
+    p.v[k] += (h / p.mass[k]) * p.f[k];
+    p.w[k] += (h / p.inertia[k]) * p.t[k];
+  }
+  if (norm2(gravity) > 0)
+    work_gravity_ += dt * chunked_sum(n, [&](std::size_t k) { return p.mass[k] * dot(gravity, p.v[k]); });
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k)
+    p.x[k] += dt * p.v[k];
+
+  for (auto& b : boundaries_)
+    b->advance(time_, dt);
+  time_ += dt;
+  ++step_;
+
+  if (search_.needs_rebuild(p)) {
+    check_finite();
+    search_.build(p, domain, pairs_);
+  }
+  compute_forces();
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    if (p.fixed[k])
+      continue;
+    p.v[k] += (h / p.mass[k]) * p.f[k];
+    p.w[k] += (h / p.inertia[k]) * p.t[k];
+  }
+}
+
+std::size_t Simulation::contacts() const {
+  std::size_t c = 0;
+  for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    const Vec3 d = domain.minimum_image(particles.x[pairs_.j[q]] - particles.x[pairs_.i[q]]);
+    const double rs = particles.radius[pairs_.i[q]] + particles.radius[pairs_.j[q]];
+    c += norm2(d) < rs * rs;
+  }
+  return c;
+}
+
+EnergyBalance Simulation::energy() const {
+  const Particles& p = particles;
+  EnergyBalance e;
+  e.kinetic_translational =
+      chunked_sum(p.size(), [&](std::size_t k) { return 0.5 * p.mass[k] * norm2(p.v[k]); });
+  e.kinetic_rotational =
+      chunked_sum(p.size(), [&](std::size_t k) { return 0.5 * p.inertia[k] * norm2(p.w[k]); });
+  e.strain_pairs = law_->strain_energy(p, domain, materials, pairs_);
+  for (const auto& b : boundaries_) {
+    e.strain_boundaries += b->strain_energy(p, materials);
+    e.work_boundaries += b->work();
+  }
+  e.dissipated_damping = dissipated_.damping;
+  e.dissipated_friction = dissipated_.friction;
+  e.work_gravity = work_gravity_;
+  e.initial = energy_initial_;
+  return e;
+}
+
+void Simulation::check_finite() const {
+  const Particles& p = particles;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const bool ok = std::isfinite(p.x[k].x) && std::isfinite(p.x[k].y) &&
+                    std::isfinite(p.x[k].z) && std::isfinite(p.v[k].x) &&
+                    std::isfinite(p.v[k].y) && std::isfinite(p.v[k].z) &&
+                    std::isfinite(p.w[k].x) && std::isfinite(p.w[k].y) && std::isfinite(p.w[k].z);
+    if (!ok) {
+      std::ostringstream s;
+      s << "unstable: particle " << p.id[k] << " has a non-finite position or velocity at step "
+        << step_ << " (t = " << time_ << " s); reduce the time step";
+      throw Error(s.str());
+    }
+  }
+}
+
+} // namespace cemdem

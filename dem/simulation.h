@@ -1,0 +1,113 @@
+#pragma once
+// One DEM system and the one time-stepping loop that serves every stage.
+//
+// A step: half kick, drift, move the boundaries, (re)build the neighbour list
+// when due, pair forces, boundary forces, body forces, half kick. This is
+// velocity Verlet for the translations and the same half-step scheme for the
+// spins of the spheres (spheres need no orientation to be integrated).
+
+#include "dem/boundary.h"
+#include "dem/domain.h"
+#include "dem/material.h"
+#include "dem/neighbor_search.h"
+#include "dem/pair_interaction.h"
+#include "dem/particles.h"
+
+#include <memory>
+#include <vector>
+
+namespace cemdem {
+
+struct EnergyBalance {
+  double kinetic_translational = 0; // [J]
+  double kinetic_rotational = 0;    // [J]
+  double strain_pairs = 0;          // elastic energy in particle contacts [J]
+  double strain_boundaries = 0;     // elastic energy in boundary contacts [J]
+  double dissipated_damping = 0;    // cumulative, dashpots [J]
+  double dissipated_friction = 0;   // cumulative, Coulomb slip [J]
+  double work_boundaries = 0;       // cumulative work of boundaries on particles [J]
+  double work_gravity = 0;          // cumulative work of gravity [J]
+  double initial = 0;               // kinetic + strain at the start [J]
+
+  double total() const {
+    return kinetic_translational + kinetic_rotational + strain_pairs + strain_boundaries +
+           dissipated_damping + dissipated_friction;
+  }
+  // Energy created (>0) or lost (<0) by the numerics since the start [J].
+  double error() const { return total() - initial - work_boundaries - work_gravity; }
+};
+
+class Simulation {
+public:
+  Simulation();
+
+  Particles particles;
+  MaterialTable materials;
+  Domain domain;
+  Vec3 gravity{0, 0, 0}; // [m/s^2]
+
+  void set_pair_interaction(std::unique_ptr<PairInteraction> law) { law_ = std::move(law); }
+  PairInteraction& pair_interaction() { return *law_; }
+  Boundary& add_boundary(std::unique_ptr<Boundary> b);
+  std::vector<std::unique_ptr<Boundary>>& boundaries() { return boundaries_; }
+
+  NeighborSearch& neighbor_search() { return search_; }
+  const PairList& pairs() const { return pairs_; }
+  PairList& pairs() { return pairs_; }
+
+  // The Rayleigh time step pi R sqrt(rho/G)/(0.1631 nu + 0.8766), minimum over
+  // the particles, with rho the (possibly scaled) inertial density [s].
+  double rayleigh_time_step() const;
+  // Largest step the system accepts: the Rayleigh step, or less when a law
+  // (e.g. stiff bonds) needs it [s].
+  double stable_time_step() const;
+  // Sets the time step; refuses one above the stable limit.
+  void set_time_step(double dt);
+  double time_step() const { return dt_; }
+
+  // Multiplies every particle's mass and inertia by `factor` relative to the
+  // true density (1 = no scaling). Quasi-static stages only.
+  void set_density_scaling(double factor);
+  double density_scaling() const { return density_scaling_; }
+
+  // Forces of the initial state, energy reference; call once before stepping.
+  void initialise();
+  void step();
+  void run(std::size_t steps) {
+    for (std::size_t s = 0; s < steps; ++s)
+      step();
+  }
+
+  double time() const { return time_; }
+  std::size_t steps_done() const { return step_; }
+  std::size_t neighbor_builds() const { return search_.builds(); }
+
+  // Number of touching particle pairs now.
+  std::size_t contacts() const;
+  EnergyBalance energy() const;
+
+  // Throws Error naming the first particle whose state is not finite.
+  void check_finite() const;
+
+  // Per-pair output of the last force evaluation (force on j, torques).
+  std::span<const PairOutput> pair_output() const { return out_; }
+
+private:
+  void compute_forces();
+
+  std::unique_ptr<PairInteraction> law_;
+  std::vector<std::unique_ptr<Boundary>> boundaries_;
+  NeighborSearch search_;
+  PairList pairs_;
+  std::vector<PairOutput> out_;
+  double dt_ = 0;
+  double time_ = 0;
+  std::size_t step_ = 0;
+  double density_scaling_ = 1;
+  EnergyTally dissipated_;
+  double work_gravity_ = 0;
+  double energy_initial_ = 0;
+  bool initialised_ = false;
+};
+
+} // namespace cemdem

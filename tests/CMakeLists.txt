@@ -1,0 +1,23 @@
+# Catch2 v2 tests. Every test executable shares one runner main (its own TU,
+# compiled once) and is split into ctest tests by catch_discover_tests.
+list(APPEND CMAKE_MODULE_PATH ${Catch2_DIR})
+include(Catch)
+
+add_library(cemdem_catch_main OBJECT catch_main.cc)
+target_link_libraries(cemdem_catch_main PUBLIC Catch2::Catch2)
+
+# cemdem_add_test(NAME <exe> SOURCES <files> LIBS <targets> LABEL <unit|regression|slow>)
+function(cemdem_add_test)
+  cmake_parse_arguments(T "" "NAME;LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES} $<TARGET_OBJECTS:cemdem_catch_main>)
+  target_link_libraries(${T_NAME} PRIVATE Catch2::Catch2 cemdem_warnings ${T_LIBS})
+  target_compile_definitions(${T_NAME} PRIVATE CEMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" PROPERTIES LABELS ${T_LABEL})
+endfunction()
+
+add_subdirectory(dem)
+add_subdirectory(fem_membrane)
+add_subdirectory(cli)
