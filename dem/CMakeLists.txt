@@ -7,7 +7,17 @@ add_library(cemdem_dem STATIC
   hertz_mindlin_law.cc
   plane_wall.cc
   simulation.cc
+  restitution.cc
+  lammps_data.cc
+  packing.cc
+  parameters.cc
+  atomic_file.cc
+  particle_file.cc
+  vtk_output.cc
+  progress.cc
+  particle_file_case.cc
 )
 target_include_directories(cemdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cemdem_dem PUBLIC OpenMP::OpenMP_CXX PRIVATE cemdem_warnings)
+target_link_libraries(cemdem_dem PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
+                                  PRIVATE cemdem_warnings)
 target_compile_options(cemdem_dem PRIVATE -march=x86-64-v2)

@@ -52,3 +52,18 @@ private:
 };
 
 } // namespace cemdem
+
+namespace cemdem {
+class ParameterSet;
+
+// Declares a material's parameters in the current subsection, with `defaults`
+// as default values, and reads them back.
+void declare_material_parameters(ParameterSet& prm, const Material& defaults);
+Material parse_material_parameters(ParameterSet& prm, const std::string& name);
+} // namespace cemdem
+
+namespace cemdem {
+// Subsections "Grain material" (material 0) and "Wall material" (material 1),
+// defaulting to Table 1 of the reference study.
+void declare_material_sections(ParameterSet& prm);
+} // namespace cemdem

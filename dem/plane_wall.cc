@@ -72,3 +72,39 @@ double PlaneWall::strain_energy(const Particles&, const MaterialTable& materials
 }
 
 } // namespace cemdem
+
+#include "dem/parameters.h"
+
+namespace cemdem {
+
+void declare_plane_wall_parameters(ParameterSet& prm, int max_walls) {
+  Subsection s(prm, "Walls");
+  prm.declare_integer("number of walls", 0, 0, max_walls,
+                      "How many of the planar walls below are present [-].");
+  for (int w = 1; w <= max_walls; ++w) {
+    Subsection sw(prm, "Wall " + std::to_string(w));
+    prm.declare_doubles("point", "0, 0, 0", -1e300, 1e300, "A point of the plane (x, y, z) [m].");
+    prm.declare_doubles("normal", "0, 0, 1", -1e300, 1e300,
+                        "Normal (x, y, z) pointing towards the particles [-]; normalised.");
+    prm.declare_doubles("velocity", "0, 0, 0", -1e300, 1e300,
+                        "Prescribed velocity of the wall (x, y, z) [m/s].");
+  }
+}
+
+std::vector<std::unique_ptr<PlaneWall>> parse_plane_wall_parameters(ParameterSet& prm,
+                                                                    std::uint16_t material) {
+  Subsection s(prm, "Walls");
+  std::vector<std::unique_ptr<PlaneWall>> walls;
+  const long n = prm.get_integer("number of walls");
+  for (long w = 1; w <= n; ++w) {
+    Subsection sw(prm, "Wall " + std::to_string(w));
+    const Vec3 normal = prm.get_vec3("normal");
+    if (!(norm(normal) > 0))
+      prm.fail("normal", "the normal must be a non-zero vector");
+    walls.push_back(std::make_unique<PlaneWall>("wall" + std::to_string(w), prm.get_vec3("point"),
+                                                normal, material, prm.get_vec3("velocity")));
+  }
+  return walls;
+}
+
+} // namespace cemdem

@@ -8,6 +8,7 @@
 #include "dem/boundary.h"
 #include "dem/hertz_mindlin.h"
 
+#include <memory>
 #include <vector>
 
 namespace cemdem {
@@ -50,4 +51,14 @@ private:
   std::vector<Contact> history_; // sorted by id
 };
 
+} // namespace cemdem
+
+namespace cemdem {
+class ParameterSet;
+
+// Subsection "Walls": up to `max_walls` planar walls, each a point, an inward
+// normal and a velocity.
+void declare_plane_wall_parameters(ParameterSet& prm, int max_walls = 6);
+std::vector<std::unique_ptr<PlaneWall>> parse_plane_wall_parameters(ParameterSet& prm,
+                                                                    std::uint16_t material);
 } // namespace cemdem

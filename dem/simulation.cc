@@ -197,3 +197,91 @@ void Simulation::check_finite() const {
 }
 
 } // namespace cemdem
+
+#include "dem/parameters.h"
+
+namespace cemdem {
+
+void declare_simulation_parameters(ParameterSet& prm) {
+  {
+    Subsection s(prm, "Integration");
+    prm.declare_double("time step", 0.0, 0.0, 1e300,
+                       "Time step [s]; 0 chooses 'time step safety factor' x the stable step. "
+                       "A step above the stable limit (the Rayleigh step of the smallest "
+                       "particle) is refused.");
+    prm.declare_double("time step safety factor", 0.2, 1e-6, 1.0,
+                       "Fraction of the stable step used when 'time step' is 0 [-].");
+    prm.declare_double("density scaling", 1.0, 1e-6, 1e12,
+                       "Factor on every particle's mass and inertia [-]; > 1 allows larger steps "
+                       "in quasi-static runs, and is reported in the summary. Keep 1 for any "
+                       "dynamic measurement.");
+    prm.declare_doubles("gravity", "0, 0, 0", -1e300, 1e300,
+                        "Gravitational acceleration (x, y, z) [m/s^2].");
+  }
+  {
+    Subsection s(prm, "Neighbour search");
+    prm.declare_double("skin", 0.0, 0.0, 1e300,
+                       "Verlet skin [m]: pairs whose surfaces are closer than this are listed; "
+                       "the list is rebuilt when a particle has moved half of it. "
+                       "0 chooses 0.2 x the smallest radius.");
+    prm.declare_integer("sort interval", 20, 0, 1000000,
+                        "Re-sort the particles along the cell grid every this many list "
+                        "rebuilds, for memory locality (0: never) [-].");
+  }
+  {
+    Subsection s(prm, "Domain");
+    prm.declare_bool("periodic x", false, "Periodic in x between the box faces.");
+    prm.declare_bool("periodic y", false, "Periodic in y between the box faces.");
+    prm.declare_bool("periodic z", false, "Periodic in z between the box faces.");
+    prm.declare_doubles("box lower corner", "0, 0, 0", -1e300, 1e300,
+                        "Lower corner of the box (x, y, z) [m]; used in periodic directions.");
+    prm.declare_doubles("box upper corner", "1, 1, 1", -1e300, 1e300,
+                        "Upper corner of the box (x, y, z) [m]; used in periodic directions.");
+  }
+}
+
+void parse_simulation_parameters(ParameterSet& prm, Simulation& sim) {
+  {
+    Subsection s(prm, "Domain");
+    sim.domain.periodic = {prm.get_bool("periodic x"), prm.get_bool("periodic y"),
+                           prm.get_bool("periodic z")};
+    sim.domain.lo = prm.get_vec3("box lower corner");
+    sim.domain.hi = prm.get_vec3("box upper corner");
+    for (int k = 0; k < 3; ++k)
+      if (sim.domain.periodic[k] && !(sim.domain.hi[k] > sim.domain.lo[k]))
+        prm.fail("box upper corner", std::string("must exceed the lower corner in the periodic "
+                                                 "direction ") + "xyz"[k]);
+    for (std::size_t k = 0; k < sim.particles.size(); ++k)
+      for (int d = 0; d < 3; ++d)
+        if (sim.domain.periodic[d] &&
+            (sim.particles.x[k][d] < sim.domain.lo[d] || sim.particles.x[k][d] > sim.domain.hi[d]))
+          prm.fail("box lower corner", "particle " + std::to_string(sim.particles.id[k]) +
+                                           " lies outside the periodic box");
+  }
+  {
+    Subsection s(prm, "Neighbour search");
+    double skin = prm.get_double("skin");
+    if (skin == 0) {
+      double rmin = 1e300;
+      for (double r : sim.particles.radius)
+        rmin = std::min(rmin, r);
+      skin = 0.2 * rmin;
+    }
+    sim.neighbor_search().set_skin(skin);
+    sim.neighbor_search().set_sort_interval(static_cast<int>(prm.get_integer("sort interval")));
+  }
+  {
+    Subsection s(prm, "Integration");
+    sim.gravity = prm.get_vec3("gravity");
+    sim.set_density_scaling(prm.get_double("density scaling"));
+    const double dt = prm.get_double("time step");
+    try {
+      sim.set_time_step(dt > 0 ? dt : prm.get_double("time step safety factor") *
+                                          sim.stable_time_step());
+    } catch (const Error& e) {
+      prm.fail("time step", e.what());
+    }
+  }
+}
+
+} // namespace cemdem

@@ -111,3 +111,14 @@ private:
 };
 
 } // namespace cemdem
+
+namespace cemdem {
+class ParameterSet;
+
+// Subsections "Integration", "Neighbour search" and "Domain": the time step,
+// density scaling, gravity, the Verlet skin and the periodic box.
+void declare_simulation_parameters(ParameterSet& prm);
+// Applies them to `sim` (whose particles and materials must already be set, so
+// that the time step can be checked against the stable limit).
+void parse_simulation_parameters(ParameterSet& prm, Simulation& sim);
+} // namespace cemdem

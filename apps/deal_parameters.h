@@ -1,0 +1,58 @@
+#pragma once
+// cemdem::ParameterSet on deal.II's ParameterHandler: the .prm parser, the
+// pattern checks and the documented listing of every parameter.
+
+#include "dem/parameters.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dealii {
+class ParameterHandler;
+}
+
+namespace cemdem {
+
+class DealParameterSet : public ParameterSet {
+public:
+  DealParameterSet();
+  ~DealParameterSet() override;
+
+  dealii::ParameterHandler& handler() { return *prm_; }
+
+  // Reads FILE, then applies "section/sub/name=value" overrides. Throws Error
+  // with one line naming the file, the line or parameter, and what is allowed.
+  void parse(const std::string& file, const std::vector<std::string>& overrides);
+  // Every parameter with its default, pattern and documentation.
+  void print(std::ostream& out) const;
+  std::string json() const;
+
+  void enter_subsection(const std::string& name) override;
+  void leave_subsection() override;
+  void declare_double(const std::string& name, double value, double min, double max,
+                      const std::string& doc) override;
+  void declare_integer(const std::string& name, long value, long min, long max,
+                       const std::string& doc) override;
+  void declare_bool(const std::string& name, bool value, const std::string& doc) override;
+  void declare_selection(const std::string& name, const std::string& value,
+                         const std::string& choices, const std::string& doc) override;
+  void declare_string(const std::string& name, const std::string& value,
+                      const std::string& doc) override;
+  void declare_doubles(const std::string& name, const std::string& value, double min,
+                       double max, const std::string& doc) override;
+  double get_double(const std::string& name) const override;
+  long get_integer(const std::string& name) const override;
+  bool get_bool(const std::string& name) const override;
+  std::string get(const std::string& name) const override;
+  std::vector<double> get_doubles(const std::string& name) const override;
+  std::string source() const override { return file_; }
+  std::string path(const std::string& name) const override;
+
+private:
+  std::unique_ptr<dealii::ParameterHandler> prm_;
+  std::vector<std::string> sections_;
+  std::string file_;
+};
+
+} // namespace cemdem

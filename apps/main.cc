@@ -1,0 +1,67 @@
+// cemdem: the command-line program.
+//
+//   cemdem run CASE.prm [--output DIR] [--set section/param=value ...]
+//   cemdem print-parameters
+//
+// Every problem with the input is reported as one line naming the file and the
+// parameter, before any output is written, and the exit status is non-zero.
+
+#include "apps/deal_parameters.h"
+#include "apps/scenarios.h"
+#include "dem/error.h"
+
+#include <CLI/CLI.hpp>
+#include <omp.h>
+
+#include <filesystem>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"cemdem: discrete-element triaxial and shear-wave tests on cemented sand"};
+  app.require_subcommand(1);
+
+  std::string case_file, output_dir;
+  std::vector<std::string> overrides;
+  int threads = 0;
+  bool quiet = false;
+  CLI::App* run = app.add_subcommand("run", "Run a case from a parameter file");
+  run->add_option("case", case_file, "Parameter file (.prm)")->required();
+  run->add_option("--output,-o", output_dir, "Output directory (default: out/<case name>)");
+  run->add_option("--set", overrides, "Override a parameter: section/sub/name=value")
+      ->take_all();
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
+  run->add_flag("--quiet,-q", quiet, "No progress line");
+
+  CLI::App* print = app.add_subcommand(
+      "print-parameters", "Print every parameter with its default, unit and meaning");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (threads > 0)
+      omp_set_num_threads(threads);
+    cemdem::DealParameterSet prm;
+    cemdem::declare_all_parameters(prm);
+    if (*print) {
+      prm.print(std::cout);
+      return 0;
+    }
+    if (*run) {
+      prm.parse(case_file, overrides);
+      cemdem::RunOptions options;
+      options.case_file = case_file;
+      options.output_dir = output_dir.empty()
+                               ? std::filesystem::path("out") /
+                                     std::filesystem::path(case_file).stem()
+                               : std::filesystem::path(output_dir);
+      options.parameters = nlohmann::json::parse(prm.json());
+      options.progress = !quiet;
+      cemdem::run_scenario(prm, options);
+      std::cout << "cemdem: results in " << options.output_dir.string() << '\n';
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "cemdem: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,223 @@
+#include "dem/particle_file_case.h"
+
+#include "dem/atomic_file.h"
+#include "dem/error.h"
+#include "dem/particle_file.h"
+#include "dem/plane_wall.h"
+#include "dem/progress.h"
+#include "dem/simulation.h"
+#include "dem/vtk_output.h"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace cemdem {
+
+void declare_particle_file_case(ParameterSet& prm) {
+  Subsection s(prm, "Particles from file");
+  prm.declare_string("particle file", "",
+                     "CSV of spheres, one per line: x,y,z,radius,vx,vy,vz,wx,wy,wz[,material] "
+                     "[m, m/s, rad/s; material 0 = grain, 1 = wall material]; a path relative "
+                     "to the parameter file. Particle global ids are the 0-based line order.");
+  prm.declare_double("end time", 1e-3, 0.0, 1e300, "Simulated time to run [s].");
+  prm.declare_double("output interval", 0.0, 0.0, 1e300,
+                     "Time between rows of history.csv [s]; 0: 200 rows over the run.");
+  prm.declare_double("vtk interval", 0.0, 0.0, 1e300,
+                     "Time between ParaView snapshots [s]; 0: the first and last state only.");
+  prm.declare_string("tracked particles", "",
+                     "Comma-separated global ids whose position, velocity, spin and contact "
+                     "force go to history.csv every output step.");
+}
+
+namespace {
+
+std::vector<GlobalId> parse_ids(ParameterSet& prm, const std::string& name, std::size_t n) {
+  std::vector<GlobalId> ids;
+  std::stringstream ss(prm.get(name));
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto b = item.find_first_not_of(" \t");
+    if (b == std::string::npos)
+      continue;
+    std::size_t used = 0;
+    long v = -1;
+    try {
+      v = std::stol(item.substr(b), &used);
+    } catch (...) {
+      prm.fail(name, "'" + item + "' is not a particle id");
+    }
+    if (v < 0 || static_cast<std::size_t>(v) >= n)
+      prm.fail(name, "particle id " + item + " is not in [0, " + std::to_string(n - 1) + "]");
+    ids.push_back(static_cast<GlobalId>(v));
+  }
+  return ids;
+}
+
+void write_energy_header(std::ostream& o) {
+  o << "kinetic_translational,kinetic_rotational,strain_pairs,strain_boundaries,"
+       "dissipated_damping,dissipated_friction,work_boundaries,work_gravity,energy_error";
+}
+void write_energy(std::ostream& o, const EnergyBalance& e) {
+  o << e.kinetic_translational << ',' << e.kinetic_rotational << ',' << e.strain_pairs << ','
+    << e.strain_boundaries << ',' << e.dissipated_damping << ',' << e.dissipated_friction << ','
+    << e.work_boundaries << ',' << e.work_gravity << ',' << e.error();
+}
+
+nlohmann::json energy_json(const EnergyBalance& e) {
+  return {{"kinetic_translational", e.kinetic_translational},
+          {"kinetic_rotational", e.kinetic_rotational},
+          {"strain_pairs", e.strain_pairs},
+          {"strain_boundaries", e.strain_boundaries},
+          {"dissipated_damping", e.dissipated_damping},
+          {"dissipated_friction", e.dissipated_friction},
+          {"work_boundaries", e.work_boundaries},
+          {"work_gravity", e.work_gravity},
+          {"error", e.error()}};
+}
+
+} // namespace
+
+void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
+  // Everything is read and checked before the output directory exists.
+  Simulation sim;
+  {
+    Subsection s(prm, "Grain material");
+    sim.materials.add(parse_material_parameters(prm, "grain"));
+  }
+  std::uint16_t wall_material;
+  {
+    Subsection s(prm, "Wall material");
+    wall_material = sim.materials.add(parse_material_parameters(prm, "wall"));
+  }
+  std::vector<GlobalId> tracked;
+  double end_time, output_interval, vtk_interval;
+  {
+    Subsection s(prm, "Particles from file");
+    const std::string file = prm.get("particle file");
+    if (file.empty())
+      prm.fail("particle file", "no particle file given");
+    std::filesystem::path path = file;
+    if (path.is_relative())
+      path = options.case_file.parent_path() / path;
+    const auto records = read_particle_file(path, sim.materials.size());
+    for (std::size_t k = 0; k < records.size(); ++k) {
+      const ParticleRecord& r = records[k];
+      sim.particles.add(k, r.x, r.radius, sim.materials[r.material].density, r.material, r.v,
+                        r.w);
+    }
+    end_time = prm.get_double("end time");
+    output_interval = prm.get_double("output interval");
+    vtk_interval = prm.get_double("vtk interval");
+    tracked = parse_ids(prm, "tracked particles", records.size());
+  }
+  for (auto& w : parse_plane_wall_parameters(prm, wall_material))
+    sim.add_boundary(std::move(w));
+  parse_simulation_parameters(prm, sim);
+
+  const double dt = sim.time_step();
+  const auto total_steps = static_cast<std::size_t>(std::ceil(end_time / dt - 1e-9));
+  const std::size_t out_every =
+      output_interval > 0 ? std::max<std::size_t>(1, std::llround(output_interval / dt))
+                          : std::max<std::size_t>(1, total_steps / 200);
+  const std::size_t vtk_every =
+      vtk_interval > 0 ? std::max<std::size_t>(1, std::llround(vtk_interval / dt)) : 0;
+
+  sim.initialise();
+
+  std::filesystem::create_directories(options.output_dir);
+  VtkSeries vtk(options.output_dir / "vtk", "particles");
+  GrowingFile history(options.output_dir / "history.csv");
+  std::ostream& h = history.stream();
+  h << std::setprecision(12) << "step,time,contacts,";
+  write_energy_header(h);
+  for (const auto& b : sim.boundaries())
+    h << ',' << b->name() << "_fx," << b->name() << "_fy," << b->name() << "_fz";
+  for (GlobalId id : tracked)
+    for (const char* c : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz"})
+      h << ",p" << id << '_' << c;
+  h << '\n';
+
+  auto record = [&] {
+    h << sim.steps_done() << ',' << sim.time() << ',' << sim.contacts() << ',';
+    write_energy(h, sim.energy());
+    for (const auto& b : sim.boundaries()) {
+      const Vec3 f = b->force();
+      h << ',' << f.x << ',' << f.y << ',' << f.z;
+    }
+    for (GlobalId id : tracked) {
+      const std::size_t k = sim.particles.find(id);
+      const Particles& p = sim.particles;
+      // Contact force: the total less the body force.
+      const Vec3 fc = p.f[k] - p.mass[k] * sim.gravity;
+      for (const Vec3& v : {p.x[k], p.v[k], p.w[k], fc})
+        h << ',' << v.x << ',' << v.y << ',' << v.z;
+    }
+    h << '\n';
+  };
+
+  Particles last_good = sim.particles;
+  const auto wall_start = std::chrono::steady_clock::now();
+  Progress progress("run", options.progress);
+  record();
+  vtk.write_particles(sim.particles, sim.time());
+  try {
+    for (std::size_t s = 1; s <= total_steps; ++s) {
+      sim.step();
+      if (s % out_every == 0 || s == total_steps) {
+        sim.check_finite();
+        record();
+        last_good = sim.particles;
+        std::ostringstream d;
+        d << "t = " << std::setprecision(4) << sim.time() << " s";
+        progress.update(static_cast<double>(s) / static_cast<double>(total_steps), d.str());
+      }
+      if (vtk_every && s % vtk_every == 0 && s != total_steps)
+        vtk.write_particles(sim.particles, sim.time());
+    }
+  } catch (const Error& e) {
+    h.flush();
+    write_particle_file(options.output_dir / "last_good_state.csv", last_good);
+    throw Error(std::string(e.what()) + "; the last good state is in " +
+                (options.output_dir / "last_good_state.csv").string());
+  }
+  progress.finish();
+  vtk.write_particles(sim.particles, sim.time());
+  history.commit();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  nlohmann::json summary;
+  summary["scenario"] = "particles from file";
+  summary["case"] = options.case_file.string();
+  summary["parameters"] = options.parameters;
+  summary["particles"] = sim.particles.size();
+  summary["steps"] = sim.steps_done();
+  summary["time_step"] = dt;
+  summary["rayleigh_time_step"] = sim.rayleigh_time_step();
+  summary["density_scaling"] = sim.density_scaling();
+  summary["end_time"] = sim.time();
+  summary["wall_time_s"] = wall;
+  summary["particle_steps_per_s"] =
+      wall > 0 ? static_cast<double>(sim.particles.size() * sim.steps_done()) / wall : 0.0;
+  summary["neighbour_list_builds"] = sim.neighbor_builds();
+  summary["contacts"] = sim.contacts();
+  summary["energy"] = energy_json(sim.energy());
+  for (const auto& b : sim.boundaries()) {
+    const Vec3 f = b->force();
+    summary["boundaries"][b->name()] = {{"force", {f.x, f.y, f.z}}, {"work", b->work()},
+                                        {"contacts", b->contacts()}};
+  }
+  for (GlobalId id : tracked) {
+    const std::size_t k = sim.particles.find(id);
+    const Particles& p = sim.particles;
+    summary["tracked"][std::to_string(id)] = {{"position", {p.x[k].x, p.x[k].y, p.x[k].z}},
+                                              {"velocity", {p.v[k].x, p.v[k].y, p.v[k].z}},
+                                              {"angular_velocity", {p.w[k].x, p.w[k].y, p.w[k].z}}};
+  }
+  write_atomically(options.output_dir / "summary.json",
+                   [&](std::ostream& o) { o << summary.dump(2) << '\n'; });
+}
+
+} // namespace cemdem
