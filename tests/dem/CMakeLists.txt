@@ -1,1 +1,14 @@
-
+# Unit tests of the DEM core (issue 2): every test compares with a number from
+# outside the code (analytic contact mechanics, a published formula, or an
+# independent high-accuracy integration written in the test).
+cemdem_add_test(NAME test_dem
+  SOURCES
+    test_stiffness.cc
+    test_hertz_impact.cc
+    test_oblique_wall.cc
+    test_neighbor_search.cc
+    test_energy.cc
+    test_threads.cc
+    test_settling.cc
+  LIBS cemdem_dem
+  LABEL unit)
