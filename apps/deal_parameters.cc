@@ -42,7 +42,8 @@ void DealParameterSet::parse(const std::string& file, const std::vector<std::str
   try {
     prm_->parse_input(file, "", false, false);
   } catch (const dealii::ExceptionBase& e) {
-    throw Error(file + ": " + one_line(e));
+    // deal.II's parser messages name the file and the line already.
+    throw Error(one_line(e));
   }
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');

@@ -49,7 +49,7 @@ std::vector<GlobalId> parse_ids(ParameterSet& prm, const std::string& name, std:
       prm.fail(name, "'" + item + "' is not a particle id");
     }
     if (v < 0 || static_cast<std::size_t>(v) >= n)
-      prm.fail(name, "particle id " + item + " is not in [0, " + std::to_string(n - 1) + "]");
+      prm.fail(name, "particle id " + item.substr(b) + " is not in [0, " + std::to_string(n - 1) + "]");
     ids.push_back(static_cast<GlobalId>(v));
   }
   return ids;

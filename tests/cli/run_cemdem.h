@@ -1,0 +1,37 @@
+#pragma once
+// Runs the cemdem program and captures what it says.
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <sys/wait.h>
+
+namespace cemdem::testing {
+
+struct Outcome {
+  int status = -1;
+  std::string output; // stdout and stderr together
+};
+
+inline Outcome run_cemdem(const std::string& args) {
+  const std::string cmd = std::string(CEMDEM_BINARY) + " " + args + " 2>&1";
+  Outcome o;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe)
+    return o;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe))
+    o.output += buf.data();
+  const int raw = ::pclose(pipe);
+  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return o;
+}
+
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  auto d = std::filesystem::temp_directory_path() / ("cemdem-test-" + name);
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+} // namespace cemdem::testing

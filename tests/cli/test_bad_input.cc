@@ -1,0 +1,74 @@
+// The corpus of bad input in tests/cli/bad: each file is refused before any
+// work, with one line that names the file and what is wrong, a non-zero exit
+// status, and no output directory.
+
+#include "run_cemdem.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+
+using cemdem::testing::run_cemdem;
+using cemdem::testing::scratch_dir;
+
+namespace {
+struct Case {
+  const char* prm;
+  const char* names;  // the file the message must name
+  const char* says;   // what the message must say
+};
+
+const Case corpus[] = {
+    {"unknown_parameter.prm", "unknown_parameter.prm", "frobnicate"},
+    {"wrong_type.prm", "wrong_type.prm", "end time"},
+    {"out_of_range.prm", "out_of_range.prm", "friction"},
+    {"poisson_out_of_range.prm", "poisson_out_of_range.prm", "poisson ratio"},
+    {"unknown_subsection.prm", "unknown_subsection.prm", "Grian material"},
+    {"unknown_scenario.prm", "unknown_scenario.prm", "scenario"},
+    {"missing_particle_file.prm", "does_not_exist.csv", "cannot open"},
+    {"bad_number.prm", "bad_number.csv:3", "'vx' is not a number"},
+    {"nan.prm", "nan.csv:3", "'z' is not finite"},
+    {"negative_radius.prm", "negative_radius.csv:3", "radius must be positive"},
+    {"duplicate.prm", "duplicate.csv:4", "overlaps the one on line 2"},
+    {"columns.prm", "columns.csv:3", "found 9"},
+    {"time_step_too_large.prm", "time_step_too_large.prm", "above the stable limit"},
+    {"bad_tracked.prm", "bad_tracked.prm", "tracked particles"},
+    {"zero_normal.prm", "zero_normal.prm", "Wall 1/normal"},
+};
+} // namespace
+
+TEST_CASE("bad input is refused with one line naming the file and the parameter", "[cli]") {
+  const std::filesystem::path dir = std::filesystem::path(CEMDEM_SOURCE_DIR) / "tests/cli/bad";
+  for (const Case& c : corpus) {
+    INFO(c.prm);
+    const auto out = scratch_dir(std::string("bad-") + c.prm);
+    const auto r = run_cemdem("run " + (dir / c.prm).string() + " -q -o " + out.string());
+    INFO(r.output);
+    CHECK(r.status != 0);
+    CHECK(r.output.find(c.names) != std::string::npos);
+    CHECK(r.output.find(c.says) != std::string::npos);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+}
+
+TEST_CASE("a missing parameter file and a bad override are refused", "[cli]") {
+  const auto out = scratch_dir("bad-override");
+  auto r = run_cemdem("run /nonexistent/case.prm -q -o " + out.string());
+  CHECK(r.status != 0);
+  CHECK(r.output.find("/nonexistent/case.prm") != std::string::npos);
+
+  const std::string good =
+      (std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/examples/two_sphere_impact.prm").string();
+  r = run_cemdem("run " + good + " -q -o " + out.string() +
+                 " --set 'Grain material/friction=-2'");
+  INFO(r.output);
+  CHECK(r.status != 0);
+  CHECK(r.output.find("friction") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(out));
+
+  r = run_cemdem("run " + good + " -q -o " + out.string() + " --set 'Grain material/colour=red'");
+  CHECK(r.status != 0);
+  CHECK(r.output.find("colour") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(out));
+}

@@ -1,0 +1,50 @@
+// The example cases, run through the program, against their closed-form answers.
+
+#include "run_cemdem.h"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+using cemdem::testing::run_cemdem;
+using cemdem::testing::scratch_dir;
+
+namespace {
+nlohmann::json run_example(const std::string& name) {
+  const auto out = scratch_dir("example-" + name);
+  const auto prm = std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/examples" / (name + ".prm");
+  const auto r = run_cemdem("run " + prm.string() + " -q -o " + out.string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  REQUIRE(std::filesystem::exists(out / "history.csv"));
+  REQUIRE(std::filesystem::exists(out / "vtk/particles.pvd"));
+  std::ifstream in(out / "summary.json");
+  return nlohmann::json::parse(in);
+}
+} // namespace
+
+TEST_CASE("two-sphere head-on impact, undamped: the spheres part at their approach speed",
+          "[cli][examples]") {
+  const auto s = run_example("two_sphere_impact");
+  const double v0 = s["tracked"]["0"]["velocity"][0].get<double>();
+  const double v1 = s["tracked"]["1"]["velocity"][0].get<double>();
+  // Restitution 1 for an elastic Hertz contact; they approached at 0.5 m/s each.
+  CHECK(v0 == Approx(-0.5).epsilon(1e-3));
+  CHECK(v1 == Approx(0.5).epsilon(1e-3));
+  CHECK(std::abs(s["energy"]["error"].get<double>()) < 1e-4 * 2.775);
+}
+
+TEST_CASE("oblique impact on a wall in gross sliding: Walton's impulse relations",
+          "[cli][examples]") {
+  const auto s = run_example("oblique_wall_impact");
+  const double mu = 0.3, vt0 = 2.0, vn0 = 0.5, r = 0.1;
+  const auto& v = s["tracked"]["0"]["velocity"];
+  const auto& w = s["tracked"]["0"]["angular_velocity"];
+  const double e = v[2].get<double>() / vn0;
+  REQUIRE(e > 0.3);
+  REQUIRE(e < 1.0);
+  // Delta v_t = -mu (1 + e) v_n; R Delta omega = (5/2) mu (1 + e) v_n for a solid sphere.
+  CHECK(v[0].get<double>() - vt0 == Approx(-mu * (1 + e) * vn0).epsilon(0.01));
+  CHECK(r * w[1].get<double>() == Approx(2.5 * mu * (1 + e) * vn0).epsilon(0.01));
+}
