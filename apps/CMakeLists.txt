@@ -6,4 +6,4 @@ target_link_libraries(cemdem_app PUBLIC cemdem_dem cemdem_coupling nlohmann_json
                                  PRIVATE cemdem_dealii cemdem_warnings)
 
 add_executable(cemdem main.cc)
-target_link_libraries(cemdem PRIVATE cemdem_app CLI11::CLI11 cemdem_warnings)
+target_link_libraries(cemdem PRIVATE cemdem_app cemdem_bench CLI11::CLI11 cemdem_warnings)

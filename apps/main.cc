@@ -2,10 +2,12 @@
 //
 //   cemdem run CASE.prm [--output DIR] [--set section/param=value ...]
 //   cemdem print-parameters
+//   cemdem bench [--packing FILE] [--particles N] [--steps M] [--threads T]
 //
 // Every problem with the input is reported as one line naming the file and the
 // parameter, before any output is written, and the exit status is non-zero.
 
+#include "apps/bench.h"
 #include "apps/deal_parameters.h"
 #include "apps/scenarios.h"
 #include "dem/error.h"
@@ -35,6 +37,16 @@ int main(int argc, char** argv) {
   CLI::App* print = app.add_subcommand(
       "print-parameters", "Print every parameter with its default, unit and meaning");
 
+  cemdem::BenchOptions bench_options;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Time the step loop on a dense packing at rest (particle-steps per second)");
+  bench->add_option("--packing", bench_options.packing,
+                    "LAMMPS/LIGGGHTS data file (atom_style granular, .xz allowed); "
+                    "default: build a packing");
+  bench->add_option("--particles", bench_options.particles, "Size of a built packing");
+  bench->add_option("--steps", bench_options.steps, "Timed steps");
+  bench->add_option("--threads", bench_options.threads, "OpenMP threads (default: all cores)");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -46,6 +58,8 @@ int main(int argc, char** argv) {
       prm.print(std::cout);
       return 0;
     }
+    if (*bench)
+      return cemdem::run_bench(bench_options);
     if (*run) {
       prm.parse(case_file, overrides);
       cemdem::RunOptions options;
