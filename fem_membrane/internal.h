@@ -1,0 +1,108 @@
+// Internal data of the membrane: plain arrays only, so that the per-step kernels
+// (membrane_force.cc, bending.cc, pressure.cc, explicit.cc) compile without
+// deal.II. The deal.II objects (triangulation, DoF handler, Trilinos matrix)
+// are behind the forward-declared DealiiSide.
+#pragma once
+
+#include "membrane.h"
+
+#include <cmath>
+
+namespace cemdem::membrane {
+
+struct DealiiSide; // mesh.cc / output.cc / implicit.cc
+
+// Reference data of one quadrature point, computed once (mesh.cc).
+struct ReferencePoint {
+  double g[4][2]; // gradients of the four shape functions in the local basis
+  double weight;  // Gauss weight times reference area element, m^2
+  double N[4];    // shape function values
+  Vec3 E1, E2;    // local orthonormal reference basis (hoop-like, axial-like)
+};
+
+// The 3x3 node patch of the bending stencil (bending.cc).
+struct BendingStencil {
+  unsigned int nodes[9]; // (di, dj) in {-1,0,1}^2, index (dj+1)*3 + (di+1)
+  double s1, s2;         // reference spacings, m
+  double area;           // tributary reference area, m^2
+  double B[3];           // reference curvature b11, b22, b12 (1/m)
+};
+
+struct Impl_constraints {
+  std::function<Vec3(double)> displacement[2];
+  std::array<bool, 3> mask[2] = {{false, false, false}, {false, false, false}};
+  std::vector<unsigned char> fixed; // per dof: 1 if fixed at reference value
+};
+
+struct Membrane::Impl {
+  MembraneParameters prm;
+  unsigned int n_around = 0, n_along = 0;
+
+  // Material constants.
+  double mu = 0, lambda = 0; // 3D Lame constants, Pa
+  double E_plane = 0;        // E/(1-nu^2), Pa
+  double D = 0;              // bending stiffness E t^3 / (12 (1-nu^2)), N m
+  double pre2 = 1;           // prestretch^2
+
+  std::vector<Vec3> X, x, v, v_prev;
+  std::vector<double> mass;
+  std::vector<Vec3> f_ext;
+  std::vector<double> contact_pressure;
+  std::vector<std::array<unsigned int, 4>> cells; // deal.II lexicographic vertex order
+  std::vector<ReferencePoint> qp;                 // 4 per cell
+  mutable std::vector<double> c33;                // thickness stretch^2 cache per qp
+  std::vector<BendingStencil> stencils;
+  std::vector<unsigned int> stencil_of_node; // index or invalid
+  double h_min1 = 0, h_min2 = 0;             // smallest reference spacings
+
+  std::function<double(double)> pressure;
+  bool pressure_on_caps = false;
+  Impl_constraints bc;
+  double t = 0;
+  bool started = false;
+  Energies last_energies;
+
+  // Scratch buffers of the gather-scatter force evaluation.
+  mutable std::vector<double> cell_force;    // 12 per cell
+  mutable std::vector<double> stencil_force; // 27 per stencil
+
+  std::unique_ptr<DealiiSide> dealii_side;
+  unsigned int output_counter = 0;
+  std::vector<std::pair<double, std::string>> output_records;
+
+  Impl();
+  ~Impl();
+
+  unsigned int node(unsigned int i, unsigned int j) const { return j * n_around + (i % n_around); }
+  unsigned int n_nodes() const { return static_cast<unsigned int>(X.size()); }
+
+  // mesh.cc
+  void build_mesh();
+  // membrane_force.cc: adds f_int of the cells (and minus the lateral pressure
+  // load if with_pressure) into f; returns the membrane energy.
+  double assemble_cell_forces(const std::vector<Vec3>& pos, double p, bool with_pressure,
+                              std::vector<Vec3>& f) const;
+  // bending.cc: adds the bending internal force into f, returns the energy.
+  double assemble_bending_forces(const std::vector<Vec3>& pos, std::vector<Vec3>& f) const;
+  void setup_bending();
+  // pressure.cc: subtracts the cap pressure load (if on) from f.
+  void add_cap_pressure(const std::vector<Vec3>& pos, double p, std::vector<Vec3>& f) const;
+  double volume(const std::vector<Vec3>& pos) const;
+  // Total residual r = f_int - f_pressure - f_ext * load_factor.
+  void residual(const std::vector<Vec3>& pos, double p, double ext_factor, std::vector<Vec3>& r,
+                double* energy_membrane = nullptr, double* energy_bending = nullptr) const;
+  // explicit.cc
+  bool is_constrained(unsigned int n, unsigned int c) const;
+  void apply_prescribed(double time, std::vector<Vec3>& pos) const;
+};
+
+// Element-level kernels shared by the explicit loop and the finite-difference
+// tangent of the implicit solver.
+// Cell: positions of its 4 nodes (12 doubles) -> f (12 doubles), returns energy.
+double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc, double p,
+                   bool with_pressure, double* f);
+// Bending stencil: positions of its 9 nodes (27) -> f (27), returns energy.
+double stencil_kernel(const Membrane::Impl& m, const BendingStencil& s, const double* xs, double* f,
+                      double* moments = nullptr);
+
+} // namespace cemdem::membrane

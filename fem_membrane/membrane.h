@@ -1,0 +1,185 @@
+// The finite-element shell membrane of cemdem (issue 5): an open cylindrical
+// surface of bilinear quadrilaterals, total-Lagrangian, geometrically nonlinear,
+// with a hyperelastic membrane law and a rotation-free Kirchhoff bending term.
+//
+// This header is the whole public interface. It includes no deal.II header on
+// purpose: the DEM side (coupling/, apps/) includes it and must compile in about
+// a second. Everything that needs deal.II lives in the .cc files behind a pimpl.
+//
+// Conventions: SI units throughout; nodal quantities are std::array<double, 3>
+// in a global Cartesian frame whose z axis is the cylinder axis; the bottom end
+// ring lies at z = 0 and the top one at z = height in the reference state.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dealii {
+class ParameterHandler;
+}
+
+namespace cemdem::membrane {
+
+using Vec3 = std::array<double, 3>;
+
+enum class MaterialModel { neo_hookean, st_venant_kirchhoff };
+
+// All input of the membrane. Defaults are a latex sleeve at laboratory scale.
+// declare()/parse() connect it to a ParameterHandler subsection "Membrane";
+// validate() throws std::invalid_argument with a one-line message naming the
+// parameter for any impossible value. The Membrane constructor calls validate().
+struct MembraneParameters {
+  // Geometry of the reference (as-meshed) cylinder.
+  double radius = 0.025;          // m
+  double height = 0.1;            // m
+  unsigned int cells_around = 64; // circumferential cells (multiple of 4)
+  unsigned int cells_along = 32;  // axial cells
+  double element_size = 0.0;      // m; > 0 overrides the two cell counts
+  double mesh_distortion = 0.0;   // random node shift, fraction of the cell size (tests)
+  unsigned int distortion_seed = 1;
+
+  // Material (of the natural, unstretched sheet).
+  MaterialModel model = MaterialModel::neo_hookean;
+  double youngs_modulus = 1.4e6; // Pa
+  double poisson_ratio = 0.49;   // -
+  double thickness = 3.0e-4;     // m, natural (unstretched) thickness
+  double density = 1000.0;       // kg/m^3
+  double prestretch = 1.0;       // mesh size / natural size, isotropic in-plane
+  bool bending = true;           // Kirchhoff bending on/off (off = pure membrane)
+
+  // Explicit integration.
+  double damping = 0.0;          // 1/s, mass-proportional damping coefficient
+  double time_step_safety = 0.9; // fraction of the critical time step allowed
+
+  static void declare(dealii::ParameterHandler& prm);
+  void parse(const dealii::ParameterHandler& prm);
+  void validate() const;
+};
+
+enum class EndRing { bottom = 0, top = 1 };
+
+// Per quadrature point state for tests and output. Strain and second
+// Piola-Kirchhoff stress are in the local orthonormal reference basis
+// (direction 1 = hoop, 2 = axial on an undistorted mesh); the Cauchy membrane
+// resultants N (force per unit current length, N/m) are in the convected
+// current basis (hoop, axial after Gram-Schmidt).
+struct PointState {
+  Vec3 position;           // current position of the point
+  std::array<double, 3> E; // Green-Lagrange strain E11, E22, E12 (mesh reference)
+  std::array<double, 3> S; // 2nd Piola-Kirchhoff stress S11, S22, S12, Pa
+  std::array<double, 3> N; // Cauchy resultant N11, N22, N12, N/m
+  double thickness;        // current thickness, m
+};
+
+struct Energies {
+  double kinetic = 0;  // J
+  double membrane = 0; // J, stored membrane strain energy
+  double bending = 0;  // J, stored bending energy
+};
+
+struct StaticOptions {
+  unsigned int load_steps = 1; // pressure and nodal forces ramped in equal steps
+  unsigned int max_iterations = 30;
+  double tolerance = 1e-10; // on |residual| relative to |applied load|
+  bool verbose = false;
+};
+
+struct StaticResult {
+  unsigned int total_iterations = 0;
+  double final_residual = 0;            // relative
+  std::vector<double> residual_history; // of the last load step
+};
+
+class Membrane {
+public:
+  explicit Membrane(const MembraneParameters& parameters);
+  ~Membrane();
+  Membrane(const Membrane&) = delete;
+  Membrane& operator=(const Membrane&) = delete;
+
+  const MembraneParameters& parameters() const;
+  unsigned int n_nodes() const;
+  unsigned int n_cells() const;
+  unsigned int cells_around() const;
+  unsigned int cells_along() const;
+  // Node at circumferential index i (0 at the +x axis, counter-clockwise seen
+  // from +z) and axial index j (0 = bottom ring).
+  unsigned int node(unsigned int i, unsigned int j) const;
+  std::vector<unsigned int> ring_nodes(EndRing ring) const;
+
+  // ---- State ----
+  const std::vector<Vec3>& reference_positions() const;
+  const std::vector<Vec3>& positions() const;
+  // Mid-step velocities v_{n+1/2}, the ones with which the nodes moved last.
+  const std::vector<Vec3>& velocities() const;
+  const std::vector<double>& nodal_masses() const;
+  void set_positions(const std::vector<Vec3>& x);
+  void set_velocities(const std::vector<Vec3>& v);
+  double time() const;
+  void set_time(double t);
+
+  // ---- Loads and constraints ----
+  // Follower pressure (Pa, positive inflates) on the current lateral surface,
+  // as a function of time. With on_end_caps the flat caps spanned by the end
+  // rings are loaded too and their force is passed to the ring nodes (a closed
+  // vessel); without, the caps belong to the platens.
+  void set_pressure(std::function<double(double)> pressure, bool on_end_caps = false);
+  void set_pressure(double pressure, bool on_end_caps = false);
+  double pressure() const; // at the current time
+  // The end ring follows a platen: for every component c with mask[c], the
+  // position is X + displacement(t)[c]. Components not masked stay free.
+  void prescribe_end_ring(EndRing ring, std::function<Vec3(double)> displacement,
+                          std::array<bool, 3> mask = {true, true, true});
+  // Fix one component of one node at its reference value (symmetry supports).
+  void fix_node_component(unsigned int node, unsigned int component);
+  // Remove the in-plane rigid motions (translation in x, y; rotation about z)
+  // without restraining radial growth: fixes the hoop component at the four
+  // bottom-ring nodes at 0, 90, 180 and 270 degrees.
+  void fix_in_plane_rigid_modes();
+  // External nodal forces (N), e.g. particle contact forces. They act in the
+  // next explicit step() and are then cleared; solve_static() holds them as
+  // dead loads, ramped with the pressure.
+  void add_nodal_force(unsigned int node, const Vec3& force);
+  void clear_nodal_forces();
+  // Contact pressure per cell (Pa), only stored for output.
+  void set_contact_pressure(const std::vector<double>& per_cell);
+
+  // ---- Evaluation ----
+  // Internal force f_int = dPi/dx (membrane + bending), per node.
+  std::vector<Vec3> internal_forces() const;
+  // Follower pressure load on the nodes (lateral surface, plus caps if on).
+  std::vector<Vec3> pressure_forces() const;
+  // Volume enclosed by the lateral surface and the two flat end caps, m^3.
+  double enclosed_volume() const;
+  Energies energies() const;
+  std::vector<PointState> point_states() const; // 4 per cell, cell-major
+  // Bending moments per node (M11, M22, M12 in N m/m); zero on the end rings.
+  std::vector<std::array<double, 3>> bending_moments() const;
+
+  // ---- Explicit central difference ----
+  // Critical time step estimate from the mesh and the material times safety.
+  double stable_time_step() const;
+  // One step of size dt; throws std::invalid_argument if dt > stable_time_step().
+  void step(double dt);
+  // Energies at the start of the last step, with the time-centred velocity.
+  Energies last_step_energies() const;
+
+  // ---- Implicit quasi-static equilibrium (Newton, Trilinos + MUMPS) ----
+  // Finds the equilibrium under the current time's loads and prescribed ends.
+  StaticResult solve_static(const StaticOptions& options = {});
+
+  // ---- Output ----
+  // Writes <directory>/<basename>_<counter>.vtu and the series file
+  // <directory>/<basename>.pvd (written atomically) for ParaView.
+  void write_output(const std::string& directory, const std::string& basename = "membrane");
+
+  struct Impl;
+
+private:
+  std::unique_ptr<Impl> impl;
+};
+
+} // namespace cemdem::membrane

@@ -1,0 +1,218 @@
+// The "membrane" scenario: stand-alone runs of the shell from a .prm file.
+//
+// Problem "inflation": the sleeve under an internal follower pressure, its ends
+// either free axially except the bottom ring (open ends, sigma_z = 0), held
+// axially (axial stretch 1) or closed by caps that the pressure also loads.
+// Solved implicitly (Newton, load steps) or explicitly (pressure ramped over the
+// first half of the run, mass-proportional damping brings it to rest). The
+// summary compares the mid-height radial stretch with the exact finite-strain
+// cylinder solution of the chosen law.
+//
+// Problem "pinched cylinder": the MacNeal-Harder benchmark, two opposite radial
+// point loads at mid-length of a cylinder with rigid end diaphragms (x, y held
+// on both end rings, z free); implicit. The summary compares the displacement
+// under the load with the reference 1.8248e-5 (R = 300, L = 600, t = 3, E = 3e6,
+// nu = 0.3, P = 1).
+#include "membrane_case.h"
+#include "membrane.h"
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+namespace cemdem::membrane {
+
+namespace {
+[[noreturn]] void bad(const std::string& name, const std::string& value, const std::string& rule) {
+  throw std::invalid_argument("invalid parameter 'Membrane case/" + name + "' = " + value + ": " +
+                              rule);
+}
+
+// Mid-height mean radius over reference radius.
+double mean_radial_stretch(const Membrane& m) {
+  const unsigned int j = m.cells_along() / 2;
+  double r = 0;
+  for (unsigned int i = 0; i < m.cells_around(); ++i) {
+    const Vec3& x = m.positions()[m.node(i, j)];
+    r += std::hypot(x[0], x[1]);
+  }
+  return r / m.cells_around() / m.parameters().radius;
+}
+
+// Exact hoop stretch of a long cylinder under pressure p for the given ends,
+// from N_theta = p r and N_z = 0 (open) or lambda_z = 1 (axial); only the two
+// cases with a closed form are reported, otherwise the linear estimate.
+std::string theory_line(const MembraneParameters& mp, const std::string& ends, double p,
+                        double lambda_measured) {
+  std::ostringstream s;
+  const double E = mp.youngs_modulus, nu = mp.poisson_ratio, t = mp.thickness, R = mp.radius;
+  if (ends == "open" && mp.model == MaterialModel::st_venant_kirchhoff && mp.prestretch == 1.0) {
+    // t E (lambda^2 - 1)/2 = p R lambda_z, lambda_z^2 = 1 - nu (lambda^2 - 1).
+    const double a = 0.5 * t * E, b = p * R;
+    const double y =
+        (-b * b * nu + std::sqrt(b * b * b * b * nu * nu + 4 * a * a * b * b)) / (2 * a * a);
+    const double lambda = std::sqrt(1 + y);
+    s << "exact finite-strain hoop stretch " << lambda << ", computed " << lambda_measured
+      << ", relative error of the radial displacement "
+      << (lambda_measured - lambda) / (lambda - 1);
+  } else if (ends == "axial" && mp.model == MaterialModel::neo_hookean) {
+    const double mu = E / (2 * (1 + nu));
+    s << "incompressible neo-Hookean p R/(mu t) = 1 - lambda^-4: " << p * R / (mu * t) << " vs "
+      << 1 - std::pow(lambda_measured, -4) << " at computed lambda " << lambda_measured;
+  } else {
+    s << "small-strain estimate pR^2/(Et) = " << p * R * R / (E * t)
+      << ", computed radial displacement " << (lambda_measured - 1) * R;
+  }
+  return s.str();
+}
+} // namespace
+
+void declare_membrane_case_parameters(dealii::ParameterHandler& prm) {
+  using namespace dealii::Patterns;
+  MembraneParameters::declare(prm);
+  prm.enter_subsection("Membrane case");
+  prm.declare_entry("Problem", "inflation", Selection("inflation|pinched cylinder"),
+                    "Stand-alone problem: 'inflation' of the sleeve or the 'pinched cylinder' "
+                    "benchmark with rigid diaphragms.");
+  prm.declare_entry("Solver", "implicit", Selection("implicit|explicit"),
+                    "Quasi-static Newton (implicit) or damped central difference (explicit). "
+                    "The pinched cylinder is implicit only.");
+  prm.declare_entry("Pressure", "10000", Double(),
+                    "Internal follower pressure [Pa], any sign (inflation).");
+  prm.declare_entry("Ends", "open", Selection("open|axial|closed"),
+                    "End conditions of the inflation: 'open' (bottom ring held axially, top free), "
+                    "'axial' (both rings held axially, axial stretch 1), 'closed' (caps loaded "
+                    "by the pressure, bottom ring held axially).");
+  prm.declare_entry("Load steps", "10", Integer(), "Implicit load steps [-], >= 1.");
+  prm.declare_entry(
+      "Point load", "1", Double(),
+      "Each of the two opposite radial point loads of the pinched cylinder [N], > 0.");
+  prm.declare_entry("End time", "0.05", Double(),
+                    "Explicit run duration [s], > 0; the pressure ramps up over its first half.");
+  prm.declare_entry("Time step", "0", Double(),
+                    "Explicit time step [s], >= 0; 0 = the stable time step. A value above "
+                    "the stable one is refused.");
+  prm.declare_entry("Output count", "10", Integer(),
+                    "Number of VTU snapshots written by an explicit run [-], >= 1.");
+  prm.leave_subsection();
+}
+
+void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& output_dir) {
+  const std::vector<std::string> sec{"Membrane case"};
+  MembraneParameters mp;
+  mp.parse(prm);
+  const std::string problem = prm.get(sec, "Problem");
+  const std::string solver = prm.get(sec, "Solver");
+  const std::string ends = prm.get(sec, "Ends");
+  const double pressure = prm.get_double(sec, "Pressure");
+  const long load_steps = prm.get_integer(sec, "Load steps");
+  const double point_load = prm.get_double(sec, "Point load");
+  const double end_time = prm.get_double(sec, "End time");
+  const double time_step = prm.get_double(sec, "Time step");
+  const long output_count = prm.get_integer(sec, "Output count");
+  if (load_steps < 1)
+    bad("Load steps", std::to_string(load_steps), "must be >= 1");
+  if (!(point_load > 0))
+    bad("Point load", std::to_string(point_load), "must be > 0 N");
+  if (!(end_time > 0))
+    bad("End time", std::to_string(end_time), "must be > 0 s");
+  if (!(time_step >= 0))
+    bad("Time step", std::to_string(time_step), "must be >= 0 s");
+  if (output_count < 1)
+    bad("Output count", std::to_string(output_count), "must be >= 1");
+  if (!std::isfinite(pressure))
+    bad("Pressure", std::to_string(pressure), "must be finite");
+  if (problem == "pinched cylinder" && solver != "implicit")
+    bad("Solver", solver, "the pinched cylinder runs with the implicit solver only");
+
+  // The implicit solver uses Trilinos, which needs MPI.
+  static std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
+  if (!dealii::Utilities::MPI::job_supports_mpi()) {
+    static int argc = 1;
+    static char name[] = "cemdem";
+    static char* argv_storage[] = {name, nullptr};
+    static char** argv = argv_storage;
+    mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc, argv, 1);
+  }
+
+  Membrane m(mp);
+  if (m.cells_along() % 2 != 0)
+    throw std::invalid_argument(
+        "invalid parameter 'Membrane/Cells along' = " + std::to_string(m.cells_along()) +
+        ": must be even (load and summary at mid-height)");
+  std::filesystem::create_directories(output_dir);
+  std::ostringstream summary;
+  summary << "problem: " << problem << ", solver: " << solver << ", cells: " << m.n_cells() << " ("
+          << m.cells_around() << " around x " << m.cells_along() << " along)\n";
+
+  if (problem == "pinched cylinder") {
+    // Rigid diaphragms: x, y held on both rings, z free; one z support at
+    // mid-length on the symmetry plane removes the axial rigid motion.
+    const auto zero = [](double) { return Vec3{0, 0, 0}; };
+    m.prescribe_end_ring(EndRing::bottom, zero, {true, true, false});
+    m.prescribe_end_ring(EndRing::top, zero, {true, true, false});
+    const unsigned int jm = m.cells_along() / 2, q = m.cells_around() / 4;
+    m.fix_node_component(m.node(q, jm), 2);
+    m.add_nodal_force(m.node(0, jm), {-point_load, 0, 0});
+    m.add_nodal_force(m.node(2 * q, jm), {point_load, 0, 0});
+    StaticOptions opt;
+    opt.load_steps = 1;
+    const StaticResult res = m.solve_static(opt);
+    const double w = m.reference_positions()[m.node(0, jm)][0] - m.positions()[m.node(0, jm)][0];
+    const double reference = 1.8248e-5 * point_load;
+    summary << "Newton iterations: " << res.total_iterations << "\n"
+            << "displacement under the load: " << w << " (reference " << reference << ", ratio "
+            << w / reference << ")\n";
+    m.write_output(output_dir);
+  } else {
+    const auto zero = [](double) { return Vec3{0, 0, 0}; };
+    m.prescribe_end_ring(EndRing::bottom, zero, {false, false, true});
+    if (ends == "axial")
+      m.prescribe_end_ring(EndRing::top, zero, {false, false, true});
+    m.fix_in_plane_rigid_modes();
+    if (solver == "implicit") {
+      m.set_pressure(pressure, ends == "closed");
+      StaticOptions opt;
+      opt.load_steps = static_cast<unsigned int>(load_steps);
+      const StaticResult res = m.solve_static(opt);
+      summary << "Newton iterations: " << res.total_iterations << "\n";
+      m.write_output(output_dir);
+    } else {
+      const double dt = time_step > 0 ? time_step : m.stable_time_step();
+      const double ramp = 0.5 * end_time;
+      m.set_pressure([=](double t) { return pressure * std::min(1.0, t / ramp); },
+                     ends == "closed");
+      const long n_steps = static_cast<long>(std::ceil(end_time / dt));
+      const long every = std::max(1L, n_steps / output_count);
+      m.write_output(output_dir);
+      for (long s = 1; s <= n_steps; ++s) {
+        m.step(dt);
+        if (s % every == 0 || s == n_steps)
+          m.write_output(output_dir);
+      }
+      summary << "explicit steps: " << n_steps << " of " << dt << " s (stable "
+              << m.stable_time_step() << " s), final kinetic energy " << m.energies().kinetic
+              << " J\n";
+    }
+    const double lambda = mean_radial_stretch(m);
+    summary << "mid-height hoop stretch: " << lambda << ", enclosed volume " << m.enclosed_volume()
+            << " m^3\n"
+            << theory_line(mp, ends, pressure, lambda) << "\n";
+  }
+  std::cout << summary.str();
+  const std::string path = output_dir + "/membrane_summary.txt";
+  {
+    std::ofstream out(path + ".tmp");
+    out << summary.str();
+  }
+  std::filesystem::rename(path + ".tmp", path);
+}
+
+} // namespace cemdem::membrane

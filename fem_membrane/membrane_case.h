@@ -1,0 +1,32 @@
+// Entry point of the "membrane" scenario of the cemdem CLI: a stand-alone run
+// of the FE shell (inflation of the sleeve, or the pinched-cylinder benchmark)
+// from a parameter file. No deal.II header here: the CLI includes this and
+// hands over its ParameterHandler.
+//
+//   dealii::ParameterHandler prm;
+//   cemdem::membrane::declare_membrane_case_parameters(prm);
+//   prm.parse_input(file);
+//   cemdem::membrane::run_membrane_case(prm, output_dir);
+//
+// Errors (bad values, unstable time step, no convergence) are thrown as
+// std::exception with a one-line what() naming the parameter. The implicit
+// solver needs MPI: main() should own a dealii::Utilities::MPI::MPI_InitFinalize
+// (run_membrane_case creates one itself if MPI is not initialised yet).
+#pragma once
+
+#include <string>
+
+namespace dealii {
+class ParameterHandler;
+}
+
+namespace cemdem::membrane {
+
+// Declares subsections "Membrane" and "Membrane case".
+void declare_membrane_case_parameters(dealii::ParameterHandler& prm);
+
+// Runs the case, writes <output_dir>/membrane.pvd + VTU files and
+// <output_dir>/membrane_summary.txt, prints a short report on stdout.
+void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& output_dir);
+
+} // namespace cemdem::membrane

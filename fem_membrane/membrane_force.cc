@@ -1,0 +1,142 @@
+// Membrane internal force and follower pressure of the bilinear cells: the
+// tight loop of every explicit step.
+//
+// Total-Lagrangian: at each of the 2x2 Gauss points of a cell the reference
+// data (shape gradients g_a in a local orthonormal basis of the reference
+// surface, and the weight) were computed once in mesh.cc. Per step we only form
+//   F = sum_a x_a (x) g_a            (3x2, current tangent vectors)
+//   C = F^T F                        (surface right Cauchy-Green tensor)
+//   S = S(prestretch^2 C)            (material.h)
+//   f_a = w t0 F S g_a               (consistent nodal internal force)
+// which is the gradient of the stored energy sum_q w t0/prestretch^2 W. The
+// prestretch says that the mesh is the natural sheet stretched isotropically.
+//
+// The follower pressure on a cell is f_a = p int N_a (x_xi cross x_eta) dxi deta
+// on the unit square, the current oriented area element times the shape
+// function; 2x2 Gauss integrates it exactly for bilinear x (degree 3 per
+// direction), which is why the closed-surface load balances to round-off.
+//
+// Threads: cells write their 12 forces into a private slot, then every node
+// gathers its (at most four) cells in a fixed order, so results are bitwise
+// independent of the number of threads.
+#include "internal.h"
+#include "material.h"
+
+namespace cemdem::membrane {
+
+namespace {
+// 2x2 Gauss points on the unit square in deal.II's lexicographic order.
+constexpr double gp_lo = 0.5 - 0.28867513459481288225; // 1/2 - 1/(2 sqrt 3)
+constexpr double gp_hi = 0.5 + 0.28867513459481288225;
+constexpr double gauss[4][2] = {{gp_lo, gp_lo}, {gp_hi, gp_lo}, {gp_lo, gp_hi}, {gp_hi, gp_hi}};
+} // namespace
+
+double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc, double p,
+                   bool with_pressure, double* f) {
+  for (int k = 0; k < 12; ++k)
+    f[k] = 0.0;
+  double energy = 0.0;
+  const double t0 = m.prm.thickness;
+  const bool nh = (m.prm.model == MaterialModel::neo_hookean);
+  for (unsigned int q = 0; q < 4; ++q) {
+    const ReferencePoint& rp = m.qp[4 * cell + q];
+    double F[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+    for (int a = 0; a < 4; ++a)
+      for (int d = 0; d < 3; ++d) {
+        F[d][0] += xc[3 * a + d] * rp.g[a][0];
+        F[d][1] += xc[3 * a + d] * rp.g[a][1];
+      }
+    double C[3] = {0, 0, 0};
+    for (int d = 0; d < 3; ++d) {
+      C[0] += F[d][0] * F[d][0];
+      C[1] += F[d][1] * F[d][1];
+      C[2] += F[d][0] * F[d][1];
+    }
+    for (double& c : C)
+      c *= m.pre2;
+    const LawResult law = nh ? neo_hookean_plane_stress(C, m.mu, m.lambda, m.c33[4 * cell + q])
+                             : svk_plane_stress(C, m.E_plane, m.prm.poisson_ratio);
+    energy += rp.weight * t0 / m.pre2 * law.W;
+    const double w = rp.weight * t0;
+    // P = F S (3x2), then f_a = w P g_a.
+    double P[3][2];
+    for (int d = 0; d < 3; ++d) {
+      P[d][0] = w * (F[d][0] * law.S[0] + F[d][1] * law.S[2]);
+      P[d][1] = w * (F[d][0] * law.S[2] + F[d][1] * law.S[1]);
+    }
+    for (int a = 0; a < 4; ++a)
+      for (int d = 0; d < 3; ++d)
+        f[3 * a + d] += P[d][0] * rp.g[a][0] + P[d][1] * rp.g[a][1];
+  }
+  if (with_pressure && p != 0.0) {
+    for (unsigned int q = 0; q < 4; ++q) {
+      const double xi = gauss[q][0], eta = gauss[q][1];
+      // x_xi = (1-eta)(x1-x0) + eta(x3-x2); x_eta = (1-xi)(x2-x0) + xi(x3-x1)
+      double tx[3], te[3];
+      for (int d = 0; d < 3; ++d) {
+        tx[d] = (1 - eta) * (xc[3 + d] - xc[d]) + eta * (xc[9 + d] - xc[6 + d]);
+        te[d] = (1 - xi) * (xc[6 + d] - xc[d]) + xi * (xc[9 + d] - xc[3 + d]);
+      }
+      const double n[3] = {tx[1] * te[2] - tx[2] * te[1], tx[2] * te[0] - tx[0] * te[2],
+                           tx[0] * te[1] - tx[1] * te[0]};
+      const double Nq[4] = {(1 - xi) * (1 - eta), xi * (1 - eta), (1 - xi) * eta, xi * eta};
+      for (int a = 0; a < 4; ++a)
+        for (int d = 0; d < 3; ++d)
+          f[3 * a + d] -= 0.25 * p * Nq[a] * n[d];
+    }
+  }
+  return energy;
+}
+
+double Membrane::Impl::assemble_cell_forces(const std::vector<Vec3>& pos, double p,
+                                            bool with_pressure, std::vector<Vec3>& f) const {
+  const long nc = static_cast<long>(cells.size());
+  cell_force.resize(12 * cells.size());
+  double energy = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : energy)
+  for (long c = 0; c < nc; ++c) {
+    double xc[12];
+    for (int a = 0; a < 4; ++a)
+      for (int d = 0; d < 3; ++d)
+        xc[3 * a + d] = pos[cells[c][a]][d];
+    energy +=
+        cell_kernel(*this, static_cast<unsigned int>(c), xc, p, with_pressure, &cell_force[12 * c]);
+  }
+  // Gather: node (i, j) is vertex 3 of cell (i-1, j-1), 2 of (i, j-1), 1 of
+  // (i-1, j) and 0 of (i, j).
+  const long n_a = n_around, n_z = n_along;
+#pragma omp parallel for schedule(static)
+  for (long j = 0; j <= n_z; ++j)
+    for (long i = 0; i < n_a; ++i) {
+      const unsigned int nd = node(static_cast<unsigned int>(i), static_cast<unsigned int>(j));
+      const long im = (i + n_a - 1) % n_a;
+      const long contrib[4][3] = {{im, j - 1, 3}, {i, j - 1, 2}, {im, j, 1}, {i, j, 0}};
+      for (const auto& cc : contrib) {
+        if (cc[1] < 0 || cc[1] >= n_z)
+          continue;
+        const double* fc = &cell_force[12 * (cc[1] * n_a + cc[0]) + 3 * cc[2]];
+        for (int d = 0; d < 3; ++d)
+          f[nd][d] += fc[d];
+      }
+    }
+  return energy;
+}
+
+void Membrane::Impl::residual(const std::vector<Vec3>& pos, double p, double ext_factor,
+                              std::vector<Vec3>& r, double* energy_membrane,
+                              double* energy_bending) const {
+  r.assign(pos.size(), Vec3{0, 0, 0});
+  const double em = assemble_cell_forces(pos, p, true, r);
+  const double eb = prm.bending ? assemble_bending_forces(pos, r) : 0.0;
+  if (pressure_on_caps)
+    add_cap_pressure(pos, p, r);
+  for (std::size_t n = 0; n < pos.size(); ++n)
+    for (int d = 0; d < 3; ++d)
+      r[n][d] -= ext_factor * f_ext[n][d];
+  if (energy_membrane)
+    *energy_membrane = em;
+  if (energy_bending)
+    *energy_bending = eb;
+}
+
+} // namespace cemdem::membrane

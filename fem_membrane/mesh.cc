@@ -1,0 +1,148 @@
+// The mesh of the open cylinder and the reference data computed once from it.
+//
+// We build the Triangulation<2,3> ourselves from a logically rectangular grid
+// of n_around x n_along bilinear cells, rather than by extracting the surface of
+// a cylinder_shell: the (i, j) structure is what the rotation-free bending
+// stencil and the end rings need, and the cell shape is the same. Cells are
+// ordered so that xi runs around (counter-clockwise seen from +z) and eta along
+// z, which makes x_xi cross x_eta the outward normal. The exact
+// CylindricalManifold is attached so that refinement and curved output stay on
+// the cylinder.
+//
+// Reference data per Gauss point: a local orthonormal basis (E1 along x_xi,
+// E2 completing it in the tangent plane), the shape gradients in that basis and
+// the weight |X_xi cross X_eta| / 4. Lumped masses are the row sums of the
+// consistent mass matrix of the natural sheet.
+#include "dealii_side.h"
+
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/grid/manifold_lib.h>
+#include <deal.II/grid/tria_description.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace cemdem::membrane {
+
+namespace {
+constexpr double gp_lo = 0.5 - 0.28867513459481288225;
+constexpr double gp_hi = 0.5 + 0.28867513459481288225;
+constexpr double gauss[4][2] = {{gp_lo, gp_lo}, {gp_hi, gp_lo}, {gp_lo, gp_hi}, {gp_hi, gp_hi}};
+} // namespace
+
+void Membrane::Impl::build_mesh() {
+  const unsigned int na = n_around, nz = n_along;
+  const double R = prm.radius, H = prm.height;
+  const double dtheta = 2.0 * M_PI / na, dz = H / nz;
+
+  // Node positions, optionally distorted inside the cylinder (interior rows only,
+  // so that the end rings stay planar circles).
+  std::mt19937 rng(prm.distortion_seed);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  X.resize(static_cast<std::size_t>(na) * (nz + 1));
+  for (unsigned int j = 0; j <= nz; ++j)
+    for (unsigned int i = 0; i < na; ++i) {
+      double theta = i * dtheta, z = j * dz;
+      if (prm.mesh_distortion > 0 && j > 0 && j < nz) {
+        theta += prm.mesh_distortion * dtheta * uniform(rng);
+        z += prm.mesh_distortion * dz * uniform(rng);
+      }
+      X[node(i, j)] = {R * std::cos(theta), R * std::sin(theta), z};
+    }
+
+  cells.clear();
+  for (unsigned int j = 0; j < nz; ++j)
+    for (unsigned int i = 0; i < na; ++i)
+      cells.push_back({node(i, j), node(i + 1, j), node(i, j + 1), node(i + 1, j + 1)});
+
+  // deal.II triangulation with the exact cylindrical manifold.
+  dealii_side = std::make_unique<DealiiSide>();
+  {
+    std::vector<dealii::Point<3>> vertices(X.size());
+    for (std::size_t n = 0; n < X.size(); ++n)
+      vertices[n] = dealii::Point<3>(X[n][0], X[n][1], X[n][2]);
+    std::vector<dealii::CellData<2>> cell_data(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      for (unsigned int k = 0; k < 4; ++k)
+        cell_data[c].vertices[k] = cells[c][k];
+    auto& tria = dealii_side->triangulation;
+    tria.create_triangulation(vertices, cell_data, dealii::SubCellData());
+    tria.set_all_manifold_ids(0);
+    tria.set_manifold(0, dealii::CylindricalManifold<2, 3>(2));
+    auto& dh = dealii_side->dof_handler;
+    dh.reinit(tria);
+    dh.distribute_dofs(dealii_side->fe);
+    dealii_side->node_dof.assign(3 * X.size(), 0);
+    dealii_side->cell_of_active.assign(tria.n_active_cells(), 0);
+    for (const auto& cell : dh.active_cell_iterators()) {
+      unsigned int jmin = nz, imin = na;
+      bool wraps = false;
+      for (unsigned int k = 0; k < 4; ++k) {
+        const unsigned int n = cell->vertex_index(k);
+        for (unsigned int c = 0; c < 3; ++c)
+          dealii_side->node_dof[3 * n + c] = cell->vertex_dof_index(k, c);
+        jmin = std::min(jmin, n / na);
+        imin = std::min(imin, n % na);
+        wraps = wraps || (n % na == na - 1);
+      }
+      if (wraps && imin == 0)
+        imin = na - 1;
+      dealii_side->cell_of_active[cell->active_cell_index()] = jmin * na + imin;
+    }
+  }
+
+  // Reference data at the Gauss points.
+  qp.resize(4 * cells.size());
+  c33.assign(qp.size(), 1.0);
+  mass.assign(X.size(), 0.0);
+  h_min1 = h_min2 = std::numeric_limits<double>::max();
+  const double areal_mass = prm.density * prm.thickness / pre2;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const Vec3 &x0 = X[cells[c][0]], &x1 = X[cells[c][1]], &x2 = X[cells[c][2]],
+               &x3 = X[cells[c][3]];
+    auto dist = [](const Vec3& a, const Vec3& b) {
+      return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                       (a[2] - b[2]) * (a[2] - b[2]));
+    };
+    h_min1 = std::min({h_min1, dist(x0, x1), dist(x2, x3)});
+    h_min2 = std::min({h_min2, dist(x0, x2), dist(x1, x3)});
+    for (unsigned int q = 0; q < 4; ++q) {
+      const double xi = gauss[q][0], eta = gauss[q][1];
+      const double dN[4][2] = {
+          {-(1 - eta), -(1 - xi)}, {(1 - eta), -xi}, {-eta, (1 - xi)}, {eta, xi}};
+      Vec3 tx{0, 0, 0}, te{0, 0, 0};
+      for (int a = 0; a < 4; ++a)
+        for (int d = 0; d < 3; ++d) {
+          tx[d] += dN[a][0] * X[cells[c][a]][d];
+          te[d] += dN[a][1] * X[cells[c][a]][d];
+        }
+      ReferencePoint& rp = qp[4 * c + q];
+      const double ltx = std::sqrt(tx[0] * tx[0] + tx[1] * tx[1] + tx[2] * tx[2]);
+      for (int d = 0; d < 3; ++d)
+        rp.E1[d] = tx[d] / ltx;
+      const double te1 = te[0] * rp.E1[0] + te[1] * rp.E1[1] + te[2] * rp.E1[2];
+      for (int d = 0; d < 3; ++d)
+        rp.E2[d] = te[d] - te1 * rp.E1[d];
+      const double le2 = std::sqrt(rp.E2[0] * rp.E2[0] + rp.E2[1] * rp.E2[1] + rp.E2[2] * rp.E2[2]);
+      for (int d = 0; d < 3; ++d)
+        rp.E2[d] /= le2;
+      // J2[alpha][k] = E_alpha . X_,k ; here J2 = [[ltx, te1], [0, le2]].
+      const double j11 = ltx, j12 = te1, j22 = le2;
+      const double det = j11 * j22;
+      // g_a[alpha] = sum_k dN_a/dxi_k (J2^-1)_{k alpha}; J2^-1 = [[1/j11, -j12/det], [0, 1/j22]].
+      for (int a = 0; a < 4; ++a) {
+        rp.g[a][0] = dN[a][0] / j11;
+        rp.g[a][1] = -dN[a][0] * j12 / det + dN[a][1] / j22;
+      }
+      rp.weight = 0.25 * det;
+      const double Nq[4] = {(1 - xi) * (1 - eta), xi * (1 - eta), (1 - xi) * eta, xi * eta};
+      for (int a = 0; a < 4; ++a) {
+        rp.N[a] = Nq[a];
+        mass[cells[c][a]] += areal_mass * rp.weight * Nq[a];
+      }
+    }
+  }
+}
+
+} // namespace cemdem::membrane

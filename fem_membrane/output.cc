@@ -1,0 +1,105 @@
+// ParaView output of the deformed shell: one VTU per call plus a PVD series.
+//
+// The displacement is a Q1 vector field on the DoF handler; DataOut builds the
+// patches through a MappingQEulerian, so the file shows the deformed surface
+// (no "warp by vector" needed) and also carries the displacement. Cell fields
+// are the averages over the four Gauss points of the Green-Lagrange strain, the
+// Cauchy membrane resultants (N/m), the current thickness, the bending moments
+// (average of the cell's nodes) and the contact pressure set by the coupling.
+// Files are written to a temporary name and renamed, so an interrupted run
+// never leaves a half-written file.
+#include "dealii_side.h"
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/fe/mapping_q_eulerian.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace cemdem::membrane {
+
+namespace {
+void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& body) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out)
+      throw std::runtime_error("cannot write output file " + path);
+    body(out);
+    if (!out)
+      throw std::runtime_error("error while writing output file " + path);
+  }
+  std::filesystem::rename(tmp, path);
+}
+} // namespace
+
+void Membrane::write_output(const std::string& directory, const std::string& basename) {
+  using namespace dealii;
+  Impl& m = *impl;
+  DealiiSide& ds = *m.dealii_side;
+  std::filesystem::create_directories(directory);
+
+  Vector<double> displacement(ds.dof_handler.n_dofs());
+  for (unsigned int n = 0; n < m.n_nodes(); ++n)
+    for (unsigned int c = 0; c < 3; ++c)
+      displacement[ds.node_dof[3 * n + c]] = m.x[n][c] - m.X[n][c];
+
+  const unsigned int n_active = ds.triangulation.n_active_cells();
+  const std::vector<PointState> states = point_states();
+  const auto moments = bending_moments();
+  const char* names[] = {"E_11",
+                         "E_22",
+                         "E_12",
+                         "N_11",
+                         "N_22",
+                         "N_12",
+                         "thickness",
+                         "M_11",
+                         "M_22",
+                         "M_12",
+                         "contact_pressure"};
+  std::vector<Vector<double>> fields(11, Vector<double>(n_active));
+  for (unsigned int a = 0; a < n_active; ++a) {
+    const unsigned int c = ds.cell_of_active[a];
+    for (unsigned int q = 0; q < 4; ++q) {
+      const PointState& s = states[4 * c + q];
+      for (unsigned int k = 0; k < 3; ++k) {
+        fields[k][a] += 0.25 * s.E[k];
+        fields[3 + k][a] += 0.25 * s.N[k];
+      }
+      fields[6][a] += 0.25 * s.thickness;
+    }
+    for (unsigned int v = 0; v < 4; ++v)
+      for (unsigned int k = 0; k < 3; ++k)
+        fields[7 + k][a] += 0.25 * moments[m.cells[c][v]][k];
+    fields[10][a] = m.contact_pressure[c];
+  }
+
+  DataOut<2, 3> data_out;
+  data_out.attach_dof_handler(ds.dof_handler);
+  std::vector<DataComponentInterpretation::DataComponentInterpretation> interpretation(
+      3, DataComponentInterpretation::component_is_part_of_vector);
+  data_out.add_data_vector(displacement, std::vector<std::string>(3, "displacement"),
+                           DataOut<2, 3>::type_dof_data, interpretation);
+  for (unsigned int k = 0; k < fields.size(); ++k)
+    data_out.add_data_vector(fields[k], names[k], DataOut<2, 3>::type_cell_data);
+  const MappingQEulerian<2, Vector<double>, 3> mapping(1, ds.dof_handler, displacement);
+  data_out.build_patches(mapping, 1);
+
+  DataOutBase::VtkFlags flags;
+  flags.time = m.t;
+  data_out.set_flags(flags);
+  const std::string vtu = basename + "_" + Utilities::int_to_string(m.output_counter, 5) + ".vtu";
+  write_atomically(directory + "/" + vtu, [&](std::ostream& out) { data_out.write_vtu(out); });
+  ++m.output_counter;
+  m.output_records.emplace_back(m.t, vtu);
+  write_atomically(directory + "/" + basename + ".pvd", [&](std::ostream& out) {
+    DataOutBase::write_pvd_record(out, m.output_records);
+  });
+}
+
+} // namespace cemdem::membrane
