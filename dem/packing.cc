@@ -20,58 +20,6 @@ double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) *
 
 double sphere_volume(double d) { return std::numbers::pi / 6.0 * d * d * d; }
 
-// Random sequential addition of spheres of diameters `d` (placed largest
-// first) in the periodic cube [0, L)^3 without overlaps.
-std::vector<Vec3> random_sequential_addition(const std::vector<double>& d, double L,
-                                             std::mt19937_64& rng) {
-  const std::size_t n = d.size();
-  const double dmax = *std::max_element(d.begin(), d.end());
-  const long nc = std::max(1L, static_cast<long>(std::floor(L / dmax)));
-  const double inv = static_cast<double>(nc) / L;
-  std::vector<std::vector<std::uint32_t>> cell(static_cast<std::size_t>(nc * nc * nc));
-  std::vector<Vec3> x(n);
-  std::vector<std::size_t> order(n);
-  for (std::size_t k = 0; k < n; ++k)
-    order[k] = k;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return d[a] > d[b]; });
-  auto wrap_cell = [nc](long c) { return ((c % nc) + nc) % nc; };
-  auto image = [L](double v) { return v - L * std::nearbyint(v / L); };
-  for (std::size_t k : order) {
-    bool placed = false;
-    for (int attempt = 0; attempt < 100000 && !placed; ++attempt) {
-      const Vec3 p{uniform(rng) * L, uniform(rng) * L, uniform(rng) * L};
-      const long cx = std::min(nc - 1, static_cast<long>(p.x * inv));
-      const long cy = std::min(nc - 1, static_cast<long>(p.y * inv));
-      const long cz = std::min(nc - 1, static_cast<long>(p.z * inv));
-      bool free = true;
-      for (long a = -1; a <= 1 && free; ++a)
-        for (long b = -1; b <= 1 && free; ++b)
-          for (long c = -1; c <= 1 && free; ++c) {
-            const auto& members =
-                cell[static_cast<std::size_t>((wrap_cell(cz + a) * nc + wrap_cell(cy + b)) * nc +
-                                              wrap_cell(cx + c))];
-            for (std::uint32_t q : members) {
-              const Vec3 dd{image(x[q].x - p.x), image(x[q].y - p.y), image(x[q].z - p.z)};
-              const double s = 0.5 * (d[q] + d[k]);
-              if (norm2(dd) < s * s) {
-                free = false;
-                break;
-              }
-            }
-          }
-      if (free) {
-        x[k] = p;
-        cell[static_cast<std::size_t>((cz * nc + cy) * nc + cx)].push_back(
-            static_cast<std::uint32_t>(k));
-        placed = true;
-      }
-    }
-    if (!placed)
-      throw Error("packing: random sequential addition failed (solid fraction too high)");
-  }
-  return x;
-}
-
 } // namespace
 
 double packing_diameter(const PackingOptions& o, double u) {
@@ -101,13 +49,15 @@ Packing build_packing(const PackingOptions& o) {
   if (L < 2.0 * (dmax + 0.1 * dmax))
     throw Error("packing: " + std::to_string(n) + " particles are too few for a periodic box");
 
-  // Start at solid fraction 0.3 without overlaps.
-  const double phi0 = 0.3;
+  // Start from uniformly random centres with the spheres enlarged to solid
+  // fraction 0.66, above jamming: quenching such a state lands near random
+  // close packing (O'Hern et al., PRE 68, 011306, 2003), where growing
+  // non-overlapping spheres at this rate jams looser (~0.62).
+  const double phi0 = 0.66;
   const double s0 = std::cbrt(phi0 / o.solid_fraction);
-  std::vector<double> d0(n);
-  for (std::size_t k = 0; k < n; ++k)
-    d0[k] = s0 * d[k];
-  const std::vector<Vec3> x0 = random_sequential_addition(d0, L, rng);
+  std::vector<Vec3> x0(n);
+  for (Vec3& v : x0)
+    v = {uniform(rng) * L, uniform(rng) * L, uniform(rng) * L};
 
   Simulation sim;
   Material m;
@@ -124,16 +74,14 @@ Packing build_packing(const PackingOptions& o) {
   // Masses and inertias are those of the final spheres throughout.
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = sim.particles.add(k + 1, x0[k], 0.5 * d[k], o.density, mat);
-    sim.particles.radius[i] = 0.5 * d0[k];
+    sim.particles.radius[i] = 0.5 * s0 * d[k];
   }
-  double dmin = *std::min_element(d.begin(), d.end());
   const double dmean = [&] {
     double s = 0;
     for (double v : d)
       s += v;
     return s / static_cast<double>(n);
   }();
-  (void)dmin;
   sim.neighbor_search().set_skin(0.05 * dmean);
   sim.set_time_step(0.25 * sim.rayleigh_time_step());
 
@@ -143,35 +91,80 @@ Packing build_packing(const PackingOptions& o) {
       p.radius[k] = 0.5 * s * d[p.id[k] - 1];
     sim.neighbor_search().build(p, sim.domain, sim.pairs());
   };
+  // Velocity drag, and a cap on the displacement per step (a quarter of the skin).
+  const double vcap = 0.25 * sim.neighbor_search().skin() / sim.time_step();
   auto drag = [&](double keep) {
     const std::size_t np = p.size();
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < np; ++k) {
       p.v[k] *= keep;
       p.w[k] *= keep;
+      const double v2 = norm2(p.v[k]);
+      if (v2 > vcap * vcap)
+        p.v[k] *= vcap / std::sqrt(v2);
     }
   };
 
-  // Growth: radius increments every `every` steps, each followed by a list rebuild.
-  const int increments = 60, every = 20;
+  // Quench: the sizes shrink to the target solid fraction in increments every
+  // `every` steps, each followed by a list rebuild; velocities keep 98 % per step.
+  const int increments = 30, every = 20;
+  const double gdrag = 0.98;
   std::size_t steps = 0;
   for (int g = 1; g <= increments; ++g) {
     const double s = s0 + (1.0 - s0) * static_cast<double>(g) / increments;
     set_scale(s);
     for (int k = 0; k < every; ++k) {
       sim.step();
-      drag(0.98);
+      drag(gdrag);
       ++steps;
     }
     if (o.verbose && g % 10 == 0)
-      std::printf("packing: growth %d/%d, contacts/particle %.2f\n", g, increments,
+      std::printf("packing: quench %d/%d, contacts/particle %.2f\n", g, increments,
                   2.0 * static_cast<double>(sim.contacts()) / static_cast<double>(n));
   }
-  // Relaxation at the final size.
-  for (int k = 0; k < 600; ++k) {
-    sim.step();
-    drag(0.98);
-    ++steps;
+  // Mean overlap of touching pairs relative to the mean diameter.
+  auto mean_overlap = [&] {
+    const PairList& pl = sim.pairs();
+    double ov = 0;
+    std::size_t c = 0;
+    for (std::size_t q = 0; q < pl.size(); ++q) {
+      const Vec3 dd = sim.domain.minimum_image(p.x[pl.j[q]] - p.x[pl.i[q]]);
+      const double u = p.radius[pl.i[q]] + p.radius[pl.j[q]] - norm(dd);
+      if (u > 0) {
+        ov += u;
+        ++c;
+      }
+    }
+    return c ? ov / static_cast<double>(c) / dmean : 0.0;
+  };
+  auto relax = [&](int nsteps) {
+    for (int k = 0; k < nsteps; ++k) {
+      sim.step();
+      drag(gdrag);
+      ++steps;
+    }
+  };
+  relax(200);
+  // Pressure control: a uniform change of size by a fraction eps changes every
+  // overlap by about eps * d, so the sizes follow the overlap error, then relax.
+  double scale = 1.0;
+  for (int round = 0; round < 8; ++round) {
+    const double ov = mean_overlap();
+    if (o.verbose)
+      std::printf("packing: round %d, solid fraction %.4f, mean overlap/d %.3e, contacts/particle %.2f\n",
+                  round, o.solid_fraction * scale * scale * scale, ov,
+                  2.0 * static_cast<double>(sim.contacts()) / static_cast<double>(n));
+    if (std::fabs(ov - o.mean_overlap) < 0.1 * o.mean_overlap)
+      break;
+    const double eps = ov == 0 ? o.mean_overlap : std::clamp(0.5 * (o.mean_overlap - ov), -2e-3, 2e-3);
+    scale *= 1.0 + eps;
+    set_scale(scale);
+    relax(250);
+  }
+  relax(200);
+  for (std::size_t k = 0; k < n; ++k) {
+    p.v[k] = {};
+    p.w[k] = {};
   }
 
   Packing pk;
@@ -189,15 +182,7 @@ Packing build_packing(const PackingOptions& o) {
   pk.solid_fraction = vs / (L * L * L);
   const std::size_t c = sim.contacts();
   pk.contacts_per_particle = 2.0 * static_cast<double>(c) / static_cast<double>(n);
-  double ov = 0;
-  const PairList& pl = sim.pairs();
-  for (std::size_t q = 0; q < pl.size(); ++q) {
-    const Vec3 dd = sim.domain.minimum_image(p.x[pl.j[q]] - p.x[pl.i[q]]);
-    const double u = p.radius[pl.i[q]] + p.radius[pl.j[q]] - norm(dd);
-    if (u > 0)
-      ov += u;
-  }
-  pk.mean_overlap = c ? ov / static_cast<double>(c) / dmean : 0.0;
+  pk.mean_overlap = mean_overlap();
   pk.steps = steps;
   return pk;
 }

@@ -8,11 +8,13 @@
 // d^3, so d is sampled by inverting the number CDF
 // F(d) = (d_min^-2 - d^-2) / (d_min^-2 - d_max^-2).
 //
-// Protocol: random sequential addition of the spheres at a reduced size
-// (solid fraction ~0.3, no overlaps), then frictionless radius growth in the
-// DEM step loop (Simulation) with the real Hertz–Mindlin stiffness, strong
-// dashpots and a velocity drag, up to the target solid fraction; then
-// relaxation to rest. Velocities are zero on return. Everything is drawn from
+// Protocol, all in the DEM step loop (Simulation) with the real Hertz–Mindlin
+// stiffness, no friction, dashpots (beta = 0.5), a velocity drag and a cap on
+// the displacement per step: uniformly random centres with the spheres
+// enlarged to solid fraction 0.66, quenched while they shrink to the target
+// solid fraction; relaxation; then the sizes follow the mean overlap to its
+// target (the pressure), relaxing after each adjustment; velocities are zero
+// on return. 50,000 spheres take ~2,300 steps. Everything is drawn from
 // one std::mt19937_64 with hand-written uniform deviates, so a seed gives the
 // same packing on every platform and for any number of threads.
 
@@ -29,7 +31,12 @@ struct PackingOptions {
   std::size_t particles = 50000;
   double d_min = 0.1697;        // [m]
   double d_max = 0.2403;        // [m]
-  double solid_fraction = 0.63; // target [-]
+  double solid_fraction = 0.63; // target of the quench [-]
+  // Mean overlap of the touching pairs over the mean diameter at rest [-]: sets
+  // the confining pressure (~ E* (overlap/d)^1.5). The sizes are adjusted to it
+  // after the quench, so the final solid fraction is near, not at, the target.
+  // 2.4e-4 is that of the peers' standard packing.
+  double mean_overlap = 2.4e-4;
   double density = 2650;        // [kg/m^3]
   double shear_modulus = 2.9e9; // G during compression [Pa]
   double poisson_ratio = 0.31;
