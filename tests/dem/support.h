@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <omp.h>
 #include <random>
 
 namespace cemdem::test {
@@ -42,6 +43,20 @@ inline double g_star(const Material& a, const Material& b) {
 inline double sphere_mass(double r, double rho) {
   return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
 }
+
+// Sets the OpenMP thread count for a scope. Tests of one or two particles run
+// on one thread: there the cost of a parallel region exceeds the work, and more
+// so on a loaded machine.
+class ThreadCount {
+public:
+  explicit ThreadCount(int n) : old_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~ThreadCount() { omp_set_num_threads(old_); }
+  ThreadCount(const ThreadCount&) = delete;
+  ThreadCount& operator=(const ThreadCount&) = delete;
+
+private:
+  int old_;
+};
 
 inline double rel_err(double got, double want) { return std::abs(got - want) / std::abs(want); }
 

@@ -84,6 +84,7 @@ TEST_CASE("Hertz effective moduli of two different materials", "[dem][hertz]") {
 // opposes it.
 TEST_CASE("Incremental shear force equals k_s times the tangential displacement",
           "[dem][hertz]") {
+  test::ThreadCount one_thread(1);
   const double ra = 0.1, rb = 0.06;
   Simulation sim;
   const auto m = sim.materials.add(test::table1(0.5));

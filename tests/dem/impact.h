@@ -1,0 +1,91 @@
+#pragma once
+// A two-sphere head-on impact run through the whole Simulation loop, measured
+// the way an experimenter would: contact duration from the surface gap
+// (interpolated between steps), largest overlap, and restitution from the
+// normal velocities before and after.
+
+#include "support.h"
+
+#include "dem/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cemdem::test {
+
+struct ImpactSetup {
+  Material mat_a = table1(), mat_b = table1();
+  double ra = 0.1, rb = 0.1; // [m]
+  double v0 = 1.0;           // relative approach speed [m/s]
+  double steps_per_contact = 2000; // sets the time step from Hertz's t_c ...
+  double dt = 0;                   // ... unless a time step is given here [s]
+};
+
+struct ImpactResult {
+  double contact_time = 0; // [s]
+  double max_overlap = 0;  // [m]
+  double restitution = 0;  // separation speed / approach speed
+  double dt = 0;           // [s]
+};
+
+// Hertz closed forms (Johnson 1985, Sect. 11.4) with F = (4/3) E* sqrt(R*) U^(3/2).
+inline double hertz_contact_time(double m_eff, double r_eff, double e_eff, double v0) {
+  return 2.868 * std::pow(m_eff * m_eff / (r_eff * e_eff * e_eff * v0), 0.2);
+}
+inline double hertz_max_overlap(double m_eff, double r_eff, double e_eff, double v0) {
+  return std::pow(15.0 * m_eff * v0 * v0 / (16.0 * e_eff * std::sqrt(r_eff)), 0.4);
+}
+
+inline ImpactResult head_on_impact(const ImpactSetup& s) {
+  ThreadCount one_thread(1);
+  const double ma = sphere_mass(s.ra, s.mat_a.density), mb = sphere_mass(s.rb, s.mat_b.density);
+  const double m_eff = ma * mb / (ma + mb), r_eff = s.ra * s.rb / (s.ra + s.rb);
+  const double e_eff = e_star(s.mat_a, s.mat_b);
+  // The undamped duration sets the step; damping shortens the contact a little.
+  const double tc = hertz_contact_time(m_eff, r_eff, e_eff, s.v0);
+  const double dt = s.dt > 0 ? s.dt : tc / s.steps_per_contact;
+
+  Simulation sim;
+  const auto a = sim.materials.add(s.mat_a);
+  const auto b = sim.materials.add(s.mat_b);
+  const double gap0 = 10.5 * s.v0 * dt; // first touch after ~10 steps
+  // Centre of mass at rest; a moves along +x, b along -x.
+  sim.particles.add(7, {0, 0, 0}, s.ra, s.mat_a.density, a, {s.v0 * mb / (ma + mb), 0, 0});
+  sim.particles.add(3, {s.ra + s.rb + gap0, 0, 0}, s.rb, s.mat_b.density, b,
+                    {-s.v0 * ma / (ma + mb), 0, 0});
+  sim.neighbor_search().set_skin(std::max(4 * gap0, 0.05 * std::min(s.ra, s.rb)));
+  sim.set_time_step(dt);
+  sim.initialise();
+
+  auto gap = [&] {
+    const Particles& p = sim.particles;
+    const std::size_t i = p.find(7), j = p.find(3);
+    return norm(p.x[j] - p.x[i]) - (s.ra + s.rb);
+  };
+  auto rel_speed = [&] {
+    const Particles& p = sim.particles;
+    return p.v[p.find(3)].x - p.v[p.find(7)].x; // < 0 approaching
+  };
+
+  ImpactResult r;
+  r.dt = dt;
+  double g_prev = gap(), t_start = -1, t_end = -1;
+  const std::size_t max_steps = static_cast<std::size_t>(3 * tc / dt) + 100;
+  for (std::size_t k = 0; k < max_steps && t_end < 0; ++k) {
+    const double t_prev = sim.time();
+    sim.step();
+    const double g = gap();
+    if (t_start < 0 && g_prev > 0 && g <= 0)
+      t_start = t_prev + dt * g_prev / (g_prev - g);
+    if (t_start >= 0 && g_prev <= 0 && g > 0)
+      t_end = t_prev + dt * (-g_prev) / (g - g_prev);
+    r.max_overlap = std::max(r.max_overlap, -g);
+    g_prev = g;
+  }
+  r.contact_time = t_end - t_start;
+  sim.step(); // one more step in free flight
+  r.restitution = rel_speed() / s.v0;
+  return r;
+}
+
+} // namespace cemdem::test
