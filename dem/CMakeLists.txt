@@ -5,6 +5,7 @@ add_library(cemdem_dem STATIC
   neighbor_search.cc
   pair_interaction.cc
   hertz_mindlin_law.cc
+  boundary_contacts.cc
   plane_wall.cc
   simulation.cc
   restitution.cc

@@ -2,7 +2,6 @@
 
 #include "dem/error.h"
 
-#include <algorithm>
 
 namespace cemdem {
 
@@ -17,44 +16,19 @@ PlaneWall::PlaneWall(std::string name, const Vec3& point, const Vec3& normal,
 
 void PlaneWall::add_forces(Particles& p, const MaterialTable& materials, double dt,
                            EnergyTally& dissipated) {
-  std::vector<Contact> now;
   Vec3 total;
   double power = 0;
-  const std::size_t n = p.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const double r = p.radius[k];
-    const double dist = dot(p.x[k] - point_, normal_);
-    const double overlap = r - dist;
+  contacts_.begin_step();
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double overlap = p.radius[k] - dot(p.x[k] - point_, normal_);
     if (overlap <= 0)
       continue;
-    // Wall is body a, the particle body b: the normal points from wall to particle.
-    const Vec3 branch = -(r - 0.5 * overlap) * normal_;
-    ContactKinematics kin;
-    kin.n = normal_;
-    kin.overlap = overlap;
-    kin.r_eff = r;
-    kin.m_eff = p.mass[k];
-    kin.v_rel = p.v[k] + cross(p.w[k], branch) - velocity_;
-    kin.twist_rate = 0.5 * dot(p.w[k], normal_);
-
-    Contact c{p.id[k], {}, overlap, p.material[k], r};
-    auto old = std::lower_bound(history_.begin(), history_.end(), c.id,
-                                [](const Contact& a, GlobalId id) { return a.id < id; });
-    if (old != history_.end() && old->id == c.id)
-      c.shear = old->shear;
-
-    const ContactResult res =
-        hertz::force(kin, materials.pair(material_, p.material[k]), dt, c.shear);
-    p.f[k] += res.force;
-    p.t[k] += cross(branch, res.force);
-    total -= res.force;
-    power += dot(res.force, velocity_);
-    dissipated.damping += res.dissipated_damping;
-    dissipated.friction += res.dissipated_friction;
-    now.push_back(c);
+    const Vec3 f = contacts_.apply(p, k, normal_, overlap, velocity_,
+                                   materials.pair(material_, p.material[k]), dt, dissipated);
+    total -= f;
+    power += dot(f, velocity_);
   }
-  std::sort(now.begin(), now.end(), [](const Contact& a, const Contact& b) { return a.id < b.id; });
-  history_.swap(now);
+  contacts_.end_step();
   force_ = total;
   work_ += power * dt;
 }
@@ -62,13 +36,7 @@ void PlaneWall::add_forces(Particles& p, const MaterialTable& materials, double 
 void PlaneWall::advance(double, double dt) { point_ += dt * velocity_; }
 
 double PlaneWall::strain_energy(const Particles&, const MaterialTable& materials) const {
-  double e = 0;
-  for (const Contact& c : history_) {
-    const PairMaterial& m = materials.pair(material_, c.material);
-    e += hertz::normal_energy(m, c.radius, c.overlap) +
-         hertz::shear_energy(m, c.radius, c.overlap, c.shear.fs);
-  }
-  return e;
+  return contacts_.strain_energy(materials, material_);
 }
 
 } // namespace cemdem

@@ -1,12 +1,9 @@
 #pragma once
 // A rigid, infinite planar wall moving with a prescribed velocity.
 //
-// Particles touch it through the Hertz–Mindlin law with R* = R and m* = m
-// (the wall is infinitely massive and flat). Its shear history is kept per
-// particle global id, sorted, so it survives re-sorting of the particles.
 
 #include "dem/boundary.h"
-#include "dem/hertz_mindlin.h"
+#include "dem/boundary_contacts.h"
 
 #include <memory>
 #include <vector>
@@ -26,7 +23,11 @@ public:
   Vec3 force() const override { return force_; }
   double work() const override { return work_; }
   double strain_energy(const Particles& p, const MaterialTable& materials) const override;
-  std::size_t contacts() const override { return history_.size(); }
+  std::size_t contacts() const override { return contacts_.size(); }
+  // Sum of the tangent normal stiffnesses of its contacts, for a servo [N/m].
+  double contact_stiffness(const MaterialTable& materials) const {
+    return contacts_.normal_stiffness(materials, material_);
+  }
 
   const Vec3& point() const { return point_; }
   const Vec3& normal() const { return normal_; }
@@ -35,20 +36,12 @@ public:
   void set_point(const Vec3& x) { point_ = x; }
 
 private:
-  struct Contact {
-    GlobalId id;
-    ShearHistory shear;
-    double overlap;
-    std::uint16_t material;
-    double radius;
-  };
-
   std::string name_;
   Vec3 point_, normal_, velocity_;
   std::uint16_t material_;
   Vec3 force_;
   double work_ = 0;
-  std::vector<Contact> history_; // sorted by id
+  BoundaryContacts contacts_;
 };
 
 } // namespace cemdem

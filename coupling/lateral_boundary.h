@@ -1,0 +1,34 @@
+#pragma once
+// The lateral boundary of the triaxial specimen: what the cell needs of it,
+// whether it is the paper's stack of servo-controlled rigid rings or the FE
+// shell membrane. The driver never asks which one it has.
+
+#include "dem/boundary.h"
+
+#include <array>
+#include <vector>
+
+namespace cemdem {
+
+class LateralBoundary : public Boundary {
+public:
+  // The specimen's current height range (the platens' faces) [m].
+  virtual void follow_platens(double z_bottom, double z_top) = 0;
+  // The cell pressure the boundary must apply to the particles [Pa].
+  virtual void set_confining_stress(double sigma) = 0;
+  // Radial stress the particles feel from the boundary now [Pa].
+  virtual double radial_stress() const = 0;
+  // Largest relative deviation of any part of the boundary from the confining
+  // stress [-] (each ring; the shell as a whole).
+  virtual double stress_error() const = 0;
+  // Volume enclosed between the platens [m^3].
+  virtual double enclosed_volume() const = 0;
+  // Lateral area in contact with the specimen [m^2].
+  virtual double lateral_area() const = 0;
+  // The boundary's radius at heights along the specimen: (z, r) pairs [m].
+  virtual std::vector<std::array<double, 2>> radius_profile() const = 0;
+  // A radius whose circle has the area of the mean cross-section [m].
+  virtual double mean_radius() const = 0;
+};
+
+} // namespace cemdem

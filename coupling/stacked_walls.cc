@@ -1,0 +1,140 @@
+#include "coupling/stacked_walls.h"
+
+#include "dem/error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace cemdem {
+
+StackedWalls::StackedWalls(int rings, double radius, double z_bottom, double z_top,
+                           std::uint16_t material, const ServoGain& gain)
+    : z_bottom_(z_bottom), z_top_(z_top), material_(material), gain_(gain) {
+  if (rings < 1)
+    throw Error("stacked walls: at least one ring is needed");
+  if (!(radius > 0) || !(z_top > z_bottom))
+    throw Error("stacked walls: radius and height must be positive");
+  rings_.resize(static_cast<std::size_t>(rings));
+  for (Ring& r : rings_)
+    r.radius = radius;
+}
+
+void StackedWalls::follow_platens(double z_bottom, double z_top) {
+  z_bottom_ = z_bottom;
+  z_top_ = z_top;
+}
+
+void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, double dt,
+                              EnergyTally& dissipated) {
+  dt_ = dt;
+  const double h = ring_height();
+  const long n_rings = static_cast<long>(rings_.size());
+  for (Ring& r : rings_) {
+    r.contacts.begin_step();
+    r.radial_force = 0;
+  }
+  Vec3 total;
+  double power = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const Vec3& x = p.x[k];
+    const long idx = std::clamp(static_cast<long>(std::floor((x.z - z_bottom_) / h)), 0L,
+                                n_rings - 1);
+    Ring& ring = rings_[static_cast<std::size_t>(idx)];
+    const double reach = ring.radius - p.radius[k];
+    const double rho2 = x.x * x.x + x.y * x.y;
+    if (reach > 0 && rho2 <= reach * reach)
+      continue;
+    const double rho = std::sqrt(rho2);
+    if (rho == 0)
+      continue;
+    const double overlap = rho + p.radius[k] - ring.radius;
+    const Vec3 outward{x.x / rho, x.y / rho, 0.0};
+    const Vec3 v_surface = ring.speed * outward;
+    const Vec3 f = ring.contacts.apply(p, k, -outward, overlap, v_surface,
+                                       materials.pair(material_, p.material[k]), dt, dissipated);
+    total -= f;
+    ring.radial_force -= dot(f, outward);
+    power += dot(f, v_surface);
+  }
+  for (Ring& r : rings_) {
+    r.contacts.end_step();
+    r.stiffness = r.contacts.normal_stiffness(materials, material_);
+  }
+  force_ = total;
+  work_ += power * dt;
+}
+
+void StackedWalls::advance(double, double dt) {
+  const double h = ring_height();
+  for (Ring& r : rings_) {
+    if (servo_on_ && dt_ > 0) {
+      const double area = 2.0 * std::numbers::pi * r.radius * h;
+      r.speed = servo_speed(gain_, area, r.stiffness, dt_, r.radial_force / area, target_);
+    } else {
+      r.speed = 0;
+    }
+    r.radius += r.speed * dt;
+  }
+}
+
+double StackedWalls::strain_energy(const Particles&, const MaterialTable& materials) const {
+  double e = 0;
+  for (const Ring& r : rings_)
+    e += r.contacts.strain_energy(materials, material_);
+  return e;
+}
+
+std::size_t StackedWalls::contacts() const {
+  std::size_t c = 0;
+  for (const Ring& r : rings_)
+    c += r.contacts.size();
+  return c;
+}
+
+double StackedWalls::ring_stress(std::size_t k) const {
+  const Ring& r = rings_[k];
+  return r.radial_force / (2.0 * std::numbers::pi * r.radius * ring_height());
+}
+
+double StackedWalls::radial_stress() const {
+  double f = 0;
+  for (const Ring& r : rings_)
+    f += r.radial_force;
+  return f / lateral_area();
+}
+
+double StackedWalls::stress_error() const {
+  double worst = 0;
+  for (std::size_t k = 0; k < rings_.size(); ++k)
+    worst = std::max(worst, std::abs(ring_stress(k) - target_) / std::max(target_, 1e-300));
+  return worst;
+}
+
+double StackedWalls::enclosed_volume() const {
+  double v = 0;
+  for (const Ring& r : rings_)
+    v += std::numbers::pi * r.radius * r.radius;
+  return v * ring_height();
+}
+
+double StackedWalls::lateral_area() const {
+  double a = 0;
+  for (const Ring& r : rings_)
+    a += 2.0 * std::numbers::pi * r.radius;
+  return a * ring_height();
+}
+
+std::vector<std::array<double, 2>> StackedWalls::radius_profile() const {
+  std::vector<std::array<double, 2>> out;
+  const double h = ring_height();
+  for (std::size_t k = 0; k < rings_.size(); ++k)
+    out.push_back({z_bottom_ + (static_cast<double>(k) + 0.5) * h, rings_[k].radius});
+  return out;
+}
+
+double StackedWalls::mean_radius() const {
+  return std::sqrt(enclosed_volume() / (std::numbers::pi * (z_top_ - z_bottom_)));
+}
+
+} // namespace cemdem

@@ -1,0 +1,71 @@
+#pragma once
+// The stacked-wall membrane of the reference study (after Cheung & O'Sullivan
+// 2008 and Zhang & Evans): N rigid cylindrical rings one above the other,
+// each with its own radius under its own stress servo, so the specimen can
+// barrel while the cell pressure is held ring by ring.
+//
+// The rings divide the current platen gap into N equal heights (they follow
+// the platens affinely); a particle belongs to the ring whose height range
+// holds its centre, so the stack is closed and no particle meets two rings.
+// Ring–particle contacts are Hertz–Mindlin with R* = R_particle (the ring's
+// concave curvature, R_ring >> R_particle, is neglected) and the normal
+// towards the axis.
+
+#include "coupling/lateral_boundary.h"
+#include "coupling/servo.h"
+#include "dem/boundary_contacts.h"
+
+namespace cemdem {
+
+class StackedWalls : public LateralBoundary {
+public:
+  StackedWalls(int rings, double radius, double z_bottom, double z_top, std::uint16_t material,
+               const ServoGain& gain);
+
+  std::string name() const override { return "rings"; }
+  void add_forces(Particles& p, const MaterialTable& materials, double dt,
+                  EnergyTally& dissipated) override;
+  void advance(double time, double dt) override;
+  Vec3 force() const override { return force_; }
+  double work() const override { return work_; }
+  double strain_energy(const Particles& p, const MaterialTable& materials) const override;
+  std::size_t contacts() const override;
+
+  void follow_platens(double z_bottom, double z_top) override;
+  void set_confining_stress(double sigma) override { target_ = sigma; }
+  double radial_stress() const override;
+  double stress_error() const override;
+  double enclosed_volume() const override;
+  double lateral_area() const override;
+  std::vector<std::array<double, 2>> radius_profile() const override;
+  double mean_radius() const override;
+
+  // Holds every ring at its radius (no servo) when false.
+  void set_servo_active(bool on) { servo_on_ = on; }
+  std::size_t rings() const { return rings_.size(); }
+  double ring_radius(std::size_t k) const { return rings_[k].radius; }
+  double ring_stress(std::size_t k) const;
+
+private:
+  struct Ring {
+    double radius;
+    double speed = 0;          // radial speed, > 0 outwards [m/s]
+    double radial_force = 0;   // outward force of the particles on it [N]
+    double stiffness = 0;      // sum of contact tangent normal stiffnesses [N/m]
+    BoundaryContacts contacts;
+  };
+
+  double ring_height() const { return (z_top_ - z_bottom_) / static_cast<double>(rings_.size()); }
+
+  std::vector<Ring> rings_;
+  double z_bottom_, z_top_;
+  std::uint16_t material_;
+  ServoGain gain_;
+  double target_ = 0;
+  bool servo_on_ = true;
+  double dt_ = 0;
+  Vec3 force_;
+  double work_ = 0;
+};
+
+} // namespace cemdem

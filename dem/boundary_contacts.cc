@@ -1,0 +1,61 @@
+#include "dem/boundary_contacts.h"
+
+#include <algorithm>
+
+namespace cemdem {
+
+Vec3 BoundaryContacts::apply(Particles& p, std::size_t k, const Vec3& n, double overlap,
+                             const Vec3& v_surface, const PairMaterial& m, double dt,
+                             EnergyTally& dissipated) {
+  const double r = p.radius[k];
+  const Vec3 branch = -(r - 0.5 * overlap) * n;
+  ContactKinematics kin;
+  kin.n = n;
+  kin.overlap = overlap;
+  kin.r_eff = r;
+  kin.m_eff = p.mass[k];
+  kin.v_rel = p.v[k] + cross(p.w[k], branch) - v_surface;
+  kin.twist_rate = 0.5 * dot(p.w[k], n);
+
+  Contact c{p.id[k], {}, overlap, r, p.material[k]};
+  const auto old = std::lower_bound(old_.begin(), old_.end(), c.id,
+                                    [](const Contact& a, GlobalId id) { return a.id < id; });
+  if (old != old_.end() && old->id == c.id)
+    c.shear = old->shear;
+
+  const ContactResult res = hertz::force(kin, m, dt, c.shear);
+  p.f[k] += res.force;
+  p.t[k] += cross(branch, res.force);
+  dissipated.damping += res.dissipated_damping;
+  dissipated.friction += res.dissipated_friction;
+  now_.push_back(c);
+  return res.force;
+}
+
+void BoundaryContacts::end_step() {
+  std::sort(now_.begin(), now_.end(),
+            [](const Contact& a, const Contact& b) { return a.id < b.id; });
+  old_.swap(now_);
+}
+
+double BoundaryContacts::strain_energy(const MaterialTable& materials,
+                                       std::uint16_t boundary_material) const {
+  double e = 0;
+  for (const Contact& c : old_) {
+    const PairMaterial& m = materials.pair(boundary_material, c.material);
+    e += hertz::normal_energy(m, c.radius, c.overlap) +
+         hertz::shear_energy(m, c.radius, c.overlap, c.shear.fs);
+  }
+  return e;
+}
+
+double BoundaryContacts::normal_stiffness(const MaterialTable& materials,
+                                          std::uint16_t boundary_material) const {
+  double k = 0;
+  for (const Contact& c : old_)
+    k += hertz::normal_stiffness_tangent(materials.pair(boundary_material, c.material), c.radius,
+                                         c.overlap);
+  return k;
+}
+
+} // namespace cemdem

@@ -1,0 +1,48 @@
+#pragma once
+// The contacts of one rigid boundary with the particles, and their history.
+//
+// Every rigid boundary (plane, ring, later others) finds the particles it
+// touches with its own geometry and hands each contact here: the Hertz–Mindlin
+// force with R* = R and m* = m (the boundary is flat on the grain scale and
+// infinitely massive), applied to the particle with its torque. The shear
+// history is kept by particle global id, sorted, so it survives re-sorting of
+// the particles.
+
+#include "dem/boundary.h"
+#include "dem/hertz_mindlin.h"
+
+#include <vector>
+
+namespace cemdem {
+
+class BoundaryContacts {
+public:
+  // Starts a step: contacts not applied again before end_step() are gone.
+  void begin_step() { now_.clear(); }
+
+  // Particle k touches the boundary with overlap U > 0; `n` is the unit normal
+  // from the boundary to the particle, `v_surface` the boundary's velocity at
+  // the contact. Adds force and torque to the particle and returns the force.
+  Vec3 apply(Particles& p, std::size_t k, const Vec3& n, double overlap, const Vec3& v_surface,
+             const PairMaterial& m, double dt, EnergyTally& dissipated);
+
+  void end_step();
+
+  std::size_t size() const { return old_.size(); }
+  // Elastic energy in the contacts [J].
+  double strain_energy(const MaterialTable& materials, std::uint16_t boundary_material) const;
+  // Sum of the tangent normal stiffnesses of the contacts [N/m].
+  double normal_stiffness(const MaterialTable& materials, std::uint16_t boundary_material) const;
+
+private:
+  struct Contact {
+    GlobalId id;
+    ShearHistory shear;
+    double overlap;
+    double radius;
+    std::uint16_t material;
+  };
+  std::vector<Contact> old_, now_; // old_ sorted by id
+};
+
+} // namespace cemdem
