@@ -1,1 +1,102 @@
+// Issue 2, test 7: the trajectory does not depend on the number of threads.
+// A dense, overlapping, frictional and damped packing with walls, gravity,
+// list rebuilds and re-sorting runs 1000 steps on 1 and on 2 threads; the
+// states must be identical bit for bit.
+
+#include "packing.h"
+#include "support.h"
+
+#include "dem/plane_wall.h"
+#include "dem/simulation.h"
+
 #include <catch2/catch.hpp>
+
+#include <cstring>
+#include <memory>
+#include <omp.h>
+#include <vector>
+
+using namespace cemdem;
+using namespace cemdem::test;
+
+namespace {
+
+struct State {
+  std::vector<GlobalId> id;
+  std::vector<Vec3> x, v, w;
+  EnergyBalance energy;
+  std::size_t builds = 0, contacts = 0;
+  Vec3 floor_force;
+};
+
+State run_dense_packing(int threads) {
+  ThreadCount tc(threads);
+  Simulation sim;
+  const auto m = sim.materials.add(table1(0.3, 0.1, 0.1));
+  Rng rng(77);
+  LatticeSpec spec;
+  spec.nx = 14;
+  spec.ny = 12;
+  spec.nz = 12;
+  spec.r0 = 0.01;
+  spec.spacing = 1.96 * spec.r0; // overlapping neighbours: a packing under pressure
+  spec.polydispersity = 0.02;
+  spec.jitter = 0.001 * spec.r0;
+  spec.speed = 0.05;
+  spec.spin = 5;
+  add_lattice(sim, m, spec, rng);
+  const double lx = spec.nx * spec.spacing, ly = spec.ny * spec.spacing;
+  sim.domain.lo = {0, 0, 0};
+  sim.domain.hi = {lx, ly, 1};
+  sim.domain.periodic = {true, true, false};
+  sim.gravity = {0, 0, -9.81};
+  sim.add_boundary(std::make_unique<PlaneWall>("floor", Vec3{0, 0, 0.002}, Vec3{0, 0, 1}, m));
+  sim.add_boundary(std::make_unique<PlaneWall>("lid", Vec3{0, 0, spec.nz * spec.spacing - 0.002},
+                                               Vec3{0, 0, -1}, m, Vec3{0, 0, -0.05}));
+  sim.neighbor_search().set_skin(0.05 * spec.r0);
+  sim.neighbor_search().set_sort_interval(2);
+  sim.set_time_step(0.2 * sim.rayleigh_time_step());
+  sim.initialise();
+  sim.run(1000);
+  State s;
+  s.id = sim.particles.id;
+  s.x = sim.particles.x;
+  s.v = sim.particles.v;
+  s.w = sim.particles.w;
+  s.energy = sim.energy();
+  s.builds = sim.neighbor_builds();
+  s.contacts = sim.contacts();
+  s.floor_force = sim.boundaries()[0]->force();
+  return s;
+}
+
+template <typename T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+} // namespace
+
+TEST_CASE("One and two threads give the identical trajectory", "[dem][threads]") {
+  const State one = run_dense_packing(1);
+  const State two = run_dense_packing(2);
+  {
+    ThreadCount tc(2);
+    INFO("OpenMP gives " << omp_get_max_threads() << " threads when 2 are asked for");
+    CHECK(omp_get_max_threads() == 2);
+  }
+  INFO(one.id.size() << " particles, " << one.contacts << " contacts, " << one.builds
+                     << " list builds");
+  // The run is a real test: many contacts, several rebuilds and re-sorts.
+  CHECK(one.id.size() == 14 * 12 * 12);
+  CHECK(one.contacts > 2 * one.id.size());
+  CHECK(one.builds >= 3);
+  CHECK(one.id == two.id);
+  CHECK(same_bits(one.x, two.x));
+  CHECK(same_bits(one.v, two.v));
+  CHECK(same_bits(one.w, two.w));
+  CHECK(one.builds == two.builds);
+  CHECK(one.contacts == two.contacts);
+  CHECK(std::memcmp(&one.energy, &two.energy, sizeof(EnergyBalance)) == 0);
+  CHECK(std::memcmp(&one.floor_force, &two.floor_force, sizeof(Vec3)) == 0);
+}
