@@ -17,6 +17,9 @@ add_library(cemdem_dem STATIC
   vtk_output.cc
   progress.cc
   particle_file_case.cc
+  parallel_bond.cc
+  bonded_law.cc
+  bond_installation.cc
 )
 target_include_directories(cemdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cemdem_dem PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json

@@ -1,0 +1,233 @@
+#include "dem/bonded_law.h"
+
+#include "dem/error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace cemdem {
+
+namespace {
+int max_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+int thread_id() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+} // namespace
+
+std::int32_t BondedHertzMindlinLaw::add_bond(Bond b) {
+  auto check = [&](double v, const char* what) {
+    if (!(v > 0) || !std::isfinite(v))
+      throw Error(std::string("parallel bond between particles ") + std::to_string(b.gid_a) +
+                  " and " + std::to_string(b.gid_b) + ": " + what + " must be positive, got " +
+                  std::to_string(v));
+  };
+  check(b.radius, "bond radius");
+  check(b.kn, "normal stiffness per unit area");
+  check(b.ks, "shear stiffness per unit area");
+  check(b.sigma_c, "normal (tensile) strength");
+  check(b.tau_c, "shear strength");
+  if (b.gid_a == b.gid_b)
+    throw Error("parallel bond of particle " + std::to_string(b.gid_a) + " with itself");
+  if (bonds_.size() >= static_cast<std::size_t>(INT32_MAX))
+    throw Error("too many bonds for PairState.bond");
+  b.set_radius(b.radius);
+  b.fn = 0;
+  b.fs = {};
+  b.mt = 0;
+  b.mb = {};
+  b.state = BondState::intact;
+  bonds_.push_back(b);
+  return static_cast<std::int32_t>(bonds_.size() - 1);
+}
+
+std::int32_t BondedHertzMindlinLaw::find_bond(GlobalId a, GlobalId b) const {
+  for (std::size_t k = 0; k < bonds_.size(); ++k)
+    if ((bonds_[k].gid_a == a && bonds_[k].gid_b == b) ||
+        (bonds_[k].gid_a == b && bonds_[k].gid_b == a))
+      return static_cast<std::int32_t>(k);
+  return -1;
+}
+
+std::vector<BondFailureEvent> BondedHertzMindlinLaw::take_events() {
+  std::vector<BondFailureEvent> e;
+  e.swap(events_);
+  return e;
+}
+
+BondCounts BondedHertzMindlinLaw::counts() const {
+  BondCounts c;
+  for (const Bond& b : bonds_) {
+    c.intact += b.state == BondState::intact;
+    c.broken_normal += b.state == BondState::broken_normal;
+    c.broken_shear += b.state == BondState::broken_shear;
+  }
+  return c;
+}
+
+void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
+                                    const MaterialTable& materials, PairList& pairs, double dt,
+                                    std::span<PairOutput> out, EnergyTally& dissipated) {
+  if (started_ && !clock_set_) {
+    ++step_;
+    time_ += dt;
+  }
+  started_ = true;
+  clock_set_ = false;
+
+  scratch_.resize(static_cast<std::size_t>(max_threads()));
+  for (auto& s : scratch_)
+    s.clear();
+  Bond* const bonds = bonds_.data();
+  const PairState* const state0 = pairs.state.data();
+  const std::size_t step = step_;
+  const double time = time_, loading = loading_;
+  auto& scratch = scratch_;
+
+  for_each_pair(p, domain, pairs, out, dissipated,
+                [&](const PairGeometry& g, PairState& s, EnergyTally& e) -> PairOutput {
+                  PairOutput o{};
+                  bool bonded = false;
+                  if (s.bond >= 0 && bonds[s.bond].intact()) {
+                    Bond& b = bonds[s.bond];
+                    // The bond's frame is a -> b by global id; the pair's is i -> j.
+                    const bool a_is_i = p.id[g.i] == b.gid_a;
+                    const std::uint32_t ia = a_is_i ? g.i : g.j, ib = a_is_i ? g.j : g.i;
+                    const double dist = std::sqrt(g.dist2);
+                    BondKinematics k;
+                    k.n = (a_is_i ? g.d : -g.d) / dist;
+                    const double ra = p.radius[ia], rb = p.radius[ib];
+                    const double half_gap = 0.5 * (dist - ra - rb);
+                    const Vec3 br_a = (ra + half_gap) * k.n;  // contact point - centre a
+                    const Vec3 br_b = -(rb + half_gap) * k.n; // contact point - centre b
+                    k.v_rel = (p.v[ib] + cross(p.w[ib], br_b)) - (p.v[ia] + cross(p.w[ia], br_a));
+                    k.spin_rel = p.w[ib] - p.w[ia];
+                    k.twist_rate = 0.5 * dot(p.w[ia] + p.w[ib], k.n);
+                    BondStresses sg;
+                    const BondState now = parallel_bond::update(b, k, dt, sg);
+                    if (now == BondState::intact) {
+                      bonded = true;
+                      const Vec3 f = parallel_bond::force_on_b(b);
+                      const Vec3 m = parallel_bond::moment_on_b(b);
+                      const Vec3 ta = cross(br_a, -f) - m;
+                      const Vec3 tb = cross(br_b, f) + m;
+                      o = a_is_i ? PairOutput{f, ta, tb} : PairOutput{-f, tb, ta};
+                    } else {
+                      BondFailureEvent ev;
+                      ev.step = step;
+                      ev.time = time;
+                      ev.position = p.x[ia] + br_a;
+                      if (domain.any_periodic())
+                        ev.position = domain.wrap(ev.position);
+                      ev.mode = now;
+                      ev.sigma = sg.sigma;
+                      ev.tau = sg.tau;
+                      ev.loading = loading;
+                      ev.energy = parallel_bond::strain_energy(b);
+                      ev.bond = static_cast<std::uint32_t>(s.bond);
+                      ev.gid_a = b.gid_a;
+                      ev.gid_b = b.gid_b;
+                      b.state = now;
+                      s.bond = -1;
+                      scratch[static_cast<std::size_t>(thread_id())].push_back(
+                          {static_cast<std::size_t>(&s - state0), ev});
+                    }
+                  }
+                  PairContact c;
+                  if (!touching_pair(p, g, c)) {
+                    s.shear = {};
+                    return o;
+                  }
+                  // No slip while the bond is intact (reference paper §3).
+                  const ContactResult r =
+                      hertz::force(c.kin, materials.pair(p.material[g.i], p.material[g.j]), dt,
+                                   s.shear, !bonded);
+                  e.damping += r.dissipated_damping;
+                  e.friction += r.dissipated_friction;
+                  o.force += r.force;
+                  o.torque_i += cross(c.branch_i, -r.force);
+                  o.torque_j += cross(c.branch_j, r.force);
+                  return o;
+                });
+
+  // Events in pair order, whatever thread found them.
+  std::vector<std::pair<std::size_t, BondFailureEvent>> found;
+  for (auto& s : scratch_)
+    found.insert(found.end(), s.begin(), s.end());
+  if (!found.empty()) {
+    std::sort(found.begin(), found.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [q, ev] : found) {
+      released_ += ev.energy;
+      events_.push_back(ev);
+    }
+  }
+}
+
+double BondedHertzMindlinLaw::strain_energy(const Particles& p, const Domain& domain,
+                                            const MaterialTable& materials,
+                                            const PairList& pairs) const {
+  double e = contact_.strain_energy(p, domain, materials, pairs);
+  for (const Bond& b : bonds_)
+    e += parallel_bond::strain_energy(b);
+  return e;
+}
+
+// Stable step of the bonds. With q = (sqrt(m) u, sqrt(I) θ) per particle, the
+// bonds' stiffness is a symmetric matrix of 3x3 blocks; by the block Gershgorin
+// theorem its largest eigenvalue is at most the largest row sum of the spectral
+// norms of the blocks, each divided by sqrt of the two inertias. Per bond, with
+// k_t = max(k̄n, k̄s) Ā, k_r = max(k̄n Ī, k̄s J̄), k_c = k̄s Ā and branch lengths
+// l_i, l_j (only the shear springs couple translation and rotation):
+//   row u_i:  k_t/m_i + k_t/sqrt(m_i m_j) + k_c l_i/sqrt(m_i I_i) + k_c l_j/sqrt(m_i I_j)
+//   row θ_i: (k_r + k_c l_i²)/I_i + (k_r + k_c l_i l_j)/sqrt(I_i I_j)
+//            + k_c l_i/sqrt(I_i m_i) + k_c l_i/sqrt(I_i m_j).
+// For two equal spheres in tension this is exactly k/m* (tight). The Hertz
+// stiffness of a bonded contact is covered separately by the Rayleigh step.
+double BondedHertzMindlinLaw::max_stiffness_per_mass(const Particles& p,
+                                                     const PairList& pairs) const {
+  const std::size_t n = p.size();
+  std::vector<double> row_u(n, 0.0), row_t(n, 0.0);
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    const std::int32_t bi = pairs.state[q].bond;
+    if (bi < 0 || !bonds_[static_cast<std::size_t>(bi)].intact())
+      continue;
+    const Bond& b = bonds_[static_cast<std::size_t>(bi)];
+    const std::uint32_t i = pairs.i[q], j = pairs.j[q];
+    const double kt = std::max(b.kn, b.ks) * b.area;
+    const double kr = std::max(b.kn * b.inertia, b.ks * b.polar);
+    const double kc = b.ks * b.area;
+    // Branch lengths to the contact point; the radii bound them well enough
+    // for a gap or overlap much smaller than the spheres.
+    const double li = p.radius[i], lj = p.radius[j];
+    const double mi = p.mass[i], mj = p.mass[j], ii = p.inertia[i], ij = p.inertia[j];
+    row_u[i] += kt / mi + kt / std::sqrt(mi * mj) + kc * li / std::sqrt(mi * ii) +
+                kc * lj / std::sqrt(mi * ij);
+    row_u[j] += kt / mj + kt / std::sqrt(mi * mj) + kc * lj / std::sqrt(mj * ij) +
+                kc * li / std::sqrt(mj * ii);
+    row_t[i] += (kr + kc * li * li) / ii + (kr + kc * li * lj) / std::sqrt(ii * ij) +
+                kc * li / std::sqrt(ii * mi) + kc * li / std::sqrt(ii * mj);
+    row_t[j] += (kr + kc * lj * lj) / ij + (kr + kc * li * lj) / std::sqrt(ii * ij) +
+                kc * lj / std::sqrt(ij * mj) + kc * lj / std::sqrt(ij * mi);
+  }
+  double k = 0;
+  for (std::size_t a = 0; a < n; ++a)
+    k = std::max({k, row_u[a], row_t[a]});
+  return k;
+}
+
+} // namespace cemdem

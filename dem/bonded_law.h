@@ -1,0 +1,133 @@
+#pragma once
+// Hertz–Mindlin spheres with parallel bonds (cement) in parallel: the pair law
+// of cemented specimens.
+//
+// Per pair and step:
+//  - where the spheres overlap, the Hertz–Mindlin contact (hertz_mindlin.h)
+//    acts, bonded or not. While the bond is intact the contact is held in stick
+//    (slip_allowed = false; reference paper §3: "no slip is possible at the
+//    contact while the bond remains intact"). Keeping the contact active under
+//    the bond is what Potyondy & Cundall (2004) and PFC do; note that it adds
+//    the Hertz stiffness to the bond's and so sets part of the small-strain
+//    stiffness of a cemented specimen;
+//  - where a bond exists and is intact, the parallel bond (parallel_bond.h)
+//    acts as well, whatever the gap: a bonded pair stays in the pair list.
+//    The bond force and moment are added to the contact force; the moments act
+//    as pure couples (a gets -M, b gets +M), and each sphere gets the torque of
+//    the bond force about its centre (branch × force), the branch ending at
+//    the contact point x_a + (R_a + gap/2) n.
+//  - the failure check runs in the same kernel. A failed bond stops acting in
+//    that very step; the pair becomes an unbonded contact (slip allowed) and
+//    its PairState.bond is reset to -1, so that it may leave the pair list once
+//    the spheres separate. The bond record stays in the store with its failure
+//    mode and its last force and moment.
+//
+// Bonds live in the store of the law (`bonds()`); PairState.bond indexes it.
+// Each bond belongs to exactly one pair and each pair is computed by one
+// thread, so the kernel writes bonds without races. The pair list orders a
+// pair by local index (i < j), which changes when particles are re-sorted; the
+// bond keeps its own orientation by global ids (gid_a -> gid_b), and the kernel
+// compares p.id[i] with gid_a to apply the bond's force with the right sign.
+//
+// Failure events are collected per thread with the index of their pair and
+// sorted by it after the loop (the order of the pair list, i.e. of the chunks),
+// so the event list is the same for any number of threads.
+//
+// Clock. The law counts its force evaluations: Simulation::initialise computes
+// the forces of step 0 at time 0, each Simulation::step those of the next step
+// at t += dt; events carry that step and time. A driver that computes forces
+// in another pattern sets them with set_clock().
+//
+// Energy. Bond strain energy is part of strain_energy(). The elastic energy a
+// bond holds when it breaks leaves the system; it is summed in
+// energy_released() (the simulation's EnergyBalance has no field for it yet).
+//
+// Not modelled: damping in the bond itself (PC2004 has none; the contact
+// dashpots act only where the spheres overlap).
+
+#include "dem/hertz_mindlin_law.h"
+#include "dem/pair_interaction.h"
+#include "dem/parallel_bond.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace cemdem {
+
+struct BondFailureEvent {
+  std::size_t step = 0; // step of the force evaluation in which it failed
+  double time = 0;      // [s]
+  Vec3 position;        // contact point (wrapped into a periodic box) [m]
+  BondState mode = BondState::broken_normal;
+  double sigma = 0;       // σ at failure, tension positive [Pa]
+  double tau = 0;         // τ at failure [Pa]
+  double loading = 0;     // the loading state set by the driver (e.g. axial strain)
+  double energy = 0;      // elastic energy the bond held when it broke [J]
+  std::uint32_t bond = 0; // index in the bond store
+  GlobalId gid_a = 0, gid_b = 0;
+};
+
+struct BondCounts {
+  std::size_t intact = 0;
+  std::size_t broken_normal = 0;
+  std::size_t broken_shear = 0;
+  std::size_t total() const { return intact + broken_normal + broken_shear; }
+};
+
+class BondedHertzMindlinLaw : public PairInteraction {
+public:
+  std::string name() const override { return "hertz-mindlin+parallel-bond"; }
+
+  void compute(const Particles& p, const Domain& domain, const MaterialTable& materials,
+               PairList& pairs, double dt, std::span<PairOutput> out,
+               EnergyTally& dissipated) override;
+  // Hertz–Mindlin energy of the touching pairs plus the energy of every intact bond.
+  double strain_energy(const Particles& p, const Domain& domain, const MaterialTable& materials,
+                       const PairList& pairs) const override;
+  // Gershgorin bound on the bond part of M^-1 K (see bonded_law.cc) [1/s^2].
+  double max_stiffness_per_mass(const Particles& p, const PairList& pairs) const override;
+
+  // The bond store. Use add_bond() and bond_installation.h to create bonds.
+  const std::vector<Bond>& bonds() const { return bonds_; }
+  std::vector<Bond>& bonds() { return bonds_; }
+  // Appends an intact, stress-free bond aligned with `n` (a -> b) and returns its
+  // index; the caller sets PairState.bond of the pair to it. Throws Error on a
+  // non-positive radius, stiffness or strength.
+  std::int32_t add_bond(Bond b);
+  // Index of the bond between these two particles (either order), or -1.
+  std::int32_t find_bond(GlobalId a, GlobalId b) const;
+
+  // The loading state stored with each failure event (e.g. axial strain).
+  void set_loading_state(double s) { loading_ = s; }
+  double loading_state() const { return loading_; }
+
+  // Step and time of the next force evaluation.
+  void set_clock(std::size_t step, double time) {
+    step_ = step;
+    time_ = time;
+    clock_set_ = true;
+  }
+
+  // Failure events since the last take_events(), in a thread-independent order.
+  const std::vector<BondFailureEvent>& events() const { return events_; }
+  std::vector<BondFailureEvent> take_events();
+
+  // Intact / broken-normal / broken-shear bonds of the store now (O(bonds)).
+  BondCounts counts() const;
+  // Cumulative elastic energy of bonds at the moment they broke [J].
+  double energy_released() const { return released_; }
+
+private:
+  std::vector<Bond> bonds_;
+  std::vector<BondFailureEvent> events_;
+  std::vector<std::vector<std::pair<std::size_t, BondFailureEvent>>> scratch_;
+  HertzMindlinLaw contact_;
+  double loading_ = 0;
+  double released_ = 0;
+  std::size_t step_ = 0;
+  double time_ = 0;
+  bool started_ = false;
+  bool clock_set_ = false;
+};
+
+} // namespace cemdem
