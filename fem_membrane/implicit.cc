@@ -84,13 +84,21 @@ StaticResult Membrane::solve_static(const StaticOptions& options) {
   StaticResult result;
   std::vector<Vec3> r, f_internal;
   m.apply_prescribed(m.t, m.x);
+  const double p_start = m.p_equilibrium;
+  const std::vector<Vec3> f_target = m.f_ext;
+  if (m.f_equilibrium.size() != nn)
+    m.f_equilibrium.assign(nn, Vec3{0, 0, 0});
   for (unsigned int step = 1; step <= options.load_steps; ++step) {
+    // Ramp from the loads of the previous equilibrium to the current ones.
     const double factor = static_cast<double>(step) / options.load_steps;
-    const double p = factor * p_target;
+    const double p = p_start + factor * (p_target - p_start);
+    for (unsigned int n = 0; n < nn; ++n)
+      for (int d = 0; d < 3; ++d)
+        m.f_ext[n][d] = m.f_equilibrium[n][d] + factor * (f_target[n][d] - m.f_equilibrium[n][d]);
     result.residual_history.clear();
     bool converged = false;
     for (unsigned int it = 0; it < options.max_iterations; ++it) {
-      m.residual(m.x, p, factor, r);
+      m.residual(m.x, p, 1.0, r);
       f_internal.assign(nn, Vec3{0, 0, 0});
       m.assemble_cell_forces(m.x, 0.0, false, f_internal);
       if (m.prm.bending)
@@ -106,7 +114,11 @@ StaticResult Membrane::solve_static(const StaticOptions& options) {
       if (options.verbose)
         std::cout << "  load step " << step << " iteration " << it << " residual " << rel
                   << std::endl;
-      if (rel < options.tolerance) {
+      // Converged, or stalled at the round-off floor of the residual.
+      const std::size_t n_hist = result.residual_history.size();
+      const bool stalled =
+          n_hist >= 3 && rel < 1e-7 && rel > 0.5 * result.residual_history[n_hist - 2];
+      if (rel < options.tolerance || stalled) {
         converged = true;
         break;
       }
@@ -184,7 +196,7 @@ StaticResult Membrane::solve_static(const StaticOptions& options) {
           for (unsigned int c = 0; c < 3; ++c)
             m.x[n][c] = x_old[n][c] + alpha * du[3 * n + c];
         std::vector<Vec3> r_try;
-        m.residual(m.x, p, factor, r_try);
+        m.residual(m.x, p, 1.0, r_try);
         const double r_new = norm_free(m, r_try);
         if (std::isfinite(r_new) && r_new < r_old * (1.0 - 1e-4 * alpha))
           break;
@@ -195,11 +207,16 @@ StaticResult Membrane::solve_static(const StaticOptions& options) {
               m.x[n][c] = x_old[n][c] + du[3 * n + c];
       }
     }
-    if (!converged)
+    if (!converged) {
+      m.f_ext = f_target;
       throw std::runtime_error("membrane Newton solver did not converge in load step " +
                                std::to_string(step) + " (relative residual " +
                                std::to_string(result.final_residual) + ")");
+    }
   }
+  m.f_ext = f_target;
+  m.f_equilibrium = f_target;
+  m.p_equilibrium = p_target;
   m.v.assign(nn, Vec3{0, 0, 0});
   m.v_prev = m.v;
   m.started = false;

@@ -59,6 +59,9 @@ struct Membrane::Impl {
   bool pressure_on_caps = false;
   Impl_constraints bc;
   double t = 0;
+  // Loads of the last static equilibrium; the next solve ramps from them.
+  double p_equilibrium = 0;
+  std::vector<Vec3> f_equilibrium;
   bool started = false;
   Energies last_energies;
 

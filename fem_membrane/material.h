@@ -1,8 +1,9 @@
 // Plane-stress hyperelastic laws of the membrane, inline because they sit in
 // the innermost loop of the force evaluation.
 //
-// Input is the in-plane right Cauchy-Green tensor C (C11, C22, C12) relative to
-// the natural state, in an orthonormal reference basis. The sheet is thin, so
+// Input is the in-plane Green-Lagrange strain E = (C - I)/2 (E11, E22, E12)
+// relative to the natural state, in an orthonormal reference basis; taking E
+// rather than C keeps small strains free of cancellation. The sheet is thin, so
 // the through-thickness stress vanishes: S33 = 0 fixes the thickness stretch
 // C33 = lambda_3^2, and the in-plane second Piola-Kirchhoff stress S follows.
 // Output: S (S11, S22, S12) and the strain energy per unit natural volume.
@@ -22,8 +23,8 @@ struct LawResult {
 // plane-stress reduction of S = lambda tr(E) I + 2 mu E. Linear in the
 // Green-Lagrange strain, hence only for moderate strains (it softens in
 // compression), but it is the law of the small-strain benchmarks.
-inline LawResult svk_plane_stress(const double C[3], double E_plane, double nu) {
-  const double e11 = 0.5 * (C[0] - 1.0), e22 = 0.5 * (C[1] - 1.0), e12 = 0.5 * C[2];
+inline LawResult svk_plane_stress(const double Eg[3], double E_plane, double nu) {
+  const double e11 = Eg[0], e22 = Eg[1], e12 = Eg[2];
   LawResult r;
   r.S[0] = E_plane * (e11 + nu * e22);
   r.S[1] = E_plane * (e22 + nu * e11);
@@ -40,31 +41,31 @@ inline LawResult svk_plane_stress(const double C[3], double E_plane, double nu) 
 // Then S = mu (I - C^-1) + lambda ln J C^-1 in the plane. Nearly incompressible
 // sheets (nu -> 0.5) are fine: the plane-stress condition removes the volumetric
 // stiffness from the membrane, there is no locking.
-inline LawResult neo_hookean_plane_stress(const double C[3], double mu, double lambda,
+inline LawResult neo_hookean_plane_stress(const double Eg[3], double mu, double lambda,
                                           double& c33_cache) {
-  const double det = C[0] * C[1] - C[2] * C[2];
-  const double ln_det = std::log(det);
+  // det C = 1 + dq, dq = 2 tr E + 4 det E, without cancellation.
+  const double dq = 2.0 * (Eg[0] + Eg[1]) + 4.0 * (Eg[0] * Eg[1] - Eg[2] * Eg[2]);
+  const double det = 1.0 + dq;
+  const double ln_det = std::log1p(dq);
   double y = std::log(c33_cache);
   for (int it = 0; it < 30; ++it) {
-    const double ey = std::exp(y);
-    const double f = mu * (ey - 1.0) + 0.5 * lambda * (ln_det + y);
-    const double dy = -f / (mu * ey + 0.5 * lambda);
+    const double f = mu * std::expm1(y) + 0.5 * lambda * (ln_det + y);
+    const double dy = -f / (mu * std::exp(y) + 0.5 * lambda);
     y += dy;
-    if (std::abs(dy) < 1e-13)
+    if (std::abs(dy) < 1e-14)
       break;
   }
-  const double c33 = std::exp(y);
-  c33_cache = c33;
+  c33_cache = std::exp(y);
   const double lnJ = 0.5 * (ln_det + y);
   const double inv_det = 1.0 / det;
-  const double ci11 = C[1] * inv_det, ci22 = C[0] * inv_det, ci12 = -C[2] * inv_det;
-  const double a = lambda * lnJ - mu;
+  // S = mu (I - C^-1) + lambda lnJ C^-1, with I - C^-1 = (det I - adj C)/det.
+  const double l = lambda * lnJ;
   LawResult r;
-  r.S[0] = mu + a * ci11;
-  r.S[1] = mu + a * ci22;
-  r.S[2] = a * ci12;
-  r.W = 0.5 * mu * (C[0] + C[1] + c33 - 3.0) - mu * lnJ + 0.5 * lambda * lnJ * lnJ;
-  r.C33 = c33;
+  r.S[0] = (mu * (dq - 2.0 * Eg[1]) + l * (1.0 + 2.0 * Eg[1])) * inv_det;
+  r.S[1] = (mu * (dq - 2.0 * Eg[0]) + l * (1.0 + 2.0 * Eg[0])) * inv_det;
+  r.S[2] = (mu - l) * 2.0 * Eg[2] * inv_det;
+  r.W = 0.5 * mu * (2.0 * (Eg[0] + Eg[1]) + std::expm1(y)) - mu * lnJ + 0.5 * lambda * lnJ * lnJ;
+  r.C33 = c33_cache;
   return r;
 }
 

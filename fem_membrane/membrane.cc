@@ -193,27 +193,33 @@ std::vector<PointState> Membrane::point_states() const {
     for (unsigned int q = 0; q < 4; ++q) {
       const ReferencePoint& rp = m.qp[4 * c + q];
       PointState& ps = states[4 * c + q];
-      double F[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+      double H[3][2] = {{0, 0}, {0, 0}, {0, 0}};
       ps.position = {0, 0, 0};
       for (int a = 0; a < 4; ++a)
         for (int d = 0; d < 3; ++d) {
-          const double xa = m.x[m.cells[c][a]][d];
-          F[d][0] += xa * rp.g[a][0];
-          F[d][1] += xa * rp.g[a][1];
-          ps.position[d] += xa * rp.N[a];
+          const unsigned int n = m.cells[c][a];
+          const double ua = m.x[n][d] - m.X[n][d];
+          H[d][0] += ua * rp.g[a][0];
+          H[d][1] += ua * rp.g[a][1];
+          ps.position[d] += m.x[n][d] * rp.N[a];
         }
-      double C[3] = {0, 0, 0};
+      double F[3][2];
+      double Eg[3] = {0, 0, 0};
       for (int d = 0; d < 3; ++d) {
-        C[0] += F[d][0] * F[d][0];
-        C[1] += F[d][1] * F[d][1];
-        C[2] += F[d][0] * F[d][1];
+        F[d][0] = rp.E1[d] + H[d][0];
+        F[d][1] = rp.E2[d] + H[d][1];
+        Eg[0] += rp.E1[d] * H[d][0] + 0.5 * H[d][0] * H[d][0];
+        Eg[1] += rp.E2[d] * H[d][1] + 0.5 * H[d][1] * H[d][1];
+        Eg[2] += 0.5 * (rp.E1[d] * H[d][1] + rp.E2[d] * H[d][0] + H[d][0] * H[d][1]);
       }
-      ps.E = {0.5 * (C[0] - 1), 0.5 * (C[1] - 1), 0.5 * C[2]};
-      double Cn[3] = {m.pre2 * C[0], m.pre2 * C[1], m.pre2 * C[2]};
+      ps.E = {Eg[0], Eg[1], Eg[2]};
+      const double C[3] = {1 + 2 * Eg[0], 1 + 2 * Eg[1], 2 * Eg[2]};
+      double En[3] = {m.pre2 * Eg[0] + 0.5 * (m.pre2 - 1), m.pre2 * Eg[1] + 0.5 * (m.pre2 - 1),
+                      m.pre2 * Eg[2]};
       double cache = m.c33[4 * c + q];
       const LawResult law = m.prm.model == MaterialModel::neo_hookean
-                                ? neo_hookean_plane_stress(Cn, m.mu, m.lambda, cache)
-                                : svk_plane_stress(Cn, m.E_plane, m.prm.poisson_ratio);
+                                ? neo_hookean_plane_stress(En, m.mu, m.lambda, cache)
+                                : svk_plane_stress(En, m.E_plane, m.prm.poisson_ratio);
       ps.S = {law.S[0], law.S[1], law.S[2]};
       ps.thickness = m.prm.thickness * std::sqrt(law.C33);
       // Cauchy resultant n = t0 F S F^T / j, j = sqrt(det C) the area ratio,

@@ -38,24 +38,42 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
   double energy = 0.0;
   const double t0 = m.prm.thickness;
   const bool nh = (m.prm.model == MaterialModel::neo_hookean);
+  // Displacements, not positions, enter the strain: E = sym(F0^T H) + H^T H / 2
+  // with F0 = [E1 E2] the reference tangent map and H = sum_a u_a (x) g_a. This
+  // keeps the strain accurate to round-off at the tiny strains of a stiff sleeve
+  // (C - I formed from positions loses |x|/|u| digits).
+  double uc[12];
+  for (int a = 0; a < 4; ++a)
+    for (int d = 0; d < 3; ++d)
+      uc[3 * a + d] = xc[3 * a + d] - m.X[m.cells[cell][a]][d];
   for (unsigned int q = 0; q < 4; ++q) {
     const ReferencePoint& rp = m.qp[4 * cell + q];
-    double F[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+    double H[3][2] = {{0, 0}, {0, 0}, {0, 0}};
     for (int a = 0; a < 4; ++a)
       for (int d = 0; d < 3; ++d) {
-        F[d][0] += xc[3 * a + d] * rp.g[a][0];
-        F[d][1] += xc[3 * a + d] * rp.g[a][1];
+        H[d][0] += uc[3 * a + d] * rp.g[a][0];
+        H[d][1] += uc[3 * a + d] * rp.g[a][1];
       }
-    double C[3] = {0, 0, 0};
+    double F[3][2], Eg[3] = {0, 0, 0}, FH[2][2] = {{0, 0}, {0, 0}};
     for (int d = 0; d < 3; ++d) {
-      C[0] += F[d][0] * F[d][0];
-      C[1] += F[d][1] * F[d][1];
-      C[2] += F[d][0] * F[d][1];
+      F[d][0] = rp.E1[d] + H[d][0];
+      F[d][1] = rp.E2[d] + H[d][1];
+      FH[0][0] += rp.E1[d] * H[d][0];
+      FH[0][1] += rp.E1[d] * H[d][1];
+      FH[1][0] += rp.E2[d] * H[d][0];
+      FH[1][1] += rp.E2[d] * H[d][1];
+      Eg[0] += 0.5 * H[d][0] * H[d][0];
+      Eg[1] += 0.5 * H[d][1] * H[d][1];
+      Eg[2] += 0.5 * H[d][0] * H[d][1];
     }
-    for (double& c : C)
-      c *= m.pre2;
-    const LawResult law = nh ? neo_hookean_plane_stress(C, m.mu, m.lambda, m.c33[4 * cell + q])
-                             : svk_plane_stress(C, m.E_plane, m.prm.poisson_ratio);
+    Eg[0] += FH[0][0];
+    Eg[1] += FH[1][1];
+    Eg[2] += 0.5 * (FH[0][1] + FH[1][0]);
+    // Natural-state strain with the prestretch: C_n = pre^2 C.
+    double En[3] = {m.pre2 * Eg[0] + 0.5 * (m.pre2 - 1), m.pre2 * Eg[1] + 0.5 * (m.pre2 - 1),
+                    m.pre2 * Eg[2]};
+    const LawResult law = nh ? neo_hookean_plane_stress(En, m.mu, m.lambda, m.c33[4 * cell + q])
+                             : svk_plane_stress(En, m.E_plane, m.prm.poisson_ratio);
     energy += rp.weight * t0 / m.pre2 * law.W;
     const double w = rp.weight * t0;
     // P = F S (3x2), then f_a = w P g_a.

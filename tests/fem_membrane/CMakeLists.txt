@@ -1,0 +1,9 @@
+# Tests of the FE shell membrane (issue 5). Every number asserted comes from
+# membrane/shell theory or a published benchmark, never from a previous run.
+cemdem_add_test(NAME test_fem_membrane
+  SOURCES
+    mpi_support.cc
+    test_inflation.cc
+    test_patch.cc
+  LIBS cemdem_fem_membrane cemdem_dealii
+  LABEL unit)
