@@ -15,8 +15,8 @@ namespace cemdem::test {
 
 struct ImpactSetup {
   Material mat_a = table1(), mat_b = table1();
-  double ra = 0.1, rb = 0.1; // [m]
-  double v0 = 1.0;           // relative approach speed [m/s]
+  double ra = 0.1, rb = 0.1;       // [m]
+  double v0 = 1.0;                 // relative approach speed [m/s]
   double steps_per_contact = 2000; // sets the time step from Hertz's t_c ...
   double dt = 0;                   // ... unless a time step is given here [s]
 };

@@ -35,7 +35,8 @@
 //     linear oscillator's force first vanishes, at phase theta* with
 //     tan theta* = 2 zeta sqrt(1 - zeta^2) / (2 zeta^2 - 1), and there the speed is
 //     v0 exp(-zeta theta* / sqrt(1 - zeta^2)) (the cofactor is exactly 1), so
-//       e = exp(-zeta theta* / sqrt(1 - zeta^2)),  theta* = atan2(2 zeta sqrt(1-zeta^2), 2 zeta^2 - 1),
+//       e = exp(-zeta theta* / sqrt(1 - zeta^2)),  theta* = atan2(2 zeta sqrt(1-zeta^2), 2 zeta^2 -
+//       1),
 //     the linear-dashpot result of Schwager & Poeschel (2007, Granular Matter 9, 465);
 //     for zeta > 1 (overdamped), e = exp(-zeta artanh(2 zeta s / (2 zeta^2 - 1)) / s),
 //     s = sqrt(zeta^2 - 1), and e = exp(-2) at zeta = 1.

@@ -58,7 +58,9 @@ private:
   int old_;
 };
 
-inline double rel_err(double got, double want) { return std::abs(got - want) / std::abs(want); }
+inline double rel_err(double got, double want) {
+  return std::abs(got - want) / std::abs(want);
+}
 
 // Deterministic generator: the same numbers on every machine for a given seed.
 class Rng {

@@ -34,7 +34,8 @@ Energy mechanical_energy(const Simulation& sim, const Material& mat, double floo
   Energy e;
   for (std::size_t a = 0; a < p.size(); ++a) {
     const double m = sphere_mass(p.radius[a], mat.density);
-    e.kinetic += 0.5 * m * norm2(p.v[a]) + 0.5 * 0.4 * m * p.radius[a] * p.radius[a] * norm2(p.w[a]);
+    e.kinetic +=
+        0.5 * m * norm2(p.v[a]) + 0.5 * 0.4 * m * p.radius[a] * p.radius[a] * norm2(p.w[a]);
     for (std::size_t b = a + 1; b < p.size(); ++b) {
       double r2 = 0;
       for (int k = 0; k < 3; ++k) {
@@ -61,8 +62,8 @@ Energy mechanical_energy(const Simulation& sim, const Material& mat, double floo
 
 } // namespace
 
-TEST_CASE("Energy is conserved in an undamped frictionless box of 1000 spheres",
-          "[dem][energy]") {
+TEST_CASE("Energy is conserved in an undamped frictionless box of 1000 spheres", "[dem][energy]") {
+  ThreadCount one_thread(1); // the thread count is test_threads.cc's business
   Simulation sim;
   const Material mat = table1(0.0, 0.0, 0.0);
   const auto m = sim.materials.add(mat);
@@ -92,23 +93,29 @@ TEST_CASE("Energy is conserved in an undamped frictionless box of 1000 spheres",
   const Energy e0 = mechanical_energy(sim, mat, 0, h);
   REQUIRE(e0.kinetic > 0);
   REQUIRE(e0.contacts == 0);
-  std::size_t contacts_seen = 0;
+  std::size_t contacts_seen = 0; // sum of the contact counts every 20 steps
   double worst = 0;
   for (int block = 0; block < 10; ++block) {
-    sim.run(1000);
+    for (int k = 0; k < 50; ++k) {
+      sim.run(20);
+      contacts_seen += sim.contacts();
+      for (const auto& b : sim.boundaries())
+        contacts_seen += b->contacts();
+    }
     const Energy e = mechanical_energy(sim, mat, 0, h);
-    contacts_seen += e.contacts;
     worst = std::max(worst, std::abs(e.total() - e0.total()) / e0.kinetic);
   }
   const Energy e1 = mechanical_energy(sim, mat, 0, h);
   const EnergyBalance b = sim.energy();
   INFO("after " << sim.steps_done() << " steps (dt = " << sim.time_step() << " s), "
-                << sim.neighbor_builds() << " list builds: E/E0 - 1 = "
-                << (e1.total() - e0.total()) / e0.kinetic << ", worst "
-                << worst << "; code's balance error / E0 = " << b.error() / e0.kinetic
+                << sim.neighbor_builds()
+                << " list builds: E/E0 - 1 = " << (e1.total() - e0.total()) / e0.kinetic
+                << ", worst " << worst << "; code's balance error / E0 = " << b.error() / e0.kinetic
                 << "; contacts in the samples " << contacts_seen);
   REQUIRE(sim.steps_done() == 10000);
-  CHECK(contacts_seen > 100); // the spheres do collide
+  // The spheres do collide: a contact lasts ~25 steps, so this is some 10^3
+  // collisions.
+  CHECK(contacts_seen > 2000);
   CHECK(sim.neighbor_builds() > 3);
   CHECK(worst < 1e-4);
   // The code's bookkeeping agrees with the energy computed here.

@@ -119,10 +119,9 @@ TEST_CASE("Damped head-on impact: restitution depends on the damping ratio alone
         const double len = std::pow(m_eff * v0 * v0 / k, 0.4);
         const NondimImpact ref = integrate_nondim_impact(beta, 1e-4);
         INFO(pr.name << ", beta = " << beta << ", v0 = " << v0 << " m/s: e = " << r.restitution
-                     << " (reference " << e_ref << "), t_c = " << r.contact_time
-                     << " s (reference " << ref.contact_time * len / v0
-                     << "), U_max = " << r.max_overlap << " (reference "
-                     << ref.max_overlap * len << ")");
+                     << " (reference " << e_ref << "), t_c = " << r.contact_time << " s (reference "
+                     << ref.contact_time * len / v0 << "), U_max = " << r.max_overlap
+                     << " (reference " << ref.max_overlap * len << ")");
         CHECK(rel_err(r.restitution, e_ref) < 2e-3);
         CHECK(rel_err(r.contact_time, ref.contact_time * len / v0) < 5e-3);
         CHECK(rel_err(r.max_overlap, ref.max_overlap * len) < 5e-3);

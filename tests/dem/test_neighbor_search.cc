@@ -109,6 +109,7 @@ struct Setting {
 } // namespace
 
 TEST_CASE("Neighbour search finds exactly the all-pairs set", "[dem][neighbor]") {
+  ThreadCount one_thread(1); // the thread count is test_threads.cc's business
   const double r0 = 0.01, skin = 0.3 * r0;
   const double cutoff = 2 * 1.5 * r0 + skin; // largest possible cut-off
   const Setting settings[] = {
@@ -116,9 +117,18 @@ TEST_CASE("Neighbour search finds exactly the all-pairs set", "[dem][neighbor]")
       {"open flat layer", {false, false, false}, {0.4, 0.3, 0.0}, 800},
       {"periodic in x and z", {true, false, true}, {0.25, 0.3, 0.25}, 1500},
       {"periodic cube", {true, true, true}, {0.25, 0.25, 0.25}, 1500},
-      {"periodic, 2.05 cut-offs wide", {true, true, true}, {2.05 * cutoff, 2.05 * cutoff, 2.05 * cutoff}, 40},
-      {"periodic, 2.5 cut-offs wide", {true, true, true}, {2.5 * cutoff, 2.5 * cutoff, 2.5 * cutoff}, 80},
-      {"periodic, 2.99 x 3.5 x 2.5 cut-offs", {true, true, true}, {2.99 * cutoff, 3.5 * cutoff, 2.5 * cutoff}, 150},
+      {"periodic, 2.05 cut-offs wide",
+       {true, true, true},
+       {2.05 * cutoff, 2.05 * cutoff, 2.05 * cutoff},
+       40},
+      {"periodic, 2.5 cut-offs wide",
+       {true, true, true},
+       {2.5 * cutoff, 2.5 * cutoff, 2.5 * cutoff},
+       80},
+      {"periodic, 2.99 x 3.5 x 2.5 cut-offs",
+       {true, true, true},
+       {2.99 * cutoff, 3.5 * cutoff, 2.5 * cutoff},
+       150},
       {"periodic in y only, 2.5 cut-offs", {false, true, false}, {0.2, 2.5 * cutoff, 0.2}, 400},
   };
   for (const Setting& st : settings)
@@ -174,8 +184,7 @@ TEST_CASE("Neighbour search finds exactly the all-pairs set", "[dem][neighbor]")
     }
 }
 
-TEST_CASE("Neighbour search refuses a periodic box shorter than two cut-offs",
-          "[dem][neighbor]") {
+TEST_CASE("Neighbour search refuses a periodic box shorter than two cut-offs", "[dem][neighbor]") {
   Rng rng(5);
   const double r0 = 0.01, skin = 0.2 * r0;
   Domain d;

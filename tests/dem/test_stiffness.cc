@@ -82,8 +82,7 @@ TEST_CASE("Hertz effective moduli of two different materials", "[dem][hertz]") {
 // prescribed speed: before slip the shear force is k_s times the tangential
 // displacement (Mindlin's no-slip stiffness at constant normal force) and
 // opposes it.
-TEST_CASE("Incremental shear force equals k_s times the tangential displacement",
-          "[dem][hertz]") {
+TEST_CASE("Incremental shear force equals k_s times the tangential displacement", "[dem][hertz]") {
   test::ThreadCount one_thread(1);
   const double ra = 0.1, rb = 0.06;
   Simulation sim;
@@ -104,8 +103,8 @@ TEST_CASE("Incremental shear force equals k_s times the tangential displacement"
   const double s = vt * dt * static_cast<double>(steps); // tangential displacement of b
   const double r_star = ra * rb / (ra + rb);
   const double ks = 8 * test::g_star(test::table1(), test::table1()) * std::sqrt(r_star * u);
-  const double fn = 4.0 / 3.0 * test::e_star(test::table1(), test::table1()) *
-                    std::sqrt(r_star) * std::pow(u, 1.5);
+  const double fn = 4.0 / 3.0 * test::e_star(test::table1(), test::table1()) * std::sqrt(r_star) *
+                    std::pow(u, 1.5);
   REQUIRE(ks * s < 0.5 * 0.5 * fn); // still far from the Coulomb limit
   // The normal turns with the displacement, so the total force has a y-part
   // F_n s/|d| from the normal force; split the force along the current normal.
