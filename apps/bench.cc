@@ -7,6 +7,7 @@
 #include "dem/simulation.h"
 
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -55,6 +56,14 @@ std::uint64_t state_hash(const Particles& p) {
     mix(p.w[k]);
   }
   return h;
+}
+
+// CPU time of the process (all threads) [s].
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 double solid_fraction(const Particles& p, const Domain& d) {
@@ -133,6 +142,7 @@ int run_bench(const BenchOptions& o) {
   std::vector<double> t_step(o.steps);
   std::vector<char> rebuilt(o.steps);
   const std::size_t builds0 = sim.neighbor_builds();
+  const double cpu0 = cpu_seconds();
   const auto start = std::chrono::steady_clock::now();
   auto prev = start;
   for (std::size_t s = 0; s < o.steps; ++s) {
@@ -144,6 +154,7 @@ int run_bench(const BenchOptions& o) {
     prev = now;
   }
   const double total = std::chrono::duration<double>(prev - start).count();
+  const double cpu = cpu_seconds() - cpu0;
   const std::size_t builds = sim.neighbor_builds() - builds0;
   sim.check_finite();
 
@@ -164,7 +175,8 @@ int run_bench(const BenchOptions& o) {
   const double ps = static_cast<double>(n) * static_cast<double>(o.steps) / total;
   const double z = 2.0 * static_cast<double>(sim.contacts()) / static_cast<double>(n);
   const double pairs = static_cast<double>(sim.pairs().size()) / static_cast<double>(n);
-  std::printf("  %zu warm-up steps, %zu timed steps in %.3f s\n", kWarmup, o.steps, total);
+  std::printf("  %zu warm-up steps, %zu timed steps in %.3f s (%.3f s of CPU time)\n", kWarmup,
+              o.steps, total, cpu);
   std::printf("  particle-steps/s      %.4g\n", ps);
   std::printf("  contacts/particle     %.3f  (Verlet pairs/particle %.3f)\n", z, pairs);
   std::printf("  threads               %d\n", threads);
@@ -172,8 +184,9 @@ int run_bench(const BenchOptions& o) {
               total > 0 ? 100.0 * t_rebuild / total : 0.0);
   std::printf("  state hash            %016" PRIx64 "\n", state_hash(sim.particles));
   std::printf("BENCH particles=%zu steps=%zu threads=%d seconds=%.6g particle_steps_per_s=%.6g "
-              "contacts_per_particle=%.4f rebuilds=%zu rebuild_fraction=%.4f hash=%016" PRIx64 "\n",
-              n, o.steps, threads, total, ps, z, builds, total > 0 ? t_rebuild / total : 0.0,
+              "contacts_per_particle=%.4f rebuilds=%zu rebuild_fraction=%.4f cpu_seconds=%.6g "
+              "hash=%016" PRIx64 "\n",
+              n, o.steps, threads, total, ps, z, builds, total > 0 ? t_rebuild / total : 0.0, cpu,
               state_hash(sim.particles));
   return 0;
 }

@@ -97,22 +97,40 @@ inline Vec3 rotate_with_contact_plane(const Vec3& v, const Vec3& n_old, const Ve
   return r - dot(r, n_new) * n_new;
 }
 
+// The constants of a material pair in the form the per-contact code uses, so
+// that a force loop derives them once per pair of materials, not per contact.
+struct Constants {
+  double fn_coef = 0;  // (4/3) E*: F_el = fn_coef a U
+  double kn_coef = 0;  // 2 E*: tangent normal stiffness kn_coef a
+  double ks_coef = 0;  // 8 G*: shear stiffness ks_coef a
+  double cn_coef = 0;  // 2 beta_n sqrt(2 E*): c_n = cn_coef sqrt(m* a) = 2 beta_n sqrt(m* k_t)
+  double cs_coef = 0;  // 2 beta_s sqrt(8 G*): c_s = cs_coef sqrt(m* a) = 2 beta_s sqrt(m* k_s)
+  double friction = 0;
+
+  Constants() = default;
+  explicit Constants(const PairMaterial& m)
+      : fn_coef(4.0 / 3.0 * m.e_star), kn_coef(2.0 * m.e_star), ks_coef(8.0 * m.g_star),
+        cn_coef(2.0 * m.damping_normal * std::sqrt(2.0 * m.e_star)),
+        cs_coef(2.0 * m.damping_shear * std::sqrt(8.0 * m.g_star)), friction(m.friction) {}
+};
+
 // One step of the contact law. `slip_allowed = false` holds the contact in
 // stick (a bonded contact: no slip while the cement is intact).
-inline ContactResult force(const ContactKinematics& k, const PairMaterial& m, double dt,
+inline ContactResult force(const ContactKinematics& k, const Constants& m, double dt,
                            ShearHistory& h, bool slip_allowed = true) {
   ContactResult out;
   const Vec3& n = k.n;
   const double a = contact_radius(k.r_eff, k.overlap);
-  const double fn_el = 4.0 / 3.0 * m.e_star * a * k.overlap;
-  const double kn_t = 2.0 * m.e_star * a;
-  const double ks = 8.0 * m.g_star * a;
+  const double fn_el = m.fn_coef * a * k.overlap;
+  const double ks = m.ks_coef * a;
+  // sqrt(m* a) serves both dashpots: c = 2 beta sqrt(m* k) with k = coef * a.
+  const double sqrt_ma = std::sqrt(k.m_eff * a);
 
   const double vn = dot(k.v_rel, n); // > 0: separating
   const Vec3 vt = k.v_rel - vn * n;
 
   // Normal: elastic + dashpot, never attractive.
-  const double cn = 2.0 * m.damping_normal * std::sqrt(k.m_eff * kn_t);
+  const double cn = m.cn_coef * sqrt_ma;
   double fn = fn_el - cn * vn;
   if (fn < 0)
     fn = 0;
@@ -122,9 +140,9 @@ inline ContactResult force(const ContactKinematics& k, const PairMaterial& m, do
   Vec3 fs = h.fs;
   if (norm2(fs) > 0)
     fs = rotate_with_contact_plane(fs, h.n, n, k.twist_rate * dt);
-  const double es_old = ks > 0 ? 0.5 * norm2(fs) / ks : 0.0;
-  fs -= ks * dt * vt;
-  const double cs = 2.0 * m.damping_shear * std::sqrt(k.m_eff * ks);
+  const Vec3 fs_rotated = fs;
+  fs -= (ks * dt) * vt;
+  const double cs = m.cs_coef * sqrt_ma;
   Vec3 ft = fs - cs * vt;
 
   const double limit = m.friction * fn;
@@ -134,6 +152,7 @@ inline ContactResult force(const ContactKinematics& k, const PairMaterial& m, do
     // is spent in the slip, the stored elastic force is the limit itself.
     const double s = ft2 > 0 ? limit / std::sqrt(ft2) : 0.0;
     ft *= s;
+    const double es_old = ks > 0 ? 0.5 * norm2(fs_rotated) / ks : 0.0;
     const double es_new = ks > 0 ? 0.5 * norm2(ft) / ks : 0.0;
     out.dissipated_friction = -dot(ft, vt) * dt - (es_new - es_old);
     fs = ft;
@@ -147,6 +166,11 @@ inline ContactResult force(const ContactKinematics& k, const PairMaterial& m, do
   out.normal_force = fn;
   out.force = fn * n + ft;
   return out;
+}
+
+inline ContactResult force(const ContactKinematics& k, const PairMaterial& m, double dt,
+                           ShearHistory& h, bool slip_allowed = true) {
+  return force(k, Constants(m), dt, h, slip_allowed);
 }
 
 } // namespace hertz

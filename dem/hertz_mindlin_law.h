@@ -42,6 +42,9 @@ public:
                EnergyTally& dissipated) override;
   double strain_energy(const Particles& p, const Domain& domain, const MaterialTable& materials,
                        const PairList& pairs) const override;
+
+private:
+  std::vector<EnergyTally> partial_; // per-chunk energy sums, kept to avoid reallocation
 };
 
 } // namespace cemdem

@@ -52,12 +52,16 @@ public:
   virtual double max_stiffness_per_mass(const Particles&, const PairList&) const { return 0; }
 };
 
+// Pairs per chunk of the force loops: energy sums are summed per chunk, then
+// over the chunks in order, so they do not depend on the thread count.
+inline constexpr std::size_t kPairChunk = 2048;
+
 // Runs `kernel(geometry, state, tally) -> PairOutput` over all pairs. Chunks of
 // fixed size keep the energy sums independent of the thread count.
 template <typename Kernel>
 void for_each_pair(const Particles& p, const Domain& domain, PairList& pairs,
                    std::span<PairOutput> out, EnergyTally& dissipated, Kernel&& kernel) {
-  constexpr std::size_t chunk = 2048;
+  constexpr std::size_t chunk = kPairChunk;
   const std::size_t np = pairs.size();
   const std::size_t nchunks = (np + chunk - 1) / chunk;
   std::vector<EnergyTally> partial(nchunks);
