@@ -7,6 +7,9 @@
 #include "restitution_reference.h"
 #include "support.h"
 
+#include "dem/error.h"
+#include "dem/restitution.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -146,4 +149,25 @@ TEST_CASE("Damping ratio chosen from the restitution map reproduces that restitu
     INFO("e = " << e << ": beta = " << beta << ", DEM e = " << r.restitution);
     CHECK(std::abs(r.restitution - e) < 2e-3 * e);
   }
+}
+
+// dem/restitution.h (the users' map, integrated numerically there) against the
+// exact closed form derived in restitution_reference.h.
+TEST_CASE("dem/restitution.h agrees with the exact closed-form map", "[dem][hertz][restitution]") {
+  for (double beta : {0.0, 0.01, 0.05, 0.2, 0.5, 0.9, 2.0}) {
+    INFO("beta = " << beta
+                   << ": restitution_for_damping_ratio = " << restitution_for_damping_ratio(beta)
+                   << ", closed form = " << clamped_restitution(beta));
+    // restitution.cc promises e within ~3e-7 (its RK4 step, h = 1e-4).
+    CHECK(std::abs(restitution_for_damping_ratio(beta) - clamped_restitution(beta)) < 3e-7);
+  }
+  for (double e : {0.1, 0.5, 0.8, 0.95, 1.0}) {
+    INFO("e = " << e << ": damping_ratio_for_restitution = " << damping_ratio_for_restitution(e)
+                << ", closed form = " << clamped_damping_ratio(e));
+    CHECK(std::abs(damping_ratio_for_restitution(e) - clamped_damping_ratio(e)) <
+          1e-5 * std::max(clamped_damping_ratio(e), 1e-3));
+  }
+  CHECK_THROWS_AS(damping_ratio_for_restitution(0.0), Error);
+  CHECK_THROWS_AS(damping_ratio_for_restitution(1.2), Error);
+  CHECK_THROWS_AS(restitution_for_damping_ratio(-0.1), Error);
 }
