@@ -107,16 +107,29 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                     // The bond's frame is a -> b by global id; the pair's is i -> j.
                     const bool a_is_i = p.id[g.i] == b.gid_a;
                     const std::uint32_t ia = a_is_i ? g.i : g.j, ib = a_is_i ? g.j : g.i;
-                    const double dist = std::sqrt(g.dist2);
-                    BondKinematics k;
-                    k.n = (a_is_i ? g.d : -g.d) / dist;
+                    // Geometry at the end of the step (the plane the bond is carried
+                    // into) and at its middle, x - v dt/2: the contact-point velocity
+                    // is evaluated there, so that the displacement increment is the
+                    // midpoint rule over the step and a rigid rotation of the pair
+                    // loads the bond only at third order in the step's angle.
+                    const Vec3 d_end = a_is_i ? g.d : -g.d;
+                    const Vec3 dv = p.v[ib] - p.v[ia];
+                    const Vec3 d_mid = d_end - (0.5 * dt) * dv;
+                    const double dist_mid = std::sqrt(norm2(d_mid));
+                    const Vec3 n_mid = d_mid / dist_mid;
                     const double ra = p.radius[ia], rb = p.radius[ib];
-                    const double half_gap = 0.5 * (dist - ra - rb);
+                    const double half_gap_mid = 0.5 * (dist_mid - ra - rb);
+                    BondKinematics k;
+                    k.n = d_end / std::sqrt(g.dist2);
+                    k.n_mid = n_mid;
+                    k.v_rel = dv + cross(p.w[ib], -(rb + half_gap_mid) * n_mid) -
+                              cross(p.w[ia], (ra + half_gap_mid) * n_mid);
+                    k.spin_rel = p.w[ib] - p.w[ia];
+                    k.twist_rate = 0.5 * dot(p.w[ia] + p.w[ib], n_mid);
+                    // Branches at the end of the step, for the torques.
+                    const double half_gap = 0.5 * (std::sqrt(g.dist2) - ra - rb);
                     const Vec3 br_a = (ra + half_gap) * k.n;  // contact point - centre a
                     const Vec3 br_b = -(rb + half_gap) * k.n; // contact point - centre b
-                    k.v_rel = (p.v[ib] + cross(p.w[ib], br_b)) - (p.v[ia] + cross(p.w[ia], br_a));
-                    k.spin_rel = p.w[ib] - p.w[ia];
-                    k.twist_rate = 0.5 * dot(p.w[ia] + p.w[ib], k.n);
                     BondStresses sg;
                     const BondState now = parallel_bond::update(b, k, dt, sg);
                     if (now == BondState::intact) {

@@ -25,6 +25,9 @@
 //
 // Increments per step (PC2004 eq. 6-7). With v_rel the velocity of b's material
 // point at the contact point relative to a's and ω_b - ω_a the relative spin,
+// both at the middle of the step (the law evaluates the contact point at the
+// mid-step positions x - v dt/2, with the half-step velocities of the
+// integrator; n below is the mid-step normal),
 //   ΔUn = -(v_rel·n) dt          (> 0: approach)
 //   ΔUs = (v_rel - (v_rel·n) n) dt
 //   Δθ  = (ω_b - ω_a) dt,  Δθn = (Δθ·n),  Δθs = Δθ - Δθn n
@@ -113,7 +116,8 @@ struct Bond {
 
 // Kinematics of one bonded pair in one step, in the bond's frame (a -> b).
 struct BondKinematics {
-  Vec3 n;                // unit normal a -> b
+  Vec3 n;                // unit normal a -> b at the end of the step
+  Vec3 n_mid;            // unit normal at the middle of the step (splits the increments)
   Vec3 v_rel;            // velocity of b's point at the contact point minus a's [m/s]
   Vec3 spin_rel;         // ω_b - ω_a [rad/s]
   double twist_rate = 0; // mean spin of the two bodies about n [rad/s]
@@ -157,15 +161,19 @@ inline BondState update(Bond& b, const BondKinematics& k, double dt, BondStresse
   }
   b.n = n;
 
-  const double vn = dot(k.v_rel, n);
-  const Vec3 vt = k.v_rel - vn * n;
-  const double wn = dot(k.spin_rel, n);
-  const Vec3 wt = k.spin_rel - wn * n;
+  // Increments split along the mid-step normal, added in the end plane.
+  const Vec3& nm = k.n_mid;
+  const double vn = dot(k.v_rel, nm);
+  const Vec3 vt = k.v_rel - vn * nm;
+  const double wn = dot(k.spin_rel, nm);
+  const Vec3 wt = k.spin_rel - wn * nm;
 
   b.fn -= b.kn * b.area * vn * dt; // ΔUn = -vn dt
   b.fs -= (b.ks * b.area * dt) * vt;
+  b.fs -= dot(b.fs, n) * n;
   b.mt -= b.ks * b.polar * wn * dt;
   b.mb -= (b.kn * b.inertia * dt) * wt;
+  b.mb -= dot(b.mb, n) * n;
 
   s = stresses(b);
   if (s.sigma >= b.sigma_c)
