@@ -120,3 +120,78 @@ TEST_CASE("Incremental shear force equals k_s times the tangential displacement"
   CHECK(std::abs(ft.x) < 1e-6 * ks * s);
   CHECK(std::abs(ft.z) < 1e-6 * ks * s);
 }
+
+namespace {
+
+// Rodrigues rotation of v about the unit axis k by angle t.
+Vec3 rotate(const Vec3& v, const Vec3& k, double t) {
+  return std::cos(t) * v + std::sin(t) * cross(k, v) + (1 - std::cos(t)) * dot(k, v) * k;
+}
+
+} // namespace
+
+// Objectivity of the incremental shear force: a sheared contact carried
+// through a rigid-body rotation (both spheres orbit the pair's centre and spin
+// with the same angular velocity, so the contact point does not slip) keeps
+// its shear force fixed in the rotating frame: the stored force is turned with
+// the contact plane (tilt) and about the normal (twist). The rotation axis has
+// components both across and along the normal.
+TEST_CASE("Shear force turns with a rigidly rotating contact (tilt and twist)",
+          "[dem][hertz][rotation]") {
+  test::ThreadCount one_thread(1);
+  const double ra = 0.1, rb = 0.06;
+  const double u = 1e-4 * rb;
+  Simulation sim;
+  const auto m = sim.materials.add(test::table1(0.5));
+  sim.particles.add(0, {0, 0, 0}, ra, 2650, m);
+  sim.particles.add(1, {ra + rb - u, 0, 0}, rb, 2650, m, {0, 1e-3, 5e-4});
+  sim.particles.fixed[0] = sim.particles.fixed[1] = 1;
+  sim.neighbor_search().set_skin(0.05 * rb);
+  const double dt = 1e-6;
+  sim.set_time_step(dt);
+  sim.initialise();
+  sim.run(100); // shear the contact: tangential displacement along (0, 1, 0.5)
+
+  Particles& p = sim.particles;
+  const std::size_t i = p.find(0), j = p.find(1);
+  auto tangential_force = [&] {
+    const Vec3 d = p.x[j] - p.x[i];
+    const Vec3 n = d / norm(d);
+    return p.f[j] - dot(p.f[j], n) * n;
+  };
+  const Vec3 ft0 = tangential_force();
+  const double fn0 = norm(p.f[j] - ft0);
+  REQUIRE(norm(ft0) > 0);
+
+  // Rigid rotation about the centre c with angular velocity omega (axis with
+  // a tilt part across the normal x and a twist part along it).
+  const Vec3 axis = Vec3{0.6, 0.0, 0.8}; // unit: 0.36 + 0.64 = 1
+  const double rate = 50.0;              // [rad/s]: rate dt = 5e-5 rad per step
+  const Vec3 omega = rate * axis;
+  const Vec3 c = 0.5 * (p.x[i] + p.x[j]);
+  const Vec3 xi0 = p.x[i] - c, xj0 = p.x[j] - c;
+  const std::size_t steps = 31416; // ~ pi/2 rad
+  for (std::size_t s = 0; s < steps; ++s) {
+    // The forces of a step are evaluated after the drift x += dt v: place the
+    // spheres so that the drift lands them exactly on the rotated positions,
+    // with the velocities of the rigid motion there (no slip at the contact).
+    const double t = rate * dt * static_cast<double>(s + 1);
+    const Vec3 xi = c + rotate(xi0, axis, t), xj = c + rotate(xj0, axis, t);
+    p.v[i] = cross(omega, xi - c);
+    p.v[j] = cross(omega, xj - c);
+    p.x[i] = xi - dt * p.v[i];
+    p.x[j] = xj - dt * p.v[j];
+    p.w[i] = p.w[j] = omega;
+    sim.step();
+  }
+  const double angle = rate * dt * static_cast<double>(steps);
+  const Vec3 want = rotate(ft0, axis, angle);
+  const Vec3 got = tangential_force();
+  INFO("rotated by " << angle << " rad: |F_t| = " << norm(got) << " N (start " << norm(ft0)
+                     << "), error " << norm(got - want) / norm(ft0));
+  // The tilt is recomputed from the positions every step, so only the
+  // second-order tilt-twist mismatch (~1e-9 per step) could accumulate: at
+  // most ~4e-5 over the quarter turn.
+  CHECK(norm(got - want) < 4e-5 * norm(ft0));
+  CHECK(std::abs(norm(p.f[j] - got) - fn0) < 1e-3 * fn0);
+}
