@@ -14,6 +14,9 @@ class LateralBoundary : public Boundary {
 public:
   // The specimen's current height range (the platens' faces) [m].
   virtual void follow_platens(double z_bottom, double z_top) = 0;
+  // A frozen boundary keeps its shape whatever the particles do (specimen
+  // generation).
+  virtual void set_frozen(bool frozen) = 0;
   // The cell pressure the boundary must apply to the particles [Pa].
   virtual void set_confining_stress(double sigma) = 0;
   // Radial stress the particles feel from the boundary now [Pa].

@@ -32,6 +32,7 @@ public:
   std::size_t contacts() const override;
 
   void follow_platens(double z_bottom, double z_top) override;
+  void set_frozen(bool frozen) override { servo_on_ = !frozen; }
   void set_confining_stress(double sigma) override { target_ = sigma; }
   double radial_stress() const override;
   double stress_error() const override;
@@ -40,8 +41,6 @@ public:
   std::vector<std::array<double, 2>> radius_profile() const override;
   double mean_radius() const override;
 
-  // Holds every ring at its radius (no servo) when false.
-  void set_servo_active(bool on) { servo_on_ = on; }
   std::size_t rings() const { return rings_.size(); }
   double ring_radius(std::size_t k) const { return rings_[k].radius; }
   double ring_stress(std::size_t k) const;

@@ -17,6 +17,7 @@ add_library(cemdem_dem STATIC
   vtk_output.cc
   progress.cc
   particle_file_case.cc
+  energy_output.cc
   parallel_bond.cc
   bonded_law.cc
   bond_installation.cc

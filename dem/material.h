@@ -41,6 +41,11 @@ public:
   std::uint16_t add(const Material& m);
   const Material& operator[](std::uint16_t i) const { return materials_[i]; }
   std::size_t size() const { return materials_.size(); }
+  // Replaces material i (e.g. lower friction while a specimen is generated).
+  void set(std::uint16_t i, const Material& m) {
+    materials_[i] = m;
+    rebuild_pairs();
+  }
   const PairMaterial& pair(std::uint16_t a, std::uint16_t b) const {
     return pairs_[static_cast<std::size_t>(a) * materials_.size() + b];
   }

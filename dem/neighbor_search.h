@@ -25,6 +25,9 @@ public:
   void set_skin(double s) { skin_ = s; }
   void set_sort_interval(int rebuilds) { sort_every_ = rebuilds; }
 
+  // Forces a rebuild at the next step (e.g. after the radii changed).
+  void invalidate() { x_at_build_.clear(); }
+
   // True when the list may have missed a contact.
   bool needs_rebuild(const Particles& p) const;
 

@@ -1,6 +1,7 @@
 #include "dem/particle_file_case.h"
 
 #include "dem/atomic_file.h"
+#include "dem/energy_output.h"
 #include "dem/error.h"
 #include "dem/particle_file.h"
 #include "dem/plane_wall.h"
@@ -55,28 +56,6 @@ std::vector<GlobalId> parse_ids(ParameterSet& prm, const std::string& name, std:
   return ids;
 }
 
-void write_energy_header(std::ostream& o) {
-  o << "kinetic_translational,kinetic_rotational,strain_pairs,strain_boundaries,"
-       "dissipated_damping,dissipated_friction,work_boundaries,work_gravity,energy_error";
-}
-void write_energy(std::ostream& o, const EnergyBalance& e) {
-  o << e.kinetic_translational << ',' << e.kinetic_rotational << ',' << e.strain_pairs << ','
-    << e.strain_boundaries << ',' << e.dissipated_damping << ',' << e.dissipated_friction << ','
-    << e.work_boundaries << ',' << e.work_gravity << ',' << e.error();
-}
-
-nlohmann::json energy_json(const EnergyBalance& e) {
-  return {{"kinetic_translational", e.kinetic_translational},
-          {"kinetic_rotational", e.kinetic_rotational},
-          {"strain_pairs", e.strain_pairs},
-          {"strain_boundaries", e.strain_boundaries},
-          {"dissipated_damping", e.dissipated_damping},
-          {"dissipated_friction", e.dissipated_friction},
-          {"work_boundaries", e.work_boundaries},
-          {"work_gravity", e.work_gravity},
-          {"error", e.error()}};
-}
-
 } // namespace
 
 void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
@@ -114,7 +93,7 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   }
   for (auto& w : parse_plane_wall_parameters(prm, wall_material))
     sim.add_boundary(std::move(w));
-  parse_simulation_parameters(prm, sim);
+  apply_simulation_settings(parse_simulation_parameters(prm), sim, prm);
 
   const double dt = sim.time_step();
   const auto total_steps = static_cast<std::size_t>(std::ceil(end_time / dt - 1e-9));
@@ -141,7 +120,7 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
 
   auto record = [&] {
     h << sim.steps_done() << ',' << sim.time() << ',' << sim.contacts() << ',';
-    write_energy(h, sim.energy());
+    write_energy_row(h, sim.energy());
     for (const auto& b : sim.boundaries()) {
       const Vec3 f = b->force();
       h << ',' << f.x << ',' << f.y << ',' << f.z;

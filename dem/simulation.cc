@@ -33,6 +33,11 @@ double chunked_sum(std::size_t n, F&& f) {
 }
 } // namespace
 
+double rayleigh_time_step(double radius, double density, const Material& m) {
+  return std::numbers::pi * radius * std::sqrt(density / m.shear_modulus) /
+         (0.1631 * m.poisson_ratio + 0.8766);
+}
+
 Simulation::Simulation() : law_(std::make_unique<HertzMindlinLaw>()) {}
 
 Boundary& Simulation::add_boundary(std::unique_ptr<Boundary> b) {
@@ -46,8 +51,7 @@ double Simulation::rayleigh_time_step() const {
     const Material& m = materials[particles.material[k]];
     const double r = particles.radius[k];
     const double rho = particles.mass[k] / (4.0 / 3.0 * std::numbers::pi * r * r * r);
-    dt = std::min(dt, std::numbers::pi * r * std::sqrt(rho / m.shear_modulus) /
-                          (0.1631 * m.poisson_ratio + 0.8766));
+    dt = std::min(dt, cemdem::rayleigh_time_step(r, rho, m));
   }
   return dt;
 }
@@ -240,48 +244,67 @@ void declare_simulation_parameters(ParameterSet& prm) {
   }
 }
 
-void parse_simulation_parameters(ParameterSet& prm, Simulation& sim) {
+SimulationSettings parse_simulation_parameters(ParameterSet& prm) {
+  SimulationSettings st;
   {
     Subsection s(prm, "Domain");
-    sim.domain.periodic = {prm.get_bool("periodic x"), prm.get_bool("periodic y"),
-                           prm.get_bool("periodic z")};
-    sim.domain.lo = prm.get_vec3("box lower corner");
-    sim.domain.hi = prm.get_vec3("box upper corner");
+    st.domain.periodic = {prm.get_bool("periodic x"), prm.get_bool("periodic y"),
+                          prm.get_bool("periodic z")};
+    st.domain.lo = prm.get_vec3("box lower corner");
+    st.domain.hi = prm.get_vec3("box upper corner");
     for (int k = 0; k < 3; ++k)
-      if (sim.domain.periodic[k] && !(sim.domain.hi[k] > sim.domain.lo[k]))
+      if (st.domain.periodic[k] && !(st.domain.hi[k] > st.domain.lo[k]))
         prm.fail("box upper corner", std::string("must exceed the lower corner in the periodic "
                                                  "direction ") + "xyz"[k]);
-    for (std::size_t k = 0; k < sim.particles.size(); ++k)
-      for (int d = 0; d < 3; ++d)
-        if (sim.domain.periodic[d] &&
-            (sim.particles.x[k][d] < sim.domain.lo[d] || sim.particles.x[k][d] > sim.domain.hi[d]))
-          prm.fail("box lower corner", "particle " + std::to_string(sim.particles.id[k]) +
-                                           " lies outside the periodic box");
   }
   {
     Subsection s(prm, "Neighbour search");
-    double skin = prm.get_double("skin");
-    if (skin == 0) {
-      double rmin = 1e300;
-      for (double r : sim.particles.radius)
-        rmin = std::min(rmin, r);
-      skin = 0.2 * rmin;
-    }
-    sim.neighbor_search().set_skin(skin);
-    sim.neighbor_search().set_sort_interval(static_cast<int>(prm.get_integer("sort interval")));
+    st.skin = prm.get_double("skin");
+    st.sort_interval = static_cast<int>(prm.get_integer("sort interval"));
   }
   {
     Subsection s(prm, "Integration");
-    sim.gravity = prm.get_vec3("gravity");
-    sim.set_density_scaling(prm.get_double("density scaling"));
-    const double dt = prm.get_double("time step");
-    try {
-      sim.set_time_step(dt > 0 ? dt : prm.get_double("time step safety factor") *
-                                          sim.stable_time_step());
-    } catch (const Error& e) {
-      prm.fail("time step", e.what());
-    }
+    st.gravity = prm.get_vec3("gravity");
+    st.density_scaling = prm.get_double("density scaling");
+    st.time_step = prm.get_double("time step");
+    st.safety = prm.get_double("time step safety factor");
   }
+  return st;
+}
+
+void apply_time_step(const SimulationSettings& st, Simulation& sim, ParameterSet& prm) {
+  Subsection s(prm, "Integration");
+  try {
+    sim.set_time_step(st.time_step > 0 ? st.time_step : st.safety * sim.stable_time_step());
+  } catch (const Error& e) {
+    prm.fail("time step", e.what());
+  }
+}
+
+void apply_simulation_settings(const SimulationSettings& st, Simulation& sim, ParameterSet& prm,
+                               bool with_time_step) {
+  sim.domain = st.domain;
+  for (std::size_t k = 0; k < sim.particles.size(); ++k)
+    for (int d = 0; d < 3; ++d)
+      if (sim.domain.periodic[d] &&
+          (sim.particles.x[k][d] < sim.domain.lo[d] || sim.particles.x[k][d] > sim.domain.hi[d])) {
+        Subsection s(prm, "Domain");
+        prm.fail("box lower corner", "particle " + std::to_string(sim.particles.id[k]) +
+                                         " lies outside the periodic box");
+      }
+  double skin = st.skin;
+  if (skin == 0) {
+    double rmin = 1e300;
+    for (double r : sim.particles.radius)
+      rmin = std::min(rmin, r);
+    skin = 0.2 * rmin;
+  }
+  sim.neighbor_search().set_skin(skin);
+  sim.neighbor_search().set_sort_interval(st.sort_interval);
+  sim.gravity = st.gravity;
+  sim.set_density_scaling(st.density_scaling);
+  if (with_time_step)
+    apply_time_step(st, sim, prm);
 }
 
 } // namespace cemdem

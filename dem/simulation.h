@@ -115,10 +115,26 @@ private:
 namespace cemdem {
 class ParameterSet;
 
-// Subsections "Integration", "Neighbour search" and "Domain": the time step,
-// density scaling, gravity, the Verlet skin and the periodic box.
+// The Rayleigh time step of one sphere, pi R sqrt(rho/G)/(0.1631 nu + 0.8766) [s].
+double rayleigh_time_step(double radius, double density, const Material& m);
+
+// Subsections "Integration", "Neighbour search" and "Domain".
+struct SimulationSettings {
+  double time_step = 0;          // 0: safety x stable step
+  double safety = 0.2;
+  double density_scaling = 1;
+  Vec3 gravity;
+  double skin = 0;               // 0: 0.2 x smallest radius
+  int sort_interval = 20;
+  Domain domain;
+};
 void declare_simulation_parameters(ParameterSet& prm);
-// Applies them to `sim` (whose particles and materials must already be set, so
-// that the time step can be checked against the stable limit).
-void parse_simulation_parameters(ParameterSet& prm, Simulation& sim);
+SimulationSettings parse_simulation_parameters(ParameterSet& prm);
+// Applies the settings to `sim`, whose particles must exist when the time step
+// is applied (it is checked against the stable limit; errors name `prm`'s
+// parameters).
+void apply_simulation_settings(const SimulationSettings& s, Simulation& sim, ParameterSet& prm,
+                               bool with_time_step = true);
+// Sets the time step of the settings (explicit or safety x stable step).
+void apply_time_step(const SimulationSettings& s, Simulation& sim, ParameterSet& prm);
 } // namespace cemdem

@@ -19,5 +19,6 @@ function(cemdem_add_test)
 endfunction()
 
 add_subdirectory(dem)
+add_subdirectory(dem_bonds)
 add_subdirectory(fem_membrane)
 add_subdirectory(cli)

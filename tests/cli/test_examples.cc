@@ -32,7 +32,7 @@ TEST_CASE("two-sphere head-on impact, undamped: the spheres part at their approa
   // Restitution 1 for an elastic Hertz contact; they approached at 0.5 m/s each.
   CHECK(v0 == Approx(-0.5).epsilon(1e-3));
   CHECK(v1 == Approx(0.5).epsilon(1e-3));
-  CHECK(std::abs(s["energy"]["error"].get<double>()) < 1e-4 * 2.775);
+  CHECK(std::abs(s["energy"]["energy_error"].get<double>()) < 1e-4 * 2.775);
 }
 
 TEST_CASE("oblique impact on a wall in gross sliding: Walton's impulse relations",

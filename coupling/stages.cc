@@ -1,0 +1,76 @@
+#include "coupling/stages.h"
+
+#include "dem/parameters.h"
+
+namespace cemdem {
+
+std::string Stage::name() const {
+  switch (type) {
+  case Type::consolidate:
+    return "consolidate";
+  case Type::install_bonds:
+    return "install bonds";
+  case Type::shear:
+    return "shear";
+  }
+  return "?";
+}
+
+void declare_stage_parameters(ParameterSet& prm, int max_stages) {
+  Subsection s(prm, "Stages");
+  prm.declare_integer("number of stages", 2, 1, max_stages,
+                      "How many of the stages below run, in order, after the specimen is "
+                      "generated [-].");
+  for (int k = 1; k <= max_stages; ++k) {
+    Subsection sk(prm, "Stage " + std::to_string(k));
+    prm.declare_selection("type", k == 1 ? "consolidate" : "shear",
+                          "consolidate|install bonds|shear",
+                          "consolidate: servo all boundaries to the confining stress; install "
+                          "bonds: cement the current contacts (Bonds section); shear: platens at "
+                          "the axial strain rate, cell pressure held.");
+    prm.declare_double("confining stress", 100e3, 1.0, 1e12,
+                       "Target isotropic stress of a consolidate stage [Pa].");
+    prm.declare_double("axial strain", 0.10, 1e-6, 0.9,
+                       "Axial strain at which a shear stage ends, from the start of the first "
+                       "shear [-].");
+    prm.declare_double("axial strain rate", 0.01, 1e-12, 1e6,
+                       "Axial strain rate of a shear stage [1/s]; checked against the inertial "
+                       "number I = rate d50 sqrt(rho/p) (warning above 1e-3, refused above 1e-2).");
+    prm.declare_integer("max steps", 0, 0, 2000000000,
+                        "A consolidate stage that has not converged after this many steps stops "
+                        "the run (0: no limit) [-].");
+  }
+}
+
+std::vector<Stage> parse_stage_parameters(ParameterSet& prm) {
+  Subsection s(prm, "Stages");
+  std::vector<Stage> stages;
+  const long n = prm.get_integer("number of stages");
+  bool consolidated = false;
+  double strain = 0;
+  for (long k = 1; k <= n; ++k) {
+    Subsection sk(prm, "Stage " + std::to_string(k));
+    Stage st;
+    const std::string type = prm.get("type");
+    st.type = type == "consolidate"     ? Stage::Type::consolidate
+              : type == "install bonds" ? Stage::Type::install_bonds
+                                        : Stage::Type::shear;
+    st.confining_stress = prm.get_double("confining stress");
+    st.axial_strain = prm.get_double("axial strain");
+    st.strain_rate = prm.get_double("axial strain rate");
+    st.max_steps = static_cast<std::size_t>(prm.get_integer("max steps"));
+    if (st.type == Stage::Type::consolidate)
+      consolidated = true;
+    if (!consolidated && st.type != Stage::Type::consolidate)
+      prm.fail("type", "a " + type + " stage needs a consolidate stage before it");
+    if (st.type == Stage::Type::shear) {
+      if (st.axial_strain <= strain)
+        prm.fail("axial strain", "must exceed the axial strain reached by the previous shear");
+      strain = st.axial_strain;
+    }
+    stages.push_back(st);
+  }
+  return stages;
+}
+
+} // namespace cemdem

@@ -1,0 +1,37 @@
+#pragma once
+// The stages of a triaxial test as data: each is a target, a control law and
+// an end condition, run one after the other by the same step loop.
+//
+//   consolidate    all boundaries under stress servo to `confining stress`;
+//                  ends when every boundary is within the stress tolerance and
+//                  the unbalanced-force ratio is below its threshold
+//   install bonds  cement the contacts as they are (LBC at the current stress,
+//                  CBL when followed by more consolidation); instantaneous
+//   shear          platens at `axial strain rate`, lateral boundary at the last
+//                  confining stress; ends at `axial strain`
+//
+// The specimen is always generated first; a sequence must consolidate before it
+// shears or cements.
+
+#include <string>
+#include <vector>
+
+namespace cemdem {
+
+class ParameterSet;
+
+struct Stage {
+  enum class Type { consolidate, install_bonds, shear };
+  Type type = Type::consolidate;
+  double confining_stress = 100e3; // [Pa]
+  double axial_strain = 0.1;       // end of shear [-]
+  double strain_rate = 0.01;       // [1/s]
+  std::size_t max_steps = 0;       // 0: no limit
+  std::string name() const;
+};
+
+void declare_stage_parameters(ParameterSet& prm, int max_stages = 8);
+// Reads and checks the sequence (order, stresses, strains).
+std::vector<Stage> parse_stage_parameters(ParameterSet& prm);
+
+} // namespace cemdem

@@ -1,0 +1,223 @@
+#include "coupling/triaxial_case.h"
+
+#include "coupling/measurements.h"
+#include "coupling/specimen.h"
+#include "coupling/stacked_walls.h"
+#include "coupling/stages.h"
+#include "coupling/triaxial_cell.h"
+#include "coupling/triaxial_output.h"
+#include "dem/error.h"
+#include "dem/progress.h"
+#include "dem/simulation.h"
+#include "dem/vtk_output.h"
+
+#include <chrono>
+#include <iomanip>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace cemdem {
+
+void declare_triaxial_case(ParameterSet& prm) {
+  Subsection s(prm, "Triaxial");
+  prm.declare_selection("lateral boundary", "stacked walls", "stacked walls",
+                        "The membrane: 'stacked walls' (rigid rings, each under its own stress "
+                        "servo, as in the reference study).");
+  prm.declare_integer("number of rings", 20, 1, 100000,
+                      "Rings of the stacked-wall membrane [-]; ring height H/N should be of the "
+                      "order of D50.");
+  prm.declare_double("servo gain", 0.3, 1e-6, 1.0,
+                     "Fraction alpha of the stress error a servo removes per step [-].");
+  prm.declare_double("servo max speed", 0.02, 1e-12, 1e6,
+                     "Largest speed of a servo-controlled platen or ring [m/s]; at most a small fraction of a contact overlap per step, or the boundary chatters.");
+  prm.declare_double("stress tolerance", 0.01, 1e-6, 1.0,
+                     "A consolidation is done when every boundary stress is within this "
+                     "fraction of the target [-]...");
+  prm.declare_double("unbalanced force ratio", 0.01, 1e-9, 1.0,
+                     "...and the mean net force on a particle over the mean contact force is "
+                     "below this [-].");
+  prm.declare_integer("output interval", 500, 1, 2000000000,
+                      "Steps between rows of history.csv [-].");
+  prm.declare_double("vtk strain interval", 0.01, 0.0, 1.0,
+                     "Axial strain between ParaView snapshots during shear [-] (0: the "
+                     "stage ends only).");
+  declare_specimen_parameters(prm);
+  declare_stage_parameters(prm);
+}
+
+namespace {
+
+struct CaseSettings {
+  int rings;
+  ServoGain gain;
+  double stress_tol, ufr_tol;
+  std::size_t output_every;
+  double vtk_strain;
+  SpecimenOptions specimen;
+  std::vector<Stage> stages;
+};
+
+double inertial_number(double rate, double d, double density, double p) {
+  return rate * d * std::sqrt(density / p);
+}
+
+} // namespace
+
+void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
+  // Read and check everything before the output directory exists.
+  Simulation sim;
+  std::uint16_t grain, wall;
+  {
+    Subsection s(prm, "Grain material");
+    grain = sim.materials.add(parse_material_parameters(prm, "grain"));
+  }
+  {
+    Subsection s(prm, "Wall material");
+    wall = sim.materials.add(parse_material_parameters(prm, "wall"));
+  }
+  SimulationSettings settings = parse_simulation_parameters(prm);
+  CaseSettings cs;
+  {
+    Subsection s(prm, "Triaxial");
+    cs.rings = static_cast<int>(prm.get_integer("number of rings"));
+    cs.gain.alpha = prm.get_double("servo gain");
+    cs.gain.max_speed = prm.get_double("servo max speed");
+    cs.stress_tol = prm.get_double("stress tolerance");
+    cs.ufr_tol = prm.get_double("unbalanced force ratio");
+    cs.output_every = static_cast<std::size_t>(prm.get_integer("output interval"));
+    cs.vtk_strain = prm.get_double("vtk strain interval");
+    cs.specimen = parse_specimen_parameters(prm);
+    cs.stages = parse_stage_parameters(prm);
+  }
+  const Material& gm = sim.materials[grain];
+  {
+    // The inertial number of each shear at its cell pressure.
+    Subsection s(prm, "Triaxial");
+    Subsection st(prm, "Stages");
+    double sigma = 0;
+    for (std::size_t k = 0; k < cs.stages.size(); ++k) {
+      const Stage& g = cs.stages[k];
+      if (g.type == Stage::Type::consolidate)
+        sigma = g.confining_stress;
+      if (g.type != Stage::Type::shear)
+        continue;
+      const double in = inertial_number(g.strain_rate, cs.specimen.d50, gm.density, sigma);
+      Subsection sk(prm, "Stage " + std::to_string(k + 1));
+      if (in > 1e-2)
+        prm.fail("axial strain rate", "inertial number " + std::to_string(in) +
+                                          " > 1e-2: the shear would not be quasi-static");
+      if (in > 1e-3)
+        std::cerr << "cemdem: warning: stage " << k + 1 << ": inertial number " << in
+                  << " > 1e-3; the response may depend on the strain rate\n";
+    }
+  }
+  if (settings.time_step > 0) {
+    const double limit = rayleigh_time_step(0.5 * cs.specimen.gsd.d_min,
+                                            gm.density * settings.density_scaling, gm);
+    if (settings.time_step > limit) {
+      Subsection s(prm, "Integration");
+      prm.fail("time step", "above the Rayleigh step " + std::to_string(limit) +
+                                " s of the smallest grain");
+    }
+  }
+  if (settings.skin == 0)
+    settings.skin = 0.1 * cs.specimen.gsd.d_min;
+  apply_simulation_settings(settings, sim, prm, false);
+
+  TriaxialCell cell(sim, cs.specimen.height(),
+                    std::make_unique<StackedWalls>(cs.rings, 0.5 * cs.specimen.diameter(), 0.0,
+                                                   cs.specimen.height(), wall, cs.gain),
+                    wall, cs.gain);
+
+  std::filesystem::create_directories(options.output_dir);
+  TriaxialOutput out(options.output_dir, sim, cell);
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  if (options.progress)
+    std::cerr << "cemdem: generating " << cs.specimen.particle_count() << " grains\n";
+  const SpecimenReport rep = generate_specimen(sim, cell, grain, cs.specimen);
+  out.set_specimen(rep);
+  apply_time_step(settings, sim, prm);
+  out.reference_state();
+  out.snapshot();
+
+  std::size_t step = 0;
+  auto advance = [&](std::size_t stage) {
+    cell.before_step();
+    sim.step();
+    cell.after_step();
+    ++step;
+    if (step % cs.output_every == 0)
+      out.record(stage);
+  };
+
+  double sigma_c = 0;
+  try {
+  for (std::size_t k = 0; k < cs.stages.size(); ++k) {
+    const Stage& g = cs.stages[k];
+    out.begin_stage(k + 1, g);
+    Progress progress("stage " + std::to_string(k + 1) + " " + g.name(), options.progress);
+    switch (g.type) {
+    case Stage::Type::consolidate: {
+      sigma_c = g.confining_stress;
+      cell.isotropic(g.confining_stress);
+      std::size_t n = 0;
+      for (;;) {
+        advance(k + 1);
+        ++n;
+        if (n % 100 == 0) {
+          const double err = cell.stress_error();
+          if (err < cs.stress_tol && unbalanced_force_ratio(sim) < cs.ufr_tol)
+            break;
+          std::ostringstream d;
+          d << "stress error " << std::setprecision(3) << err;
+          progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)), d.str());
+        }
+        if (g.max_steps && n >= g.max_steps) {
+          std::ostringstream m;
+          m << "stage " << k + 1 << " (consolidate to " << g.confining_stress
+            << " Pa) did not converge in " << n << " steps: stress error "
+            << cell.stress_error() << ", unbalanced force ratio " << unbalanced_force_ratio(sim);
+          throw Error(m.str());
+        }
+      }
+      break;
+    }
+    case Stage::Type::install_bonds:
+      throw Error("stage " + std::to_string(k + 1) + ": bond installation needs the "
+                  "parallel-bond law, which this build does not have yet");
+      break;
+    case Stage::Type::shear: {
+      out.begin_shear();
+      cell.shear(g.strain_rate, sigma_c);
+      double next_vtk = out.axial_strain() + cs.vtk_strain;
+      while (out.axial_strain() < g.axial_strain) {
+        advance(k + 1);
+        if (cs.vtk_strain > 0 && out.axial_strain() >= next_vtk) {
+          out.snapshot();
+          next_vtk += cs.vtk_strain;
+        }
+        if (step % 200 == 0) {
+          std::ostringstream d;
+          d << "axial strain " << std::setprecision(3) << 100.0 * out.axial_strain() << " %";
+          progress.update(out.axial_strain() / g.axial_strain, d.str());
+        }
+      }
+      break;
+    }
+    }
+    progress.finish();
+    out.record(k + 1);
+    out.end_stage(k + 1);
+    out.snapshot();
+  }
+  } catch (const Error& e) {
+    out.fail(e.what());
+  }
+  const double wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  out.finish(options, wall_time);
+}
+
+} // namespace cemdem

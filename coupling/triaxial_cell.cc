@@ -1,0 +1,97 @@
+#include "coupling/triaxial_cell.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace cemdem {
+
+TriaxialCell::TriaxialCell(Simulation& sim, double height,
+                           std::unique_ptr<LateralBoundary> lateral,
+                           std::uint16_t platen_material, const ServoGain& gain)
+    : sim_(sim), platen_material_(platen_material), gain_(gain) {
+  bottom_ = static_cast<PlaneWall*>(&sim.add_boundary(
+      std::make_unique<PlaneWall>("bottom", Vec3{0, 0, 0}, Vec3{0, 0, 1}, platen_material)));
+  top_ = static_cast<PlaneWall*>(&sim.add_boundary(
+      std::make_unique<PlaneWall>("top", Vec3{0, 0, height}, Vec3{0, 0, -1}, platen_material)));
+  lateral->follow_platens(0.0, height);
+  lateral_ = static_cast<LateralBoundary*>(&sim.add_boundary(std::move(lateral)));
+}
+
+void TriaxialCell::hold() {
+  control_ = Control::hold;
+  bottom_->set_velocity({});
+  top_->set_velocity({});
+  lateral_->set_frozen(true);
+}
+
+void TriaxialCell::isotropic(double sigma) {
+  control_ = Control::isotropic;
+  sigma_ = sigma;
+  lateral_->set_frozen(false);
+  lateral_->set_confining_stress(sigma);
+}
+
+void TriaxialCell::shear(double strain_rate, double sigma3) {
+  control_ = Control::shear;
+  sigma_ = sigma3;
+  lateral_->set_frozen(false);
+  lateral_->set_confining_stress(sigma3);
+  platen_speed_ = 0.5 * strain_rate * (top_->point().z - bottom_->point().z);
+}
+
+double TriaxialCell::platen_area() const {
+  const double r = lateral_->mean_radius();
+  return std::numbers::pi * r * r;
+}
+
+// Stress on a platen from the particles, compression positive; `sign` is +1
+// for the bottom platen (pushed down) and -1 for the top one.
+double TriaxialCell::platen_stress(const PlaneWall& w, double sign) const {
+  return -sign * w.force().z / platen_area();
+}
+
+void TriaxialCell::before_step() {
+  const double dt = sim_.time_step();
+  switch (control_) {
+  case Control::hold:
+    bottom_->set_velocity({});
+    top_->set_velocity({});
+    break;
+  case Control::isotropic: {
+    // Positive servo speed relieves: the bottom platen moves down, the top up.
+    const double a = platen_area();
+    const double vb = servo_speed(gain_, a, bottom_->contact_stiffness(sim_.materials), dt,
+                                  platen_stress(*bottom_, 1.0), sigma_);
+    const double vt = servo_speed(gain_, a, top_->contact_stiffness(sim_.materials), dt,
+                                  platen_stress(*top_, -1.0), sigma_);
+    bottom_->set_velocity({0, 0, -vb});
+    top_->set_velocity({0, 0, vt});
+    break;
+  }
+  case Control::shear:
+    bottom_->set_velocity({0, 0, platen_speed_});
+    top_->set_velocity({0, 0, -platen_speed_});
+    break;
+  }
+}
+
+void TriaxialCell::after_step() { lateral_->follow_platens(bottom_->point().z, top_->point().z); }
+
+CellState TriaxialCell::state() const {
+  CellState s;
+  s.height = top_->point().z - bottom_->point().z;
+  s.volume = lateral_->enclosed_volume();
+  s.sigma_axial = 0.5 * (platen_stress(*bottom_, 1.0) + platen_stress(*top_, -1.0));
+  s.sigma_radial = lateral_->radial_stress();
+  return s;
+}
+
+double TriaxialCell::stress_error() const {
+  const double t = std::max(sigma_, 1e-300);
+  double e = lateral_->stress_error();
+  e = std::max(e, std::abs(platen_stress(*bottom_, 1.0) - sigma_) / t);
+  e = std::max(e, std::abs(platen_stress(*top_, -1.0) - sigma_) / t);
+  return e;
+}
+
+} // namespace cemdem

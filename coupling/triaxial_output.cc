@@ -1,0 +1,199 @@
+#include "coupling/triaxial_output.h"
+
+#include "coupling/measurements.h"
+#include "dem/energy_output.h"
+#include "dem/error.h"
+#include "dem/particle_file.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+
+namespace cemdem {
+
+TriaxialOutput::TriaxialOutput(const std::filesystem::path& dir, Simulation& sim,
+                               TriaxialCell& cell)
+    : dir_(dir), sim_(sim), cell_(cell), history_(dir / "history.csv"), vtk_(dir / "vtk", "particles") {
+  std::ostream& h = history_.stream();
+  h << std::setprecision(10)
+    << "step,time,stage,axial_strain,volumetric_strain,q,p,sigma_axial,sigma_radial,"
+       "love_weber_axial,love_weber_radial,porosity,coordination_number,bonds_intact,"
+       "bonds_broken_normal,bonds_broken_shear,inertial_number,unbalanced_force_ratio,"
+       "height,volume,";
+  write_energy_header(h);
+  h << '\n';
+}
+
+void TriaxialOutput::set_specimen(const SpecimenReport& r) {
+  summary_["specimen"] = {{"particles", r.particles},       {"porosity", r.porosity},
+                          {"coordination", r.coordination}, {"floaters", r.floaters},
+                          {"mean_overlap", r.mean_overlap}, {"steps", r.steps}};
+  if (r.floaters > 0)
+    std::cerr << "cemdem: specimen: " << r.floaters << " of " << r.particles
+              << " grains have fewer than 3 contacts (floaters)\n";
+}
+
+void TriaxialOutput::reference_state() {
+  const CellState s = cell_.state();
+  h_ref_ = s.height;
+  v_ref_ = s.volume;
+  last_good_ = sim_.particles;
+}
+
+void TriaxialOutput::begin_stage(std::size_t, const Stage& stage) {
+  stage_ = &stage;
+  strain_rate_ = stage.type == Stage::Type::shear ? stage.strain_rate : 0.0;
+}
+
+void TriaxialOutput::end_stage(std::size_t number) {
+  const CellState s = cell_.state();
+  const Tensor3 lw = love_weber_stress(sim_, s.volume);
+  nlohmann::json j;
+  j["stage"] = number;
+  j["type"] = stage_->name();
+  j["steps_total"] = sim_.steps_done();
+  j["sigma_axial"] = s.sigma_axial;
+  j["sigma_radial"] = s.sigma_radial;
+  j["love_weber_axial"] = lw[2][2];
+  j["love_weber_radial"] = 0.5 * (lw[0][0] + lw[1][1]);
+  j["stress_error"] = cell_.stress_error();
+  j["unbalanced_force_ratio"] = unbalanced_force_ratio(sim_);
+  j["porosity"] = 1.0 - solid_volume(sim_.particles) / s.volume;
+  j["axial_strain"] = axial_strain();
+  j["volumetric_strain"] = volumetric_strain();
+  summary_["stages"].push_back(j);
+}
+
+void TriaxialOutput::begin_shear() {
+  if (shearing_)
+    return;
+  shearing_ = true;
+  reference_state();
+  shear_.clear();
+}
+
+double TriaxialOutput::axial_strain() const { return (h_ref_ - cell_.state().height) / h_ref_; }
+
+double TriaxialOutput::volumetric_strain() const {
+  return (v_ref_ - cell_.lateral().enclosed_volume()) / v_ref_;
+}
+
+void TriaxialOutput::record(std::size_t stage) {
+  const CellState s = cell_.state();
+  const Tensor3 lw = love_weber_stress(sim_, s.volume);
+  const ContactStatistics c = contact_statistics(sim_);
+  const double p = s.p();
+  const double d50 = 2.0 * [&] {
+    double r = 0;
+    for (double x : sim_.particles.radius)
+      r += x;
+    return r / static_cast<double>(std::max<std::size_t>(1, sim_.particles.size()));
+  }();
+  const double density = sim_.particles.empty()
+                             ? 0.0
+                             : sim_.materials[sim_.particles.material[0]].density;
+  const double inertial =
+      p > 0 ? strain_rate_ * d50 * std::sqrt(density / p) : 0.0;
+  const double ea = axial_strain(), ev = volumetric_strain();
+  std::ostream& h = history_.stream();
+  h << sim_.steps_done() << ',' << sim_.time() << ',' << stage << ',' << ea << ',' << ev << ','
+    << s.q() << ',' << p << ',' << s.sigma_axial << ',' << s.sigma_radial << ',' << lw[2][2]
+    << ',' << 0.5 * (lw[0][0] + lw[1][1]) << ','
+    << 1.0 - solid_volume(sim_.particles) / s.volume << ',' << c.coordination << ",0,0,0,"
+    << inertial << ',' << unbalanced_force_ratio(sim_) << ',' << s.height << ',' << s.volume
+    << ',';
+  write_energy_row(h, sim_.energy());
+  h << '\n';
+  h.flush(); // so that a long run can be watched
+  if (shearing_ && stage_ && stage_->type == Stage::Type::shear)
+    shear_.push_back({ea, ev, s.q()});
+  sim_.check_finite();
+  last_good_ = sim_.particles;
+}
+
+void TriaxialOutput::snapshot() { vtk_.write_particles(sim_.particles, sim_.time()); }
+
+void TriaxialOutput::fail(const std::string& why) {
+  history_.stream().flush();
+  write_particle_file(dir_ / "last_good_state.csv", last_good_);
+  summary_["error"] = why;
+  write_atomically(dir_ / "summary.failed.json",
+                   [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
+  throw Error(why + "; the last good state is in " + (dir_ / "last_good_state.csv").string());
+}
+
+void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
+  history_.commit();
+  summary_["scenario"] = "triaxial";
+  summary_["case"] = options.case_file.string();
+  summary_["parameters"] = options.parameters;
+  summary_["particles"] = sim_.particles.size();
+  summary_["steps"] = sim_.steps_done();
+  summary_["time_step"] = sim_.time_step();
+  summary_["density_scaling"] = sim_.density_scaling();
+  summary_["wall_time_s"] = wall_time;
+  summary_["particle_steps_per_s"] =
+      static_cast<double>(sim_.particles.size() * sim_.steps_done()) / wall_time;
+  summary_["energy"] = energy_json(sim_.energy());
+  if (!shear_.empty()) {
+    std::size_t ipk = 0;
+    for (std::size_t k = 0; k < shear_.size(); ++k)
+      if (shear_[k].q > shear_[ipk].q)
+        ipk = k;
+    double max_dilation = 0;
+    for (std::size_t k = 1; k < shear_.size(); ++k) {
+      const double dea = shear_[k].ea - shear_[k - 1].ea;
+      if (dea > 0)
+        max_dilation = std::max(max_dilation, -(shear_[k].ev - shear_[k - 1].ev) / dea);
+    }
+    // E50: secant modulus to half the peak deviator stress.
+    double e50 = 0;
+    const double half = 0.5 * shear_[ipk].q;
+    for (std::size_t k = 1; k <= ipk; ++k)
+      if (shear_[k].q >= half) {
+        const auto& a = shear_[k - 1];
+        const auto& b = shear_[k];
+        const double t = (half - a.q) / (b.q - a.q);
+        const double ea = a.ea + t * (b.ea - a.ea);
+        e50 = ea > 0 ? half / ea : 0.0;
+        break;
+      }
+    summary_["peak_q"] = shear_[ipk].q;
+    summary_["axial_strain_at_peak"] = shear_[ipk].ea;
+    summary_["q_end"] = shear_.back().q;
+    summary_["volumetric_strain_end"] = shear_.back().ev;
+    summary_["axial_strain_end"] = shear_.back().ea;
+    summary_["max_dilation_rate"] = max_dilation;
+    summary_["E50"] = e50;
+  }
+  summary_["bonds"] = {{"intact", 0}, {"broken_normal", 0}, {"broken_shear", 0}};
+  write_atomically(dir_ / "summary.json", [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
+  write_plots();
+}
+
+void TriaxialOutput::write_plots() const {
+  const auto plots = dir_ / "plots";
+  std::filesystem::create_directories(plots);
+  const auto script = plots / "triaxial.gp";
+  write_atomically(script, [&](std::ostream& o) {
+    const std::string h = (dir_ / "history.csv").string();
+    o << "set datafile separator ','\nset terminal pngcairo size 900,600\nset grid\n"
+      << "set key autotitle columnhead\nset xlabel 'axial strain [%]'\n"
+      << "set output '" << (plots / "q_axial_strain.png").string() << "'\n"
+      << "set ylabel 'deviator stress q [kPa]'\n"
+      << "plot '" << h << "' every ::1 using ($3>0 ? 100*$4 : 1/0):($6/1000) with lines lw 2 title 'q'\n"
+      << "set output '" << (plots / "volumetric_strain_axial_strain.png").string() << "'\n"
+      << "set ylabel 'volumetric strain [%] (contraction positive)'\n"
+      << "plot '" << h << "' every ::1 using ($3>0 ? 100*$4 : 1/0):(100*$5) with lines lw 2 title 'eps_v'\n"
+      << "set output '" << (plots / "bonds_axial_strain.png").string() << "'\n"
+      << "set ylabel 'broken bonds'\n"
+      << "plot '" << h << "' every ::1 using (100*$4):15 with lines lw 2 title 'normal', '' every ::1 using (100*$4):16 with lines lw 2 title 'shear'\n";
+  });
+  const std::string cmd = "gnuplot " + script.string() + " > /dev/null 2>&1";
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0 || std::system(cmd.c_str()) != 0)
+    std::cerr << "cemdem: note: plots not drawn (gnuplot missing or failed); the script is "
+              << script.string() << '\n';
+}
+
+} // namespace cemdem

@@ -1,0 +1,63 @@
+#pragma once
+// What a triaxial run writes: history.csv row by row, ParaView snapshots,
+// summary.json and the plots, and the last good state when a run fails.
+//
+// Strains are measured from a reference state: the specimen after generation,
+// then reset at the start of the first shear, as a laboratory zeroes its
+// gauges before shearing. Compression is positive for stresses and strains.
+
+#include "coupling/specimen.h"
+#include "coupling/stages.h"
+#include "coupling/triaxial_cell.h"
+#include "dem/atomic_file.h"
+#include "dem/run_options.h"
+#include "dem/vtk_output.h"
+
+#include <nlohmann/json.hpp>
+
+#include <memory>
+
+namespace cemdem {
+
+class TriaxialOutput {
+public:
+  TriaxialOutput(const std::filesystem::path& dir, Simulation& sim, TriaxialCell& cell);
+
+  void set_specimen(const SpecimenReport& r);
+  // Zero of the strain gauges: the current height and volume.
+  void reference_state();
+  void begin_stage(std::size_t number, const Stage& stage);
+  void end_stage(std::size_t number);
+  // Resets the strains (once, at the first shear).
+  void begin_shear();
+  void record(std::size_t stage);
+  void snapshot();
+
+  double axial_strain() const;
+  double volumetric_strain() const;
+
+  // Writes the last good state and what is known so far, then throws Error.
+  [[noreturn]] void fail(const std::string& why);
+  void finish(const RunOptions& options, double wall_time);
+
+private:
+  void write_plots() const;
+
+  std::filesystem::path dir_;
+  Simulation& sim_;
+  TriaxialCell& cell_;
+  GrowingFile history_;
+  VtkSeries vtk_;
+  double h_ref_ = 0, v_ref_ = 0;
+  bool shearing_ = false;
+  const Stage* stage_ = nullptr;
+  double strain_rate_ = 0;
+  nlohmann::json summary_;
+  struct ShearPoint {
+    double ea, ev, q;
+  };
+  std::vector<ShearPoint> shear_;
+  Particles last_good_;
+};
+
+} // namespace cemdem
