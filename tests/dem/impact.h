@@ -15,10 +15,11 @@ namespace cemdem::test {
 
 struct ImpactSetup {
   Material mat_a = table1(), mat_b = table1();
-  double ra = 0.1, rb = 0.1;       // [m]
-  double v0 = 1.0;                 // relative approach speed [m/s]
-  double steps_per_contact = 2000; // sets the time step from Hertz's t_c ...
-  double dt = 0;                   // ... unless a time step is given here [s]
+  double ra = 0.1, rb = 0.1;         // [m]
+  double v0 = 1.0;                   // relative approach speed [m/s]
+  double steps_per_contact = 2000;   // sets the time step from Hertz's t_c ...
+  double dt = 0;                     // ... unless a time step is given here [s]
+  bool across_periodic_face = false; // meet through the periodic x faces of a box
 };
 
 struct ImpactResult {
@@ -49,10 +50,20 @@ inline ImpactResult head_on_impact(const ImpactSetup& s) {
   const auto a = sim.materials.add(s.mat_a);
   const auto b = sim.materials.add(s.mat_b);
   const double gap0 = 10.5 * s.v0 * dt; // first touch after ~10 steps
-  // Centre of mass at rest; a moves along +x, b along -x.
-  sim.particles.add(7, {0, 0, 0}, s.ra, s.mat_a.density, a, {s.v0 * mb / (ma + mb), 0, 0});
-  sim.particles.add(3, {s.ra + s.rb + gap0, 0, 0}, s.rb, s.mat_b.density, b,
-                    {-s.v0 * ma / (ma + mb), 0, 0});
+  // Centre of mass at rest; a moves along +x, b along -x. Across a periodic
+  // face: a box of 4 (Ra + Rb) in x, with b at its low end and a at its high
+  // end, so that they meet through the face.
+  const double len = 4 * (s.ra + s.rb);
+  Vec3 xa{0, 0, 0}, xb{s.ra + s.rb + gap0, 0, 0};
+  if (s.across_periodic_face) {
+    sim.domain.lo = {-1.0, -1.0, -1.0};
+    sim.domain.hi = {-1.0 + len, 1.0, 1.0};
+    sim.domain.periodic = {true, false, false};
+    xb = {-1.0 + 0.5 * gap0 + s.rb, 0.01, -0.02};
+    xa = {-1.0 + len - 0.5 * gap0 - s.ra, 0.01, -0.02};
+  }
+  sim.particles.add(7, xa, s.ra, s.mat_a.density, a, {s.v0 * mb / (ma + mb), 0, 0});
+  sim.particles.add(3, xb, s.rb, s.mat_b.density, b, {-s.v0 * ma / (ma + mb), 0, 0});
   sim.neighbor_search().set_skin(std::max(4 * gap0, 0.05 * std::min(s.ra, s.rb)));
   sim.set_time_step(dt);
   sim.initialise();
@@ -60,7 +71,10 @@ inline ImpactResult head_on_impact(const ImpactSetup& s) {
   auto gap = [&] {
     const Particles& p = sim.particles;
     const std::size_t i = p.find(7), j = p.find(3);
-    return norm(p.x[j] - p.x[i]) - (s.ra + s.rb);
+    Vec3 d = p.x[j] - p.x[i];
+    if (s.across_periodic_face)
+      d.x -= len * std::round(d.x / len);
+    return norm(d) - (s.ra + s.rb);
   };
   auto rel_speed = [&] {
     const Particles& p = sim.particles;

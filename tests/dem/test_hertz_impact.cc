@@ -64,6 +64,32 @@ TEST_CASE("Head-on Hertz impact without damping: duration, overlap, restitution"
     }
 }
 
+// Issue 2, item 9: the same impact through the faces of a periodic box
+// (minimum-image branch vector), undamped and damped.
+TEST_CASE("Head-on impact across a periodic face", "[dem][hertz][impact][periodic]") {
+  for (double beta : {0.0, 0.2}) {
+    ImpactSetup s;
+    s.rb = 0.07;
+    s.v0 = 1.0;
+    s.mat_a.damping_normal = s.mat_b.damping_normal = beta;
+    s.across_periodic_face = true;
+    const ImpactResult r = head_on_impact(s);
+    const double ma = sphere_mass(s.ra, s.mat_a.density), mb = sphere_mass(s.rb, s.mat_b.density);
+    const double m_eff = ma * mb / (ma + mb), r_eff = s.ra * s.rb / (s.ra + s.rb);
+    const double e_eff = e_star(s.mat_a, s.mat_b);
+    INFO("beta = " << beta << ": t_c = " << r.contact_time << " s, U_max = " << r.max_overlap
+                   << " m, e = " << r.restitution);
+    REQUIRE(r.contact_time > 0);
+    if (beta == 0) {
+      CHECK(rel_err(r.contact_time, hertz_contact_time(m_eff, r_eff, e_eff, s.v0)) < 0.005);
+      CHECK(rel_err(r.max_overlap, hertz_max_overlap(m_eff, r_eff, e_eff, s.v0)) < 0.005);
+      CHECK(std::abs(r.restitution - 1) < 1e-3);
+    } else {
+      CHECK(rel_err(r.restitution, clamped_restitution(beta)) < 2e-3);
+    }
+  }
+}
+
 // The reference itself: the RK4 integration of the nondimensional equation
 // against the closed forms derived in restitution_reference.h.
 TEST_CASE("Damped Hertz impact reference: integrated equation equals the closed forms",
