@@ -5,5 +5,6 @@ cemdem_add_test(NAME test_bonds
   SOURCES
     test_bond_pair.cc
     test_bond_objectivity.cc
+    test_bond_installation.cc
   LIBS cemdem_dem
   LABEL unit)
