@@ -48,6 +48,7 @@ public:
 
   void set_pair_interaction(std::unique_ptr<PairInteraction> law) { law_ = std::move(law); }
   PairInteraction& pair_interaction() { return *law_; }
+  const PairInteraction& pair_interaction() const { return *law_; }
   Boundary& add_boundary(std::unique_ptr<Boundary> b);
   std::vector<std::unique_ptr<Boundary>>& boundaries() { return boundaries_; }
 
