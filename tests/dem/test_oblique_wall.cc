@@ -32,6 +32,9 @@ namespace {
 
 struct Oblique {
   double restitution = 0, dvt = 0, r_dw = 0, slip_after = 0, vn_out_of_plane = 0;
+  double energy_lost = 0;       // kinetic energy before - after, computed here [J]
+  double energy_dissipated = 0; // dashpots + slip, by the code's bookkeeping [J]
+  double balance_error = 0;     // EnergyBalance::error() [J]
 };
 
 Oblique oblique_impact(const Vec3& wall_normal, const Vec3& tangent, double vn, double vt,
@@ -79,6 +82,10 @@ Oblique oblique_impact(const Vec3& wall_normal, const Vec3& tangent, double vn, 
   // Slip speed of the contact point along t at the end (> 0: still sliding).
   o.slip_after = dot(v + cross(w, -r * n), t);
   o.vn_out_of_plane = std::abs(dot(v, cross(n, t))) + std::abs(dot(w, n)) * r;
+  o.energy_lost = 0.5 * m * norm2(v0) - (0.5 * m * norm2(v) + 0.2 * m * r * r * norm2(w));
+  const EnergyBalance e = sim.energy();
+  o.energy_dissipated = e.dissipated_damping + e.dissipated_friction;
+  o.balance_error = e.error();
   return o;
 }
 
@@ -111,5 +118,83 @@ TEST_CASE("Oblique impact on a wall in gross sliding: tangential and spin impuls
     CHECK(o.vn_out_of_plane < 1e-12 * c.vt);
     if (c.beta_n == 0)
       CHECK(std::abs(o.restitution - 1) < 1e-3);
+  }
+}
+
+// Issue 2, item 7: the energy the code books as dissipated (dashpots and
+// Coulomb slip) equals the kinetic energy the impact removes, computed here
+// from the velocities before and after. Both discretisation errors are first
+// order in dt; with 2000 steps per contact they are ~2e-4 of the loss.
+TEST_CASE("Energy bookkeeping of frictional, damped wall impacts closes",
+          "[dem][wall][friction][energy]") {
+  struct Case {
+    const char* name;
+    double mu, beta_n, beta_s;
+  };
+  const Case cases[] = {{"friction only", 0.3, 0.0, 0.0},
+                        {"friction and normal dashpot", 0.3, 0.2, 0.0},
+                        {"friction and both dashpots", 0.3, 0.2, 0.2}};
+  for (const Case& c : cases) {
+    const Oblique o = oblique_impact({0, 0, 1}, {1, 0, 0}, 1.0, 5.0, c.mu, c.beta_n, c.beta_s);
+    INFO(c.name << ": kinetic energy lost " << o.energy_lost << " J, booked as dissipated "
+                << o.energy_dissipated << " J, relative difference "
+                << (o.energy_dissipated - o.energy_lost) / o.energy_lost);
+    CHECK(std::abs(o.energy_dissipated - o.energy_lost) < 1e-3 * o.energy_lost);
+    CHECK(std::abs(o.balance_error) < 1e-3 * o.energy_lost);
+  }
+}
+
+// The same for two spheres (the particle-pair kernel): an oblique collision in
+// gross sliding, centre of mass at rest.
+TEST_CASE("Energy bookkeeping of frictional, damped sphere-sphere impacts closes",
+          "[dem][friction][energy]") {
+  ThreadCount one_thread(1);
+  for (double beta : {0.0, 0.2}) {
+    const double ra = 0.1, rb = 0.07, vn = 1.0, vt = 5.0;
+    const Material mat = table1(0.3, beta, beta);
+    const double ma = sphere_mass(ra, mat.density), mb = sphere_mass(rb, mat.density);
+    const double m_eff = ma * mb / (ma + mb), r_eff = ra * rb / (ra + rb);
+    const double es = e_star(mat, mat);
+    const double dt = 2.868 * std::pow(m_eff * m_eff / (r_eff * es * es * vn), 0.2) / 2000;
+    Simulation sim;
+    const auto m = sim.materials.add(mat);
+    const double gap0 = 10.5 * vn * dt;
+    // Centre of mass at rest; b approaches a along -x and slides along +y.
+    const Vec3 vrel{-vn, vt, 0};
+    sim.particles.add(0, {0, 0, 0}, ra, mat.density, m, -(mb / (ma + mb)) * vrel);
+    sim.particles.add(1, {ra + rb + gap0, 0, 0}, rb, mat.density, m, (ma / (ma + mb)) * vrel);
+    sim.neighbor_search().set_skin(0.2 * rb);
+    sim.set_time_step(dt);
+    sim.initialise();
+    auto kinetic = [&] {
+      const Particles& p = sim.particles;
+      double e = 0;
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        const double mk = sphere_mass(p.radius[k], mat.density);
+        e += 0.5 * mk * norm2(p.v[k]) + 0.2 * mk * p.radius[k] * p.radius[k] * norm2(p.w[k]);
+      }
+      return e;
+    };
+    const double ke0 = kinetic();
+    bool touched = false;
+    for (int k = 0; k < 20000; ++k) {
+      sim.step();
+      const Particles& p = sim.particles;
+      const bool now = norm(p.x[1] - p.x[0]) < ra + rb;
+      if (now)
+        touched = true;
+      else if (touched)
+        break;
+    }
+    REQUIRE(touched);
+    sim.step();
+    const double lost = ke0 - kinetic();
+    const EnergyBalance e = sim.energy();
+    const double booked = e.dissipated_damping + e.dissipated_friction;
+    INFO("beta = " << beta << ": kinetic energy lost " << lost << " J, booked as dissipated "
+                   << booked << " J, relative difference " << (booked - lost) / lost);
+    REQUIRE(lost > 0.1 * ke0);
+    CHECK(std::abs(booked - lost) < 1e-3 * lost);
+    CHECK(std::abs(e.error()) < 1e-3 * lost);
   }
 }
