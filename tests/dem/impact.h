@@ -23,10 +23,11 @@ struct ImpactSetup {
 };
 
 struct ImpactResult {
-  double contact_time = 0; // [s]
-  double max_overlap = 0;  // [m]
-  double restitution = 0;  // separation speed / approach speed
-  double dt = 0;           // [s]
+  double contact_time = 0;     // [s]
+  double max_overlap = 0;      // [m]
+  double restitution = 0;      // separation speed / approach speed
+  double min_normal_force = 0; // smallest force pushing b away from a in contact [N]
+  double dt = 0;               // [s]
 };
 
 // Hertz closed forms (Johnson 1985, Sect. 11.4) with F = (4/3) E* sqrt(R*) U^(3/2).
@@ -83,6 +84,7 @@ inline ImpactResult head_on_impact(const ImpactSetup& s) {
 
   ImpactResult r;
   r.dt = dt;
+  r.min_normal_force = 1e300;
   double g_prev = gap(), t_start = -1, t_end = -1;
   const std::size_t max_steps = static_cast<std::size_t>(3 * tc / dt) + 100;
   for (std::size_t k = 0; k < max_steps && t_end < 0; ++k) {
@@ -94,6 +96,14 @@ inline ImpactResult head_on_impact(const ImpactSetup& s) {
     if (t_start >= 0 && g_prev <= 0 && g > 0)
       t_end = t_prev + dt * (-g_prev) / (g - g_prev);
     r.max_overlap = std::max(r.max_overlap, -g);
+    if (g < 0) {
+      const Particles& p = sim.particles;
+      const std::size_t i = p.find(7), j = p.find(3);
+      Vec3 d = p.x[j] - p.x[i];
+      if (s.across_periodic_face)
+        d.x -= len * std::round(d.x / len);
+      r.min_normal_force = std::min(r.min_normal_force, dot(p.f[j], d / norm(d)));
+    }
     g_prev = g;
   }
   r.contact_time = t_end - t_start;

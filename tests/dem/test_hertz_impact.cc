@@ -152,6 +152,7 @@ TEST_CASE("Damped head-on impact: restitution depends on the damping ratio alone
                      << ref.contact_time * len / v0 << "), U_max = " << r.max_overlap
                      << " (reference " << ref.max_overlap * len << ")");
         CHECK(rel_err(r.restitution, e_ref) < 2e-3);
+        CHECK(r.min_normal_force >= 0); // the dashpot never pulls
         CHECK(rel_err(r.contact_time, ref.contact_time * len / v0) < 5e-3);
         CHECK(rel_err(r.max_overlap, ref.max_overlap * len) < 5e-3);
         e_min = std::min(e_min, r.restitution);

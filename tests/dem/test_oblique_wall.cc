@@ -32,9 +32,12 @@ namespace {
 
 struct Oblique {
   double restitution = 0, dvt = 0, r_dw = 0, slip_after = 0, vn_out_of_plane = 0;
-  double energy_lost = 0;       // kinetic energy before - after, computed here [J]
-  double energy_dissipated = 0; // dashpots + slip, by the code's bookkeeping [J]
-  double balance_error = 0;     // EnergyBalance::error() [J]
+  double energy_lost = 0;                   // kinetic energy before - after, computed here [J]
+  double energy_dissipated = 0;             // dashpots + slip, by the code's bookkeeping [J]
+  double balance_error = 0;                 // EnergyBalance::error() [J]
+  double contact_time = 0, max_overlap = 0; // measured [s], [m]
+  double hertz_contact_time = 0, hertz_max_overlap = 0; // Hertz, m* = m, R* = R [s], [m]
+  double min_normal_force = 0; // smallest normal force on the sphere in contact [N]
 };
 
 Oblique oblique_impact(const Vec3& wall_normal, const Vec3& tangent, double vn, double vt,
@@ -64,18 +67,32 @@ Oblique oblique_impact(const Vec3& wall_normal, const Vec3& tangent, double vn, 
   sim.initialise();
 
   auto overlap = [&] { return r - dot(sim.particles.x[0] - point, n); };
+  Oblique o;
   bool touched = false;
+  double u_prev = overlap(), t_start = 0, t_end = 0;
+  o.min_normal_force = 1e300;
   for (int k = 0; k < 10000; ++k) {
+    const double t_prev = sim.time();
     sim.step();
-    if (overlap() > 0)
+    const double u = overlap();
+    if (u > 0) {
+      if (!touched)
+        t_start = t_prev + dt * (-u_prev) / (u - u_prev);
       touched = true;
-    else if (touched)
+      o.max_overlap = std::max(o.max_overlap, u);
+      o.min_normal_force = std::min(o.min_normal_force, dot(sim.particles.f[0], n));
+    } else if (touched) {
+      t_end = t_prev + dt * u_prev / (u_prev - u);
       break;
+    }
+    u_prev = u;
   }
   REQUIRE(touched);
+  o.contact_time = t_end - t_start;
+  o.hertz_contact_time = tc;
+  o.hertz_max_overlap = std::pow(15.0 * m * vn * vn / (16.0 * es * std::sqrt(r)), 0.4);
   sim.step(); // in free flight
   const Vec3 v = sim.particles.v[0], w = sim.particles.w[0];
-  Oblique o;
   o.restitution = dot(v, n) / vn;
   o.dvt = dot(v - v0, t);
   o.r_dw = r * dot(w, cross(t, n));
@@ -108,7 +125,9 @@ TEST_CASE("Oblique impact on a wall in gross sliding: tangential and spin impuls
   for (const Case& c : cases) {
     const Oblique o = oblique_impact(c.n, c.t, c.vn, c.vt, c.mu, c.beta_n, c.beta_s);
     const double jn = c.mu * (1 + o.restitution) * c.vn;
-    INFO(c.name << ": e = " << o.restitution << ", dv_t = " << o.dvt << " (expected " << -jn
+    INFO(c.name << ": t_c = " << o.contact_time << " s (Hertz " << o.hertz_contact_time
+                << "), U_max = " << o.max_overlap << " m (Hertz " << o.hertz_max_overlap
+                << "), e = " << o.restitution << ", dv_t = " << o.dvt << " (expected " << -jn
                 << "), R dw = " << o.r_dw << " (expected " << -2.5 * jn
                 << "), final slip speed = " << o.slip_after);
     REQUIRE(c.vt > 3.5 * jn); // gross sliding throughout, by the analysis
@@ -116,8 +135,13 @@ TEST_CASE("Oblique impact on a wall in gross sliding: tangential and spin impuls
     CHECK(rel_err(o.dvt, -jn) < 0.01);
     CHECK(rel_err(o.r_dw, -2.5 * jn) < 0.01);
     CHECK(o.vn_out_of_plane < 1e-12 * c.vt);
-    if (c.beta_n == 0)
+    // The normal problem is Hertz's (m* = m, R* = R), whatever the sliding.
+    CHECK(o.min_normal_force >= 0);
+    if (c.beta_n == 0) {
       CHECK(std::abs(o.restitution - 1) < 1e-3);
+      CHECK(rel_err(o.contact_time, o.hertz_contact_time) < 0.005);
+      CHECK(rel_err(o.max_overlap, o.hertz_max_overlap) < 0.005);
+    }
   }
 }
 
