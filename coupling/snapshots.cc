@@ -1,0 +1,820 @@
+// DIR/snapshots.h5 through the HDF5 C API (the openmpi flavour that deal.II
+// links; see coupling/CMakeLists.txt). Every hid_t lives in a Handle that
+// closes it; every failing call throws Error naming the file, the object and
+// HDF5's own reason (HDF5's automatic error printing is off around our calls).
+
+#include "coupling/snapshots.h"
+
+#include "dem/bonded_law.h"
+#include "dem/error.h"
+#include "dem/simulation.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <utility>
+
+namespace cemdem {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is written as 3 doubles");
+
+constexpr const char* kFormat = "cemdem-snapshots";
+constexpr std::int64_t kVersion = 1;
+constexpr unsigned kDeflateLevel = 1; // shuffle + deflate 1: cheap, h5py reads it natively
+
+// ---- errors ---------------------------------------------------------------
+
+// Turns HDF5's automatic error printing off for the scope.
+class QuietHdf5 {
+public:
+  QuietHdf5() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietHdf5(const QuietHdf5&) = delete;
+  QuietHdf5& operator=(const QuietHdf5&) = delete;
+
+private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+// The outermost and innermost messages of HDF5's error stack; clears it.
+std::string hdf5_reason() {
+  struct Messages {
+    std::string first, last;
+  } m;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+        auto& mm = *static_cast<Messages*>(data);
+        const std::string d = e->desc ? e->desc : "";
+        if (mm.first.empty())
+          mm.first = d;
+        mm.last = d;
+        return 0;
+      },
+      &m);
+  H5Eclear2(H5E_DEFAULT);
+  if (m.first == m.last)
+    return m.first;
+  return m.first + ": " + m.last;
+}
+
+[[noreturn]] void fail(const fs::path& file, const std::string& what) {
+  const std::string why = hdf5_reason();
+  throw Error(file.string() + ": " + what + (why.empty() ? "" : " (HDF5: " + why + ")"));
+}
+
+// ---- handles --------------------------------------------------------------
+
+class Handle {
+public:
+  using Closer = herr_t (*)(hid_t);
+  Handle() = default;
+  Handle(hid_t id, Closer c) : id_(id), close_(c) {}
+  Handle(Handle&& o) noexcept : id_(std::exchange(o.id_, H5I_INVALID_HID)), close_(o.close_) {}
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      close();
+      id_ = std::exchange(o.id_, H5I_INVALID_HID);
+      close_ = o.close_;
+    }
+    return *this;
+  }
+  ~Handle() { close(); }
+
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  // Closes now; returns the closer's status (0 when there was nothing to close).
+  herr_t close() {
+    herr_t r = 0;
+    if (id_ >= 0 && close_)
+      r = close_(id_);
+    id_ = H5I_INVALID_HID;
+    return r;
+  }
+
+private:
+  hid_t id_ = H5I_INVALID_HID;
+  Closer close_ = nullptr;
+};
+
+Handle checked(hid_t id, Handle::Closer c, const fs::path& file, const std::string& what) {
+  if (id < 0)
+    fail(file, what);
+  return Handle(id, c);
+}
+
+void check(herr_t r, const fs::path& file, const std::string& what) {
+  if (r < 0)
+    fail(file, what);
+}
+
+// ---- types ----------------------------------------------------------------
+
+// File type (little-endian standard types) and memory type of a C++ type.
+template <typename T>
+struct H5Types;
+template <>
+struct H5Types<double> {
+  static hid_t file() { return H5T_IEEE_F64LE; }
+  static hid_t mem() { return H5T_NATIVE_DOUBLE; }
+};
+template <>
+struct H5Types<std::uint64_t> {
+  static hid_t file() { return H5T_STD_U64LE; }
+  static hid_t mem() { return H5T_NATIVE_UINT64; }
+};
+template <>
+struct H5Types<std::int64_t> {
+  static hid_t file() { return H5T_STD_I64LE; }
+  static hid_t mem() { return H5T_NATIVE_INT64; }
+};
+template <>
+struct H5Types<std::int32_t> {
+  static hid_t file() { return H5T_STD_I32LE; }
+  static hid_t mem() { return H5T_NATIVE_INT32; }
+};
+template <>
+struct H5Types<std::uint16_t> {
+  static hid_t file() { return H5T_STD_U16LE; }
+  static hid_t mem() { return H5T_NATIVE_UINT16; }
+};
+template <>
+struct H5Types<std::uint8_t> {
+  static hid_t file() { return H5T_STD_U8LE; }
+  static hid_t mem() { return H5T_NATIVE_UINT8; }
+};
+// Vec3 rows are written as (N,3) arrays of doubles.
+template <>
+struct H5Types<Vec3> : H5Types<double> {};
+
+template <typename T>
+constexpr hsize_t columns() {
+  return std::is_same_v<T, Vec3> ? 3 : 1;
+}
+
+Handle utf8_string_type(const fs::path& file) {
+  Handle t = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "H5Tcopy");
+  check(H5Tset_size(t.get(), H5T_VARIABLE), file, "H5Tset_size");
+  check(H5Tset_cset(t.get(), H5T_CSET_UTF8), file, "H5Tset_cset");
+  return t;
+}
+
+// h5py's boolean: an enum of int8 with members FALSE = 0 and TRUE = 1.
+Handle bool_type(const fs::path& file) {
+  Handle t = checked(H5Tenum_create(H5T_NATIVE_INT8), H5Tclose, file, "H5Tenum_create");
+  const signed char f = 0, tr = 1;
+  check(H5Tenum_insert(t.get(), "FALSE", &f), file, "H5Tenum_insert");
+  check(H5Tenum_insert(t.get(), "TRUE", &tr), file, "H5Tenum_insert");
+  return t;
+}
+
+// ---- attributes -----------------------------------------------------------
+
+void write_attribute_raw(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type,
+                         const void* data, hsize_t n, bool scalar, const fs::path& file) {
+  Handle space =
+      scalar ? checked(H5Screate(H5S_SCALAR), H5Sclose, file, "H5Screate")
+             : checked(H5Screate_simple(1, &n, nullptr), H5Sclose, file, "H5Screate_simple");
+  Handle a =
+      checked(H5Acreate2(obj, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, file, "cannot create attribute '" + name + "'");
+  check(H5Awrite(a.get(), mem_type, data), file, "cannot write attribute '" + name + "'");
+}
+
+template <typename T>
+void write_attribute(hid_t obj, const std::string& name, const T& v, const fs::path& file) {
+  write_attribute_raw(obj, name, H5Types<T>::file(), H5Types<T>::mem(), &v, 1, true, file);
+}
+
+void write_attribute(hid_t obj, const std::string& name, const std::string& v,
+                     const fs::path& file) {
+  Handle t = utf8_string_type(file);
+  const char* s = v.c_str();
+  write_attribute_raw(obj, name, t.get(), t.get(), &s, 1, true, file);
+}
+
+void write_json_attribute(hid_t obj, const std::string& name, const nlohmann::json& v,
+                          const fs::path& file) {
+  using J = nlohmann::json;
+  switch (v.type()) {
+  case J::value_t::string:
+    write_attribute(obj, name, v.get<std::string>(), file);
+    return;
+  case J::value_t::boolean: {
+    Handle t = bool_type(file);
+    const signed char b = v.get<bool>() ? 1 : 0;
+    write_attribute_raw(obj, name, t.get(), t.get(), &b, 1, true, file);
+    return;
+  }
+  case J::value_t::number_integer:
+    write_attribute(obj, name, v.get<std::int64_t>(), file);
+    return;
+  case J::value_t::number_unsigned:
+    write_attribute(obj, name, v.get<std::uint64_t>(), file);
+    return;
+  case J::value_t::number_float:
+    write_attribute(obj, name, v.get<double>(), file);
+    return;
+  case J::value_t::array: {
+    const bool numbers =
+        !v.empty() && std::all_of(v.begin(), v.end(), [](const J& e) { return e.is_number(); });
+    const bool integers =
+        numbers && std::all_of(v.begin(), v.end(), [](const J& e) {
+          return e.is_number_integer() &&
+                 !(e.is_number_unsigned() &&
+                   e.get<std::uint64_t>() >
+                       static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
+        });
+    if (integers) {
+      std::vector<std::int64_t> a;
+      for (const J& e : v)
+        a.push_back(e.get<std::int64_t>());
+      write_attribute_raw(obj, name, H5T_STD_I64LE, H5T_NATIVE_INT64, a.data(), a.size(), false,
+                          file);
+      return;
+    }
+    if (numbers) {
+      std::vector<double> a;
+      for (const J& e : v)
+        a.push_back(e.get<double>());
+      write_attribute_raw(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, a.data(), a.size(), false,
+                          file);
+      return;
+    }
+    break;
+  }
+  default:
+    break;
+  }
+  write_attribute(obj, name, v.dump(), file); // null, empty or mixed arrays: JSON text
+}
+
+// Objects flattened: {"a": {"b": 1}} -> "a.b" = 1.
+void flatten(const nlohmann::json& j, const std::string& prefix,
+             std::vector<std::pair<std::string, const nlohmann::json*>>& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it->is_object() && !it->empty())
+      flatten(*it, key, out);
+    else
+      out.emplace_back(key, &*it);
+  }
+}
+
+// Every attribute of `obj` as flat JSON.
+nlohmann::json read_attributes(hid_t obj, const fs::path& file) {
+  std::vector<std::string> names;
+  hsize_t idx = 0;
+  check(H5Aiterate2(
+            obj, H5_INDEX_NAME, H5_ITER_INC, &idx,
+            [](hid_t, const char* name, const H5A_info_t*, void* data) -> herr_t {
+              static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+              return 0;
+            },
+            &names),
+        file, "cannot list attributes");
+  nlohmann::json out = nlohmann::json::object();
+  for (const std::string& name : names) {
+    Handle a = checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, file,
+                       "cannot open attribute '" + name + "'");
+    Handle type = checked(H5Aget_type(a.get()), H5Tclose, file, "H5Aget_type");
+    Handle space = checked(H5Aget_space(a.get()), H5Sclose, file, "H5Aget_space");
+    const H5S_class_t sclass = H5Sget_simple_extent_type(space.get());
+    if (sclass == H5S_NULL) {
+      out[name] = nullptr;
+      continue;
+    }
+    const bool scalar = sclass == H5S_SCALAR;
+    const hssize_t npoints = H5Sget_simple_extent_npoints(space.get());
+    if (npoints < 0)
+      fail(file, "attribute '" + name + "': bad dataspace");
+    const auto n = static_cast<std::size_t>(npoints);
+    auto pack = [&](const auto& values) {
+      using V = typename std::decay_t<decltype(values)>::value_type;
+      if (scalar && values.size() == 1)
+        out[name] = static_cast<V>(values[0]);
+      else
+        out[name] = values;
+    };
+    const std::string what = "cannot read attribute '" + name + "'";
+    switch (H5Tget_class(type.get())) {
+    case H5T_STRING: {
+      if (!scalar) {
+        out[name] = nullptr; // arrays of strings: never written by us
+        break;
+      }
+      if (H5Tis_variable_str(type.get()) > 0) {
+        Handle mt = utf8_string_type(file);
+        char* s = nullptr;
+        check(H5Aread(a.get(), mt.get(), &s), file, what);
+        out[name] = std::string(s ? s : "");
+        H5free_memory(s);
+      } else {
+        const std::size_t size = H5Tget_size(type.get());
+        Handle mt = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "H5Tcopy");
+        check(H5Tset_size(mt.get(), size), file, "H5Tset_size");
+        std::string s(size, '\0');
+        check(H5Aread(a.get(), mt.get(), s.data()), file, what);
+        s.resize(std::min(s.size(), s.find('\0')));
+        out[name] = s;
+      }
+      break;
+    }
+    case H5T_INTEGER: {
+      if (H5Tget_sign(type.get()) == H5T_SGN_NONE) {
+        std::vector<std::uint64_t> v(n);
+        check(H5Aread(a.get(), H5T_NATIVE_UINT64, v.data()), file, what);
+        pack(v);
+      } else {
+        std::vector<std::int64_t> v(n);
+        check(H5Aread(a.get(), H5T_NATIVE_INT64, v.data()), file, what);
+        pack(v);
+      }
+      break;
+    }
+    case H5T_FLOAT: {
+      std::vector<double> v(n);
+      check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()), file, what);
+      pack(v);
+      break;
+    }
+    case H5T_ENUM: {
+      // h5py's bool (int8 FALSE/TRUE), or any other 1-byte enum as its integer value.
+      if (H5Tget_size(type.get()) != 1 || n == 0) {
+        out[name] = nullptr;
+        break;
+      }
+      Handle mt = checked(H5Tget_native_type(type.get(), H5T_DIR_ASCEND), H5Tclose, file,
+                          "H5Tget_native_type");
+      std::vector<signed char> raw(n);
+      check(H5Aread(a.get(), mt.get(), raw.data()), file, what);
+      char member[8] = {};
+      const bool is_bool = H5Tget_nmembers(type.get()) == 2 &&
+                           H5Tenum_nameof(type.get(), &raw[0], member, sizeof member) >= 0 &&
+                           (std::string(member) == "TRUE" || std::string(member) == "FALSE");
+      H5Eclear2(H5E_DEFAULT);
+      if (is_bool) {
+        std::vector<bool> v;
+        for (signed char c : raw)
+          v.push_back(c != 0);
+        pack(v);
+      } else {
+        std::vector<int> v(raw.begin(), raw.end());
+        pack(v);
+      }
+      break;
+    }
+    default:
+      out[name] = nullptr;
+    }
+  }
+  return out;
+}
+
+// ---- datasets -------------------------------------------------------------
+
+template <typename T>
+void write_dataset(hid_t group, const char* name, const std::vector<T>& data, const char* units,
+                   const fs::path& file) {
+  constexpr hsize_t cols = columns<T>();
+  constexpr int rank = cols == 1 ? 1 : 2;
+  const hsize_t rows = data.size();
+  const hsize_t dims[2] = {rows, cols};
+  Handle space = checked(H5Screate_simple(rank, dims, nullptr), H5Sclose, file, "H5Screate_simple");
+  Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, file, "H5Pcreate");
+  if (rows > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+    // Chunks of at most ~1 MiB.
+    const hsize_t row_bytes = cols * sizeof(double);
+    const hsize_t chunk[2] = {std::min<hsize_t>(rows, std::max<hsize_t>(1, (1u << 20) / row_bytes)),
+                              cols};
+    check(H5Pset_chunk(dcpl.get(), rank, chunk), file, "H5Pset_chunk");
+    check(H5Pset_shuffle(dcpl.get()), file, "H5Pset_shuffle");
+    check(H5Pset_deflate(dcpl.get(), kDeflateLevel), file, "H5Pset_deflate");
+  }
+  Handle ds = checked(H5Dcreate2(group, name, H5Types<T>::file(), space.get(), H5P_DEFAULT,
+                                 dcpl.get(), H5P_DEFAULT),
+                      H5Dclose, file, std::string("cannot create dataset ") + name);
+  if (rows > 0)
+    check(H5Dwrite(ds.get(), H5Types<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), file,
+          std::string("cannot write dataset ") + name);
+  if (units)
+    write_attribute(ds.get(), "units", std::string(units), file);
+}
+
+// Reads dataset `name` of `group` (1-D, or (N,3) for Vec3).
+template <typename T>
+std::vector<T> read_dataset(hid_t group, const std::string& where, const char* name,
+                            const fs::path& file) {
+  const std::string what = where + "/" + name;
+  Handle ds =
+      checked(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose, file, "cannot open dataset " + what);
+  Handle space = checked(H5Dget_space(ds.get()), H5Sclose, file, "H5Dget_space");
+  constexpr hsize_t cols = columns<T>();
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  hsize_t dims[2] = {0, 0};
+  if (rank != (cols == 1 ? 1 : 2) || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0 ||
+      (cols > 1 && dims[1] != cols))
+    throw Error(file.string() + ": dataset " + what + " has the wrong shape");
+  std::vector<T> v(dims[0]);
+  if (dims[0] > 0)
+    check(H5Dread(ds.get(), H5Types<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), file,
+          "cannot read dataset " + what);
+  return v;
+}
+
+bool has_link(hid_t group, const char* name) {
+  return H5Lexists(group, name, H5P_DEFAULT) > 0;
+}
+
+std::string group_name(std::size_t index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06zu", index);
+  return name;
+}
+
+// ---- snapshot contents ----------------------------------------------------
+
+// Local indices of the particles sorted by global id.
+std::vector<std::size_t> by_global_id(const Particles& p) {
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  return order;
+}
+
+void write_particles(hid_t snap, const Simulation& sim, const std::vector<std::size_t>& order,
+                     const fs::path& file) {
+  const Particles& p = sim.particles;
+  Handle g = checked(H5Gcreate2(snap, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                     file, "cannot create group particles");
+  auto gather = [&](const auto& attr) {
+    std::vector<std::decay_t<decltype(attr[0])>> v;
+    v.reserve(order.size());
+    for (std::size_t k : order)
+      v.push_back(attr[k]);
+    return v;
+  };
+  write_dataset(g.get(), "id", gather(p.id), nullptr, file);
+  write_dataset(g.get(), "position", gather(p.x), "m", file);
+  write_dataset(g.get(), "radius", gather(p.radius), "m", file);
+  write_dataset(g.get(), "velocity", gather(p.v), "m/s", file);
+  write_dataset(g.get(), "angular_velocity", gather(p.w), "rad/s", file);
+  write_dataset(g.get(), "material", gather(p.material), nullptr, file);
+}
+
+void write_contacts(hid_t snap, const std::string& label, const Simulation& sim,
+                    const fs::path& file) {
+  const Particles& p = sim.particles;
+  const PairList& pl = sim.pairs();
+  const auto out = sim.pair_output();
+  if (out.size() != pl.size())
+    throw Error(file.string() + ": snapshot '" + label +
+                "': the pair forces are not those of "
+                "the current pair list (write snapshots after Simulation::initialise() or step())");
+
+  struct Touch {
+    GlobalId a, b;
+    std::size_t q;
+    bool flip; // the pair's i is the contact's j
+  };
+  std::vector<Touch> touch;
+  for (std::size_t q = 0; q < pl.size(); ++q) {
+    const std::uint32_t i = pl.i[q], j = pl.j[q];
+    const Vec3 d = sim.domain.minimum_image(p.x[j] - p.x[i]);
+    const double rs = p.radius[i] + p.radius[j];
+    if (norm2(d) < rs * rs) {
+      const bool flip = p.id[i] > p.id[j];
+      touch.push_back({flip ? p.id[j] : p.id[i], flip ? p.id[i] : p.id[j], q, flip});
+    }
+  }
+  std::sort(touch.begin(), touch.end(),
+            [](const Touch& x, const Touch& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+
+  const std::size_t m = touch.size();
+  SnapshotContacts c;
+  c.i.reserve(m);
+  c.j.reserve(m);
+  for (const Touch& t : touch) {
+    const std::uint32_t ia = t.flip ? pl.j[t.q] : pl.i[t.q];
+    const std::uint32_t ib = t.flip ? pl.i[t.q] : pl.j[t.q];
+    const Vec3 d = sim.domain.minimum_image(p.x[ib] - p.x[ia]);
+    const double dist = norm(d);
+    const Vec3 n = d / dist;
+    const double overlap = p.radius[ia] + p.radius[ib] - dist;
+    Vec3 point = p.x[ia] + (p.radius[ia] - 0.5 * overlap) * n;
+    if (sim.domain.any_periodic())
+      point = sim.domain.wrap(point);
+    const Vec3 f = t.flip ? -out[t.q].force : out[t.q].force;
+    const double fn = dot(f, n);
+    c.i.push_back(t.a);
+    c.j.push_back(t.b);
+    c.normal.push_back(n);
+    c.overlap.push_back(overlap);
+    c.point.push_back(point);
+    c.force.push_back(f);
+    c.normal_force.push_back(fn);
+    c.shear_force.push_back(f - fn * n);
+    c.bond.push_back(pl.state[t.q].bond);
+  }
+
+  Handle g = checked(H5Gcreate2(snap, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                     file, "cannot create group contacts");
+  write_dataset(g.get(), "i", c.i, nullptr, file);
+  write_dataset(g.get(), "j", c.j, nullptr, file);
+  write_dataset(g.get(), "normal", c.normal, "1", file);
+  write_dataset(g.get(), "overlap", c.overlap, "m", file);
+  write_dataset(g.get(), "point", c.point, "m", file);
+  write_dataset(g.get(), "force", c.force, "N", file);
+  write_dataset(g.get(), "normal_force", c.normal_force, "N", file);
+  write_dataset(g.get(), "shear_force", c.shear_force, "N", file);
+  write_dataset(g.get(), "bond", c.bond, nullptr, file);
+}
+
+void write_bonds(hid_t snap, const Simulation& sim, const BondedHertzMindlinLaw& law,
+                 const std::vector<std::size_t>& order, const fs::path& file) {
+  const Particles& p = sim.particles;
+  // Local index of a global id through the id-sorted order; size() when absent.
+  auto local = [&](GlobalId gid) {
+    const auto it = std::lower_bound(order.begin(), order.end(), gid,
+                                     [&](std::size_t k, GlobalId g) { return p.id[k] < g; });
+    return it != order.end() && p.id[*it] == gid ? *it : p.size();
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  SnapshotBonds b;
+  for (const Bond& bond : law.bonds()) {
+    b.gid_a.push_back(bond.gid_a);
+    b.gid_b.push_back(bond.gid_b);
+    b.state.push_back(static_cast<std::uint8_t>(bond.state));
+    b.radius.push_back(bond.radius);
+    b.force.push_back(parallel_bond::force_on_b(bond));
+    b.moment.push_back(parallel_bond::moment_on_b(bond));
+    const std::size_t ia = local(bond.gid_a), ib = local(bond.gid_b);
+    Vec3 pos{nan, nan, nan};
+    if (ia < p.size() && ib < p.size()) {
+      const Vec3 d = sim.domain.minimum_image(p.x[ib] - p.x[ia]);
+      const double dist = norm(d);
+      const double half_gap = 0.5 * (dist - p.radius[ia] - p.radius[ib]);
+      pos = p.x[ia] + ((p.radius[ia] + half_gap) / dist) * d;
+      if (sim.domain.any_periodic())
+        pos = sim.domain.wrap(pos);
+    }
+    b.position.push_back(pos);
+  }
+  Handle g = checked(H5Gcreate2(snap, "bonds", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                     file, "cannot create group bonds");
+  write_dataset(g.get(), "gid_a", b.gid_a, nullptr, file);
+  write_dataset(g.get(), "gid_b", b.gid_b, nullptr, file);
+  write_dataset(g.get(), "state", b.state, nullptr, file);
+  {
+    Handle ds = checked(H5Dopen2(g.get(), "state", H5P_DEFAULT), H5Dclose, file,
+                        "cannot open dataset bonds/state");
+    write_attribute(ds.get(), "values",
+                    std::string("0 intact, 1 broken in tension (normal), 2 broken in shear"), file);
+  }
+  write_dataset(g.get(), "radius", b.radius, "m", file);
+  write_dataset(g.get(), "force", b.force, "N", file);
+  write_dataset(g.get(), "moment", b.moment, "N m", file);
+  write_dataset(g.get(), "position", b.position, "m", file);
+}
+
+Handle open_for_reading(const fs::path& path) {
+  if (!fs::exists(path))
+    throw Error(path.string() + ": no such snapshot file");
+  Handle f = checked(H5Fopen(path.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
+                     "cannot open as HDF5");
+  nlohmann::json root = read_attributes(f.get(), path);
+  if (!root.contains("format") || root["format"] != kFormat)
+    throw Error(path.string() + ": not a cemdem snapshot file (no format = \"" +
+                std::string(kFormat) + "\" attribute)");
+  return f;
+}
+
+std::vector<SnapshotInfo> list_open(hid_t f, const fs::path& path) {
+  std::vector<SnapshotInfo> list;
+  if (!has_link(f, "snapshots"))
+    return list;
+  Handle snaps = checked(H5Gopen2(f, "snapshots", H5P_DEFAULT), H5Gclose, path,
+                         "cannot open group /snapshots");
+  std::vector<std::string> names;
+  hsize_t idx = 0;
+  check(H5Literate(
+            snaps.get(), H5_INDEX_NAME, H5_ITER_INC, &idx,
+            [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+              static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+              return 0;
+            },
+            &names),
+        path, "cannot list /snapshots");
+  for (const std::string& name : names) {
+    Handle g = checked(H5Gopen2(snaps.get(), name.c_str(), H5P_DEFAULT), H5Gclose, path,
+                       "cannot open group /snapshots/" + name);
+    SnapshotInfo s;
+    s.name = name;
+    s.attributes = read_attributes(g.get(), path);
+    const auto& a = s.attributes;
+    if (!a.contains("index") || !a["index"].is_number_integer())
+      throw Error(path.string() + ": /snapshots/" + name + " has no index attribute");
+    s.index = a["index"].get<std::size_t>();
+    if (a.contains("label") && a["label"].is_string())
+      s.label = a["label"].get<std::string>();
+    if (a.contains("step") && a["step"].is_number_integer())
+      s.step = a["step"].get<std::uint64_t>();
+    if (a.contains("time") && a["time"].is_number())
+      s.time = a["time"].get<double>();
+    list.push_back(std::move(s));
+  }
+  std::sort(list.begin(), list.end(),
+            [](const SnapshotInfo& x, const SnapshotInfo& y) { return x.index < y.index; });
+  return list;
+}
+
+} // namespace
+
+// ---- SnapshotFile ---------------------------------------------------------
+
+struct SnapshotFile::Impl {
+  fs::path path, part;
+  Handle file; // declared before `snapshots`: closed after it
+  Handle snapshots;
+  std::size_t count = 0;
+  bool closed = false;
+};
+
+SnapshotFile::SnapshotFile(std::filesystem::path path) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.path = std::move(path);
+  m.part = m.path;
+  m.part += ".part";
+  QuietHdf5 quiet;
+  m.file = checked(H5Fcreate(m.part.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                   H5Fclose, m.part, "cannot create");
+  write_attribute(m.file.get(), "format", std::string(kFormat), m.part);
+  write_attribute(m.file.get(), "version", kVersion, m.part);
+  write_attribute(m.file.get(), "units", std::string("SI"), m.part);
+  m.snapshots =
+      checked(H5Gcreate2(m.file.get(), "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+              H5Gclose, m.part, "cannot create group /snapshots");
+  check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.part, "cannot flush");
+}
+
+SnapshotFile::~SnapshotFile() {
+  // Not closed: a run that failed. The handles close, the .part stays.
+  if (impl_ && !impl_->closed) {
+    QuietHdf5 quiet;
+    impl_->snapshots.close();
+    impl_->file.close();
+  }
+}
+
+std::size_t SnapshotFile::write(const std::string& label, const Simulation& sim,
+                                const nlohmann::json& attributes) {
+  Impl& m = *impl_;
+  if (m.closed)
+    throw Error(m.path.string() + ": snapshot '" + label + "' written after the file was closed");
+  if (!attributes.is_object() && !attributes.is_null())
+    throw Error(m.path.string() + ": snapshot '" + label + "': attributes must be a JSON object");
+  std::vector<std::pair<std::string, const nlohmann::json*>> flat;
+  if (attributes.is_object())
+    flatten(attributes, "", flat);
+  for (const auto& [key, value] : flat)
+    if (key == "index" || key == "label" || key == "step" || key == "time")
+      throw Error(m.path.string() + ": snapshot '" + label + "': attribute name '" + key +
+                  "' is reserved");
+
+  QuietHdf5 quiet;
+  const std::size_t index = m.count;
+  const std::string name = group_name(index);
+  Handle g =
+      checked(H5Gcreate2(m.snapshots.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+              H5Gclose, m.part, "cannot create group /snapshots/" + name);
+  try {
+    write_attribute(g.get(), "index", static_cast<std::uint64_t>(index), m.part);
+    write_attribute(g.get(), "label", label, m.part);
+    write_attribute(g.get(), "step", static_cast<std::uint64_t>(sim.steps_done()), m.part);
+    write_attribute(g.get(), "time", sim.time(), m.part);
+    for (const auto& [key, value] : flat)
+      write_json_attribute(g.get(), key, *value, m.part);
+    const std::vector<std::size_t> order = by_global_id(sim.particles);
+    write_particles(g.get(), sim, order, m.part);
+    write_contacts(g.get(), label, sim, m.part);
+    if (const auto* law = dynamic_cast<const BondedHertzMindlinLaw*>(&sim.pair_interaction()))
+      write_bonds(g.get(), sim, *law, order, m.part);
+  } catch (...) {
+    // Leave no half-written snapshot behind.
+    g.close();
+    H5Ldelete(m.snapshots.get(), name.c_str(), H5P_DEFAULT);
+    H5Eclear2(H5E_DEFAULT);
+    throw;
+  }
+  g.close();
+  check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.part, "cannot flush");
+  ++m.count;
+  return index;
+}
+
+void SnapshotFile::close() {
+  Impl& m = *impl_;
+  if (m.closed)
+    return;
+  m.closed = true;
+  {
+    QuietHdf5 quiet;
+    m.snapshots.close();
+    check(m.file.close(), m.part, "cannot close");
+  }
+  std::error_code ec;
+  fs::rename(m.part, m.path, ec);
+  if (ec)
+    throw Error("cannot rename " + m.part.string() + " to " + m.path.string() + ": " +
+                ec.message());
+}
+
+std::size_t SnapshotFile::size() const {
+  return impl_->count;
+}
+const std::filesystem::path& SnapshotFile::path() const {
+  return impl_->path;
+}
+bool SnapshotFile::closed() const {
+  return impl_->closed;
+}
+
+// ---- reader ---------------------------------------------------------------
+
+std::vector<SnapshotInfo> list_snapshots(const std::filesystem::path& path) {
+  QuietHdf5 quiet;
+  Handle f = open_for_reading(path);
+  return list_open(f.get(), path);
+}
+
+Snapshot read_snapshot(const std::filesystem::path& path, std::size_t index) {
+  QuietHdf5 quiet;
+  Handle f = open_for_reading(path);
+  std::vector<SnapshotInfo> list = list_open(f.get(), path);
+  auto it = std::find_if(list.begin(), list.end(),
+                         [&](const SnapshotInfo& s) { return s.index == index; });
+  if (it == list.end())
+    throw Error(path.string() + ": no snapshot " + std::to_string(index) + " (the file has " +
+                std::to_string(list.size()) + ")");
+  Snapshot s;
+  s.info = std::move(*it);
+  const std::string where = "/snapshots/" + s.info.name;
+  Handle g = checked(H5Gopen2(f.get(), where.c_str(), H5P_DEFAULT), H5Gclose, path,
+                     "cannot open group " + where);
+  {
+    const std::string w = where + "/particles";
+    Handle pg = checked(H5Gopen2(g.get(), "particles", H5P_DEFAULT), H5Gclose, path,
+                        "cannot open group " + w);
+    SnapshotParticles& p = s.particles;
+    p.id = read_dataset<std::uint64_t>(pg.get(), w, "id", path);
+    p.position = read_dataset<Vec3>(pg.get(), w, "position", path);
+    p.radius = read_dataset<double>(pg.get(), w, "radius", path);
+    p.velocity = read_dataset<Vec3>(pg.get(), w, "velocity", path);
+    p.angular_velocity = read_dataset<Vec3>(pg.get(), w, "angular_velocity", path);
+    p.material = read_dataset<std::uint16_t>(pg.get(), w, "material", path);
+  }
+  {
+    const std::string w = where + "/contacts";
+    Handle cg = checked(H5Gopen2(g.get(), "contacts", H5P_DEFAULT), H5Gclose, path,
+                        "cannot open group " + w);
+    SnapshotContacts& c = s.contacts;
+    c.i = read_dataset<std::uint64_t>(cg.get(), w, "i", path);
+    c.j = read_dataset<std::uint64_t>(cg.get(), w, "j", path);
+    c.normal = read_dataset<Vec3>(cg.get(), w, "normal", path);
+    c.overlap = read_dataset<double>(cg.get(), w, "overlap", path);
+    c.point = read_dataset<Vec3>(cg.get(), w, "point", path);
+    c.force = read_dataset<Vec3>(cg.get(), w, "force", path);
+    c.normal_force = read_dataset<double>(cg.get(), w, "normal_force", path);
+    c.shear_force = read_dataset<Vec3>(cg.get(), w, "shear_force", path);
+    c.bond = read_dataset<std::int32_t>(cg.get(), w, "bond", path);
+  }
+  if (has_link(g.get(), "bonds")) {
+    s.has_bonds = true;
+    const std::string w = where + "/bonds";
+    Handle bg =
+        checked(H5Gopen2(g.get(), "bonds", H5P_DEFAULT), H5Gclose, path, "cannot open group " + w);
+    SnapshotBonds& b = s.bonds;
+    b.gid_a = read_dataset<std::uint64_t>(bg.get(), w, "gid_a", path);
+    b.gid_b = read_dataset<std::uint64_t>(bg.get(), w, "gid_b", path);
+    b.state = read_dataset<std::uint8_t>(bg.get(), w, "state", path);
+    b.radius = read_dataset<double>(bg.get(), w, "radius", path);
+    b.force = read_dataset<Vec3>(bg.get(), w, "force", path);
+    b.moment = read_dataset<Vec3>(bg.get(), w, "moment", path);
+    b.position = read_dataset<Vec3>(bg.get(), w, "position", path);
+  }
+  return s;
+}
+
+} // namespace cemdem
