@@ -1,0 +1,7 @@
+# Unit tests of the coupling library (issue 4): snapshots.h5 written and read
+# back; expected forces from the Hertz formula computed in the test.
+cemdem_add_test(NAME test_coupling
+  SOURCES
+    test_snapshots.cc
+  LIBS cemdem_coupling
+  LABEL unit)
