@@ -9,12 +9,14 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 namespace cemdem {
 
 TriaxialOutput::TriaxialOutput(const std::filesystem::path& dir, Simulation& sim,
                                TriaxialCell& cell)
-    : dir_(dir), sim_(sim), cell_(cell), history_(dir / "history.csv"), vtk_(dir / "vtk", "particles") {
+    : dir_(dir), sim_(sim), cell_(cell), history_(dir / "history.csv"), vtk_(dir / "vtk", "particles"),
+      snapshots_(dir / "snapshots.h5") {
   std::ostream& h = history_.stream();
   h << std::setprecision(10)
     << "step,time,stage,axial_strain,volumetric_strain,q,p,sigma_axial,sigma_radial,"
@@ -41,8 +43,10 @@ void TriaxialOutput::reference_state() {
   last_good_ = sim_.particles;
 }
 
-void TriaxialOutput::begin_stage(std::size_t, const Stage& stage) {
+void TriaxialOutput::begin_stage(std::size_t number, const Stage& stage) {
   stage_ = &stage;
+  stage_number_ = number;
+  stage_ended_ = false;
   strain_rate_ = stage.type == Stage::Type::shear ? stage.strain_rate : 0.0;
 }
 
@@ -63,6 +67,7 @@ void TriaxialOutput::end_stage(std::size_t number) {
   j["axial_strain"] = axial_strain();
   j["volumetric_strain"] = volumetric_strain();
   summary_["stages"].push_back(j);
+  stage_ended_ = true;
 }
 
 void TriaxialOutput::begin_shear() {
@@ -112,7 +117,32 @@ void TriaxialOutput::record(std::size_t stage) {
   last_good_ = sim_.particles;
 }
 
-void TriaxialOutput::snapshot() { vtk_.write_particles(sim_.particles, sim_.time()); }
+void TriaxialOutput::snapshot() {
+  vtk_.write_particles(sim_.particles, sim_.time());
+  const CellState s = cell_.state();
+  const double ea = axial_strain(), ev = volumetric_strain();
+  std::ostringstream label;
+  if (!stage_)
+    label << "specimen";
+  else if (stage_ended_)
+    label << "end of stage " << stage_number_ << " (" << stage_->name() << ")";
+  else
+    label << "stage " << stage_number_ << " (" << stage_->name() << "), axial strain "
+          << std::fixed << std::setprecision(2) << 100.0 * ea << " %";
+  snapshots_.write(label.str(), sim_,
+                   {{"stage", stage_number_},
+                    {"stage_type", stage_ ? stage_->name() : std::string("specimen")},
+                    {"end_of_stage", stage_ended_},
+                    {"axial_strain", ea},
+                    {"volumetric_strain", ev},
+                    {"q", s.q()},
+                    {"p", s.p()},
+                    {"sigma_axial", s.sigma_axial},
+                    {"sigma_radial", s.sigma_radial},
+                    {"height", s.height},
+                    {"volume", s.volume},
+                    {"porosity", 1.0 - solid_volume(sim_.particles) / s.volume}});
+}
 
 void TriaxialOutput::fail(const std::string& why) {
   history_.stream().flush();
@@ -125,6 +155,7 @@ void TriaxialOutput::fail(const std::string& why) {
 
 void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
   history_.commit();
+  snapshots_.close();
   summary_["scenario"] = "triaxial";
   summary_["case"] = options.case_file.string();
   summary_["parameters"] = options.parameters;

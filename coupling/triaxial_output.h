@@ -1,11 +1,13 @@
 #pragma once
-// What a triaxial run writes: history.csv row by row, ParaView snapshots,
+// What a triaxial run writes: history.csv row by row, ParaView snapshots and
+// the same moments in snapshots.h5 (coupling/snapshots.h),
 // summary.json and the plots, and the last good state when a run fails.
 //
 // Strains are measured from a reference state: the specimen after generation,
 // then reset at the start of the first shear, as a laboratory zeroes its
 // gauges before shearing. Compression is positive for stresses and strains.
 
+#include "coupling/snapshots.h"
 #include "coupling/specimen.h"
 #include "coupling/stages.h"
 #include "coupling/triaxial_cell.h"
@@ -31,6 +33,8 @@ public:
   // Resets the strains (once, at the first shear).
   void begin_shear();
   void record(std::size_t stage);
+  // ParaView files and an HDF5 snapshot (labelled by stage; attributes stage,
+  // axial_strain, volumetric_strain, q, p, ...) of the current state.
   void snapshot();
 
   double axial_strain() const;
@@ -48,9 +52,12 @@ private:
   TriaxialCell& cell_;
   GrowingFile history_;
   VtkSeries vtk_;
+  SnapshotFile snapshots_;
   double h_ref_ = 0, v_ref_ = 0;
   bool shearing_ = false;
   const Stage* stage_ = nullptr;
+  std::size_t stage_number_ = 0;
+  bool stage_ended_ = false;
   double strain_rate_ = 0;
   nlohmann::json summary_;
   struct ShearPoint {
