@@ -100,8 +100,12 @@ void Membrane::step(double dt) {
         v_new = (v_old + 0.5 * dt * a - 0.5 * alpha * dt * v_old);
       else
         v_new = (c_old * v_old + dt * a) * c_new;
-      const double v_mid = m.started ? 0.5 * (v_old + v_new) : v_old;
-      kinetic += 0.5 * m.mass[n] * v_mid * v_mid;
+      // Kinetic energy at t_n in the form the leapfrog conserves exactly for a
+      // linear system: 1/2 v_{n-1/2} M v_{n+1/2} (the square of the averaged
+      // velocity oscillates by O((omega dt)^2) instead).
+      // At the start, v_{-1/2} = v_0 - dt/2 a_0 mirrors v_{1/2} = v_0 + dt/2 a_0.
+      const double v_before = m.started ? v_old : v_old - 0.5 * dt * a;
+      kinetic += 0.5 * m.mass[n] * v_before * v_new;
       m.v_prev[n][c] = v_old;
       m.v[n][c] = v_new;
       m.x[n][c] += dt * v_new;

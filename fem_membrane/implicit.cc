@@ -81,6 +81,7 @@ StaticResult Membrane::solve_static(const StaticOptions& options) {
         constrained.push_back(3 * n + c);
 
   const double p_target = m.pressure(m.t);
+  const double length_scale = std::max(m.prm.radius, m.prm.height);
   StaticResult result;
   std::vector<Vec3> r, f_internal;
   m.apply_prescribed(m.t, m.x);
@@ -111,14 +112,20 @@ StaticResult Membrane::solve_static(const StaticOptions& options) {
       const double rel = norm_free(m, r) / load_norm;
       result.residual_history.push_back(rel);
       result.final_residual = rel;
-      if (options.verbose)
+      if (options.verbose) {
+        unsigned int worst = 0;
+        double worst_value = 0;
+        for (unsigned int n = 0; n < nn; ++n)
+          for (unsigned int c = 0; c < 3; ++c)
+            if (!m.is_constrained(n, c) && std::abs(r[n][c]) > worst_value) {
+              worst_value = std::abs(r[n][c]);
+              worst = 3 * n + c;
+            }
         std::cout << "  load step " << step << " iteration " << it << " residual " << rel
+                  << " (largest at node " << worst / 3 << " component " << worst % 3 << ")"
                   << std::endl;
-      // Converged, or stalled at the round-off floor of the residual.
-      const std::size_t n_hist = result.residual_history.size();
-      const bool stalled =
-          n_hist >= 3 && rel < 1e-7 && rel > 0.5 * result.residual_history[n_hist - 2];
-      if (rel < options.tolerance || stalled) {
+      }
+      if (rel < options.tolerance) {
         converged = true;
         break;
       }
@@ -136,7 +143,7 @@ StaticResult Membrane::solve_static(const StaticOptions& options) {
               xc[3 * a + d] = m.x[m.cells[c][a]][d];
               dofs[3 * a + d] = 3 * m.cells[c][a] + d;
             }
-          const double h = 1e-7 * std::sqrt(m.qp[4 * c].weight * 4.0);
+          const double h = 1e-5 * std::sqrt(m.qp[4 * c].weight * 4.0);
           for (int k = 0; k < 12; ++k) {
             const double x0 = xc[k];
             xc[k] = x0 + h;
@@ -160,7 +167,7 @@ StaticResult Membrane::solve_static(const StaticOptions& options) {
               xs[3 * a + d] = m.x[s.nodes[a]][d];
               dofs[3 * a + d] = 3 * s.nodes[a] + d;
             }
-          const double h = 1e-7 * std::min(s.s1, s.s2);
+          const double h = 1e-5 * std::min(s.s1, s.s2);
           for (int k = 0; k < 27; ++k) {
             const double x0 = xs[k];
             xs[k] = x0 + h;
@@ -185,6 +192,17 @@ StaticResult Membrane::solve_static(const StaticOptions& options) {
       TrilinosWrappers::SolverDirect solver(
           control, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
       solver.solve(K, du, rhs);
+      // The residual has a floor: stiffness times the spacing of representable
+      // positions (e.g. 4e7 N/m x 6e-14 m for a cylinder of radius 300). Once
+      // the correction is below that spacing the equilibrium is as exact as the
+      // positions can express it.
+      if (du.linfty_norm() < 1e-13 * length_scale) {
+        for (unsigned int n = 0; n < nn; ++n)
+          for (unsigned int c = 0; c < 3; ++c)
+            m.x[n][c] += du[3 * n + c];
+        converged = true;
+        break;
+      }
 
       // Backtracking on the residual norm guards the first iterations of a
       // load step against overshooting an almost unstressed state.

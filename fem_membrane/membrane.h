@@ -164,7 +164,8 @@ public:
   double stable_time_step() const;
   // One step of size dt; throws std::invalid_argument if dt > stable_time_step().
   void step(double dt);
-  // Energies at the start of the last step, with the time-centred velocity.
+  // Energies at the start t_n of the last step; the kinetic part is the
+  // leapfrog-consistent 1/2 v_{n-1/2} M v_{n+1/2}.
   Energies last_step_energies() const;
 
   // ---- Implicit quasi-static equilibrium (Newton, Trilinos + MUMPS) ----

@@ -78,28 +78,28 @@ void declare_membrane_case_parameters(dealii::ParameterHandler& prm) {
   using namespace dealii::Patterns;
   MembraneParameters::declare(prm);
   prm.enter_subsection("Membrane case");
-  prm.declare_entry("Problem", "inflation", Selection("inflation|pinched cylinder"),
+  prm.declare_entry("problem", "inflation", Selection("inflation|pinched cylinder"),
                     "Stand-alone problem: 'inflation' of the sleeve or the 'pinched cylinder' "
                     "benchmark with rigid diaphragms.");
-  prm.declare_entry("Solver", "implicit", Selection("implicit|explicit"),
+  prm.declare_entry("solver", "implicit", Selection("implicit|explicit"),
                     "Quasi-static Newton (implicit) or damped central difference (explicit). "
                     "The pinched cylinder is implicit only.");
-  prm.declare_entry("Pressure", "10000", Double(),
+  prm.declare_entry("pressure", "10000", Double(),
                     "Internal follower pressure [Pa], any sign (inflation).");
-  prm.declare_entry("Ends", "open", Selection("open|axial|closed"),
+  prm.declare_entry("ends", "open", Selection("open|axial|closed"),
                     "End conditions of the inflation: 'open' (bottom ring held axially, top free), "
                     "'axial' (both rings held axially, axial stretch 1), 'closed' (caps loaded "
                     "by the pressure, bottom ring held axially).");
-  prm.declare_entry("Load steps", "10", Integer(), "Implicit load steps [-], >= 1.");
+  prm.declare_entry("load steps", "10", Integer(), "Implicit load steps [-], >= 1.");
   prm.declare_entry(
-      "Point load", "1", Double(),
+      "point load", "1", Double(),
       "Each of the two opposite radial point loads of the pinched cylinder [N], > 0.");
-  prm.declare_entry("End time", "0.05", Double(),
+  prm.declare_entry("end time", "0.05", Double(),
                     "Explicit run duration [s], > 0; the pressure ramps up over its first half.");
-  prm.declare_entry("Time step", "0", Double(),
+  prm.declare_entry("time step", "0", Double(),
                     "Explicit time step [s], >= 0; 0 = the stable time step. A value above "
                     "the stable one is refused.");
-  prm.declare_entry("Output count", "10", Integer(),
+  prm.declare_entry("output count", "10", Integer(),
                     "Number of VTU snapshots written by an explicit run [-], >= 1.");
   prm.leave_subsection();
 }
@@ -108,29 +108,29 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
   const std::vector<std::string> sec{"Membrane case"};
   MembraneParameters mp;
   mp.parse(prm);
-  const std::string problem = prm.get(sec, "Problem");
-  const std::string solver = prm.get(sec, "Solver");
-  const std::string ends = prm.get(sec, "Ends");
-  const double pressure = prm.get_double(sec, "Pressure");
-  const long load_steps = prm.get_integer(sec, "Load steps");
-  const double point_load = prm.get_double(sec, "Point load");
-  const double end_time = prm.get_double(sec, "End time");
-  const double time_step = prm.get_double(sec, "Time step");
-  const long output_count = prm.get_integer(sec, "Output count");
+  const std::string problem = prm.get(sec, "problem");
+  const std::string solver = prm.get(sec, "solver");
+  const std::string ends = prm.get(sec, "ends");
+  const double pressure = prm.get_double(sec, "pressure");
+  const long load_steps = prm.get_integer(sec, "load steps");
+  const double point_load = prm.get_double(sec, "point load");
+  const double end_time = prm.get_double(sec, "end time");
+  const double time_step = prm.get_double(sec, "time step");
+  const long output_count = prm.get_integer(sec, "output count");
   if (load_steps < 1)
-    bad("Load steps", std::to_string(load_steps), "must be >= 1");
+    bad("load steps", std::to_string(load_steps), "must be >= 1");
   if (!(point_load > 0))
-    bad("Point load", std::to_string(point_load), "must be > 0 N");
+    bad("point load", std::to_string(point_load), "must be > 0 N");
   if (!(end_time > 0))
-    bad("End time", std::to_string(end_time), "must be > 0 s");
+    bad("end time", std::to_string(end_time), "must be > 0 s");
   if (!(time_step >= 0))
-    bad("Time step", std::to_string(time_step), "must be >= 0 s");
+    bad("time step", std::to_string(time_step), "must be >= 0 s");
   if (output_count < 1)
-    bad("Output count", std::to_string(output_count), "must be >= 1");
+    bad("output count", std::to_string(output_count), "must be >= 1");
   if (!std::isfinite(pressure))
-    bad("Pressure", std::to_string(pressure), "must be finite");
+    bad("pressure", std::to_string(pressure), "must be finite");
   if (problem == "pinched cylinder" && solver != "implicit")
-    bad("Solver", solver, "the pinched cylinder runs with the implicit solver only");
+    bad("solver", solver, "the pinched cylinder runs with the implicit solver only");
 
   // The implicit solver uses Trilinos, which needs MPI.
   static std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
@@ -145,7 +145,7 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
   Membrane m(mp);
   if (m.cells_along() % 2 != 0)
     throw std::invalid_argument(
-        "invalid parameter 'Membrane/Cells along' = " + std::to_string(m.cells_along()) +
+        "invalid parameter 'Membrane/cells along' = " + std::to_string(m.cells_along()) +
         ": must be even (load and summary at mid-height)");
   std::filesystem::create_directories(output_dir);
   std::ostringstream summary;
@@ -185,6 +185,10 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
       summary << "Newton iterations: " << res.total_iterations << "\n";
       m.write_output(output_dir);
     } else {
+      if (time_step > m.stable_time_step())
+        bad("time step", std::to_string(time_step),
+            "exceeds the stable time step " + std::to_string(m.stable_time_step()) +
+                " s of this mesh and material");
       const double dt = time_step > 0 ? time_step : m.stable_time_step();
       const double ramp = 0.5 * end_time;
       m.set_pressure([=](double t) { return pressure * std::min(1.0, t / ramp); },

@@ -5,5 +5,16 @@ cemdem_add_test(NAME test_fem_membrane
     mpi_support.cc
     test_inflation.cc
     test_patch.cc
+    test_dynamics.cc
+    test_bad_input.cc
+    test_pinched.cc
   LIBS cemdem_fem_membrane cemdem_dealii
   LABEL unit)
+
+# Finest-mesh bending benchmark and step timings: minutes, not for CI.
+cemdem_add_test(NAME test_fem_membrane_slow
+  SOURCES
+    mpi_support.cc
+    test_slow.cc
+  LIBS cemdem_fem_membrane cemdem_dealii OpenMP::OpenMP_CXX
+  LABEL slow)

@@ -1,0 +1,60 @@
+// Bad input stops with one clear line naming the parameter (the CLI prints
+// what() and exits non-zero).
+#include "fem_membrane/membrane_case.h"
+#include "support.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace cemdem::membrane;
+
+namespace {
+std::string error_of(const std::string& membrane_entries, const std::string& case_entries = "") {
+  dealii::ParameterHandler prm;
+  declare_membrane_case_parameters(prm);
+  prm.parse_input_from_string("subsection Membrane\n" + membrane_entries +
+                              "end\nsubsection Membrane case\n" + case_entries + "end\n");
+  try {
+    run_membrane_case(prm, "/tmp/cemdem_bad_input_never_written");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+} // namespace
+
+TEST_CASE("bad membrane parameters give a one-line message naming the parameter",
+          "[membrane][input]") {
+  const std::pair<std::string, std::string> cases[] = {
+      {"set thickness = -1e-4\n", "thickness"},
+      {"set thickness = 0\n", "thickness"},
+      {"set youngs modulus = 0\n", "youngs modulus"},
+      {"set youngs modulus = -5\n", "youngs modulus"},
+      {"set poisson ratio = 0.5\n", "poisson ratio"},
+      {"set poisson ratio = -1\n", "poisson ratio"},
+      {"set density = 0\n", "density"},
+      {"set cells around = 8\n", "cells around"},
+      {"set cells along = 1\n", "cells along"},
+      {"set element size = 0.05\n", "element size"},
+      {"set radius = -1\n", "radius"},
+  };
+  for (const auto& [entries, name] : cases) {
+    const std::string what = error_of(entries);
+    INFO(entries << " -> " << what);
+    CHECK(what.find(name) != std::string::npos);
+    CHECK(what.find('\n') == std::string::npos);
+  }
+}
+
+TEST_CASE("an explicit case with a time step above the stable one is refused",
+          "[membrane][input]") {
+  const std::string what = error_of("set cells around = 16\nset cells along = 4\n",
+                                    "set solver = explicit\nset time step = 1\n");
+  INFO(what);
+  CHECK(what.find("time step") != std::string::npos);
+  CHECK(what.find("stable") != std::string::npos);
+  CHECK(what.find('\n') == std::string::npos);
+}

@@ -1,0 +1,112 @@
+// Explicit central difference: energy conservation of an undamped free
+// vibration, and the refusal of a time step above the stable one.
+//
+// The undamped central-difference scheme conserves the energy with the kinetic
+// part 1/2 v_{n-1/2} M v_{n+1/2} exactly for a linear system, and without
+// secular drift for a nonlinear one; that total must stay within 1e-3 of its
+// value at the first step (whose v_{-1/2} = v_0 - dt/2 a_0 makes it differ
+// from the energy of the initial state by O((omega dt)^2)). The
+// energy with the averaged velocity (v_{n-1/2} + v_{n+1/2})/2 oscillates by
+// O((omega dt)^2) of the excited modes; its drift is checked as the change of
+// its mean over the first and the last 100 steps. A smooth initial shape (an n = 2 ovalling
+// mode times a half sine along the axis, 0.1 % of the radius) is released from
+// rest with membrane and bending stiffness on, no supports.
+#include "support.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <iostream>
+
+using namespace cemdem::membrane;
+using namespace cemdem::membrane::testing;
+
+TEST_CASE("explicit undamped free vibration conserves energy over 1000 steps",
+          "[membrane][explicit]") {
+  for (const MaterialModel model :
+       {MaterialModel::neo_hookean, MaterialModel::st_venant_kirchhoff}) {
+    MembraneParameters prm = tube(32, 8, model);
+    prm.bending = true;
+    Membrane m(prm);
+    std::vector<Vec3> x = m.reference_positions();
+    for (auto& p : x) {
+      const double theta = std::atan2(p[1], p[0]);
+      const double ur = 1e-3 * std::cos(2 * theta) * std::sin(M_PI * p[2] / prm.height);
+      p[0] += ur * std::cos(theta);
+      p[1] += ur * std::sin(theta);
+    }
+    m.set_positions(x);
+    const Energies e0 = m.energies();
+    const double E0 = e0.kinetic + e0.membrane + e0.bending;
+    REQUIRE(E0 > 0);
+    const double dt = m.stable_time_step();
+    double E0_discrete = 0, max_drift = 0, max_kinetic = 0, max_oscillation = 0, mean_first = 0,
+           mean_last = 0;
+    std::vector<Vec3> v_before = m.velocities();
+    const auto& mass = m.nodal_masses();
+    for (int s = 0; s < 1000; ++s) {
+      m.step(dt);
+      const Energies e = m.last_step_energies();
+      if (s == 0)
+        E0_discrete = e.kinetic + e.membrane + e.bending;
+      max_drift =
+          std::max(max_drift, std::abs(e.kinetic + e.membrane + e.bending - E0_discrete) / E0);
+      max_kinetic = std::max(max_kinetic, e.kinetic / E0);
+      double kinetic_avg = 0;
+      for (std::size_t n = 0; n < mass.size(); ++n)
+        for (int d = 0; d < 3; ++d) {
+          const double vm = s == 0 ? v_before[n][d] : 0.5 * (v_before[n][d] + m.velocities()[n][d]);
+          kinetic_avg += 0.5 * mass[n] * vm * vm;
+        }
+      v_before = m.velocities();
+      const double E_avg = (kinetic_avg + e.membrane + e.bending) / E0;
+      max_oscillation = std::max(max_oscillation, std::abs(E_avg - 1));
+      if (s < 100)
+        mean_first += E_avg / 100;
+      if (s >= 900)
+        mean_last += E_avg / 100;
+    }
+    std::cout << "free vibration (" << (model == MaterialModel::neo_hookean ? "NH" : "SVK")
+              << "): max |E - E0|/E0 over 1000 steps = " << max_drift
+              << "; with the averaged velocity: oscillation " << max_oscillation
+              << ", drift of the 100-step mean " << std::abs(mean_last - mean_first)
+              << "; max kinetic/E0 = " << max_kinetic << std::endl;
+    CHECK(max_kinetic > 0.5); // it did vibrate: the energy went through kinetic form
+    CHECK(max_drift < 1e-3);
+    CHECK(std::abs(mean_last - mean_first) < 1e-3);
+  }
+}
+
+TEST_CASE("explicit step above the stable time step is refused", "[membrane][explicit]") {
+  Membrane m(tube(16, 4, MaterialModel::neo_hookean));
+  const double dt = m.stable_time_step();
+  CHECK(dt > 0);
+  CHECK_NOTHROW(m.step(dt));
+  try {
+    m.step(1.01 * dt);
+    FAIL("no exception");
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    CHECK(what.find("time step") != std::string::npos);
+    CHECK(what.find('\n') == std::string::npos);
+  }
+}
+
+TEST_CASE("explicit stable time step is a true bound", "[membrane][explicit]") {
+  // With safety factor 1 the estimate must still be below 2/omega_max: a
+  // node-to-node zigzag, which excites the highest modes, stays bounded.
+  MembraneParameters prm = tube(16, 4, MaterialModel::st_venant_kirchhoff);
+  prm.time_step_safety = 1.0;
+  prm.bending = true;
+  Membrane m(prm);
+  std::vector<Vec3> x = m.reference_positions();
+  for (std::size_t n = 0; n < x.size(); ++n)
+    x[n][0] += 1e-6 * ((n % 2) ? 1.0 : -1.0); // excites the highest modes
+  m.set_positions(x);
+  const Energies e0 = m.energies();
+  const double dt = m.stable_time_step();
+  for (int s = 0; s < 2000; ++s)
+    m.step(dt);
+  const Energies e = m.last_step_energies();
+  CHECK((e.kinetic + e.membrane + e.bending) < 10 * (e0.membrane + e0.bending));
+}

@@ -1,0 +1,53 @@
+// Slow checks (ctest label slow, not run in CI):
+// - the pinched cylinder within 3 % of 1.8248e-5 on the finest mesh, 256 x 128
+//   cells on the whole cylinder (an octant of 64 x 32);
+// - the cost of one explicit step at the paper-scale mesh (~17k cells) and a
+//   4x finer one, on 1 and 2 threads (printed for the note).
+#include "pinched.h"
+
+#include <catch2/catch.hpp>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+using namespace cemdem::membrane;
+using namespace cemdem::membrane::testing;
+
+TEST_CASE("pinched cylinder within 3 percent on the finest mesh", "[membrane][bending][slow]") {
+  const double r = pinched_cylinder_ratio(256, 128);
+  std::cout << "pinched cylinder 256x128: w/w_ref = " << r << std::endl;
+  CHECK(std::abs(r - 1) < 0.03);
+}
+
+TEST_CASE("cost of one explicit step", "[membrane][bench][slow]") {
+  for (const unsigned int around : {184u, 368u}) {
+    MembraneParameters p;
+    p.radius = 0.025;
+    p.height = 0.1;
+    p.cells_around = around;
+    p.cells_along = around / 2;
+    p.bending = true;
+    Membrane m(p);
+    m.set_pressure(1e4);
+    m.prescribe_end_ring(EndRing::bottom, [](double) { return Vec3{0, 0, 0}; });
+    m.prescribe_end_ring(EndRing::top, [](double t) { return Vec3{0, 0, -0.01 * t}; });
+    const double dt = m.stable_time_step();
+    for (const int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      for (int s = 0; s < 10; ++s)
+        m.step(dt);
+      const int n = 200;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int s = 0; s < n; ++s)
+        m.step(dt);
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cout << "explicit step, " << m.n_cells() << " cells, " << threads
+                << " thread(s): " << 1e3 * sec / n << " ms/step, " << 1e9 * sec / n / m.n_cells()
+                << " ns/cell" << std::endl;
+    }
+    CHECK(std::isfinite(m.energies().kinetic));
+  }
+}
