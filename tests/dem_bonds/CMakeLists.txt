@@ -6,5 +6,6 @@ cemdem_add_test(NAME test_bonds
     test_bond_pair.cc
     test_bond_objectivity.cc
     test_bond_installation.cc
+    test_bond_cantilever.cc
   LIBS cemdem_dem
   LABEL unit)
