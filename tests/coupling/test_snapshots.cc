@@ -163,15 +163,15 @@ TEST_CASE("snapshot of touching spheres reads back, forces are Hertz", "[snapsho
     INFO("contact " << c.i[k] << "-" << c.j[k]);
     const Vec3 n = (e[k].xj - e[k].xi) / norm(e[k].xj - e[k].xi);
     CHECK(norm(c.normal[k] - n) < 1e-15);
-    CHECK(c.overlap[k] == Approx(e[k].u).epsilon(1e-10));
+    CHECK(c.overlap[k] == Approx(e[k].u).epsilon(0).margin(1e-15));
     // Contact point: the middle of the overlap.
     CHECK(norm(c.point[k] - (e[k].xi + (e[k].ri - 0.5 * e[k].u) * n)) < 1e-15);
     // Force on j: the simulation's own pair force, exactly.
     CHECK(c.force[k] == s.pair_force_on(c.i[k], c.j[k]));
     // ... which is the Hertz force along +n (repulsive on j), no shear.
     const double fh = s.hertz(e[k].ri, e[k].rj, e[k].u);
-    CHECK(c.normal_force[k] == Approx(fh).epsilon(1e-9));
-    CHECK(norm(c.force[k] - fh * n) < 1e-9 * fh);
+    CHECK(c.normal_force[k] == Approx(fh).epsilon(1e-12));
+    CHECK(norm(c.force[k] - fh * n) < 1e-12 * fh);
     CHECK(norm(c.shear_force[k]) < 1e-12 * fh);
     CHECK(c.bond[k] == -1);
   }
@@ -278,7 +278,7 @@ TEST_CASE("bonds are written with their state, force, moment and centre", "[snap
   const double r_star = spec.radius_a * spec.radius_b / (spec.radius_a + spec.radius_b);
   const double fh = 4.0 / 3.0 * test::e_star(m, m) * std::sqrt(r_star) * std::pow(u, 1.5);
   const Vec3 contact_only = s0.contacts.force[0] - b.force[0];
-  CHECK(dot(contact_only, s0.contacts.normal[0]) == Approx(fh).epsilon(1e-9));
+  CHECK(dot(contact_only, s0.contacts.normal[0]) == Approx(fh).epsilon(1e-12));
 
   // After the break: state 1, the bond's last force kept, no bond on the pair.
   const Snapshot s1 = read_snapshot(file, 1);
