@@ -64,11 +64,10 @@ Tensor3 love_weber_stress(const Simulation& sim, double volume) {
     const Vec3& f = out[q].force;
     if (norm2(f) == 0)
       continue;
-    const Vec3 d = sim.domain.minimum_image(p.x[pl.j[q]] - p.x[pl.i[q]]);
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b)
-        s[a][b] += f[a] * d[b];
+    add_outer(s, f, sim.domain.minimum_image(p.x[pl.j[q]] - p.x[pl.i[q]]));
   }
+  for (const auto& b : sim.boundaries())
+    b->add_contact_stress(s);
   for (auto& row : s)
     for (double& v : row)
       v /= volume;

@@ -8,8 +8,6 @@
 
 namespace cemdem {
 
-using Tensor3 = std::array<std::array<double, 3>, 3>;
-
 // Touching pairs per particle.
 std::vector<int> contact_counts(const Simulation& sim);
 
@@ -21,10 +19,12 @@ struct ContactStatistics {
 };
 ContactStatistics contact_statistics(const Simulation& sim);
 
-// Love–Weber average stress of the particle contacts (and bonds) in `volume`:
-// sigma_ij = (1/V) sum_c f_i l_j over the pair forces of the last step, with
-// l the branch vector from centre i to centre j and f the force on j, so that
-// compression is positive, as in soil mechanics [Pa].
+// Love–Weber average stress of the particles in `volume`:
+// sigma = -(1/V) sum_p sum_c f_c (x) (x_c - x_p) over every contact c of every
+// particle p (f_c on p, x_c the contact point), compression positive as in
+// soil mechanics. For a pair this is f (x) l, with l the branch vector from
+// centre i to centre j and f the force on j (bonds included); the boundaries
+// add their own contacts [Pa].
 Tensor3 love_weber_stress(const Simulation& sim, double volume);
 
 // Mean magnitude of the net force on the particles over the mean magnitude of

@@ -92,6 +92,11 @@ std::size_t StackedWalls::contacts() const {
   return c;
 }
 
+void StackedWalls::add_contact_stress(Tensor3& sum) const {
+  for (const Ring& r : rings_)
+    r.contacts.add_contact_stress(sum);
+}
+
 double StackedWalls::ring_stress(std::size_t k) const {
   const Ring& r = rings_[k];
   return r.radial_force / (2.0 * std::numbers::pi * r.radius * ring_height());

@@ -30,6 +30,7 @@ public:
   double work() const override { return work_; }
   double strain_energy(const Particles& p, const MaterialTable& materials) const override;
   std::size_t contacts() const override;
+  void add_contact_stress(Tensor3& sum) const override;
 
   void follow_platens(double z_bottom, double z_top) override;
   void set_frozen(bool frozen) override { servo_on_ = !frozen; }

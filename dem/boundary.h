@@ -46,6 +46,10 @@ public:
   virtual double strain_energy(const Particles& p, const MaterialTable& materials) const = 0;
   // Number of particles touching it.
   virtual std::size_t contacts() const = 0;
+  // Adds its contacts' share of the Love–Weber stress sum, -f (x) (x_c - x_p)
+  // over its contacts (f on the particle, x_c the contact point): compression
+  // positive, to be divided by the volume [N m].
+  virtual void add_contact_stress(Tensor3& sum) const = 0;
 };
 
 } // namespace cemdem

@@ -17,13 +17,14 @@ Vec3 BoundaryContacts::apply(Particles& p, std::size_t k, const Vec3& n, double 
   kin.v_rel = p.v[k] + cross(p.w[k], branch) - v_surface;
   kin.twist_rate = 0.5 * dot(p.w[k], n);
 
-  Contact c{p.id[k], {}, overlap, r, p.material[k]};
+  Contact c{p.id[k], {}, overlap, r, p.material[k], {}, branch};
   const auto old = std::lower_bound(old_.begin(), old_.end(), c.id,
                                     [](const Contact& a, GlobalId id) { return a.id < id; });
   if (old != old_.end() && old->id == c.id)
     c.shear = old->shear;
 
   const ContactResult res = hertz::force(kin, m, dt, c.shear);
+  c.force = res.force;
   p.f[k] += res.force;
   p.t[k] += cross(branch, res.force);
   dissipated.damping += res.dissipated_damping;
@@ -47,6 +48,11 @@ double BoundaryContacts::strain_energy(const MaterialTable& materials,
          hertz::shear_energy(m, c.radius, c.overlap, c.shear.fs);
   }
   return e;
+}
+
+void BoundaryContacts::add_contact_stress(Tensor3& sum) const {
+  for (const Contact& c : old_)
+    add_outer(sum, c.force, c.branch, -1.0);
 }
 
 double BoundaryContacts::normal_stiffness(const MaterialTable& materials,

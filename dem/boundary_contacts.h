@@ -31,6 +31,8 @@ public:
   std::size_t size() const { return old_.size(); }
   // Elastic energy in the contacts [J].
   double strain_energy(const MaterialTable& materials, std::uint16_t boundary_material) const;
+  // -f (x) branch summed over the contacts (Boundary::add_contact_stress).
+  void add_contact_stress(Tensor3& sum) const;
   // Sum of the tangent normal stiffnesses of the contacts [N/m].
   double normal_stiffness(const MaterialTable& materials, std::uint16_t boundary_material) const;
 
@@ -41,6 +43,8 @@ private:
     double overlap;
     double radius;
     std::uint16_t material;
+    Vec3 force;  // on the particle [N]
+    Vec3 branch; // contact point minus centre [m]
   };
   std::vector<Contact> old_, now_; // old_ sorted by id
 };

@@ -24,6 +24,7 @@ public:
   double work() const override { return work_; }
   double strain_energy(const Particles& p, const MaterialTable& materials) const override;
   std::size_t contacts() const override { return contacts_.size(); }
+  void add_contact_stress(Tensor3& sum) const override { contacts_.add_contact_stress(sum); }
   // Sum of the tangent normal stiffnesses of its contacts, for a servo [N/m].
   double contact_stiffness(const MaterialTable& materials) const {
     return contacts_.normal_stiffness(materials, material_);

@@ -51,6 +51,7 @@ public:
   const PairInteraction& pair_interaction() const { return *law_; }
   Boundary& add_boundary(std::unique_ptr<Boundary> b);
   std::vector<std::unique_ptr<Boundary>>& boundaries() { return boundaries_; }
+  const std::vector<std::unique_ptr<Boundary>>& boundaries() const { return boundaries_; }
 
   NeighborSearch& neighbor_search() { return search_; }
   const PairList& pairs() const { return pairs_; }

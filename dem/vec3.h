@@ -6,6 +6,7 @@
 // compile time in every DEM translation unit. Eigen stays for the 3x3
 // eigen-decompositions of the analysis code.
 
+#include <array>
 #include <cmath>
 
 namespace cemdem {
@@ -53,5 +54,15 @@ constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 constexpr double norm2(const Vec3& a) { return dot(a, a); }
 inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+
+// A 3x3 tensor, row-major (stress averages, fabric).
+using Tensor3 = std::array<std::array<double, 3>, 3>;
+
+// t += a (x) b.
+constexpr void add_outer(Tensor3& t, const Vec3& a, const Vec3& b, double scale = 1.0) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      t[i][j] += scale * a[i] * b[j];
+}
 
 } // namespace cemdem
