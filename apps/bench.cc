@@ -37,7 +37,8 @@ constexpr std::size_t kWarmup = 100;
 std::uint64_t state_hash(const Particles& p) {
   std::vector<std::size_t> order(p.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
   std::uint64_t h = 1469598103934665603ULL;
   auto mix = [&](const Vec3& v) {
     for (int k = 0; k < 3; ++k) {
@@ -128,7 +129,8 @@ int run_bench(const BenchOptions& o) {
   const Vec3 len = sim.domain.length();
   std::printf("cemdem bench: %zu spheres (%s, %.1f s), periodic box %.4g x %.4g x %.4g m, "
               "solid fraction %.3f\n",
-              n, source.c_str(), t_setup, len.x, len.y, len.z, solid_fraction(sim.particles, sim.domain));
+              n, source.c_str(), t_setup, len.x, len.y, len.z,
+              solid_fraction(sim.particles, sim.domain));
   std::printf("  G %.3g Pa, nu %.2f, mu %.2f, restitution %.2f (damping ratio %.4f), dt %.7g s, "
               "skin %.4g m\n",
               m.shear_modulus, m.poisson_ratio, m.friction, kRestitution, m.damping_normal,

@@ -14,10 +14,10 @@
 namespace cemdem {
 
 struct BenchOptions {
-  std::string packing;            // LAMMPS data file; empty: build one
-  std::size_t particles = 50000;  // size of a built packing
-  std::size_t steps = 1000;       // timed steps
-  int threads = 0;                // OpenMP threads; 0: the OpenMP default
+  std::string packing;           // LAMMPS data file; empty: build one
+  std::size_t particles = 50000; // size of a built packing
+  std::size_t steps = 1000;      // timed steps
+  int threads = 0;               // OpenMP threads; 0: the OpenMP default
 };
 
 // Prints the result on stdout; returns the exit code (0). Bad input throws

@@ -83,7 +83,7 @@ inline Vec3 rotate_with_contact_plane(const Vec3& v, const Vec3& n_old, const Ve
     // Rodrigues with k = n_old x n_new: R v = v + k x v + k x (k x v) / (1 + c).
     const Vec3 k = cross(n_old, n_new);
     const Vec3 kv = cross(k, v);
-    r = v + kv + cross(k, kv) / (1.0 + c);
+    r = v + kv + cross(k, kv) * (1.0 / (1.0 + c));
   }
   if (twist != 0.0) {
     const Vec3 t = cross(n_new, r);

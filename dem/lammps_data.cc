@@ -139,9 +139,10 @@ private:
 
 bool is_section(std::string_view s) {
   static const char* const names[] = {
-      "Atoms",     "Velocities", "Masses",     "Bonds",    "Angles",       "Dihedrals",
-      "Impropers", "Ellipsoids", "Lines",      "Triangles", "Bodies",      "Pair Coeffs",
-      "PairIJ Coeffs", "Bond Coeffs", "Angle Coeffs", "Dihedral Coeffs", "Improper Coeffs"};
+      "Atoms",           "Velocities",     "Masses",        "Bonds",       "Angles",
+      "Dihedrals",       "Impropers",      "Ellipsoids",    "Lines",       "Triangles",
+      "Bodies",          "Pair Coeffs",    "PairIJ Coeffs", "Bond Coeffs", "Angle Coeffs",
+      "Dihedral Coeffs", "Improper Coeffs"};
   for (const char* n : names)
     if (s == n)
       return true;
@@ -197,10 +198,11 @@ LammpsData read_lammps_data(const std::string& path) {
           P.fail("triclinic boxes are not supported (non-zero tilt factors)");
     } else if (tok.size() >= 2 && tok[1] == "extra") {
       // "N extra bond per atom" and the like: irrelevant to spheres.
-    } else if (tok.size() >= 2 && (tok[1] == "bonds" || tok[1] == "angles" || tok[1] == "dihedrals" ||
-                                   tok[1] == "impropers" || tok[1] == "ellipsoids" ||
-                                   tok[1] == "lines" || tok[1] == "triangles" || tok[1] == "bodies" ||
-                                   (tok.size() == 3 && tok[2] == "types"))) {
+    } else if (tok.size() >= 2 &&
+               (tok[1] == "bonds" || tok[1] == "angles" || tok[1] == "dihedrals" ||
+                tok[1] == "impropers" || tok[1] == "ellipsoids" || tok[1] == "lines" ||
+                tok[1] == "triangles" || tok[1] == "bodies" ||
+                (tok.size() == 3 && tok[2] == "types"))) {
       if (P.integer(tok[0], "a header count") != 0 && tok.size() == 2)
         P.fail("'" + std::string(s) + "': only spheres (atom_style granular) are supported");
     } else {
@@ -280,15 +282,17 @@ LammpsData read_lammps_data(const std::string& path) {
       long long seen = 0;
       while (seen < natoms) {
         if (!src.next(line))
-          throw Error(path + ":" + std::to_string(src.number()) + ": Velocities section ends after " +
-                      std::to_string(seen) + " of " + std::to_string(natoms) + " atoms");
+          throw Error(path + ":" + std::to_string(src.number()) +
+                      ": Velocities section ends after " + std::to_string(seen) + " of " +
+                      std::to_string(natoms) + " atoms");
         const std::string_view s = strip_comment(line);
         if (s.empty())
           continue;
         const auto tok = split(s);
         if (tok.size() != 7)
           P.fail("a Velocities line of atom_style granular has 7 values (id vx vy vz wx wy wz), "
-                 "this one has " + std::to_string(tok.size()));
+                 "this one has " +
+                 std::to_string(tok.size()));
         const long long id = P.integer(tok[0], "the atom id");
         const auto it = index.find(static_cast<GlobalId>(id));
         if (id < 1 || it == index.end())

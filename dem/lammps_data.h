@@ -33,8 +33,8 @@ struct LammpsAtom {
 };
 
 struct LammpsData {
-  std::string title;   // the first line of the file
-  Domain domain;       // periodic in x, y and z
+  std::string title; // the first line of the file
+  Domain domain;     // periodic in x, y and z
   int atom_types = 1;
   std::vector<LammpsAtom> atoms; // in file order
 };

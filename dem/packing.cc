@@ -16,9 +16,13 @@ namespace cemdem {
 namespace {
 
 // Uniform deviate on [0, 1) from the top 53 bits: the same on every platform.
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double uniform(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 
-double sphere_volume(double d) { return std::numbers::pi / 6.0 * d * d * d; }
+double sphere_volume(double d) {
+  return std::numbers::pi / 6.0 * d * d * d;
+}
 
 } // namespace
 
@@ -151,12 +155,14 @@ Packing build_packing(const PackingOptions& o) {
   for (int round = 0; round < 8; ++round) {
     const double ov = mean_overlap();
     if (o.verbose)
-      std::printf("packing: round %d, solid fraction %.4f, mean overlap/d %.3e, contacts/particle %.2f\n",
-                  round, o.solid_fraction * scale * scale * scale, ov,
-                  2.0 * static_cast<double>(sim.contacts()) / static_cast<double>(n));
+      std::printf(
+          "packing: round %d, solid fraction %.4f, mean overlap/d %.3e, contacts/particle %.2f\n",
+          round, o.solid_fraction * scale * scale * scale, ov,
+          2.0 * static_cast<double>(sim.contacts()) / static_cast<double>(n));
     if (std::fabs(ov - o.mean_overlap) < 0.1 * o.mean_overlap)
       break;
-    const double eps = ov == 0 ? o.mean_overlap : std::clamp(0.5 * (o.mean_overlap - ov), -2e-3, 2e-3);
+    const double eps =
+        ov == 0 ? o.mean_overlap : std::clamp(0.5 * (o.mean_overlap - ov), -2e-3, 2e-3);
     scale *= 1.0 + eps;
     set_scale(scale);
     relax(250);

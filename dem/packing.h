@@ -41,18 +41,18 @@ struct PackingOptions {
   double shear_modulus = 2.9e9; // G during compression [Pa]
   double poisson_ratio = 0.31;
   std::uint64_t seed = 20241;
-  bool verbose = false;         // progress lines on stdout
+  bool verbose = false; // progress lines on stdout
 };
 
 struct Packing {
-  Domain domain;                // periodic cube [0, L]^3
-  std::vector<Vec3> x;          // centres [m]
-  std::vector<double> radius;   // [m]
-  double density = 0;           // [kg/m^3]
-  double solid_fraction = 0;    // achieved [-]
+  Domain domain;              // periodic cube [0, L]^3
+  std::vector<Vec3> x;        // centres [m]
+  std::vector<double> radius; // [m]
+  double density = 0;         // [kg/m^3]
+  double solid_fraction = 0;  // achieved [-]
   double contacts_per_particle = 0;
-  double mean_overlap = 0;      // mean overlap of touching pairs / mean diameter [-]
-  std::size_t steps = 0;        // DEM steps spent
+  double mean_overlap = 0; // mean overlap of touching pairs / mean diameter [-]
+  std::size_t steps = 0;   // DEM steps spent
 };
 
 // Diameter of the GSD at number-CDF value u in [0, 1).

@@ -2,23 +2,44 @@
 
 namespace cemdem {
 
-void gather_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p) {
+namespace {
+template <bool add>
+void gather(const PairList& pairs, std::span<const PairOutput> out, Particles& p) {
   const std::size_t n = p.size();
+  const std::uint32_t* __restrict begin = pairs.begin.data();
+  const std::uint32_t* __restrict tbegin = pairs.tbegin.data();
+  const std::uint32_t* __restrict tpair = pairs.tpair.data();
+  const PairOutput* __restrict o = out.data();
+  Vec3* __restrict pf = p.f.data();
+  Vec3* __restrict pt = p.t.data();
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
-    Vec3 f = p.f[k], t = p.t[k];
-    for (std::uint32_t q = pairs.begin[k]; q < pairs.begin[k + 1]; ++q) {
-      f -= out[q].force;
-      t += out[q].torque_i;
+    Vec3 f, t;
+    if constexpr (add) {
+      f = pf[k];
+      t = pt[k];
     }
-    for (std::uint32_t s = pairs.tbegin[k]; s < pairs.tbegin[k + 1]; ++s) {
-      const std::uint32_t q = pairs.tpair[s];
-      f += out[q].force;
-      t += out[q].torque_j;
+    for (std::uint32_t q = begin[k]; q < begin[k + 1]; ++q) {
+      f -= o[q].force;
+      t += o[q].torque_i;
     }
-    p.f[k] = f;
-    p.t[k] = t;
+    for (std::uint32_t s = tbegin[k]; s < tbegin[k + 1]; ++s) {
+      const std::uint32_t q = tpair[s];
+      f += o[q].force;
+      t += o[q].torque_j;
+    }
+    pf[k] = f;
+    pt[k] = t;
   }
+}
+} // namespace
+
+void gather_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p) {
+  gather<true>(pairs, out, p);
+}
+
+void assign_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p) {
+  gather<false>(pairs, out, p);
 }
 
 } // namespace cemdem

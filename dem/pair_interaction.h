@@ -93,5 +93,8 @@ void for_each_pair(const Particles& p, const Domain& domain, PairList& pairs,
 
 // Adds the pair forces to the particles in a fixed order per particle.
 void gather_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p);
+// The same, but sets f and t to the pair sums (as zero_forces() then
+// gather_pair_forces(), bit for bit, in one pass).
+void assign_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p);
 
 } // namespace cemdem

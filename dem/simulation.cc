@@ -101,10 +101,10 @@ void Simulation::initialise() {
 }
 
 void Simulation::compute_forces() {
-  particles.zero_forces();
   out_.resize(pairs_.size());
   law_->compute(particles, domain, materials, pairs_, dt_, out_, dissipated_);
-  gather_pair_forces(pairs_, out_, particles);
+  // Sets f and t to the pair sums (the zeroing and the gather in one pass).
+  assign_pair_forces(pairs_, out_, particles);
   for (auto& b : boundaries_)
     b->add_forces(particles, materials, dt_, dissipated_);
   if (norm2(gravity) > 0) {
@@ -122,18 +122,18 @@ void Simulation::step() {
   const std::size_t n = p.size();
   const double dt = dt_, h = 0.5 * dt_;
 
+  // Half kick and drift in one pass.
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
-    if (p.fixed[k])
-      continue;
-    p.v[k] += (h / p.mass[k]) * p.f[k];
-    p.w[k] += (h / p.inertia[k]) * p.t[k];
+    if (!p.fixed[k]) {
+      p.v[k] += (h / p.mass[k]) * p.f[k];
+      p.w[k] += (h / p.inertia[k]) * p.t[k];
+    }
+    p.x[k] += dt * p.v[k];
   }
+  // The drift leaves v as the half kick made it.
   if (norm2(gravity) > 0)
     work_gravity_ += dt * chunked_sum(n, [&](std::size_t k) { return p.mass[k] * dot(gravity, p.v[k]); });
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k)
-    p.x[k] += dt * p.v[k];
 
   for (auto& b : boundaries_)
     b->advance(time_, dt);
