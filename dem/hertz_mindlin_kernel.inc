@@ -1,0 +1,217 @@
+// The Hertz–Mindlin pair kernel on W = lanes contacts per vector, included by
+// hertz_mindlin_law.cc once per instruction set, inside a namespace that
+// defines `vd` (the vector of doubles) and `vsqrt`. Each lane does exactly the
+// IEEE operations of the scalar hertz::force() in the same order (no FMA), so a
+// contact gets the same bits whichever lane, batch, instruction set or thread
+// computes it. Term by term this is hertz::force(); a change of the law goes
+// there and here.
+
+constexpr int lanes = sizeof(vd) / sizeof(double);
+
+inline vd splat(double a) {
+  vd r;
+  for (int l = 0; l < lanes; ++l)
+    r[l] = a;
+  return r;
+}
+
+struct V3 {
+  vd x, y, z;
+};
+inline V3 operator+(const V3& a, const V3& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline V3 operator-(const V3& a, const V3& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline V3 operator*(vd s, const V3& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+inline V3 operator*(const V3& a, vd s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+inline vd dot(const V3& a, const V3& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+inline V3 cross(const V3& a, const V3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class vm>
+inline V3 select(vm m, const V3& a, const V3& b) {
+  return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
+}
+// The vector {f(0), f(1), ...}.
+template <class F>
+inline vd gather(F&& f) {
+  if constexpr (lanes == 2)
+    return vd{f(0), f(1)};
+  else
+    return vd{f(0), f(1), f(2), f(3)};
+}
+template <class F>
+inline V3 gather3(F&& f) {
+  return {gather([&](int l) { return f(l).x; }), gather([&](int l) { return f(l).y; }),
+          gather([&](int l) { return f(l).z; })};
+}
+inline Vec3 lane(const V3& a, int l) {
+  return {a.x[l], a.y[l], a.z[l]};
+}
+
+// One chunk of pairs: a first pass finds the touching pairs (and clears the
+// others), a second computes hertz::force() for W touching pairs at a time.
+__attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::size_t c,
+                                                      std::uint32_t* touch, double* geo) {
+  constexpr int W = lanes;
+  constexpr std::size_t chunk = kPairChunk;
+  const std::size_t np = A.np, nm = A.nm;
+  const Vec3* __restrict x = A.x;
+  const Vec3* __restrict v = A.v;
+  const Vec3* __restrict w = A.w;
+  const double* __restrict rad = A.rad;
+  const double* __restrict mass = A.mass;
+  const std::uint16_t* __restrict mat = A.mat;
+  const std::uint32_t* __restrict pi = A.pi;
+  const std::uint32_t* __restrict pj = A.pj;
+  PairState* __restrict st = A.st;
+  PairOutput* __restrict o = A.o;
+  const hertz::Constants* __restrict cst = A.cst;
+  const Image& image = A.image;
+  EnergyTally* partial = A.partial;
+  const vd vdt = splat(A.dt);
+  const std::size_t begin = c * chunk, end = std::min(np, (c + 1) * chunk);
+  std::size_t nt = 0;
+  for (std::size_t q = begin; q < end; ++q) {
+    const Vec3 d = image(x[pj[q]] - x[pi[q]]);
+    const double rs = rad[pi[q]] + rad[pj[q]];
+    const double dist2 = norm2(d);
+    if (dist2 < rs * rs) {
+      double* g = &geo[4 * nt];
+      g[0] = d.x;
+      g[1] = d.y;
+      g[2] = d.z;
+      g[3] = dist2;
+      touch[nt++] = static_cast<std::uint32_t>(q);
+      continue;
+    }
+    // Apart (within the skin): no force, and the history is forgotten.
+    ShearHistory& h = st[q].shear;
+    if (h.n.x != 0 || h.n.y != 0 || h.n.z != 0 || norm2(h.fs) != 0)
+      h = {};
+    o[q] = {};
+  }
+
+  EnergyTally local;
+  for (std::size_t k = 0; k < nt; k += W) {
+    const int valid = static_cast<int>(std::min<std::size_t>(W, nt - k));
+    std::uint32_t q[W], i[W], j[W];
+    std::size_t kl[W];
+    for (int l = 0; l < W; ++l) {
+      // Lanes past the end repeat the last contact; they are not stored.
+      kl[l] = k + static_cast<std::size_t>(std::min(l, valid - 1));
+      q[l] = touch[kl[l]];
+      i[l] = pi[q[l]];
+      j[l] = pj[q[l]];
+    }
+    // Vectors are built in registers from scalar loads (building them through
+    // memory lane by lane stalls store forwarding).
+    const V3 d{gather([&](int l) { return geo[4 * kl[l]]; }),
+               gather([&](int l) { return geo[4 * kl[l] + 1]; }),
+               gather([&](int l) { return geo[4 * kl[l] + 2]; })};
+    const vd dist2 = gather([&](int l) { return geo[4 * kl[l] + 3]; });
+    const vd ri = gather([&](int l) { return rad[i[l]]; });
+    const vd rj = gather([&](int l) { return rad[j[l]]; });
+    const vd mi = gather([&](int l) { return mass[i[l]]; });
+    const vd mj = gather([&](int l) { return mass[j[l]]; });
+    const V3 vi = gather3([&](int l) -> const Vec3& { return v[i[l]]; });
+    const V3 vj = gather3([&](int l) -> const Vec3& { return v[j[l]]; });
+    const V3 wi = gather3([&](int l) -> const Vec3& { return w[i[l]]; });
+    const V3 wj = gather3([&](int l) -> const Vec3& { return w[j[l]]; });
+    const V3 fs_old = gather3([&](int l) -> const Vec3& { return st[q[l]].shear.fs; });
+    const V3 n_old = gather3([&](int l) -> const Vec3& { return st[q[l]].shear.n; });
+    const hertz::Constants* m[W];
+    for (int l = 0; l < W; ++l)
+      m[l] = &cst[static_cast<std::size_t>(mat[i[l]]) * nm + mat[j[l]]];
+    const vd fn_coef = gather([&](int l) { return m[l]->fn_coef; });
+    const vd ks_coef = gather([&](int l) { return m[l]->ks_coef; });
+    const vd cn_coef = gather([&](int l) { return m[l]->cn_coef; });
+    const vd cs_coef = gather([&](int l) { return m[l]->cs_coef; });
+    const vd friction = gather([&](int l) { return m[l]->friction; });
+    const vd rs = ri + rj;
+    const vd dist = vsqrt(dist2);
+    const V3 n = d * (splat(1.0) / dist);
+    const vd overlap = rs - dist;
+    const vd li = ri - splat(0.5) * overlap, lj = rj - splat(0.5) * overlap;
+    const vd r_eff = ri * rj / rs;
+    const vd m_eff = mi * mj / (mi + mj);
+    const V3 v_rel = (vj - vi) - cross(lj * wj + li * wi, n);
+    const vd twist = splat(0.5) * dot(wi + wj, n) * vdt;
+
+    // hertz::force()
+    const vd a = vsqrt(r_eff * overlap);
+    const vd fn_el = fn_coef * a * overlap;
+    const vd ks = ks_coef * a;
+    const vd sqrt_ma = vsqrt(m_eff * a);
+    const vd vn = dot(v_rel, n);
+    const V3 vt = v_rel - vn * n;
+    const vd cn = cn_coef * sqrt_ma;
+    vd fn = fn_el - cn * vn;
+    fn = fn < splat(0.0) ? splat(0.0) : fn;
+    vd damping = -(fn - fn_el) * vn * vdt;
+
+    // rotate_with_contact_plane(fs_old, n_old, n, twist), where fs_old != 0
+    V3 fs_rotated;
+    {
+      const vd cc = dot(n_old, n);
+      const V3 kk = cross(n_old, n);
+      const V3 kv = cross(kk, fs_old);
+      const V3 tilted = fs_old + kv + cross(kk, kv) * (splat(1.0) / (splat(1.0) + cc));
+      V3 r = select(cc > splat(-0.5), tilted, fs_old);
+      const V3 t = cross(n, r);
+      const vd mag0 = dot(r, r);
+      const V3 r2 = r + twist * t;
+      const vd mag1 = dot(r2, r2);
+      const auto pos = mag1 > splat(0.0);
+      const V3 r3 = r2 * vsqrt((pos ? mag0 : splat(1.0)) / (pos ? mag1 : splat(1.0)));
+      r = select(twist != splat(0.0), select(pos, r3, r2), r);
+      r = r - dot(r, n) * n;
+      fs_rotated = select(dot(fs_old, fs_old) > splat(0.0), r, fs_old);
+    }
+    V3 fs = fs_rotated - (ks * vdt) * vt;
+    const vd cs = cs_coef * sqrt_ma;
+    V3 ft = fs - cs * vt;
+    const vd limit = friction * fn;
+    const vd ft2 = dot(ft, ft);
+    const auto slip = ft2 > limit * limit;
+    vd friction_loss = splat(0.0);
+    bool any_slip = false;
+    for (int l = 0; l < valid; ++l)
+      any_slip = any_slip || slip[l];
+    if (any_slip) {
+      const auto nonzero = ft2 > splat(0.0);
+      const vd s = nonzero ? limit / vsqrt(nonzero ? ft2 : splat(1.0)) : splat(0.0);
+      const V3 ft_slip = ft * s;
+      const auto stiff = ks > splat(0.0);
+      const vd ks_safe = stiff ? ks : splat(1.0);
+      const vd es_old = stiff ? splat(0.5) * dot(fs_rotated, fs_rotated) / ks_safe : splat(0.0);
+      const vd es_new = stiff ? splat(0.5) * dot(ft_slip, ft_slip) / ks_safe : splat(0.0);
+      const vd loss = -dot(ft_slip, vt) * vdt - (es_new - es_old);
+      friction_loss = slip ? loss : splat(0.0);
+      ft = select(slip, ft_slip, ft);
+      fs = select(slip, ft_slip, fs);
+    }
+    damping = slip ? damping : damping + cs * dot(vt, vt) * vdt;
+
+    const V3 force = fn * n + ft;
+    const V3 nf = cross(n, force);
+    const V3 ti = -li * nf, tj = -lj * nf;
+    for (int l = 0; l < valid; ++l) {
+      ShearHistory& h = st[q[l]].shear;
+      h.fs = lane(fs, l);
+      h.n = lane(n, l);
+      o[q[l]] = {lane(force, l), lane(ti, l), lane(tj, l)};
+      local.damping += damping[l];
+      local.friction += friction_loss[l];
+    }
+  }
+  partial[c] = local;
+}
