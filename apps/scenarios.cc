@@ -1,6 +1,7 @@
 #include "apps/scenarios.h"
 
 #include "coupling/triaxial_case.h"
+#include "dem/bond_installation.h"
 #include "dem/error.h"
 #include "dem/material.h"
 #include "dem/particle_file_case.h"
@@ -17,6 +18,7 @@ void declare_all_parameters(ParameterSet& prm) {
   declare_simulation_parameters(prm);
   declare_material_sections(prm);
   declare_plane_wall_parameters(prm);
+  declare_bond_parameters(prm);
   declare_particle_file_case(prm);
   declare_triaxial_case(prm);
 }

@@ -59,7 +59,7 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   }
   for (Ring& r : rings_) {
     r.contacts.end_step();
-    r.stiffness = r.contacts.normal_stiffness(materials, material_);
+    r.stiffness = r.contacts.servo_stiffness(materials, material_, dt);
   }
   force_ = total;
   work_ += power * dt;

@@ -51,7 +51,7 @@ private:
     double radius;
     double speed = 0;          // radial speed, > 0 outwards [m/s]
     double radial_force = 0;   // outward force of the particles on it [N]
-    double stiffness = 0;      // sum of contact tangent normal stiffnesses [N/m]
+    double stiffness = 0;      // servo stiffness of its contacts, K + C/dt [N/m]
     BoundaryContacts contacts;
   };
 

@@ -6,6 +6,8 @@
 #include "coupling/stages.h"
 #include "coupling/triaxial_cell.h"
 #include "coupling/triaxial_output.h"
+#include "dem/bond_installation.h"
+#include "dem/bonded_law.h"
 #include "dem/error.h"
 #include "dem/progress.h"
 #include "dem/simulation.h"
@@ -77,6 +79,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
     wall = sim.materials.add(parse_material_parameters(prm, "wall"));
   }
   SimulationSettings settings = parse_simulation_parameters(prm);
+  const BondParameters bond_parameters = parse_bond_parameters(prm);
   CaseSettings cs;
   {
     Subsection s(prm, "Triaxial");
@@ -123,6 +126,20 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
   }
   if (settings.skin == 0)
     settings.skin = 0.1 * cs.specimen.gsd.d_min;
+  bool cemented = false;
+  for (const Stage& g : cs.stages)
+    cemented = cemented || g.type == Stage::Type::install_bonds;
+  BondedHertzMindlinLaw* bonded = nullptr;
+  if (cemented) {
+    auto law = std::make_unique<BondedHertzMindlinLaw>();
+    bonded = law.get();
+    sim.set_pair_interaction(std::move(law));
+    if (bond_parameters.gap_tolerance > settings.skin) {
+      Subsection s(prm, "Bonds");
+      prm.fail("gap tolerance", "must not exceed the Verlet skin " +
+                                    std::to_string(settings.skin) + " m");
+    }
+  }
   apply_simulation_settings(settings, sim, prm, false);
 
   TriaxialCell cell(sim, cs.specimen.height(),
@@ -144,6 +161,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
 
   std::size_t step = 0;
   auto advance = [&](std::size_t stage) {
+    if (bonded)
+      bonded->set_loading_state(out.axial_strain());
     cell.before_step();
     sim.step();
     cell.after_step();
@@ -184,10 +203,30 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
       }
       break;
     }
-    case Stage::Type::install_bonds:
-      throw Error("stage " + std::to_string(k + 1) + ": bond installation needs the "
-                  "parallel-bond law, which this build does not have yet");
+    case Stage::Type::install_bonds: {
+      const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
+      const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
+      // Stiff bonds may need a shorter step than the contacts alone.
+      const double safety = settings.time_step > 0 ? 1.0 : settings.safety;
+      if (sim.time_step() > safety * r.stable_time_step)
+        sim.set_time_step(safety * r.stable_time_step);
+      out.set_bond_installation({{"stage", k + 1},
+                                 {"candidates", r.candidates},
+                                 {"installed", r.installed},
+                                 {"fraction", r.fraction},
+                                 {"bond_radius", bo.radius_mode ==
+                                                         BondInstallationOptions::Radius::absolute
+                                                     ? bo.radius
+                                                     : 0.0},
+                                 {"cement_content", r.cement_content},
+                                 {"requested_cement_content", bond_parameters.cement_content},
+                                 {"time_step", sim.time_step()}});
+      if (options.progress)
+        std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
+                  << " candidate contacts, cement content " << 100.0 * r.cement_content
+                  << " %\n";
       break;
+    }
     case Stage::Type::shear: {
       out.begin_shear();
       cell.shear(g.strain_rate, sigma_c);

@@ -58,14 +58,16 @@ void TriaxialCell::before_step() {
     top_->set_velocity({});
     break;
   case Control::isotropic: {
-    // Positive servo speed relieves: the bottom platen moves down, the top up.
-    const double a = platen_area();
-    const double vb = servo_speed(gain_, a, bottom_->contact_stiffness(sim_.materials), dt,
-                                  platen_stress(*bottom_, 1.0), sigma_);
-    const double vt = servo_speed(gain_, a, top_->contact_stiffness(sim_.materials), dt,
-                                  platen_stress(*top_, -1.0), sigma_);
-    bottom_->set_velocity({0, 0, -vb});
-    top_->set_velocity({0, 0, vt});
+    // Both platens answer to their mean stress and move oppositely: a servo per
+    // platen lets the specimen drift as a whole (one platen chasing, the other
+    // fleeing) with the stress error locked in. Positive speed relieves.
+    const double k = 0.5 * (bottom_->servo_stiffness(sim_.materials, dt) +
+                            top_->servo_stiffness(sim_.materials, dt));
+    const double sigma = 0.5 * (platen_stress(*bottom_, 1.0) + platen_stress(*top_, -1.0));
+    // Each platen carries the axial force with half the system's compliance.
+    const double v = servo_speed(gain_, platen_area(), 2.0 * k, dt, sigma, sigma_);
+    bottom_->set_velocity({0, 0, -v});
+    top_->set_velocity({0, 0, v});
     break;
   }
   case Control::shear:

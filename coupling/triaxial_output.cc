@@ -1,6 +1,7 @@
 #include "coupling/triaxial_output.h"
 
 #include "coupling/measurements.h"
+#include "dem/bonded_law.h"
 #include "dem/energy_output.h"
 #include "dem/error.h"
 #include "dem/particle_file.h"
@@ -12,6 +13,12 @@
 #include <sstream>
 
 namespace cemdem {
+
+namespace {
+const BondedHertzMindlinLaw* bonded_law(Simulation& sim) {
+  return dynamic_cast<const BondedHertzMindlinLaw*>(&sim.pair_interaction());
+}
+} // namespace
 
 TriaxialOutput::TriaxialOutput(const std::filesystem::path& dir, Simulation& sim,
                                TriaxialCell& cell)
@@ -101,11 +108,18 @@ void TriaxialOutput::record(std::size_t stage) {
   const double inertial =
       p > 0 ? strain_rate_ * d50 * std::sqrt(density / p) : 0.0;
   const double ea = axial_strain(), ev = volumetric_strain();
+  BondCounts bonds;
+  if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
+    bonds = law->counts();
+    write_bond_events();
+  }
   std::ostream& h = history_.stream();
   h << sim_.steps_done() << ',' << sim_.time() << ',' << stage << ',' << ea << ',' << ev << ','
     << s.q() << ',' << p << ',' << s.sigma_axial << ',' << s.sigma_radial << ',' << lw[2][2]
     << ',' << 0.5 * (lw[0][0] + lw[1][1]) << ','
-    << 1.0 - solid_volume(sim_.particles) / s.volume << ',' << c.coordination << ",0,0,0,"
+    << 1.0 - solid_volume(sim_.particles) / s.volume << ',' << c.coordination << ','
+    << bonds.intact << ',' << bonds.broken_normal << ',' << bonds.broken_shear << ','
+
     << inertial << ',' << unbalanced_force_ratio(sim_) << ',' << s.height << ',' << s.volume
     << ',';
   write_energy_row(h, sim_.energy());
@@ -115,6 +129,27 @@ void TriaxialOutput::record(std::size_t stage) {
     shear_.push_back({ea, ev, s.q()});
   sim_.check_finite();
   last_good_ = sim_.particles;
+}
+
+void TriaxialOutput::set_bond_installation(const nlohmann::json& report) {
+  summary_["bond_installation"].push_back(report);
+}
+
+void TriaxialOutput::write_bond_events() {
+  auto* law = const_cast<BondedHertzMindlinLaw*>(bonded_law(sim_));
+  if (!law)
+    return;
+  if (!events_) {
+    events_ = std::make_unique<GrowingFile>(dir_ / "bond_events.csv");
+    events_->stream() << std::setprecision(10)
+                      << "step,time,x,y,z,mode,sigma,tau,axial_strain,gid_a,gid_b\n";
+  }
+  std::ostream& o = events_->stream();
+  for (const BondFailureEvent& e : law->take_events())
+    o << e.step << ',' << e.time << ',' << e.position.x << ',' << e.position.y << ','
+      << e.position.z << ',' << to_string(e.mode) << ',' << e.sigma << ',' << e.tau << ','
+      << e.loading << ',' << e.gid_a << ',' << e.gid_b << '\n';
+  o.flush();
 }
 
 void TriaxialOutput::snapshot() {
@@ -198,7 +233,19 @@ void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
     summary_["max_dilation_rate"] = max_dilation;
     summary_["E50"] = e50;
   }
-  summary_["bonds"] = {{"intact", 0}, {"broken_normal", 0}, {"broken_shear", 0}};
+  if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
+    write_bond_events();
+    const BondCounts b = law->counts();
+    summary_["bonds"] = {{"intact", b.intact},
+                         {"broken_normal", b.broken_normal},
+                         {"broken_shear", b.broken_shear},
+                         {"shear_over_normal_breakage",
+                          b.broken_normal ? static_cast<double>(b.broken_shear) /
+                                                static_cast<double>(b.broken_normal)
+                                          : 0.0}};
+  }
+  if (events_)
+    events_->commit();
   write_atomically(dir_ / "summary.json", [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
   write_plots();
 }

@@ -36,6 +36,8 @@ public:
   // ParaView files and an HDF5 snapshot (labelled by stage; attributes stage,
   // axial_strain, volumetric_strain, q, p, ...) of the current state.
   void snapshot();
+  // Bond installation reports go to summary.json.
+  void set_bond_installation(const nlohmann::json& report);
 
   double axial_strain() const;
   double volumetric_strain() const;
@@ -46,6 +48,8 @@ public:
 
 private:
   void write_plots() const;
+  // Drains the bond law's failure events into bond_events.csv.
+  void write_bond_events();
 
   std::filesystem::path dir_;
   Simulation& sim_;
@@ -65,6 +69,7 @@ private:
   };
   std::vector<ShearPoint> shear_;
   Particles last_good_;
+  std::unique_ptr<GrowingFile> events_;
 };
 
 } // namespace cemdem

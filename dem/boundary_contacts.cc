@@ -17,7 +17,7 @@ Vec3 BoundaryContacts::apply(Particles& p, std::size_t k, const Vec3& n, double 
   kin.v_rel = p.v[k] + cross(p.w[k], branch) - v_surface;
   kin.twist_rate = 0.5 * dot(p.w[k], n);
 
-  Contact c{p.id[k], {}, overlap, r, p.material[k], {}, branch};
+  Contact c{p.id[k], {}, overlap, r, p.material[k], {}, branch, p.mass[k]};
   const auto old = std::lower_bound(old_.begin(), old_.end(), c.id,
                                     [](const Contact& a, GlobalId id) { return a.id < id; });
   if (old != old_.end() && old->id == c.id)
@@ -61,6 +61,17 @@ double BoundaryContacts::normal_stiffness(const MaterialTable& materials,
   for (const Contact& c : old_)
     k += hertz::normal_stiffness_tangent(materials.pair(boundary_material, c.material), c.radius,
                                          c.overlap);
+  return k;
+}
+
+double BoundaryContacts::servo_stiffness(const MaterialTable& materials,
+                                         std::uint16_t boundary_material, double dt) const {
+  double k = 0;
+  for (const Contact& c : old_) {
+    const PairMaterial& m = materials.pair(boundary_material, c.material);
+    const double kn = hertz::normal_stiffness_tangent(m, c.radius, c.overlap);
+    k += kn + hertz::normal_damping(m, c.mass, kn) / dt;
+  }
   return k;
 }
 

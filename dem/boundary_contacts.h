@@ -35,6 +35,12 @@ public:
   void add_contact_stress(Tensor3& sum) const;
   // Sum of the tangent normal stiffnesses of the contacts [N/m].
   double normal_stiffness(const MaterialTable& materials, std::uint16_t boundary_material) const;
+  // What a stress servo must divide by: the force change per unit boundary
+  // displacement made in one step of length dt, K + C/dt with C the sum of the
+  // normal dashpot coefficients. Without C/dt a servo on damped contacts
+  // overshoots every step and chatters [N/m].
+  double servo_stiffness(const MaterialTable& materials, std::uint16_t boundary_material,
+                         double dt) const;
 
 private:
   struct Contact {
@@ -45,6 +51,7 @@ private:
     std::uint16_t material;
     Vec3 force;  // on the particle [N]
     Vec3 branch; // contact point minus centre [m]
+    double mass; // of the particle [kg]
   };
   std::vector<Contact> old_, now_; // old_ sorted by id
 };

@@ -59,6 +59,10 @@ inline double normal_force(const PairMaterial& m, double r_eff, double overlap) 
 inline double normal_stiffness_tangent(const PairMaterial& m, double r_eff, double overlap) {
   return 2.0 * m.e_star * contact_radius(r_eff, overlap);
 }
+// Normal dashpot coefficient c_n = 2 beta_n sqrt(m* k_n,tangent) [N s/m].
+inline double normal_damping(const PairMaterial& m, double m_eff, double kn_tangent) {
+  return 2.0 * m.damping_normal * std::sqrt(m_eff * kn_tangent);
+}
 // Mindlin's no-slip shear stiffness 8 G* a [N/m].
 inline double shear_stiffness(const PairMaterial& m, double r_eff, double overlap) {
   return 8.0 * m.g_star * contact_radius(r_eff, overlap);

@@ -25,9 +25,9 @@ public:
   double strain_energy(const Particles& p, const MaterialTable& materials) const override;
   std::size_t contacts() const override { return contacts_.size(); }
   void add_contact_stress(Tensor3& sum) const override { contacts_.add_contact_stress(sum); }
-  // Sum of the tangent normal stiffnesses of its contacts, for a servo [N/m].
-  double contact_stiffness(const MaterialTable& materials) const {
-    return contacts_.normal_stiffness(materials, material_);
+  // Stiffness a stress servo of this wall divides by (BoundaryContacts) [N/m].
+  double servo_stiffness(const MaterialTable& materials, double dt) const {
+    return contacts_.servo_stiffness(materials, material_, dt);
   }
 
   const Vec3& point() const { return point_; }
