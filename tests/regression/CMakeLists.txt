@@ -1,0 +1,8 @@
+# Regression (ctest label `regression`): the quick stacked-wall triaxial cases
+# rerun through the program and compared with the curves stored in
+# cases/reference/, plus the physics the paper's Fig. 6 shows.
+cemdem_add_test(NAME test_regression SOURCES test_triaxial_quick.cc
+                LIBS nlohmann_json::nlohmann_json LABEL regression)
+target_compile_definitions(test_regression PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
+target_include_directories(test_regression PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+add_dependencies(test_regression cemdem)

@@ -1,0 +1,177 @@
+// The quick triaxial cases against their stored stacked-wall references.
+//
+// Each case is run once (cached in the temporary directory for the other test
+// cases of this file) and its q-eps_a and eps_v-eps_a curves, sampled every
+// 0.25 % of axial strain, are compared with cases/reference/<case>.csv:
+// q within 3 % of the reference peak q, eps_v within 0.05 % (absolute). The
+// run is deterministic, so on the machine that wrote the reference the match
+// is exact; the tolerances admit another compiler's rounding, not a change of
+// physics. Set CEMDEM_WRITE_REFERENCE=1 to rewrite the references instead.
+
+#include "run_cemdem.h"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+using cemdem::testing::run_cemdem;
+
+namespace {
+
+struct Curve {
+  std::vector<double> ea, q, ev;
+};
+
+struct Run {
+  nlohmann::json summary;
+  Curve curve;        // sampled shear curve
+  double sigma_iso = 0; // radial and axial stress at the end of consolidation
+  double sigma_iso_axial = 0;
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  std::string x;
+  while (std::getline(ss, x, ','))
+    f.push_back(x);
+  return f;
+}
+
+// The shear part of history.csv (axial strain > 0 in the last stage), sampled.
+Curve sample(const std::filesystem::path& history, int shear_stage) {
+  std::ifstream in(history);
+  std::string line;
+  std::getline(in, line);
+  const auto head = split(line);
+  std::map<std::string, std::size_t> col;
+  for (std::size_t k = 0; k < head.size(); ++k)
+    col[head[k]] = k;
+  std::vector<double> ea, q, ev;
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    if (std::stoi(f[col["stage"]]) != shear_stage)
+      continue;
+    ea.push_back(std::stod(f[col["axial_strain"]]));
+    q.push_back(std::stod(f[col["q"]]));
+    ev.push_back(std::stod(f[col["volumetric_strain"]]));
+  }
+  Curve c;
+  for (double e = 0.0025; e <= 0.1 + 1e-12; e += 0.0025) {
+    for (std::size_t k = 1; k < ea.size(); ++k)
+      if (ea[k] >= e) {
+        const double t = (e - ea[k - 1]) / (ea[k] - ea[k - 1]);
+        c.ea.push_back(e);
+        c.q.push_back(q[k - 1] + t * (q[k] - q[k - 1]));
+        c.ev.push_back(ev[k - 1] + t * (ev[k] - ev[k - 1]));
+        break;
+      }
+  }
+  return c;
+}
+
+const Run& run_case(const std::string& name) {
+  static std::map<std::string, Run> cache;
+  if (auto it = cache.find(name); it != cache.end())
+    return it->second;
+  const auto out = std::filesystem::temp_directory_path() / ("cemdem-regression-" + name);
+  std::filesystem::remove_all(out);
+  const auto prm = std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/quick" / (name + ".prm");
+  const auto r = run_cemdem("run " + prm.string() + " -q -o " + out.string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  Run run;
+  std::ifstream in(out / "summary.json");
+  run.summary = nlohmann::json::parse(in);
+  const auto& stages = run.summary["stages"];
+  int shear = 0;
+  for (const auto& s : stages) {
+    if (s["type"] == "consolidate") {
+      run.sigma_iso = s["sigma_radial"].get<double>();
+      run.sigma_iso_axial = s["sigma_axial"].get<double>();
+    }
+    if (s["type"] == "shear")
+      shear = s["stage"].get<int>();
+  }
+  run.curve = sample(out / "history.csv", shear);
+  return cache[name] = run;
+}
+
+void compare_with_reference(const std::string& name) {
+  const Run& run = run_case(name);
+  const auto ref_file = std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/reference" /
+                        (name + ".csv");
+  if (std::getenv("CEMDEM_WRITE_REFERENCE")) {
+    std::ofstream o(ref_file);
+    o << "# " << name << ": quick stacked-wall reference, written by tests/regression\n"
+      << "axial_strain,q,volumetric_strain\n";
+    o.precision(10);
+    for (std::size_t k = 0; k < run.curve.ea.size(); ++k)
+      o << run.curve.ea[k] << ',' << run.curve.q[k] << ',' << run.curve.ev[k] << '\n';
+    return;
+  }
+  std::ifstream in(ref_file);
+  REQUIRE(in.good());
+  std::string line;
+  std::vector<double> ea, q, ev;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'a')
+      continue;
+    const auto f = split(line);
+    ea.push_back(std::stod(f[0]));
+    q.push_back(std::stod(f[1]));
+    ev.push_back(std::stod(f[2]));
+  }
+  REQUIRE(ea.size() == run.curve.ea.size());
+  double q_peak = 0;
+  for (double v : q)
+    q_peak = std::max(q_peak, v);
+  for (std::size_t k = 0; k < ea.size(); ++k) {
+    INFO(name << " at axial strain " << ea[k]);
+    CHECK(std::abs(run.curve.q[k] - q[k]) <= 0.03 * q_peak);
+    CHECK(std::abs(run.curve.ev[k] - ev[k]) <= 5e-4);
+  }
+}
+
+double peak(const Run& r) { return r.summary["peak_q"].get<double>(); }
+// Brittleness: peak over the mean q of the last 2 % of axial strain.
+double brittleness(const Run& r) {
+  double s = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < r.curve.ea.size(); ++k)
+    if (r.curve.ea[k] >= 0.08) {
+      s += r.curve.q[k];
+      ++n;
+    }
+  return peak(r) / (s / n);
+}
+
+} // namespace
+
+TEST_CASE("quick uncemented triaxial: curves match the stacked-wall reference", "[regression]") {
+  compare_with_reference("cc0_100kPa");
+  const Run& r = run_case("cc0_100kPa");
+  // The isotropic stage reaches the cell pressure within 1 %.
+  CHECK(r.sigma_iso == Approx(100e3).epsilon(0.01));
+  CHECK(r.sigma_iso_axial == Approx(100e3).epsilon(0.01));
+}
+
+TEST_CASE("quick 5 % cement triaxial: curves match the stacked-wall reference", "[regression]") {
+  compare_with_reference("cc5_100kPa");
+}
+
+TEST_CASE("cementation raises the peak, makes the response brittle and dilative",
+          "[regression]") {
+  const Run& c0 = run_case("cc0_100kPa");
+  const Run& c5 = run_case("cc5_100kPa");
+  CHECK(peak(c5) > peak(c0));
+  CHECK(brittleness(c5) > brittleness(c0));
+  CHECK(c5.summary["max_dilation_rate"].get<double>() >
+        c0.summary["max_dilation_rate"].get<double>());
+  CHECK(c5.sigma_iso == Approx(100e3).epsilon(0.01));
+}
