@@ -1,9 +1,13 @@
 #include "dem/bonded_law.h"
 
+#include "dem/atomic_file.h"
 #include "dem/error.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <limits>
 #include <string>
 
 #ifdef _OPENMP
@@ -241,6 +245,27 @@ double BondedHertzMindlinLaw::max_stiffness_per_mass(const Particles& p,
   for (std::size_t a = 0; a < n; ++a)
     k = std::max({k, row_u[a], row_t[a]});
   return k;
+}
+
+void write_bond_events_header(std::ostream& out) {
+  out << "step,time,x,y,z,mode,sigma,tau,loading,energy,bond,gid_a,gid_b\n";
+}
+
+void write_bond_event_row(std::ostream& out, const BondFailureEvent& e) {
+  const auto old = out.precision(std::numeric_limits<double>::max_digits10);
+  out << e.step << ',' << e.time << ',' << e.position.x << ',' << e.position.y << ','
+      << e.position.z << ',' << to_string(e.mode) << ',' << e.sigma << ',' << e.tau << ','
+      << e.loading << ',' << e.energy << ',' << e.bond << ',' << e.gid_a << ',' << e.gid_b << '\n';
+  out.precision(old);
+}
+
+void write_bond_events_csv(const std::filesystem::path& path,
+                           std::span<const BondFailureEvent> events) {
+  write_atomically(path, [&](std::ostream& out) {
+    write_bond_events_header(out);
+    for (const BondFailureEvent& e : events)
+      write_bond_event_row(out, e);
+  });
 }
 
 } // namespace cemdem

@@ -50,6 +50,9 @@
 #include "dem/parallel_bond.h"
 
 #include <cstdint>
+#include <filesystem>
+#include <ostream>
+#include <span>
 #include <vector>
 
 namespace cemdem {
@@ -129,5 +132,14 @@ private:
   bool started_ = false;
   bool clock_set_ = false;
 };
+
+// Bond failure events as CSV (DIR/bond_events.csv): one header line, then one
+// row per event: step,time,x,y,z,mode,sigma,tau,loading,energy,bond,gid_a,gid_b
+// (SI units; mode "normal" or "shear"; full precision).
+void write_bond_events_header(std::ostream& out);
+void write_bond_event_row(std::ostream& out, const BondFailureEvent& e);
+// Writes all `events` to `path` atomically (write, then rename).
+void write_bond_events_csv(const std::filesystem::path& path,
+                           std::span<const BondFailureEvent> events);
 
 } // namespace cemdem

@@ -7,5 +7,6 @@ cemdem_add_test(NAME test_bonds
     test_bond_objectivity.cc
     test_bond_installation.cc
     test_bond_cantilever.cc
+    test_bond_packing.cc
   LIBS cemdem_dem
   LABEL unit)
