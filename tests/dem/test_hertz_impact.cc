@@ -1,7 +1,8 @@
 // Issue 2, tests 1 and 2: head-on impacts of two spheres against Hertz's
 // closed-form solution (no damping), and the damping ratio <-> restitution map
-// of the Tsuji-type dashpot against an independent RK4 integration of the
-// nondimensional impact equation.
+// of the Tsuji-type dashpot against the exact closed form derived in
+// restitution_reference.h, itself checked against an independent RK4
+// integration of the nondimensional impact equation.
 
 #include "impact.h"
 #include "restitution_reference.h"
@@ -14,6 +15,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 using namespace cemdem;
 using namespace cemdem::test;
