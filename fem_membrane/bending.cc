@@ -170,7 +170,8 @@ double Membrane::Impl::assemble_bending_forces(const std::vector<Vec3>& pos,
         if (jc < 1 || jc > n_z - 1)
           continue;
         for (int di = -1; di <= 1; ++di) {
-          const long ic = (i - di + n_a) % n_a;
+          long ic = i - di;
+          ic = ic < 0 ? ic + n_a : (ic >= n_a ? ic - n_a : ic);
           const double* fs =
               &stencil_force[27 * ((jc - 1) * n_a + ic) + 3 * ((dj + 1) * 3 + di + 1)];
           for (int d = 0; d < 3; ++d)

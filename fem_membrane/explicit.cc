@@ -8,15 +8,18 @@
 //
 // Critical time step. The undamped scheme is stable for dt <= 2/omega_max.
 // omega_max^2 is bounded by the sum of the bounds of the two stiffness parts:
-// the membrane (lumped bilinear cells, P-wave modulus E/(1-nu^2) of the sheet)
-//   omega_m^2 <= 4 c^2 (1/h1^2 + 1/h2^2),  c^2 = E/((1-nu^2) rho) * prestretch^4,
-// and the bending stencil, whose largest eigenvalue is the checkerboard mode
+// the membrane (lumped bilinear cells)
+//   omega_m^2 <= 4 c^2 (1/h1^2 + 1/h2^2),
+//   c^2 = [E/(1-nu^2) max(1, C_max) + max(0, S_max)] prestretch^2 / rho,
+// with C_max, S_max the largest principal natural C and S of the current state
+// (from the last force evaluation; at the reference C_max = prestretch^2, and
+// the tension S_max adds the string stiffness of an inflated sleeve), and the
+// bending stencil, whose largest eigenvalue is the checkerboard mode
 // (k11 = -4/s1^2, k22 = -4/s2^2) plus a bound on the twist term,
 //   omega_b^2 <= D/(rho t) [16 (1/s1^2 + 1/s2^2)^2 + 2 (1 + |nu|)/(s1 s2)^2].
-// h1, h2 are the smallest reference edge lengths. The prestretch enters as the
-// ratio of mesh to natural lengths. At large membrane strains the tangent
-// stiffness rises above E (neo-Hookean stiffening), which the safety factor
-// must cover; a run that goes unstable stops with an exception (NaN check).
+// h1, h2 are the smallest reference edge lengths. The estimate follows the
+// state, so a fixed dt accepted at the start can be refused later when the
+// sleeve inflates; a run that goes unstable anyway stops with an exception.
 #include "internal.h"
 
 #include <cmath>
@@ -59,7 +62,15 @@ double Membrane::stable_time_step() const {
   const Impl& m = *impl;
   const double nu = m.prm.poisson_ratio, rho = m.prm.density, t0 = m.prm.thickness;
   const double pre = m.prm.prestretch;
-  const double c2 = m.E_plane / rho * m.pre2 * m.pre2;
+  if (!m.state_valid) {
+    std::vector<Vec3> scratch(m.X.size(), Vec3{0, 0, 0});
+    m.assemble_cell_forces(m.x, 0.0, false, scratch);
+  }
+  // Membrane: material part E/(1-nu^2) times the largest natural stretch^2
+  // (SVK-like stiffening, an upper bound for the neo-Hookean law), plus the
+  // geometric (string) part of the largest tension.
+  const double modulus = m.E_plane * std::max(1.0, m.state_cmax) + std::max(0.0, m.state_smax);
+  const double c2 = modulus / rho * m.pre2;
   const double h1 = m.h_min1, h2 = m.h_min2;
   double omega2 = 4.0 * c2 * (1.0 / (h1 * h1) + 1.0 / (h2 * h2));
   if (m.prm.bending) {
@@ -82,7 +93,7 @@ void Membrane::step(double dt) {
     throw std::invalid_argument(s.str());
   }
   const double p = m.pressure(m.t);
-  std::vector<Vec3> r;
+  std::vector<Vec3>& r = m.step_residual; // kept: no allocation per step
   double em = 0, eb = 0;
   m.residual(m.x, p, 1.0, r, &em, &eb);
 

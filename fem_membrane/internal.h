@@ -54,6 +54,9 @@ struct Membrane::Impl {
   std::vector<BendingStencil> stencils;
   std::vector<unsigned int> stencil_of_node; // index or invalid
   double h_min1 = 0, h_min2 = 0;             // smallest reference spacings
+  // Largest principal natural C and S (Pa) at the last force evaluation.
+  mutable double state_cmax = 0, state_smax = 0;
+  mutable bool state_valid = false;
 
   std::function<double(double)> pressure;
   bool pressure_on_caps = false;
@@ -67,6 +70,7 @@ struct Membrane::Impl {
 
   // Scratch buffers of the gather-scatter force evaluation.
   mutable std::vector<double> cell_force;    // 12 per cell
+  mutable std::vector<Vec3> step_residual;   // of the explicit step, kept between steps
   mutable std::vector<double> stencil_force; // 27 per stencil
 
   std::unique_ptr<DealiiSide> dealii_side;
@@ -102,8 +106,11 @@ struct Membrane::Impl {
 // Element-level kernels shared by the explicit loop and the finite-difference
 // tangent of the implicit solver.
 // Cell: positions of its 4 nodes (12 doubles) -> f (12 doubles), returns energy.
+// If stats is given, it receives the largest principal value over the cell's
+// points of the natural C (stats[0]) and of S in Pa (stats[1]), for the
+// critical time step of the current state.
 double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc, double p,
-                   bool with_pressure, double* f);
+                   bool with_pressure, double* f, double* stats = nullptr);
 // Bending stencil: positions of its 9 nodes (27) -> f (27), returns energy.
 double stencil_kernel(const Membrane::Impl& m, const BendingStencil& s, const double* xs, double* f,
                       double* moments = nullptr);

@@ -37,25 +37,32 @@ inline LawResult svk_plane_stress(const double Eg[3], double E_plane, double nu)
 // Compressible neo-Hookean, W = mu/2 (I1 - 3) - mu ln J + lambda/2 (ln J)^2.
 // S33 = 0 reads mu (C33 - 1) + lambda ln J = 0 with ln J = (ln det C2 + ln C33)/2;
 // in y = ln C33 the left side is increasing and convex, so Newton from the
-// cached value of the previous evaluation converges monotonically in 1-3 steps.
+// cached root of the previous evaluation (y itself is cached, saving a log)
+// converges monotonically in 1-2 steps.
 // Then S = mu (I - C^-1) + lambda ln J C^-1 in the plane. Nearly incompressible
 // sheets (nu -> 0.5) are fine: the plane-stress condition removes the volumetric
 // stiffness from the membrane, there is no locking.
 inline LawResult neo_hookean_plane_stress(const double Eg[3], double mu, double lambda,
-                                          double& c33_cache) {
+                                          double& y_cache) {
   // det C = 1 + dq, dq = 2 tr E + 4 det E, without cancellation.
   const double dq = 2.0 * (Eg[0] + Eg[1]) + 4.0 * (Eg[0] * Eg[1] - Eg[2] * Eg[2]);
   const double det = 1.0 + dq;
   const double ln_det = std::log1p(dq);
-  double y = std::log(c33_cache);
+  // Newton on y = ln C33 from the cached root: one expm1 per iteration.
+  double y = y_cache, em = std::expm1(y);
   for (int it = 0; it < 30; ++it) {
-    const double f = mu * std::expm1(y) + 0.5 * lambda * (ln_det + y);
-    const double dy = -f / (mu * std::exp(y) + 0.5 * lambda);
+    const double f = mu * em + 0.5 * lambda * (ln_det + y);
+    const double dy = -f / (mu * (1.0 + em) + 0.5 * lambda);
     y += dy;
-    if (std::abs(dy) < 1e-14)
+    // Newton's error after a step dy is ~dy^2/2 (f''/f' <= 1 in y), so a step
+    // below 1e-8 leaves ~5e-17: stop, and update e^y - 1 to first order.
+    if (std::abs(dy) < 1e-8) {
+      em += (1.0 + em) * dy;
       break;
+    }
+    em = std::expm1(y);
   }
-  c33_cache = std::exp(y);
+  y_cache = y;
   const double lnJ = 0.5 * (ln_det + y);
   const double inv_det = 1.0 / det;
   // S = mu (I - C^-1) + lambda lnJ C^-1, with I - C^-1 = (det I - adj C)/det.
@@ -64,8 +71,8 @@ inline LawResult neo_hookean_plane_stress(const double Eg[3], double mu, double 
   r.S[0] = (mu * (dq - 2.0 * Eg[1]) + l * (1.0 + 2.0 * Eg[1])) * inv_det;
   r.S[1] = (mu * (dq - 2.0 * Eg[0]) + l * (1.0 + 2.0 * Eg[0])) * inv_det;
   r.S[2] = (mu - l) * 2.0 * Eg[2] * inv_det;
-  r.W = 0.5 * mu * (2.0 * (Eg[0] + Eg[1]) + std::expm1(y)) - mu * lnJ + 0.5 * lambda * lnJ * lnJ;
-  r.C33 = c33_cache;
+  r.W = 0.5 * mu * (2.0 * (Eg[0] + Eg[1]) + em) - mu * lnJ + 0.5 * lambda * lnJ * lnJ;
+  r.C33 = 1.0 + em;
   return r;
 }
 

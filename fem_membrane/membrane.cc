@@ -86,6 +86,7 @@ void Membrane::set_positions(const std::vector<Vec3>& x) {
   if (x.size() != impl->X.size())
     throw std::invalid_argument("Membrane::set_positions: wrong number of nodes");
   impl->x = x;
+  impl->state_valid = false;
 }
 void Membrane::set_velocities(const std::vector<Vec3>& v) {
   if (v.size() != impl->X.size())

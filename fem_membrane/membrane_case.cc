@@ -189,20 +189,27 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
         bad("time step", std::to_string(time_step),
             "exceeds the stable time step " + std::to_string(m.stable_time_step()) +
                 " s of this mesh and material");
-      const double dt = time_step > 0 ? time_step : m.stable_time_step();
+      // With 'time step = 0' every step takes the stable step of the current
+      // state (it shrinks as the sleeve inflates and stiffens).
       const double ramp = 0.5 * end_time;
       m.set_pressure([=](double t) { return pressure * std::min(1.0, t / ramp); },
                      ends == "closed");
-      const long n_steps = static_cast<long>(std::ceil(end_time / dt));
-      const long every = std::max(1L, n_steps / output_count);
+      const double output_every = end_time / output_count;
+      double next_output = output_every;
+      long n_steps = 0;
       m.write_output(output_dir);
-      for (long s = 1; s <= n_steps; ++s) {
+      while (m.time() < end_time * (1 - 1e-12)) {
+        const double dt =
+            std::min(time_step > 0 ? time_step : m.stable_time_step(), end_time - m.time());
         m.step(dt);
-        if (s % every == 0 || s == n_steps)
+        ++n_steps;
+        if (m.time() >= next_output * (1 - 1e-12)) {
           m.write_output(output_dir);
+          next_output += output_every;
+        }
       }
-      summary << "explicit steps: " << n_steps << " of " << dt << " s (stable "
-              << m.stable_time_step() << " s), final kinetic energy " << m.energies().kinetic
+      summary << "explicit steps: " << n_steps << ", final stable time step "
+              << m.stable_time_step() << " s, final kinetic energy " << m.energies().kinetic
               << " J\n";
     }
     const double lambda = mean_radial_stretch(m);

@@ -22,6 +22,9 @@
 #include "internal.h"
 #include "material.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace cemdem::membrane {
 
 namespace {
@@ -32,7 +35,7 @@ constexpr double gauss[4][2] = {{gp_lo, gp_lo}, {gp_hi, gp_lo}, {gp_lo, gp_hi}, 
 } // namespace
 
 double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc, double p,
-                   bool with_pressure, double* f) {
+                   bool with_pressure, double* f, double* stats) {
   for (int k = 0; k < 12; ++k)
     f[k] = 0.0;
   double energy = 0.0;
@@ -75,6 +78,15 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
     const LawResult law = nh ? neo_hookean_plane_stress(En, m.mu, m.lambda, m.c33[4 * cell + q])
                              : svk_plane_stress(En, m.E_plane, m.prm.poisson_ratio);
     energy += rp.weight * t0 / m.pre2 * law.W;
+    if (stats) {
+      const double ca = 1 + 2 * En[0], cb = 1 + 2 * En[1], cc = 2 * En[2];
+      const double cmax = 0.5 * (ca + cb) + std::sqrt(0.25 * (ca - cb) * (ca - cb) + cc * cc);
+      const double smax =
+          0.5 * (law.S[0] + law.S[1]) +
+          std::sqrt(0.25 * (law.S[0] - law.S[1]) * (law.S[0] - law.S[1]) + law.S[2] * law.S[2]);
+      stats[0] = std::max(stats[0], cmax);
+      stats[1] = std::max(stats[1], smax);
+    }
     const double w = rp.weight * t0;
     // P = F S (3x2), then f_a = w P g_a.
     double P[3][2];
@@ -110,16 +122,22 @@ double Membrane::Impl::assemble_cell_forces(const std::vector<Vec3>& pos, double
                                             bool with_pressure, std::vector<Vec3>& f) const {
   const long nc = static_cast<long>(cells.size());
   cell_force.resize(12 * cells.size());
-  double energy = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : energy)
+  double energy = 0.0, cmax = 0.0, smax = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : energy) reduction(max : cmax, smax)
   for (long c = 0; c < nc; ++c) {
     double xc[12];
     for (int a = 0; a < 4; ++a)
       for (int d = 0; d < 3; ++d)
         xc[3 * a + d] = pos[cells[c][a]][d];
-    energy +=
-        cell_kernel(*this, static_cast<unsigned int>(c), xc, p, with_pressure, &cell_force[12 * c]);
+    double stats[2] = {0.0, 0.0};
+    energy += cell_kernel(*this, static_cast<unsigned int>(c), xc, p, with_pressure,
+                          &cell_force[12 * c], stats);
+    cmax = std::max(cmax, stats[0]);
+    smax = std::max(smax, stats[1]);
   }
+  state_cmax = cmax;
+  state_smax = smax;
+  state_valid = true;
   // Gather: node (i, j) is vertex 3 of cell (i-1, j-1), 2 of (i, j-1), 1 of
   // (i-1, j) and 0 of (i, j).
   const long n_a = n_around, n_z = n_along;
@@ -127,7 +145,7 @@ double Membrane::Impl::assemble_cell_forces(const std::vector<Vec3>& pos, double
   for (long j = 0; j <= n_z; ++j)
     for (long i = 0; i < n_a; ++i) {
       const unsigned int nd = node(static_cast<unsigned int>(i), static_cast<unsigned int>(j));
-      const long im = (i + n_a - 1) % n_a;
+      const long im = i == 0 ? n_a - 1 : i - 1;
       const long contrib[4][3] = {{im, j - 1, 3}, {i, j - 1, 2}, {im, j, 1}, {i, j, 0}};
       for (const auto& cc : contrib) {
         if (cc[1] < 0 || cc[1] >= n_z)

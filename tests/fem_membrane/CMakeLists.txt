@@ -8,6 +8,7 @@ cemdem_add_test(NAME test_fem_membrane
     test_dynamics.cc
     test_bad_input.cc
     test_pinched.cc
+    test_cases.cc
   LIBS cemdem_fem_membrane cemdem_dealii
   LABEL unit)
 

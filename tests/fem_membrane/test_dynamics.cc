@@ -39,7 +39,9 @@ TEST_CASE("explicit undamped free vibration conserves energy over 1000 steps",
     const Energies e0 = m.energies();
     const double E0 = e0.kinetic + e0.membrane + e0.bending;
     REQUIRE(E0 > 0);
-    const double dt = m.stable_time_step();
+    // Fixed dt (the energy statement needs it), with margin for the stiffening
+    // of the deformed states visited.
+    const double dt = 0.9 * m.stable_time_step();
     double E0_discrete = 0, max_drift = 0, max_kinetic = 0, max_oscillation = 0, mean_first = 0,
            mean_last = 0;
     std::vector<Vec3> v_before = m.velocities();
@@ -104,9 +106,8 @@ TEST_CASE("explicit stable time step is a true bound", "[membrane][explicit]") {
     x[n][0] += 1e-6 * ((n % 2) ? 1.0 : -1.0); // excites the highest modes
   m.set_positions(x);
   const Energies e0 = m.energies();
-  const double dt = m.stable_time_step();
   for (int s = 0; s < 2000; ++s)
-    m.step(dt);
+    m.step(m.stable_time_step());
   const Energies e = m.last_step_energies();
   CHECK((e.kinetic + e.membrane + e.bending) < 10 * (e0.membrane + e0.bending));
 }

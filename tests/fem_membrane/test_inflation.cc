@@ -125,11 +125,13 @@ TEST_CASE("explicit dynamic relaxation and implicit Newton agree on a quasi-stat
   open_ends(m);
   const double ramp = 10 * prm.radius / c;
   m.set_pressure([=](double t) { return p * std::min(1.0, t / ramp); });
-  const double dt = m.stable_time_step();
-  while (m.time() < 6 * ramp)
-    m.step(dt);
+  long steps = 0;
+  while (m.time() < 6 * ramp) {
+    m.step(m.stable_time_step()); // the stable step shrinks as the tube inflates
+    ++steps;
+  }
   const double u_explicit = ring_stretch(m, 2) - 1;
   std::cout << "explicit vs implicit inflation: u_exp/u_imp - 1 = " << u_explicit / u_implicit - 1
-            << " after " << m.time() / dt << " steps" << std::endl;
+            << " after " << steps << " steps" << std::endl;
   CHECK(std::abs(u_explicit / u_implicit - 1) < 5e-3);
 }

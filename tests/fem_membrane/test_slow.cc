@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iostream>
 
 using namespace cemdem::membrane;
@@ -30,23 +31,25 @@ TEST_CASE("cost of one explicit step", "[membrane][bench][slow]") {
     p.cells_along = around / 2;
     p.bending = true;
     Membrane m(p);
-    m.set_pressure(1e4);
+    m.set_pressure(1e3);
     m.prescribe_end_ring(EndRing::bottom, [](double) { return Vec3{0, 0, 0}; });
     m.prescribe_end_ring(EndRing::top, [](double t) { return Vec3{0, 0, -0.01 * t}; });
-    const double dt = m.stable_time_step();
     for (const int threads : {1, 2}) {
       omp_set_num_threads(threads);
       for (int s = 0; s < 10; ++s)
-        m.step(dt);
+        m.step(m.stable_time_step());
       const int n = 200;
       const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
       for (int s = 0; s < n; ++s)
-        m.step(dt);
+        m.step(m.stable_time_step());
       const double sec =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::cout << "explicit step, " << m.n_cells() << " cells, " << threads
-                << " thread(s): " << 1e3 * sec / n << " ms/step, " << 1e9 * sec / n / m.n_cells()
-                << " ns/cell" << std::endl;
+      // CPU time as well: on a loaded machine the wall time says little.
+      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      std::cout << "explicit step, " << m.n_cells() << " cells, " << threads << " thread(s): wall "
+                << 1e3 * sec / n << " ms/step, cpu " << 1e3 * cpu / n << " ms/step ("
+                << 1e9 * cpu / n / m.n_cells() << " ns/cell)" << std::endl;
     }
     CHECK(std::isfinite(m.energies().kinetic));
   }

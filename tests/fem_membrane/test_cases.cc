@@ -1,0 +1,57 @@
+// The parameter files of cases/membrane run through the CLI entry point and
+// write ParaView output (a PVD series and its VTU files) and a summary.
+#include "fem_membrane/membrane_case.h"
+#include "support.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace cemdem::membrane;
+
+namespace {
+std::string run_case(const std::string& name) {
+  dealii::ParameterHandler prm;
+  prm.declare_entry("scenario", "membrane", dealii::Patterns::Anything(), "set by the CLI");
+  declare_membrane_case_parameters(prm);
+  prm.parse_input(std::string(CEMDEM_SOURCE_DIR) + "/cases/membrane/" + name + ".prm");
+  const std::string dir =
+      std::filesystem::temp_directory_path().string() + "/cemdem_membrane_" + name;
+  std::filesystem::remove_all(dir);
+  run_membrane_case(prm, dir);
+  REQUIRE(std::filesystem::exists(dir + "/membrane.pvd"));
+  REQUIRE(std::filesystem::exists(dir + "/membrane_00000.vtu"));
+  std::ifstream vtu(dir + "/membrane_00000.vtu");
+  std::stringstream content;
+  content << vtu.rdbuf();
+  CHECK(content.str().find("displacement") != std::string::npos);
+  CHECK(content.str().find("N_11") != std::string::npos);
+  CHECK(content.str().find("contact_pressure") != std::string::npos);
+  std::ifstream summary(dir + "/membrane_summary.txt");
+  std::stringstream s;
+  s << summary.rdbuf();
+  return s.str();
+}
+} // namespace
+
+TEST_CASE("cases/membrane/inflation.prm runs and writes output", "[membrane][case]") {
+  testing::ensure_mpi();
+  const std::string summary = run_case("inflation");
+  CHECK(summary.find("hoop stretch") != std::string::npos);
+}
+
+TEST_CASE("cases/membrane/inflation_explicit.prm runs and writes output", "[membrane][case]") {
+  testing::ensure_mpi();
+  const std::string summary = run_case("inflation_explicit");
+  CHECK(summary.find("explicit steps") != std::string::npos);
+}
+
+TEST_CASE("cases/membrane/pinched_cylinder.prm runs and writes output", "[membrane][case]") {
+  testing::ensure_mpi();
+  const std::string summary = run_case("pinched_cylinder");
+  CHECK(summary.find("displacement under the load") != std::string::npos);
+}
