@@ -156,8 +156,10 @@ LammpsData read_lammps_data(const std::string& path) {
   Parser P(path, src);
   LammpsData data;
   std::string line;
-  if (!src.next(line))
+  if (!src.next(line)) {
+    src.finish(); // a failed decompression is the better message
     throw Error(path + ":1: empty file, not a LAMMPS data file");
+  }
   data.title = line;
 
   long long natoms = -1;

@@ -162,10 +162,10 @@ Packing build_packing(const PackingOptions& o) {
     if (std::fabs(ov - o.mean_overlap) < 0.1 * o.mean_overlap)
       break;
     const double eps =
-        ov == 0 ? o.mean_overlap : std::clamp(0.5 * (o.mean_overlap - ov), -2e-3, 2e-3);
+        ov == 0 ? o.mean_overlap : std::clamp(0.8 * (o.mean_overlap - ov), -2e-3, 2e-3);
     scale *= 1.0 + eps;
     set_scale(scale);
-    relax(250);
+    relax(150);
   }
   relax(200);
   for (std::size_t k = 0; k < n; ++k) {

@@ -14,7 +14,7 @@
 // enlarged to solid fraction 0.66, quenched while they shrink to the target
 // solid fraction; relaxation; then the sizes follow the mean overlap to its
 // target (the pressure), relaxing after each adjustment; velocities are zero
-// on return. 50,000 spheres take ~2,300 steps. Everything is drawn from
+// on return. A packing takes ~1,450 steps. Everything is drawn from
 // one std::mt19937_64 with hand-written uniform deviates, so a seed gives the
 // same packing on every platform and for any number of threads.
 
