@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <limits>
 #include <string>
+#include <unordered_map>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -265,6 +266,65 @@ void write_bond_events_csv(const std::filesystem::path& path,
     write_bond_events_header(out);
     for (const BondFailureEvent& e : events)
       write_bond_event_row(out, e);
+  });
+}
+
+void write_bonds_vtu(const std::filesystem::path& path, const Particles& p, const Domain& domain,
+                     const BondedHertzMindlinLaw& law) {
+  std::unordered_map<GlobalId, std::size_t> index;
+  index.reserve(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k)
+    index.emplace(p.id[k], k);
+  struct Line {
+    Vec3 a, b;
+    const Bond* bond;
+  };
+  std::vector<Line> lines;
+  lines.reserve(law.bonds().size());
+  for (const Bond& b : law.bonds()) {
+    const auto ia = index.find(b.gid_a), ib = index.find(b.gid_b);
+    if (ia == index.end() || ib == index.end())
+      continue;
+    const Vec3 xa = p.x[ia->second];
+    lines.push_back({xa, xa + domain.minimum_image(p.x[ib->second] - xa), &b});
+  }
+  write_atomically(path, [&](std::ostream& out) {
+    out.precision(std::numeric_limits<double>::max_digits10);
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+        << "<UnstructuredGrid>\n"
+        << "<Piece NumberOfPoints=\"" << 2 * lines.size() << "\" NumberOfCells=\"" << lines.size()
+        << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+           "format=\"ascii\">\n";
+    for (const Line& l : lines)
+      out << l.a.x << ' ' << l.a.y << ' ' << l.a.z << ' ' << l.b.x << ' ' << l.b.y << ' ' << l.b.z
+          << '\n';
+    out << "</DataArray>\n</Points>\n<Cells>\n"
+        << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (std::size_t k = 0; k < lines.size(); ++k)
+      out << 2 * k << ' ' << 2 * k + 1 << '\n';
+    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    for (std::size_t k = 0; k < lines.size(); ++k)
+      out << 2 * (k + 1) << '\n';
+    out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+    for (std::size_t k = 0; k < lines.size(); ++k)
+      out << "3\n"; // VTK_LINE
+    out << "</DataArray>\n</Cells>\n<CellData Scalars=\"state\">\n";
+    auto array = [&](const char* type, const char* name, auto&& value) {
+      out << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" format=\"ascii\">\n";
+      for (const Line& l : lines)
+        out << value(*l.bond) << '\n';
+      out << "</DataArray>\n";
+    };
+    array("Int32", "state", [](const Bond& b) { return static_cast<int>(b.state); });
+    array("Float64", "radius", [](const Bond& b) { return b.radius; });
+    array("Float64", "normal_force", [](const Bond& b) { return b.fn; });
+    array("Float64", "shear_force", [](const Bond& b) { return std::sqrt(norm2(b.fs)); });
+    array("Float64", "sigma", [](const Bond& b) { return parallel_bond::stresses(b).sigma; });
+    array("Float64", "tau", [](const Bond& b) { return parallel_bond::stresses(b).tau; });
+    array("UInt64", "gid_a", [](const Bond& b) { return b.gid_a; });
+    array("UInt64", "gid_b", [](const Bond& b) { return b.gid_b; });
+    out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   });
 }
 

@@ -138,6 +138,15 @@ private:
 // (SI units; mode "normal" or "shear"; full precision).
 void write_bond_events_header(std::ostream& out);
 void write_bond_event_row(std::ostream& out, const BondFailureEvent& e);
+// ParaView: every bond of the store as a line cell from centre a to centre b
+// (minimum image in a periodic box), with cell data state (0 intact, 1 broken
+// in tension/normal, 2 broken in shear), bond radius [m], Fn [N] (> 0
+// compression), |Fs| [N], σ and τ [Pa] (their values at failure for broken
+// bonds), and gid_a, gid_b. A VTK XML UnstructuredGrid (.vtu), ASCII, written
+// atomically. Bonds whose particles are absent are skipped.
+void write_bonds_vtu(const std::filesystem::path& path, const Particles& p, const Domain& domain,
+                     const BondedHertzMindlinLaw& law);
+
 // Writes all `events` to `path` atomically (write, then rename).
 void write_bond_events_csv(const std::filesystem::path& path,
                            std::span<const BondFailureEvent> events);

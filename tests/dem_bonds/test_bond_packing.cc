@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <numbers>
 #include <omp.h>
@@ -154,6 +155,35 @@ TEST_CASE("Bonded packing: events and trajectory identical on 1 and 2 threads; C
   while (std::getline(in, line))
     rows += !line.empty();
   CHECK(rows == a.events.size());
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("Bonds to ParaView: one line cell per bond with its state", "[bonds][packing][vtk]") {
+  const Packing& pk = small_packing();
+  Simulation sim;
+  const auto mat = sim.materials.add(Material{});
+  add_to_particles(pk, sim.particles, mat);
+  sim.domain = pk.domain;
+  sim.neighbor_search().set_skin(0.004);
+  auto law = std::make_unique<BondedHertzMindlinLaw>();
+  BondedHertzMindlinLaw* lp = law.get();
+  sim.set_pair_interaction(std::move(law));
+  BondInstallationOptions o;
+  o.kn = o.ks = 1e11;
+  o.fraction = 0.5;
+  const BondInstallationReport rep = install_bonds(sim, o);
+  lp->bonds()[0].state = BondState::broken_shear;
+  const auto path = std::filesystem::temp_directory_path() / "cemdem_test_bonds.vtu";
+  write_bonds_vtu(path, sim.particles, sim.domain, *lp);
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Catch::Contains("NumberOfCells=\"" + std::to_string(rep.installed) + "\""));
+  CHECK_THAT(text, Catch::Contains("NumberOfPoints=\"" + std::to_string(2 * rep.installed) + "\""));
+  CHECK_THAT(text, Catch::Contains("Name=\"state\""));
+  // The state array starts with the broken bond (2), then intact ones (0).
+  const auto at = text.find("Name=\"state\" format=\"ascii\">\n");
+  REQUIRE(at != std::string::npos);
+  CHECK(text.substr(at + std::string("Name=\"state\" format=\"ascii\">\n").size(), 4) == "2\n0\n");
   std::filesystem::remove(path);
 }
 
