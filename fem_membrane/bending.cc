@@ -151,7 +151,8 @@ double Membrane::Impl::assemble_bending_forces(const std::vector<Vec3>& pos,
   const long ns = static_cast<long>(stencils.size());
   stencil_force.resize(27 * stencils.size());
   double energy = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : energy)
+// Small meshes run serially: a parallel region costs more than their work.
+#pragma omp parallel for schedule(static) reduction(+ : energy) if (ns > 2048)
   for (long s = 0; s < ns; ++s) {
     double xs[27];
     for (int k = 0; k < 9; ++k)
@@ -161,7 +162,7 @@ double Membrane::Impl::assemble_bending_forces(const std::vector<Vec3>& pos,
   }
   // Gather: node (i, j) is entry (di, dj) of the stencil centred at (i-di, j-dj).
   const long n_a = n_around, n_z = n_along;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ns > 2048)
   for (long j = 0; j <= n_z; ++j)
     for (long i = 0; i < n_a; ++i) {
       const unsigned int nd = node(static_cast<unsigned int>(i), static_cast<unsigned int>(j));

@@ -101,6 +101,9 @@ void Membrane::step(double dt) {
   const double c_old = 1.0 - 0.5 * alpha * dt, c_new = 1.0 / (1.0 + 0.5 * alpha * dt);
   double kinetic = 0;
   const unsigned int nn = m.n_nodes();
+  // The diagnostic kinetic energy is summed in thread order; positions and
+  // velocities do not depend on the number of threads.
+#pragma omp parallel for schedule(static) reduction(+ : kinetic) if (nn > 4096)
   for (unsigned int n = 0; n < nn; ++n) {
     const double inv_m = 1.0 / m.mass[n];
     for (unsigned int c = 0; c < 3; ++c) {

@@ -123,7 +123,9 @@ double Membrane::Impl::assemble_cell_forces(const std::vector<Vec3>& pos, double
   const long nc = static_cast<long>(cells.size());
   cell_force.resize(12 * cells.size());
   double energy = 0.0, cmax = 0.0, smax = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : energy) reduction(max : cmax, smax)
+// Small meshes run serially: a parallel region costs more than their work.
+#pragma omp parallel for schedule(static) reduction(+ : energy) reduction(max : cmax, smax) \
+    if (nc > 2048)
   for (long c = 0; c < nc; ++c) {
     double xc[12];
     for (int a = 0; a < 4; ++a)
@@ -141,7 +143,7 @@ double Membrane::Impl::assemble_cell_forces(const std::vector<Vec3>& pos, double
   // Gather: node (i, j) is vertex 3 of cell (i-1, j-1), 2 of (i, j-1), 1 of
   // (i-1, j) and 0 of (i, j).
   const long n_a = n_around, n_z = n_along;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nc > 2048)
   for (long j = 0; j <= n_z; ++j)
     for (long i = 0; i < n_a; ++i) {
       const unsigned int nd = node(static_cast<unsigned int>(i), static_cast<unsigned int>(j));

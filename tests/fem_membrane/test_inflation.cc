@@ -38,7 +38,7 @@ double mid_hoop_resultant(const Membrane& m) {
 }
 } // namespace
 
-TEST_CASE("small-strain inflation: hoop stress pR/t, displacement pR^2/(Et), order 2",
+TEST_CASE("small-strain inflation: hoop stress pR/t and displacement pR^2/(Et) with order 2",
           "[membrane][inflation]") {
   ensure_mpi();
   const double p = 10.0; // hoop strain 1e-4
