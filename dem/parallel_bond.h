@@ -53,11 +53,17 @@
 // displacement), PFC's convention: the translational stiffness of a bond is
 // k̄ Ā [N/m] and so grows with the bond area. Table 1 of the reference study
 // gives 5e8 N/m (normal) and 1e9 N/m (shear): we read those as the stiffness
-// k̄ Ā_ref of a bond of the reference radius R̄_ref (the bond radius of the
-// specimen, computed from the cement content at D50; bond_installation.h), so
-//   k̄ = K / (π R̄_ref²)   [Pa/m],  K in N/m.
-// With one bond radius for all bonds (the paper keeps it fixed) every bond then
-// has exactly the Table 1 stiffness in N/m.
+// k̄ Ā_ref of a bond of the reference radius R̄_ref, so
+//   k̄ = K / (π R̄_ref²)   [Pa/m],  K in N/m,
+// with R̄_ref the one bond radius of the specimen when it follows from the
+// cement content or is given (the paper keeps it fixed: then every bond has
+// exactly the Table 1 stiffness in N/m), or λ D50/2 for R̄ = λ min(Ra, Rb)
+// (bond_installation.h, resolve_bond_options). The rotational stiffnesses
+// follow: k̄n Ī = K R̄²/4 and k̄s J̄ = K R̄²/2 [N m/rad] for R̄ = R̄_ref.
+//
+// Contact underneath. The Hertz–Mindlin contact acts in parallel wherever the
+// spheres overlap (bonded_law.h), so a bonded contact's small-strain stiffness
+// is the bond's plus Hertz's.
 
 #include "dem/hertz_mindlin.h"
 #include "dem/particles.h"
