@@ -37,6 +37,7 @@ struct ContactKinematics {
 struct ShearHistory {
   Vec3 fs;  // elastic shear force on b [N]
   Vec3 n;   // the normal fs was last aligned with (zero before the first step)
+  double ks = 0; // shear stiffness fs was stored with: its energy is 0.5 |fs|^2 / ks [N/m]
 };
 
 struct ContactResult {
@@ -156,17 +157,26 @@ inline ContactResult force(const ContactKinematics& k, const Constants& m, doubl
     // is spent in the slip, the stored elastic force is the limit itself.
     const double s = ft2 > 0 ? limit / std::sqrt(ft2) : 0.0;
     ft *= s;
-    const double es_old = ks > 0 ? 0.5 * norm2(fs_rotated) / ks : 0.0;
+    // The energy stored last step, with last step's stiffness (with the current
+    // one the change of k_s with the overlap would go unbooked).
+    const double es_old = h.ks > 0 ? 0.5 * norm2(fs_rotated) / h.ks : 0.0;
     const double es_new = ks > 0 ? 0.5 * norm2(ft) / ks : 0.0;
     out.dissipated_friction = -dot(ft, vt) * dt - (es_new - es_old);
     fs = ft;
     out.sliding = true;
   } else {
     out.dissipated_damping += cs * norm2(vt) * dt;
+    // In stick the incremental spring is not conservative either (k_s varies
+    // with the overlap): book its work minus its change of energy, so that
+    // the balance closes.
+    const double es_old = h.ks > 0 ? 0.5 * norm2(fs_rotated) / h.ks : 0.0;
+    const double es_new = ks > 0 ? 0.5 * norm2(fs) / ks : 0.0;
+    out.dissipated_friction = -dot(fs, vt) * dt - (es_new - es_old);
   }
 
   h.fs = fs;
   h.n = n;
+  h.ks = ks;
   out.normal_force = fn;
   out.force = fn * n + ft;
   return out;

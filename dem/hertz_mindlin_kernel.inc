@@ -128,6 +128,7 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
     const V3 wj = gather3([&](int l) -> const Vec3& { return w[j[l]]; });
     const V3 fs_old = gather3([&](int l) -> const Vec3& { return st[q[l]].shear.fs; });
     const V3 n_old = gather3([&](int l) -> const Vec3& { return st[q[l]].shear.n; });
+    const vd ks_old = gather([&](int l) { return st[q[l]].shear.ks; });
     const hertz::Constants* m[W];
     for (int l = 0; l < W; ++l)
       m[l] = &cst[static_cast<std::size_t>(mat[i[l]]) * nm + mat[j[l]]];
@@ -182,7 +183,16 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
     const vd limit = friction * fn;
     const vd ft2 = dot(ft, ft);
     const auto slip = ft2 > limit * limit;
-    vd friction_loss = splat(0.0);
+    // As hertz::force(): the stored force's energy with the stiffness it was
+    // stored with, booked in stick and in slip.
+    const auto stiff_old = ks_old > splat(0.0);
+    const vd es_old =
+        stiff_old ? splat(0.5) * dot(fs_rotated, fs_rotated) / (stiff_old ? ks_old : splat(1.0))
+                  : splat(0.0);
+    const auto stiff = ks > splat(0.0);
+    const vd ks_safe = stiff ? ks : splat(1.0);
+    const vd es_stick = stiff ? splat(0.5) * dot(fs, fs) / ks_safe : splat(0.0);
+    vd friction_loss = -dot(fs, vt) * vdt - (es_stick - es_old);
     bool any_slip = false;
     for (int l = 0; l < valid; ++l)
       any_slip = any_slip || slip[l];
@@ -190,12 +200,9 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
       const auto nonzero = ft2 > splat(0.0);
       const vd s = nonzero ? limit / vsqrt(nonzero ? ft2 : splat(1.0)) : splat(0.0);
       const V3 ft_slip = ft * s;
-      const auto stiff = ks > splat(0.0);
-      const vd ks_safe = stiff ? ks : splat(1.0);
-      const vd es_old = stiff ? splat(0.5) * dot(fs_rotated, fs_rotated) / ks_safe : splat(0.0);
       const vd es_new = stiff ? splat(0.5) * dot(ft_slip, ft_slip) / ks_safe : splat(0.0);
       const vd loss = -dot(ft_slip, vt) * vdt - (es_new - es_old);
-      friction_loss = slip ? loss : splat(0.0);
+      friction_loss = slip ? loss : friction_loss;
       ft = select(slip, ft_slip, ft);
       fs = select(slip, ft_slip, fs);
     }
@@ -208,6 +215,7 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
       ShearHistory& h = st[q[l]].shear;
       h.fs = lane(fs, l);
       h.n = lane(n, l);
+      h.ks = ks[l];
       o[q[l]] = {lane(force, l), lane(ti, l), lane(tj, l)};
       local.damping += damping[l];
       local.friction += friction_loss[l];

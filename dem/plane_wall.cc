@@ -17,7 +17,6 @@ PlaneWall::PlaneWall(std::string name, const Vec3& point, const Vec3& normal,
 void PlaneWall::add_forces(Particles& p, const MaterialTable& materials, double dt,
                            EnergyTally& dissipated) {
   Vec3 total;
-  double power = 0;
   contacts_.begin_step();
   for (std::size_t k = 0; k < p.size(); ++k) {
     const double overlap = p.radius[k] - dot(p.x[k] - point_, normal_);
@@ -26,11 +25,12 @@ void PlaneWall::add_forces(Particles& p, const MaterialTable& materials, double 
     const Vec3 f = contacts_.apply(p, k, normal_, overlap, velocity_,
                                    materials.pair(material_, p.material[k]), dt, dissipated);
     total -= f;
-    power += dot(f, velocity_);
   }
   contacts_.end_step();
+  // Trapezoidal rule over the step the wall has just moved with velocity_
+  // (second order): the force on the particles was -force_ before, -total now.
+  work_ -= 0.5 * dot(force_ + total, velocity_) * dt;
   force_ = total;
-  work_ += power * dt;
 }
 
 void PlaneWall::advance(double, double dt) { point_ += dt * velocity_; }

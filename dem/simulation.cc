@@ -93,7 +93,12 @@ void Simulation::initialise() {
   if (dt_ <= 0)
     set_time_step(0.2 * stable_time_step());
   search_.build(particles, domain, pairs_);
+  // The forces of the initial state: no time passes, so no shear increment
+  // and no dissipation (the first step adds the first increment).
+  const double dt = dt_;
+  dt_ = 0;
   compute_forces();
+  dt_ = dt;
   const EnergyBalance e = energy();
   energy_initial_ = e.kinetic_translational + e.kinetic_rotational + e.strain_pairs +
                     e.strain_boundaries;
@@ -111,7 +116,7 @@ void Simulation::compute_forces() {
     const std::size_t n = particles.size();
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < n; ++k)
-      particles.f[k] += particles.mass[k] * gravity;
+      particles.f[k] += (particles.mass[k] / density_scaling_) * gravity; // true weight
   }
 }
 
@@ -133,7 +138,7 @@ void Simulation::step() {
   }
   // The drift leaves v as the half kick made it.
   if (norm2(gravity) > 0)
-    work_gravity_ += dt * chunked_sum(n, [&](std::size_t k) { return p.mass[k] * dot(gravity, p.v[k]); });
+    work_gravity_ += dt * chunked_sum(n, [&](std::size_t k) { return p.mass[k] / density_scaling_ * dot(gravity, p.v[k]); });
 
   for (auto& b : boundaries_)
     b->advance(time_, dt);
