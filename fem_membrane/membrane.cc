@@ -157,8 +157,8 @@ std::vector<Vec3> Membrane::internal_forces() const {
 }
 
 std::vector<Vec3> Membrane::pressure_forces() const {
-  // The kernel returns f_int - f_pressure; with zero stiffness contributions
-  // removed by differencing against the internal force alone.
+  // The cell kernel returns f_int - f_pressure; the difference with f_int
+  // alone is the pressure load.
   const double p = pressure();
   std::vector<Vec3> with(impl->X.size(), Vec3{0, 0, 0}), without = with;
   impl->assemble_cell_forces(impl->x, p, true, with);

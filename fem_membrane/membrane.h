@@ -160,7 +160,9 @@ public:
   std::vector<std::array<double, 3>> bending_moments() const;
 
   // ---- Explicit central difference ----
-  // Critical time step estimate from the mesh and the material times safety.
+  // Critical time step of the current state (mesh, material, present stretch
+  // and tension; see explicit.cc) times the safety factor. It shrinks as the
+  // sleeve inflates: query it every step or keep a margin.
   double stable_time_step() const;
   // One step of size dt; throws std::invalid_argument if dt > stable_time_step().
   void step(double dt);
