@@ -31,7 +31,7 @@ void declare_triaxial_case(ParameterSet& prm) {
                       "order of D50.");
   prm.declare_double("servo gain", 0.3, 1e-6, 1.0,
                      "Fraction alpha of the stress error a servo removes per step [-].");
-  prm.declare_double("servo max speed", 0.02, 1e-12, 1e6,
+  prm.declare_double("servo max speed", 0.2, 1e-12, 1e6,
                      "Largest speed of a servo-controlled platen or ring [m/s]; at most a small fraction of a contact overlap per step, or the boundary chatters.");
   prm.declare_double("stress tolerance", 0.01, 1e-6, 1.0,
                      "A consolidation is done when every boundary stress is within this "
