@@ -69,6 +69,10 @@ std::vector<unsigned int> Membrane::ring_nodes(EndRing ring) const {
   return r;
 }
 
+std::array<unsigned int, 4> Membrane::cell_nodes(unsigned int cell) const {
+  return impl->cells.at(cell);
+}
+
 const std::vector<Vec3>& Membrane::reference_positions() const {
   return impl->X;
 }

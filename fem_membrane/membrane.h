@@ -109,6 +109,10 @@ public:
   // from +z) and axial index j (0 = bottom ring).
   unsigned int node(unsigned int i, unsigned int j) const;
   std::vector<unsigned int> ring_nodes(EndRing ring) const;
+  // The four nodes of a cell (the facet seen by particle contact) in deal.II's
+  // lexicographic order: (i, j), (i+1, j), (i, j+1), (i+1, j+1); cell index
+  // j * cells_around + i. x_xi cross x_eta points outwards.
+  std::array<unsigned int, 4> cell_nodes(unsigned int cell) const;
 
   // ---- State ----
   const std::vector<Vec3>& reference_positions() const;

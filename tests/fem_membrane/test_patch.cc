@@ -169,3 +169,25 @@ TEST_CASE("enclosed volume of the faceted cylinder is exact", "[membrane][pressu
   m.set_positions(x);
   CHECK(std::abs(m.enclosed_volume() / (V0 * 1.21 * 0.8) - 1) < 1e-13);
 }
+
+TEST_CASE("cell connectivity: outward normals and shared nodes", "[membrane][mesh]") {
+  const MembraneParameters prm = tube(16, 4, MaterialModel::neo_hookean);
+  Membrane m(prm);
+  REQUIRE(m.n_cells() == 64);
+  REQUIRE(m.n_nodes() == 16 * 5);
+  const auto& X = m.reference_positions();
+  for (unsigned int c = 0; c < m.n_cells(); ++c) {
+    const auto v = m.cell_nodes(c);
+    Vec3 tx, te, centre{0, 0, 0};
+    for (int d = 0; d < 3; ++d) {
+      tx[d] = X[v[1]][d] - X[v[0]][d];
+      te[d] = X[v[2]][d] - X[v[0]][d];
+      for (unsigned int k = 0; k < 4; ++k)
+        centre[d] += 0.25 * X[v[k]][d];
+    }
+    const Vec3 n{tx[1] * te[2] - tx[2] * te[1], tx[2] * te[0] - tx[0] * te[2],
+                 tx[0] * te[1] - tx[1] * te[0]};
+    CHECK(n[0] * centre[0] + n[1] * centre[1] > 0); // outward
+  }
+  CHECK(m.cell_nodes(15)[1] == m.cell_nodes(0)[0]); // the seam closes
+}
