@@ -191,3 +191,33 @@ TEST_CASE("cell connectivity: outward normals and shared nodes", "[membrane][mes
   }
   CHECK(m.cell_nodes(15)[1] == m.cell_nodes(0)[0]); // the seam closes
 }
+
+TEST_CASE("prestretch: the mesh carries the stress of the stretched natural sheet",
+          "[membrane][patch]") {
+  // The mesh is the natural sheet stretched by lambda_p in every in-plane
+  // direction: at the reference the stress is that of C = lambda_p^2 I, the
+  // Cauchy resultant is t0 S (J = lambda_p^2 cancels F F^T), and the mass is
+  // that of the natural sheet, rho t0 A / lambda_p^2.
+  for (const MaterialModel model :
+       {MaterialModel::neo_hookean, MaterialModel::st_venant_kirchhoff}) {
+    MembraneParameters prm = patch_parameters(model, 0.0);
+    prm.prestretch = 1.2;
+    Membrane m(prm);
+    const auto exact = model == MaterialModel::neo_hookean
+                           ? nh_biaxial(1.2, 1.2, prm.youngs_modulus, prm.poisson_ratio)
+                           : svk_biaxial(1.2, 1.2, prm.youngs_modulus, prm.poisson_ratio);
+    double max_err = 0;
+    for (const PointState& s : m.point_states()) {
+      max_err = std::max(max_err, std::abs(s.S[0] - exact[0]) / exact[0]);
+      max_err = std::max(max_err,
+                         std::abs(s.N[0] - prm.thickness * exact[0]) / (prm.thickness * exact[0]));
+    }
+    CHECK(max_err < 1e-12);
+    double mass = 0;
+    for (double mn : m.nodal_masses())
+      mass += mn;
+    const unsigned int n = prm.cells_around;
+    const double area = n * 2 * prm.radius * std::sin(M_PI / n) * prm.height;
+    CHECK(std::abs(mass / (prm.density * prm.thickness * area / 1.44) - 1) < 1e-13);
+  }
+}
