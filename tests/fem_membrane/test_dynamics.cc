@@ -111,3 +111,30 @@ TEST_CASE("explicit stable time step is a true bound", "[membrane][explicit]") {
   const Energies e = m.last_step_energies();
   CHECK((e.kinetic + e.membrane + e.bending) < 10 * (e0.membrane + e0.bending));
 }
+
+TEST_CASE("end rings follow the platen motion given as a function of time",
+          "[membrane][explicit]") {
+  MembraneParameters prm = tube(16, 4, MaterialModel::neo_hookean);
+  prm.damping = 100;
+  Membrane m(prm);
+  const double v = -0.05; // m/s, axial platen speed
+  m.prescribe_end_ring(EndRing::bottom, [](double) { return Vec3{0, 0, 0}; });
+  m.prescribe_end_ring(EndRing::top, [v](double t) { return Vec3{0.01 * t, 0, v * t}; });
+  m.add_nodal_force(m.node(3, 2), {1.0, 2.0, 3.0}); // consumed by the next step
+  for (int s = 0; s < 50; ++s)
+    m.step(m.stable_time_step());
+  const double t = m.time();
+  for (const unsigned int n : m.ring_nodes(EndRing::top)) {
+    const Vec3& x = m.positions()[n];
+    const Vec3& X = m.reference_positions()[n];
+    CHECK(std::abs(x[0] - (X[0] + 0.01 * t)) < 1e-14);
+    CHECK(std::abs(x[1] - X[1]) < 1e-14);
+    CHECK(std::abs(x[2] - (X[2] + v * t)) < 1e-14);
+    CHECK(std::abs(m.velocities()[n][2] - v) < 1e-12);
+  }
+  for (const unsigned int n : m.ring_nodes(EndRing::bottom))
+    for (int d = 0; d < 3; ++d)
+      CHECK(m.positions()[n][d] == m.reference_positions()[n][d]);
+  // The free middle has moved (pulled by the rings, pushed by the force).
+  CHECK(std::abs(m.positions()[m.node(3, 2)][2] - m.reference_positions()[m.node(3, 2)][2]) > 0);
+}
