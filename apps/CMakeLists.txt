@@ -2,7 +2,8 @@
 # ParameterHandler); the rest builds against the DEM core and coupling.
 add_library(cemdem_app STATIC deal_parameters.cc scenarios.cc)
 target_include_directories(cemdem_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cemdem_app PUBLIC cemdem_dem cemdem_coupling nlohmann_json::nlohmann_json
+target_link_libraries(cemdem_app PUBLIC cemdem_dem cemdem_coupling cemdem_fem_membrane
+                                        nlohmann_json::nlohmann_json
                                  PRIVATE cemdem_dealii cemdem_warnings)
 
 add_executable(cemdem main.cc)
