@@ -29,7 +29,7 @@ void declare_triaxial_case(ParameterSet& prm) {
   prm.declare_integer("number of rings", 20, 1, 100000,
                       "Rings of the stacked-wall membrane [-]; ring height H/N should be of the "
                       "order of D50.");
-  prm.declare_double("servo gain", 0.3, 1e-6, 1.0,
+  prm.declare_double("servo gain", 0.5, 1e-6, 1.0,
                      "Fraction alpha of the stress error a servo removes per step [-].");
   prm.declare_double("servo max speed", 0.2, 1e-12, 1e6,
                      "Largest speed of a servo-controlled platen or ring [m/s]; at most a small fraction of a contact overlap per step, or the boundary chatters.");
@@ -247,9 +247,13 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
     }
     }
     progress.finish();
-    out.record(k + 1);
-    out.end_stage(k + 1);
-    out.snapshot();
+    // Installing bonds rebuilds the pair list: the last step's pair forces no
+    // longer match it until the next step, so there is nothing new to record.
+    if (g.type != Stage::Type::install_bonds) {
+      out.record(k + 1);
+      out.end_stage(k + 1);
+      out.snapshot();
+    }
   }
   } catch (const Error& e) {
     out.fail(e.what());
