@@ -206,10 +206,11 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
     case Stage::Type::install_bonds: {
       const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
       const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
-      // Stiff bonds may need a shorter step than the contacts alone.
-      const double safety = settings.time_step > 0 ? 1.0 : settings.safety;
-      if (sim.time_step() > safety * r.stable_time_step)
-        sim.set_time_step(safety * r.stable_time_step);
+      // Stiff bonds may need a shorter step than the contacts alone. Their
+      // limit 2/omega_max is a stability bound (not the Rayleigh wave
+      // criterion the safety factor is for): half of it is margin enough.
+      if (sim.time_step() > 0.5 * r.stable_time_step)
+        sim.set_time_step(0.5 * r.stable_time_step);
       out.set_bond_installation({{"stage", k + 1},
                                  {"candidates", r.candidates},
                                  {"installed", r.installed},
