@@ -322,8 +322,10 @@ void declare_bond_parameters(ParameterSet& prm) {
   prm.declare_double("radius multiplier", 0.5, 0.0, 1.0,
                      "lambda in R̄ = lambda min(Ra, Rb) [-], in (0, 1].");
   prm.declare_double("radius", 0.0, 0.0, 1e300, "Bond radius R̄ for every bond [m].");
-  prm.declare_selection("stiffness unit", "per bond", "per bond|per area",
-                        "'per bond': the stiffnesses are K [N/m] (Table 1), converted to "
+  prm.declare_selection("stiffness unit", "per area", "per bond|per area",
+                        "'per area' (default): the stiffnesses are k̄ [Pa/m], PFC's parallel-bond "
+                        "convention (Table 1's 5e8/1e9 read this way give the paper's modest "
+                        "Vs gain; see parallel_bond.h); 'per bond': they are K [N/m], converted to "
                         "k̄ = K / (pi R̄_ref²) [Pa/m] with the bond radius of a D50 pair; "
                         "'per area': they are k̄ [Pa/m] directly.");
   prm.declare_double("normal stiffness", 5e8, 0.0, 1e300,

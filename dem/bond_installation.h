@@ -42,11 +42,14 @@
 // realised content of the installed bonds is reported (realised_cement_content).
 //
 // Stiffness. The law uses stiffness per unit area k̄ [Pa/m] (PFC). Table 1 of
-// the reference paper gives bond stiffness in N/m (5e8 normal, 1e9 shear); we
-// convert with the reference bond area, k̄ = K / (π R̄_ref²), R̄_ref = the bond
-// radius of a D50 pair (R̄ itself when all bonds have one radius), so a bond of
-// the reference radius has exactly the Table 1 stiffness. The S-wave issue
-// checks this choice against the paper's +20 % Vs at 5 % cement.
+// the reference paper prints the bond stiffness as 5e8 and 1e9 "N/m". Two
+// readings are offered (parameter 'stiffness unit', see parallel_bond.h for the
+// estimate that decides between them): 'per area' (default) takes the numbers
+// as PFC's k̄ in Pa/m; 'per bond' takes them as K in N/m and converts with the
+// reference bond area, k̄ = K / (π R̄_ref²), R̄_ref = the bond radius of a D50
+// pair (R̄ itself when all bonds have one radius), so a bond of the reference
+// radius has exactly that stiffness. The S-wave issue checks the choice
+// against the paper's +20 % Vs at 5 % cement.
 //
 // Installation needs a packing: particles and a current pair list (it rebuilds
 // the neighbour list first). The gap tolerance must not exceed the Verlet skin,
@@ -149,7 +152,7 @@ struct BondParameters {
   std::string calibration = "specimen";    // "specimen" | "mean field"
   double radius_multiplier = 0.5;          // λ [-]
   double radius = 0;                       // R̄ [m]
-  std::string stiffness_unit = "per bond"; // "per bond" (N/m) | "per area" (Pa/m)
+  std::string stiffness_unit = "per area"; // "per area" (Pa/m) | "per bond" (N/m)
   double normal_stiffness = 5e8;           // [N/m] or [Pa/m]
   double shear_stiffness = 1e9;            // [N/m] or [Pa/m]
   double normal_strength = 5e6;            // [Pa]

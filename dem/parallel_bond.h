@@ -51,15 +51,22 @@
 //
 // Stiffness per unit area. k̄n, k̄s are in Pa/m (force per unit area per unit
 // displacement), PFC's convention: the translational stiffness of a bond is
-// k̄ Ā [N/m] and so grows with the bond area. Table 1 of the reference study
-// gives 5e8 N/m (normal) and 1e9 N/m (shear): we read those as the stiffness
-// k̄ Ā_ref of a bond of the reference radius R̄_ref, so
-//   k̄ = K / (π R̄_ref²)   [Pa/m],  K in N/m,
-// with R̄_ref the one bond radius of the specimen when it follows from the
-// cement content or is given (the paper keeps it fixed: then every bond has
-// exactly the Table 1 stiffness in N/m), or λ D50/2 for R̄ = λ min(Ra, Rb)
-// (bond_installation.h, resolve_bond_options). The rotational stiffnesses
-// follow: k̄n Ī = K R̄²/4 and k̄s J̄ = K R̄²/2 [N m/rad] for R̄ = R̄_ref.
+// k̄ Ā [N/m] and so grows with the bond area; k̄n Ī and k̄s J̄ [N m/rad] are the
+// rotational ones. Table 1 of the reference study prints 5e8 (normal) and 1e9
+// (shear) "N/m". Two readings (bond_installation.h, 'stiffness unit'):
+//  - per area (default): k̄n = 5e8, k̄s = 1e9 Pa/m, PFC's input. With the 5 %
+//    bond radius R̄ ≈ 0.045 m (Ā ≈ 6.3e-3 m²) a bond then has K = k̄Ā ≈ 3.2e6
+//    (normal) and 6.3e6 N/m (shear);
+//  - per bond: K = 5e8 and 1e9 N/m, k̄ = K / (π R̄_ref²) with R̄_ref the one
+//    bond radius of the specimen, or λ D50/2 for R̄ = λ min(Ra, Rb).
+// Estimate that decides between them: at 100 kPa a D50 = 0.205 m packing
+// (CN ≈ 5.3, solid fraction 0.6) has mean contact force f ≈ p π D50²/(CN φ)
+// ≈ 4 kN, Hertz overlap ≈ 2.2e-4 m, contact stiffness k_n ≈ 2E*a ≈ 2.8e7 and
+// k_s = 8G*a ≈ 2.3e7 N/m. Per bond, the bonds would be 20-40 times stiffer
+// than the contacts and Vs would grow several-fold at 5 % cement; per area
+// they add ~25 % to the shear stiffness of a contact, Vs ~ +10-20 %, the order
+// of the paper's +20 % (§5). Per area is therefore the default; the S-wave
+// tests settle it.
 //
 // Contact underneath. The Hertz–Mindlin contact acts in parallel wherever the
 // spheres overlap (bonded_law.h), so a bonded contact's small-strain stiffness

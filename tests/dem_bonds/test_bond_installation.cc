@@ -155,6 +155,7 @@ void installation_fraction_and_cement(const Packing& pk) {
     bp.cement_content = cc;
     bp.fraction = f;
     bp.seed = 2024;
+    bp.stiffness_unit = "per bond"; // Table 1 read as N/m: the conversion is checked
     const BondInstallationOptions o = resolve_bond_options(bp, *sim);
     // The bond radius is the same for every cement content.
     CHECK(rel_err(o.radius, rbar5) < 1e-12);

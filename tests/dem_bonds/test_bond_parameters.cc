@@ -102,6 +102,7 @@ TEST_CASE("Bond parameters: declared with units, Table 1 defaults, bad values na
   CHECK(b.shear_strength == 5e6);
   CHECK(b.cement.specific_gravity_cement == 3.15);
   CHECK(b.cement.specific_gravity_grains == 2.65);
+  CHECK(b.stiffness_unit == "per area");
 
   prm.set("Bonds/install bonds", "true");
   CHECK_NOTHROW(parse_bond_parameters(prm));
@@ -141,6 +142,8 @@ TEST_CASE("Bond parameters resolve to per-area stiffness with the bond area",
   sim.set_pair_interaction(std::make_unique<BondedHertzMindlinLaw>());
 
   BondParameters b;
+  CHECK(b.stiffness_unit == "per area"); // the default (parallel_bond.h)
+  b.stiffness_unit = "per bond";
   b.install = true;
   b.radius_from = "radius";
   b.radius = 0.04;
