@@ -40,7 +40,10 @@
 // Clock. The law counts its force evaluations: Simulation::initialise computes
 // the forces of step 0 at time 0, each Simulation::step those of the next step
 // at t += dt; events carry that step and time. A driver that computes forces
-// in another pattern sets them with set_clock().
+// in another pattern sets them with set_clock(). Like the contact law, every
+// evaluation advances the history by v dt, Simulation::initialise's included:
+// bonds present at initialise should have the velocities of that state's
+// half step (normally zero, as after installation at rest or from a packing).
 //
 // Energy. Bond strain energy is part of strain_energy(). The elastic energy a
 // bond holds when it breaks leaves the system; it is summed in
