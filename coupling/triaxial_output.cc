@@ -23,6 +23,7 @@ const BondedHertzMindlinLaw* bonded_law(Simulation& sim) {
 TriaxialOutput::TriaxialOutput(const std::filesystem::path& dir, Simulation& sim,
                                TriaxialCell& cell)
     : dir_(dir), sim_(sim), cell_(cell), history_(dir / "history.csv"), vtk_(dir / "vtk", "particles"),
+      vtk_bonds_(dir / "vtk", "bonds"),
       snapshots_(dir / "snapshots.h5") {
   std::ostream& h = history_.stream();
   h << std::setprecision(10)
@@ -141,18 +142,19 @@ void TriaxialOutput::write_bond_events() {
     return;
   if (!events_) {
     events_ = std::make_unique<GrowingFile>(dir_ / "bond_events.csv");
-    events_->stream() << std::setprecision(10)
-                      << "step,time,x,y,z,mode,sigma,tau,axial_strain,gid_a,gid_b\n";
+    write_bond_events_header(events_->stream());
   }
   std::ostream& o = events_->stream();
   for (const BondFailureEvent& e : law->take_events())
-    o << e.step << ',' << e.time << ',' << e.position.x << ',' << e.position.y << ','
-      << e.position.z << ',' << to_string(e.mode) << ',' << e.sigma << ',' << e.tau << ','
-      << e.loading << ',' << e.gid_a << ',' << e.gid_b << '\n';
+    write_bond_event_row(o, e);
   o.flush();
 }
 
 void TriaxialOutput::snapshot() {
+  if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
+    write_bonds_vtu(vtk_bonds_.next_file(), sim_.particles, sim_.domain, *law);
+    vtk_bonds_.add(sim_.time());
+  }
   vtk_.write_particles(sim_.particles, sim_.time());
   const CellState s = cell_.state();
   const double ea = axial_strain(), ev = volumetric_strain();

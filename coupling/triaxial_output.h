@@ -56,6 +56,7 @@ private:
   TriaxialCell& cell_;
   GrowingFile history_;
   VtkSeries vtk_;
+  VtkSeries vtk_bonds_;
   SnapshotFile snapshots_;
   double h_ref_ = 0, v_ref_ = 0;
   bool shearing_ = false;

@@ -1,6 +1,8 @@
 #include "dem/particle_file_case.h"
 
 #include "dem/atomic_file.h"
+#include "dem/bond_installation.h"
+#include "dem/bonded_law.h"
 #include "dem/energy_output.h"
 #include "dem/error.h"
 #include "dem/particle_file.h"
@@ -93,9 +95,28 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   }
   for (auto& w : parse_plane_wall_parameters(prm, wall_material))
     sim.add_boundary(std::move(w));
-  apply_simulation_settings(parse_simulation_parameters(prm), sim, prm);
+  const SimulationSettings settings = parse_simulation_parameters(prm);
+  apply_simulation_settings(settings, sim, prm);
+
+  // Cement the packing as read, at t = 0, when asked (subsection Bonds).
+  const BondParameters bp = parse_bond_parameters(prm);
+  BondedHertzMindlinLaw* bonded = nullptr;
+  nlohmann::json bond_report;
+  if (bp.install) {
+    auto law = std::make_unique<BondedHertzMindlinLaw>();
+    bonded = law.get();
+    sim.set_pair_interaction(std::move(law));
+    const BondInstallationOptions bo = resolve_bond_options(bp, sim);
+    const BondInstallationReport r = install_bonds(sim, bo, bp.cement);
+    if (sim.time_step() > 0.5 * r.stable_time_step)
+      sim.set_time_step(0.5 * r.stable_time_step);
+    bond_report = {{"candidates", r.candidates},         {"installed", r.installed},
+                   {"fraction", r.fraction},             {"cement_content", r.cement_content},
+                   {"stable_time_step", r.stable_time_step}};
+  }
 
   const double dt = sim.time_step();
+  // (Bonds may have lowered the step.)
   const auto total_steps = static_cast<std::size_t>(std::ceil(end_time / dt - 1e-9));
   const std::size_t out_every =
       output_interval > 0 ? std::max<std::size_t>(1, std::llround(output_interval / dt))
@@ -107,12 +128,27 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
 
   std::filesystem::create_directories(options.output_dir);
   VtkSeries vtk(options.output_dir / "vtk", "particles");
+  VtkSeries vtk_bonds(options.output_dir / "vtk", "bonds");
+  std::unique_ptr<GrowingFile> events;
+  if (bonded) {
+    events = std::make_unique<GrowingFile>(options.output_dir / "bond_events.csv");
+    write_bond_events_header(events->stream());
+  }
+  auto snapshot = [&] {
+    vtk.write_particles(sim.particles, sim.time());
+    if (bonded) {
+      write_bonds_vtu(vtk_bonds.next_file(), sim.particles, sim.domain, *bonded);
+      vtk_bonds.add(sim.time());
+    }
+  };
   GrowingFile history(options.output_dir / "history.csv");
   std::ostream& h = history.stream();
   h << std::setprecision(12) << "step,time,contacts,";
   write_energy_header(h);
   for (const auto& b : sim.boundaries())
     h << ',' << b->name() << "_fx," << b->name() << "_fy," << b->name() << "_fz";
+  if (bonded)
+    h << ",bonds_intact,bonds_broken_normal,bonds_broken_shear";
   for (GlobalId id : tracked)
     for (const char* c : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz"})
       h << ",p" << id << '_' << c;
@@ -124,6 +160,12 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
     for (const auto& b : sim.boundaries()) {
       const Vec3 f = b->force();
       h << ',' << f.x << ',' << f.y << ',' << f.z;
+    }
+    if (bonded) {
+      const BondCounts c = bonded->counts();
+      h << ',' << c.intact << ',' << c.broken_normal << ',' << c.broken_shear;
+      for (const BondFailureEvent& e : bonded->take_events())
+        write_bond_event_row(events->stream(), e);
     }
     for (GlobalId id : tracked) {
       const std::size_t k = sim.particles.find(id);
@@ -140,7 +182,7 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   Progress progress("run", options.progress);
   record();
-  vtk.write_particles(sim.particles, sim.time());
+  snapshot();
   try {
     for (std::size_t s = 1; s <= total_steps; ++s) {
       sim.step();
@@ -153,7 +195,7 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
         progress.update(static_cast<double>(s) / static_cast<double>(total_steps), d.str());
       }
       if (vtk_every && s % vtk_every == 0 && s != total_steps)
-        vtk.write_particles(sim.particles, sim.time());
+        snapshot();
     }
   } catch (const Error& e) {
     h.flush();
@@ -162,8 +204,10 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
                 (options.output_dir / "last_good_state.csv").string());
   }
   progress.finish();
-  vtk.write_particles(sim.particles, sim.time());
+  snapshot();
   history.commit();
+  if (events)
+    events->commit();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -183,6 +227,13 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   summary["neighbour_list_builds"] = sim.neighbor_builds();
   summary["contacts"] = sim.contacts();
   summary["energy"] = energy_json(sim.energy());
+  if (bonded) {
+    const BondCounts c = bonded->counts();
+    summary["bonds"] = {{"installation", bond_report},
+                        {"intact", c.intact},
+                        {"broken_normal", c.broken_normal},
+                        {"broken_shear", c.broken_shear}};
+  }
   for (const auto& b : sim.boundaries()) {
     const Vec3 f = b->force();
     summary["boundaries"][b->name()] = {{"force", {f.x, f.y, f.z}}, {"work", b->work()},

@@ -107,6 +107,15 @@ void VtkSeries::write_particles(const Particles& p, double time) {
   write_pvd();
 }
 
+std::filesystem::path VtkSeries::next_file() const {
+  return dir_ / (name_ + "_" + std::to_string(entries_.size()) + ".vtu");
+}
+
+void VtkSeries::add(double time) {
+  entries_.emplace_back(time, next_file().filename().string());
+  write_pvd();
+}
+
 void VtkSeries::write_pvd() const {
   write_atomically(pvd_, [&](std::ostream& o) {
     o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n"

@@ -17,6 +17,10 @@ public:
   VtkSeries(std::filesystem::path dir, std::string name);
 
   void write_particles(const Particles& p, double time);
+  // For a series whose files another writer makes: the path of the next file,
+  // then add() once it is written.
+  std::filesystem::path next_file() const;
+  void add(double time);
   const std::filesystem::path& pvd() const { return pvd_; }
 
 private:
