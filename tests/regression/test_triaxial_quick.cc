@@ -82,7 +82,8 @@ const Run& run_case(const std::string& name) {
   const auto out = std::filesystem::temp_directory_path() / ("cemdem-regression-" + name);
   std::filesystem::remove_all(out);
   const auto prm = std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/quick" / (name + ".prm");
-  const auto r = run_cemdem("run " + prm.string() + " -q -o " + out.string());
+  // One thread: ctest runs other tests beside this one on the other core.
+  const auto r = run_cemdem("run " + prm.string() + " -q --threads 1 -o " + out.string());
   INFO(r.output);
   REQUIRE(r.status == 0);
   Run run;
@@ -153,25 +154,20 @@ double brittleness(const Run& r) {
 
 } // namespace
 
-TEST_CASE("quick uncemented triaxial: curves match the stacked-wall reference", "[regression]") {
-  compare_with_reference("cc0_100kPa");
-  const Run& r = run_case("cc0_100kPa");
-  // The isotropic stage reaches the cell pressure within 1 %.
-  CHECK(r.sigma_iso == Approx(100e3).epsilon(0.01));
-  CHECK(r.sigma_iso_axial == Approx(100e3).epsilon(0.01));
-}
-
-TEST_CASE("quick 5 % cement triaxial: curves match the stacked-wall reference", "[regression]") {
-  compare_with_reference("cc5_100kPa");
-}
-
-TEST_CASE("cementation raises the peak, makes the response brittle and dilative",
+// One test case, so that each case runs once per ctest invocation.
+TEST_CASE("quick triaxial cases match their stacked-wall references and the trends of the paper",
           "[regression]") {
+  compare_with_reference("cc0_100kPa");
+  compare_with_reference("cc5_100kPa");
   const Run& c0 = run_case("cc0_100kPa");
   const Run& c5 = run_case("cc5_100kPa");
+  // The isotropic stage reaches the cell pressure within 1 %.
+  CHECK(c0.sigma_iso == Approx(100e3).epsilon(0.01));
+  CHECK(c0.sigma_iso_axial == Approx(100e3).epsilon(0.01));
+  CHECK(c5.sigma_iso == Approx(100e3).epsilon(0.01));
+  // Fig. 6: cement raises the peak, makes the response brittle and more dilative.
   CHECK(peak(c5) > peak(c0));
   CHECK(brittleness(c5) > brittleness(c0));
   CHECK(c5.summary["max_dilation_rate"].get<double>() >
         c0.summary["max_dilation_rate"].get<double>());
-  CHECK(c5.sigma_iso == Approx(100e3).epsilon(0.01));
 }
