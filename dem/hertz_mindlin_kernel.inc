@@ -223,3 +223,15 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
   }
   partial[c] = local;
 }
+
+// The pair loop of this instruction set: chunks over the threads, each thread
+// with its own scratch.
+void run(const KernelArgs& A) {
+#pragma omp parallel
+  {
+    Scratch s;
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < A.nchunks; ++c)
+      chunk_work(A, c, s.touch.data(), s.geo.data());
+  }
+}

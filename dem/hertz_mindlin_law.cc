@@ -73,15 +73,6 @@ inline vd vsqrt(vd a) {
 }
 #include "dem/hertz_mindlin_kernel.inc"
 
-void run(const KernelArgs& A) {
-#pragma omp parallel
-  {
-    Scratch s;
-#pragma omp for schedule(static)
-    for (std::size_t c = 0; c < A.nchunks; ++c)
-      chunk_work(A, c, s.touch.data(), s.geo.data());
-  }
-}
 } // namespace sse2
 
 #pragma GCC push_options
@@ -93,15 +84,6 @@ inline vd vsqrt(vd a) {
 }
 #include "dem/hertz_mindlin_kernel.inc"
 
-void run(const KernelArgs& A) {
-#pragma omp parallel
-  {
-    Scratch s;
-#pragma omp for schedule(static)
-    for (std::size_t c = 0; c < A.nchunks; ++c)
-      chunk_work(A, c, s.touch.data(), s.geo.data());
-  }
-}
 } // namespace avx2
 #pragma GCC pop_options
 

@@ -1,6 +1,8 @@
 #include "dem/packing.h"
 
 #include "dem/error.h"
+#include "dem/grain_size.h"
+#include "dem/random.h"
 #include "dem/simulation.h"
 
 #include <algorithm>
@@ -15,11 +17,6 @@ namespace cemdem {
 
 namespace {
 
-// Uniform deviate on [0, 1) from the top 53 bits: the same on every platform.
-double uniform(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
-
 double sphere_volume(double d) {
   return std::numbers::pi / 6.0 * d * d * d;
 }
@@ -27,8 +24,7 @@ double sphere_volume(double d) {
 } // namespace
 
 double packing_diameter(const PackingOptions& o, double u) {
-  const double a = 1.0 / (o.d_min * o.d_min), b = 1.0 / (o.d_max * o.d_max);
-  return 1.0 / std::sqrt(a - u * (a - b));
+  return LinearMassGsd{o.d_min, o.d_max}.diameter(u);
 }
 
 Packing build_packing(const PackingOptions& o) {
@@ -45,7 +41,7 @@ Packing build_packing(const PackingOptions& o) {
   std::vector<double> d(n);
   double volume = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    d[k] = packing_diameter(o, uniform(rng));
+    d[k] = packing_diameter(o, uniform01(rng));
     volume += sphere_volume(d[k]);
   }
   const double L = std::cbrt(volume / o.solid_fraction);
@@ -61,7 +57,7 @@ Packing build_packing(const PackingOptions& o) {
   const double s0 = std::cbrt(phi0 / o.solid_fraction);
   std::vector<Vec3> x0(n);
   for (Vec3& v : x0)
-    v = {uniform(rng) * L, uniform(rng) * L, uniform(rng) * L};
+    v = {uniform01(rng) * L, uniform01(rng) * L, uniform01(rng) * L};
 
   Simulation sim;
   Material m;
