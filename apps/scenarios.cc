@@ -4,12 +4,12 @@
 #include "dem/bond_installation.h"
 #include "dem/error.h"
 
-#include <filesystem>
 #include "dem/material.h"
 #include "dem/particle_file_case.h"
 #include "dem/plane_wall.h"
 #include "dem/simulation.h"
 #include "fem_membrane/membrane_case.h"
+#include <filesystem>
 
 namespace cemdem {
 
@@ -32,8 +32,15 @@ void run_scenario(DealParameterSet& prm, const RunOptions& options) {
   const std::string scenario = prm.get("scenario");
   if (scenario == "particles from file")
     return run_particle_file_case(prm, options);
-  if (scenario == "triaxial")
-    return run_triaxial_case(prm, options);
+  if (scenario == "triaxial") {
+    membrane::MembraneParameters sleeve;
+    try {
+      sleeve.parse(prm.handler());
+    } catch (const std::exception& e) {
+      throw Error(prm.source() + ": subsection Membrane: " + e.what());
+    }
+    return run_triaxial_case(prm, options, sleeve);
+  }
   if (scenario == "membrane") {
     std::filesystem::create_directories(options.output_dir);
     return membrane::run_membrane_case(prm.handler(), options.output_dir.string());

@@ -2,6 +2,8 @@
 # the platens and servo, the stages and measurements, the triaxial scenario.
 add_library(cemdem_coupling STATIC
   stacked_walls.cc
+  shell_facets.cc
+  fe_shell.cc
   triaxial_cell.cc
   specimen.cc
   measurements.cc
@@ -11,7 +13,7 @@ add_library(cemdem_coupling STATIC
   snapshots.cc
 )
 target_include_directories(cemdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cemdem_coupling PUBLIC cemdem_dem PRIVATE cemdem_warnings)
+target_link_libraries(cemdem_coupling PUBLIC cemdem_dem cemdem_fem_membrane PRIVATE cemdem_warnings)
 
 # snapshots.h5 through the HDF5 C API, in the openmpi flavour that deal.II
 # links (never the serial one: both flavours can load into one process, but

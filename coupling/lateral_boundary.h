@@ -5,7 +5,10 @@
 
 #include "dem/boundary.h"
 
+#include <nlohmann/json.hpp>
+
 #include <array>
+#include <filesystem>
 #include <vector>
 
 namespace cemdem {
@@ -32,6 +35,11 @@ public:
   virtual std::vector<std::array<double, 2>> radius_profile() const = 0;
   // A radius whose circle has the area of the mean cross-section [m].
   virtual double mean_radius() const = 0;
+  // What is particular to this boundary, for summary.json (its own stress
+  // shares, mesh, cost ...).
+  virtual nlohmann::json report() const = 0;
+  // Adds the boundary's current shape to its ParaView series in `dir`.
+  virtual void write_paraview(const std::filesystem::path& dir, double time) = 0;
 };
 
 } // namespace cemdem

@@ -1,12 +1,16 @@
 #include "coupling/stacked_walls.h"
 
+#include "dem/atomic_file.h"
 #include "dem/error.h"
+#include "dem/vtk_output.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace cemdem {
+
+StackedWalls::~StackedWalls() = default;
 
 StackedWalls::StackedWalls(int rings, double radius, double z_bottom, double z_top,
                            std::uint16_t material, const ServoGain& gain)
@@ -38,8 +42,8 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   double power = 0;
   for (std::size_t k = 0; k < p.size(); ++k) {
     const Vec3& x = p.x[k];
-    const long idx = std::clamp(static_cast<long>(std::floor((x.z - z_bottom_) / h)), 0L,
-                                n_rings - 1);
+    const long idx =
+        std::clamp(static_cast<long>(std::floor((x.z - z_bottom_) / h)), 0L, n_rings - 1);
     Ring& ring = rings_[static_cast<std::size_t>(idx)];
     const double reach = ring.radius - p.radius[k];
     const double rho2 = x.x * x.x + x.y * x.y;
@@ -140,6 +144,66 @@ std::vector<std::array<double, 2>> StackedWalls::radius_profile() const {
 
 double StackedWalls::mean_radius() const {
   return std::sqrt(enclosed_volume() / (std::numbers::pi * (z_top_ - z_bottom_)));
+}
+
+nlohmann::json StackedWalls::report() const {
+  nlohmann::json j;
+  j["type"] = "stacked walls";
+  j["rings"] = rings_.size();
+  std::vector<double> stress(rings_.size()), radius(rings_.size());
+  for (std::size_t k = 0; k < rings_.size(); ++k) {
+    stress[k] = ring_stress(k);
+    radius[k] = rings_[k].radius;
+  }
+  j["ring_stress"] = stress;
+  j["ring_radius"] = radius;
+  return j;
+}
+
+void StackedWalls::write_paraview(const std::filesystem::path& dir, double time) {
+  constexpr int segments = 64;
+  if (!vtk_) {
+    std::filesystem::create_directories(dir);
+    vtk_ = std::make_unique<VtkSeries>(dir, "rings");
+  }
+  const double h = ring_height();
+  const std::size_t n = rings_.size();
+  write_atomically(vtk_->next_file(), [&](std::ostream& out) {
+    out.precision(17);
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+        << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << 2 * segments * n
+        << "\" NumberOfCells=\"" << segments * n << "\">\n<Points>\n"
+        << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (std::size_t k = 0; k < n; ++k)
+      for (int e = 0; e < 2; ++e)
+        for (int s = 0; s < segments; ++s) {
+          const double a = 2.0 * std::numbers::pi * s / segments;
+          out << rings_[k].radius * std::cos(a) << ' ' << rings_[k].radius * std::sin(a) << ' '
+              << z_bottom_ + (static_cast<double>(k) + e) * h << '\n';
+        }
+    out << "</DataArray>\n</Points>\n<Cells>\n"
+        << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (std::size_t k = 0; k < n; ++k)
+      for (int s = 0; s < segments; ++s) {
+        const std::size_t b = 2 * segments * k, s1 = (s + 1) % segments;
+        out << b + s << ' ' << b + s1 << ' ' << b + segments + s1 << ' ' << b + segments + s
+            << '\n';
+      }
+    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+    for (std::size_t c = 0; c < segments * n; ++c)
+      out << 4 * (c + 1) << '\n';
+    out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+    for (std::size_t c = 0; c < segments * n; ++c)
+      out << "9\n"; // VTK_QUAD
+    out << "</DataArray>\n</Cells>\n<CellData Scalars=\"radial_stress\">\n"
+        << "<DataArray type=\"Float64\" Name=\"radial_stress\" format=\"ascii\">\n";
+    for (std::size_t k = 0; k < n; ++k)
+      for (int s = 0; s < segments; ++s)
+        out << ring_stress(k) << '\n';
+    out << "</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  });
+  vtk_->add(time);
 }
 
 } // namespace cemdem

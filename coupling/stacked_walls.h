@@ -15,12 +15,17 @@
 #include "coupling/servo.h"
 #include "dem/boundary_contacts.h"
 
+#include <memory>
+
 namespace cemdem {
+
+class VtkSeries;
 
 class StackedWalls : public LateralBoundary {
 public:
   StackedWalls(int rings, double radius, double z_bottom, double z_top, std::uint16_t material,
                const ServoGain& gain);
+  ~StackedWalls() override;
 
   std::string name() const override { return "rings"; }
   void add_forces(Particles& p, const MaterialTable& materials, double dt,
@@ -41,6 +46,9 @@ public:
   double lateral_area() const override;
   std::vector<std::array<double, 2>> radius_profile() const override;
   double mean_radius() const override;
+  nlohmann::json report() const override;
+  // DIR/rings.pvd: each ring as a band of quadrilaterals, with its stress.
+  void write_paraview(const std::filesystem::path& dir, double time) override;
 
   std::size_t rings() const { return rings_.size(); }
   double ring_radius(std::size_t k) const { return rings_[k].radius; }
@@ -49,9 +57,9 @@ public:
 private:
   struct Ring {
     double radius;
-    double speed = 0;          // radial speed, > 0 outwards [m/s]
-    double radial_force = 0;   // outward force of the particles on it [N]
-    double stiffness = 0;      // servo stiffness of its contacts, K + C/dt [N/m]
+    double speed = 0;        // radial speed, > 0 outwards [m/s]
+    double radial_force = 0; // outward force of the particles on it [N]
+    double stiffness = 0;    // servo stiffness of its contacts, K + C/dt [N/m]
     BoundaryContacts contacts;
   };
 
@@ -66,6 +74,7 @@ private:
   double dt_ = 0;
   Vec3 force_;
   double work_ = 0;
+  std::unique_ptr<VtkSeries> vtk_;
 };
 
 } // namespace cemdem

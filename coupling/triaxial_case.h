@@ -4,14 +4,20 @@
 //
 // Output in DIR: history.csv (every column named in the header),
 // summary.json (peak and residual strength, dilatancy, E50, bond counts,
-// timings), vtk/particles.pvd, and plots/ (PNG, through gnuplot when present).
+// timings), vtk/particles.pvd (and rings.pvd or membrane.pvd), and plots/ (PNG, through gnuplot
+// when present).
 
 #include "dem/parameters.h"
 #include "dem/run_options.h"
+#include "fem_membrane/membrane.h"
 
 namespace cemdem {
 
 void declare_triaxial_case(ParameterSet& prm);
-void run_triaxial_case(ParameterSet& prm, const RunOptions& options);
+// `sleeve` is the material of the FE-shell membrane (top-level subsection
+// "Membrane"), used when `lateral boundary = fe shell`; its geometry is set
+// here from the specimen.
+void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
+                       const membrane::MembraneParameters& sleeve);
 
 } // namespace cemdem

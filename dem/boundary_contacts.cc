@@ -7,8 +7,20 @@ namespace cemdem {
 Vec3 BoundaryContacts::apply(Particles& p, std::size_t k, const Vec3& n, double overlap,
                              const Vec3& v_surface, const PairMaterial& m, double dt,
                              EnergyTally& dissipated) {
+  return apply_branch(p, k, n, overlap, -(p.radius[k] - 0.5 * overlap) * n, v_surface, m, dt,
+                      dissipated);
+}
+
+Vec3 BoundaryContacts::apply_at(Particles& p, std::size_t k, const Vec3& n, double overlap,
+                                const Vec3& point, const Vec3& v_surface, const PairMaterial& m,
+                                double dt, EnergyTally& dissipated) {
+  return apply_branch(p, k, n, overlap, point - p.x[k], v_surface, m, dt, dissipated);
+}
+
+Vec3 BoundaryContacts::apply_branch(Particles& p, std::size_t k, const Vec3& n, double overlap,
+                                    const Vec3& branch, const Vec3& v_surface,
+                                    const PairMaterial& m, double dt, EnergyTally& dissipated) {
   const double r = p.radius[k];
-  const Vec3 branch = -(r - 0.5 * overlap) * n;
   ContactKinematics kin;
   kin.n = n;
   kin.overlap = overlap;

@@ -23,8 +23,14 @@ public:
   // Particle k touches the boundary with overlap U > 0; `n` is the unit normal
   // from the boundary to the particle, `v_surface` the boundary's velocity at
   // the contact. Adds force and torque to the particle and returns the force.
+  // The contact point is taken in the middle of the overlap.
   Vec3 apply(Particles& p, std::size_t k, const Vec3& n, double overlap, const Vec3& v_surface,
              const PairMaterial& m, double dt, EnergyTally& dissipated);
+  // The same with the contact point given: a deformable boundary that
+  // distributes the reaction over its nodes needs the point it distributes
+  // from to be the particle's lever arm too, or moments do not balance.
+  Vec3 apply_at(Particles& p, std::size_t k, const Vec3& n, double overlap, const Vec3& point,
+                const Vec3& v_surface, const PairMaterial& m, double dt, EnergyTally& dissipated);
 
   void end_step();
 
@@ -43,6 +49,10 @@ public:
                          double dt) const;
 
 private:
+  Vec3 apply_branch(Particles& p, std::size_t k, const Vec3& n, double overlap, const Vec3& branch,
+                    const Vec3& v_surface, const PairMaterial& m, double dt,
+                    EnergyTally& dissipated);
+
   struct Contact {
     GlobalId id;
     ShearHistory shear;

@@ -1,0 +1,150 @@
+#pragma once
+// The deal.II finite-element shell (fem_membrane/) as the lateral boundary of
+// the triaxial cell: the particles and the shell exchange contact forces every
+// DEM step.
+//
+// One step, in the order Simulation::step calls us:
+//   advance(t, dt)  the shell takes the nodal contact forces of the last force
+//                   evaluation (particles and shell both at t), the follower
+//                   cell pressure and its end rings' motion with the platens,
+//                   and steps from t to t + dt (sub-cycled when its own stable
+//                   step is shorter than dt) — the same leapfrog the particles
+//                   make, so both sides stay at the same time;
+//   add_forces      contacts at t + dt: each particle near the shell finds its
+//                   closest facet (coupling/shell_facets.h), the Hertz–Mindlin
+//                   force of the wall contact law acts on it, and the opposite
+//                   force goes to the facet's three nodes by the barycentric
+//                   weights of the contact point. Force and moment balance to
+//                   round-off: sum w_i = 1 and sum w_i x_i is the contact point.
+//
+// One contact per particle: the shell is a discretised smooth surface, so a
+// sphere touching two facets at a crease is touching one surface, and its
+// overlap is its depth below the closest facet. The shear history is kept by
+// particle id (dem/boundary_contacts.h) and so survives the particle sliding
+// from facet to facet.
+//
+// The shell is the specimen's membrane: particles live on the side opposite to
+// x_xi cross x_eta (the inside of the cylinder). A particle whose centre has
+// crossed the closest facet is pushed back along the facet's normal with
+// overlap r + depth, continuous with the ordinary contact.
+//
+// Stability. The contact springs load nodes far lighter than a grain; a
+// contact stiffness k spread with weights w_i adds k w_i^2 to node i, and the
+// explicit step needs dt < 2 sqrt(m_i / sum k w_i^2). That is checked every
+// step and a violation stops the run naming the cure (membrane density: the
+// sleeve's inertia does not matter in a quasi-static test, so mass scaling it
+// is legitimate), before the shell blows up.
+
+#include "coupling/lateral_boundary.h"
+#include "coupling/shell_facets.h"
+#include "dem/boundary_contacts.h"
+#include "fem_membrane/membrane.h"
+
+#include <filesystem>
+#include <memory>
+
+namespace cemdem {
+
+class ParameterSet;
+
+// The coupling's own parameters, subsection "FE shell" of "Triaxial". The
+// sleeve's material is the top-level "Membrane" subsection of fem_membrane.
+struct FeShellSettings {
+  double element_size = 1.0;     // shell cell size / D50 [-]
+  double pressure_ramp_time = 0; // time to raise the cell pressure to a new value [s]
+  double node_stability = 0.5;   // allowed fraction of the nodes' contact critical step [-]
+};
+void declare_fe_shell_parameters(ParameterSet& prm);
+FeShellSettings parse_fe_shell_parameters(ParameterSet& prm);
+
+// What the shell holds besides its contacts, for energy balances [J].
+struct ShellEnergy {
+  double kinetic = 0;
+  double strain = 0;        // membrane + bending
+  double pressure_work = 0; // work of the follower pressure on the shell since the start
+};
+
+class FeShell : public LateralBoundary {
+public:
+  // A shell of the given parameters whose facets the particles touch with the
+  // contact law of `material` (the wall material). The end rings are clamped
+  // radially and follow the platens axially (an O-ring seal).
+  FeShell(const membrane::MembraneParameters& parameters, std::uint16_t material,
+          const FeShellSettings& settings);
+  ~FeShell() override;
+
+  std::string name() const override { return "fe shell"; }
+  void add_forces(Particles& p, const MaterialTable& materials, double dt,
+                  EnergyTally& dissipated) override;
+  void advance(double time, double dt) override;
+  Vec3 force() const override { return force_; }
+  double work() const override { return work_; }
+  double strain_energy(const Particles& p, const MaterialTable& materials) const override;
+  std::size_t contacts() const override { return contacts_.size(); }
+  void add_contact_stress(Tensor3& sum) const override;
+
+  void follow_platens(double z_bottom, double z_top) override;
+  void set_frozen(bool frozen) override { frozen_ = frozen; }
+  void set_confining_stress(double sigma) override;
+  double radial_stress() const override;
+  // Against the cell pressure plus the sleeve's own share (membrane_stress()).
+  double stress_error() const override;
+  double enclosed_volume() const override;
+  double lateral_area() const override;
+  std::vector<std::array<double, 2>> radius_profile() const override;
+  double mean_radius() const override;
+  nlohmann::json report() const override;
+  void write_paraview(const std::filesystem::path& dir, double time) override;
+
+  // The radial stress the sleeve adds to the cell pressure by its own
+  // stiffness (hoop tension > 0) [Pa]: the outward part of its internal forces
+  // on the free nodes, over the lateral area. In equilibrium the particles
+  // feel cell pressure + this.
+  double membrane_stress() const;
+  // The cell pressure acting now (ramped) [Pa].
+  double applied_pressure() const;
+  ShellEnergy shell_energy() const;
+  // Wall-clock time spent in the shell and the exchange so far [s].
+  double wall_time() const { return wall_time_; }
+  // The membrane, for tests and output.
+  membrane::Membrane& membrane() { return *membrane_; }
+  const membrane::Membrane& membrane() const { return *membrane_; }
+  // Nodal forces the particles put on the shell in the last add_forces [N].
+  const std::vector<std::array<double, 3>>& nodal_forces() const { return node_force_; }
+
+private:
+  double pressure_at(double t) const;
+  double height() const { return z_top_ - z_bottom_; }
+
+  std::unique_ptr<membrane::Membrane> membrane_;
+  std::uint16_t material_;
+  FeShellSettings settings_;
+  double h0_; // reference (mesh) height [m]
+  std::vector<Facet> facets_;
+  std::vector<bool> end_node_; // on an end ring
+  FacetNeighbours neighbours_;
+  double skin_ = 0; // of the particle-facet Verlet list [m]
+  BoundaryContacts contacts_;
+  std::vector<std::array<double, 3>> node_force_;
+  std::vector<double> node_stiffness_; // sum k w^2 per node [N/m]
+
+  bool frozen_ = false;
+  double z_bottom_ = 0, z_top_ = 0;   // platens at the last follow_platens
+  double vz_bottom_ = 0, vz_top_ = 0; // their speeds, for the end rings within a step
+  double t_platens_ = 0;              // time of the last follow_platens
+  double time_ = 0;                   // simulation time reached
+
+  double target_ = 0;                     // cell pressure to reach [Pa]
+  double ramp_from_ = 0, ramp_start_ = 0; // ramp of the applied pressure
+
+  Vec3 force_;
+  double radial_force_ = 0; // inward force on the particles [N]
+  double work_ = 0;
+  double pressure_work_ = 0;
+  double volume_ = 0; // enclosed volume after the last shell step [m^3]
+  double wall_time_ = 0;
+  double wall_time_shell_ = 0; // of that, in the shell's own steps
+  std::size_t substeps_ = 0;
+};
+
+} // namespace cemdem

@@ -1,0 +1,104 @@
+#pragma once
+// The FE shell as the particles see it: its deformed cells as flat triangles,
+// and a broad phase that finds, for a sphere, the triangles it may touch.
+//
+// Facets. Each bilinear cell (nodes 0 = (i, j), 1 = (i+1, j), 2 = (i, j+1),
+// 3 = (i+1, j+1), fem_membrane/membrane.h) is split along its 0-3 diagonal
+// into (0, 1, 3) and (0, 3, 2). Both keep the cell's orientation
+// (x_xi cross x_eta). We chose two triangles over the exact bilinear patch
+// because the closest point on a triangle is found exactly and without
+// iteration, its barycentric coordinates are the linear shape functions that
+// distribute a contact force to the three nodes with force and moment
+// balanced to round-off, and the facet is the chord of the patch: on cells of
+// the order of a grain the difference to the bilinear surface (its warp) is a
+// small fraction of a contact overlap.
+//
+// Broad phase. A uniform grid, rebuilt every step from the current node
+// positions: every facet is entered in each cell its bounding box, grown by
+// the largest particle radius, overlaps. Any facet within one radius of a
+// particle centre then lists in the grid cell that holds the centre, so one
+// cell is all a particle has to look at.
+
+#include "dem/particles.h"
+#include "dem/vec3.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace cemdem {
+
+struct Facet {
+  std::array<std::uint32_t, 3> node;
+};
+
+// Closest point of a triangle to a point: the point c = sum_i w_i x_i with
+// barycentric weights w (all >= 0, summing to 1).
+struct ClosestPoint {
+  Vec3 point;
+  std::array<double, 3> w;
+  double distance2;
+};
+ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Two triangles per cell, from the cells' four node indices.
+std::vector<Facet> split_cells(const std::vector<std::array<unsigned int, 4>>& cells);
+
+class FacetGrid {
+public:
+  // Rebuilds the grid over the facets at the node positions `x`, for
+  // particles of radius at most `reach` [m].
+  void build(const std::vector<Facet>& facets, const std::vector<std::array<double, 3>>& x,
+             double reach);
+  // The facets that may lie within `reach` of the point, in increasing index.
+  // Empty outside the grid.
+  std::pair<const std::uint32_t*, const std::uint32_t*> candidates(const Vec3& point) const;
+  // Squared distance from a point to facet f's bounding box (0 inside) [m^2]:
+  // a lower bound of its distance to the facet, for cheap rejection.
+  double box_distance2(std::uint32_t f, const Vec3& point) const {
+    const Vec3 &lo = box_[f][0], &hi = box_[f][1];
+    const double dx = std::max({lo.x - point.x, 0.0, point.x - hi.x});
+    const double dy = std::max({lo.y - point.y, 0.0, point.y - hi.y});
+    const double dz = std::max({lo.z - point.z, 0.0, point.z - hi.z});
+    return dx * dx + dy * dy + dz * dz;
+  }
+
+private:
+  Vec3 origin_;
+  double inv_cell_ = 0;
+  std::array<long, 3> dims_{0, 0, 0};
+  std::vector<std::uint32_t> start_, items_;
+  std::vector<std::array<Vec3, 2>> box_;   // bounding box per facet
+  std::vector<std::array<long, 6>> range_; // scratch: cell box per facet
+};
+
+// The facets each particle may touch: a Verlet list over the deforming shell.
+// A pair enters when the particle is within its radius plus `skin` of the
+// facet. A facet point moves no more than the farthest node does, so the list
+// holds every touching pair until the largest particle displacement plus the
+// largest node displacement since the build exceed the skin; then, or when
+// the particles were re-sorted, added or removed, it is rebuilt.
+class FacetNeighbours {
+public:
+  void update(const std::vector<Facet>& facets, const std::vector<std::array<double, 3>>& x,
+              const Particles& p, double skin);
+  // Candidate facets of particle k, in increasing index.
+  std::pair<const std::uint32_t*, const std::uint32_t*> of(std::size_t k) const {
+    return {items_.data() + start_[k], items_.data() + start_[k + 1]};
+  }
+  std::size_t builds() const { return builds_; }
+
+private:
+  bool stale(const std::vector<std::array<double, 3>>& x, const Particles& p, double skin) const;
+
+  FacetGrid grid_;
+  std::vector<std::uint32_t> start_{0}, items_;
+  std::vector<GlobalId> ids_;
+  std::vector<Vec3> x_particles_;
+  std::vector<double> radii_;
+  std::vector<std::array<double, 3>> x_nodes_;
+  std::size_t builds_ = 0;
+};
+
+} // namespace cemdem
