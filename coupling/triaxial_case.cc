@@ -15,9 +15,10 @@
 #include "dem/vtk_output.h"
 
 #include <chrono>
-#include <cmath>
 #include <iomanip>
+#include <cmath>
 #include <iostream>
+#include <numbers>
 #include <sstream>
 
 namespace cemdem {
@@ -36,8 +37,7 @@ void declare_triaxial_case(ParameterSet& prm) {
   prm.declare_double("servo gain", 0.5, 1e-6, 1.0,
                      "Fraction alpha of the stress error a servo removes per step [-].");
   prm.declare_double("servo max speed", 0.2, 1e-12, 1e6,
-                     "Largest speed of a servo-controlled platen or ring [m/s]; at most a small "
-                     "fraction of a contact overlap per step, or the boundary chatters.");
+                     "Largest speed of a servo-controlled platen or ring [m/s]; at most a small fraction of a contact overlap per step, or the boundary chatters.");
   prm.declare_double("stress tolerance", 0.01, 1e-6, 1.0,
                      "A consolidation is done when every boundary stress is within this "
                      "fraction of the target [-]...");
@@ -72,8 +72,6 @@ double inertial_number(double rate, double d, double density, double p) {
   return rate * d * std::sqrt(density / p);
 }
 
-} // namespace
-
 // The sleeve on the specimen: its radius and height, cells of about the
 // chosen size (a multiple of 4 around, as the mesh requires).
 membrane::MembraneParameters sleeve_on_specimen(membrane::MembraneParameters m,
@@ -82,11 +80,13 @@ membrane::MembraneParameters sleeve_on_specimen(membrane::MembraneParameters m,
   m.height = sp.height();
   const double h = element_size * sp.d50;
   m.element_size = 0;
-  m.cells_around =
-      4 * std::max(1u, static_cast<unsigned int>(std::lround(2 * M_PI * m.radius / h / 4)));
+  m.cells_around = 4 * std::max(1u, static_cast<unsigned int>(
+                                         std::lround(2 * std::numbers::pi * m.radius / h / 4)));
   m.cells_along = std::max(2u, static_cast<unsigned int>(std::lround(m.height / h)));
   return m;
 }
+
+} // namespace
 
 void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
                        const membrane::MembraneParameters& sleeve) {
@@ -141,12 +141,12 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     }
   }
   if (settings.time_step > 0) {
-    const double limit =
-        rayleigh_time_step(0.5 * cs.specimen.gsd.d_min, gm.density * settings.density_scaling, gm);
+    const double limit = rayleigh_time_step(0.5 * cs.specimen.gsd.d_min,
+                                            gm.density * settings.density_scaling, gm);
     if (settings.time_step > limit) {
       Subsection s(prm, "Integration");
-      prm.fail("time step",
-               "above the Rayleigh step " + std::to_string(limit) + " s of the smallest grain");
+      prm.fail("time step", "above the Rayleigh step " + std::to_string(limit) +
+                                " s of the smallest grain");
     }
   }
   if (settings.skin == 0)
@@ -161,8 +161,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     sim.set_pair_interaction(std::move(law));
     if (bond_parameters.gap_tolerance > settings.skin) {
       Subsection s(prm, "Bonds");
-      prm.fail("gap tolerance",
-               "must not exceed the Verlet skin " + std::to_string(settings.skin) + " m");
+      prm.fail("gap tolerance", "must not exceed the Verlet skin " +
+                                    std::to_string(settings.skin) + " m");
     }
   }
   apply_simulation_settings(settings, sim, prm, false);
@@ -209,87 +209,89 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
 
   double sigma_c = 0;
   try {
-    for (std::size_t k = 0; k < cs.stages.size(); ++k) {
-      const Stage& g = cs.stages[k];
-      out.begin_stage(k + 1, g);
-      Progress progress("stage " + std::to_string(k + 1) + " " + g.name(), options.progress);
-      switch (g.type) {
-      case Stage::Type::consolidate: {
-        sigma_c = g.confining_stress;
-        cell.isotropic(g.confining_stress);
-        std::size_t n = 0;
-        for (;;) {
-          advance(k + 1);
-          ++n;
-          if (n % 100 == 0) {
-            const double err = cell.stress_error();
-            if (err < cs.stress_tol && unbalanced_force_ratio(sim) < cs.ufr_tol)
-              break;
-            std::ostringstream d;
-            d << "stress error " << std::setprecision(3) << err;
-            progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)), d.str());
-          }
-          if (g.max_steps && n >= g.max_steps) {
-            std::ostringstream m;
-            m << "stage " << k + 1 << " (consolidate to " << g.confining_stress
-              << " Pa) did not converge in " << n << " steps: stress error " << cell.stress_error()
-              << ", unbalanced force ratio " << unbalanced_force_ratio(sim);
-            throw Error(m.str());
-          }
+  for (std::size_t k = 0; k < cs.stages.size(); ++k) {
+    const Stage& g = cs.stages[k];
+    out.begin_stage(k + 1, g);
+    Progress progress("stage " + std::to_string(k + 1) + " " + g.name(), options.progress);
+    switch (g.type) {
+    case Stage::Type::consolidate: {
+      sigma_c = g.confining_stress;
+      cell.isotropic(g.confining_stress);
+      std::size_t n = 0;
+      for (;;) {
+        advance(k + 1);
+        ++n;
+        if (n % 100 == 0) {
+          const double err = cell.stress_error();
+          if (err < cs.stress_tol && unbalanced_force_ratio(sim) < cs.ufr_tol)
+            break;
+          std::ostringstream d;
+          d << "stress error " << std::setprecision(3) << err;
+          progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)), d.str());
         }
-        break;
-      }
-      case Stage::Type::install_bonds: {
-        const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
-        const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
-        // Stiff bonds may need a shorter step than the contacts alone. Their
-        // limit 2/omega_max is a stability bound (not the Rayleigh wave
-        // criterion the safety factor is for): half of it is margin enough.
-        if (sim.time_step() > 0.5 * r.stable_time_step)
-          sim.set_time_step(0.5 * r.stable_time_step);
-        out.set_bond_installation(
-            {{"stage", k + 1},
-             {"candidates", r.candidates},
-             {"installed", r.installed},
-             {"fraction", r.fraction},
-             {"bond_radius",
-              bo.radius_mode == BondInstallationOptions::Radius::absolute ? bo.radius : 0.0},
-             {"cement_content", r.cement_content},
-             {"requested_cement_content", bond_parameters.cement_content},
-             {"time_step", sim.time_step()}});
-        if (options.progress)
-          std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
-                    << " candidate contacts, cement content " << 100.0 * r.cement_content << " %\n";
-        break;
-      }
-      case Stage::Type::shear: {
-        out.begin_shear();
-        cell.shear(g.strain_rate, sigma_c);
-        double next_vtk = out.axial_strain() + cs.vtk_strain;
-        while (out.axial_strain() < g.axial_strain) {
-          advance(k + 1);
-          if (cs.vtk_strain > 0 && out.axial_strain() >= next_vtk) {
-            out.snapshot();
-            next_vtk += cs.vtk_strain;
-          }
-          if (step % 200 == 0) {
-            std::ostringstream d;
-            d << "axial strain " << std::setprecision(3) << 100.0 * out.axial_strain() << " %";
-            progress.update(out.axial_strain() / g.axial_strain, d.str());
-          }
+        if (g.max_steps && n >= g.max_steps) {
+          std::ostringstream m;
+          m << "stage " << k + 1 << " (consolidate to " << g.confining_stress
+            << " Pa) did not converge in " << n << " steps: stress error "
+            << cell.stress_error() << ", unbalanced force ratio " << unbalanced_force_ratio(sim);
+          throw Error(m.str());
         }
-        break;
       }
-      }
-      progress.finish();
-      // Installing bonds rebuilds the pair list: the last step's pair forces no
-      // longer match it until the next step, so there is nothing new to record.
-      if (g.type != Stage::Type::install_bonds) {
-        out.record(k + 1);
-        out.end_stage(k + 1);
-        out.snapshot();
-      }
+      break;
     }
+    case Stage::Type::install_bonds: {
+      const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
+      const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
+      // Stiff bonds may need a shorter step than the contacts alone. Their
+      // limit 2/omega_max is a stability bound (not the Rayleigh wave
+      // criterion the safety factor is for): half of it is margin enough.
+      if (sim.time_step() > 0.5 * r.stable_time_step)
+        sim.set_time_step(0.5 * r.stable_time_step);
+      out.set_bond_installation({{"stage", k + 1},
+                                 {"candidates", r.candidates},
+                                 {"installed", r.installed},
+                                 {"fraction", r.fraction},
+                                 {"bond_radius", bo.radius_mode ==
+                                                         BondInstallationOptions::Radius::absolute
+                                                     ? bo.radius
+                                                     : 0.0},
+                                 {"cement_content", r.cement_content},
+                                 {"requested_cement_content", bond_parameters.cement_content},
+                                 {"time_step", sim.time_step()}});
+      if (options.progress)
+        std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
+                  << " candidate contacts, cement content " << 100.0 * r.cement_content
+                  << " %\n";
+      break;
+    }
+    case Stage::Type::shear: {
+      out.begin_shear();
+      cell.shear(g.strain_rate, sigma_c);
+      double next_vtk = out.axial_strain() + cs.vtk_strain;
+      while (out.axial_strain() < g.axial_strain) {
+        advance(k + 1);
+        if (cs.vtk_strain > 0 && out.axial_strain() >= next_vtk) {
+          out.snapshot();
+          next_vtk += cs.vtk_strain;
+        }
+        if (step % 200 == 0) {
+          std::ostringstream d;
+          d << "axial strain " << std::setprecision(3) << 100.0 * out.axial_strain() << " %";
+          progress.update(out.axial_strain() / g.axial_strain, d.str());
+        }
+      }
+      break;
+    }
+    }
+    progress.finish();
+    // Installing bonds rebuilds the pair list: the last step's pair forces no
+    // longer match it until the next step, so there is nothing new to record.
+    if (g.type != Stage::Type::install_bonds) {
+      out.record(k + 1);
+      out.end_stage(k + 1);
+      out.snapshot();
+    }
+  }
   } catch (const Error& e) {
     out.fail(e.what());
   }

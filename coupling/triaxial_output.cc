@@ -22,8 +22,8 @@ const BondedHertzMindlinLaw* bonded_law(Simulation& sim) {
 
 TriaxialOutput::TriaxialOutput(const std::filesystem::path& dir, Simulation& sim,
                                TriaxialCell& cell)
-    : dir_(dir), sim_(sim), cell_(cell), history_(dir / "history.csv"),
-      vtk_(dir / "vtk", "particles"), vtk_bonds_(dir / "vtk", "bonds"),
+    : dir_(dir), sim_(sim), cell_(cell), history_(dir / "history.csv"), vtk_(dir / "vtk", "particles"),
+      vtk_bonds_(dir / "vtk", "bonds"),
       snapshots_(dir / "snapshots.h5") {
   std::ostream& h = history_.stream();
   h << std::setprecision(10)
@@ -87,9 +87,7 @@ void TriaxialOutput::begin_shear() {
   shear_.clear();
 }
 
-double TriaxialOutput::axial_strain() const {
-  return (h_ref_ - cell_.state().height) / h_ref_;
-}
+double TriaxialOutput::axial_strain() const { return (h_ref_ - cell_.state().height) / h_ref_; }
 
 double TriaxialOutput::volumetric_strain() const {
   return (v_ref_ - cell_.lateral().enclosed_volume()) / v_ref_;
@@ -106,9 +104,11 @@ void TriaxialOutput::record(std::size_t stage) {
       r += x;
     return r / static_cast<double>(std::max<std::size_t>(1, sim_.particles.size()));
   }();
-  const double density =
-      sim_.particles.empty() ? 0.0 : sim_.materials[sim_.particles.material[0]].density;
-  const double inertial = p > 0 ? strain_rate_ * d50 * std::sqrt(density / p) : 0.0;
+  const double density = sim_.particles.empty()
+                             ? 0.0
+                             : sim_.materials[sim_.particles.material[0]].density;
+  const double inertial =
+      p > 0 ? strain_rate_ * d50 * std::sqrt(density / p) : 0.0;
   const double ea = axial_strain(), ev = volumetric_strain();
   BondCounts bonds;
   if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
@@ -117,12 +117,13 @@ void TriaxialOutput::record(std::size_t stage) {
   }
   std::ostream& h = history_.stream();
   h << sim_.steps_done() << ',' << sim_.time() << ',' << stage << ',' << ea << ',' << ev << ','
-    << s.q() << ',' << p << ',' << s.sigma_axial << ',' << s.sigma_radial << ',' << lw[2][2] << ','
-    << 0.5 * (lw[0][0] + lw[1][1]) << ',' << 1.0 - solid_volume(sim_.particles) / s.volume << ','
-    << c.coordination << ',' << bonds.intact << ',' << bonds.broken_normal << ','
-    << bonds.broken_shear << ','
+    << s.q() << ',' << p << ',' << s.sigma_axial << ',' << s.sigma_radial << ',' << lw[2][2]
+    << ',' << 0.5 * (lw[0][0] + lw[1][1]) << ','
+    << 1.0 - solid_volume(sim_.particles) / s.volume << ',' << c.coordination << ','
+    << bonds.intact << ',' << bonds.broken_normal << ',' << bonds.broken_shear << ','
 
-    << inertial << ',' << unbalanced_force_ratio(sim_) << ',' << s.height << ',' << s.volume << ',';
+    << inertial << ',' << unbalanced_force_ratio(sim_) << ',' << s.height << ',' << s.volume
+    << ',';
   write_energy_row(h, sim_.energy());
   h << '\n';
   h.flush(); // so that a long run can be watched
@@ -165,8 +166,8 @@ void TriaxialOutput::snapshot() {
   else if (stage_ended_)
     label << "end of stage " << stage_number_ << " (" << stage_->name() << ")";
   else
-    label << "stage " << stage_number_ << " (" << stage_->name() << "), axial strain " << std::fixed
-          << std::setprecision(2) << 100.0 * ea << " %";
+    label << "stage " << stage_number_ << " (" << stage_->name() << "), axial strain "
+          << std::fixed << std::setprecision(2) << 100.0 * ea << " %";
   snapshots_.write(label.str(), sim_,
                    {{"stage", stage_number_},
                     {"stage_type", stage_ ? stage_->name() : std::string("specimen")},
@@ -242,13 +243,13 @@ void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
   if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
     write_bond_events();
     const BondCounts b = law->counts();
-    summary_["bonds"] = {
-        {"intact", b.intact},
-        {"broken_normal", b.broken_normal},
-        {"broken_shear", b.broken_shear},
-        {"shear_over_normal_breakage", b.broken_normal ? static_cast<double>(b.broken_shear) /
-                                                             static_cast<double>(b.broken_normal)
-                                                       : 0.0}};
+    summary_["bonds"] = {{"intact", b.intact},
+                         {"broken_normal", b.broken_normal},
+                         {"broken_shear", b.broken_shear},
+                         {"shear_over_normal_breakage",
+                          b.broken_normal ? static_cast<double>(b.broken_shear) /
+                                                static_cast<double>(b.broken_normal)
+                                          : 0.0}};
   }
   if (events_)
     events_->commit();
@@ -266,17 +267,13 @@ void TriaxialOutput::write_plots() const {
       << "set key autotitle columnhead\nset xlabel 'axial strain [%]'\n"
       << "set output '" << (plots / "q_axial_strain.png").string() << "'\n"
       << "set ylabel 'deviator stress q [kPa]'\n"
-      << "plot '" << h
-      << "' every ::1 using ($3>0 ? 100*$4 : 1/0):($6/1000) with lines lw 2 title 'q'\n"
+      << "plot '" << h << "' every ::1 using ($3>0 ? 100*$4 : 1/0):($6/1000) with lines lw 2 title 'q'\n"
       << "set output '" << (plots / "volumetric_strain_axial_strain.png").string() << "'\n"
       << "set ylabel 'volumetric strain [%] (contraction positive)'\n"
-      << "plot '" << h
-      << "' every ::1 using ($3>0 ? 100*$4 : 1/0):(100*$5) with lines lw 2 title 'eps_v'\n"
+      << "plot '" << h << "' every ::1 using ($3>0 ? 100*$4 : 1/0):(100*$5) with lines lw 2 title 'eps_v'\n"
       << "set output '" << (plots / "bonds_axial_strain.png").string() << "'\n"
       << "set ylabel 'broken bonds'\n"
-      << "plot '" << h
-      << "' every ::1 using (100*$4):15 with lines lw 2 title 'normal', '' every ::1 using "
-         "(100*$4):16 with lines lw 2 title 'shear'\n";
+      << "plot '" << h << "' every ::1 using (100*$4):15 with lines lw 2 title 'normal', '' every ::1 using (100*$4):16 with lines lw 2 title 'shear'\n";
   });
   const std::string cmd = "gnuplot " + script.string() + " > /dev/null 2>&1";
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0 || std::system(cmd.c_str()) != 0)
