@@ -1,4 +1,5 @@
 #include "dem/bonded_law.h"
+#include "dem/parallel.h"
 
 #include "dem/atomic_file.h"
 #include "dem/error.h"
@@ -111,7 +112,7 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
     sub.i.resize(n);
     sub.j.resize(n);
     sub.state.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_items)
     for (std::size_t k = 0; k < n; ++k) {
       sub.i[k] = pairs.i[idx[k]];
       sub.j[k] = pairs.j[idx[k]];
@@ -121,7 +122,7 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
   auto scatter = [&](const std::vector<std::uint32_t>& idx, const PairList& sub,
                      const std::vector<PairOutput>& sub_out) {
     const std::size_t n = idx.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_items)
     for (std::size_t k = 0; k < n; ++k) {
       pairs.state[idx[k]] = sub.state[k];
       out[idx[k]] = sub_out[k];

@@ -227,7 +227,7 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
 // The pair loop of this instruction set: chunks over the threads, each thread
 // with its own scratch.
 void run(const KernelArgs& A) {
-#pragma omp parallel
+#pragma omp parallel if (A.nchunks >= parallel_min_chunks)
   {
     Scratch s;
 #pragma omp for schedule(static)

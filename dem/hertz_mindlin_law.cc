@@ -1,4 +1,5 @@
 #include "dem/hertz_mindlin_law.h"
+#include "dem/parallel.h"
 
 #include <immintrin.h>
 

@@ -1,4 +1,5 @@
 #include "dem/neighbor_search.h"
+#include "dem/parallel.h"
 
 #include "dem/error.h"
 
@@ -120,7 +121,7 @@ bool NeighborSearch::needs_rebuild(const Particles& p) const {
   const double limit2 = 0.25 * skin_ * skin_;
   const std::size_t n = p.size();
   int moved = 0;
-#pragma omp parallel for reduction(| : moved) schedule(static)
+#pragma omp parallel for reduction(| : moved) schedule(static) if (n >= parallel_min_items)
   for (std::size_t k = 0; k < n; ++k)
     // Written so that a NaN position also triggers a rebuild (and its check).
     if (!(norm2(p.x[k] - x_at_build_[k]) <= limit2))
@@ -222,7 +223,7 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
   std::vector<std::uint32_t> count(n, 0);
   const double skin = skin_;
 
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (nchunks >= parallel_min_chunks)
   for (std::size_t c = 0; c < nchunks; ++c) {
     std::vector<std::uint32_t>& js = chunk_j[c];
     std::vector<PairState>& st = chunk_state[c];
@@ -273,7 +274,7 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
   std::vector<std::size_t> chunk_offset(nchunks + 1, 0);
   for (std::size_t c = 0; c < nchunks; ++c)
     chunk_offset[c + 1] = chunk_offset[c] + chunk_j[c].size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nchunks >= parallel_min_chunks)
   for (std::size_t c = 0; c < nchunks; ++c) {
     std::copy(chunk_j[c].begin(), chunk_j[c].end(), pairs.j.begin() + chunk_offset[c]);
     std::copy(chunk_state[c].begin(), chunk_state[c].end(),

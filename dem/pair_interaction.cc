@@ -1,4 +1,5 @@
 #include "dem/pair_interaction.h"
+#include "dem/parallel.h"
 
 namespace cemdem {
 
@@ -12,7 +13,7 @@ void gather(const PairList& pairs, std::span<const PairOutput> out, Particles& p
   const PairOutput* __restrict o = out.data();
   Vec3* __restrict pf = p.f.data();
   Vec3* __restrict pt = p.t.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_items)
   for (std::size_t k = 0; k < n; ++k) {
     Vec3 f, t;
     if constexpr (add) {

@@ -8,6 +8,7 @@
 // written once for every law.
 
 #include "dem/boundary.h"
+#include "dem/parallel.h"
 #include "dem/domain.h"
 #include "dem/material.h"
 #include "dem/pair_list.h"
@@ -71,7 +72,7 @@ void for_each_pair(const Particles& p, const Domain& domain, PairList& pairs,
   const std::uint32_t* pj = pairs.j.data();
   PairState* st = pairs.state.data();
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nchunks >= parallel_min_chunks)
   for (std::size_t c = 0; c < nchunks; ++c) {
     EnergyTally local;
     const std::size_t end = std::min(np, (c + 1) * chunk);

@@ -1,4 +1,5 @@
 #include "dem/simulation.h"
+#include "dem/parallel.h"
 
 #include "dem/error.h"
 #include "dem/hertz_mindlin_law.h"
@@ -18,7 +19,7 @@ template <typename F>
 double chunked_sum(std::size_t n, F&& f) {
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   std::vector<double> part(nchunks, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nchunks >= parallel_min_chunks)
   for (std::size_t c = 0; c < nchunks; ++c) {
     double s = 0;
     const std::size_t end = std::min(n, (c + 1) * kChunk);
@@ -114,7 +115,7 @@ void Simulation::compute_forces() {
     b->add_forces(particles, materials, dt_, dissipated_);
   if (norm2(gravity) > 0) {
     const std::size_t n = particles.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_items)
     for (std::size_t k = 0; k < n; ++k)
       particles.f[k] += (particles.mass[k] / density_scaling_) * gravity; // true weight
   }
@@ -128,7 +129,7 @@ void Simulation::step() {
   const double dt = dt_, h = 0.5 * dt_;
 
   // Half kick and drift in one pass.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_items)
   for (std::size_t k = 0; k < n; ++k) {
     if (!p.fixed[k]) {
       p.v[k] += (h / p.mass[k]) * p.f[k];
@@ -151,7 +152,7 @@ void Simulation::step() {
   }
   compute_forces();
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_items)
   for (std::size_t k = 0; k < n; ++k) {
     if (p.fixed[k])
       continue;

@@ -3,5 +3,6 @@
 cemdem_add_test(NAME test_coupling
   SOURCES
     test_snapshots.cc
+    test_fe_shell.cc
   LIBS cemdem_coupling
   LABEL unit)

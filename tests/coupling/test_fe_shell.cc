@@ -1,0 +1,234 @@
+// The particle-shell exchange of coupling/fe_shell.h, checked against
+// mechanics that owes nothing to the code: Newton's third law for forces and
+// moments (to round-off), the Hertz force of a sphere on a flat surface (the
+// closed form written out here), conservation of energy of an undamped
+// particle bouncing inside a pressurised sleeve, and the closest-point
+// geometry against brute force.
+
+#include "coupling/fe_shell.h"
+#include "coupling/shell_facets.h"
+#include "dem/simulation.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+using namespace cemdem;
+
+namespace {
+
+Vec3 vec(const std::array<double, 3>& a) {
+  return {a[0], a[1], a[2]};
+}
+
+membrane::MembraneParameters sleeve(double radius, double height, unsigned around, unsigned along) {
+  membrane::MembraneParameters m;
+  m.radius = radius;
+  m.height = height;
+  m.cells_around = around;
+  m.cells_along = along;
+  m.youngs_modulus = 1.4e6;
+  m.thickness = 0.01 * radius;
+  m.density = 1000;
+  return m;
+}
+
+Material grain_material() {
+  Material g;
+  g.shear_modulus = 2.9e9;
+  g.poisson_ratio = 0.31;
+  g.friction = 0.3;
+  return g;
+}
+
+// 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2; F = 4/3 E* sqrt(R) U^1.5 for a
+// sphere of radius R on a flat surface.
+double hertz_force(const Material& a, const Material& b, double radius, double overlap) {
+  const double inv = (1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus() +
+                     (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus();
+  return 4.0 / 3.0 / inv * std::sqrt(radius) * std::pow(overlap, 1.5);
+}
+
+} // namespace
+
+TEST_CASE("closest point on a triangle agrees with dense sampling", "[fe_shell]") {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Vec3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)}, c{u(rng), u(rng), u(rng)};
+    const Vec3 p{2 * u(rng), 2 * u(rng), 2 * u(rng)};
+    const ClosestPoint cp = closest_point_on_triangle(p, a, b, c);
+    CHECK(cp.w[0] + cp.w[1] + cp.w[2] == Approx(1.0).epsilon(1e-14));
+    for (double w : cp.w)
+      CHECK(w >= -1e-14);
+    const Vec3 q = cp.w[0] * a + cp.w[1] * b + cp.w[2] * c;
+    CHECK(norm(q - cp.point) < 1e-14);
+    // No sampled point of the triangle is closer.
+    double best = std::numeric_limits<double>::max();
+    constexpr int n = 80;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const double s = double(i) / n, t = double(j) / n;
+        best = std::min(best, norm2(p - ((1 - s - t) * a + s * b + t * c)));
+      }
+    CHECK(cp.distance2 <= best * (1 + 1e-12));
+    CHECK(std::sqrt(best) - std::sqrt(cp.distance2) < 0.05);
+  }
+}
+
+TEST_CASE("a sphere pressed into the shell: equal and opposite forces and moments, Hertz force",
+          "[fe_shell]") {
+  MaterialTable materials;
+  const Material g = grain_material();
+  Material w = g;
+  w.name = "wall";
+  w.shear_modulus = 80e9; // a stiff sleeve surface
+  w.poisson_ratio = 0.3;
+  const auto mg = materials.add(g), mw = materials.add(w);
+  FeShell shell(sleeve(1.0, 1.0, 16, 8), mw, FeShellSettings{});
+  const auto& x = shell.membrane().positions();
+  const unsigned cell = 4 * 16 + 3;
+  const auto cn = shell.membrane().cell_nodes(cell);
+  const Vec3 x0 = vec(x[cn[0]]), x1 = vec(x[cn[1]]), x3 = vec(x[cn[3]]);
+  const Vec3 inward = cross(x3 - x0, x1 - x0) / norm(cross(x3 - x0, x1 - x0));
+  const double r = 0.05, overlap = 2e-4;
+
+  struct Where {
+    const char* name;
+    Vec3 surface_point; // where the sphere touches
+    Vec3 normal;        // from the surface to the centre
+  };
+  const Vec3 bottom = vec(x[shell.membrane().node(5, 0)]);
+  // Straight below an end-ring node: the one direction from inside the
+  // sleeve whose closest feature is a vertex (every other feature seen from
+  // inside the cylinder is concave).
+  const Vec3 below{0, 0, -1};
+  const Where cases[] = {
+      {"interior", (x0 + x1 + x3) / 3.0, inward},
+      {"edge", 0.5 * (x0 + x3), inward},
+      {"vertex (end ring)", bottom, below},
+  };
+  for (const Where& c : cases) {
+    SECTION(c.name) {
+      Particles p;
+      const Vec3 centre = c.surface_point + (r - overlap) * c.normal;
+      p.add(1, centre, r, g.density, mg, Vec3{0.3, -0.2, 0.5}, Vec3{1.0, 2.0, -3.0});
+      EnergyTally tally;
+      shell.add_forces(p, materials, 1e-5, tally);
+      REQUIRE(shell.contacts() == 1);
+      const Vec3 f = p.f[0];
+      // Hertz: the normal part for the given overlap.
+      CHECK(dot(f, c.normal) == Approx(hertz_force(g, w, r, overlap)).epsilon(1e-9));
+      // The sliding and spinning sphere has a tangential force too, so the
+      // moment balance is not trivially satisfied.
+      CHECK(norm(f - dot(f, c.normal) * c.normal) > 1e-6 * norm(f));
+      Vec3 sum, moment = cross(centre, f) + p.t[0];
+      const auto& nf = shell.nodal_forces();
+      for (std::size_t n = 0; n < nf.size(); ++n) {
+        sum += vec(nf[n]);
+        moment += cross(vec(x[n]), vec(nf[n]));
+      }
+      CHECK(norm(sum + f) <= 1e-13 * norm(f));
+      CHECK(norm(moment) <= 1e-12 * norm(f) * norm(centre));
+      CHECK(norm(shell.force() + f) <= 1e-13 * norm(f));
+    }
+  }
+}
+
+TEST_CASE("the neighbour list finds the closest facet that brute force finds", "[fe_shell]") {
+  membrane::Membrane m(sleeve(1.0, 1.0, 24, 12));
+  std::vector<std::array<unsigned, 4>> cells(m.n_cells());
+  for (unsigned c = 0; c < m.n_cells(); ++c)
+    cells[c] = m.cell_nodes(c);
+  const std::vector<Facet> facets = split_cells(cells);
+  std::vector<std::array<double, 3>> x = m.positions();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  Particles p;
+  for (GlobalId k = 0; k < 400; ++k) {
+    const double a = 2 * std::numbers::pi * u(rng), rho = 0.8 + 0.25 * u(rng);
+    p.add(k, {rho * std::cos(a), rho * std::sin(a), 1.2 * u(rng) - 0.1}, 0.03 + 0.04 * u(rng), 1000,
+          0);
+  }
+  FacetNeighbours list;
+  const double skin = 0.02;
+  for (int round = 0; round < 30; ++round) {
+    list.update(facets, x, p, skin);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      double brute = std::numeric_limits<double>::max(), listed = brute;
+      for (const Facet& f : facets)
+        brute = std::min(brute, closest_point_on_triangle(p.x[k], vec(x[f.node[0]]),
+                                                          vec(x[f.node[1]]), vec(x[f.node[2]]))
+                                    .distance2);
+      const auto [first, last] = list.of(k);
+      for (const std::uint32_t* f = first; f != last; ++f)
+        listed = std::min(listed, closest_point_on_triangle(p.x[k], vec(x[facets[*f].node[0]]),
+                                                            vec(x[facets[*f].node[1]]),
+                                                            vec(x[facets[*f].node[2]]))
+                                      .distance2);
+      if (brute < p.radius[k] * p.radius[k])
+        CHECK(listed == brute);
+    }
+    // Random motion of grains and nodes, a fraction of the skin per round.
+    for (auto& xi : p.x)
+      xi += 0.004 * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+    for (auto& xn : x)
+      for (double& c : xn)
+        c += 0.004 * (u(rng) - 0.5);
+  }
+  CHECK(list.builds() > 1);
+  CHECK(list.builds() < 30);
+}
+
+// An undamped grain bounces inside a sleeve that an internal pressure keeps
+// inflated: kinetic energy of grain and sleeve + strain energy of the sleeve
+// and of the contact - work of the pressure is constant. The leapfrog
+// conserves it to O(dt^2); at this step the drift is far below 1e-3.
+TEST_CASE("energy of a grain bouncing on a pressurised shell", "[fe_shell]") {
+  Simulation sim;
+  Material g = grain_material();
+  g.friction = 0;
+  g.damping_normal = g.damping_shear = 0;
+  g.shear_modulus = 2e7; // soft contact: a few hundred steps per impact
+  const auto mg = sim.materials.add(g);
+  Material w = g;
+  w.name = "wall";
+  const auto mw = sim.materials.add(w);
+  membrane::MembraneParameters mp = sleeve(1.0, 1.0, 24, 8);
+  mp.prestretch = 1.05;
+  mp.density = 20000; // a sleeve heavy enough to bounce on, not to hang in
+  FeShellSettings settings;
+  settings.pressure_ramp_time = 0;
+  auto shell_owner = std::make_unique<FeShell>(mp, mw, settings);
+  FeShell& shell = *shell_owner;
+  shell.follow_platens(0.0, 1.0);
+  shell.set_confining_stress(-200.0); // a negative cell pressure inflates
+  sim.add_boundary(std::move(shell_owner));
+  sim.particles.add(1, {0.5, 0.1, 0.5}, 0.1, g.density, mg, {3.0, 1.0, 0.2});
+  sim.neighbor_search().set_skin(0.01);
+  sim.set_time_step(2e-5);
+  sim.initialise();
+
+  auto total = [&] {
+    const EnergyBalance e = sim.energy();
+    const ShellEnergy s = shell.shell_energy();
+    return e.kinetic_translational + e.kinetic_rotational + e.strain_boundaries + s.kinetic +
+           s.strain - s.pressure_work;
+  };
+  sim.step();
+  const double e0 = total();
+  double scale = 0, worst = 0;
+  std::size_t touching = 0;
+  for (int n = 0; n < 40000; ++n) {
+    sim.step();
+    touching += shell.contacts();
+    const double e = total();
+    worst = std::max(worst, std::abs(e - e0));
+    scale = std::max(scale, sim.energy().kinetic_translational);
+  }
+  INFO("steps in contact " << touching << ", pressure work " << shell.shell_energy().pressure_work);
+  REQUIRE(touching > 400); // several impacts
+  CHECK(worst < 1e-3 * (scale + std::abs(e0)));
+}
