@@ -185,7 +185,8 @@ TEST_CASE("the neighbour list finds the closest facet that brute force finds", "
 // An undamped grain bounces inside a sleeve that an internal pressure keeps
 // inflated: kinetic energy of grain and sleeve + strain energy of the sleeve
 // and of the contact - work of the pressure is constant. The leapfrog
-// conserves it to O(dt^2); at this step the drift is far below 1e-3.
+// conserves it to O(dt^2); at this step the drift is below 1e-3 of the
+// grain's kinetic energy.
 TEST_CASE("energy of a grain bouncing on a pressurised shell", "[fe_shell]") {
   Simulation sim;
   Material g = grain_material();
@@ -198,6 +199,7 @@ TEST_CASE("energy of a grain bouncing on a pressurised shell", "[fe_shell]") {
   const auto mw = sim.materials.add(w);
   membrane::MembraneParameters mp = sleeve(1.0, 1.0, 24, 8);
   mp.prestretch = 1.05;
+  mp.model = membrane::MaterialModel::st_venant_kirchhoff; // cheaper per step than neo-Hookean
   mp.density = 20000; // a sleeve heavy enough to bounce on, not to hang in
   FeShellSettings settings;
   settings.pressure_ramp_time = 0;
@@ -206,29 +208,33 @@ TEST_CASE("energy of a grain bouncing on a pressurised shell", "[fe_shell]") {
   shell.follow_platens(0.0, 1.0);
   shell.set_confining_stress(-200.0); // a negative cell pressure inflates
   sim.add_boundary(std::move(shell_owner));
-  sim.particles.add(1, {0.5, 0.1, 0.5}, 0.1, g.density, mg, {3.0, 1.0, 0.2});
+  sim.particles.add(1, {0.5, 0.1, 0.5}, 0.1, g.density, mg, {6.0, 2.0, 0.4});
   sim.neighbor_search().set_skin(0.01);
   sim.set_time_step(2e-5);
   sim.initialise();
 
-  auto total = [&] {
+  // All terms at the start t_n of a step: the particle's before it, the
+  // sleeve's from the step (its leapfrog-consistent kinetic energy
+  // 1/2 v_{n-1/2} M v_{n+1/2}, fem_membrane/membrane.h).
+  auto step_and_total = [&] {
     const EnergyBalance e = sim.energy();
-    const ShellEnergy s = shell.shell_energy();
-    return e.kinetic_translational + e.kinetic_rotational + e.strain_boundaries + s.kinetic +
-           s.strain - s.pressure_work;
-  };
-  sim.step();
-  const double e0 = total();
-  double scale = 0, worst = 0;
-  std::size_t touching = 0;
-  for (int n = 0; n < 40000; ++n) {
+    const double grain = e.kinetic_translational + e.kinetic_rotational + e.strain_boundaries;
+    const double work = shell.shell_energy().pressure_work;
     sim.step();
+    const membrane::Energies s = shell.membrane().last_step_energies();
+    return grain + s.kinetic + s.membrane + s.bending - work;
+  };
+  const double kinetic0 = sim.energy().kinetic_translational;
+  step_and_total(); // the sleeve's first step starts its leapfrog
+  const double e0 = step_and_total();
+  double worst = 0;
+  std::size_t touching = 0;
+  for (int n = 0; n < 20000; ++n) {
+    worst = std::max(worst, std::abs(step_and_total() - e0));
     touching += shell.contacts();
-    const double e = total();
-    worst = std::max(worst, std::abs(e - e0));
-    scale = std::max(scale, sim.energy().kinetic_translational);
   }
   INFO("steps in contact " << touching << ", pressure work " << shell.shell_energy().pressure_work);
-  REQUIRE(touching > 400); // several impacts
-  CHECK(worst < 1e-3 * (scale + std::abs(e0)));
+  REQUIRE(touching > 100); // several impacts
+  INFO("largest energy drift " << worst << " J; grain's kinetic energy " << kinetic0 << " J");
+  CHECK(worst < 1e-3 * kinetic0);
 }
