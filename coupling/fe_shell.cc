@@ -126,19 +126,26 @@ void FeShell::advance(double time, double dt) {
   }
   m.set_time(time);
   try {
-    const int n = static_cast<int>(std::ceil(dt / m.stable_time_step() - 1e-12));
-    const double h = dt / n;
+    // Sub-steps as long as the shell's stable step allows, re-evaluated each
+    // time: the step shrinks as the sleeve stretches.
     Timer shell_timer{wall_time_shell_};
-    substeps_ += static_cast<std::size_t>(n);
-    for (int s = 0; s < n; ++s) {
+    double t = time;
+    const double end = time + dt;
+    while (t < end) {
+      const double stable = m.stable_time_step();
+      const int left = static_cast<int>(std::ceil((end - t) / stable - 1e-12));
+      const double h = left <= 1 ? end - t : (end - t) / left;
+      // Forces on prescribed components (clamped rings) are reactions: the
+      // membrane keeps those components where they are prescribed.
       for (unsigned int k = 0; k < m.n_nodes(); ++k)
-        if (!end_node_[k])
-          m.add_nodal_force(k, node_force_[k]);
-      const double p_mid = -pressure_at(time + (s + 0.5) * h);
+        m.add_nodal_force(k, node_force_[k]);
+      const double p_mid = -pressure_at(t + 0.5 * h);
       m.step(h);
+      ++substeps_;
       const double v = m.enclosed_volume();
       pressure_work_ += p_mid * (v - volume_);
       volume_ = v;
+      t = left <= 1 ? end : t + h;
     }
   } catch (const std::exception& e) {
     throw Error(std::string("FE shell at t = ") + std::to_string(time) + " s: " + e.what());

@@ -27,13 +27,23 @@ using Vec3 = std::array<double, 3>;
 
 enum class MaterialModel { neo_hookean, st_venant_kirchhoff };
 
+// The reference surface. `cylinder` is the sleeve of the triaxial cell.
+// `annulus` is a flat ring in the plane z = 0 between `inner radius` and
+// `radius` (xi around, eta outwards, so x_xi cross x_eta = -z; the rings
+// "bottom" and "top" are the inner and outer edges), with radial node spacing
+// uniform in ln r; it is a pure membrane (bending off) for the tests of
+// pretensioned sheets under load.
+enum class Geometry { cylinder, annulus };
+
 // All input of the membrane. Defaults are a latex sleeve at laboratory scale.
 // declare()/parse() connect it to a ParameterHandler subsection "Membrane";
 // validate() throws std::invalid_argument with a one-line message naming the
 // parameter for any impossible value. The Membrane constructor calls validate().
 struct MembraneParameters {
-  // Geometry of the reference (as-meshed) cylinder.
-  double radius = 0.025;          // m
+  // Geometry of the reference (as-meshed) surface.
+  Geometry geometry = Geometry::cylinder;
+  double radius = 0.025;          // m (outer radius of an annulus)
+  double inner_radius = 0.0;      // m, annulus only
   double height = 0.1;            // m
   unsigned int cells_around = 64; // circumferential cells (multiple of 4)
   unsigned int cells_along = 32;  // axial cells

@@ -48,7 +48,13 @@ void Membrane::Impl::build_mesh() {
         theta += prm.mesh_distortion * dtheta * uniform(rng);
         z += prm.mesh_distortion * dz * uniform(rng);
       }
-      X[node(i, j)] = {R * std::cos(theta), R * std::sin(theta), z};
+      if (prm.geometry == Geometry::annulus) {
+        // Uniform in ln r: cells of the same shape from the inner edge out.
+        const double r = prm.inner_radius * std::pow(R / prm.inner_radius, double(j) / nz);
+        X[node(i, j)] = {r * std::cos(theta), r * std::sin(theta), 0.0};
+      } else {
+        X[node(i, j)] = {R * std::cos(theta), R * std::sin(theta), z};
+      }
     }
 
   cells.clear();
@@ -68,8 +74,10 @@ void Membrane::Impl::build_mesh() {
         cell_data[c].vertices[k] = cells[c][k];
     auto& tria = dealii_side->triangulation;
     tria.create_triangulation(vertices, cell_data, dealii::SubCellData());
-    tria.set_all_manifold_ids(0);
-    tria.set_manifold(0, dealii::CylindricalManifold<2, 3>(2));
+    if (prm.geometry == Geometry::cylinder) {
+      tria.set_all_manifold_ids(0);
+      tria.set_manifold(0, dealii::CylindricalManifold<2, 3>(2));
+    }
     auto& dh = dealii_side->dof_handler;
     dh.reinit(tria);
     dh.distribute_dofs(dealii_side->fe);

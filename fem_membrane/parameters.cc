@@ -28,7 +28,13 @@ void MembraneParameters::declare(dealii::ParameterHandler& prm) {
   using dealii::Patterns::Integer;
   using dealii::Patterns::Selection;
   prm.enter_subsection("Membrane");
-  prm.declare_entry("radius", "0.025", Double(), "Reference radius of the cylinder [m], > 0.");
+  prm.declare_entry("geometry", "cylinder", Selection("cylinder|annulus"),
+                    "Reference surface: 'cylinder' (the sleeve) or 'annulus' (a flat ring in "
+                    "z = 0 between 'inner radius' and 'radius', pure membrane, for tests).");
+  prm.declare_entry("radius", "0.025", Double(),
+                    "Reference radius of the cylinder, outer radius of the annulus [m], > 0.");
+  prm.declare_entry("inner radius", "0", Double(),
+                    "Inner radius of the annulus [m], in (0, radius); unused by the cylinder.");
   prm.declare_entry("height", "0.1", Double(), "Reference height of the cylinder [m], > 0.");
   prm.declare_entry("cells around", "64", Integer(),
                     "Number of cells around the circumference [-], multiple of 4, >= 12.");
@@ -60,7 +66,9 @@ void MembraneParameters::declare(dealii::ParameterHandler& prm) {
 
 void MembraneParameters::parse(const dealii::ParameterHandler& prm) {
   const std::vector<std::string> sec{"Membrane"};
+  geometry = prm.get(sec, "geometry") == "annulus" ? Geometry::annulus : Geometry::cylinder;
   radius = prm.get_double(sec, "radius");
+  inner_radius = prm.get_double(sec, "inner radius");
   height = prm.get_double(sec, "height");
   const long around = prm.get_integer(sec, "cells around");
   const long along = prm.get_integer(sec, "cells along");
@@ -109,6 +117,19 @@ void MembraneParameters::validate() const {
     bad("mesh distortion", mesh_distortion, "must lie in [0, 0.3)");
   if (!(element_size >= 0.0) || !std::isfinite(element_size))
     bad("element size", element_size, "must be >= 0 m");
+  if (geometry == Geometry::annulus) {
+    if (!(inner_radius > 0 && inner_radius < radius))
+      bad("inner radius", inner_radius, "must lie in (0, radius) for an annulus");
+    if (bending)
+      bad("bending", 1, "must be false for an annulus (the bending stencil is the cylinder's)");
+    if (element_size > 0)
+      bad("element size", element_size, "an annulus takes 'cells around' and 'cells along'");
+    if (cells_around < 12 || cells_around % 4 != 0)
+      bad("cells around", cells_around, "need >= 12, multiple of 4");
+    if (cells_along < 2)
+      bad("cells along", cells_along, "need >= 2 cells from the inner to the outer edge");
+    return;
+  }
   // The mesh must represent the geometry: a 12-gon already misses the circle's
   // area by 4.5 %, and the bending stencil needs interior rows.
   unsigned int around = cells_around, along = cells_along;

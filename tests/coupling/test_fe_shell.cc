@@ -238,3 +238,103 @@ TEST_CASE("energy of a grain bouncing on a pressurised shell", "[fe_shell]") {
   INFO("largest energy drift " << worst << " J; grain's kinetic energy " << kinetic0 << " J");
   CHECK(worst < 1e-3 * kinetic0);
 }
+
+// A flat membrane of radius a under isotropic tension T (the prestretch of a
+// St Venant-Kirchhoff sheet: T = S t0 with S = E/(1 - nu) (lambda^2 - 1)/2),
+// clamped at its rim, with a grain of weight F resting on its centre. Away
+// from the load, linear membrane theory gives the deflection
+//   w(r) = F ln(a/r) / (2 pi T),
+// and the mean over a circle of radius r is exactly that even for a load a
+// little off the axis (the mean value property of ln|x - x0|), which is what
+// the grain on the facets around the central hole is.
+TEST_CASE("a pretensioned circular membrane under a central grain deflects as F ln(a/r)/(2 pi T)",
+          "[fe_shell]") {
+  Simulation sim;
+  Material g = grain_material();
+  g.shear_modulus = 1e6;
+  g.poisson_ratio = 0.3;
+  g.friction = 0;
+  g.damping_normal = 0.3;
+  const double weight = 0.05, radius = 0.05, gravity = 9.81;
+  g.density = weight / gravity / (4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3));
+  const auto mg = sim.materials.add(g);
+  const auto mw = sim.materials.add(g);
+
+  membrane::MembraneParameters mp;
+  mp.geometry = membrane::Geometry::annulus;
+  const double a = 1.0, r_in = 0.02;
+  mp.radius = a;
+  mp.inner_radius = r_in;
+  mp.cells_around = 32;
+  mp.cells_along = 20;
+  mp.model = membrane::MaterialModel::st_venant_kirchhoff;
+  mp.youngs_modulus = 1e6;
+  mp.poisson_ratio = 0.3;
+  mp.thickness = 1e-3;
+  // Only the state of rest matters: a heavy sheet (its light central nodes
+  // would otherwise be flung about by the grain's landing) with about
+  // critical damping of its fundamental mode.
+  mp.density = 1e5;
+  mp.prestretch = 1.1;
+  mp.bending = false;
+  mp.damping = 5;
+  const double lambda2 = mp.prestretch * mp.prestretch;
+  const double tension =
+      mp.youngs_modulus / (1 - mp.poisson_ratio) * 0.5 * (lambda2 - 1) * mp.thickness;
+
+  auto owner = std::make_unique<FeShell>(mp, mw, FeShellSettings{});
+  FeShell& shell = *owner;
+  membrane::Membrane& m = shell.membrane();
+  // Outer edge clamped; inner edge held in its plane (which keeps the
+  // tension uniform) and free to deflect.
+  m.prescribe_end_ring(membrane::EndRing::top, [](double) { return membrane::Vec3{0, 0, 0}; });
+  m.prescribe_end_ring(membrane::EndRing::bottom,
+                       [](double) {
+                         return membrane::Vec3{0, 0, 0};
+                       },
+                       {true, true, false});
+  sim.add_boundary(std::move(owner));
+  // The prestretch gives the tension the formula above says, in every
+  // direction.
+  for (const membrane::PointState& s : m.point_states()) {
+    REQUIRE(s.N[0] == Approx(tension).epsilon(1e-9));
+    REQUIRE(s.N[1] == Approx(tension).epsilon(1e-9));
+  }
+
+  // Set down touching the rim of the central hole.
+  sim.particles.add(1, {0, 0, std::sqrt(radius * radius - r_in * r_in)}, radius, g.density, mg);
+  sim.gravity = {0, 0, -gravity};
+  sim.neighbor_search().set_skin(0.01);
+  sim.set_time_step(2e-4);
+  sim.initialise();
+  // The grain rocks on the light nodes of the rim facet it touches; the
+  // sheet answers to the mean of that force, which is the weight.
+  double mean_force = 0;
+  const int steps = 20000, averaged = 5000;
+  for (int n = 0; n < steps; ++n) {
+    sim.step();
+    if (n >= steps - averaged)
+      mean_force -= shell.force().z / averaged;
+  }
+  REQUIRE(shell.contacts() == 1);
+  CHECK(mean_force == Approx(weight).epsilon(0.02));
+  const double f = weight;
+
+  const auto& x = m.positions();
+  const auto& x0 = m.reference_positions();
+  int checked = 0;
+  for (unsigned j = 1; j < m.cells_along(); ++j) {
+    const double r = std::hypot(x0[m.node(0, j)][0], x0[m.node(0, j)][1]);
+    if (r < 0.1 * a || r > 0.7 * a)
+      continue;
+    double w = 0;
+    for (unsigned i = 0; i < m.cells_around(); ++i)
+      w -= x[m.node(i, j)][2];
+    w /= m.cells_around();
+    const double exact = f * std::log(a / r) / (2 * std::numbers::pi * tension);
+    INFO("r = " << r << " m: w = " << w << " m, theory " << exact << " m");
+    CHECK(w == Approx(exact).epsilon(0.03));
+    ++checked;
+  }
+  CHECK(checked >= 8);
+}
