@@ -37,6 +37,13 @@ FeShellSettings parse_fe_shell_parameters(ParameterSet& prm) {
 
 namespace {
 
+// Contacts of one grain with the sleeve whose normals are closer than this
+// are one contact (45 degrees: far more than the crease between neighbouring
+// cells of a sleeve meshed at the grain size, far less than the turn of a
+// sleeve wrapped round a grain).
+const double cos_merge_angle = std::cos(std::numbers::pi / 4);
+constexpr std::uint64_t max_contacts_per_grain = 4;
+
 Vec3 vec(const std::array<double, 3>& a) {
   return {a[0], a[1], a[2]};
 }
@@ -169,61 +176,77 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
   contacts_.begin_step();
   Vec3 total;
   double power = 0, radial = 0;
+  struct Touch {
+    ClosestPoint cp;
+    std::uint32_t facet;
+    Vec3 n;
+    double overlap;
+  };
+  std::vector<Touch> touches;
   for (std::size_t k = 0; k < p.size(); ++k) {
     const auto [first, last] = neighbours_.of(k);
     if (first == last)
       continue;
-    const double r = p.radius[k];
-    ClosestPoint best{{}, {}, std::numeric_limits<double>::max()};
-    std::uint32_t facet = 0;
-    const double r2 = r * r;
+    const double r = p.radius[k], r2 = r * r;
+    touches.clear();
     for (const std::uint32_t* f = first; f != last; ++f) {
       const auto& nd = facets_[*f].node;
-      const ClosestPoint c =
-          closest_point_on_triangle(p.x[k], vec(x[nd[0]]), vec(x[nd[1]]), vec(x[nd[2]]));
-      if (c.distance2 < best.distance2) {
-        best = c;
-        facet = *f;
-      }
+      const Vec3 a = vec(x[nd[0]]), b = vec(x[nd[1]]), c = vec(x[nd[2]]);
+      const ClosestPoint cp = closest_point_on_triangle(p.x[k], a, b, c);
+      if (!(cp.distance2 < r2))
+        continue;
+      const Vec3 inward_raw = cross(c - a, b - a);
+      const double twice_area = norm(inward_raw);
+      if (!(twice_area > 0))
+        continue; // a collapsed facet; its neighbours carry the contact
+      const Vec3 inward = inward_raw / twice_area;
+      const Vec3 d = p.x[k] - cp.point;
+      const double dist = std::sqrt(cp.distance2);
+      if (dot(d, inward) >= 0)
+        touches.push_back({cp, *f, dist > 0 ? d / dist : inward, r - dist});
+      else
+        touches.push_back({cp, *f, inward, r + dist});
     }
-    if (!(best.distance2 < r2))
-      continue;
-    const auto& nd = facets_[facet].node;
-    const Vec3 a = vec(x[nd[0]]), b = vec(x[nd[1]]), c = vec(x[nd[2]]);
-    const Vec3 inward_raw = cross(c - a, b - a);
-    const double area2 = norm(inward_raw);
-    if (!(area2 > 0))
-      continue; // a collapsed facet; its neighbours carry the contact
-    const Vec3 inward = inward_raw / area2;
-    const Vec3 d = p.x[k] - best.point;
-    const double dist = std::sqrt(best.distance2);
-    Vec3 n;
-    double overlap;
-    if (dot(d, inward) >= 0) {
-      n = dist > 0 ? d / dist : inward;
-      overlap = r - dist;
-    } else {
-      n = inward;
-      overlap = r + dist;
+    // Deepest first; touches within merge_angle of a deeper one are the same
+    // contact seen from a neighbouring facet (a shared edge, a shallow crease
+    // of the smooth sleeve) and are dropped; the others are the sleeve
+    // wrapping the grain and touching it elsewhere.
+    std::sort(touches.begin(), touches.end(), [](const Touch& a, const Touch& b) {
+      return a.overlap != b.overlap ? a.overlap > b.overlap : a.facet < b.facet;
+    });
+    std::size_t kept = 0;
+    for (std::size_t t = 0; t < touches.size() && kept < max_contacts_per_grain; ++t) {
+      bool same = false;
+      for (std::size_t u = 0; u < kept && !same; ++u)
+        same = dot(touches[t].n, touches[u].n) > cos_merge_angle;
+      if (!same)
+        touches[kept++] = touches[t];
     }
-    Vec3 vs;
-    for (int i = 0; i < 3; ++i)
-      vs += best.w[i] * vec(v[nd[i]]);
     const PairMaterial& pm = materials.pair(material_, p.material[k]);
-    const Vec3 f = contacts_.apply_at(p, k, n, overlap, best.point, vs, pm, dt, dissipated);
-    const double kn = hertz::normal_stiffness_tangent(pm, r, overlap);
-    for (int i = 0; i < 3; ++i) {
-      auto& nf = node_force_[nd[i]];
-      nf[0] -= best.w[i] * f.x;
-      nf[1] -= best.w[i] * f.y;
-      nf[2] -= best.w[i] * f.z;
-      node_stiffness_[nd[i]] += kn * best.w[i] * best.w[i];
+    for (std::size_t t = 0; t < kept; ++t) {
+      const Touch& c = touches[t];
+      const auto& nd = facets_[c.facet].node;
+      Vec3 vs;
+      for (int i = 0; i < 3; ++i)
+        vs += c.cp.w[i] * vec(v[nd[i]]);
+      // History by grain and by depth rank among its contacts with the sleeve.
+      const std::uint64_t key = p.id[k] * max_contacts_per_grain + t;
+      const Vec3 f =
+          contacts_.apply_at(p, k, c.n, c.overlap, c.cp.point, vs, pm, dt, dissipated, key);
+      const double kn = hertz::normal_stiffness_tangent(pm, r, c.overlap);
+      for (int i = 0; i < 3; ++i) {
+        auto& nf = node_force_[nd[i]];
+        nf[0] -= c.cp.w[i] * f.x;
+        nf[1] -= c.cp.w[i] * f.y;
+        nf[2] -= c.cp.w[i] * f.z;
+        node_stiffness_[nd[i]] += kn * c.cp.w[i] * c.cp.w[i];
+      }
+      total -= f;
+      power += dot(f, vs);
+      const double rho = std::hypot(c.cp.point.x, c.cp.point.y);
+      if (rho > 0)
+        radial -= (f.x * c.cp.point.x + f.y * c.cp.point.y) / rho;
     }
-    total -= f;
-    power += dot(f, vs);
-    const double rho = std::hypot(best.point.x, best.point.y);
-    if (rho > 0)
-      radial -= (f.x * best.point.x + f.y * best.point.y) / rho;
   }
   contacts_.end_step();
   force_ = total;

@@ -17,11 +17,15 @@
 //                   weights of the contact point. Force and moment balance to
 //                   round-off: sum w_i = 1 and sum w_i x_i is the contact point.
 //
-// One contact per particle: the shell is a discretised smooth surface, so a
-// sphere touching two facets at a crease is touching one surface, and its
-// overlap is its depth below the closest facet. The shear history is kept by
-// particle id (dem/boundary_contacts.h) and so survives the particle sliding
-// from facet to facet.
+// Contacts per particle. The facets a grain overlaps are sorted by depth; a
+// facet whose contact normal is within 45 degrees of a deeper one's is the
+// same contact seen from a neighbour (a shared edge or vertex, the shallow
+// crease between cells of the discretised smooth sleeve) and is dropped, so a
+// grain on the sleeve has one contact whose overlap is its depth below the
+// nearest facet. Facets at larger angles are the sleeve wrapped round the
+// grain touching it elsewhere, and each is a contact of its own (up to 4).
+// The shear history is kept by particle id and depth rank
+// (dem/boundary_contacts.h), so a grain sliding from facet to facet keeps it.
 //
 // The shell is the specimen's membrane: particles live on the side opposite to
 // x_xi cross x_eta (the inside of the cylinder). A particle whose centre has

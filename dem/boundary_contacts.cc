@@ -8,18 +8,19 @@ Vec3 BoundaryContacts::apply(Particles& p, std::size_t k, const Vec3& n, double 
                              const Vec3& v_surface, const PairMaterial& m, double dt,
                              EnergyTally& dissipated) {
   return apply_branch(p, k, n, overlap, -(p.radius[k] - 0.5 * overlap) * n, v_surface, m, dt,
-                      dissipated);
+                      dissipated, p.id[k]);
 }
 
 Vec3 BoundaryContacts::apply_at(Particles& p, std::size_t k, const Vec3& n, double overlap,
                                 const Vec3& point, const Vec3& v_surface, const PairMaterial& m,
-                                double dt, EnergyTally& dissipated) {
-  return apply_branch(p, k, n, overlap, point - p.x[k], v_surface, m, dt, dissipated);
+                                double dt, EnergyTally& dissipated, std::uint64_t key) {
+  return apply_branch(p, k, n, overlap, point - p.x[k], v_surface, m, dt, dissipated, key);
 }
 
 Vec3 BoundaryContacts::apply_branch(Particles& p, std::size_t k, const Vec3& n, double overlap,
                                     const Vec3& branch, const Vec3& v_surface,
-                                    const PairMaterial& m, double dt, EnergyTally& dissipated) {
+                                    const PairMaterial& m, double dt, EnergyTally& dissipated,
+                                    std::uint64_t key) {
   const double r = p.radius[k];
   ContactKinematics kin;
   kin.n = n;
@@ -29,7 +30,7 @@ Vec3 BoundaryContacts::apply_branch(Particles& p, std::size_t k, const Vec3& n, 
   kin.v_rel = p.v[k] + cross(p.w[k], branch) - v_surface;
   kin.twist_rate = 0.5 * dot(p.w[k], n);
 
-  Contact c{p.id[k], {}, overlap, r, p.material[k], {}, branch, p.mass[k]};
+  Contact c{key, {}, overlap, r, p.material[k], {}, branch, p.mass[k]};
   const auto old = std::lower_bound(old_.begin(), old_.end(), c.id,
                                     [](const Contact& a, GlobalId id) { return a.id < id; });
   if (old != old_.end() && old->id == c.id)

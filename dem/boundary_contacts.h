@@ -29,8 +29,11 @@ public:
   // The same with the contact point given: a deformable boundary that
   // distributes the reaction over its nodes needs the point it distributes
   // from to be the particle's lever arm too, or moments do not balance.
+  // `key` names the contact's history when a particle can touch the boundary
+  // at several places at once (default: the particle's global id).
   Vec3 apply_at(Particles& p, std::size_t k, const Vec3& n, double overlap, const Vec3& point,
-                const Vec3& v_surface, const PairMaterial& m, double dt, EnergyTally& dissipated);
+                const Vec3& v_surface, const PairMaterial& m, double dt, EnergyTally& dissipated,
+                std::uint64_t key);
 
   void end_step();
 
@@ -51,7 +54,7 @@ public:
 private:
   Vec3 apply_branch(Particles& p, std::size_t k, const Vec3& n, double overlap, const Vec3& branch,
                     const Vec3& v_surface, const PairMaterial& m, double dt,
-                    EnergyTally& dissipated);
+                    EnergyTally& dissipated, std::uint64_t key);
 
   struct Contact {
     GlobalId id;

@@ -316,7 +316,7 @@ TEST_CASE("a pretensioned circular membrane under a central grain deflects as F 
     if (n >= steps - averaged)
       mean_force -= shell.force().z / averaged;
   }
-  REQUIRE(shell.contacts() == 1);
+  REQUIRE(shell.contacts() >= 1); // rim facets all round the grain: one or a few contacts
   CHECK(mean_force == Approx(weight).epsilon(0.02));
   const double f = weight;
 
