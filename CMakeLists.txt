@@ -48,6 +48,7 @@ target_compile_options(cemdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 add_subdirectory(dem)
 add_subdirectory(fem_membrane)
 add_subdirectory(coupling)
+add_subdirectory(analysis)
 add_subdirectory(bench)
 add_subdirectory(apps)
 

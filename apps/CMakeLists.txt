@@ -7,4 +7,5 @@ target_link_libraries(cemdem_app PUBLIC cemdem_dem cemdem_coupling cemdem_fem_me
                                  PRIVATE cemdem_dealii cemdem_warnings)
 
 add_executable(cemdem main.cc)
-target_link_libraries(cemdem PRIVATE cemdem_app cemdem_bench CLI11::CLI11 cemdem_warnings)
+target_link_libraries(cemdem PRIVATE cemdem_app cemdem_bench cemdem_analysis CLI11::CLI11
+                                     cemdem_warnings)

@@ -1,12 +1,14 @@
 // cemdem: the command-line program.
 //
 //   cemdem run CASE.prm [--output DIR] [--set section/param=value ...]
+//   cemdem analyze DIR [--at-strain LIST] [--output OUT]
 //   cemdem print-parameters
 //   cemdem bench [--packing FILE] [--particles N] [--steps M] [--threads T]
 //
 // Every problem with the input is reported as one line naming the file and the
 // parameter, before any output is written, and the exit status is non-zero.
 
+#include "analysis/analyze.h"
 #include "apps/bench.h"
 #include "apps/deal_parameters.h"
 #include "apps/scenarios.h"
@@ -29,13 +31,23 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "Run a case from a parameter file");
   run->add_option("case", case_file, "Parameter file (.prm)")->required();
   run->add_option("--output,-o", output_dir, "Output directory (default: out/<case name>)");
-  run->add_option("--set", overrides, "Override a parameter: section/sub/name=value")
-      ->take_all();
+  run->add_option("--set", overrides, "Override a parameter: section/sub/name=value")->take_all();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
   run->add_flag("--quiet,-q", quiet, "No progress line");
 
-  CLI::App* print = app.add_subcommand(
-      "print-parameters", "Print every parameter with its default, unit and meaning");
+  std::string analyze_dir, analyze_output, at_strain;
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "Microscale analysis of a run's snapshots: fabric and force tensors, "
+                 "spherical histograms, force statistics, local maps, breakage maps, wave field");
+  analyze->add_option("dir", analyze_dir, "Output directory of a run (holds snapshots.h5)")
+      ->required();
+  analyze->add_option("--at-strain", at_strain,
+                      "Comma-separated axial strains from the start of shear, as fractions "
+                      "(0.01) or percent (1%): the nearest snapshots (default: every snapshot)");
+  analyze->add_option("--output,-o", analyze_output, "Where to write (default: DIR/analysis)");
+
+  CLI::App* print = app.add_subcommand("print-parameters",
+                                       "Print every parameter with its default, unit and meaning");
 
   cemdem::BenchOptions bench_options;
   CLI::App* bench = app.add_subcommand(
@@ -60,14 +72,22 @@ int main(int argc, char** argv) {
     }
     if (*bench)
       return cemdem::run_bench(bench_options);
+    if (*analyze) {
+      cemdem::analysis::AnalyzeOptions o;
+      o.dir = analyze_dir;
+      o.output = analyze_output;
+      if (analyze->count("--at-strain") > 0)
+        o.at_strain = cemdem::analysis::parse_strain_list(at_strain);
+      cemdem::analysis::analyze(o, std::cout);
+      return 0;
+    }
     if (*run) {
       prm.parse(case_file, overrides);
       cemdem::RunOptions options;
       options.case_file = case_file;
-      options.output_dir = output_dir.empty()
-                               ? std::filesystem::path("out") /
-                                     std::filesystem::path(case_file).stem()
-                               : std::filesystem::path(output_dir);
+      options.output_dir = output_dir.empty() ? std::filesystem::path("out") /
+                                                    std::filesystem::path(case_file).stem()
+                                              : std::filesystem::path(output_dir);
       options.parameters = nlohmann::json::parse(prm.json());
       options.progress = !quiet;
       cemdem::run_scenario(prm, options);

@@ -1,0 +1,22 @@
+# The microscale analysis of a run's snapshots (`cemdem analyze`): fabric
+# tensors, spherical histograms, force statistics, local maps, breakage maps,
+# wave-field strains. Reads snapshots.h5 through coupling/snapshots.h; no deal.II.
+add_library(cemdem_analysis STATIC
+  fabric.cc
+  sphere_overlap.cc
+  specimen_geometry.cc
+  local_maps.cc
+  force_statistics.cc
+  spherical_histogram.cc
+  displacement_gradient.cc
+  polydata.cc
+  gnuplot.cc
+  snapshot_analysis.cc
+  snapshot_plots.cc
+  wave_field.cc
+  evolution.cc
+  analyze.cc
+)
+target_include_directories(cemdem_analysis PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cemdem_analysis PUBLIC cemdem_coupling cemdem_dem Eigen3::Eigen
+                                      PRIVATE cemdem_warnings)
