@@ -15,6 +15,7 @@ add_library(cemdem_analysis STATIC
   snapshot_plots.cc
   wave_field.cc
   evolution.cc
+  bond_events.cc
   analyze.cc
 )
 target_include_directories(cemdem_analysis PUBLIC ${PROJECT_SOURCE_DIR})

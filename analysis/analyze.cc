@@ -1,5 +1,6 @@
 #include "analysis/analyze.h"
 
+#include "analysis/bond_events.h"
 #include "analysis/evolution.h"
 #include "analysis/wave_field.h"
 #include "dem/error.h"
@@ -117,6 +118,12 @@ void analyze(const AnalyzeOptions& options, std::ostream& log) {
                   std::to_string(probes[k]->reference) + ", which is not in the file");
   }
   const std::vector<double> strain = shear_strains(list, is_probe);
+  fs::path events_file = options.dir / "bond_events.csv";
+  if (!fs::exists(events_file))
+    events_file = events_file.string() + ".part";
+  const bool have_events = fs::exists(events_file);
+  const std::vector<BondEvent> events =
+      have_events ? read_bond_events(events_file) : std::vector<BondEvent>{};
 
   std::set<std::size_t> chosen; // rows of list
   std::vector<std::string> choices;
@@ -156,6 +163,19 @@ void analyze(const AnalyzeOptions& options, std::ostream& log) {
     rows.push_back(r.summary);
   }
   plots = write_evolution(out, rows) && plots;
+  if (have_events) {
+    // Every bond is in the bonds/ group of every snapshot after installation.
+    std::size_t bonds = 0;
+    for (const SnapshotSummary& r : rows)
+      bonds = std::max(bonds, r.bonds);
+    if (bonds == 0)
+      for (std::size_t k = list.size(); k-- > 0;)
+        if (!is_probe[k]) {
+          bonds = read_snapshot(file, list[k].index).bonds.size();
+          break;
+        }
+    plots = write_breakage_history(out, events, bonds) && plots;
+  }
 
   std::vector<WaveFieldRow> waves;
   for (std::size_t k = 0; k < list.size(); ++k) {

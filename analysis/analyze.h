@@ -4,8 +4,10 @@
 // tensors, spherical histograms, force statistics and chains, local maps and
 // breakage map (snapshot_analysis.h); OUT/evolution.csv has one row per
 // snapshot, OUT/summary.md the paper-style tables (Tables 3-4), OUT/*.png the
-// evolution over the run (Figs. 14, 16, 19); OUT/wave_field/ the shear-strain
-// field of each shear-wave probe snapshot (wave_field.h).
+// evolution over the run (Figs. 14, 16, 19); OUT/breakage_history.csv the
+// broken fraction by mode after each bond failure of DIR/bond_events.csv
+// (bond_events.h); OUT/wave_field/ the shear-strain field of each shear-wave
+// probe snapshot (wave_field.h).
 
 #include "analysis/snapshot_analysis.h"
 

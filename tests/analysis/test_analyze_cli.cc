@@ -68,15 +68,19 @@ TinyRun write_tiny_run(const fs::path& dir, bool probe) {
           {{"stage_type", "consolidate"}, {"axial_strain", 0.004}});
   auto& bonds = bonded->bonds();
   t.bonds = bonds.size();
+  std::vector<BondFailureEvent> events;
   for (std::size_t k = 0; k < bonds.size(); ++k) {
-    if (k % 5 == 0) {
-      bonds[k].state = BondState::broken_shear;
-      ++t.broken_shear;
-    } else if (k % 7 == 0) {
-      bonds[k].state = BondState::broken_normal;
-      ++t.broken_normal;
-    }
+    BondFailureEvent e;
+    e.mode = k % 5 == 0 ? BondState::broken_shear : BondState::broken_normal;
+    if (k % 5 != 0 && k % 7 != 0)
+      continue;
+    bonds[k].state = e.mode;
+    ++(e.mode == BondState::broken_shear ? t.broken_shear : t.broken_normal);
+    e.loading = 0.002 + 0.008 * static_cast<double>(events.size()) / bonds.size();
+    e.bond = static_cast<std::uint32_t>(k);
+    events.push_back(e);
   }
+  write_bond_events_csv(dir / "bond_events.csv", events);
   f.write("stage 2 (shear), axial strain 1.00 %", sim,
           {{"stage_type", "shear"}, {"axial_strain", 0.0100}});
   if (probe) {
@@ -184,6 +188,16 @@ TEST_CASE("cemdem analyze writes every output of a tiny run", "[cli][analysis]")
   }
   CHECK(fs::exists(out / "summary.md"));
 
+  // The failures of bond_events.csv, counted: the same fractions at the end.
+  const auto hist = read_csv(out / "breakage_history.csv");
+  REQUIRE(hist.size() == t.broken_normal + t.broken_shear + 1);
+  CHECK(std::stod(hist.back()[column(hist[0], "broken_shear_fraction")]) ==
+        Approx(static_cast<double>(t.broken_shear) / nb));
+  CHECK(std::stod(hist.back()[column(hist[0], "broken_normal_fraction")]) ==
+        Approx(static_cast<double>(t.broken_normal) / nb));
+  if (have_gnuplot())
+    CHECK(fs::file_size(out / "breakage_history.png") > 1000);
+
   // The probe: a simple shear u_x = gamma z has e_xz = gamma / 2 everywhere.
   const auto idx = read_csv(out / "wave_field" / "index.csv");
   REQUIRE(idx.size() == 2);
@@ -217,6 +231,11 @@ TEST_CASE("cemdem analyze refuses bad input with one line and writes nothing", "
   fs::create_directories(empty);
   const fs::path run = scratch_dir("analyze-bad-list");
   write_tiny_run(run, false);
+  const fs::path torn = scratch_dir("analyze-bad-events");
+  write_tiny_run(torn, false);
+  {
+    std::ofstream(torn / "bond_events.csv", std::ios::app) << "1,2,3\n";
+  }
   struct Case {
     std::string args, says;
     fs::path out;
@@ -226,6 +245,7 @@ TEST_CASE("cemdem analyze refuses bad input with one line and writes nothing", "
       {empty.string(), "snapshots.h5", empty / "analysis"},
       {run.string() + " --at-strain 1,x%", "'x%'", run / "analysis"},
       {run.string() + " --at-strain 0.01,,", "''", run / "analysis"},
+      {torn.string(), "bond_events.csv:", torn / "analysis"},
   };
   for (const Case& c : cases) {
     INFO(c.args);
