@@ -5,6 +5,7 @@ add_library(cemdem_analysis STATIC
   fabric.cc
   sphere_overlap.cc
   specimen_geometry.cc
+  contact_set.cc
   local_maps.cc
   force_statistics.cc
   spherical_histogram.cc

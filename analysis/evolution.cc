@@ -62,7 +62,7 @@ bool write_evolution(const std::filesystem::path& out, const std::vector<Snapsho
         << t << "_z_over_x," << t << "_z_over_y," << t << "_anisotropy";
     o << ",fn_mean,fn_max,fn_std,fn_cov,mesoscale_void_ratio,mesoscale_coordination,"
          "mesoscale_spheres,bonds,broken_normal,broken_shear,broken_normal_fraction,"
-         "broken_shear_fraction,label\n";
+         "broken_shear_fraction,bonded_gaps,label\n";
     for (const SnapshotSummary& r : rows) {
       const auto st = r.info.attributes.find("stage_type");
       o << r.info.index << ',' << r.info.name << ','
@@ -86,7 +86,8 @@ bool write_evolution(const std::filesystem::path& out, const std::vector<Snapsho
     o << "# Microscale analysis\n\n"
       << "Axial strain from the start of shear. Eigenvalues attributed to the axis their "
          "eigenvector is closest to (z: loading axis). R: contact orientation, "
-         "F^n: normal force, F^s: shear force fabric (paper Eqs. 1-2).\n\n"
+         "F^n: normal force, F^s: shear force fabric (paper Eqs. 1-2), over the touching "
+         "pairs and the intact bonds across a gap (PFC's contacts).\n\n"
       << "## Eigenvalue ratios (paper Table 4)\n\n"
       << "| snapshot | axial strain | tensor | λy/λx | λz/λx | λz/λy | anisotropy |\n"
       << "|---|---|---|---|---|---|---|\n";
@@ -99,10 +100,12 @@ bool write_evolution(const std::filesystem::path& out, const std::vector<Snapsho
           << fixed(f[t]->z_over_y(), 2) << " | " << fixed(f[t]->anisotropy, 3) << " |\n";
     }
     o << "\n## Normal contact force (paper Table 3)\n\n"
-      << "| snapshot | axial strain | contacts | mean [N] | max [N] | CoV | coordination |\n"
+      << "| snapshot | axial strain | contacts (bonded gaps) | mean [N] | max [N] | CoV | "
+         "coordination |\n"
       << "|---|---|---|---|---|---|---|\n";
     for (const SnapshotSummary& r : rows)
       o << "| " << r.info.name << " | " << strain_cell(r.axial_strain) << " | " << r.contacts
+        << " (" << r.bonded_gaps << ")"
         << " | " << significant(r.force.mean, 4) << " | " << significant(r.force.max, 4) << " | "
         << fixed(r.force.cov(), 3) << " | " << fixed(r.coordination, 3) << " |\n";
     o << "\n## Mesoscale averages (paper Fig. 16) and broken bonds (Fig. 14)\n\n"

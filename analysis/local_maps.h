@@ -27,7 +27,7 @@ struct LocalState {
   double void_ratio() const { return porosity / (1.0 - porosity); }
 };
 
-// `counts`: contact_counts() of the snapshot.
+// `counts`: contacts per grain (contact_set.h).
 LocalState measure(const SnapshotParticles& p, const std::vector<int>& counts,
                    const MeasurementSphere& s);
 

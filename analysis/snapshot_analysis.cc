@@ -1,5 +1,6 @@
 #include "analysis/snapshot_analysis.h"
 
+#include "analysis/contact_set.h"
 #include "analysis/polydata.h"
 #include "analysis/snapshot_plots.h"
 #include "analysis/specimen_geometry.h"
@@ -71,17 +72,16 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
   sum.info = s.info;
   sum.axial_strain = axial_strain;
   const SnapshotParticles& p = s.particles;
-  const SnapshotContacts& c = s.contacts;
+  const ContactSet c = contact_set(s);
+  const std::vector<double>& shear = c.shear_force;
   const SpecimenGeometry g = specimen_geometry(p);
   sum.particles = p.size();
   sum.contacts = c.size();
+  sum.bonded_gaps = c.bonded_gaps();
   sum.d50 = g.d50;
   sum.coordination = 2.0 * static_cast<double>(c.size()) / static_cast<double>(p.size());
 
   // 1. Fabric tensors.
-  std::vector<double> shear(c.size());
-  for (std::size_t q = 0; q < c.size(); ++q)
-    shear[q] = norm(c.shear_force[q]);
   sum.orientation = fabric(c.normal);
   sum.normal_force = fabric(c.normal, c.normal_force);
   sum.shear_force = fabric(c.normal, shear);
@@ -90,6 +90,7 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
       << nlohmann::json{{"snapshot", s.info.index},
                         {"label", s.info.label},
                         {"contacts", c.size()},
+                        {"bonded_gaps", c.bonded_gaps()},
                         {"contact_orientation", fabric_json(sum.orientation)},
                         {"normal_force", fabric_json(sum.normal_force)},
                         {"shear_force", fabric_json(sum.shear_force)}}
@@ -125,7 +126,6 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
       o << fh.lower[b] << ',' << fh.upper[b] << ',' << fh.count[b] << ',' << fh.normal_fit[b]
         << '\n';
   });
-  const ContactRows rows = contact_rows(p, c);
   const double slab = 0.5 * settings.slab_thickness * g.d50;
   auto in_slab = [&](const Vec3& x) { return std::abs(x.y - g.centre.y) <= slab; };
   std::vector<ChainSegment> chains;
@@ -133,7 +133,7 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
     PolyData d;
     DataArray fn{"normal_force", 1, {}}, fs{"shear_force", 1, {}};
     for (std::size_t q = 0; q < c.size(); ++q) {
-      const Vec3 &a = p.position[rows.i[q]], &b = p.position[rows.j[q]];
+      const Vec3 &a = p.position[c.i[q]], &b = p.position[c.j[q]];
       if (!in_slab(a) || !in_slab(b))
         continue;
       d.lines.push_back({d.points.size(), d.points.size() + 1});
@@ -148,7 +148,7 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
   }
 
   // 4. Local maps on the central xz-plane and mesoscale averages.
-  const std::vector<int> counts = contact_counts(p, c);
+  const std::vector<int> counts = contact_counts(c, p.size());
   const double diameter = settings.sphere_diameter * g.d50;
   const auto spheres = xz_plane_spheres(g, diameter, settings.map_spheres);
   std::vector<LocalState> local(spheres.size());

@@ -1,5 +1,6 @@
 #pragma once
-// Everything `cemdem analyze` computes from one snapshot (issue 8 items 1-5)
+// Everything `cemdem analyze` computes from one snapshot (issue 8 items 1-5),
+// on the contacts of contact_set.h (touching pairs and bonded gaps),
 // and the files it writes for it: fabric tensors, spherical histograms,
 // normal-force statistics and histogram, force chains on the central
 // xz-slab, local porosity and coordination maps on the central xz-plane,
@@ -32,7 +33,9 @@ struct SnapshotSummary {
   SnapshotInfo info;
   // Axial strain counted from the start of shear [-]; NaN when unknown.
   double axial_strain = std::numeric_limits<double>::quiet_NaN();
-  std::size_t particles = 0, contacts = 0;
+  std::size_t particles = 0;
+  std::size_t contacts = 0;    // touching pairs and bonded gaps (contact_set.h)
+  std::size_t bonded_gaps = 0; // of which intact bonds across a gap
   double d50 = 0;
   Fabric orientation, normal_force, shear_force; // R, F^n, F^s
   ForceStatistics force;

@@ -50,14 +50,4 @@ ContactRows contact_rows(const SnapshotParticles& p, const SnapshotContacts& c) 
   return r;
 }
 
-std::vector<int> contact_counts(const SnapshotParticles& p, const SnapshotContacts& c) {
-  const ContactRows r = contact_rows(p, c);
-  std::vector<int> n(p.size(), 0);
-  for (std::size_t q = 0; q < c.size(); ++q) {
-    ++n[r.i[q]];
-    ++n[r.j[q]];
-  }
-  return n;
-}
-
 } // namespace cemdem::analysis

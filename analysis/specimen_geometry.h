@@ -21,9 +21,6 @@ struct SpecimenGeometry {
 // Throws Error when the snapshot has no particles.
 SpecimenGeometry specimen_geometry(const SnapshotParticles& p);
 
-// Touching pairs per particle (rows of p), from the snapshot's contacts.
-std::vector<int> contact_counts(const SnapshotParticles& p, const SnapshotContacts& c);
-
 // Row of each contact's particles in p (contacts name global ids).
 struct ContactRows {
   std::vector<std::size_t> i, j;

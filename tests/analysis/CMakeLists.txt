@@ -7,6 +7,7 @@ cemdem_add_test(NAME test_analysis
     test_local_maps.cc
     test_displacement_gradient.cc
     test_histograms.cc
+    test_contact_set.cc
   LIBS cemdem_analysis
   LABEL unit)
 

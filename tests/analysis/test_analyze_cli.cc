@@ -233,9 +233,7 @@ TEST_CASE("cemdem analyze refuses bad input with one line and writes nothing", "
   write_tiny_run(run, false);
   const fs::path torn = scratch_dir("analyze-bad-events");
   write_tiny_run(torn, false);
-  {
-    std::ofstream(torn / "bond_events.csv", std::ios::app) << "1,2,3\n";
-  }
+  { std::ofstream(torn / "bond_events.csv", std::ios::app) << "1,2,3\n"; }
   struct Case {
     std::string args, says;
     fs::path out;
