@@ -38,9 +38,14 @@ std::string strain_cell(double e) {
   return o.str();
 }
 
-std::string significant(double v, int digits) {
+// Four significant digits, without an exponent below 1e6.
+std::string force_cell(double v) {
   std::ostringstream o;
-  o << std::setprecision(digits) << v;
+  const double a = std::abs(v);
+  if (a >= 1000 && a < 1e6)
+    o << std::fixed << std::setprecision(0) << v;
+  else
+    o << std::setprecision(4) << v;
   return o.str();
 }
 
@@ -106,7 +111,7 @@ bool write_evolution(const std::filesystem::path& out, const std::vector<Snapsho
     for (const SnapshotSummary& r : rows)
       o << "| " << r.info.name << " | " << strain_cell(r.axial_strain) << " | " << r.contacts
         << " (" << r.bonded_gaps << ")"
-        << " | " << significant(r.force.mean, 4) << " | " << significant(r.force.max, 4) << " | "
+        << " | " << force_cell(r.force.mean) << " | " << force_cell(r.force.max) << " | "
         << fixed(r.force.cov(), 3) << " | " << fixed(r.coordination, 3) << " |\n";
     o << "\n## Mesoscale averages (paper Fig. 16) and broken bonds (Fig. 14)\n\n"
       << "| snapshot | axial strain | void ratio | coordination | bonds | broken normal | "

@@ -221,8 +221,19 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
     });
   }
 
-  SnapshotPlotData plot{s.info.label,   g,           h,     fh, sum.force, chains,
-                        spheres.size(), s.has_bonds, broken};
+  SnapshotPlotData plot;
+  plot.label = s.info.label;
+  plot.geometry = g;
+  plot.histogram = h;
+  plot.force_histogram = fh;
+  plot.force = sum.force;
+  plot.chains = std::move(chains);
+  plot.map_spheres = spheres.size();
+  // Grid rows run along x: a grid has two different x in a row and two rows.
+  plot.map_is_grid = spheres.size() >= 4 && spheres[0].centre.x != spheres[1].centre.x &&
+                     spheres.front().centre.z != spheres.back().centre.z;
+  plot.has_bonds = s.has_bonds;
+  plot.broken = std::move(broken);
   out.plots_drawn = draw_snapshot_plots(dir, plot);
   return out;
 }

@@ -116,15 +116,16 @@ bool draw_snapshot_plots(const std::filesystem::path& dir, const SnapshotPlotDat
     // Local maps from the grid of measurement spheres.
     if (d.map_spheres > 0) {
       const auto csv = quoted(dir / "local_map.csv");
+      const char* style = d.map_is_grid ? "pm3d" : "points pt 7 ps 2 palette";
       o << xz_terminal << "set datafile separator ','\n"
         << "set view map\nset size ratio -1\nset xlabel 'x [m]'\nset ylabel 'z [m]'\n"
         << "set palette rgb 33,13,10\nset pm3d map interpolate 2,2\nunset key\n"
         << "set xrange [" << g.centre.x - g.radius << ':' << g.centre.x + g.radius << "]\n"
         << "set yrange [" << g.z_min << ':' << g.z_max << "]\n";
       o << png_output(porosity) << "set title '" << d.label << ": porosity'\n"
-        << "splot " << csv << " skip 1 using 1:2:3 with pm3d\n";
+        << "splot " << csv << " skip 1 using 1:2:3 with " << style << "\n";
       o << png_output(coordination) << "set title '" << d.label << ": coordination number'\n"
-        << "splot " << csv << " skip 1 using 1:2:5 with pm3d\nreset\n";
+        << "splot " << csv << " skip 1 using 1:2:5 with " << style << "\nreset\n";
     }
     if (d.has_bonds) {
       o << "$broken << EOD\n";

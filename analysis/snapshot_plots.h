@@ -32,6 +32,7 @@ struct SnapshotPlotData {
   ForceStatistics force;
   std::vector<ChainSegment> chains;
   std::size_t map_spheres = 0; // local_map.csv rows
+  bool map_is_grid = false;    // at least 2 x 2 of them (else drawn as points)
   bool has_bonds = false;
   std::vector<BreakagePoint> broken;
 };
