@@ -179,6 +179,22 @@ void TriaxialOutput::snapshot() {
                     {"height", s.height},
                     {"volume", s.volume},
                     {"porosity", 1.0 - solid_volume(sim_.particles) / s.volume}});
+  write_profile(snapshots_.size() - 1, ea);
+}
+
+void TriaxialOutput::write_profile(std::size_t snapshot, double axial_strain) {
+  if (!profiles_) {
+    profiles_ = std::make_unique<GrowingFile>(dir_ / "profiles.csv");
+    profiles_->stream() << std::setprecision(10) << "snapshot,stage,axial_strain,z,radius\n";
+  }
+  std::ostream& o = profiles_->stream();
+  // Heights from the bottom platen, so that profiles of runs whose platens
+  // moved differently line up.
+  const double z0 = cell_.bottom().point().z;
+  for (const auto& [z, r] : cell_.lateral().radius_profile())
+    o << snapshot << ',' << stage_number_ << ',' << axial_strain << ',' << z - z0 << ',' << r
+      << '\n';
+  o.flush();
 }
 
 void TriaxialOutput::fail(const std::string& why) {
@@ -248,6 +264,8 @@ void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
   }
   if (events_)
     events_->commit();
+  if (profiles_)
+    profiles_->commit();
   write_atomically(dir_ / "summary.json", [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
   write_plots();
 }

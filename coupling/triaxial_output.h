@@ -50,6 +50,8 @@ private:
   void write_plots() const;
   // Drains the bond law's failure events into bond_events.csv.
   void write_bond_events();
+  // The lateral boundary's radius along the height into profiles.csv.
+  void write_profile(std::size_t snapshot, double axial_strain);
 
   std::filesystem::path dir_;
   Simulation& sim_;
@@ -71,6 +73,7 @@ private:
   std::vector<ShearPoint> shear_;
   Particles last_good_;
   std::unique_ptr<GrowingFile> events_;
+  std::unique_ptr<GrowingFile> profiles_;
 };
 
 } // namespace cemdem
