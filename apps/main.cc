@@ -3,11 +3,13 @@
 //   cemdem run CASE.prm [--output DIR] [--set section/param=value ...]
 //   cemdem print-parameters
 //   cemdem bench [--packing FILE] [--particles N] [--steps M] [--threads T]
+//   cemdem compare DIR_A DIR_B [--output REPORT_DIR] [--at-strain LIST]
 //
 // Every problem with the input is reported as one line naming the file and the
 // parameter, before any output is written, and the exit status is non-zero.
 
 #include "apps/bench.h"
+#include "apps/compare.h"
 #include "apps/deal_parameters.h"
 #include "apps/scenarios.h"
 #include "dem/error.h"
@@ -29,13 +31,12 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "Run a case from a parameter file");
   run->add_option("case", case_file, "Parameter file (.prm)")->required();
   run->add_option("--output,-o", output_dir, "Output directory (default: out/<case name>)");
-  run->add_option("--set", overrides, "Override a parameter: section/sub/name=value")
-      ->take_all();
+  run->add_option("--set", overrides, "Override a parameter: section/sub/name=value")->take_all();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
   run->add_flag("--quiet,-q", quiet, "No progress line");
 
-  CLI::App* print = app.add_subcommand(
-      "print-parameters", "Print every parameter with its default, unit and meaning");
+  CLI::App* print = app.add_subcommand("print-parameters",
+                                       "Print every parameter with its default, unit and meaning");
 
   cemdem::BenchOptions bench_options;
   CLI::App* bench = app.add_subcommand(
@@ -47,11 +48,38 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", bench_options.steps, "Timed steps");
   bench->add_option("--threads", bench_options.threads, "OpenMP threads (default: all cores)");
 
+  cemdem::CompareOptions compare_options;
+  std::string dir_a, dir_b, report_dir;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Report two finished triaxial runs side by side (report.md and PNGs)");
+  compare->add_option("dir_a", dir_a, "Output directory of run A")->required();
+  compare->add_option("dir_b", dir_b, "Output directory of run B")->required();
+  compare->add_option("--output,-o", report_dir,
+                      "Report directory (default: compare_<name A>_vs_<name B>)");
+  compare
+      ->add_option("--at-strain", compare_options.at_strain,
+                   "Axial strains of the radius profiles and breakage maps, comma-separated: "
+                   "numbers (0.05 or 5%), peak, end")
+      ->delimiter(',')
+      ->capture_default_str();
+  compare
+      ->add_option("--dilation-window", compare_options.metrics.dilation_window,
+                   "Axial-strain window of the dilation-rate fit [-] (0: row to row)")
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (threads > 0)
       omp_set_num_threads(threads);
+    if (*compare) {
+      compare_options.dir_a = dir_a;
+      compare_options.dir_b = dir_b;
+      compare_options.output = report_dir;
+      const cemdem::Comparison c = cemdem::prepare_comparison(compare_options);
+      std::cout << "cemdem: report in " << cemdem::write_comparison(c).string() << "/report.md\n";
+      return 0;
+    }
     cemdem::DealParameterSet prm;
     cemdem::declare_all_parameters(prm);
     if (*print) {
@@ -64,10 +92,9 @@ int main(int argc, char** argv) {
       prm.parse(case_file, overrides);
       cemdem::RunOptions options;
       options.case_file = case_file;
-      options.output_dir = output_dir.empty()
-                               ? std::filesystem::path("out") /
-                                     std::filesystem::path(case_file).stem()
-                               : std::filesystem::path(output_dir);
+      options.output_dir = output_dir.empty() ? std::filesystem::path("out") /
+                                                    std::filesystem::path(case_file).stem()
+                                              : std::filesystem::path(output_dir);
       options.parameters = nlohmann::json::parse(prm.json());
       options.progress = !quiet;
       cemdem::run_scenario(prm, options);

@@ -1,0 +1,72 @@
+#pragma once
+// One finished triaxial run as `cemdem compare` reads it from its output
+// directory (coupling/triaxial_output.h): summary.json and history.csv are
+// required, profiles.csv and snapshots.h5 are used when present. Every problem
+// is an Error naming the file.
+
+#include "apps/compare_metrics.h"
+#include "coupling/snapshots.h"
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace cemdem {
+
+// A CSV file with a header row naming its columns, every cell a number.
+struct CsvTable {
+  std::filesystem::path path;
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  // Index of `name`; throws Error naming the file if there is no such column.
+  std::size_t column(const std::string& name) const;
+};
+// Throws Error naming the file, and the line and column of a bad cell.
+CsvTable read_csv(const std::filesystem::path& path);
+
+// The boundary's radius along the height at one snapshot (profiles.csv).
+struct RadiusProfile {
+  std::size_t snapshot = 0;
+  std::size_t stage = 0;
+  double axial_strain = 0;  // as written: zeroed at the first shear [-]
+  std::vector<double> z, r; // height above the bottom platen, radius [m]
+};
+
+struct RunData {
+  std::filesystem::path dir;
+  std::string name; // the directory's name
+  nlohmann::json summary;
+  std::vector<std::size_t> shear_stages; // stage numbers of type "shear"
+  ShearCurve shear;
+  bool cemented = false;               // the pair law had bonds (summary.json "bonds")
+  std::vector<RadiusProfile> profiles; // empty without profiles.csv
+  bool has_snapshot_file = false;
+  std::filesystem::path snapshot_file;
+  // The snapshots of the shear: the last one written before the first shear
+  // stage (the state the strains are zeroed in, at strain 0), then those of
+  // the shear stages; from snapshots.h5, else from profiles.csv.
+  struct ShearSnapshot {
+    std::size_t index = 0;
+    double axial_strain = 0; // [-]
+  };
+  std::vector<ShearSnapshot> shear_snapshots;
+
+  // "case file (lateral boundary)" from summary.json.
+  std::string label() const;
+  // The profile of snapshot `index`, or null.
+  const RadiusProfile* profile(std::size_t index) const;
+  // The shear snapshot nearest to axial strain `ea`; throws Error without any.
+  const ShearSnapshot& nearest_snapshot(double ea) const;
+};
+
+// Reads and checks everything compare needs from `dir`. Throws Error.
+RunData read_run(const std::filesystem::path& dir);
+
+// The parameters (summary.json "parameters", nested sections joined by '/')
+// whose values differ between the runs, or exist in one only: name, A, B.
+std::vector<std::array<std::string, 3>> differing_parameters(const RunData& a, const RunData& b);
+
+} // namespace cemdem
