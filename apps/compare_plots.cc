@@ -5,6 +5,8 @@
 
 #include "dem/atomic_file.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <numeric>
@@ -93,6 +95,13 @@ std::string bond_map_file(std::size_t k) {
   return "bond_map_" + std::to_string(k + 1) + ".png";
 }
 
+bool has_bond_map(const StrainChoice& ch) {
+  const auto any = [](const BondSlab& s) {
+    return s.intact.size() + s.normal.size() + s.shear.size() > 0;
+  };
+  return (ch.slab_a && any(ch.bonds_a)) || (ch.slab_b && any(ch.bonds_b));
+}
+
 PlotOutcome draw_plots(const Comparison& c, const fs::path& out) {
   PlotOutcome r;
   const fs::path data = out / "data";
@@ -159,13 +168,33 @@ PlotOutcome draw_plots(const Comparison& c, const fs::path& out) {
     r.figures.push_back("radius_profiles.png");
   }
 
-  // Breakage maps: A | B for each requested strain.
+  // Breakage maps: A | B for each requested strain, on the same axes.
   for (std::size_t k = 0; k < c.choices.size(); ++k) {
     const StrainChoice& ch = c.choices[k];
-    if (!ch.slab_a && !ch.slab_b)
+    if (!has_bond_map(ch))
       continue;
-    gp << "set output " << quoted(bond_map_file(k)) << "\nset terminal pngcairo size 1200,700 "
-       << "noenhanced\nset multiplot layout 1,2\nset size ratio -1\nset key below\n"
+    double x_max = 0, z_max = 0;
+    for (const auto& [has, run, snap, slab] :
+         {std::tuple{ch.slab_a, &c.a, ch.snap_a, &ch.bonds_a},
+          std::tuple{ch.slab_b, &c.b, ch.snap_b, &ch.bonds_b}}) {
+      if (!has)
+        continue;
+      for (const auto* v : {&slab->intact, &slab->normal, &slab->shear})
+        for (const auto& p : *v) {
+          x_max = std::max(x_max, std::abs(p[0]));
+          z_max = std::max(z_max, p[1]);
+        }
+      if (const RadiusProfile* p = run->profile(snap.index))
+        for (std::size_t i = 0; i < p->z.size(); ++i) {
+          x_max = std::max(x_max, p->r[i]);
+          z_max = std::max(z_max, p->z[i]);
+        }
+    }
+    gp << "set output " << quoted(bond_map_file(k)) << "\nset terminal pngcairo size 1200,560 "
+       << "noenhanced\nset multiplot layout 1,2\nset size ratio -1\n"
+       << "set key at screen 0.5,0.03 center horizontal\n"
+       << "set xrange [" << -1.05 * x_max << ":" << 1.05 * x_max
+       << "]\nset yrange [0:" << 1.05 * z_max << "]\n"
        << "set xlabel 'x [m]'\nset ylabel 'height above the bottom platen [m]'\n";
     for (const auto& [has, run, snap, slab, name] :
          {std::tuple{ch.slab_a, &c.a, ch.snap_a, &ch.bonds_a, std::string("a")},
@@ -174,9 +203,9 @@ PlotOutcome draw_plots(const Comparison& c, const fs::path& out) {
       std::ostringstream title;
       title << (name == "a" ? "A: " : "B: ") << run->name << ", axial strain " << std::fixed
             << std::setprecision(2) << 100 * snap.axial_strain << " %";
-      if (!has) {
-        gp << "set title " << quoted(title.str() + " (no bonds)") << "\nunset key\n"
-           << "plot [-1:1][0:1] -1 notitle\nset key below\n";
+      if (!has || slab->intact.size() + slab->normal.size() + slab->shear.size() == 0) {
+        gp << "set title " << quoted(title.str() + " (no bonds)") << "\n"
+           << "plot -1e30 notitle\n";
         continue;
       }
       write_points(out / (stem + "_intact.dat"), slab->intact);
@@ -185,14 +214,15 @@ PlotOutcome draw_plots(const Comparison& c, const fs::path& out) {
       write_outline(out / (stem + "_outline.dat"), run->profile(snap.index));
       gp << "set title " << quoted(title.str()) << "\nplot " << quoted(stem + "_outline.dat")
          << " using 1:2 with lines lc 'black' title 'boundary', " << quoted(stem + "_intact.dat")
-         << " using 1:2 with points pt 7 ps 0.3 lc 'gray70' "
-         << "title 'intact', " << quoted(stem + "_normal.dat")
+         << " using 1:2 with points pt 7 ps 0.3 lc 'gray70' title 'intact', "
+         << quoted(stem + "_normal.dat")
          << " using 1:2 with points pt 7 ps 0.8 lc 'red' title 'broken in tension', "
          << quoted(stem + "_shear.dat")
          << " using 1:2 with points pt 5 ps 0.8 lc 'blue' title 'broken in shear'\n";
     }
-    gp << "unset multiplot\nunset title\nset size noratio\nset terminal pngcairo size 900,600 "
-          "noenhanced\nset key top left\nset xlabel 'axial strain [%]'\n";
+    gp << "unset multiplot\nunset title\nset size noratio\nset autoscale\n"
+       << "set terminal pngcairo size 900,600 noenhanced\nset key default\nset key top left\n"
+       << "set xlabel 'axial strain [%]'\n";
     r.figures.push_back(bond_map_file(k));
   }
 

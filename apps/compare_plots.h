@@ -25,5 +25,7 @@ struct PlotOutcome {
 PlotOutcome draw_plots(const Comparison& c, const std::filesystem::path& out);
 // File name of the breakage map of requested strain number k (0-based).
 std::string bond_map_file(std::size_t k);
+// Whether either run has bonds in the slab of that choice (else no map).
+bool has_bond_map(const StrainChoice& ch);
 
 } // namespace cemdem

@@ -191,18 +191,24 @@ void write_markdown(std::ostream& o, const Comparison& c, const PlotOutcome& plo
     o << "Bonds in the central xz slab |y| ≤ 1.25 D50 (thickness 2.5 D50, D50 the mass-median "
          "grain diameter of the snapshot) through the cell axis, by state, at the snapshots "
          "of the table above; heights above the lowest grain bottom (the bottom platen).\n\n"
-      << "| requested | run | axial strain | D50 [m] | intact | broken in tension | broken in "
-         "shear |\n|---|---|---|---|---|---|---|\n";
+      << "| requested | run | snapshot | axial strain | D50 [m] | intact | broken in tension | "
+         "broken in shear |\n|---|---|---|---|---|---|---|---|\n";
     for (const StrainChoice& k : c.choices)
       for (const auto& [has, name, snap, s] : {std::tuple{k.slab_a, "A", k.snap_a, &k.bonds_a},
                                                std::tuple{k.slab_b, "B", k.snap_b, &k.bonds_b}})
-        if (has)
-          o << "| " << k.request << " | " << name << " | " << percent(snap.axial_strain) << " | "
-            << number(s->d50) << " | " << s->intact.size() << " | " << s->normal.size() << " | "
-            << s->shear.size() << " |\n";
+        if (has) {
+          const RunData& r = name == std::string("A") ? a : b;
+          o << "| " << k.request << " | " << name << " | " << snap.index
+            << (snap.stage < r.bond_stage ? " (before the bonds were installed)" : "") << " | "
+            << percent(snap.axial_strain) << " | " << number(s->d50) << " | " << s->intact.size()
+            << " | " << s->normal.size() << " | " << s->shear.size() << " |\n";
+        }
     o << '\n';
     for (std::size_t k = 0; k < c.choices.size(); ++k)
-      figure(bond_map_file(k), "bond breakage at " + c.choices[k].request);
+      if (has_bond_map(c.choices[k]))
+        figure(bond_map_file(k), "bond breakage at " + c.choices[k].request);
+      else
+        o << "No bonds in the slab at `" << c.choices[k].request << "` in either run: no map.\n\n";
   }
 
   o << "## Definitions\n\n"

@@ -163,6 +163,10 @@ RunData read_run(const fs::path& dir) {
   if (r.shear_stages.empty())
     throw Error((dir / "summary.json").string() + ": no shear stage");
   r.cemented = r.summary.contains("bonds");
+  if (r.summary.contains("bond_installation") && r.summary["bond_installation"].is_array())
+    for (const auto& b : r.summary["bond_installation"])
+      if (b.contains("stage") && b["stage"].is_number_unsigned() && r.bond_stage == 0)
+        r.bond_stage = b["stage"].get<std::size_t>();
   const auto is_shear = [&](double stage) {
     return std::find(r.shear_stages.begin(), r.shear_stages.end(),
                      static_cast<std::size_t>(stage)) != r.shear_stages.end();
@@ -231,12 +235,25 @@ RunData read_run(const fs::path& dir) {
       start = k;
   for (std::size_t k = 0; k < written.size(); ++k) {
     if (k == start)
-      r.shear_snapshots.push_back({written[k].index, 0.0});
+      r.shear_snapshots.push_back({written[k].index, 0.0, written[k].stage});
     else if (is_shear(static_cast<double>(written[k].stage)))
-      r.shear_snapshots.push_back({written[k].index, written[k].strain});
+      r.shear_snapshots.push_back({written[k].index, written[k].strain, written[k].stage});
   }
   return r;
 }
+
+namespace {
+// The same value, written differently ("0.10" and "0.10000000000000001")?
+bool same_value(const std::string& a, const std::string& b) {
+  if (a == b)
+    return true;
+  double x = 0, y = 0;
+  const auto [ea, ca] = std::from_chars(a.data(), a.data() + a.size(), x);
+  const auto [eb, cb] = std::from_chars(b.data(), b.data() + b.size(), y);
+  return ca == std::errc() && cb == std::errc() && ea == a.data() + a.size() &&
+         eb == b.data() + b.size() && std::abs(x - y) <= 1e-12 * std::max(std::abs(x), std::abs(y));
+}
+} // namespace
 
 std::vector<std::array<std::string, 3>> differing_parameters(const RunData& a, const RunData& b) {
   std::map<std::string, std::string> pa, pb;
@@ -247,7 +264,7 @@ std::vector<std::array<std::string, 3>> differing_parameters(const RunData& a, c
     const auto it = pb.find(k);
     if (it == pb.end())
       out.push_back({k, v, "(none)"});
-    else if (it->second != v)
+    else if (!same_value(it->second, v))
       out.push_back({k, v, it->second});
   }
   for (const auto& [k, v] : pb)

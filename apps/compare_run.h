@@ -41,7 +41,9 @@ struct RunData {
   nlohmann::json summary;
   std::vector<std::size_t> shear_stages; // stage numbers of type "shear"
   ShearCurve shear;
-  bool cemented = false;               // the pair law had bonds (summary.json "bonds")
+  bool cemented = false; // the pair law had bonds (summary.json "bonds")
+  // Stage number of the first bond installation (summary.json), 0 if none.
+  std::size_t bond_stage = 0;
   std::vector<RadiusProfile> profiles; // empty without profiles.csv
   bool has_snapshot_file = false;
   std::filesystem::path snapshot_file;
@@ -51,6 +53,7 @@ struct RunData {
   struct ShearSnapshot {
     std::size_t index = 0;
     double axial_strain = 0; // [-]
+    std::size_t stage = 0;
   };
   std::vector<ShearSnapshot> shear_snapshots;
 
