@@ -136,6 +136,7 @@ CurveAgreement curve_agreement(const ShearCurve& a, const CurveMetrics& ma, cons
   CurveAgreement g;
   g.reference_q = std::max(ma.peak_q, mb.peak_q);
   const double start = std::max(a.axial_strain.front(), b.axial_strain.front());
+  g.start = start;
   g.post_peak_end = std::min(a.axial_strain.back(), b.axial_strain.back());
   g.pre_peak_end =
       std::clamp(std::min(ma.strain_at_peak, mb.strain_at_peak), start, g.post_peak_end);

@@ -52,11 +52,12 @@ CurveMetrics curve_metrics(const ShearCurve& c, const MetricOptions& o);
 // strains must be non-decreasing and `ea` inside their range.
 double q_at(const ShearCurve& c, double ea);
 
-// How two q–εa curves differ, relative to the larger of the two peaks, on
-// [0, min of the peak strains] (pre-peak) and from there to the smaller of
-// the end strains (post-peak); evaluated at every row of either curve in the
+// How two q–εa curves differ, relative to the larger of the two peaks, from
+// the later first row to the earlier peak (pre-peak) and from there to the
+// earlier end (post-peak); evaluated at every row of either curve in the
 // range, the other curve interpolated.
 struct CurveAgreement {
+  double start = 0;          // εa where the common range starts [-]
   double pre_peak_end = 0;   // εa where the pre-peak range ends [-]
   double post_peak_end = 0;  // εa where the post-peak range ends [-]
   double reference_q = 0;    // the larger peak [Pa]

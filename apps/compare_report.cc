@@ -148,13 +148,14 @@ void write_markdown(std::ostream& o, const Comparison& c, const PlotOutcome& plo
     << "Differences |q_A − q_B| relative to the larger peak (" << number(g.reference_q / 1e3)
     << " kPa), at every history row of either run (the other run interpolated):\n\n"
     << "| range | axial strain | max \\|Δq\\| / peak | mean \\|Δq\\| / peak |\n|---|---|---|---|\n"
-    << "| pre-peak (up to the earlier peak) | 0 – " << percent(g.pre_peak_end) << " | "
-    << number(g.pre_peak_max) << " | " << number(g.pre_peak_mean) << " |\n"
+    << "| pre-peak (up to the earlier peak) | " << percent(g.start) << " – "
+    << percent(g.pre_peak_end) << " | " << number(g.pre_peak_max) << " | "
+    << number(g.pre_peak_mean) << " |\n"
     << "| post-peak (to the earlier end) | " << percent(g.pre_peak_end) << " – "
     << percent(g.post_peak_end) << " | " << number(g.post_peak_max) << " | "
     << number(g.post_peak_mean) << " |\n\n"
-    << "Largest |εv_A − εv_B| over 0 – " << percent(g.post_peak_end) << ": "
-    << number(100 * g.volumetric_max) << " %. The numbers are reported, not judged.\n\n";
+    << "Largest |εv_A − εv_B| over " << percent(g.start) << " – " << percent(g.post_peak_end)
+    << ": " << number(100 * g.volumetric_max) << " %. The numbers are reported, not judged.\n\n";
 
   o << "## Curves\n\n";
   figure("q_axial_strain.png", "q against axial strain");
@@ -232,7 +233,11 @@ void write_markdown(std::ostream& o, const Comparison& c, const PlotOutcome& plo
     o << "- Maximum dilation rate: the largest −Δεv/Δεa between consecutive shear rows "
          "(`--dilation-window 0`, the definition of summary.json); 0 if the specimen never "
          "dilates.\n";
-  o << "- Bonds: counts of the last shear row (all bonds of the run, not only the slab).\n"
+  o << "- Agreement: |q_A − q_B| at every shear row of either run (the other run linear "
+       "between its rows), from the later first shear row to the earlier peak strain "
+       "(pre-peak) and from there to the earlier end (post-peak); max and strain-average "
+       "(trapezoids), both over the larger peak q.\n"
+    << "- Bonds: counts of the last shear row (all bonds of the run, not only the slab).\n"
     << "- Differences: B − A; relative: (B − A) / |A|.\n"
     << "- Particles, steps, wall time: summary.json.\n";
 }
@@ -251,6 +256,7 @@ fs::path write_comparison(const Comparison& c) {
                      {"dilation_window", c.options.metrics.dilation_window}}},
                    {"agreement",
                     {{"reference_q", c.agreement.reference_q},
+                     {"start", c.agreement.start},
                      {"pre_peak_end", c.agreement.pre_peak_end},
                      {"post_peak_end", c.agreement.post_peak_end},
                      {"pre_peak_max", c.agreement.pre_peak_max},
