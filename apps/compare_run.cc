@@ -253,6 +253,17 @@ bool same_value(const std::string& a, const std::string& b) {
   return ca == std::errc() && cb == std::errc() && ea == a.data() + a.size() &&
          eb == b.data() + b.size() && std::abs(x - y) <= 1e-12 * std::max(std::abs(x), std::abs(y));
 }
+// A number as its shortest round-trip form (deal.II writes some with 17
+// digits: 0.050000000000000003); anything else as it is.
+std::string shortest(const std::string& v) {
+  double x = 0;
+  const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+  if (ec != std::errc() || end != v.data() + v.size())
+    return v;
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
 } // namespace
 
 std::vector<std::array<std::string, 3>> differing_parameters(const RunData& a, const RunData& b) {
@@ -270,6 +281,9 @@ std::vector<std::array<std::string, 3>> differing_parameters(const RunData& a, c
   for (const auto& [k, v] : pb)
     if (!pa.count(k))
       out.push_back({k, "(none)", v});
+  for (auto& row : out)
+    for (std::size_t k = 1; k < 3; ++k)
+      row[k] = shortest(row[k]);
   std::sort(out.begin(), out.end());
   return out;
 }
