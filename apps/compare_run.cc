@@ -213,8 +213,21 @@ RunData read_run(const fs::path& dir) {
       r.profiles.back().z.push_back(row[z]);
       r.profiles.back().r.push_back(row[rr]);
     }
-    for (const RadiusProfile& pr : r.profiles)
+    for (RadiusProfile& pr : r.profiles) {
+      // Bottom to top, whatever order the boundary gave its points in.
+      std::vector<std::size_t> order(pr.z.size());
+      for (std::size_t k = 0; k < order.size(); ++k)
+        order[k] = k;
+      std::sort(order.begin(), order.end(),
+                [&](std::size_t i, std::size_t j) { return pr.z[i] < pr.z[j]; });
+      RadiusProfile sorted = pr;
+      for (std::size_t k = 0; k < order.size(); ++k) {
+        sorted.z[k] = pr.z[order[k]];
+        sorted.r[k] = pr.r[order[k]];
+      }
+      pr = std::move(sorted);
       written.push_back({pr.snapshot, pr.stage, pr.axial_strain});
+    }
   }
   if (fs::exists(dir / "snapshots.h5")) {
     r.has_snapshot_file = true;

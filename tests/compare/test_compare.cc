@@ -188,7 +188,7 @@ TEST_CASE("compare: snapshots of the shear from profiles.csv", "[compare]") {
       << "0,0,0,0.5,1.0\n0,0,0,1.5,1.0\n"               // specimen
       << "1,1,-0.0006,0.5,1.01\n1,1,-0.0006,1.5,1.02\n" // end of consolidation
       << "2,2,0.02,0.5,1.05\n2,2,0.02,1.5,1.06\n"
-      << "3,2,0.05,0.5,1.08\n3,2,0.05,1.5,1.10\n";
+      << "3,2,0.05,1.5,1.10\n3,2,0.05,0.5,1.08\n"; // top first: read bottom to top
   }
   const RunData r = read_run(d);
   REQUIRE(r.shear_snapshots.size() == 3);
@@ -198,6 +198,8 @@ TEST_CASE("compare: snapshots of the shear from profiles.csv", "[compare]") {
   CHECK(r.nearest_snapshot(0.03).index == 2);
   CHECK(r.nearest_snapshot(0.2).index == 3);
   REQUIRE(r.profile(3));
+  CHECK(r.profile(3)->z[0] == 0.5);
+  CHECK(r.profile(3)->r[0] == 1.08);
   CHECK(r.profile(3)->r[1] == 1.10);
 }
 
