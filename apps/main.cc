@@ -31,12 +31,13 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "Run a case from a parameter file");
   run->add_option("case", case_file, "Parameter file (.prm)")->required();
   run->add_option("--output,-o", output_dir, "Output directory (default: out/<case name>)");
-  run->add_option("--set", overrides, "Override a parameter: section/sub/name=value")->take_all();
+  run->add_option("--set", overrides, "Override a parameter: section/sub/name=value")
+      ->take_all();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
   run->add_flag("--quiet,-q", quiet, "No progress line");
 
-  CLI::App* print = app.add_subcommand("print-parameters",
-                                       "Print every parameter with its default, unit and meaning");
+  CLI::App* print = app.add_subcommand(
+      "print-parameters", "Print every parameter with its default, unit and meaning");
 
   cemdem::BenchOptions bench_options;
   CLI::App* bench = app.add_subcommand(
@@ -92,9 +93,10 @@ int main(int argc, char** argv) {
       prm.parse(case_file, overrides);
       cemdem::RunOptions options;
       options.case_file = case_file;
-      options.output_dir = output_dir.empty() ? std::filesystem::path("out") /
-                                                    std::filesystem::path(case_file).stem()
-                                              : std::filesystem::path(output_dir);
+      options.output_dir = output_dir.empty()
+                               ? std::filesystem::path("out") /
+                                     std::filesystem::path(case_file).stem()
+                               : std::filesystem::path(output_dir);
       options.parameters = nlohmann::json::parse(prm.json());
       options.progress = !quiet;
       cemdem::run_scenario(prm, options);
