@@ -161,10 +161,11 @@ PlotOutcome draw_plots(const Comparison& c, const fs::path& out) {
   }
   if (!curves.empty()) {
     gp << "set output 'radius_profiles.png'\nset xlabel 'radius / radius at the start of shear'\n"
-       << "set ylabel 'height above the bottom platen [m]'\nset key outside right\nplot ";
+       << "set ylabel 'height above the bottom platen [m]'\nset key outside right\n"
+       << "set yrange [0:*]\nplot ";
     for (std::size_t k = 0; k < curves.size(); ++k)
       gp << (k ? ", " : "") << curves[k];
-    gp << "\nset key top left\n";
+    gp << "\nset key top left\nset autoscale y\n";
     r.figures.push_back("radius_profiles.png");
   }
 
