@@ -4,12 +4,14 @@
 //   cemdem analyze DIR [--at-strain LIST] [--output OUT]
 //   cemdem print-parameters
 //   cemdem bench [--packing FILE] [--particles N] [--steps M] [--threads T]
+//   cemdem compare DIR_A DIR_B [--output REPORT_DIR] [--at-strain LIST]
 //
 // Every problem with the input is reported as one line naming the file and the
 // parameter, before any output is written, and the exit status is non-zero.
 
 #include "analysis/analyze.h"
 #include "apps/bench.h"
+#include "apps/compare.h"
 #include "apps/deal_parameters.h"
 #include "apps/scenarios.h"
 #include "dem/error.h"
@@ -60,11 +62,38 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", bench_options.steps, "Timed steps");
   bench->add_option("--threads", bench_options.threads, "OpenMP threads (default: all cores)");
 
+  cemdem::CompareOptions compare_options;
+  std::string dir_a, dir_b, report_dir;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Report two finished triaxial runs side by side (report.md and PNGs)");
+  compare->add_option("dir_a", dir_a, "Output directory of run A")->required();
+  compare->add_option("dir_b", dir_b, "Output directory of run B")->required();
+  compare->add_option("--output,-o", report_dir,
+                      "Report directory (default: compare_<name A>_vs_<name B>)");
+  compare
+      ->add_option("--at-strain", compare_options.at_strain,
+                   "Axial strains of the radius profiles and breakage maps, comma-separated: "
+                   "numbers (0.05 or 5%), peak, end")
+      ->delimiter(',')
+      ->capture_default_str();
+  compare
+      ->add_option("--dilation-window", compare_options.metrics.dilation_window,
+                   "Axial-strain window of the dilation-rate fit [-] (0: row to row)")
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (threads > 0)
       omp_set_num_threads(threads);
+    if (*compare) {
+      compare_options.dir_a = dir_a;
+      compare_options.dir_b = dir_b;
+      compare_options.output = report_dir;
+      const cemdem::Comparison c = cemdem::prepare_comparison(compare_options);
+      std::cout << "cemdem: report in " << cemdem::write_comparison(c).string() << "/report.md\n";
+      return 0;
+    }
     cemdem::DealParameterSet prm;
     cemdem::declare_all_parameters(prm);
     if (*print) {
