@@ -6,3 +6,11 @@ cemdem_add_test(NAME test_regression SOURCES test_triaxial_quick.cc
 target_compile_definitions(test_regression PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 target_include_directories(test_regression PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(test_regression cemdem)
+
+# The FE-shell twins: isotropic confinement through the sleeve, and the
+# pre-peak agreement with the stacked-wall reference.
+cemdem_add_test(NAME test_regression_fe SOURCES test_fe_shell_quick.cc
+                LIBS nlohmann_json::nlohmann_json LABEL regression)
+target_compile_definitions(test_regression_fe PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
+target_include_directories(test_regression_fe PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+add_dependencies(test_regression_fe cemdem)

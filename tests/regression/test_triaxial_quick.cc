@@ -8,6 +8,7 @@
 // is exact; the tolerances admit another compiler's rounding, not a change of
 // physics. Set CEMDEM_WRITE_REFERENCE=1 to rewrite the references instead.
 
+#include "curves.h"
 #include "run_cemdem.h"
 
 #include <catch2/catch.hpp>
@@ -19,13 +20,9 @@
 #include <map>
 #include <sstream>
 
-using cemdem::testing::run_cemdem;
+using namespace cemdem::testing;
 
 namespace {
-
-struct Curve {
-  std::vector<double> ea, q, ev;
-};
 
 struct Run {
   nlohmann::json summary;
@@ -33,47 +30,6 @@ struct Run {
   double sigma_iso = 0; // radial and axial stress at the end of consolidation
   double sigma_iso_axial = 0;
 };
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream ss(line);
-  std::string x;
-  while (std::getline(ss, x, ','))
-    f.push_back(x);
-  return f;
-}
-
-// The shear part of history.csv (axial strain > 0 in the last stage), sampled.
-Curve sample(const std::filesystem::path& history, int shear_stage) {
-  std::ifstream in(history);
-  std::string line;
-  std::getline(in, line);
-  const auto head = split(line);
-  std::map<std::string, std::size_t> col;
-  for (std::size_t k = 0; k < head.size(); ++k)
-    col[head[k]] = k;
-  std::vector<double> ea, q, ev;
-  while (std::getline(in, line)) {
-    const auto f = split(line);
-    if (std::stoi(f[col["stage"]]) != shear_stage)
-      continue;
-    ea.push_back(std::stod(f[col["axial_strain"]]));
-    q.push_back(std::stod(f[col["q"]]));
-    ev.push_back(std::stod(f[col["volumetric_strain"]]));
-  }
-  Curve c;
-  for (double e = 0.0025; e <= 0.1 + 1e-12; e += 0.0025) {
-    for (std::size_t k = 1; k < ea.size(); ++k)
-      if (ea[k] >= e) {
-        const double t = (e - ea[k - 1]) / (ea[k] - ea[k - 1]);
-        c.ea.push_back(e);
-        c.q.push_back(q[k - 1] + t * (q[k] - q[k - 1]));
-        c.ev.push_back(ev[k - 1] + t * (ev[k] - ev[k - 1]));
-        break;
-      }
-  }
-  return c;
-}
 
 const Run& run_case(const std::string& name) {
   static std::map<std::string, Run> cache;
@@ -116,18 +72,9 @@ void compare_with_reference(const std::string& name) {
       o << run.curve.ea[k] << ',' << run.curve.q[k] << ',' << run.curve.ev[k] << '\n';
     return;
   }
-  std::ifstream in(ref_file);
-  REQUIRE(in.good());
-  std::string line;
-  std::vector<double> ea, q, ev;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#' || line[0] == 'a')
-      continue;
-    const auto f = split(line);
-    ea.push_back(std::stod(f[0]));
-    q.push_back(std::stod(f[1]));
-    ev.push_back(std::stod(f[2]));
-  }
+  REQUIRE(std::filesystem::exists(ref_file));
+  const Curve ref = read_reference(ref_file);
+  const std::vector<double>&ea = ref.ea, &q = ref.q, &ev = ref.ev;
   REQUIRE(ea.size() == run.curve.ea.size());
   double q_peak = 0;
   for (double v : q)

@@ -1,0 +1,95 @@
+// The FE-shell twins of the quick cases (cases/triaxial_fe/quick/) against
+// physics and against the stacked-wall references:
+//
+// - Isotropic confinement through the sleeve: the stress the grains carry
+//   (Love–Weber average of all contacts, the DEM side) equals the cell
+//   pressure plus the sleeve's own share (its hoop tension over the radius,
+//   computed from its internal forces and reported) within 2 %, radially and
+//   axially.
+// - On the quick 5 % cemented case, the very compliant sleeve (E t / (p R) of
+//   a laboratory latex membrane) and the stacked walls carry the same q up to
+//   the peak within 5 % of the peak: before the peak the specimen deforms
+//   uniformly and the boundary's flexibility does not matter. After the peak
+//   the two are expected to part (Qu et al. 2019); the difference is
+//   reported, not asserted. The shear runs to 3 % only, well past the peak
+//   (about 1.3 %), to keep CI short.
+
+#include "curves.h"
+#include "run_cemdem.h"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+
+using namespace cemdem::testing;
+
+namespace {
+
+nlohmann::json run_fe(const std::string& name, const std::string& sets) {
+  const auto out = std::filesystem::temp_directory_path() / ("cemdem-regression-fe-" + name);
+  std::filesystem::remove_all(out);
+  const auto prm =
+      std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/triaxial_fe/quick" / (name + ".prm");
+  const auto r = run_cemdem("run " + prm.string() + " -q --threads 1 -o " + out.string() + sets);
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  std::ifstream in(out / "summary.json");
+  nlohmann::json s = nlohmann::json::parse(in);
+  s["directory"] = out.string();
+  return s;
+}
+
+} // namespace
+
+TEST_CASE("isotropic confinement through the FE shell equals the cell pressure", "[regression]") {
+  const nlohmann::json s =
+      run_fe("cc0_100kPa", " --set 'Triaxial/Stages/number of stages=1'");
+  const nlohmann::json& st = s["stages"][0];
+  const double cell = 100e3;
+  const double sleeve = st["lateral_boundary"]["membrane_stress"].get<double>();
+  const double lw_radial = st["love_weber_radial"].get<double>();
+  const double lw_axial = st["love_weber_axial"].get<double>();
+  const double boundary_radial = st["sigma_radial"].get<double>();
+  WARN("sleeve's own radial stress " << sleeve << " Pa; Love-Weber radial " << lw_radial
+                                     << " Pa, axial " << lw_axial << " Pa; from the sleeve's "
+                                     << "contacts " << boundary_radial << " Pa");
+  // A compliant sleeve: its share is positive (hoop tension) and small.
+  CHECK(sleeve > 0);
+  CHECK(sleeve < 0.02 * cell);
+  CHECK(std::abs(lw_radial - sleeve - cell) < 0.02 * cell);
+  CHECK(std::abs(boundary_radial - sleeve - cell) < 0.02 * cell);
+  CHECK(std::abs(lw_axial - cell) < 0.02 * cell);
+}
+
+TEST_CASE("the FE shell and the stacked walls agree up to the peak on the quick cemented case",
+          "[regression]") {
+  const double end = 0.03;
+  const nlohmann::json s = run_fe(
+      "cc5_100kPa", " --set 'Triaxial/Stages/Stage 3/axial strain=" + std::to_string(end) + "'");
+  const Curve fe = sample(std::filesystem::path(s["directory"].get<std::string>()) / "history.csv",
+                          3, end);
+  const Curve ref = read_reference(std::filesystem::path(CEMDEM_SOURCE_DIR) /
+                                   "cases/reference/cc5_100kPa.csv");
+  std::size_t peak = 0;
+  for (std::size_t k = 0; k < ref.q.size(); ++k)
+    if (ref.q[k] > ref.q[peak])
+      peak = k;
+  REQUIRE(fe.ea.size() >= peak + 1);
+  double worst_pre = 0, worst_post = 0;
+  for (std::size_t k = 0; k < fe.ea.size(); ++k) {
+    const double d = std::abs(fe.q[k] - ref.q[k]) / ref.q[peak];
+    if (k <= peak) {
+      INFO("axial strain " << ref.ea[k] << ": FE shell q " << fe.q[k] << " Pa, stacked walls "
+                           << ref.q[k] << " Pa");
+      CHECK(d < 0.05);
+      worst_pre = std::max(worst_pre, d);
+    } else {
+      worst_post = std::max(worst_post, d);
+    }
+  }
+  WARN("largest |q_fe - q_walls| / peak: " << worst_pre << " up to the peak (at " << ref.ea[peak]
+                                           << "), " << worst_post << " after it (to " << end
+                                           << ")");
+}
