@@ -279,4 +279,27 @@ std::vector<std::array<double, 3>> Membrane::bending_moments() const {
   return moments;
 }
 
+Membrane::State Membrane::state() const {
+  const Impl& m = *impl;
+  return {m.x, m.v, m.v_prev, m.c33, m.t, m.state_cmax, m.state_smax, m.started, m.state_valid};
+}
+
+void Membrane::set_state(const State& s) {
+  Impl& m = *impl;
+  if (s.x.size() != m.X.size() || s.v.size() != m.X.size() || s.v_prev.size() != m.X.size() ||
+      s.c33.size() != m.c33.size())
+    throw std::invalid_argument("Membrane::set_state: the state is of another mesh (" +
+                                std::to_string(s.x.size()) + " nodes, this one has " +
+                                std::to_string(m.X.size()) + ")");
+  m.x = s.x;
+  m.v = s.v;
+  m.v_prev = s.v_prev;
+  m.c33 = s.c33;
+  m.t = s.time;
+  m.state_cmax = s.cmax;
+  m.state_smax = s.smax;
+  m.started = s.started;
+  m.state_valid = s.valid;
+}
+
 } // namespace cemdem::membrane

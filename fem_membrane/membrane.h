@@ -188,6 +188,24 @@ public:
   // Finds the equilibrium under the current time's loads and prescribed ends.
   StaticResult solve_static(const StaticOptions& options = {});
 
+  // ---- Exact resumption ----
+  // What the explicit integration carries from one step to the next: the
+  // positions, the last two mid-step velocities, the time, the neo-Hookean
+  // thickness-stretch cache (the start of each point's Newton solve) and the
+  // stiffness bounds of the last force evaluation (they set the stable step).
+  // Restored into a membrane built from the same parameters, the next steps
+  // are bitwise those of the original. Loads and constraints are not part of
+  // it: the owner sets them again.
+  struct State {
+    std::vector<Vec3> x, v, v_prev;
+    std::vector<double> c33;
+    double time = 0, cmax = 0, smax = 0;
+    bool started = false, valid = false;
+  };
+  State state() const;
+  // Throws std::invalid_argument if the sizes do not fit this mesh.
+  void set_state(const State& s);
+
   // ---- Output ----
   // Writes <directory>/<basename>_<counter>.vtu and the series file
   // <directory>/<basename>.pvd (written atomically) for ParaView.
