@@ -21,6 +21,7 @@ add_library(cemdem_dem STATIC
   parallel_bond.cc
   bonded_law.cc
   bond_installation.cc
+  state_archive.cc
 )
 target_include_directories(cemdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cemdem_dem PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json

@@ -14,3 +14,6 @@ cemdem_add_test(NAME test_dem
     test_settling.cc
   LIBS cemdem_dem
   LABEL unit)
+
+# The state archive (checkpoints, exact resumption): bits in, same bits out.
+cemdem_add_test(NAME test_state_archive SOURCES test_state_archive.cc LIBS cemdem_dem LABEL unit)
