@@ -65,7 +65,7 @@ inline std::string hdf5_reason() {
   return m.first + ": " + m.last;
 }
 
-[[noreturn]] void fail(const fs::path& file, const std::string& what) {
+[[noreturn]] inline void fail(const fs::path& file, const std::string& what) {
   const std::string why = hdf5_reason();
   throw Error(file.string() + ": " + what + (why.empty() ? "" : " (HDF5: " + why + ")"));
 }
@@ -139,6 +139,11 @@ template <>
 struct H5Types<std::int32_t> {
   static hid_t file() { return H5T_STD_I32LE; }
   static hid_t mem() { return H5T_NATIVE_INT32; }
+};
+template <>
+struct H5Types<std::uint32_t> {
+  static hid_t file() { return H5T_STD_U32LE; }
+  static hid_t mem() { return H5T_NATIVE_UINT32; }
 };
 template <>
 struct H5Types<std::uint16_t> {
@@ -380,32 +385,41 @@ inline nlohmann::json read_attributes(hid_t obj, const fs::path& file) {
 
 // ---- datasets -------------------------------------------------------------
 
-template <typename T>
-void write_dataset(hid_t group, const char* name, const std::vector<T>& data, const char* units,
-                   const fs::path& file) {
-  constexpr hsize_t cols = columns<T>();
-  constexpr int rank = cols == 1 ? 1 : 2;
-  const hsize_t rows = data.size();
+// A dataset of `rows` x `cols` elements (rank 0: a scalar, 1: cols == 1, else 2),
+// shuffled and deflated in chunks of at most ~1 MiB when it has rows.
+inline void write_dataset_raw(hid_t group, const char* name, hid_t file_type, hid_t mem_type,
+                              std::size_t element_bytes, const void* data, int rank, hsize_t rows,
+                              hsize_t cols, const char* units, const fs::path& file,
+                              hid_t lcpl = H5P_DEFAULT) {
   const hsize_t dims[2] = {rows, cols};
-  Handle space = checked(H5Screate_simple(rank, dims, nullptr), H5Sclose, file, "H5Screate_simple");
+  Handle space = rank == 0 ? checked(H5Screate(H5S_SCALAR), H5Sclose, file, "H5Screate")
+                           : checked(H5Screate_simple(rank, dims, nullptr), H5Sclose, file,
+                                     "H5Screate_simple");
   Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, file, "H5Pcreate");
-  if (rows > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
-    // Chunks of at most ~1 MiB.
-    const hsize_t row_bytes = cols * sizeof(double);
+  if (rank > 0 && rows > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+    const hsize_t row_bytes = cols * element_bytes;
     const hsize_t chunk[2] = {std::min<hsize_t>(rows, std::max<hsize_t>(1, (1u << 20) / row_bytes)),
                               cols};
     check(H5Pset_chunk(dcpl.get(), rank, chunk), file, "H5Pset_chunk");
     check(H5Pset_shuffle(dcpl.get()), file, "H5Pset_shuffle");
     check(H5Pset_deflate(dcpl.get(), kDeflateLevel), file, "H5Pset_deflate");
   }
-  Handle ds = checked(H5Dcreate2(group, name, H5Types<T>::file(), space.get(), H5P_DEFAULT,
-                                 dcpl.get(), H5P_DEFAULT),
+  Handle ds = checked(H5Dcreate2(group, name, file_type, space.get(), lcpl, dcpl.get(), H5P_DEFAULT),
                       H5Dclose, file, std::string("cannot create dataset ") + name);
-  if (rows > 0)
-    check(H5Dwrite(ds.get(), H5Types<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), file,
+  if (rank == 0 || rows > 0)
+    check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file,
           std::string("cannot write dataset ") + name);
   if (units)
     write_attribute(ds.get(), "units", std::string(units), file);
+}
+
+template <typename T>
+void write_dataset(hid_t group, const char* name, const std::vector<T>& data, const char* units,
+                   const fs::path& file) {
+  constexpr hsize_t cols = columns<T>();
+  write_dataset_raw(group, name, H5Types<T>::file(), H5Types<T>::mem(),
+                    sizeof(T) / cols, data.data(), cols == 1 ? 1 : 2, data.size(), cols, units,
+                    file);
 }
 
 // Reads dataset `name` of `group` (1-D, or (N,3) for Vec3).

@@ -38,8 +38,8 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   double power = 0;
   for (std::size_t k = 0; k < p.size(); ++k) {
     const Vec3& x = p.x[k];
-    const long idx = std::clamp(static_cast<long>(std::floor((x.z - z_bottom_) / h)), 0L,
-                                n_rings - 1);
+    const long idx =
+        std::clamp(static_cast<long>(std::floor((x.z - z_bottom_) / h)), 0L, n_rings - 1);
     Ring& ring = rings_[static_cast<std::size_t>(idx)];
     const double reach = ring.radius - p.radius[k];
     const double rho2 = x.x * x.x + x.y * x.y;
@@ -95,6 +95,63 @@ std::size_t StackedWalls::contacts() const {
 void StackedWalls::add_contact_stress(Tensor3& sum) const {
   for (const Ring& r : rings_)
     r.contacts.add_contact_stress(sum);
+}
+
+void StackedWalls::save(StateArchive& a) const {
+  const std::size_t n = rings_.size();
+  std::vector<double> radius(n), speed(n), radial_force(n), stiffness(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    radius[k] = rings_[k].radius;
+    speed[k] = rings_[k].speed;
+    radial_force[k] = rings_[k].radial_force;
+    stiffness[k] = rings_[k].stiffness;
+  }
+  a.put("ring_radius", radius, "m");
+  a.put("ring_speed", speed, "m/s");
+  a.put("ring_radial_force", radial_force, "N");
+  a.put("ring_servo_stiffness", stiffness, "N/m");
+  for (std::size_t k = 0; k < n; ++k) {
+    ArchiveScope s(a, "ring_" + std::to_string(k));
+    rings_[k].contacts.save(a);
+  }
+  a.put_scalar("z_bottom", z_bottom_, "m");
+  a.put_scalar("z_top", z_top_, "m");
+  a.put_scalar("material", material_);
+  a.put_scalar("target_stress", target_, "Pa");
+  a.put_scalar("servo_on", servo_on_);
+  a.put_scalar("last_time_step", dt_, "s");
+  a.put_scalar("force", force_, "N");
+  a.put_scalar("work", work_, "J");
+}
+
+void StackedWalls::load(const StateArchive& a) {
+  const auto radius = a.get_array<double>("ring_radius");
+  const auto speed = a.get_array<double>("ring_speed");
+  const auto radial_force = a.get_array<double>("ring_radial_force");
+  const auto stiffness = a.get_array<double>("ring_servo_stiffness");
+  if (radius.size() != rings_.size())
+    throw Error(a.description() + ": saved with " + std::to_string(radius.size()) +
+                " rings, this case has " + std::to_string(rings_.size()));
+  if (speed.size() != radius.size() || radial_force.size() != radius.size() ||
+      stiffness.size() != radius.size())
+    throw Error(a.description() + ": ring arrays of different lengths");
+  if (a.get_scalar<std::uint16_t>("material") != material_)
+    throw Error(a.description() + ": the rings were saved with another wall material");
+  for (std::size_t k = 0; k < rings_.size(); ++k) {
+    rings_[k].radius = radius[k];
+    rings_[k].speed = speed[k];
+    rings_[k].radial_force = radial_force[k];
+    rings_[k].stiffness = stiffness[k];
+    ArchiveScope s(a, "ring_" + std::to_string(k));
+    rings_[k].contacts.load(a);
+  }
+  z_bottom_ = a.get_scalar<double>("z_bottom");
+  z_top_ = a.get_scalar<double>("z_top");
+  target_ = a.get_scalar<double>("target_stress");
+  servo_on_ = a.get_scalar<bool>("servo_on");
+  dt_ = a.get_scalar<double>("last_time_step");
+  force_ = a.get_scalar<Vec3>("force");
+  work_ = a.get_scalar<double>("work");
 }
 
 double StackedWalls::ring_stress(std::size_t k) const {

@@ -31,6 +31,8 @@ public:
   double strain_energy(const Particles& p, const MaterialTable& materials) const override;
   std::size_t contacts() const override;
   void add_contact_stress(Tensor3& sum) const override;
+  void save(StateArchive& a) const override;
+  void load(const StateArchive& a) override;
 
   void follow_platens(double z_bottom, double z_top) override;
   void set_frozen(bool frozen) override { servo_on_ = !frozen; }
@@ -49,9 +51,9 @@ public:
 private:
   struct Ring {
     double radius;
-    double speed = 0;          // radial speed, > 0 outwards [m/s]
-    double radial_force = 0;   // outward force of the particles on it [N]
-    double stiffness = 0;      // servo stiffness of its contacts, K + C/dt [N/m]
+    double speed = 0;        // radial speed, > 0 outwards [m/s]
+    double radial_force = 0; // outward force of the particles on it [N]
+    double stiffness = 0;    // servo stiffness of its contacts, K + C/dt [N/m]
     BoundaryContacts contacts;
   };
 

@@ -1,12 +1,13 @@
 #include "coupling/triaxial_cell.h"
 
+#include "dem/error.h"
+
 #include <cmath>
 #include <numbers>
 
 namespace cemdem {
 
-TriaxialCell::TriaxialCell(Simulation& sim, double height,
-                           std::unique_ptr<LateralBoundary> lateral,
+TriaxialCell::TriaxialCell(Simulation& sim, double height, std::unique_ptr<LateralBoundary> lateral,
                            std::uint16_t platen_material, const ServoGain& gain)
     : sim_(sim), platen_material_(platen_material), gain_(gain) {
   bottom_ = static_cast<PlaneWall*>(&sim.add_boundary(
@@ -37,6 +38,23 @@ void TriaxialCell::shear(double strain_rate, double sigma3) {
   lateral_->set_frozen(false);
   lateral_->set_confining_stress(sigma3);
   platen_speed_ = 0.5 * strain_rate * (top_->point().z - bottom_->point().z);
+}
+
+void TriaxialCell::save(StateArchive& a) const {
+  ArchiveScope s(a, "cell");
+  a.put_scalar("control", static_cast<std::uint8_t>(control_));
+  a.put_scalar("target_stress", sigma_, "Pa");
+  a.put_scalar("platen_speed", platen_speed_, "m/s");
+}
+
+void TriaxialCell::load(const StateArchive& a) {
+  ArchiveScope s(a, "cell");
+  const auto c = a.get_scalar<std::uint8_t>("control");
+  if (c > static_cast<std::uint8_t>(Control::shear))
+    throw Error(a.description() + ": unknown cell control " + std::to_string(c));
+  control_ = static_cast<Control>(c);
+  sigma_ = a.get_scalar<double>("target_stress");
+  platen_speed_ = a.get_scalar<double>("platen_speed");
 }
 
 double TriaxialCell::platen_area() const {
@@ -77,7 +95,9 @@ void TriaxialCell::before_step() {
   }
 }
 
-void TriaxialCell::after_step() { lateral_->follow_platens(bottom_->point().z, top_->point().z); }
+void TriaxialCell::after_step() {
+  lateral_->follow_platens(bottom_->point().z, top_->point().z);
+}
 
 CellState TriaxialCell::state() const {
   CellState s;

@@ -19,10 +19,10 @@
 namespace cemdem {
 
 struct CellState {
-  double height = 0;        // platen gap [m]
-  double volume = 0;        // enclosed volume [m^3]
-  double sigma_axial = 0;   // mean of the two platen stresses [Pa]
-  double sigma_radial = 0;  // radial stress from the lateral boundary [Pa]
+  double height = 0;       // platen gap [m]
+  double volume = 0;       // enclosed volume [m^3]
+  double sigma_axial = 0;  // mean of the two platen stresses [Pa]
+  double sigma_radial = 0; // radial stress from the lateral boundary [Pa]
   double q() const { return sigma_axial - sigma_radial; }
   double p() const { return (sigma_axial + 2.0 * sigma_radial) / 3.0; }
 };
@@ -52,6 +52,11 @@ public:
   // confining stress [-].
   double stress_error() const;
   double platen_area() const;
+
+  // The control state (law, target stress, platen speed); the platens and the
+  // lateral boundary save themselves with the Simulation's boundaries.
+  void save(StateArchive& a) const;
+  void load(const StateArchive& a);
 
   PlaneWall& bottom() { return *bottom_; }
   PlaneWall& top() { return *top_; }

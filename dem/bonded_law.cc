@@ -74,6 +74,178 @@ std::vector<BondFailureEvent> BondedHertzMindlinLaw::take_events() {
   return e;
 }
 
+void BondedHertzMindlinLaw::save(StateArchive& a) const {
+  {
+    ArchiveScope s(a, "bonds");
+    const std::size_t n = bonds_.size();
+    std::vector<GlobalId> ga(n), gb(n);
+    std::vector<double> radius(n), area(n), inertia(n), polar(n), kn(n), ks(n), sc(n), tc(n), fn(n),
+        mt(n);
+    std::vector<Vec3> fs(n), mb(n), nn(n);
+    std::vector<std::uint8_t> state(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Bond& b = bonds_[k];
+      ga[k] = b.gid_a;
+      gb[k] = b.gid_b;
+      radius[k] = b.radius;
+      area[k] = b.area;
+      inertia[k] = b.inertia;
+      polar[k] = b.polar;
+      kn[k] = b.kn;
+      ks[k] = b.ks;
+      sc[k] = b.sigma_c;
+      tc[k] = b.tau_c;
+      fn[k] = b.fn;
+      fs[k] = b.fs;
+      mt[k] = b.mt;
+      mb[k] = b.mb;
+      nn[k] = b.n;
+      state[k] = static_cast<std::uint8_t>(b.state);
+    }
+    a.put("gid_a", ga);
+    a.put("gid_b", gb);
+    a.put("radius", radius, "m");
+    a.put("area", area, "m^2");
+    a.put("inertia", inertia, "m^4");
+    a.put("polar", polar, "m^4");
+    a.put("kn", kn, "Pa/m");
+    a.put("ks", ks, "Pa/m");
+    a.put("sigma_c", sc, "Pa");
+    a.put("tau_c", tc, "Pa");
+    a.put("fn", fn, "N");
+    a.put("fs", fs, "N");
+    a.put("mt", mt, "N m");
+    a.put("mb", mb, "N m");
+    a.put("n", nn, "1");
+    a.put("state", state);
+  }
+  {
+    ArchiveScope s(a, "pending_events");
+    const std::size_t n = events_.size();
+    std::vector<std::uint64_t> step(n), ga(n), gb(n);
+    std::vector<double> time(n), sigma(n), tau(n), loading(n), energy(n);
+    std::vector<Vec3> pos(n);
+    std::vector<std::uint8_t> mode(n);
+    std::vector<std::uint32_t> bond(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const BondFailureEvent& e = events_[k];
+      step[k] = e.step;
+      time[k] = e.time;
+      pos[k] = e.position;
+      mode[k] = static_cast<std::uint8_t>(e.mode);
+      sigma[k] = e.sigma;
+      tau[k] = e.tau;
+      loading[k] = e.loading;
+      energy[k] = e.energy;
+      bond[k] = e.bond;
+      ga[k] = e.gid_a;
+      gb[k] = e.gid_b;
+    }
+    a.put("step", step);
+    a.put("time", time, "s");
+    a.put("position", pos, "m");
+    a.put("mode", mode);
+    a.put("sigma", sigma, "Pa");
+    a.put("tau", tau, "Pa");
+    a.put("loading", loading, "1");
+    a.put("energy", energy, "J");
+    a.put("bond", bond);
+    a.put("gid_a", ga);
+    a.put("gid_b", gb);
+  }
+  a.put_scalar("loading_state", loading_, "1");
+  a.put_scalar("energy_released", released_, "J");
+  a.put_scalar("clock_step", step_);
+  a.put_scalar("clock_time", time_, "s");
+  a.put_scalar("started", started_);
+  a.put_scalar("clock_set", clock_set_);
+}
+
+void BondedHertzMindlinLaw::load(const StateArchive& a) {
+  auto same = [&](std::size_t n, std::initializer_list<std::size_t> sizes, const char* what) {
+    for (std::size_t m : sizes)
+      if (m != n)
+        throw Error(a.description() + ": " + what + " arrays of different lengths");
+  };
+  {
+    ArchiveScope s(a, "bonds");
+    const auto ga = a.get_array<GlobalId>("gid_a");
+    const auto gb = a.get_array<GlobalId>("gid_b");
+    const auto radius = a.get_array<double>("radius");
+    const auto area = a.get_array<double>("area");
+    const auto inertia = a.get_array<double>("inertia");
+    const auto polar = a.get_array<double>("polar");
+    const auto kn = a.get_array<double>("kn");
+    const auto ks = a.get_array<double>("ks");
+    const auto sc = a.get_array<double>("sigma_c");
+    const auto tc = a.get_array<double>("tau_c");
+    const auto fn = a.get_array<double>("fn");
+    const auto fs = a.get_array<Vec3>("fs");
+    const auto mt = a.get_array<double>("mt");
+    const auto mb = a.get_array<Vec3>("mb");
+    const auto nn = a.get_array<Vec3>("n");
+    const auto state = a.get_array<std::uint8_t>("state");
+    const std::size_t n = ga.size();
+    same(n,
+         {gb.size(), radius.size(), area.size(), inertia.size(), polar.size(), kn.size(), ks.size(),
+          sc.size(), tc.size(), fn.size(), fs.size(), mt.size(), mb.size(), nn.size(),
+          state.size()},
+         "bond");
+    bonds_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (state[k] > 2)
+        throw Error(a.description() + ": bond " + std::to_string(k) + " has an unknown state");
+      Bond& b = bonds_[k];
+      b.gid_a = ga[k];
+      b.gid_b = gb[k];
+      b.radius = radius[k];
+      b.area = area[k];
+      b.inertia = inertia[k];
+      b.polar = polar[k];
+      b.kn = kn[k];
+      b.ks = ks[k];
+      b.sigma_c = sc[k];
+      b.tau_c = tc[k];
+      b.fn = fn[k];
+      b.fs = fs[k];
+      b.mt = mt[k];
+      b.mb = mb[k];
+      b.n = nn[k];
+      b.state = static_cast<BondState>(state[k]);
+    }
+  }
+  {
+    ArchiveScope s(a, "pending_events");
+    const auto step = a.get_array<std::uint64_t>("step");
+    const auto time = a.get_array<double>("time");
+    const auto pos = a.get_array<Vec3>("position");
+    const auto mode = a.get_array<std::uint8_t>("mode");
+    const auto sigma = a.get_array<double>("sigma");
+    const auto tau = a.get_array<double>("tau");
+    const auto loading = a.get_array<double>("loading");
+    const auto energy = a.get_array<double>("energy");
+    const auto bond = a.get_array<std::uint32_t>("bond");
+    const auto ga = a.get_array<GlobalId>("gid_a");
+    const auto gb = a.get_array<GlobalId>("gid_b");
+    const std::size_t n = step.size();
+    same(n,
+         {time.size(), pos.size(), mode.size(), sigma.size(), tau.size(), loading.size(),
+          energy.size(), bond.size(), ga.size(), gb.size()},
+         "bond event");
+    events_.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+      events_[k] = BondFailureEvent{step[k],  time[k], pos[k],     static_cast<BondState>(mode[k]),
+                                    sigma[k], tau[k],  loading[k], energy[k],
+                                    bond[k],  ga[k],   gb[k]};
+  }
+  loading_ = a.get_scalar<double>("loading_state");
+  released_ = a.get_scalar<double>("energy_released");
+  step_ = a.get_scalar<std::size_t>("clock_step");
+  time_ = a.get_scalar<double>("clock_time");
+  started_ = a.get_scalar<bool>("started");
+  clock_set_ = a.get_scalar<bool>("clock_set");
+}
+
 BondCounts BondedHertzMindlinLaw::counts() const {
   BondCounts c;
   for (const Bond& b : bonds_) {

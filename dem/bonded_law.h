@@ -96,6 +96,10 @@ public:
                        const PairList& pairs) const override;
   // Gershgorin bound on the bond part of M^-1 K (see bonded_law.cc) [1/s^2].
   double max_stiffness_per_mass(const Particles& p, const PairList& pairs) const override;
+  // The bond store (every bond with its state, in store order), the failure
+  // events not yet taken, the clock, the loading state and the released energy.
+  void save(StateArchive& a) const override;
+  void load(const StateArchive& a) override;
 
   // The bond store. Use add_bond() and bond_installation.h to create bonds.
   const std::vector<Bond>& bonds() const { return bonds_; }

@@ -6,8 +6,10 @@
 // opposite force on itself), moves when asked, and accounts for the work it
 // does on the particles.
 
+#include "dem/error.h"
 #include "dem/material.h"
 #include "dem/particles.h"
+#include "dem/state_archive.h"
 
 #include <string>
 
@@ -50,6 +52,17 @@ public:
   // over its contacts (f on the particle, x_c the contact point): compression
   // positive, to be divided by the volume [N m].
   virtual void add_contact_stress(Tensor3& sum) const = 0;
+
+  // Its whole state (position, motion, servo, contact histories, work), for a
+  // checkpoint or an exact resumption; load() restores it into a boundary
+  // constructed the same way, so that the next step is bit-identical. A
+  // boundary that cannot do this keeps these defaults, which refuse.
+  virtual void save(StateArchive&) const {
+    throw Error("boundary '" + name() + "' is not checkpointable (it cannot save its state)");
+  }
+  virtual void load(const StateArchive&) {
+    throw Error("boundary '" + name() + "' is not checkpointable (it cannot restore its state)");
+  }
 };
 
 } // namespace cemdem

@@ -1,5 +1,7 @@
 #include "dem/boundary_contacts.h"
 
+#include "dem/error.h"
+
 #include <algorithm>
 
 namespace cemdem {
@@ -73,6 +75,68 @@ double BoundaryContacts::servo_stiffness(const MaterialTable& materials,
     k += kn + hertz::normal_damping(m, c.mass, kn) / dt;
   }
   return k;
+}
+
+} // namespace cemdem
+
+namespace cemdem {
+
+void BoundaryContacts::save(StateArchive& a) const {
+  const std::size_t n = old_.size();
+  std::vector<GlobalId> id(n);
+  std::vector<Vec3> fs(n), sn(n), force(n), branch(n);
+  std::vector<double> ks(n), overlap(n), radius(n), mass(n);
+  std::vector<std::uint16_t> material(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Contact& c = old_[k];
+    id[k] = c.id;
+    fs[k] = c.shear.fs;
+    sn[k] = c.shear.n;
+    ks[k] = c.shear.ks;
+    overlap[k] = c.overlap;
+    radius[k] = c.radius;
+    material[k] = c.material;
+    force[k] = c.force;
+    branch[k] = c.branch;
+    mass[k] = c.mass;
+  }
+  ArchiveScope s(a, "contacts");
+  a.put("id", id);
+  a.put("shear_force", fs, "N");
+  a.put("shear_normal", sn, "1");
+  a.put("shear_stiffness", ks, "N/m");
+  a.put("overlap", overlap, "m");
+  a.put("radius", radius, "m");
+  a.put("material", material);
+  a.put("force", force, "N");
+  a.put("branch", branch, "m");
+  a.put("mass", mass, "kg");
+}
+
+void BoundaryContacts::load(const StateArchive& a) {
+  ArchiveScope s(a, "contacts");
+  const auto id = a.get_array<GlobalId>("id");
+  const auto fs = a.get_array<Vec3>("shear_force");
+  const auto sn = a.get_array<Vec3>("shear_normal");
+  const auto ks = a.get_array<double>("shear_stiffness");
+  const auto overlap = a.get_array<double>("overlap");
+  const auto radius = a.get_array<double>("radius");
+  const auto material = a.get_array<std::uint16_t>("material");
+  const auto force = a.get_array<Vec3>("force");
+  const auto branch = a.get_array<Vec3>("branch");
+  const auto mass = a.get_array<double>("mass");
+  const std::size_t n = id.size();
+  for (std::size_t len : {fs.size(), sn.size(), ks.size(), overlap.size(), radius.size(),
+                          material.size(), force.size(), branch.size(), mass.size()})
+    if (len != n)
+      throw Error(a.description() + ": boundary contacts under '" + a.prefix() +
+                  "' have arrays of different lengths");
+  old_.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    old_[k] = Contact{
+        id[k],  {fs[k], sn[k], ks[k]}, overlap[k], radius[k], material[k], force[k], branch[k],
+        mass[k]};
+  now_.clear();
 }
 
 } // namespace cemdem

@@ -42,6 +42,10 @@ public:
   double servo_stiffness(const MaterialTable& materials, std::uint16_t boundary_material,
                          double dt) const;
 
+  // The contact histories, for checkpoints (Boundary::save).
+  void save(StateArchive& a) const;
+  void load(const StateArchive& a);
+
 private:
   struct Contact {
     GlobalId id;

@@ -276,8 +276,7 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
 #pragma omp parallel for schedule(static)
   for (std::size_t c = 0; c < nchunks; ++c) {
     std::copy(chunk_j[c].begin(), chunk_j[c].end(), pairs.j.begin() + chunk_offset[c]);
-    std::copy(chunk_state[c].begin(), chunk_state[c].end(),
-              pairs.state.begin() + chunk_offset[c]);
+    std::copy(chunk_state[c].begin(), chunk_state[c].end(), pairs.state.begin() + chunk_offset[c]);
   }
   for (std::size_t k = 0; k < n; ++k)
     std::fill(pairs.i.begin() + pairs.begin[k], pairs.i.begin() + pairs.begin[k + 1],
@@ -297,6 +296,65 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
 
   x_at_build_ = p.x;
   return reordered;
+}
+
+void NeighborSearch::save(StateArchive& a) const {
+  ArchiveScope s(a, "neighbor_search");
+  a.put_scalar("skin", skin_, "m");
+  a.put_scalar("sort_interval", static_cast<std::int32_t>(sort_every_));
+  a.put_scalar("builds", builds_);
+  a.put("x_at_build", x_at_build_, "m");
+}
+
+void NeighborSearch::load(const StateArchive& a) {
+  ArchiveScope s(a, "neighbor_search");
+  skin_ = a.get_scalar<double>("skin");
+  sort_every_ = a.get_scalar<std::int32_t>("sort_interval");
+  builds_ = a.get_scalar<std::size_t>("builds");
+  x_at_build_ = a.get_array<Vec3>("x_at_build");
+}
+
+void save_pair_list(StateArchive& a, const PairList& pairs) {
+  ArchiveScope s(a, "pairs");
+  const std::size_t n = pairs.size();
+  std::vector<Vec3> fs(n), sn(n);
+  std::vector<double> ks(n);
+  std::vector<std::int32_t> bond(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    fs[q] = pairs.state[q].shear.fs;
+    sn[q] = pairs.state[q].shear.n;
+    ks[q] = pairs.state[q].shear.ks;
+    bond[q] = pairs.state[q].bond;
+  }
+  a.put("i", pairs.i);
+  a.put("j", pairs.j);
+  a.put("begin", pairs.begin);
+  a.put("tbegin", pairs.tbegin);
+  a.put("tpair", pairs.tpair);
+  a.put("shear_force", fs, "N");
+  a.put("shear_normal", sn, "1");
+  a.put("shear_stiffness", ks, "N/m");
+  a.put("bond", bond);
+}
+
+void load_pair_list(const StateArchive& a, PairList& pairs) {
+  ArchiveScope s(a, "pairs");
+  pairs.i = a.get_array<std::uint32_t>("i");
+  pairs.j = a.get_array<std::uint32_t>("j");
+  pairs.begin = a.get_array<std::uint32_t>("begin");
+  pairs.tbegin = a.get_array<std::uint32_t>("tbegin");
+  pairs.tpair = a.get_array<std::uint32_t>("tpair");
+  const auto fs = a.get_array<Vec3>("shear_force");
+  const auto sn = a.get_array<Vec3>("shear_normal");
+  const auto ks = a.get_array<double>("shear_stiffness");
+  const auto bond = a.get_array<std::int32_t>("bond");
+  const std::size_t n = pairs.i.size();
+  if (pairs.j.size() != n || pairs.tpair.size() != n || fs.size() != n || sn.size() != n ||
+      ks.size() != n || bond.size() != n || pairs.begin.size() != pairs.tbegin.size())
+    throw Error(a.description() + ": the pair list has arrays of different lengths");
+  pairs.state.resize(n);
+  for (std::size_t q = 0; q < n; ++q)
+    pairs.state[q] = PairState{{fs[q], sn[q], ks[q]}, bond[q]};
 }
 
 std::vector<std::pair<GlobalId, GlobalId>> brute_force_pairs(const Particles& p,

@@ -10,6 +10,7 @@
 #include "dem/domain.h"
 #include "dem/pair_list.h"
 #include "dem/particles.h"
+#include "dem/state_archive.h"
 
 #include <cstddef>
 #include <vector>
@@ -38,6 +39,11 @@ public:
 
   std::size_t builds() const { return builds_; }
 
+  // Skin, sort interval, rebuild count (it decides when the next sort is due)
+  // and the positions of the last build (when the next rebuild is due).
+  void save(StateArchive& a) const;
+  void load(const StateArchive& a);
+
 private:
   void sort_particles(Particles& p, const std::vector<std::size_t>& cell_of);
 
@@ -49,6 +55,10 @@ private:
 
 // Every pair closer than `skin`, by brute force: the reference the grid search is
 // tested against.
+// The pair list with its history, in its exact order (the force sums depend on it).
+void save_pair_list(StateArchive& a, const PairList& pairs);
+void load_pair_list(const StateArchive& a, PairList& pairs);
+
 std::vector<std::pair<GlobalId, GlobalId>> brute_force_pairs(const Particles& p,
                                                              const Domain& domain, double skin);
 

@@ -12,6 +12,7 @@
 #include "dem/material.h"
 #include "dem/pair_list.h"
 #include "dem/particles.h"
+#include "dem/state_archive.h"
 
 #include <span>
 #include <vector>
@@ -21,8 +22,8 @@ namespace cemdem {
 // Geometry of one pair in the step, computed by the loop for the kernel.
 struct PairGeometry {
   std::uint32_t i, j;
-  Vec3 d;        // minimum-image vector from centre i to centre j [m]
-  double dist2;  // |d|^2 [m^2]
+  Vec3 d;       // minimum-image vector from centre i to centre j [m]
+  double dist2; // |d|^2 [m^2]
 };
 
 // Everything a kernel may read.
@@ -50,6 +51,11 @@ public:
   // Stiffest translational spring per unit mass over all pairs, for the time
   // step (bonds add their own) [1/s^2]; 0 when the law adds nothing beyond Hertz.
   virtual double max_stiffness_per_mass(const Particles&, const PairList&) const { return 0; }
+
+  // State the law carries beyond the pair list (e.g. the bond store), for a
+  // checkpoint; the default is a law without any.
+  virtual void save(StateArchive&) const {}
+  virtual void load(const StateArchive&) {}
 };
 
 // Pairs per chunk of the force loops: energy sums are summed per chunk, then

@@ -2,7 +2,6 @@
 
 #include "dem/error.h"
 
-
 namespace cemdem {
 
 PlaneWall::PlaneWall(std::string name, const Vec3& point, const Vec3& normal,
@@ -33,7 +32,32 @@ void PlaneWall::add_forces(Particles& p, const MaterialTable& materials, double 
   force_ = total;
 }
 
-void PlaneWall::advance(double, double dt) { point_ += dt * velocity_; }
+void PlaneWall::advance(double, double dt) {
+  point_ += dt * velocity_;
+}
+
+void PlaneWall::save(StateArchive& a) const {
+  a.put_string("name", name_);
+  a.put_scalar("point", point_, "m");
+  a.put_scalar("normal", normal_, "1");
+  a.put_scalar("velocity", velocity_, "m/s");
+  a.put_scalar("material", material_);
+  a.put_scalar("force", force_, "N");
+  a.put_scalar("work", work_, "J");
+  contacts_.save(a);
+}
+
+void PlaneWall::load(const StateArchive& a) {
+  if (a.get_string("name") != name_ || a.get_scalar<std::uint16_t>("material") != material_)
+    throw Error(a.description() + ": '" + a.prefix() + "' holds wall '" + a.get_string("name") +
+                "', not wall '" + name_ + "' of this case");
+  point_ = a.get_scalar<Vec3>("point");
+  normal_ = a.get_scalar<Vec3>("normal");
+  velocity_ = a.get_scalar<Vec3>("velocity");
+  force_ = a.get_scalar<Vec3>("force");
+  work_ = a.get_scalar<double>("work");
+  contacts_.load(a);
+}
 
 double PlaneWall::strain_energy(const Particles&, const MaterialTable& materials) const {
   return contacts_.strain_energy(materials, material_);

@@ -25,6 +25,8 @@ public:
   double strain_energy(const Particles& p, const MaterialTable& materials) const override;
   std::size_t contacts() const override { return contacts_.size(); }
   void add_contact_stress(Tensor3& sum) const override { contacts_.add_contact_stress(sum); }
+  void save(StateArchive& a) const override;
+  void load(const StateArchive& a) override;
   // Stiffness a stress servo of this wall divides by (BoundaryContacts) [N/m].
   double servo_stiffness(const MaterialTable& materials, double dt) const {
     return contacts_.servo_stiffness(materials, material_, dt);

@@ -71,8 +71,9 @@ void Simulation::set_time_step(double dt) {
   if (dt > limit) {
     std::ostringstream s;
     s << "time step " << dt << " s is above the stable limit " << limit
-      << " s (Rayleigh step of the smallest particle" << (density_scaling_ != 1 ? ", with density scaling" : "")
-      << "); use at most " << limit << " s, typically 0.1-0.3 of it";
+      << " s (Rayleigh step of the smallest particle"
+      << (density_scaling_ != 1 ? ", with density scaling" : "") << "); use at most " << limit
+      << " s, typically 0.1-0.3 of it";
     throw Error(s.str());
   }
   dt_ = dt;
@@ -100,8 +101,8 @@ void Simulation::initialise() {
   compute_forces();
   dt_ = dt;
   const EnergyBalance e = energy();
-  energy_initial_ = e.kinetic_translational + e.kinetic_rotational + e.strain_pairs +
-                    e.strain_boundaries;
+  energy_initial_ =
+      e.kinetic_translational + e.kinetic_rotational + e.strain_pairs + e.strain_boundaries;
   initialised_ = true;
 }
 
@@ -138,7 +139,9 @@ void Simulation::step() {
   }
   // The drift leaves v as the half kick made it.
   if (norm2(gravity) > 0)
-    work_gravity_ += dt * chunked_sum(n, [&](std::size_t k) { return p.mass[k] / density_scaling_ * dot(gravity, p.v[k]); });
+    work_gravity_ += dt * chunked_sum(n, [&](std::size_t k) {
+                       return p.mass[k] / density_scaling_ * dot(gravity, p.v[k]);
+                     });
 
   for (auto& b : boundaries_)
     b->advance(time_, dt);
@@ -192,9 +195,8 @@ EnergyBalance Simulation::energy() const {
 void Simulation::check_finite() const {
   const Particles& p = particles;
   for (std::size_t k = 0; k < p.size(); ++k) {
-    const bool ok = std::isfinite(p.x[k].x) && std::isfinite(p.x[k].y) &&
-                    std::isfinite(p.x[k].z) && std::isfinite(p.v[k].x) &&
-                    std::isfinite(p.v[k].y) && std::isfinite(p.v[k].z) &&
+    const bool ok = std::isfinite(p.x[k].x) && std::isfinite(p.x[k].y) && std::isfinite(p.x[k].z) &&
+                    std::isfinite(p.v[k].x) && std::isfinite(p.v[k].y) && std::isfinite(p.v[k].z) &&
                     std::isfinite(p.w[k].x) && std::isfinite(p.w[k].y) && std::isfinite(p.w[k].z);
     if (!ok) {
       std::ostringstream s;
@@ -202,6 +204,146 @@ void Simulation::check_finite() const {
         << step_ << " (t = " << time_ << " s); reduce the time step";
       throw Error(s.str());
     }
+  }
+}
+
+void Simulation::save(StateArchive& a) const {
+  ArchiveScope s(a, "simulation");
+  {
+    ArchiveScope sp(a, "particles");
+    const Particles& p = particles;
+    a.put("id", p.id);
+    a.put("position", p.x, "m");
+    a.put("velocity", p.v, "m/s");
+    a.put("angular_velocity", p.w, "rad/s");
+    a.put("force", p.f, "N");
+    a.put("torque", p.t, "N m");
+    a.put("radius", p.radius, "m");
+    a.put("mass", p.mass, "kg");
+    a.put("inertia", p.inertia, "kg m^2");
+    a.put("material", p.material);
+    a.put("fixed", p.fixed);
+  }
+  a.put_scalar("time", time_, "s");
+  a.put_scalar("steps_done", step_);
+  a.put_scalar("time_step", dt_, "s");
+  a.put_scalar("density_scaling", density_scaling_, "1");
+  a.put_scalar("gravity", gravity, "m/s^2");
+  a.put_scalar("domain_lo", domain.lo, "m");
+  a.put_scalar("domain_hi", domain.hi, "m");
+  a.put("domain_periodic",
+        std::vector<std::uint8_t>{domain.periodic[0], domain.periodic[1], domain.periodic[2]});
+  a.put_scalar("dissipated_damping", dissipated_.damping, "J");
+  a.put_scalar("dissipated_friction", dissipated_.friction, "J");
+  a.put_scalar("work_gravity", work_gravity_, "J");
+  a.put_scalar("energy_initial", energy_initial_, "J");
+  a.put_scalar("initialised", initialised_);
+  a.put_string("pair_law_name", law_->name());
+  search_.save(a);
+  save_pair_list(a, pairs_);
+  {
+    ArchiveScope so(a, "pair_output");
+    std::vector<Vec3> f(out_.size()), ti(out_.size()), tj(out_.size());
+    for (std::size_t q = 0; q < out_.size(); ++q) {
+      f[q] = out_[q].force;
+      ti[q] = out_[q].torque_i;
+      tj[q] = out_[q].torque_j;
+    }
+    a.put("force", f, "N");
+    a.put("torque_i", ti, "N m");
+    a.put("torque_j", tj, "N m");
+  }
+  {
+    ArchiveScope sl(a, "pair_law");
+    law_->save(a);
+  }
+  a.put_scalar("boundary_count", boundaries_.size());
+  for (std::size_t k = 0; k < boundaries_.size(); ++k) {
+    ArchiveScope sb(a, "boundaries/" + std::to_string(k));
+    a.put_string("name", boundaries_[k]->name());
+    boundaries_[k]->save(a);
+  }
+}
+
+void Simulation::load(const StateArchive& a) {
+  ArchiveScope s(a, "simulation");
+  const std::string law = a.get_string("pair_law_name");
+  if (law != law_->name())
+    throw Error(a.description() + ": saved with the pair law '" + law + "', this case uses '" +
+                law_->name() + "'");
+  const std::size_t nb = a.get_scalar<std::size_t>("boundary_count");
+  if (nb != boundaries_.size())
+    throw Error(a.description() + ": saved with " + std::to_string(nb) +
+                " boundaries, this case has " + std::to_string(boundaries_.size()));
+  for (std::size_t k = 0; k < nb; ++k) {
+    ArchiveScope sb(a, "boundaries/" + std::to_string(k));
+    if (a.get_string("name") != boundaries_[k]->name())
+      throw Error(a.description() + ": boundary " + std::to_string(k) + " is '" +
+                  a.get_string("name") + "', this case has '" + boundaries_[k]->name() + "'");
+  }
+  {
+    ArchiveScope sp(a, "particles");
+    Particles p;
+    a.get("id", p.id);
+    a.get("position", p.x);
+    a.get("velocity", p.v);
+    a.get("angular_velocity", p.w);
+    a.get("force", p.f);
+    a.get("torque", p.t);
+    a.get("radius", p.radius);
+    a.get("mass", p.mass);
+    a.get("inertia", p.inertia);
+    a.get("material", p.material);
+    a.get("fixed", p.fixed);
+    const std::size_t n = p.id.size();
+    for (std::size_t len :
+         {p.x.size(), p.v.size(), p.w.size(), p.f.size(), p.t.size(), p.radius.size(),
+          p.mass.size(), p.inertia.size(), p.material.size(), p.fixed.size()})
+      if (len != n)
+        throw Error(a.description() + ": particle arrays of different lengths");
+    for (std::uint16_t m : p.material)
+      if (m >= materials.size())
+        throw Error(a.description() + ": a particle has material " + std::to_string(m) +
+                    ", this case has " + std::to_string(materials.size()) + " materials");
+    particles = std::move(p);
+  }
+  time_ = a.get_scalar<double>("time");
+  step_ = a.get_scalar<std::size_t>("steps_done");
+  dt_ = a.get_scalar<double>("time_step");
+  density_scaling_ = a.get_scalar<double>("density_scaling");
+  gravity = a.get_scalar<Vec3>("gravity");
+  domain.lo = a.get_scalar<Vec3>("domain_lo");
+  domain.hi = a.get_scalar<Vec3>("domain_hi");
+  const auto periodic = a.get_array<std::uint8_t>("domain_periodic");
+  if (periodic.size() != 3)
+    throw Error(a.description() + ": domain_periodic must have 3 entries");
+  for (int k = 0; k < 3; ++k)
+    domain.periodic[k] = periodic[k] != 0;
+  dissipated_.damping = a.get_scalar<double>("dissipated_damping");
+  dissipated_.friction = a.get_scalar<double>("dissipated_friction");
+  work_gravity_ = a.get_scalar<double>("work_gravity");
+  energy_initial_ = a.get_scalar<double>("energy_initial");
+  initialised_ = a.get_scalar<bool>("initialised");
+  search_.load(a);
+  load_pair_list(a, pairs_);
+  {
+    ArchiveScope so(a, "pair_output");
+    const auto f = a.get_array<Vec3>("force");
+    const auto ti = a.get_array<Vec3>("torque_i");
+    const auto tj = a.get_array<Vec3>("torque_j");
+    if (ti.size() != f.size() || tj.size() != f.size())
+      throw Error(a.description() + ": pair output arrays of different lengths");
+    out_.resize(f.size());
+    for (std::size_t q = 0; q < f.size(); ++q)
+      out_[q] = PairOutput{f[q], ti[q], tj[q]};
+  }
+  {
+    ArchiveScope sl(a, "pair_law");
+    law_->load(a);
+  }
+  for (std::size_t k = 0; k < nb; ++k) {
+    ArchiveScope sb(a, "boundaries/" + std::to_string(k));
+    boundaries_[k]->load(a);
   }
 }
 
@@ -260,7 +402,8 @@ SimulationSettings parse_simulation_parameters(ParameterSet& prm) {
     for (int k = 0; k < 3; ++k)
       if (st.domain.periodic[k] && !(st.domain.hi[k] > st.domain.lo[k]))
         prm.fail("box upper corner", std::string("must exceed the lower corner in the periodic "
-                                                 "direction ") + "xyz"[k]);
+                                                 "direction ") +
+                                         "xyz"[k]);
   }
   {
     Subsection s(prm, "Neighbour search");

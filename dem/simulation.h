@@ -94,6 +94,16 @@ public:
   // Per-pair output of the last force evaluation (force on j, torques).
   std::span<const PairOutput> pair_output() const { return out_; }
 
+  // The whole dynamic state: particles (every attribute, in their current
+  // order), clock, time step, density scaling, gravity, domain, energy
+  // tallies, neighbour search, pair list with its history and last output,
+  // the pair law's own state and every boundary's (boundaries/<k>/). load()
+  // restores it into a Simulation set up the same way (same materials, law
+  // and boundaries, in the same order), after which step() continues exactly
+  // as the saved run would have: the same bits for any number of threads.
+  void save(StateArchive& a) const;
+  void load(const StateArchive& a);
+
 private:
   void compute_forces();
 
@@ -122,11 +132,11 @@ double rayleigh_time_step(double radius, double density, const Material& m);
 
 // Subsections "Integration", "Neighbour search" and "Domain".
 struct SimulationSettings {
-  double time_step = 0;          // 0: safety x stable step
+  double time_step = 0; // 0: safety x stable step
   double safety = 0.2;
   double density_scaling = 1;
   Vec3 gravity;
-  double skin = 0;               // 0: 0.2 x smallest radius
+  double skin = 0; // 0: 0.2 x smallest radius
   int sort_interval = 20;
   Domain domain;
 };

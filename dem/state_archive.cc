@@ -14,6 +14,8 @@ const char* to_string(ArchiveKind k) {
     return "uint64";
   case ArchiveKind::i32:
     return "int32";
+  case ArchiveKind::u32:
+    return "uint32";
   case ArchiveKind::u8:
     return "uint8";
   case ArchiveKind::u16:
@@ -32,6 +34,7 @@ std::size_t archive_element_size(ArchiveKind kind) {
   case ArchiveKind::u64:
     return 8;
   case ArchiveKind::i32:
+  case ArchiveKind::u32:
     return 4;
   case ArchiveKind::u8:
     return 1;

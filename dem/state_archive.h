@@ -3,6 +3,7 @@
 // (particles, pair list, bonds, boundaries, stage loop, output) saves its
 // state and takes it back, bit for bit.
 //
+// Types: double, uint64, int32, uint32, uint8, uint16, Vec3, strings.
 // Names are paths ("simulation/particles/x"); `ArchiveScope` prefixes a
 // component's names with its own. A value is read back with the type it was
 // written with; a missing entry or one of another type throws Error naming
@@ -25,7 +26,7 @@
 
 namespace cemdem {
 
-enum class ArchiveKind : std::uint8_t { f64, u64, i32, u8, u16, vec3, string };
+enum class ArchiveKind : std::uint8_t { f64, u64, i32, u32, u8, u16, vec3, string };
 
 const char* to_string(ArchiveKind k);
 
@@ -37,6 +38,8 @@ constexpr ArchiveKind archive_kind() {
     return ArchiveKind::u64;
   else if constexpr (std::is_same_v<T, std::int32_t>)
     return ArchiveKind::i32;
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return ArchiveKind::u32;
   else if constexpr (std::is_same_v<T, std::uint8_t>)
     return ArchiveKind::u8;
   else if constexpr (std::is_same_v<T, std::uint16_t>)

@@ -5,3 +5,6 @@ cemdem_add_test(NAME test_coupling
     test_snapshots.cc
   LIBS cemdem_coupling
   LABEL unit)
+
+# Checkpoints: the HDF5 state archive and exact resumption of a bonded packing.
+cemdem_add_test(NAME test_checkpoint SOURCES test_checkpoint.cc LIBS cemdem_coupling LABEL unit)

@@ -1,0 +1,280 @@
+// Checkpoints: the HDF5 state archive round-trips every type bit for bit and
+// refuses foreign files; a bonded packing saved mid-run (into memory or into
+// checkpoint.h5) and loaded into a freshly set-up Simulation continues on the
+// very same trajectory as the run that was never interrupted, bonds breaking
+// included, on 1 and 2 threads.
+
+#include "coupling/hdf5_archive.h"
+#include "dem/bond_installation.h"
+#include "dem/error.h"
+#include "dem/packing.h"
+
+#include <catch2/catch.hpp>
+#include <omp.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <random>
+
+using namespace cemdem;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("cemdem-test-checkpoint-" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+template <typename T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+void fill(StateArchive& a) {
+  ArchiveScope s(a, "group/sub");
+  a.put("d", std::vector<double>{0.1, -0.0, std::numeric_limits<double>::denorm_min(), 1e308}, "m");
+  a.put("u64", std::vector<std::uint64_t>{0, std::numeric_limits<std::uint64_t>::max()});
+  a.put("i32", std::vector<std::int32_t>{-1, std::numeric_limits<std::int32_t>::min()});
+  a.put("u32", std::vector<std::uint32_t>{std::numeric_limits<std::uint32_t>::max()});
+  a.put("u8", std::vector<std::uint8_t>{0, 255});
+  a.put("u16", std::vector<std::uint16_t>{65535});
+  a.put("v", std::vector<Vec3>{{1.0 / 3.0, -2, 3}, {0, 0, 1e-300}}, "m/s");
+  a.put("empty", std::vector<Vec3>{}, "N");
+  a.put_scalar("t", 0.1 + 0.2, "s");
+  a.put_scalar("g", Vec3{0, 0, -9.81}, "m/s^2");
+  a.put_scalar("n", std::size_t{1} << 60);
+  a.put_scalar("flag", true);
+  a.put_string("label", "stage 3 (shear), ε = 1 %");
+}
+
+void check_filled(const StateArchive& a) {
+  ArchiveScope s(a, "group/sub");
+  CHECK(same_bits(a.get_array<double>("d"),
+                  {0.1, -0.0, std::numeric_limits<double>::denorm_min(), 1e308}));
+  CHECK(a.get_array<std::uint64_t>("u64") ==
+        std::vector<std::uint64_t>{0, std::numeric_limits<std::uint64_t>::max()});
+  CHECK(a.get_array<std::int32_t>("i32") ==
+        std::vector<std::int32_t>{-1, std::numeric_limits<std::int32_t>::min()});
+  CHECK(a.get_array<std::uint32_t>("u32") ==
+        std::vector<std::uint32_t>{std::numeric_limits<std::uint32_t>::max()});
+  CHECK(a.get_array<std::uint8_t>("u8") == std::vector<std::uint8_t>{0, 255});
+  CHECK(a.get_array<std::uint16_t>("u16") == std::vector<std::uint16_t>{65535});
+  CHECK(same_bits(a.get_array<Vec3>("v"), {{1.0 / 3.0, -2, 3}, {0, 0, 1e-300}}));
+  CHECK(a.get_array<Vec3>("empty").empty());
+  const double t = a.get_scalar<double>("t"), t0 = 0.1 + 0.2;
+  CHECK(std::memcmp(&t, &t0, sizeof t) == 0);
+  CHECK(a.get_scalar<Vec3>("g") == Vec3{0, 0, -9.81});
+  CHECK(a.get_scalar<std::size_t>("n") == std::size_t{1} << 60);
+  CHECK(a.get_scalar<bool>("flag"));
+  CHECK(a.get_string("label") == "stage 3 (shear), ε = 1 %");
+  CHECK_THAT(
+      error_of([&] { a.get_array<double>("u64"); }),
+      Catch::Contains("'group/sub/u64' is an array of uint64, expected an array of float64"));
+  CHECK_THAT(error_of([&] { a.get_scalar<double>("d"); }), Catch::Contains("group/sub/d"));
+  CHECK_THAT(error_of([&] { a.get_array<double>("nothing"); }),
+             Catch::Contains("no entry 'group/sub/nothing'"));
+  CHECK_FALSE(a.contains("nothing"));
+  CHECK(a.contains("v"));
+}
+
+} // namespace
+
+TEST_CASE("HDF5 archive: every type round-trips bit for bit", "[checkpoint][archive]") {
+  const fs::path d = scratch("types");
+  const fs::path file = d / "checkpoint.h5";
+  {
+    auto a = Hdf5Archive::create(file);
+    fill(*a);
+    CHECK(fs::exists(d / "checkpoint.h5.part"));
+    CHECK_FALSE(fs::exists(file));
+    a->commit();
+  }
+  CHECK(fs::exists(file));
+  CHECK_FALSE(fs::exists(d / "checkpoint.h5.part"));
+  check_filled(*Hdf5Archive::open(file));
+  // The same through memory.
+  MemoryArchive m;
+  fill(m);
+  check_filled(m);
+  CHECK(m.units("group/sub/v") == "m/s");
+}
+
+TEST_CASE("HDF5 archive: an unfinished write keeps the previous checkpoint",
+          "[checkpoint][archive]") {
+  const fs::path d = scratch("atomic");
+  const fs::path file = d / "checkpoint.h5";
+  {
+    auto a = Hdf5Archive::create(file);
+    a->put_scalar("step", std::uint64_t{100});
+    a->commit();
+  }
+  {
+    // Interrupted: destroyed before commit (as by an exception mid-write).
+    auto a = Hdf5Archive::create(file);
+    a->put_scalar("step", std::uint64_t{200});
+  }
+  CHECK_FALSE(fs::exists(d / "checkpoint.h5.part"));
+  CHECK(Hdf5Archive::open(file)->get_scalar<std::uint64_t>("step") == 100);
+}
+
+TEST_CASE("HDF5 archive: missing and foreign files are refused by name", "[checkpoint][archive]") {
+  const fs::path d = scratch("foreign");
+  CHECK_THAT(error_of([&] { Hdf5Archive::open(d / "none.h5"); }),
+             Catch::Contains("none.h5: no such checkpoint file"));
+  std::ofstream(d / "text.h5") << "not hdf5\n";
+  CHECK_THAT(error_of([&] { Hdf5Archive::open(d / "text.h5"); }),
+             Catch::Contains("text.h5: not a cemdem checkpoint"));
+}
+
+namespace {
+
+const Packing& packing() {
+  static const Packing pk = [] {
+    PackingOptions o;
+    o.particles = 400;
+    o.seed = 7;
+    return build_packing(o);
+  }();
+  return pk;
+}
+
+// A bonded, periodic packing shaken by random velocities, set up from
+// scratch; `prepare` also installs the bonds and the initial velocities (a
+// resumed run gets both from the archive instead).
+std::unique_ptr<Simulation> bonded_system(bool prepare) {
+  auto sim = std::make_unique<Simulation>();
+  Material m;
+  m.friction = 0.31;
+  m.damping_normal = m.damping_shear = 0.1;
+  const auto mat = sim->materials.add(m);
+  sim->set_pair_interaction(std::make_unique<BondedHertzMindlinLaw>());
+  if (!prepare)
+    return sim;
+  const Packing& pk = packing();
+  add_to_particles(pk, sim->particles, mat);
+  sim->domain = pk.domain;
+  sim->neighbor_search().set_skin(4e-4);
+  sim->neighbor_search().set_sort_interval(1);
+  BondInstallationOptions o;
+  o.radius_mode = BondInstallationOptions::Radius::absolute;
+  o.radius = 0.045;
+  o.kn = 5e8 / (std::numbers::pi * o.radius * o.radius);
+  o.ks = 1e9 / (std::numbers::pi * o.radius * o.radius);
+  o.sigma_c = o.tau_c = 1.5e6;
+  o.gap_tolerance = 2e-4;
+  o.fraction = 0.8;
+  o.seed = 5;
+  install_bonds(*sim, o);
+  std::mt19937_64 rng(99);
+  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5; };
+  for (std::size_t k = 0; k < sim->particles.size(); ++k) {
+    sim->particles.v[k] = Vec3{u(), u(), u()} * 0.5;
+    sim->particles.w[k] = Vec3{u(), u(), u()} * 2.0;
+  }
+  sim->set_time_step(0.2 * sim->stable_time_step());
+  sim->initialise();
+  return sim;
+}
+
+BondedHertzMindlinLaw& law(Simulation& s) {
+  return dynamic_cast<BondedHertzMindlinLaw&>(s.pair_interaction());
+}
+
+void check_same_state(Simulation& a, Simulation& b) {
+  CHECK(a.steps_done() == b.steps_done());
+  CHECK(a.time() == b.time());
+  CHECK(same_bits(a.particles.id, b.particles.id));
+  CHECK(same_bits(a.particles.x, b.particles.x));
+  CHECK(same_bits(a.particles.v, b.particles.v));
+  CHECK(same_bits(a.particles.w, b.particles.w));
+  CHECK(same_bits(a.particles.f, b.particles.f));
+  CHECK(a.neighbor_builds() == b.neighbor_builds());
+  const auto& ba = law(a).bonds();
+  const auto& bb = law(b).bonds();
+  REQUIRE(ba.size() == bb.size());
+  CHECK(std::memcmp(ba.data(), bb.data(), ba.size() * sizeof(Bond)) == 0);
+  const BondCounts ca = law(a).counts(), cb = law(b).counts();
+  CHECK(ca.intact == cb.intact);
+  CHECK(ca.broken_normal == cb.broken_normal);
+  CHECK(ca.broken_shear == cb.broken_shear);
+  const auto& ea = law(a).events();
+  const auto& eb = law(b).events();
+  REQUIRE(ea.size() == eb.size());
+  for (std::size_t k = 0; k < ea.size(); ++k) {
+    CHECK(ea[k].step == eb[k].step);
+    CHECK(ea[k].bond == eb[k].bond);
+    CHECK(ea[k].sigma == eb[k].sigma);
+  }
+  const EnergyBalance xa = a.energy(), xb = b.energy();
+  CHECK(xa.dissipated_damping == xb.dissipated_damping);
+  CHECK(xa.dissipated_friction == xb.dissipated_friction);
+  CHECK(xa.error() == xb.error());
+}
+
+} // namespace
+
+TEST_CASE("A bonded packing resumed from a checkpoint continues bit for bit",
+          "[checkpoint][bonds][threads]") {
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 2}) {
+    for (const bool hdf5 : {false, true}) {
+      INFO(threads << " threads, " << (hdf5 ? "HDF5" : "memory") << " archive");
+      omp_set_num_threads(threads);
+      auto ref = bonded_system(true);
+      ref->run(40);
+      const std::size_t broken_before =
+          law(*ref).counts().broken_normal + law(*ref).counts().broken_shear;
+      MemoryArchive mem;
+      const fs::path file = scratch("resume") / "checkpoint.h5";
+      if (hdf5) {
+        auto a = Hdf5Archive::create(file);
+        ref->save(*a);
+        a->commit();
+      } else {
+        ref->save(mem);
+      }
+      ref->run(500);
+      auto resumed = bonded_system(false);
+      if (hdf5)
+        resumed->load(*Hdf5Archive::open(file));
+      else
+        resumed->load(mem);
+      resumed->run(500);
+      // The test means something only if bonds break after the checkpoint
+      // and the list was rebuilt (and re-sorted) in between.
+      const BondCounts c = law(*ref).counts();
+      INFO(broken_before << " broken at the checkpoint, " << c.broken_normal + c.broken_shear
+                         << " at the end of " << law(*ref).bonds().size());
+      CHECK(c.broken_normal + c.broken_shear > broken_before);
+      CHECK(ref->neighbor_builds() > 2);
+      check_same_state(*ref, *resumed);
+    }
+  }
+  omp_set_num_threads(saved);
+}
+
+TEST_CASE("Loading into a differently set-up Simulation is refused", "[checkpoint]") {
+  auto ref = bonded_system(true);
+  MemoryArchive mem;
+  ref->save(mem);
+  Simulation plain; // Hertz-Mindlin without bonds
+  plain.materials.add(Material{});
+  CHECK_THAT(error_of([&] { plain.load(mem); }),
+             Catch::Contains("saved with the pair law 'hertz-mindlin+parallel-bond'"));
+}
