@@ -1,6 +1,7 @@
 // cemdem: the command-line program.
 //
 //   cemdem run CASE.prm [--output DIR] [--set section/param=value ...]
+//              [--restart DIR/checkpoint.h5] [--stop-after-steps N]
 //   cemdem print-parameters
 //   cemdem bench [--packing FILE] [--particles N] [--steps M] [--threads T]
 //
@@ -33,6 +34,15 @@ int main(int argc, char** argv) {
       ->take_all();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
   run->add_flag("--quiet,-q", quiet, "No progress line");
+  std::string restart;
+  std::uint64_t stop_after = 0;
+  run->add_option("--restart", restart,
+                  "Continue the run of CASE.prm from DIR/checkpoint.h5 (written every "
+                  "'Checkpoint/interval' steps and at the end); the output continues in DIR");
+  run->add_option("--stop-after-steps", stop_after,
+                  "Write a checkpoint at the first loop iteration at or after this simulation "
+                  "step and exit with status 3, as an interrupted run would (for testing "
+                  "restarts)");
 
   CLI::App* print = app.add_subcommand(
       "print-parameters", "Print every parameter with its default, unit and meaning");
@@ -64,15 +74,23 @@ int main(int argc, char** argv) {
       prm.parse(case_file, overrides);
       cemdem::RunOptions options;
       options.case_file = case_file;
-      options.output_dir = output_dir.empty()
-                               ? std::filesystem::path("out") /
-                                     std::filesystem::path(case_file).stem()
-                               : std::filesystem::path(output_dir);
+      options.restart = restart;
+      options.stop_after_steps = stop_after;
+      options.output_dir = !output_dir.empty() ? std::filesystem::path(output_dir)
+                           : !restart.empty()
+                               ? std::filesystem::path(restart).parent_path()
+                               : std::filesystem::path("out") /
+                                     std::filesystem::path(case_file).stem();
+      if (options.output_dir.empty())
+        options.output_dir = ".";
       options.parameters = nlohmann::json::parse(prm.json());
       options.progress = !quiet;
       cemdem::run_scenario(prm, options);
       std::cout << "cemdem: results in " << options.output_dir.string() << '\n';
     }
+  } catch (const cemdem::Interrupted& e) {
+    std::cerr << "cemdem: " << e.what() << '\n';
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "cemdem: error: " << e.what() << '\n';
     return 1;

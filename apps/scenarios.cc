@@ -30,6 +30,10 @@ void declare_all_parameters(DealParameterSet& prm) {
 
 void run_scenario(DealParameterSet& prm, const RunOptions& options) {
   const std::string scenario = prm.get("scenario");
+  if (scenario != "triaxial" && (!options.restart.empty() || options.stop_after_steps > 0))
+    throw Error(prm.source() + ": --restart and --stop-after-steps are for the triaxial "
+                               "scenario (the only one that writes checkpoints), not '" +
+                scenario + "'");
   if (scenario == "particles from file")
     return run_particle_file_case(prm, options);
   if (scenario == "triaxial")

@@ -10,6 +10,7 @@ add_library(cemdem_coupling STATIC
   triaxial_case.cc
   snapshots.cc
   hdf5_archive.cc
+  run_checkpoint.cc
 )
 target_include_directories(cemdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cemdem_coupling PUBLIC cemdem_dem PRIVATE cemdem_warnings)

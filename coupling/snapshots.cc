@@ -237,20 +237,67 @@ struct SnapshotFile::Impl {
   bool closed = false;
 };
 
+namespace {
+// A new snapshot file at `file` with its root attributes and /snapshots.
+Handle create_snapshot_file(const fs::path& file) {
+  Handle f = checked(H5Fcreate(file.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+                     H5Fclose, file, "cannot create");
+  write_attribute(f.get(), "format", std::string(kFormat), file);
+  write_attribute(f.get(), "version", kVersion, file);
+  write_attribute(f.get(), "units", std::string("SI"), file);
+  checked(H5Gcreate2(f.get(), "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, file,
+          "cannot create group /snapshots");
+  return f;
+}
+} // namespace
+
 SnapshotFile::SnapshotFile(std::filesystem::path path) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.path = std::move(path);
   m.part = m.path;
   m.part += ".part";
   QuietHdf5 quiet;
-  m.file = checked(H5Fcreate(m.part.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                   H5Fclose, m.part, "cannot create");
-  write_attribute(m.file.get(), "format", std::string(kFormat), m.part);
-  write_attribute(m.file.get(), "version", kVersion, m.part);
-  write_attribute(m.file.get(), "units", std::string("SI"), m.part);
-  m.snapshots =
-      checked(H5Gcreate2(m.file.get(), "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-              H5Gclose, m.part, "cannot create group /snapshots");
+  m.file = create_snapshot_file(m.part);
+  m.snapshots = checked(H5Gopen2(m.file.get(), "snapshots", H5P_DEFAULT), H5Gclose, m.part,
+                        "cannot open group /snapshots");
+  check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.part, "cannot flush");
+}
+
+SnapshotFile::SnapshotFile(std::filesystem::path path, std::size_t keep)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.path = std::move(path);
+  m.part = m.path;
+  m.part += ".part";
+  QuietHdf5 quiet;
+  const fs::path source = fs::exists(m.part) ? m.part : m.path;
+  if (!fs::exists(source))
+    throw Error("cannot continue " + m.path.string() + ": neither it nor its .part exists");
+  fs::path fresh = m.part;
+  fresh += ".resume";
+  {
+    Handle src = open_for_reading(source);
+    Handle dst = create_snapshot_file(fresh);
+    Handle from = checked(H5Gopen2(src.get(), "snapshots", H5P_DEFAULT), H5Gclose, source,
+                          "cannot open group /snapshots");
+    Handle to = checked(H5Gopen2(dst.get(), "snapshots", H5P_DEFAULT), H5Gclose, fresh,
+                        "cannot open group /snapshots");
+    for (std::size_t k = 0; k < keep; ++k) {
+      const std::string name = group_name(k);
+      if (!has_link(from.get(), name.c_str()))
+        throw Error(source.string() + ": has no snapshot " + name + " to continue from");
+      check(H5Ocopy(from.get(), name.c_str(), to.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+            fresh, "cannot copy snapshot " + name);
+    }
+  }
+  fs::rename(fresh, m.part);
+  if (source == m.path)
+    fs::remove(m.path); // the run goes on: only the growing .part is current
+  m.file = checked(H5Fopen(m.part.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, m.part,
+                   "cannot open");
+  m.snapshots = checked(H5Gopen2(m.file.get(), "snapshots", H5P_DEFAULT), H5Gclose, m.part,
+                        "cannot open group /snapshots");
+  m.count = keep;
   check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.part, "cannot flush");
 }
 

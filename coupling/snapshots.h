@@ -76,6 +76,10 @@ class SnapshotFile {
 public:
   // Creates PATH.part (truncating one left by an earlier run). Throws Error.
   explicit SnapshotFile(std::filesystem::path path);
+  // Continues the file of an interrupted run (PATH.part, or PATH when that run
+  // had finished) with its first `keep` snapshots: they are copied into a new
+  // PATH.part and later ones (written after a checkpoint) dropped. Throws Error.
+  SnapshotFile(std::filesystem::path path, std::size_t keep);
   ~SnapshotFile();
   SnapshotFile(const SnapshotFile&) = delete;
   SnapshotFile& operator=(const SnapshotFile&) = delete;

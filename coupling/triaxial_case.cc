@@ -1,6 +1,8 @@
 #include "coupling/triaxial_case.h"
 
+#include "coupling/hdf5_archive.h"
 #include "coupling/measurements.h"
+#include "coupling/run_checkpoint.h"
 #include "coupling/specimen.h"
 #include "coupling/stacked_walls.h"
 #include "coupling/stages.h"
@@ -14,6 +16,7 @@
 #include "dem/vtk_output.h"
 
 #include <chrono>
+#include <functional>
 #include <iomanip>
 #include <cmath>
 #include <iostream>
@@ -22,6 +25,7 @@
 namespace cemdem {
 
 void declare_triaxial_case(ParameterSet& prm) {
+  declare_checkpoint_parameters(prm);
   Subsection s(prm, "Triaxial");
   prm.declare_selection("lateral boundary", "stacked walls", "stacked walls",
                         "The membrane: 'stacked walls' (rigid rings, each under its own stress "
@@ -147,117 +151,235 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
                                                    cs.specimen.height(), wall, cs.gain),
                     wall, cs.gain);
 
+  const CheckpointSettings checkpoint = parse_checkpoint_parameters(prm);
+  std::unique_ptr<Hdf5Archive> resume;
+  if (!options.restart.empty()) {
+    resume = open_checkpoint(options.restart, options.parameters);
+    namespace fs = std::filesystem;
+    if (fs::weakly_canonical(fs::absolute(options.restart).parent_path()) !=
+        fs::weakly_canonical(fs::absolute(options.output_dir)))
+      throw Error("--restart " + options.restart.string() +
+                  ": a run continues in the directory of its checkpoint, not in " +
+                  options.output_dir.string() + " (omit --output or give that directory)");
+  }
+  // A boundary that cannot save its state is found before any output.
+  bool checkpoints = true;
+  try {
+    MemoryArchive probe;
+    for (std::size_t k = 0; k < sim.boundaries().size(); ++k) {
+      ArchiveScope sb(probe, std::to_string(k));
+      sim.boundaries()[k]->save(probe);
+    }
+  } catch (const Error& e) {
+    if (checkpoint.interval > 0 || options.stop_after_steps > 0 || resume) {
+      Subsection s(prm, "Checkpoint");
+      prm.fail("interval", e.what());
+    }
+    checkpoints = false;
+    std::cerr << "cemdem: note: no checkpoints for this case: " << e.what() << '\n';
+  }
+
   std::filesystem::create_directories(options.output_dir);
-  TriaxialOutput out(options.output_dir, sim, cell);
+  const std::filesystem::path checkpoint_file = options.output_dir / "checkpoint.h5";
+  StageLoop loop;
+  if (resume) {
+    sim.load(*resume);
+    cell.load(*resume);
+    loop.load(*resume);
+  } else {
+    std::filesystem::remove(checkpoint_file); // an earlier run's, whose outputs are replaced
+  }
+  TriaxialOutput out(options.output_dir, sim, cell, resume.get());
   const auto wall_start = std::chrono::steady_clock::now();
 
-  if (options.progress)
-    std::cerr << "cemdem: generating " << cs.specimen.particle_count() << " grains\n";
-  const SpecimenReport rep = generate_specimen(sim, cell, grain, cs.specimen);
-  out.set_specimen(rep);
-  apply_time_step(settings, sim, prm);
-  out.reference_state();
-  out.snapshot();
+  if (!resume) {
+    if (options.progress)
+      std::cerr << "cemdem: generating " << cs.specimen.particle_count() << " grains\n";
+    const SpecimenReport rep = generate_specimen(sim, cell, grain, cs.specimen);
+    out.set_specimen(rep);
+    apply_time_step(settings, sim, prm);
+    out.reference_state();
+    out.snapshot();
+  } else if (options.progress) {
+    std::cerr << "cemdem: restarting from " << options.restart.string() << " at step "
+              << sim.steps_done() << " (stage " << loop.stage + 1 << ")\n";
+  }
 
-  std::size_t step = 0;
+  bool recorded = false;
   auto advance = [&](std::size_t stage) {
     if (bonded)
       bonded->set_loading_state(out.axial_strain());
     cell.before_step();
     sim.step();
     cell.after_step();
-    ++step;
-    if (step % cs.output_every == 0)
+    ++loop.steps;
+    if (loop.steps % cs.output_every == 0) {
       out.record(stage);
+      recorded = true;
+    }
   };
 
-  double sigma_c = 0;
+  // Checkpoints are taken at the top of a loop iteration, where the loop
+  // state is complete. Between them the last state that passed the
+  // stability check is kept in memory, to be written when the run fails.
+  constexpr std::uint64_t kNone = ~std::uint64_t{0};
+  MemoryArchive good;
+  std::uint64_t good_step = kNone, file_step = resume ? sim.steps_done() : kNone;
+  bool skip_top = resume != nullptr; // the state just loaded is that checkpoint
+  auto save_state = [&](StateArchive& a) {
+    put_case_identity(a, options.parameters, options.case_file);
+    sim.save(a);
+    cell.save(a);
+    loop.save(a);
+    out.save(a);
+  };
+  auto write_checkpoint = [&](const std::function<void(StateArchive&)>& fill, std::uint64_t at) {
+    auto a = Hdf5Archive::create(checkpoint_file);
+    fill(*a);
+    a->commit();
+    file_step = at;
+  };
+  auto top_of_iteration = [&] {
+    if (skip_top) {
+      skip_top = false;
+      return;
+    }
+    const std::uint64_t now = sim.steps_done();
+    const bool due = checkpoints && checkpoint.interval > 0 && now % checkpoint.interval == 0;
+    const bool stop = options.stop_after_steps > 0 && now >= options.stop_after_steps;
+    if (!recorded && !due && !stop)
+      return;
+    check_stable(sim, cell);
+    recorded = false;
+    if (due || stop) {
+      write_checkpoint(save_state, now);
+    } else if (checkpoints) {
+      good.clear();
+      save_state(good);
+      good_step = now;
+    }
+    if (stop)
+      throw Interrupted("stopped after step " + std::to_string(now) +
+                        " as asked (--stop-after-steps); continue with --restart " +
+                        checkpoint_file.string());
+  };
+
   try {
-  for (std::size_t k = 0; k < cs.stages.size(); ++k) {
-    const Stage& g = cs.stages[k];
-    out.begin_stage(k + 1, g);
-    Progress progress("stage " + std::to_string(k + 1) + " " + g.name(), options.progress);
-    switch (g.type) {
-    case Stage::Type::consolidate: {
-      sigma_c = g.confining_stress;
-      cell.isotropic(g.confining_stress);
-      std::size_t n = 0;
-      for (;;) {
-        advance(k + 1);
-        ++n;
-        if (n % 100 == 0) {
-          const double err = cell.stress_error();
-          if (err < cs.stress_tol && unbalanced_force_ratio(sim) < cs.ufr_tol)
-            break;
-          std::ostringstream d;
-          d << "stress error " << std::setprecision(3) << err;
-          progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)), d.str());
+    for (; loop.stage < cs.stages.size(); ++loop.stage, loop.started = false) {
+      const std::size_t k = loop.stage;
+      const Stage& g = cs.stages[k];
+      out.begin_stage(k + 1, g);
+      Progress progress("stage " + std::to_string(k + 1) + " " + g.name(), options.progress);
+      switch (g.type) {
+      case Stage::Type::consolidate: {
+        if (!loop.started) {
+          loop.confining_stress = g.confining_stress;
+          cell.isotropic(g.confining_stress);
+          loop.stage_steps = 0;
+          loop.started = true;
         }
-        if (g.max_steps && n >= g.max_steps) {
-          std::ostringstream m;
-          m << "stage " << k + 1 << " (consolidate to " << g.confining_stress
-            << " Pa) did not converge in " << n << " steps: stress error "
-            << cell.stress_error() << ", unbalanced force ratio " << unbalanced_force_ratio(sim);
-          throw Error(m.str());
+        for (;;) {
+          top_of_iteration();
+          advance(k + 1);
+          const std::size_t n = ++loop.stage_steps;
+          if (n % 100 == 0) {
+            const double err = cell.stress_error();
+            if (err < cs.stress_tol && unbalanced_force_ratio(sim) < cs.ufr_tol)
+              break;
+            std::ostringstream d;
+            d << "stress error " << std::setprecision(3) << err;
+            progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)),
+                            d.str());
+          }
+          if (g.max_steps && n >= g.max_steps) {
+            std::ostringstream m;
+            m << "stage " << k + 1 << " (consolidate to " << g.confining_stress
+              << " Pa) did not converge in " << n << " steps: stress error "
+              << cell.stress_error() << ", unbalanced force ratio "
+              << unbalanced_force_ratio(sim);
+            throw Error(m.str());
+          }
         }
+        break;
       }
-      break;
-    }
-    case Stage::Type::install_bonds: {
-      const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
-      const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
-      // Stiff bonds may need a shorter step than the contacts alone. Their
-      // limit 2/omega_max is a stability bound (not the Rayleigh wave
-      // criterion the safety factor is for): half of it is margin enough.
-      if (sim.time_step() > 0.5 * r.stable_time_step)
-        sim.set_time_step(0.5 * r.stable_time_step);
-      out.set_bond_installation({{"stage", k + 1},
-                                 {"candidates", r.candidates},
-                                 {"installed", r.installed},
-                                 {"fraction", r.fraction},
-                                 {"bond_radius", bo.radius_mode ==
-                                                         BondInstallationOptions::Radius::absolute
-                                                     ? bo.radius
-                                                     : 0.0},
-                                 {"cement_content", r.cement_content},
-                                 {"requested_cement_content", bond_parameters.cement_content},
-                                 {"time_step", sim.time_step()}});
-      if (options.progress)
-        std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
-                  << " candidate contacts, cement content " << 100.0 * r.cement_content
-                  << " %\n";
-      break;
-    }
-    case Stage::Type::shear: {
-      out.begin_shear();
-      cell.shear(g.strain_rate, sigma_c);
-      double next_vtk = out.axial_strain() + cs.vtk_strain;
-      while (out.axial_strain() < g.axial_strain) {
-        advance(k + 1);
-        if (cs.vtk_strain > 0 && out.axial_strain() >= next_vtk) {
-          out.snapshot();
-          next_vtk += cs.vtk_strain;
-        }
-        if (step % 200 == 0) {
-          std::ostringstream d;
-          d << "axial strain " << std::setprecision(3) << 100.0 * out.axial_strain() << " %";
-          progress.update(out.axial_strain() / g.axial_strain, d.str());
-        }
+      case Stage::Type::install_bonds: {
+        const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
+        const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
+        // Stiff bonds may need a shorter step than the contacts alone. Their
+        // limit 2/omega_max is a stability bound (not the Rayleigh wave
+        // criterion the safety factor is for): half of it is margin enough.
+        if (sim.time_step() > 0.5 * r.stable_time_step)
+          sim.set_time_step(0.5 * r.stable_time_step);
+        out.set_bond_installation(
+            {{"stage", k + 1},
+             {"candidates", r.candidates},
+             {"installed", r.installed},
+             {"fraction", r.fraction},
+             {"bond_radius",
+              bo.radius_mode == BondInstallationOptions::Radius::absolute ? bo.radius : 0.0},
+             {"cement_content", r.cement_content},
+             {"requested_cement_content", bond_parameters.cement_content},
+             {"time_step", sim.time_step()}});
+        if (options.progress)
+          std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
+                    << " candidate contacts, cement content " << 100.0 * r.cement_content
+                    << " %\n";
+        break;
       }
-      break;
+      case Stage::Type::shear: {
+        if (!loop.started) {
+          out.begin_shear();
+          cell.shear(g.strain_rate, loop.confining_stress);
+          loop.next_vtk_strain = out.axial_strain() + cs.vtk_strain;
+          loop.stage_steps = 0;
+          loop.started = true;
+        }
+        while (out.axial_strain() < g.axial_strain) {
+          top_of_iteration();
+          advance(k + 1);
+          ++loop.stage_steps;
+          if (cs.vtk_strain > 0 && out.axial_strain() >= loop.next_vtk_strain) {
+            out.snapshot();
+            loop.next_vtk_strain += cs.vtk_strain;
+          }
+          if (loop.steps % 200 == 0) {
+            std::ostringstream d;
+            d << "axial strain " << std::setprecision(3) << 100.0 * out.axial_strain() << " %";
+            progress.update(out.axial_strain() / g.axial_strain, d.str());
+          }
+        }
+        break;
+      }
+      }
+      progress.finish();
+      // Installing bonds rebuilds the pair list: the last step's pair forces no
+      // longer match it until the next step, so there is nothing new to record.
+      if (g.type != Stage::Type::install_bonds) {
+        out.record(k + 1);
+        out.end_stage(k + 1);
+        out.snapshot();
+        recorded = true;
+      }
     }
-    }
-    progress.finish();
-    // Installing bonds rebuilds the pair list: the last step's pair forces no
-    // longer match it until the next step, so there is nothing new to record.
-    if (g.type != Stage::Type::install_bonds) {
-      out.record(k + 1);
-      out.end_stage(k + 1);
-      out.snapshot();
-    }
-  }
+    check_stable(sim, cell);
+    if (checkpoints)
+      write_checkpoint(save_state, sim.steps_done());
+  } catch (const Interrupted&) {
+    throw;
   } catch (const Error& e) {
-    out.fail(e.what());
+    std::string kept;
+    if (checkpoints) {
+      try {
+        if (good_step != kNone && (file_step == kNone || good_step > file_step))
+          write_checkpoint([&](StateArchive& a) { good.copy_to(a); }, good_step);
+        if (file_step != kNone)
+          kept = checkpoint_file.string() + " (step " + std::to_string(file_step) + ")";
+      } catch (const Error& w) {
+        std::cerr << "cemdem: warning: the last good checkpoint could not be written: "
+                  << w.what() << '\n';
+      }
+    }
+    out.fail(e.what(), kept);
   }
   const double wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

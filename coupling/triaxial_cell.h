@@ -60,6 +60,8 @@ public:
 
   PlaneWall& bottom() { return *bottom_; }
   PlaneWall& top() { return *top_; }
+  const PlaneWall& bottom() const { return *bottom_; }
+  const PlaneWall& top() const { return *top_; }
   LateralBoundary& lateral() { return *lateral_; }
   const LateralBoundary& lateral() const { return *lateral_; }
 

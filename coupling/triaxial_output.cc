@@ -20,19 +20,117 @@ const BondedHertzMindlinLaw* bonded_law(Simulation& sim) {
 }
 } // namespace
 
+namespace {
+GrowingFile open_history(const std::filesystem::path& dir, const StateArchive* resume) {
+  if (!resume)
+    return GrowingFile(dir / "history.csv");
+  return GrowingFile(dir / "history.csv", resume->get_scalar<std::uint64_t>("output/history_bytes"));
+}
+SnapshotFile open_snapshots(const std::filesystem::path& dir, const StateArchive* resume) {
+  if (!resume)
+    return SnapshotFile(dir / "snapshots.h5");
+  return SnapshotFile(dir / "snapshots.h5", resume->get_scalar<std::size_t>("output/snapshots"));
+}
+} // namespace
+
 TriaxialOutput::TriaxialOutput(const std::filesystem::path& dir, Simulation& sim,
-                               TriaxialCell& cell)
-    : dir_(dir), sim_(sim), cell_(cell), history_(dir / "history.csv"), vtk_(dir / "vtk", "particles"),
-      vtk_bonds_(dir / "vtk", "bonds"),
-      snapshots_(dir / "snapshots.h5") {
+                               TriaxialCell& cell, const StateArchive* resume)
+    : dir_(dir), sim_(sim), cell_(cell), history_(open_history(dir, resume)),
+      vtk_(dir / "vtk", "particles"), vtk_bonds_(dir / "vtk", "bonds"),
+      snapshots_(open_snapshots(dir, resume)) {
   std::ostream& h = history_.stream();
-  h << std::setprecision(10)
-    << "step,time,stage,axial_strain,volumetric_strain,q,p,sigma_axial,sigma_radial,"
+  h << std::setprecision(10);
+  if (resume) {
+    load(*resume);
+    return;
+  }
+  h << "step,time,stage,axial_strain,volumetric_strain,q,p,sigma_axial,sigma_radial,"
        "love_weber_axial,love_weber_radial,porosity,coordination_number,bonds_intact,"
        "bonds_broken_normal,bonds_broken_shear,inertial_number,unbalanced_force_ratio,"
        "height,volume,";
   write_energy_header(h);
   h << '\n';
+}
+
+namespace {
+void put_series(StateArchive& a, const std::string& name,
+                const std::vector<std::pair<double, std::string>>& entries) {
+  std::vector<double> t;
+  std::string files;
+  for (const auto& [time, file] : entries) {
+    t.push_back(time);
+    files += file + '\n';
+  }
+  a.put(name + "_times", t, "s");
+  a.put_string(name + "_files", files);
+}
+std::vector<std::pair<double, std::string>> get_series(const StateArchive& a,
+                                                       const std::string& name) {
+  const auto t = a.get_array<double>(name + "_times");
+  const std::string files = a.get_string(name + "_files");
+  std::vector<std::pair<double, std::string>> e;
+  std::size_t b = 0;
+  for (double time : t) {
+    const std::size_t nl = files.find('\n', b);
+    if (nl == std::string::npos)
+      throw Error(a.description() + ": " + name + " series: fewer files than times");
+    e.emplace_back(time, files.substr(b, nl - b));
+    b = nl + 1;
+  }
+  return e;
+}
+} // namespace
+
+void TriaxialOutput::save(StateArchive& a) {
+  ArchiveScope s(a, "output");
+  a.put_scalar("history_bytes", static_cast<std::uint64_t>(history_.bytes()));
+  a.put_scalar("has_bond_events", events_ != nullptr);
+  a.put_scalar("bond_events_bytes", static_cast<std::uint64_t>(events_ ? events_->bytes() : 0));
+  a.put_scalar("snapshots", snapshots_.size());
+  put_series(a, "vtk_particles", vtk_.entries());
+  put_series(a, "vtk_bonds", vtk_bonds_.entries());
+  a.put_scalar("reference_height", h_ref_, "m");
+  a.put_scalar("reference_volume", v_ref_, "m^3");
+  a.put_scalar("shearing", shearing_);
+  a.put_scalar("stage_number", stage_number_);
+  a.put_scalar("stage_ended", stage_ended_);
+  a.put_scalar("strain_rate", strain_rate_, "1/s");
+  a.put_string("summary", summary_.dump());
+  std::vector<double> ea, ev, q;
+  for (const ShearPoint& p : shear_) {
+    ea.push_back(p.ea);
+    ev.push_back(p.ev);
+    q.push_back(p.q);
+  }
+  a.put("shear_axial_strain", ea, "1");
+  a.put("shear_volumetric_strain", ev, "1");
+  a.put("shear_q", q, "Pa");
+}
+
+void TriaxialOutput::load(const StateArchive& a) {
+  ArchiveScope s(a, "output");
+  if (a.get_scalar<bool>("has_bond_events"))
+    events_ = std::make_unique<GrowingFile>(dir_ / "bond_events.csv",
+                                            a.get_scalar<std::uint64_t>("bond_events_bytes"));
+  vtk_.restore(get_series(a, "vtk_particles"));
+  vtk_bonds_.restore(get_series(a, "vtk_bonds"));
+  h_ref_ = a.get_scalar<double>("reference_height");
+  v_ref_ = a.get_scalar<double>("reference_volume");
+  shearing_ = a.get_scalar<bool>("shearing");
+  stage_number_ = a.get_scalar<std::size_t>("stage_number");
+  stage_ended_ = a.get_scalar<bool>("stage_ended");
+  strain_rate_ = a.get_scalar<double>("strain_rate");
+  summary_ = nlohmann::json::parse(a.get_string("summary"));
+  const auto ea = a.get_array<double>("shear_axial_strain");
+  const auto ev = a.get_array<double>("shear_volumetric_strain");
+  const auto q = a.get_array<double>("shear_q");
+  if (ev.size() != ea.size() || q.size() != ea.size())
+    throw Error(a.description() + ": shear curve arrays of different lengths");
+  shear_.clear();
+  for (std::size_t k = 0; k < ea.size(); ++k)
+    shear_.push_back({ea[k], ev[k], q[k]});
+  // The checkpointed state passed the checks of a good state.
+  last_good_ = sim_.particles;
 }
 
 void TriaxialOutput::set_specimen(const SpecimenReport& r) {
@@ -181,18 +279,26 @@ void TriaxialOutput::snapshot() {
                     {"porosity", 1.0 - solid_volume(sim_.particles) / s.volume}});
 }
 
-void TriaxialOutput::fail(const std::string& why) {
+void TriaxialOutput::fail(const std::string& why, const std::string& checkpoint) {
   history_.stream().flush();
+  if (events_)
+    events_->stream().flush();
   write_particle_file(dir_ / "last_good_state.csv", last_good_);
+  summary_["status"] = "failed";
   summary_["error"] = why;
-  write_atomically(dir_ / "summary.failed.json",
-                   [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
-  throw Error(why + "; the last good state is in " + (dir_ / "last_good_state.csv").string());
+  summary_["failed_at_step"] = sim_.steps_done();
+  if (!checkpoint.empty())
+    summary_["last_checkpoint"] = checkpoint;
+  write_atomically(dir_ / "summary.json", [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
+  throw Error(why + "; the last good state is in " + (dir_ / "last_good_state.csv").string() +
+              (checkpoint.empty() ? std::string()
+                                  : ", the last good checkpoint is " + checkpoint));
 }
 
 void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
   history_.commit();
   snapshots_.close();
+  summary_["status"] = "completed";
   summary_["scenario"] = "triaxial";
   summary_["case"] = options.case_file.string();
   summary_["parameters"] = options.parameters;

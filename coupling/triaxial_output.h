@@ -13,6 +13,7 @@
 #include "coupling/triaxial_cell.h"
 #include "dem/atomic_file.h"
 #include "dem/run_options.h"
+#include "dem/state_archive.h"
 #include "dem/vtk_output.h"
 
 #include <nlohmann/json.hpp>
@@ -23,7 +24,16 @@ namespace cemdem {
 
 class TriaxialOutput {
 public:
-  TriaxialOutput(const std::filesystem::path& dir, Simulation& sim, TriaxialCell& cell);
+  // With `resume`, a checkpoint saved by save(): the files of the
+  // interrupted run in `dir` continue from the checkpoint (history.csv and
+  // bond_events.csv cut to its rows, snapshots.h5 and the ParaView series to
+  // its snapshots) instead of starting anew.
+  TriaxialOutput(const std::filesystem::path& dir, Simulation& sim, TriaxialCell& cell,
+                 const StateArchive* resume = nullptr);
+
+  // Strain gauges, stage, summary so far, shear curve, and how far each file
+  // had been written, for a checkpoint (call after the Simulation's state).
+  void save(StateArchive& a);
 
   void set_specimen(const SpecimenReport& r);
   // Zero of the strain gauges: the current height and volume.
@@ -43,10 +53,12 @@ public:
   double volumetric_strain() const;
 
   // Writes the last good state and what is known so far, then throws Error.
-  [[noreturn]] void fail(const std::string& why);
+  // `checkpoint`: where the last good checkpoint is ("" when none).
+  [[noreturn]] void fail(const std::string& why, const std::string& checkpoint = "");
   void finish(const RunOptions& options, double wall_time);
 
 private:
+  void load(const StateArchive& a);
   void write_plots() const;
   // Drains the bond law's failure events into bond_events.csv.
   void write_bond_events();

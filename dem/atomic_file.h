@@ -20,11 +20,16 @@ void write_atomically(const std::filesystem::path& path,
 class GrowingFile {
 public:
   explicit GrowingFile(std::filesystem::path path);
+  // Continues the file of an interrupted run: its .part (or the final file,
+  // when that run had finished), cut to its first `keep` bytes, is appended to.
+  GrowingFile(std::filesystem::path path, std::uintmax_t keep);
   ~GrowingFile();
   GrowingFile(const GrowingFile&) = delete;
   GrowingFile& operator=(const GrowingFile&) = delete;
 
   std::ostream& stream() { return out_; }
+  // Bytes written so far (flushes).
+  std::uintmax_t bytes();
   // Flushes and gives the file its final name.
   void commit();
 

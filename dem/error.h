@@ -13,4 +13,11 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+// A run that stopped on request after writing its checkpoint (the program's
+// --stop-after-steps): not a failure; the program exits with status 3.
+class Interrupted : public Error {
+public:
+  using Error::Error;
+};
+
 } // namespace cemdem

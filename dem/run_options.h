@@ -1,6 +1,7 @@
 #pragma once
 // What the command line passes to every scenario's run.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -13,6 +14,8 @@ struct RunOptions {
   std::filesystem::path output_dir;  // DIR
   nlohmann::json parameters;         // every parameter as read, for summary.json
   bool progress = true;              // print the progress line
+  std::filesystem::path restart;     // a checkpoint to continue from ("" : start anew)
+  std::uint64_t stop_after_steps = 0; // write a checkpoint and stop at this step (0: never)
 };
 
 } // namespace cemdem

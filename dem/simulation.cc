@@ -260,7 +260,7 @@ void Simulation::save(StateArchive& a) const {
   a.put_scalar("boundary_count", boundaries_.size());
   for (std::size_t k = 0; k < boundaries_.size(); ++k) {
     ArchiveScope sb(a, "boundaries/" + std::to_string(k));
-    a.put_string("name", boundaries_[k]->name());
+    a.put_string("boundary_name", boundaries_[k]->name());
     boundaries_[k]->save(a);
   }
 }
@@ -277,9 +277,9 @@ void Simulation::load(const StateArchive& a) {
                 " boundaries, this case has " + std::to_string(boundaries_.size()));
   for (std::size_t k = 0; k < nb; ++k) {
     ArchiveScope sb(a, "boundaries/" + std::to_string(k));
-    if (a.get_string("name") != boundaries_[k]->name())
+    if (a.get_string("boundary_name") != boundaries_[k]->name())
       throw Error(a.description() + ": boundary " + std::to_string(k) + " is '" +
-                  a.get_string("name") + "', this case has '" + boundaries_[k]->name() + "'");
+                  a.get_string("boundary_name") + "', this case has '" + boundaries_[k]->name() + "'");
   }
   {
     ArchiveScope sp(a, "particles");

@@ -71,6 +71,8 @@ const MemoryArchive::Entry& MemoryArchive::entry(const std::string& name) const 
 
 void MemoryArchive::write(const std::string& name, ArchiveKind kind, const void* data,
                           std::size_t n, bool scalar, std::string_view units) {
+  if (entries_.count(name))
+    throw Error(description() + ": entry '" + name + "' written twice");
   Entry e{kind, scalar, n, std::vector<std::byte>(n * archive_element_size(kind)),
           std::string(units)};
   if (n > 0)
@@ -95,6 +97,8 @@ void MemoryArchive::read(const std::string& name, ArchiveKind kind, void* data,
 }
 
 void MemoryArchive::write_string(const std::string& name, const std::string& s) {
+  if (entries_.count(name))
+    throw Error(description() + ": entry '" + name + "' written twice");
   Entry e{ArchiveKind::string, true, s.size(), std::vector<std::byte>(s.size()), ""};
   if (!s.empty())
     std::memcpy(e.bytes.data(), s.data(), s.size());
@@ -120,6 +124,15 @@ std::vector<std::string> MemoryArchive::names() const {
   for (const auto& [name, e] : entries_)
     n.push_back(name);
   return n;
+}
+
+void MemoryArchive::copy_to(StateArchive& to) const {
+  for (const auto& [name, e] : entries_) {
+    if (e.kind == ArchiveKind::string)
+      to.write_string(name, std::string(reinterpret_cast<const char*>(e.bytes.data()), e.bytes.size()));
+    else
+      to.write(name, e.kind, e.bytes.data(), e.n, e.scalar, e.units);
+  }
 }
 
 std::string MemoryArchive::units(const std::string& full_name) const {

@@ -140,6 +140,7 @@ protected:
                              ArchiveKind wanted, bool wanted_scalar) const;
 
 private:
+  friend class MemoryArchive; // copy_to() writes into another archive
   std::string full(std::string_view name) const { return prefix_ + std::string(name); }
   std::string prefix_;
 };
@@ -172,6 +173,8 @@ public:
   // Units of an entry as stored ("" for strings).
   std::string units(const std::string& full_name) const;
   void clear() { entries_.clear(); }
+  // Writes every entry, as it is, into `to` (e.g. a kept state into a file).
+  void copy_to(StateArchive& to) const;
 
 protected:
   void write(const std::string& name, ArchiveKind kind, const void* data, std::size_t n,

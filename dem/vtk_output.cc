@@ -116,6 +116,11 @@ void VtkSeries::add(double time) {
   write_pvd();
 }
 
+void VtkSeries::restore(std::vector<std::pair<double, std::string>> entries) {
+  entries_ = std::move(entries);
+  write_pvd();
+}
+
 void VtkSeries::write_pvd() const {
   write_atomically(pvd_, [&](std::ostream& o) {
     o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n"

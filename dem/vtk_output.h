@@ -23,6 +23,12 @@ public:
   void add(double time);
   const std::filesystem::path& pvd() const { return pvd_; }
 
+  // The files listed so far as (time, file name); restore() continues a
+  // series after a restart with these (later files are dropped from the .pvd
+  // and overwritten as the run writes them again).
+  const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
+  void restore(std::vector<std::pair<double, std::string>> entries);
+
 private:
   void write_pvd() const;
 
