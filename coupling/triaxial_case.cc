@@ -16,9 +16,9 @@
 #include "dem/vtk_output.h"
 
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <iomanip>
-#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -36,7 +36,8 @@ void declare_triaxial_case(ParameterSet& prm) {
   prm.declare_double("servo gain", 0.5, 1e-6, 1.0,
                      "Fraction alpha of the stress error a servo removes per step [-].");
   prm.declare_double("servo max speed", 0.2, 1e-12, 1e6,
-                     "Largest speed of a servo-controlled platen or ring [m/s]; at most a small fraction of a contact overlap per step, or the boundary chatters.");
+                     "Largest speed of a servo-controlled platen or ring [m/s]; at most a small "
+                     "fraction of a contact overlap per step, or the boundary chatters.");
   prm.declare_double("stress tolerance", 0.01, 1e-6, 1.0,
                      "A consolidation is done when every boundary stress is within this "
                      "fraction of the target [-]...");
@@ -120,12 +121,12 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
     }
   }
   if (settings.time_step > 0) {
-    const double limit = rayleigh_time_step(0.5 * cs.specimen.gsd.d_min,
-                                            gm.density * settings.density_scaling, gm);
+    const double limit =
+        rayleigh_time_step(0.5 * cs.specimen.gsd.d_min, gm.density * settings.density_scaling, gm);
     if (settings.time_step > limit) {
       Subsection s(prm, "Integration");
-      prm.fail("time step", "above the Rayleigh step " + std::to_string(limit) +
-                                " s of the smallest grain");
+      prm.fail("time step",
+               "above the Rayleigh step " + std::to_string(limit) + " s of the smallest grain");
     }
   }
   if (settings.skin == 0)
@@ -140,8 +141,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
     sim.set_pair_interaction(std::move(law));
     if (bond_parameters.gap_tolerance > settings.skin) {
       Subsection s(prm, "Bonds");
-      prm.fail("gap tolerance", "must not exceed the Verlet skin " +
-                                    std::to_string(settings.skin) + " m");
+      prm.fail("gap tolerance",
+               "must not exceed the Verlet skin " + std::to_string(settings.skin) + " m");
     }
   }
   apply_simulation_settings(settings, sim, prm, false);
@@ -200,12 +201,12 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
     apply_time_step(settings, sim, prm);
     out.reference_state();
     out.snapshot();
-  } else if (options.progress) {
+  } else {
     std::cerr << "cemdem: restarting from " << options.restart.string() << " at step "
               << sim.steps_done() << " (stage " << loop.stage + 1 << ")\n";
   }
 
-  bool recorded = false;
+  bool recorded = !resume; // the state the loop starts from is checked and kept
   auto advance = [&](std::size_t stage) {
     if (bonded)
       bonded->set_loading_state(out.axial_strain());
@@ -288,15 +289,13 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
               break;
             std::ostringstream d;
             d << "stress error " << std::setprecision(3) << err;
-            progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)),
-                            d.str());
+            progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)), d.str());
           }
           if (g.max_steps && n >= g.max_steps) {
             std::ostringstream m;
             m << "stage " << k + 1 << " (consolidate to " << g.confining_stress
-              << " Pa) did not converge in " << n << " steps: stress error "
-              << cell.stress_error() << ", unbalanced force ratio "
-              << unbalanced_force_ratio(sim);
+              << " Pa) did not converge in " << n << " steps: stress error " << cell.stress_error()
+              << ", unbalanced force ratio " << unbalanced_force_ratio(sim);
             throw Error(m.str());
           }
         }
@@ -322,8 +321,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
              {"time_step", sim.time_step()}});
         if (options.progress)
           std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
-                    << " candidate contacts, cement content " << 100.0 * r.cement_content
-                    << " %\n";
+                    << " candidate contacts, cement content " << 100.0 * r.cement_content << " %\n";
         break;
       }
       case Stage::Type::shear: {
@@ -375,8 +373,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
         if (file_step != kNone)
           kept = checkpoint_file.string() + " (step " + std::to_string(file_step) + ")";
       } catch (const Error& w) {
-        std::cerr << "cemdem: warning: the last good checkpoint could not be written: "
-                  << w.what() << '\n';
+        std::cerr << "cemdem: warning: the last good checkpoint could not be written: " << w.what()
+                  << '\n';
       }
     }
     out.fail(e.what(), kept);

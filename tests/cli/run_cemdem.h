@@ -14,8 +14,10 @@ struct Outcome {
   std::string output; // stdout and stderr together
 };
 
-inline Outcome run_cemdem(const std::string& args) {
-  const std::string cmd = std::string(CEMDEM_BINARY) + " " + args + " 2>&1";
+// `env`: variable assignments put before the command (e.g. "OMP_WAIT_POLICY=passive").
+inline Outcome run_cemdem(const std::string& args, const std::string& env = "") {
+  const std::string cmd =
+      (env.empty() ? std::string() : env + " ") + std::string(CEMDEM_BINARY) + " " + args + " 2>&1";
   Outcome o;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe)

@@ -6,3 +6,11 @@ cemdem_add_test(NAME test_regression SOURCES test_triaxial_quick.cc
 target_compile_definitions(test_regression PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 target_include_directories(test_regression PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(test_regression cemdem)
+
+# Checkpoint and restart through the program on a small cemented case: an
+# interrupted and restarted run ends bit-identical to an uninterrupted one.
+cemdem_add_test(NAME test_restart SOURCES test_restart.cc
+                LIBS cemdem_coupling nlohmann_json::nlohmann_json LABEL regression)
+target_compile_definitions(test_restart PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
+target_include_directories(test_restart PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+add_dependencies(test_restart cemdem)
