@@ -200,8 +200,11 @@ void Simulation::check_finite() const {
                     std::isfinite(p.w[k].x) && std::isfinite(p.w[k].y) && std::isfinite(p.w[k].z);
     if (!ok) {
       std::ostringstream s;
-      s << "unstable: particle " << p.id[k] << " has a non-finite position or velocity at step "
-        << step_ << " (t = " << time_ << " s); reduce the time step";
+      s << "unstable at step " << step_ << " (t = " << time_ << " s): particle " << p.id[k]
+        << " has a non-finite position or velocity (x = (" << p.x[k].x << ", " << p.x[k].y
+        << ", " << p.x[k].z << ") m, v = (" << p.v[k].x << ", " << p.v[k].y << ", " << p.v[k].z
+        << ") m/s); likely cause: a time step too large for the contact or bond stiffness (dt = "
+        << dt_ << " s): reduce the time step";
       throw Error(s.str());
     }
   }
