@@ -1,5 +1,6 @@
 #include "coupling/triaxial_case.h"
 
+#include "coupling/fe_shell.h"
 #include "coupling/hdf5_archive.h"
 #include "coupling/measurements.h"
 #include "coupling/run_checkpoint.h"
@@ -20,6 +21,7 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <numbers>
 #include <sstream>
 
 namespace cemdem {
@@ -27,9 +29,12 @@ namespace cemdem {
 void declare_triaxial_case(ParameterSet& prm) {
   declare_checkpoint_parameters(prm);
   Subsection s(prm, "Triaxial");
-  prm.declare_selection("lateral boundary", "stacked walls", "stacked walls",
+  prm.declare_selection("lateral boundary", "stacked walls", "stacked walls|fe shell",
                         "The membrane: 'stacked walls' (rigid rings, each under its own stress "
-                        "servo, as in the reference study).");
+                        "servo, as in the reference study) or 'fe shell' (the deal.II "
+                        "finite-element sleeve under the cell pressure, coupled to the grains "
+                        "every step; its material is the 'Membrane' subsection, its mesh and "
+                        "coupling the 'FE shell' subsection below).");
   prm.declare_integer("number of rings", 20, 1, 100000,
                       "Rings of the stacked-wall membrane [-]; ring height H/N should be of the "
                       "order of D50.");
@@ -51,11 +56,14 @@ void declare_triaxial_case(ParameterSet& prm) {
                      "stage ends only).");
   declare_specimen_parameters(prm);
   declare_stage_parameters(prm);
+  declare_fe_shell_parameters(prm);
 }
 
 namespace {
 
 struct CaseSettings {
+  bool fe_shell;
+  FeShellSettings shell;
   int rings;
   ServoGain gain;
   double stress_tol, ufr_tol;
@@ -69,9 +77,24 @@ double inertial_number(double rate, double d, double density, double p) {
   return rate * d * std::sqrt(density / p);
 }
 
+// The sleeve on the specimen: its radius and height, cells of about the
+// chosen size (a multiple of 4 around, as the mesh requires).
+membrane::MembraneParameters sleeve_on_specimen(membrane::MembraneParameters m,
+                                                const SpecimenOptions& sp, double element_size) {
+  m.radius = 0.5 * sp.diameter();
+  m.height = sp.height();
+  const double h = element_size * sp.d50;
+  m.element_size = 0;
+  m.cells_around = 4 * std::max(1u, static_cast<unsigned int>(
+                                         std::lround(2 * std::numbers::pi * m.radius / h / 4)));
+  m.cells_along = std::max(2u, static_cast<unsigned int>(std::lround(m.height / h)));
+  return m;
+}
+
 } // namespace
 
-void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
+void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
+                       const membrane::MembraneParameters& sleeve) {
   // Read and check everything before the output directory exists.
   Simulation sim;
   std::uint16_t grain, wall;
@@ -88,6 +111,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
   CaseSettings cs;
   {
     Subsection s(prm, "Triaxial");
+    cs.fe_shell = prm.get("lateral boundary") == "fe shell";
+    cs.shell = parse_fe_shell_parameters(prm);
     cs.rings = static_cast<int>(prm.get_integer("number of rings"));
     cs.gain.alpha = prm.get_double("servo gain");
     cs.gain.max_speed = prm.get_double("servo max speed");
@@ -147,10 +172,21 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
   }
   apply_simulation_settings(settings, sim, prm, false);
 
-  TriaxialCell cell(sim, cs.specimen.height(),
-                    std::make_unique<StackedWalls>(cs.rings, 0.5 * cs.specimen.diameter(), 0.0,
-                                                   cs.specimen.height(), wall, cs.gain),
-                    wall, cs.gain);
+  std::unique_ptr<LateralBoundary> lateral;
+  if (cs.fe_shell) {
+    const membrane::MembraneParameters mp =
+        sleeve_on_specimen(sleeve, cs.specimen, cs.shell.element_size);
+    try {
+      mp.validate();
+    } catch (const std::invalid_argument& e) {
+      throw Error(prm.source() + ": subsection Membrane: " + e.what());
+    }
+    lateral = std::make_unique<FeShell>(mp, wall, cs.shell);
+  } else {
+    lateral = std::make_unique<StackedWalls>(cs.rings, 0.5 * cs.specimen.diameter(), 0.0,
+                                             cs.specimen.height(), wall, cs.gain);
+  }
+  TriaxialCell cell(sim, cs.specimen.height(), std::move(lateral), wall, cs.gain);
 
   const CheckpointSettings checkpoint = parse_checkpoint_parameters(prm);
   std::unique_ptr<Hdf5Archive> resume;

@@ -172,6 +172,7 @@ void TriaxialOutput::end_stage(std::size_t number) {
   j["porosity"] = 1.0 - solid_volume(sim_.particles) / s.volume;
   j["axial_strain"] = axial_strain();
   j["volumetric_strain"] = volumetric_strain();
+  j["lateral_boundary"] = cell_.lateral().report();
   summary_["stages"].push_back(j);
   stage_ended_ = true;
 }
@@ -254,6 +255,7 @@ void TriaxialOutput::snapshot() {
     vtk_bonds_.add(sim_.time());
   }
   vtk_.write_particles(sim_.particles, sim_.time());
+  cell_.lateral().write_paraview(dir_ / "vtk", sim_.time());
   const CellState s = cell_.state();
   const double ea = axial_strain(), ev = volumetric_strain();
   std::ostringstream label;
@@ -310,6 +312,9 @@ void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
   summary_["particle_steps_per_s"] =
       static_cast<double>(sim_.particles.size() * sim_.steps_done()) / wall_time;
   summary_["energy"] = energy_json(sim_.energy());
+  summary_["lateral_boundary"] = cell_.lateral().report();
+  summary_["lateral_boundary_time_fraction"] =
+      cell_.lateral().report().value("wall_time_s", 0.0) / wall_time;
   if (!shear_.empty()) {
     std::size_t ipk = 0;
     for (std::size_t k = 0; k < shear_.size(); ++k)
