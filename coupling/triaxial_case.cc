@@ -17,9 +17,9 @@
 #include "dem/vtk_output.h"
 
 #include <chrono>
-#include <cmath>
 #include <functional>
 #include <iomanip>
+#include <cmath>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -41,8 +41,7 @@ void declare_triaxial_case(ParameterSet& prm) {
   prm.declare_double("servo gain", 0.5, 1e-6, 1.0,
                      "Fraction alpha of the stress error a servo removes per step [-].");
   prm.declare_double("servo max speed", 0.2, 1e-12, 1e6,
-                     "Largest speed of a servo-controlled platen or ring [m/s]; at most a small "
-                     "fraction of a contact overlap per step, or the boundary chatters.");
+                     "Largest speed of a servo-controlled platen or ring [m/s]; at most a small fraction of a contact overlap per step, or the boundary chatters.");
   prm.declare_double("stress tolerance", 0.01, 1e-6, 1.0,
                      "A consolidation is done when every boundary stress is within this "
                      "fraction of the target [-]...");
@@ -146,12 +145,12 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     }
   }
   if (settings.time_step > 0) {
-    const double limit =
-        rayleigh_time_step(0.5 * cs.specimen.gsd.d_min, gm.density * settings.density_scaling, gm);
+    const double limit = rayleigh_time_step(0.5 * cs.specimen.gsd.d_min,
+                                            gm.density * settings.density_scaling, gm);
     if (settings.time_step > limit) {
       Subsection s(prm, "Integration");
-      prm.fail("time step",
-               "above the Rayleigh step " + std::to_string(limit) + " s of the smallest grain");
+      prm.fail("time step", "above the Rayleigh step " + std::to_string(limit) +
+                                " s of the smallest grain");
     }
   }
   if (settings.skin == 0)
@@ -166,8 +165,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     sim.set_pair_interaction(std::move(law));
     if (bond_parameters.gap_tolerance > settings.skin) {
       Subsection s(prm, "Bonds");
-      prm.fail("gap tolerance",
-               "must not exceed the Verlet skin " + std::to_string(settings.skin) + " m");
+      prm.fail("gap tolerance", "must not exceed the Verlet skin " +
+                                    std::to_string(settings.skin) + " m");
     }
   }
   apply_simulation_settings(settings, sim, prm, false);
@@ -270,11 +269,23 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     loop.save(a);
     out.save(a);
   };
+  std::size_t checkpoint_writes = 0;
+  double checkpoint_seconds = 0;
   auto write_checkpoint = [&](const std::function<void(StateArchive&)>& fill, std::uint64_t at) {
+    const auto t0 = std::chrono::steady_clock::now();
     auto a = Hdf5Archive::create(checkpoint_file);
     fill(*a);
     a->commit();
     file_step = at;
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++checkpoint_writes;
+    checkpoint_seconds += dt;
+    out.set_checkpoint_report({{"file", checkpoint_file.string()},
+                               {"writes", checkpoint_writes},
+                               {"write_time_s_total", checkpoint_seconds},
+                               {"write_time_s_last", dt},
+                               {"bytes", std::filesystem::file_size(checkpoint_file)},
+                               {"step", at}});
   };
   auto top_of_iteration = [&] {
     if (skip_top) {
@@ -302,102 +313,103 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   };
 
   try {
-    for (; loop.stage < cs.stages.size(); ++loop.stage, loop.started = false) {
-      const std::size_t k = loop.stage;
-      const Stage& g = cs.stages[k];
-      out.begin_stage(k + 1, g);
-      Progress progress("stage " + std::to_string(k + 1) + " " + g.name(), options.progress);
-      switch (g.type) {
-      case Stage::Type::consolidate: {
-        if (!loop.started) {
-          loop.confining_stress = g.confining_stress;
-          cell.isotropic(g.confining_stress);
-          loop.stage_steps = 0;
-          loop.started = true;
+  for (; loop.stage < cs.stages.size(); ++loop.stage, loop.started = false) {
+    const std::size_t k = loop.stage;
+    const Stage& g = cs.stages[k];
+    out.begin_stage(k + 1, g);
+    Progress progress("stage " + std::to_string(k + 1) + " " + g.name(), options.progress);
+    switch (g.type) {
+    case Stage::Type::consolidate: {
+      if (!loop.started) {
+        loop.confining_stress = g.confining_stress;
+        cell.isotropic(g.confining_stress);
+        loop.stage_steps = 0;
+        loop.started = true;
+      }
+      for (;;) {
+        top_of_iteration();
+        advance(k + 1);
+        const std::size_t n = ++loop.stage_steps;
+        if (n % 100 == 0) {
+          const double err = cell.stress_error();
+          if (err < cs.stress_tol && unbalanced_force_ratio(sim) < cs.ufr_tol)
+            break;
+          std::ostringstream d;
+          d << "stress error " << std::setprecision(3) << err;
+          progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)), d.str());
         }
-        for (;;) {
-          top_of_iteration();
-          advance(k + 1);
-          const std::size_t n = ++loop.stage_steps;
-          if (n % 100 == 0) {
-            const double err = cell.stress_error();
-            if (err < cs.stress_tol && unbalanced_force_ratio(sim) < cs.ufr_tol)
-              break;
-            std::ostringstream d;
-            d << "stress error " << std::setprecision(3) << err;
-            progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)), d.str());
-          }
-          if (g.max_steps && n >= g.max_steps) {
-            std::ostringstream m;
-            m << "stage " << k + 1 << " (consolidate to " << g.confining_stress
-              << " Pa) did not converge in " << n << " steps: stress error " << cell.stress_error()
-              << ", unbalanced force ratio " << unbalanced_force_ratio(sim);
-            throw Error(m.str());
-          }
+        if (g.max_steps && n >= g.max_steps) {
+          std::ostringstream m;
+          m << "stage " << k + 1 << " (consolidate to " << g.confining_stress
+            << " Pa) did not converge in " << n << " steps: stress error " << cell.stress_error()
+            << ", unbalanced force ratio " << unbalanced_force_ratio(sim);
+          throw Error(m.str());
         }
-        break;
       }
-      case Stage::Type::install_bonds: {
-        const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
-        const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
-        // Stiff bonds may need a shorter step than the contacts alone. Their
-        // limit 2/omega_max is a stability bound (not the Rayleigh wave
-        // criterion the safety factor is for): half of it is margin enough.
-        if (sim.time_step() > 0.5 * r.stable_time_step)
-          sim.set_time_step(0.5 * r.stable_time_step);
-        out.set_bond_installation(
-            {{"stage", k + 1},
-             {"candidates", r.candidates},
-             {"installed", r.installed},
-             {"fraction", r.fraction},
-             {"bond_radius",
-              bo.radius_mode == BondInstallationOptions::Radius::absolute ? bo.radius : 0.0},
-             {"cement_content", r.cement_content},
-             {"requested_cement_content", bond_parameters.cement_content},
-             {"time_step", sim.time_step()}});
-        if (options.progress)
-          std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
-                    << " candidate contacts, cement content " << 100.0 * r.cement_content << " %\n";
-        break;
-      }
-      case Stage::Type::shear: {
-        if (!loop.started) {
-          out.begin_shear();
-          cell.shear(g.strain_rate, loop.confining_stress);
-          loop.next_vtk_strain = out.axial_strain() + cs.vtk_strain;
-          loop.stage_steps = 0;
-          loop.started = true;
-        }
-        while (out.axial_strain() < g.axial_strain) {
-          top_of_iteration();
-          advance(k + 1);
-          ++loop.stage_steps;
-          if (cs.vtk_strain > 0 && out.axial_strain() >= loop.next_vtk_strain) {
-            out.snapshot();
-            loop.next_vtk_strain += cs.vtk_strain;
-          }
-          if (loop.steps % 200 == 0) {
-            std::ostringstream d;
-            d << "axial strain " << std::setprecision(3) << 100.0 * out.axial_strain() << " %";
-            progress.update(out.axial_strain() / g.axial_strain, d.str());
-          }
-        }
-        break;
-      }
-      }
-      progress.finish();
-      // Installing bonds rebuilds the pair list: the last step's pair forces no
-      // longer match it until the next step, so there is nothing new to record.
-      if (g.type != Stage::Type::install_bonds) {
-        out.record(k + 1);
-        out.end_stage(k + 1);
-        out.snapshot();
-        recorded = true;
-      }
+      break;
     }
-    check_stable(sim, cell);
-    if (checkpoints)
-      write_checkpoint(save_state, sim.steps_done());
+    case Stage::Type::install_bonds: {
+      const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
+      const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
+      // Stiff bonds may need a shorter step than the contacts alone. Their
+      // limit 2/omega_max is a stability bound (not the Rayleigh wave
+      // criterion the safety factor is for): half of it is margin enough.
+      if (sim.time_step() > 0.5 * r.stable_time_step)
+        sim.set_time_step(0.5 * r.stable_time_step);
+      out.set_bond_installation({{"stage", k + 1},
+                                 {"candidates", r.candidates},
+                                 {"installed", r.installed},
+                                 {"fraction", r.fraction},
+                                 {"bond_radius", bo.radius_mode ==
+                                                         BondInstallationOptions::Radius::absolute
+                                                     ? bo.radius
+                                                     : 0.0},
+                                 {"cement_content", r.cement_content},
+                                 {"requested_cement_content", bond_parameters.cement_content},
+                                 {"time_step", sim.time_step()}});
+      if (options.progress)
+        std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
+                  << " candidate contacts, cement content " << 100.0 * r.cement_content << " %\n";
+      break;
+    }
+    case Stage::Type::shear: {
+      if (!loop.started) {
+        out.begin_shear();
+        cell.shear(g.strain_rate, loop.confining_stress);
+        loop.next_vtk_strain = out.axial_strain() + cs.vtk_strain;
+        loop.stage_steps = 0;
+        loop.started = true;
+      }
+      while (out.axial_strain() < g.axial_strain) {
+        top_of_iteration();
+        advance(k + 1);
+        ++loop.stage_steps;
+        if (cs.vtk_strain > 0 && out.axial_strain() >= loop.next_vtk_strain) {
+          out.snapshot();
+          loop.next_vtk_strain += cs.vtk_strain;
+        }
+        if (loop.steps % 200 == 0) {
+          std::ostringstream d;
+          d << "axial strain " << std::setprecision(3) << 100.0 * out.axial_strain() << " %";
+          progress.update(out.axial_strain() / g.axial_strain, d.str());
+        }
+      }
+      break;
+    }
+    }
+    progress.finish();
+    // Installing bonds rebuilds the pair list: the last step's pair forces no
+    // longer match it until the next step, so there is nothing new to record.
+    if (g.type != Stage::Type::install_bonds) {
+      out.record(k + 1);
+      out.end_stage(k + 1);
+      out.snapshot();
+      recorded = true;
+    }
+  }
+  check_stable(sim, cell);
+  if (checkpoints)
+    write_checkpoint(save_state, sim.steps_done());
   } catch (const Interrupted&) {
     throw;
   } catch (const Error& e) {

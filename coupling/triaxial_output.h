@@ -48,6 +48,8 @@ public:
   void snapshot();
   // Bond installation reports go to summary.json.
   void set_bond_installation(const nlohmann::json& report);
+  // Checkpoint writes (count, time, size) go to summary.json.
+  void set_checkpoint_report(const nlohmann::json& report) { summary_["checkpoints"] = report; }
 
   double axial_strain() const;
   double volumetric_strain() const;

@@ -161,7 +161,9 @@ private:
   std::string saved_;
 };
 
-// Everything in memory: the exact bytes, nothing converted.
+// Everything in memory: the exact bytes, nothing converted. An entry is
+// written once (a second write of a name throws, as in the HDF5 file); clear()
+// before saving a new state into the same archive.
 class MemoryArchive : public StateArchive {
 public:
   std::string description() const override { return "memory archive"; }
