@@ -51,6 +51,10 @@ public:
   double servo_stiffness(const MaterialTable& materials, std::uint16_t boundary_material,
                          double dt) const;
 
+  // The contact histories, for checkpoints (Boundary::save).
+  void save(StateArchive& a) const;
+  void load(const StateArchive& a);
+
 private:
   Vec3 apply_branch(Particles& p, std::size_t k, const Vec3& n, double overlap, const Vec3& branch,
                     const Vec3& v_surface, const PairMaterial& m, double dt,
