@@ -9,6 +9,12 @@ add_library(cemdem_coupling STATIC
   triaxial_output.cc
   triaxial_case.cc
   snapshots.cc
+  travel_time.cc
+  power_law_fit.cc
+  swave_probe.cc
+  swave_stage.cc
+  swave_output.cc
+  restore_point.cc
 )
 target_include_directories(cemdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cemdem_coupling PUBLIC cemdem_dem PRIVATE cemdem_warnings)

@@ -8,7 +8,12 @@
 //   install bonds  cement the contacts as they are (LBC at the current stress,
 //                  CBL when followed by more consolidation); instantaneous
 //   shear          platens at `axial strain rate`, lateral boundary at the last
-//                  confining stress; ends at `axial strain`
+//                  confining stress; ends at `axial strain`; pauses for a
+//                  shear-wave probe at each of `probe at axial strains`
+//   shear wave probe
+//                  one probe (coupling/swave_stage.h) from the current state,
+//                  which is restored after it; with `cement for probe` the
+//                  bonds are installed for the probe only (LBC at this stress)
 //
 // The specimen is always generated first; a sequence must consolidate before it
 // shears or cements.
@@ -21,16 +26,18 @@ namespace cemdem {
 class ParameterSet;
 
 struct Stage {
-  enum class Type { consolidate, install_bonds, shear };
+  enum class Type { consolidate, install_bonds, shear, probe };
   Type type = Type::consolidate;
   double confining_stress = 100e3; // [Pa]
   double axial_strain = 0.1;       // end of shear [-]
   double strain_rate = 0.01;       // [1/s]
   std::size_t max_steps = 0;       // 0: no limit
+  std::vector<double> probe_strains; // shear: probe at these axial strains [-], ascending
+  bool cement_for_probe = false;     // probe: install bonds for this probe only (LBC)
   std::string name() const;
 };
 
-void declare_stage_parameters(ParameterSet& prm, int max_stages = 8);
+void declare_stage_parameters(ParameterSet& prm, int max_stages = 24);
 // Reads and checks the sequence (order, stresses, strains).
 std::vector<Stage> parse_stage_parameters(ParameterSet& prm);
 

@@ -1,9 +1,12 @@
 #include "coupling/triaxial_case.h"
 
 #include "coupling/measurements.h"
+#include "coupling/restore_point.h"
 #include "coupling/specimen.h"
 #include "coupling/stacked_walls.h"
 #include "coupling/stages.h"
+#include "coupling/swave_output.h"
+#include "coupling/swave_stage.h"
 #include "coupling/triaxial_cell.h"
 #include "coupling/triaxial_output.h"
 #include "dem/bond_installation.h"
@@ -46,6 +49,7 @@ void declare_triaxial_case(ParameterSet& prm) {
                      "stage ends only).");
   declare_specimen_parameters(prm);
   declare_stage_parameters(prm);
+  declare_swave_parameters(prm);
 }
 
 namespace {
@@ -58,6 +62,7 @@ struct CaseSettings {
   double vtk_strain;
   SpecimenOptions specimen;
   std::vector<Stage> stages;
+  SwaveSettings swave;
 };
 
 double inertial_number(double rate, double d, double density, double p) {
@@ -92,6 +97,15 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
     cs.vtk_strain = prm.get_double("vtk strain interval");
     cs.specimen = parse_specimen_parameters(prm);
     cs.stages = parse_stage_parameters(prm);
+    cs.swave = parse_swave_parameters(prm);
+  }
+  bool probes = false;
+  for (const Stage& g : cs.stages)
+    probes = probes || g.type == Stage::Type::probe || !g.probe_strains.empty();
+  if (probes && settings.density_scaling != 1.0) {
+    // A wave's speed depends on the true inertia.
+    Subsection s(prm, "Integration");
+    prm.fail("density scaling", "must be 1 in a run with shear-wave probes");
   }
   const Material& gm = sim.materials[grain];
   {
@@ -128,7 +142,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
     settings.skin = 0.1 * cs.specimen.gsd.d_min;
   bool cemented = false;
   for (const Stage& g : cs.stages)
-    cemented = cemented || g.type == Stage::Type::install_bonds;
+    cemented = cemented || g.type == Stage::Type::install_bonds || g.cement_for_probe;
   BondedHertzMindlinLaw* bonded = nullptr;
   if (cemented) {
     auto law = std::make_unique<BondedHertzMindlinLaw>();
@@ -172,6 +186,75 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
   };
 
   double sigma_c = 0;
+  double sigma_bonded = -1; // confining stress at the bond installation (< 0: none)
+  auto install = [&](std::size_t stage) {
+    const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
+    const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
+    // Stiff bonds may need a shorter step than the contacts alone. Their
+    // limit 2/omega_max is a stability bound (not the Rayleigh wave
+    // criterion the safety factor is for): half of it is margin enough.
+    if (sim.time_step() > 0.5 * r.stable_time_step)
+      sim.set_time_step(0.5 * r.stable_time_step);
+    out.set_bond_installation({{"stage", stage},
+                               {"candidates", r.candidates},
+                               {"installed", r.installed},
+                               {"fraction", r.fraction},
+                               {"bond_radius", bo.radius_mode ==
+                                                       BondInstallationOptions::Radius::absolute
+                                                   ? bo.radius
+                                                   : 0.0},
+                               {"cement_content", r.cement_content},
+                               {"requested_cement_content", bond_parameters.cement_content},
+                               {"time_step", sim.time_step()}});
+    if (options.progress)
+      std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
+                << " candidate contacts, cement content " << 100.0 * r.cement_content
+                << " %\n";
+    sigma_bonded = sigma_c;
+  };
+
+  // Shear-wave probes: from the current state, which is restored after them.
+  SwaveOutput swave(options.output_dir);
+  RestorePoint before_probe, before_cement;
+  auto probe = [&](std::size_t stage, bool during_shear, bool cement) {
+    ProbeInfo info;
+    info.stage = stage;
+    info.during_shear = during_shear;
+    info.state = cell.state();
+    info.axial_strain = out.axial_strain();
+    info.time = sim.time();
+    if (cement) {
+      before_cement.save(sim, cell);
+      install(stage);
+    }
+    const bool bonds = bonded && bonded->counts().total() > 0;
+    info.history = !bonds ? "uncemented" : (sigma_bonded == sigma_c ? "LBC" : "CBL");
+    info.cement_content = bonds ? bond_parameters.cement_content : 0.0;
+    const int id = swave.next_id();
+    ProbeHooks hooks;
+    hooks.step = [&] {
+      if (bonded)
+        bonded->set_loading_state(out.axial_strain());
+      cell.before_step();
+      sim.step();
+      cell.after_step();
+    };
+    hooks.save = [&] { before_probe.save(sim, cell); };
+    hooks.restore = [&] { before_probe.restore(sim, cell); };
+    hooks.snapshot = [&](double t, std::size_t ref) { return out.probe_snapshot(id, t, ref); };
+    const ProbeOutcome o = run_swave_probe(sim, cell, cs.swave, cs.specimen.d50, hooks);
+    if (cement) {
+      before_cement.restore(sim, cell);
+      sigma_bonded = -1;
+    }
+    swave.add(info, o);
+    if (options.progress)
+      std::cerr << "cemdem: probe " << id << " (" << info.history << ", p = "
+                << info.state.p() / 1e3 << " kPa, axial strain " << 100 * info.axial_strain
+                << " %): Vs = " << o.analysis.vs_sts.mean << " m/s start-to-start, "
+                << o.analysis.vs_cc.mean << " m/s cross-correlation at " << o.frequency
+                << " Hz\n";
+  };
   try {
   for (std::size_t k = 0; k < cs.stages.size(); ++k) {
     const Stage& g = cs.stages[k];
@@ -203,37 +286,26 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
       }
       break;
     }
-    case Stage::Type::install_bonds: {
-      const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
-      const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
-      // Stiff bonds may need a shorter step than the contacts alone. Their
-      // limit 2/omega_max is a stability bound (not the Rayleigh wave
-      // criterion the safety factor is for): half of it is margin enough.
-      if (sim.time_step() > 0.5 * r.stable_time_step)
-        sim.set_time_step(0.5 * r.stable_time_step);
-      out.set_bond_installation({{"stage", k + 1},
-                                 {"candidates", r.candidates},
-                                 {"installed", r.installed},
-                                 {"fraction", r.fraction},
-                                 {"bond_radius", bo.radius_mode ==
-                                                         BondInstallationOptions::Radius::absolute
-                                                     ? bo.radius
-                                                     : 0.0},
-                                 {"cement_content", r.cement_content},
-                                 {"requested_cement_content", bond_parameters.cement_content},
-                                 {"time_step", sim.time_step()}});
-      if (options.progress)
-        std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
-                  << " candidate contacts, cement content " << 100.0 * r.cement_content
-                  << " %\n";
+    case Stage::Type::install_bonds:
+      install(k + 1);
       break;
-    }
+    case Stage::Type::probe:
+      probe(k + 1, false, g.cement_for_probe);
+      break;
     case Stage::Type::shear: {
       out.begin_shear();
       cell.shear(g.strain_rate, sigma_c);
       double next_vtk = out.axial_strain() + cs.vtk_strain;
+      std::size_t next_probe = 0;
+      // Probes at the start of shear (axial strain 0) come before its first step.
+      while (next_probe < g.probe_strains.size() &&
+             out.axial_strain() >= g.probe_strains[next_probe] - 1e-12)
+        probe(k + 1, true, false), ++next_probe;
       while (out.axial_strain() < g.axial_strain) {
         advance(k + 1);
+        while (next_probe < g.probe_strains.size() &&
+               out.axial_strain() >= g.probe_strains[next_probe])
+          probe(k + 1, true, false), ++next_probe;
         if (cs.vtk_strain > 0 && out.axial_strain() >= next_vtk) {
           out.snapshot();
           next_vtk += cs.vtk_strain;
@@ -250,7 +322,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
     progress.finish();
     // Installing bonds rebuilds the pair list: the last step's pair forces no
     // longer match it until the next step, so there is nothing new to record.
-    if (g.type != Stage::Type::install_bonds) {
+    if (g.type != Stage::Type::install_bonds && g.type != Stage::Type::probe) {
       out.record(k + 1);
       out.end_stage(k + 1);
       out.snapshot();
@@ -258,6 +330,10 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
   }
   } catch (const Error& e) {
     out.fail(e.what());
+  }
+  if (!swave.empty()) {
+    out.add_summary("swave", swave.summary());
+    swave.write_plots();
   }
   const double wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -41,6 +41,17 @@ public:
   // cell pressure `sigma3` [Pa].
   void shear(double strain_rate, double sigma3);
   Control control() const { return control_; }
+  // The control law and its set points, to return to them exactly.
+  struct Controls {
+    Control control = Control::hold;
+    double sigma = 0, platen_speed = 0;
+  };
+  Controls controls() const { return {control_, sigma_, platen_speed_}; }
+  void set_controls(const Controls& c) {
+    control_ = c.control;
+    sigma_ = c.sigma;
+    platen_speed_ = c.platen_speed;
+  }
 
   // Sets the boundary speeds for the coming step; call before Simulation::step.
   void before_step();

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 namespace cemdem {
@@ -156,8 +157,7 @@ void TriaxialOutput::snapshot() {
     vtk_bonds_.add(sim_.time());
   }
   vtk_.write_particles(sim_.particles, sim_.time());
-  const CellState s = cell_.state();
-  const double ea = axial_strain(), ev = volumetric_strain();
+  const double ea = axial_strain();
   std::ostringstream label;
   if (!stage_)
     label << "specimen";
@@ -166,19 +166,36 @@ void TriaxialOutput::snapshot() {
   else
     label << "stage " << stage_number_ << " (" << stage_->name() << "), axial strain "
           << std::fixed << std::setprecision(2) << 100.0 * ea << " %";
-  snapshots_.write(label.str(), sim_,
-                   {{"stage", stage_number_},
-                    {"stage_type", stage_ ? stage_->name() : std::string("specimen")},
-                    {"end_of_stage", stage_ended_},
-                    {"axial_strain", ea},
-                    {"volumetric_strain", ev},
-                    {"q", s.q()},
-                    {"p", s.p()},
-                    {"sigma_axial", s.sigma_axial},
-                    {"sigma_radial", s.sigma_radial},
-                    {"height", s.height},
-                    {"volume", s.volume},
-                    {"porosity", 1.0 - solid_volume(sim_.particles) / s.volume}});
+  snapshots_.write(label.str(), sim_, state_attributes());
+}
+
+nlohmann::json TriaxialOutput::state_attributes() const {
+  const CellState s = cell_.state();
+  return {{"stage", stage_number_},
+          {"stage_type", stage_ ? stage_->name() : std::string("specimen")},
+          {"end_of_stage", stage_ended_},
+          {"axial_strain", axial_strain()},
+          {"volumetric_strain", volumetric_strain()},
+          {"q", s.q()},
+          {"p", s.p()},
+          {"sigma_axial", s.sigma_axial},
+          {"sigma_radial", s.sigma_radial},
+          {"height", s.height},
+          {"volume", s.volume},
+          {"porosity", 1.0 - solid_volume(sim_.particles) / s.volume}};
+}
+
+std::size_t TriaxialOutput::probe_snapshot(int id, double time, std::size_t reference) {
+  const std::size_t index = snapshots_.size();
+  nlohmann::json a = state_attributes();
+  a["probe"] = {{"id", id},
+                {"time", time},
+                {"reference", reference == std::numeric_limits<std::size_t>::max() ? index
+                                                                                  : reference}};
+  std::ostringstream label;
+  label << "probe " << id << ", t = " << std::fixed << std::setprecision(2) << 1000.0 * time
+        << " ms";
+  return snapshots_.write(label.str(), sim_, a);
 }
 
 void TriaxialOutput::fail(const std::string& why) {

@@ -36,6 +36,14 @@ public:
   // ParaView files and an HDF5 snapshot (labelled by stage; attributes stage,
   // axial_strain, volumetric_strain, q, p, ...) of the current state.
   void snapshot();
+  // A snapshot of a shear-wave probe (HDF5 only), labelled "probe ID, t = ..."
+  // with the attributes of snapshot() and probe = {id, time [s since the start
+  // of the probe], reference: index of the probe's start snapshot; SIZE_MAX
+  // for the start snapshot itself, which then refers to its own index}.
+  // Returns its index.
+  std::size_t probe_snapshot(int id, double time, std::size_t reference);
+  // An entry of summary.json.
+  void add_summary(const std::string& key, const nlohmann::json& value) { summary_[key] = value; }
   // Bond installation reports go to summary.json.
   void set_bond_installation(const nlohmann::json& report);
 
@@ -48,6 +56,7 @@ public:
 
 private:
   void write_plots() const;
+  nlohmann::json state_attributes() const;
   // Drains the bond law's failure events into bond_events.csv.
   void write_bond_events();
 

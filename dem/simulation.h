@@ -94,6 +94,39 @@ public:
   // Per-pair output of the last force evaluation (force on j, torques).
   std::span<const PairOutput> pair_output() const { return out_; }
 
+  // What the loop itself carries from step to step besides the particles, the
+  // pair law and the boundaries: clock, pair list and history, neighbour-list
+  // bookkeeping, energy tallies. Saved with those, it returns the system to an
+  // earlier state exactly (the shear-wave probe resumes a paused shear so).
+  struct LoopState {
+    NeighborSearch search;
+    PairList pairs;
+    std::vector<PairOutput> out;
+    double dt = 0, time = 0;
+    std::size_t step = 0;
+    double density_scaling = 1;
+    EnergyTally dissipated;
+    double work_gravity = 0, energy_initial = 0;
+    bool initialised = false;
+  };
+  LoopState loop_state() const {
+    return {search_, pairs_, out_, dt_, time_, step_, density_scaling_, dissipated_,
+            work_gravity_, energy_initial_, initialised_};
+  }
+  void set_loop_state(const LoopState& s) {
+    search_ = s.search;
+    pairs_ = s.pairs;
+    out_ = s.out;
+    dt_ = s.dt;
+    time_ = s.time;
+    step_ = s.step;
+    density_scaling_ = s.density_scaling;
+    dissipated_ = s.dissipated;
+    work_gravity_ = s.work_gravity;
+    energy_initial_ = s.energy_initial;
+    initialised_ = s.initialised;
+  }
+
 private:
   void compute_forces();
 

@@ -1,0 +1,90 @@
+#pragma once
+// The small-strain shear-wave probe of the reference paper (§2.3, Figs. 3-4):
+// a transmitting zone at the top of the specimen driven by one sinusoidal
+// velocity pulse along x, receivers on the axis, their x motion recorded every
+// step, and the travel times between neighbouring receivers (travel_time.h).
+//
+// Source. The particles whose centres lie within `zone diameter` (D/4) of the
+// axis and within `zone thickness` (2 D50) of the top platen. During the pulse
+// their velocity is prescribed (Particles::fixed): v = (A sin 2πft, 0, 0) and
+// no spin, for 0 <= t <= 1/f, evaluated at the middle of each step (the drift
+// integrates it exactly to second order); then they are released with the
+// velocity the pulse ends with (zero) and move freely.
+//
+// Receivers. The particles nearest to points equally spaced on the axis between
+// the bottom of the source zone and the bottom platen (excluded): for n
+// receivers, z_k = z_s - k (z_s - z_bottom)/(n + 1), k = 1..n. Each records the
+// x displacement from the start of the probe and the x velocity. The distance
+// between neighbours is the difference of their centre heights at the start.
+//
+// Particles are tracked by global id: a neighbour-list rebuild may re-sort
+// them during the probe.
+//
+// The probe itself never changes the boundary controls: the driver holds the
+// platens and the lateral boundary still (the wave lasts milliseconds; a servo
+// answering the wave would add noise) and restores the pre-probe state after
+// it (triaxial_case.cc).
+
+#include "coupling/travel_time.h"
+#include "dem/particles.h"
+
+#include <functional>
+#include <vector>
+
+namespace cemdem {
+
+class Simulation;
+
+struct ProbeGeometry {
+  std::vector<GlobalId> source;    // transmitting zone
+  std::vector<GlobalId> receivers; // top to bottom
+  std::vector<double> receiver_z;  // centre heights at the start [m]
+  std::vector<double> receiver_r;  // distance of each receiver from the axis [m]
+};
+
+// Source zone of diameter `zone_diameter` about the z axis and thickness
+// `zone_thickness` below `z_top`, and `receivers` receivers above `z_bottom`
+// [m]. Throws Error when the zone is empty or two points share a particle.
+ProbeGeometry select_probe_geometry(const Particles& p, double z_bottom, double z_top,
+                                    double zone_diameter, double zone_thickness, int receivers);
+
+struct ProbeTraces {
+  std::vector<double> t;                    // time since the start of the probe [s]
+  std::vector<double> source_ux, source_vx; // mean over the source zone [m], [m/s]
+  std::vector<std::vector<double>> ux, vx;  // per receiver [m], [m/s]
+  // Samples: the start (t = 0) and the end of every step.
+  std::size_t size() const { return t.size(); }
+  // Receiver traces minus those of `ambient` (same times), the source kept.
+  void subtract(const ProbeTraces& ambient);
+};
+
+struct Pulse {
+  double frequency = 0; // f [Hz]
+  double amplitude = 0; // peak source velocity A [m/s]; 0: no pulse (ambient record)
+  // Prescribed source velocity at time t since the start [m/s].
+  double velocity(double t) const;
+};
+
+// Runs the probe for `record_time` [s]. `step` advances the whole system by
+// one time step (boundaries included); `at_step` is called after each step
+// with the time since the start (for snapshots). The source particles are
+// released at the end of the pulse and their `fixed` flags restored.
+ProbeTraces run_probe(Simulation& sim, const ProbeGeometry& g, const Pulse& pulse,
+                      double record_time, const std::function<void()>& step,
+                      const std::function<void(double)>& at_step = {});
+
+struct ProbeAnalysis {
+  std::vector<double> arrival;   // first arrival at each receiver [s] (< 0: none)
+  std::vector<double> distance;  // between neighbouring receivers [m]
+  std::vector<double> delay_sts; // start-to-start travel time per pair [s]
+  std::vector<double> delay_cc;  // cross-correlation travel time per pair [s]
+  PairVelocities vs_sts, vs_cc;  // per pair and mean [m/s]
+  double response = 0;           // peak |ux| of the last receiver over the peak source |ux| [-]
+};
+
+// Travel times of the traces. The cross-correlation uses each trace from its
+// first arrival for `window` [s] (0: the whole trace).
+ProbeAnalysis analyse_probe(const ProbeTraces& tr, const ProbeGeometry& g, const PickOptions& pick,
+                            double window);
+
+} // namespace cemdem
