@@ -38,7 +38,8 @@ SwaveOutput::SwaveOutput(std::filesystem::path dir) : dir_(std::move(dir)) {}
 
 int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
   const int id = static_cast<int>(rows_.size()) + 1;
-  rows_.push_back({id, info, o.frequency, o.analysis, o.sweep, o.snapshots});
+  rows_.push_back({id, info, o.frequency, o.analysis, o.sweep, o.snapshots, o.rest_speed,
+                   o.ambient_peak});
   const auto sw = dir_ / "swave";
   std::filesystem::create_directories(sw);
   const std::string name = probe_name(id);
@@ -65,11 +66,11 @@ int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
       << "set output '" << (sw / (name + ".png")).string() << "'\n"
       << "set xlabel 'time [ms]'\nset ylabel 'normalised x displacement (offset)'\n"
       << "set title 'probe " << id << ": " << o.frequency << " Hz, Vs = " << std::setprecision(4)
-      << o.analysis.vs_sts.mean << " m/s (start-to-start)'\nset key outside right\n"
+      << o.analysis.vs_sts_ls << " m/s (start-to-start)'\nset key outside right\n"
       << "plot '" << (sw / (name + ".csv")).string() << "' every ::1 using (1000*$1):($2/"
       << (peak > 0 ? peak : 1.0) << ") with lines lw 2 title 'source'";
     for (std::size_t r = 0; r < n; ++r) {
-      g << ", '' every ::1 using (1000*$1):($" << 4 + 2 * r << '/' << (peak > 0 ? peak : 1.0)
+      g << ", '" << (sw / (name + ".csv")).string() << "' every ::1 using (1000*$1):($" << 4 + 2 * r << '/' << (peak > 0 ? peak : 1.0)
         << " - " << r + 1 << ") with lines lw 2 title 'R" << r + 1 << "'";
       if (o.analysis.arrival[r] >= 0)
         g << ", '+' using (" << 1000 * o.analysis.arrival[r] << "):(-" << r + 1
@@ -87,7 +88,8 @@ void SwaveOutput::write_vs_csv() const {
   write_atomically(dir_ / "vs.csv", [&](std::ostream& o) {
     o << std::setprecision(10)
       << "probe,stage,during_shear,history,cement_content,time,p,sigma_axial,sigma_radial,"
-         "axial_strain,frequency,vs_start_to_start,vs_cross_correlation,response";
+         "axial_strain,frequency,vs_start_to_start,vs_cross_correlation,vs_start_to_start_pairs,"
+         "vs_cross_correlation_pairs,response";
     for (std::size_t r = 0; r < n; ++r)
       o << ",arrival_" << r + 1;
     for (std::size_t r = 0; r + 1 < n; ++r)
@@ -102,8 +104,8 @@ void SwaveOutput::write_vs_csv() const {
       o << w.id << ',' << w.info.stage << ',' << (w.info.during_shear ? 1 : 0) << ','
         << w.info.history << ',' << w.info.cement_content << ',' << w.info.time << ','
         << w.info.state.p() << ',' << w.info.state.sigma_axial << ',' << w.info.state.sigma_radial
-        << ',' << w.info.axial_strain << ',' << w.frequency << ',' << a.vs_sts.mean << ','
-        << a.vs_cc.mean << ',' << a.response;
+        << ',' << w.info.axial_strain << ',' << w.frequency << ',' << a.vs_sts_ls << ','
+        << a.vs_cc_ls << ',' << a.vs_sts.mean << ',' << a.vs_cc.mean << ',' << a.response;
       for (double t : a.arrival)
         o << ',' << t;
       for (double d : a.distance)
@@ -130,11 +132,15 @@ nlohmann::json SwaveOutput::summary() const {
                            {"p", w.info.state.p()},
                            {"axial_strain", w.info.axial_strain},
                            {"frequency", w.frequency},
-                           {"vs_start_to_start", w.analysis.vs_sts.mean},
-                           {"vs_cross_correlation", w.analysis.vs_cc.mean},
+                           {"vs_start_to_start", w.analysis.vs_sts_ls},
+                           {"vs_cross_correlation", w.analysis.vs_cc_ls},
+                           {"vs_start_to_start_pairs", w.analysis.vs_sts.mean},
+                           {"vs_cross_correlation_pairs", w.analysis.vs_cc.mean},
                            {"pairs_start_to_start", w.analysis.vs_sts.velocity},
                            {"pairs_cross_correlation", w.analysis.vs_cc.velocity},
                            {"response", w.analysis.response},
+                           {"rest_speed", w.rest_speed},
+                           {"ambient_peak", w.ambient_peak},
                            {"sweep", w.sweep},
                            {"snapshots", w.snapshots}});
     if (!w.info.during_shear)
@@ -145,8 +151,8 @@ nlohmann::json SwaveOutput::summary() const {
     for (const char* method : {"start-to-start", "cross-correlation"}) {
       std::vector<double> p, v;
       for (const Row* w : rows) {
-        const double vs = std::string(method) == "start-to-start" ? w->analysis.vs_sts.mean
-                                                                  : w->analysis.vs_cc.mean;
+        const double vs = std::string(method) == "start-to-start" ? w->analysis.vs_sts_ls
+                                                                  : w->analysis.vs_cc_ls;
         if (vs > 0 && w->info.state.p() > 0) {
           p.push_back(w->info.state.p());
           v.push_back(vs);

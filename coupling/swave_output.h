@@ -16,7 +16,10 @@
 // Fits: one per group of isotropic probes (not during shear) of one load–cement
 // history ("uncemented", "LBC", "CBL") and cement content, over the mean
 // stress p of the probes, with the start-to-start and with the
-// cross-correlation velocities. A group needs two stresses.
+// cross-correlation velocities, each the least-squares velocity over all
+// receivers (vs_start_to_start, vs_cross_correlation in vs.csv; the paper's
+// mean of the neighbouring pairs is in the *_pairs columns). A group needs two
+// stresses.
 // Plots go through gnuplot and fail soft (a note, the script is kept).
 
 #include "coupling/swave_stage.h"
@@ -60,6 +63,7 @@ private:
     ProbeAnalysis analysis;
     std::vector<std::array<double, 2>> sweep;
     std::vector<std::size_t> snapshots;
+    double rest_speed, ambient_peak;
   };
   void write_vs_csv() const;
   std::filesystem::path dir_;

@@ -6,13 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <numbers>
 #include <unordered_map>
 
 namespace cemdem {
 
 ProbeGeometry select_probe_geometry(const Particles& p, double z_bottom, double z_top,
-                                    double zone_diameter, double zone_thickness, int receivers) {
+                                    double zone_diameter, double zone_thickness, int receivers,
+                                    int per_receiver) {
   ProbeGeometry g;
   const double rz = 0.5 * zone_diameter;
   const double z_source = z_top - zone_thickness;
@@ -26,28 +28,40 @@ ProbeGeometry select_probe_geometry(const Particles& p, double z_bottom, double 
                 std::to_string(zone_diameter) + " m, thickness " + std::to_string(zone_thickness) +
                 " m)");
   std::sort(g.source.begin(), g.source.end());
+  std::vector<GlobalId> taken;
   for (int k = 1; k <= receivers; ++k) {
     const double z = z_source - k * (z_source - z_bottom) / (receivers + 1);
-    std::size_t best = p.size();
-    double d2 = std::numeric_limits<double>::infinity();
+    // The per_receiver nearest particles; ties broken by global id, so the
+    // choice does not depend on the local order.
+    std::vector<std::pair<double, GlobalId>> d;
+    d.reserve(p.size());
+    std::unordered_map<GlobalId, std::size_t> at;
     for (std::size_t q = 0; q < p.size(); ++q) {
-      const Vec3 d = p.x[q] - Vec3{0, 0, z};
-      // Ties broken by global id, so the choice does not depend on the local order.
-      if (norm2(d) < d2 || (norm2(d) == d2 && best < p.size() && p.id[q] < p.id[best])) {
-        d2 = norm2(d);
-        best = q;
-      }
+      d.emplace_back(norm2(p.x[q] - Vec3{0, 0, z}), p.id[q]);
+      at[p.id[q]] = q;
     }
-    if (best == p.size())
-      throw Error("shear-wave probe: no particle for receiver " + std::to_string(k));
-    const GlobalId id = p.id[best];
-    if (std::find(g.receivers.begin(), g.receivers.end(), id) != g.receivers.end() ||
-        std::binary_search(g.source.begin(), g.source.end(), id))
-      throw Error("shear-wave probe: receivers " + std::to_string(k) +
-                  " and another point share a particle: use fewer receivers or a taller specimen");
-    g.receivers.push_back(id);
-    g.receiver_z.push_back(p.x[best].z);
-    g.receiver_r.push_back(std::hypot(p.x[best].x, p.x[best].y));
+    const auto m = static_cast<std::size_t>(std::max(1, per_receiver));
+    if (d.size() < m)
+      throw Error("shear-wave probe: too few particles for receiver " + std::to_string(k));
+    std::partial_sort(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(m), d.end());
+    std::vector<GlobalId> ids;
+    double zm = 0, rmax = 0;
+    for (std::size_t q = 0; q < m; ++q) {
+      const GlobalId id = d[q].second;
+      if (std::find(taken.begin(), taken.end(), id) != taken.end() ||
+          std::binary_search(g.source.begin(), g.source.end(), id))
+        throw Error("shear-wave probe: receiver " + std::to_string(k) +
+                    " shares a particle with another receiver or the source: use fewer "
+                    "receivers or fewer particles per receiver");
+      taken.push_back(id);
+      ids.push_back(id);
+      const Vec3& x = p.x[at[id]];
+      zm += x.z;
+      rmax = std::max(rmax, std::hypot(x.x, x.y));
+    }
+    g.receivers.push_back(ids);
+    g.receiver_z.push_back(zm / static_cast<double>(m));
+    g.receiver_r.push_back(rmax);
   }
   return g;
 }
@@ -111,7 +125,14 @@ ProbeTraces run_probe(Simulation& sim, const ProbeGeometry& g, const Pulse& puls
                       double record_time, const std::function<void()>& step,
                       const std::function<void(double)>& at_step) {
   Particles& p = sim.particles;
-  Tracker src(p, g.source), rec(p, g.receivers);
+  std::vector<GlobalId> rec_ids;
+  std::vector<std::size_t> rec_of; // receiver of each tracked particle
+  for (std::size_t r = 0; r < g.receivers.size(); ++r)
+    for (GlobalId id : g.receivers[r]) {
+      rec_ids.push_back(id);
+      rec_of.push_back(r);
+    }
+  Tracker src(p, g.source), rec(p, rec_ids);
   std::unordered_map<GlobalId, double> x0;
   std::unordered_map<GlobalId, std::uint8_t> fixed0;
   for (std::size_t k : src.index()) {
@@ -138,10 +159,17 @@ ProbeTraces run_probe(Simulation& sim, const ProbeGeometry& g, const Pulse& puls
     const double n = static_cast<double>(src.index().size());
     tr.source_ux.push_back(ux / n);
     tr.source_vx.push_back(vx / n);
-    for (std::size_t r = 0; r < rec.index().size(); ++r) {
-      const std::size_t k = rec.index()[r];
-      tr.ux[r].push_back(p.x[k].x - x0[p.id[k]]);
-      tr.vx[r].push_back(p.v[k].x);
+    const std::size_t nr = g.receivers.size();
+    std::vector<double> u(nr, 0.0), w(nr, 0.0);
+    for (std::size_t q = 0; q < rec.index().size(); ++q) {
+      const std::size_t k = rec.index()[q];
+      u[rec_of[q]] += p.x[k].x - x0[p.id[k]];
+      w[rec_of[q]] += p.v[k].x;
+    }
+    for (std::size_t r = 0; r < nr; ++r) {
+      const double m = static_cast<double>(g.receivers[r].size());
+      tr.ux[r].push_back(u[r] / m);
+      tr.vx[r].push_back(w[r] / m);
     }
   };
 
@@ -185,8 +213,11 @@ ProbeAnalysis analyse_probe(const ProbeTraces& tr, const ProbeGeometry& g, const
                             double window) {
   ProbeAnalysis a;
   const std::size_t n = tr.ux.size();
-  for (std::size_t r = 0; r < n; ++r)
+  std::vector<double> lobe;
+  for (std::size_t r = 0; r < n; ++r) {
     a.arrival.push_back(first_arrival(tr.t, tr.ux[r], pick));
+    lobe.push_back(first_lobe_time(tr.t, tr.ux[r], pick));
+  }
   const double dt = tr.size() > 1 ? tr.t[1] - tr.t[0] : 0.0;
   for (std::size_t r = 0; r + 1 < n; ++r) {
     a.distance.push_back(std::abs(g.receiver_z[r] - g.receiver_z[r + 1]));
@@ -196,9 +227,8 @@ ProbeAnalysis analyse_probe(const ProbeTraces& tr, const ProbeGeometry& g, const
     if (picked && dt > 0) {
       std::vector<double> sa = tr.ux[r], sb = tr.ux[r + 1];
       if (window > 0) {
-        sa = windowed(tr.t, tr.ux[r], a.arrival[r] - 0.25 * window, a.arrival[r] + window);
-        sb = windowed(tr.t, tr.ux[r + 1], a.arrival[r + 1] - 0.25 * window,
-                      a.arrival[r + 1] + window);
+        sa = windowed(tr.t, tr.ux[r], lobe[r] - window, lobe[r] + window);
+        sb = windowed(tr.t, tr.ux[r + 1], lobe[r + 1] - window, lobe[r + 1] + window);
       }
       const double max_lag = tr.t.back() - tr.t.front();
       cc = cross_correlation_delay(sa, sb, dt, max_lag);
@@ -207,6 +237,13 @@ ProbeAnalysis analyse_probe(const ProbeTraces& tr, const ProbeGeometry& g, const
   }
   a.vs_sts = pair_velocities(a.distance, a.delay_sts);
   a.vs_cc = pair_velocities(a.distance, a.delay_cc);
+  std::vector<double> x(n, 0.0), t_cc(n, 0.0);
+  for (std::size_t r = 1; r < n; ++r) {
+    x[r] = x[r - 1] + a.distance[r - 1];
+    t_cc[r] = t_cc[r - 1] >= 0 && a.delay_cc[r - 1] >= 0 ? t_cc[r - 1] + a.delay_cc[r - 1] : -1.0;
+  }
+  a.vs_sts_ls = least_squares_velocity(x, a.arrival);
+  a.vs_cc_ls = least_squares_velocity(x, t_cc);
   double src_peak = 0, last_peak = 0;
   for (double u : tr.source_ux)
     src_peak = std::max(src_peak, std::abs(u));

@@ -13,9 +13,13 @@
 //
 // Receivers. The particles nearest to points equally spaced on the axis between
 // the bottom of the source zone and the bottom platen (excluded): for n
-// receivers, z_k = z_s - k (z_s - z_bottom)/(n + 1), k = 1..n. Each records the
-// x displacement from the start of the probe and the x velocity. The distance
-// between neighbours is the difference of their centre heights at the start.
+// receivers, z_k = z_s - k (z_s - z_bottom)/(n + 1), k = 1..n. A receiver is
+// the one nearest particle (the paper) or the mean of the m nearest (m =
+// `particles per receiver`): on a small specimen one grain may be a loosely
+// held rattler whose motion is not the medium's. Each records the mean x
+// displacement from the start of the probe and the mean x velocity. The
+// distance between neighbours is the difference of their mean centre heights
+// at the start.
 //
 // Particles are tracked by global id: a neighbour-list rebuild may re-sort
 // them during the probe.
@@ -37,16 +41,18 @@ class Simulation;
 
 struct ProbeGeometry {
   std::vector<GlobalId> source;    // transmitting zone
-  std::vector<GlobalId> receivers; // top to bottom
-  std::vector<double> receiver_z;  // centre heights at the start [m]
-  std::vector<double> receiver_r;  // distance of each receiver from the axis [m]
+  std::vector<std::vector<GlobalId>> receivers; // top to bottom, the particles of each
+  std::vector<double> receiver_z; // mean centre height at the start [m]
+  std::vector<double> receiver_r; // largest distance of its particles from the axis [m]
 };
 
 // Source zone of diameter `zone_diameter` about the z axis and thickness
-// `zone_thickness` below `z_top`, and `receivers` receivers above `z_bottom`
-// [m]. Throws Error when the zone is empty or two points share a particle.
+// `zone_thickness` below `z_top`, and `receivers` receivers of `per_receiver`
+// particles above `z_bottom` [m]. Throws Error when the zone is empty or two
+// receivers share a particle.
 ProbeGeometry select_probe_geometry(const Particles& p, double z_bottom, double z_top,
-                                    double zone_diameter, double zone_thickness, int receivers);
+                                    double zone_diameter, double zone_thickness, int receivers,
+                                    int per_receiver = 1);
 
 struct ProbeTraces {
   std::vector<double> t;                    // time since the start of the probe [s]
@@ -78,12 +84,16 @@ struct ProbeAnalysis {
   std::vector<double> distance;  // between neighbouring receivers [m]
   std::vector<double> delay_sts; // start-to-start travel time per pair [s]
   std::vector<double> delay_cc;  // cross-correlation travel time per pair [s]
-  PairVelocities vs_sts, vs_cc;  // per pair and mean [m/s]
-  double response = 0;           // peak |ux| of the last receiver over the peak source |ux| [-]
+  PairVelocities vs_sts, vs_cc;  // per pair and their mean (the paper's average) [m/s]
+  // Least squares over all receivers (travel_time.h): arrivals, and the
+  // cumulated cross-correlation delays, against the distance from the first [m/s].
+  double vs_sts_ls = 0, vs_cc_ls = 0;
+  double response = 0; // peak |ux| of the last receiver over the peak source |ux| [-]
 };
 
-// Travel times of the traces. The cross-correlation uses each trace from its
-// first arrival for `window` [s] (0: the whole trace).
+// Travel times of the traces. The cross-correlation uses each trace within
+// `window` [s] either side of the peak of its first lobe (0: the whole trace),
+// the direct wave without the reflections.
 ProbeAnalysis analyse_probe(const ProbeTraces& tr, const ProbeGeometry& g, const PickOptions& pick,
                             double window);
 

@@ -6,6 +6,7 @@
 #include "dem/simulation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace cemdem {
@@ -23,6 +24,9 @@ void declare_swave_parameters(ParameterSet& prm) {
   prm.declare_integer("receivers", 5, 2, 100,
                       "Receivers: the particles nearest to points equally spaced on the axis "
                       "below the source zone [-].");
+  prm.declare_integer("particles per receiver", 1, 1, 1000,
+                      "A receiver records the mean motion of this many particles nearest to "
+                      "its point [-] (paper: 1; a few smooth out rattlers on small specimens).");
   prm.declare_double("zone diameter fraction", 0.25, 1e-3, 1.0,
                      "Diameter of the transmitting zone over the specimen diameter [-] "
                      "(paper: D/4).");
@@ -44,6 +48,10 @@ void declare_swave_parameters(ParameterSet& prm) {
                      "Cross-correlation: each trace from a quarter of the window before its "
                      "arrival to the window after it, in periods 1/f of the pulse [-] "
                      "(0: the whole record).");
+  prm.declare_double("rest time", 0.02, 0.0, 1e3,
+                     "Before the probe, the specimen rests this long with the boundaries held "
+                     "and the particle velocities damped (time constant rest time/5) [s]; the "
+                     "probe starts from the rested state, without damping (0: no rest).");
   prm.declare_bool("subtract ambient motion", true,
                    "Also record the specimen without pulse from the same state and subtract "
                    "its receiver traces (removes the settling of a paused shear).");
@@ -56,6 +64,7 @@ SwaveSettings parse_swave_parameters(ParameterSet& prm) {
   s.amplitude = prm.get_double("amplitude");
   s.record_time = prm.get_double("record time");
   s.receivers = static_cast<int>(prm.get_integer("receivers"));
+  s.per_receiver = static_cast<int>(prm.get_integer("particles per receiver"));
   s.zone_diameter_fraction = prm.get_double("zone diameter fraction");
   s.zone_thickness_d50 = prm.get_double("zone thickness over D50");
   s.sweep = prm.get_doubles("frequency sweep");
@@ -63,6 +72,7 @@ SwaveSettings parse_swave_parameters(ParameterSet& prm) {
   s.pick.threshold = prm.get_double("pick threshold");
   s.window_periods = prm.get_double("correlation window");
   s.subtract_ambient = prm.get_bool("subtract ambient motion");
+  s.rest_time = prm.get_double("rest time");
   if (s.record_time * s.frequency < 1.0)
     prm.fail("record time", "shorter than the pulse (1/frequency)");
   for (double f : s.sweep)
@@ -78,12 +88,29 @@ SwaveSettings parse_swave_parameters(ParameterSet& prm) {
 
 ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSettings& s,
                              double d50, const ProbeHooks& hooks) {
-  hooks.save();
   ProbeOutcome o;
+  {
+    const auto steps = static_cast<std::size_t>(std::ceil(s.rest_time / sim.time_step()));
+    const double keep = std::exp(-5.0 * sim.time_step() / std::max(s.rest_time, 1e-300));
+    Particles& p = sim.particles;
+    for (std::size_t k = 0; k < steps; ++k) {
+      cell.hold();
+      hooks.step();
+      for (std::size_t q = 0; q < p.size(); ++q) {
+        p.v[q] *= keep;
+        p.w[q] *= keep;
+      }
+    }
+    double speed = 0;
+    for (std::size_t q = 0; q < p.size(); ++q)
+      speed += norm(p.v[q]);
+    o.rest_speed = p.size() ? speed / static_cast<double>(p.size()) : 0.0;
+  }
+  hooks.save();
   const double z_bottom = cell.bottom().point().z, z_top = cell.top().point().z;
   o.geometry = select_probe_geometry(sim.particles, z_bottom, z_top,
                                      s.zone_diameter_fraction * 2.0 * cell.lateral().mean_radius(),
-                                     s.zone_thickness_d50 * d50, s.receivers);
+                                     s.zone_thickness_d50 * d50, s.receivers, s.per_receiver);
   const std::size_t start =
       hooks.snapshot ? hooks.snapshot(0.0, std::numeric_limits<std::size_t>::max()) : 0;
   o.snapshots.push_back(start);
@@ -113,6 +140,9 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
   if (s.subtract_ambient) {
     ambient = run_probe(sim, o.geometry, {o.frequency, 0.0}, s.record_time, held_step);
     hooks.restore();
+    for (const auto& u : ambient.ux)
+      for (double x : u)
+        o.ambient_peak = std::max(o.ambient_peak, std::abs(x));
   }
   std::size_t next = 0;
   auto at_step = [&](double t) {

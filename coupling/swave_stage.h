@@ -3,8 +3,15 @@
 // (subsection "Triaxial/Shear wave probe"), and one probe run from the current
 // state, which the driver restores afterwards.
 //
-// A probe, in order, each run from the same saved state (the driver's
-// save/restore, exact to the bit):
+// A probe, in order:
+//  0. rest: the boundaries held still, the specimen comes to rest under a
+//     global viscous damping of the particle velocities (time constant
+//     `rest time`/5) for `rest time`, as a laboratory pauses the loading and
+//     waits before a bender-element reading. Without it a paused shear or a
+//     just-consolidated specimen still moves (the stacked-wall cell has an
+//     undamped sloshing mode of the whole specimen in the rings) by more than
+//     an elastic pulse. The damping stops before the probe; the rested state
+//     is saved (hooks.save) and every run below starts from it exactly:
 //  1. with a frequency sweep, one pulse per frequency; the frequency whose
 //     response (peak x displacement of the last receiver over that of the
 //     source) is largest is the specimen's resonance, and the probe runs at it
@@ -37,6 +44,7 @@ struct SwaveSettings {
   double amplitude = 0.005;  // peak source velocity [m/s]
   double record_time = 0.03; // [s]
   int receivers = 5;
+  int per_receiver = 1;
   double zone_diameter_fraction = 0.25; // of the specimen diameter [-]
   double zone_thickness_d50 = 2.0;      // in D50 [-]
   std::vector<double> sweep;            // [Hz]
@@ -44,6 +52,7 @@ struct SwaveSettings {
   PickOptions pick;
   double window_periods = 1.0; // cross-correlation window, in periods of the pulse [-]
   bool subtract_ambient = true;
+  double rest_time = 0.02; // [s]; 0: probe the state as it is
 };
 
 void declare_swave_parameters(ParameterSet& prm);
@@ -53,7 +62,7 @@ SwaveSettings parse_swave_parameters(ParameterSet& prm);
 // What the probe needs of the driver.
 struct ProbeHooks {
   std::function<void()> step;    // one step of the whole system
-  std::function<void()> save;    // remember the current state
+  std::function<void()> save;    // remember the current state (the rested one)
   std::function<void()> restore; // return to the remembered state, exactly
   // Writes a snapshot of the current state; returns its index in snapshots.h5.
   std::function<std::size_t(double time, std::size_t reference)> snapshot;
@@ -66,11 +75,14 @@ struct ProbeOutcome {
   double frequency = 0;                     // of the chosen run [Hz]
   std::vector<std::array<double, 2>> sweep; // (frequency, response)
   std::vector<std::size_t> snapshots;       // indices written
+  double rest_speed = 0; // mean particle speed at the end of the rest [m/s]
+  double ambient_peak = 0; // largest |ux| of a receiver without pulse [m]
 };
 
 // Runs the probe from the current state of `sim` in `cell` with the boundaries
-// held, returning to the saved state before each run and after the last one.
-// `d50` sets the zone thickness. Calls hooks.save() first.
+// held: rest, hooks.save(), then the runs, each followed by hooks.restore().
+// The driver returns to its own pre-probe state afterwards. `d50` sets the
+// zone thickness.
 ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSettings& s,
                              double d50, const ProbeHooks& hooks);
 

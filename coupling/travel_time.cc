@@ -7,22 +7,53 @@
 
 namespace cemdem {
 
+namespace {
+
+struct Lobe {
+  double peak = 0;       // largest deviation [same unit as s]
+  double amplitude = 0;  // of the first lobe
+  std::size_t index = 0; // sample of the first lobe's peak
+};
+
+Lobe find_first_lobe(std::span<const double> s, double lobe_fraction) {
+  Lobe l;
+  const double s0 = s[0];
+  for (double x : s)
+    l.peak = std::max(l.peak, std::abs(x - s0));
+  l.amplitude = l.peak;
+  for (std::size_t k = 0; k < s.size(); ++k)
+    if (std::abs(s[k] - s0) == l.peak) {
+      l.index = k;
+      break;
+    }
+  for (std::size_t k = 1; k + 1 < s.size(); ++k) {
+    const double d = std::abs(s[k] - s0);
+    if (d >= lobe_fraction * l.peak && d >= std::abs(s[k - 1] - s0) &&
+        d > std::abs(s[k + 1] - s0)) {
+      l.amplitude = d;
+      l.index = k;
+      break;
+    }
+  }
+  return l;
+}
+
+} // namespace
+
 double first_arrival(std::span<const double> t, std::span<const double> s, const PickOptions& o) {
   if (t.size() != s.size())
     throw Error("first_arrival: times and samples differ in size");
   if (s.size() < 2)
     return -1;
   const double s0 = s[0];
-  double peak = 0, noise = 0;
-  for (std::size_t k = 0; k < s.size(); ++k) {
-    const double d = std::abs(s[k] - s0);
-    peak = std::max(peak, d);
-    if (t[k] <= o.quiet_until)
-      noise = std::max(noise, d);
-  }
-  if (!(peak > 0))
+  const Lobe l = find_first_lobe(s, o.lobe);
+  if (!(l.peak > 0))
     return -1;
-  const double threshold = std::max(o.threshold * peak, o.noise_factor * noise);
+  double noise = 0;
+  for (std::size_t k = 0; k < s.size(); ++k)
+    if (t[k] <= o.quiet_until)
+      noise = std::max(noise, std::abs(s[k] - s0));
+  const double threshold = std::max(o.threshold * l.amplitude, o.noise_factor * noise);
   for (std::size_t k = 1; k < s.size(); ++k) {
     const double d = std::abs(s[k] - s0);
     if (d >= threshold) {
@@ -32,6 +63,16 @@ double first_arrival(std::span<const double> t, std::span<const double> s, const
     }
   }
   return -1;
+}
+
+double first_lobe_time(std::span<const double> t, std::span<const double> s,
+                       const PickOptions& o) {
+  if (t.size() != s.size())
+    throw Error("first_lobe_time: times and samples differ in size");
+  if (s.size() < 2)
+    return -1;
+  const Lobe l = find_first_lobe(s, o.lobe);
+  return l.peak > 0 ? t[l.index] : -1.0;
 }
 
 double cross_correlation_delay(std::span<const double> a, std::span<const double> b, double dt,
@@ -85,6 +126,31 @@ PairVelocities pair_velocities(std::span<const double> distances, std::span<cons
     }
   v.mean = v.valid ? sum / static_cast<double>(v.valid) : 0.0;
   return v;
+}
+
+} // namespace cemdem
+
+namespace cemdem {
+
+double least_squares_velocity(std::span<const double> positions, std::span<const double> times) {
+  double n = 0, xm = 0, tm = 0;
+  for (std::size_t k = 0; k < positions.size() && k < times.size(); ++k)
+    if (times[k] >= 0) {
+      n += 1;
+      xm += positions[k];
+      tm += times[k];
+    }
+  if (n < 2)
+    return 0;
+  xm /= n;
+  tm /= n;
+  double sxx = 0, sxt = 0;
+  for (std::size_t k = 0; k < positions.size() && k < times.size(); ++k)
+    if (times[k] >= 0) {
+      sxx += (positions[k] - xm) * (positions[k] - xm);
+      sxt += (positions[k] - xm) * (times[k] - tm);
+    }
+  return sxx > 0 && sxt > 0 ? sxx / sxt : 0.0;
 }
 
 } // namespace cemdem

@@ -7,9 +7,12 @@
 // First arrival. A trace starts at rest; its arrival is the first sample whose
 // deviation from the trace's initial value exceeds a threshold, refined by
 // linear interpolation between that sample and the one before. The threshold
-// is a fraction of the trace's own peak deviation (so that attenuation, which
-// scales a trace, does not shift the pick), raised to a multiple of the noise
-// when a quiet window is given (the pre-arrival part of the trace). With
+// is a fraction of the amplitude of the trace's first lobe (so that
+// attenuation, which scales a trace, does not shift the pick; and a later,
+// larger arrival — a reflection — does not either): the first local maximum
+// of the deviation that reaches `lobe` times the trace's peak. It is raised
+// to a multiple of the noise when a quiet window is given (the pre-arrival
+// part of the trace). With
 // receivers that see identical waveforms (paper Fig. 4) the lag of the pick
 // behind the true onset is the same at every receiver and cancels in the
 // differences.
@@ -27,7 +30,8 @@
 namespace cemdem {
 
 struct PickOptions {
-  double threshold = 0.05;   // fraction of the trace's peak deviation [-]
+  double threshold = 0.05;   // fraction of the first lobe's amplitude [-]
+  double lobe = 0.25;        // the first lobe is the first local maximum above this x peak [-]
   double noise_factor = 5.0; // threshold >= this x the largest deviation in the quiet window [-]
   double quiet_until = 0.0;  // end of the quiet window (0: none) [s]
 };
@@ -36,6 +40,11 @@ struct PickOptions {
 // when the trace never leaves its initial value. t and s have one size.
 double first_arrival(std::span<const double> t, std::span<const double> s,
                      const PickOptions& o = {});
+
+// Time of the peak of the trace's first lobe (as defined above) [s]; negative
+// when the trace never leaves its initial value.
+double first_lobe_time(std::span<const double> t, std::span<const double> s,
+                       const PickOptions& o = {});
 
 // Delay of b behind a by cross-correlation over uniformly sampled traces
 // (sample interval dt) [s], at most max_lag [s].
@@ -55,5 +64,12 @@ struct PairVelocities {
   std::size_t valid = 0;
 };
 PairVelocities pair_velocities(std::span<const double> distances, std::span<const double> times);
+
+// Velocity from arrival times at several positions along the path, 1/slope of
+// the least-squares line t = t0 + x/V over the points with t >= 0 [m/s]; 0
+// with fewer than two such points or a non-positive slope. Less sensitive to
+// one bad pick than the mean of the neighbouring pairs, whose short delays
+// make single velocities noisy.
+double least_squares_velocity(std::span<const double> positions, std::span<const double> times);
 
 } // namespace cemdem

@@ -215,7 +215,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
 
   // Shear-wave probes: from the current state, which is restored after them.
   SwaveOutput swave(options.output_dir);
-  RestorePoint before_probe, before_cement;
+  RestorePoint before_probe, rested;
   auto probe = [&](std::size_t stage, bool during_shear, bool cement) {
     ProbeInfo info;
     info.stage = stage;
@@ -223,10 +223,9 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
     info.state = cell.state();
     info.axial_strain = out.axial_strain();
     info.time = sim.time();
-    if (cement) {
-      before_cement.save(sim, cell);
+    before_probe.save(sim, cell);
+    if (cement)
       install(stage);
-    }
     const bool bonds = bonded && bonded->counts().total() > 0;
     info.history = !bonds ? "uncemented" : (sigma_bonded == sigma_c ? "LBC" : "CBL");
     info.cement_content = bonds ? bond_parameters.cement_content : 0.0;
@@ -239,20 +238,19 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options) {
       sim.step();
       cell.after_step();
     };
-    hooks.save = [&] { before_probe.save(sim, cell); };
-    hooks.restore = [&] { before_probe.restore(sim, cell); };
+    hooks.save = [&] { rested.save(sim, cell); };
+    hooks.restore = [&] { rested.restore(sim, cell); };
     hooks.snapshot = [&](double t, std::size_t ref) { return out.probe_snapshot(id, t, ref); };
     const ProbeOutcome o = run_swave_probe(sim, cell, cs.swave, cs.specimen.d50, hooks);
-    if (cement) {
-      before_cement.restore(sim, cell);
+    before_probe.restore(sim, cell);
+    if (cement)
       sigma_bonded = -1;
-    }
     swave.add(info, o);
     if (options.progress)
       std::cerr << "cemdem: probe " << id << " (" << info.history << ", p = "
                 << info.state.p() / 1e3 << " kPa, axial strain " << 100 * info.axial_strain
-                << " %): Vs = " << o.analysis.vs_sts.mean << " m/s start-to-start, "
-                << o.analysis.vs_cc.mean << " m/s cross-correlation at " << o.frequency
+                << " %): Vs = " << o.analysis.vs_sts_ls << " m/s start-to-start, "
+                << o.analysis.vs_cc_ls << " m/s cross-correlation at " << o.frequency
                 << " Hz\n";
   };
   try {

@@ -71,6 +71,18 @@ TEST_CASE("Start-to-start picks recover known delays of attenuated pulses",
   CHECK(std::abs(v.mean - 0.4 / delay) / (0.4 / delay) < 0.005);
 }
 
+TEST_CASE("A later, larger arrival does not shift the pick", "[swave][travel_time]") {
+  const double dt = 2e-6, f = 300, t0 = 3e-3;
+  Traces tr = make_traces(dt, 0.03, t0, 1e-3, f, 1.0);
+  const double clean = first_arrival(tr.t, tr.s[0]);
+  for (std::size_t q = 0; q < tr.t.size(); ++q)
+    tr.s[0][q] += 3.0 * pulse(tr.t[q], 0.02, f); // a reflection three times as strong
+  CHECK(std::abs(first_arrival(tr.t, tr.s[0]) - clean) < 1e-12);
+  PickOptions global;
+  global.lobe = 1.0; // the reference amplitude is then the reflection's
+  CHECK(first_arrival(tr.t, tr.s[0], global) > clean + 0.05 / f);
+}
+
 TEST_CASE("The quiet window raises the threshold above the noise", "[swave][travel_time]") {
   const double dt = 2e-6, delay = 1.5e-3, f = 300, t0 = 4e-3;
   const Traces tr = make_traces(dt, 0.03, t0, delay, f, 1.0, 0.02);
