@@ -7,3 +7,17 @@ cemdem_add_test(NAME test_swave
     test_travel_time.cc
   LIBS cemdem_coupling
   LABEL unit)
+
+# Exact resumption of a shear after probes, through the program on a tiny case.
+cemdem_add_test(NAME test_swave_resume SOURCES test_resume.cc
+                LIBS cemdem_coupling LABEL unit)
+target_compile_definitions(test_swave_resume PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
+target_include_directories(test_swave_resume PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+add_dependencies(test_swave_resume cemdem)
+
+# Regression: the quick isotropic series (beta, cement, elasticity of the probe).
+cemdem_add_test(NAME test_swave_quick SOURCES test_swave_quick.cc
+                LIBS nlohmann_json::nlohmann_json LABEL regression)
+target_compile_definitions(test_swave_quick PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
+target_include_directories(test_swave_quick PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+add_dependencies(test_swave_quick cemdem)
