@@ -9,6 +9,7 @@ add_library(cemdem_coupling STATIC
   triaxial_output.cc
   triaxial_case.cc
   snapshots.cc
+  hdf5_archive.cc
   travel_time.cc
   power_law_fit.cc
   swave_probe.cc

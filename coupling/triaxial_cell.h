@@ -19,10 +19,10 @@
 namespace cemdem {
 
 struct CellState {
-  double height = 0;        // platen gap [m]
-  double volume = 0;        // enclosed volume [m^3]
-  double sigma_axial = 0;   // mean of the two platen stresses [Pa]
-  double sigma_radial = 0;  // radial stress from the lateral boundary [Pa]
+  double height = 0;       // platen gap [m]
+  double volume = 0;       // enclosed volume [m^3]
+  double sigma_axial = 0;  // mean of the two platen stresses [Pa]
+  double sigma_radial = 0; // radial stress from the lateral boundary [Pa]
   double q() const { return sigma_axial - sigma_radial; }
   double p() const { return (sigma_axial + 2.0 * sigma_radial) / 3.0; }
 };
@@ -41,17 +41,6 @@ public:
   // cell pressure `sigma3` [Pa].
   void shear(double strain_rate, double sigma3);
   Control control() const { return control_; }
-  // The control law and its set points, to return to them exactly.
-  struct Controls {
-    Control control = Control::hold;
-    double sigma = 0, platen_speed = 0;
-  };
-  Controls controls() const { return {control_, sigma_, platen_speed_}; }
-  void set_controls(const Controls& c) {
-    control_ = c.control;
-    sigma_ = c.sigma;
-    platen_speed_ = c.platen_speed;
-  }
 
   // Sets the boundary speeds for the coming step; call before Simulation::step.
   void before_step();
@@ -63,6 +52,11 @@ public:
   // confining stress [-].
   double stress_error() const;
   double platen_area() const;
+
+  // The control state (law, target stress, platen speed); the platens and the
+  // lateral boundary save themselves with the Simulation's boundaries.
+  void save(StateArchive& a) const;
+  void load(const StateArchive& a);
 
   PlaneWall& bottom() { return *bottom_; }
   PlaneWall& top() { return *top_; }
