@@ -34,6 +34,9 @@ const Case corpus[] = {
     {"time_step_too_large.prm", "time_step_too_large.prm", "above the stable limit"},
     {"bad_tracked.prm", "bad_tracked.prm", "tracked particles"},
     {"zero_normal.prm", "zero_normal.prm", "Wall 1/normal"},
+    {"probe_density_scaling.prm", "probe_density_scaling.prm", "Integration/density scaling"},
+    {"probe_snapshot_time.prm", "probe_snapshot_time.prm", "Shear wave probe/snapshot times"},
+    {"probe_strains_order.prm", "probe_strains_order.prm", "probe at axial strains"},
 };
 } // namespace
 
