@@ -39,7 +39,7 @@ SwaveOutput::SwaveOutput(std::filesystem::path dir) : dir_(std::move(dir)) {}
 int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
   const int id = static_cast<int>(rows_.size()) + 1;
   rows_.push_back({id, info, o.frequency, o.analysis, o.sweep, o.snapshots, o.rest_speed,
-                   o.ambient_peak});
+                   o.ambient_peak, o.bonds_broken});
   const auto sw = dir_ / "swave";
   std::filesystem::create_directories(sw);
   const std::string name = probe_name(id);
@@ -70,8 +70,9 @@ int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
       << "plot '" << (sw / (name + ".csv")).string() << "' every ::1 using (1000*$1):($2/"
       << (peak > 0 ? peak : 1.0) << ") with lines lw 2 title 'source'";
     for (std::size_t r = 0; r < n; ++r) {
-      g << ", '" << (sw / (name + ".csv")).string() << "' every ::1 using (1000*$1):($" << 4 + 2 * r << '/' << (peak > 0 ? peak : 1.0)
-        << " - " << r + 1 << ") with lines lw 2 title 'R" << r + 1 << "'";
+      g << ", '" << (sw / (name + ".csv")).string() << "' every ::1 using (1000*$1):($" << 4 + 2 * r
+        << '/' << (peak > 0 ? peak : 1.0) << " - " << r + 1 << ") with lines lw 2 title 'R" << r + 1
+        << "'";
       if (o.analysis.arrival[r] >= 0)
         g << ", '+' using (" << 1000 * o.analysis.arrival[r] << "):(-" << r + 1
           << ") every ::0::0 with points pt 7 lc rgb 'black' notitle";
@@ -80,6 +81,9 @@ int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
   });
   run_gnuplot(script);
   write_vs_csv();
+  if (o.bonds_broken > 0)
+    std::cerr << "cemdem: warning: probe " << id << " broke " << o.bonds_broken
+              << " bonds: lower its amplitude to keep it elastic\n";
   return id;
 }
 
@@ -141,6 +145,7 @@ nlohmann::json SwaveOutput::summary() const {
                            {"response", w.analysis.response},
                            {"rest_speed", w.rest_speed},
                            {"ambient_peak", w.ambient_peak},
+                           {"bonds_broken", w.bonds_broken},
                            {"sweep", w.sweep},
                            {"snapshots", w.snapshots}});
     if (!w.info.during_shear)
@@ -151,8 +156,8 @@ nlohmann::json SwaveOutput::summary() const {
     for (const char* method : {"start-to-start", "cross-correlation"}) {
       std::vector<double> p, v;
       for (const Row* w : rows) {
-        const double vs = std::string(method) == "start-to-start" ? w->analysis.vs_sts_ls
-                                                                  : w->analysis.vs_cc_ls;
+        const double vs =
+            std::string(method) == "start-to-start" ? w->analysis.vs_sts_ls : w->analysis.vs_cc_ls;
         if (vs > 0 && w->info.state.p() > 0) {
           p.push_back(w->info.state.p());
           v.push_back(vs);

@@ -64,6 +64,7 @@ private:
     std::vector<std::array<double, 2>> sweep;
     std::vector<std::size_t> snapshots;
     double rest_speed, ambient_peak;
+    std::size_t bonds_broken;
   };
   void write_vs_csv() const;
   std::filesystem::path dir_;

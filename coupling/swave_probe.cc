@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <utility>
 #include <numbers>
 #include <unordered_map>
+#include <utility>
 
 namespace cemdem {
 

@@ -40,9 +40,9 @@ namespace cemdem {
 class Simulation;
 
 struct ProbeGeometry {
-  std::vector<GlobalId> source;    // transmitting zone
+  std::vector<GlobalId> source;                 // transmitting zone
   std::vector<std::vector<GlobalId>> receivers; // top to bottom, the particles of each
-  std::vector<double> receiver_z; // mean centre height at the start [m]
+  std::vector<double> receiver_z;               // mean centre height at the start [m]
   std::vector<double> receiver_r; // largest distance of its particles from the axis [m]
 };
 

@@ -1,6 +1,7 @@
 #include "coupling/swave_stage.h"
 
 #include "coupling/triaxial_cell.h"
+#include "dem/bonded_law.h"
 #include "dem/error.h"
 #include "dem/parameters.h"
 #include "dem/simulation.h"

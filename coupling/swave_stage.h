@@ -75,8 +75,10 @@ struct ProbeOutcome {
   double frequency = 0;                     // of the chosen run [Hz]
   std::vector<std::array<double, 2>> sweep; // (frequency, response)
   std::vector<std::size_t> snapshots;       // indices written
-  double rest_speed = 0; // mean particle speed at the end of the rest [m/s]
-  double ambient_peak = 0; // largest |ux| of a receiver without pulse [m]
+  double rest_speed = 0;                    // mean particle speed at the end of the rest [m/s]
+  double ambient_peak = 0;                  // largest |ux| of a receiver without pulse [m]
+  // Bonds the pulse broke (an elastic probe breaks none; undone by the restore).
+  std::size_t bonds_broken = 0;
 };
 
 // Runs the probe from the current state of `sim` in `cell` with the boundaries

@@ -5,6 +5,7 @@ cemdem_add_test(NAME test_swave
   SOURCES
     test_lattice.cc
     test_travel_time.cc
+    test_probe_lattice.cc
   LIBS cemdem_coupling
   LABEL unit)
 

@@ -37,8 +37,8 @@ const std::vector<Probe>& probes(const std::string& name, const std::string& fil
   if (auto it = cache.find(name); it != cache.end())
     return it->second;
   const auto dir = scratch_dir("swave-" + name);
-  const auto r = run_cemdem("run " + kCases + file + " -q --threads 1 -o " + dir.string() + " " +
-                            extra);
+  const auto r =
+      run_cemdem("run " + kCases + file + " -q --threads 1 -o " + dir.string() + " " + extra);
   INFO(r.output);
   REQUIRE(r.status == 0);
   std::ifstream in(dir / "vs.csv");
