@@ -69,6 +69,10 @@ ProbeGeometry select_probe_geometry(const Particles& p, double z_bottom, double 
 void ProbeTraces::subtract(const ProbeTraces& ambient) {
   if (ambient.size() != size() || ambient.ux.size() != ux.size())
     throw Error("shear-wave probe: ambient record does not match the probe");
+  for (std::size_t k = 0; k < size(); ++k) {
+    source_ux[k] -= ambient.source_ux[k];
+    source_vx[k] -= ambient.source_vx[k];
+  }
   for (std::size_t r = 0; r < ux.size(); ++r)
     for (std::size_t k = 0; k < size(); ++k) {
       ux[r][k] -= ambient.ux[r][k];
@@ -174,10 +178,10 @@ ProbeTraces run_probe(Simulation& sim, const ProbeGeometry& g, const Pulse& puls
   };
 
   const double dt = sim.time_step();
-  const double pulse_end = pulse.amplitude != 0 ? 1.0 / pulse.frequency : 0.0;
+  const double pulse_end = 1.0 / pulse.frequency;
   const auto steps = static_cast<std::size_t>(std::ceil(record_time / dt - 1e-9));
   sample(0.0);
-  bool driving = pulse.amplitude != 0;
+  bool driving = true;
   for (std::size_t s = 0; s < steps; ++s) {
     const double t = static_cast<double>(s) * dt;
     if (!src.valid())

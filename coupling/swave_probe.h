@@ -60,13 +60,15 @@ struct ProbeTraces {
   std::vector<std::vector<double>> ux, vx;  // per receiver [m], [m/s]
   // Samples: the start (t = 0) and the end of every step.
   std::size_t size() const { return t.size(); }
-  // Receiver traces minus those of `ambient` (same times), the source kept.
+  // These traces minus those of `ambient` (same times).
   void subtract(const ProbeTraces& ambient);
 };
 
 struct Pulse {
   double frequency = 0; // f [Hz]
-  double amplitude = 0; // peak source velocity A [m/s]; 0: no pulse (ambient record)
+  // Peak source velocity A [m/s]; 0: the ambient record, with the source zone
+  // held still for the same 1/f, so that the two runs differ by the pulse only.
+  double amplitude = 0;
   // Prescribed source velocity at time t since the start [m/s].
   double velocity(double t) const;
 };

@@ -53,6 +53,10 @@ void declare_swave_parameters(ParameterSet& prm) {
                      "Before the probe, the specimen rests this long with the boundaries held "
                      "and the particle velocities damped (time constant rest time/5) [s]; the "
                      "probe starts from the rested state, without damping (0: no rest).");
+  prm.declare_double("wavelength over D50", 0.0, 0.0, 1e6,
+                     "When > 0: after a first probe at 'frequency', the probe is repeated at "
+                     "f = Vs / (this x D50), the same wavelength at every stress [-] (0: the "
+                     "frequency as given).");
   prm.declare_bool("subtract ambient motion", true,
                    "Also record the specimen without pulse from the same state and subtract "
                    "its receiver traces (removes the settling of a paused shear).");
@@ -74,6 +78,7 @@ SwaveSettings parse_swave_parameters(ParameterSet& prm) {
   s.window_periods = prm.get_double("correlation window");
   s.subtract_ambient = prm.get_bool("subtract ambient motion");
   s.rest_time = prm.get_double("rest time");
+  s.wavelength_d50 = prm.get_double("wavelength over D50");
   if (s.record_time * s.frequency < 1.0)
     prm.fail("record time", "shorter than the pulse (1/frequency)");
   for (double f : s.sweep)
@@ -137,29 +142,47 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
       }
     }
   }
-  ProbeTraces ambient;
-  if (s.subtract_ambient) {
-    ambient = run_probe(sim, o.geometry, {o.frequency, 0.0}, s.record_time, held_step);
-    hooks.restore();
-    for (const auto& u : ambient.ux)
-      for (double x : u)
-        o.ambient_peak = std::max(o.ambient_peak, std::abs(x));
-  }
-  std::size_t next = 0;
-  auto at_step = [&](double t) {
-    const double half = 0.5 * sim.time_step();
-    while (next < s.snapshot_times.size() && t + half >= s.snapshot_times[next]) {
-      if (hooks.snapshot && s.snapshot_times[next] > 0)
-        o.snapshots.push_back(hooks.snapshot(t, start));
-      ++next;
+  auto measure = [&](double f, bool with_snapshots) {
+    ProbeTraces ambient;
+    if (s.subtract_ambient) {
+      ambient = run_probe(sim, o.geometry, {f, 0.0}, s.record_time, held_step);
+      hooks.restore();
+      o.ambient_peak = 0;
+      for (const auto& u : ambient.ux)
+        for (double x : u)
+          o.ambient_peak = std::max(o.ambient_peak, std::abs(x));
     }
+    std::size_t next = 0;
+    auto at_step = [&](double t) {
+      const double half = 0.5 * sim.time_step();
+      while (next < s.snapshot_times.size() && t + half >= s.snapshot_times[next]) {
+        if (hooks.snapshot && s.snapshot_times[next] > 0)
+          o.snapshots.push_back(hooks.snapshot(t, start));
+        ++next;
+      }
+    };
+    const auto* law = dynamic_cast<const BondedHertzMindlinLaw*>(&sim.pair_interaction());
+    const std::size_t intact = law ? law->counts().intact : 0;
+    o.traces = run_probe(sim, o.geometry, {f, s.amplitude}, s.record_time, held_step,
+                         with_snapshots ? std::function<void(double)>(at_step)
+                                        : std::function<void(double)>());
+    if (law)
+      o.bonds_broken = intact - law->counts().intact;
+    hooks.restore();
+    if (s.subtract_ambient)
+      o.traces.subtract(ambient);
+    o.analysis = analyse(o.traces, f);
+    o.frequency = f;
   };
-  o.traces =
-      run_probe(sim, o.geometry, {o.frequency, s.amplitude}, s.record_time, held_step, at_step);
-  hooks.restore();
-  if (s.subtract_ambient)
-    o.traces.subtract(ambient);
-  o.analysis = analyse(o.traces, o.frequency);
+  const bool retune = s.wavelength_d50 > 0 && s.sweep.empty();
+  measure(o.frequency, !retune);
+  if (retune && o.analysis.vs_sts_ls > 0) {
+    const double f = o.analysis.vs_sts_ls / (s.wavelength_d50 * d50);
+    if (s.record_time * f < 1.0)
+      throw Error("shear-wave probe: the pulse at " + std::to_string(f) +
+                  " Hz for the chosen wavelength is longer than the record time");
+    measure(f, true);
+  }
   return o;
 }
 

@@ -22,6 +22,12 @@
 //     subtracted from the receivers' traces of the next run, so that only the
 //     wave is left (superposition holds for the elastic amplitudes a probe uses);
 //  3. the pulse at the chosen frequency, with snapshots at the chosen times.
+// With `wavelength over D50` > 0 (and no sweep) steps 2-3 run twice: first at
+// `frequency`, then at f = Vs/(λ D50) from the Vs just measured, so that every
+// probe has the same wavelength in grain diameters whatever the stress (the
+// resonant frequency the paper tunes to scales with Vs the same way). A fixed
+// frequency would probe low stresses at shorter wavelengths, where the
+// granular medium is dispersive and slower, and bias β upwards.
 // The platens and the lateral boundary are held still throughout.
 //
 // Refused: density scaling (the inertia would be wrong). The contact dashpots
@@ -53,6 +59,7 @@ struct SwaveSettings {
   double window_periods = 1.0; // cross-correlation window, in periods of the pulse [-]
   bool subtract_ambient = true;
   double rest_time = 0.02; // [s]; 0: probe the state as it is
+  double wavelength_d50 = 0; // [-]; 0: the frequency as given
 };
 
 void declare_swave_parameters(ParameterSet& prm);

@@ -54,12 +54,14 @@ double first_arrival(std::span<const double> t, std::span<const double> s, const
     if (t[k] <= o.quiet_until)
       noise = std::max(noise, std::abs(s[k] - s0));
   const double threshold = std::max(o.threshold * l.amplitude, o.noise_factor * noise);
+  // Deflections of the other polarity (a near-field or P precursor) do not count.
+  const double sign = s[l.index] >= s0 ? 1.0 : -1.0;
   for (std::size_t k = 1; k < s.size(); ++k) {
-    const double d = std::abs(s[k] - s0);
+    const double d = sign * (s[k] - s0);
     if (d >= threshold) {
-      const double dp = std::abs(s[k - 1] - s0);
+      const double dp = sign * (s[k - 1] - s0);
       const double f = d > dp ? (threshold - dp) / (d - dp) : 1.0;
-      return t[k - 1] + f * (t[k] - t[k - 1]);
+      return t[k - 1] + std::clamp(f, 0.0, 1.0) * (t[k] - t[k - 1]);
     }
   }
   return -1;

@@ -83,6 +83,19 @@ TEST_CASE("A later, larger arrival does not shift the pick", "[swave][travel_tim
   CHECK(first_arrival(tr.t, tr.s[0], global) > clean + 0.05 / f);
 }
 
+TEST_CASE("A precursor of the other polarity does not count", "[swave][travel_time]") {
+  const double dt = 2e-6, f = 300, t0 = 5e-3;
+  Traces tr = make_traces(dt, 0.03, t0, 1e-3, f, 1.0);
+  const double clean = first_arrival(tr.t, tr.s[0]);
+  for (std::size_t q = 0; q < tr.t.size(); ++q)
+    tr.s[0][q] -= 0.15 * pulse(tr.t[q], t0 - 2e-3, 2 * f); // an earlier, opposite deflection
+  CHECK(std::abs(first_arrival(tr.t, tr.s[0]) - clean) < 1e-12);
+  // Without the polarity rule the precursor, above 10 % of the lobe, would be picked.
+  PickOptions high;
+  high.threshold = 0.1;
+  CHECK(first_arrival(tr.t, tr.s[0], high) > t0);
+}
+
 TEST_CASE("The quiet window raises the threshold above the noise", "[swave][travel_time]") {
   const double dt = 2e-6, delay = 1.5e-3, f = 300, t0 = 4e-3;
   const Traces tr = make_traces(dt, 0.03, t0, delay, f, 1.0, 0.02);
