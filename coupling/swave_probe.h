@@ -4,12 +4,14 @@
 // velocity pulse along x, receivers on the axis, their x motion recorded every
 // step, and the travel times between neighbouring receivers (travel_time.h).
 //
-// Source. The particles whose centres lie within `zone diameter` (D/4) of the
+// Source. The particles whose centres lie within half of `zone diameter` (D/4) of the
 // axis and within `zone thickness` (2 D50) of the top platen. During the pulse
 // their velocity is prescribed (Particles::fixed): v = (A sin 2πft, 0, 0) and
 // no spin, for 0 <= t <= 1/f, evaluated at the middle of each step (the drift
 // integrates it exactly to second order); then they are released with the
-// velocity the pulse ends with (zero) and move freely.
+// velocity the pulse ends with (zero) and move freely. The ambient record
+// (amplitude 0) holds the zone still for the same time, so that the two runs
+// differ by the pulse only.
 //
 // Receivers. The particles nearest to points equally spaced on the axis between
 // the bottom of the source zone and the bottom platen (excluded): for n
