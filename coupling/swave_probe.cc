@@ -41,26 +41,31 @@ ProbeGeometry select_probe_geometry(const Particles& p, double z_bottom, double 
       at[p.id[q]] = q;
     }
     const auto m = static_cast<std::size_t>(std::max(1, per_receiver));
-    if (d.size() < m)
-      throw Error("shear-wave probe: too few particles for receiver " + std::to_string(k));
-    std::partial_sort(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(m), d.end());
+    // Nearest first; a particle of the source or of an earlier receiver is
+    // passed over (on a short specimen the receivers' neighbourhoods meet).
+    std::sort(d.begin(), d.end());
     std::vector<GlobalId> ids;
     double zm = 0, rmax = 0;
-    for (std::size_t q = 0; q < m; ++q) {
+    for (std::size_t q = 0; q < d.size() && ids.size() < m; ++q) {
       const GlobalId id = d[q].second;
       if (std::find(taken.begin(), taken.end(), id) != taken.end() ||
           std::binary_search(g.source.begin(), g.source.end(), id))
-        throw Error("shear-wave probe: receiver " + std::to_string(k) +
-                    " shares a particle with another receiver or the source: use fewer "
-                    "receivers or fewer particles per receiver");
+        continue;
       taken.push_back(id);
       ids.push_back(id);
       const Vec3& x = p.x[at[id]];
       zm += x.z;
       rmax = std::max(rmax, std::hypot(x.x, x.y));
     }
+    if (ids.size() < m)
+      throw Error("shear-wave probe: too few particles for receiver " + std::to_string(k));
+    zm /= static_cast<double>(m);
+    if (!g.receiver_z.empty() && !(zm < g.receiver_z.back()))
+      throw Error("shear-wave probe: receiver " + std::to_string(k) +
+                  " is not below the one above it: use fewer receivers or fewer particles "
+                  "per receiver");
     g.receivers.push_back(ids);
-    g.receiver_z.push_back(zm / static_cast<double>(m));
+    g.receiver_z.push_back(zm);
     g.receiver_r.push_back(rmax);
   }
   return g;

@@ -17,7 +17,8 @@
 // the bottom of the source zone and the bottom platen (excluded): for n
 // receivers, z_k = z_s - k (z_s - z_bottom)/(n + 1), k = 1..n. A receiver is
 // the one nearest particle (the paper) or the mean of the m nearest (m =
-// `particles per receiver`): on a small specimen one grain may be a loosely
+// `particles per receiver`, nearest first, passing over particles of the
+// source and of the receivers above): on a small specimen one grain may be a loosely
 // held rattler whose motion is not the medium's. Each records the mean x
 // displacement from the start of the probe and the mean x velocity. The
 // distance between neighbours is the difference of their mean centre heights
@@ -50,8 +51,8 @@ struct ProbeGeometry {
 
 // Source zone of diameter `zone_diameter` about the z axis and thickness
 // `zone_thickness` below `z_top`, and `receivers` receivers of `per_receiver`
-// particles above `z_bottom` [m]. Throws Error when the zone is empty or two
-// receivers share a particle.
+// particles above `z_bottom` [m]. Throws Error when the zone is empty or the
+// receivers are not in order from top to bottom.
 ProbeGeometry select_probe_geometry(const Particles& p, double z_bottom, double z_top,
                                     double zone_diameter, double zone_thickness, int receivers,
                                     int per_receiver = 1);
