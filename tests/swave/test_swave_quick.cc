@@ -35,6 +35,11 @@ namespace {
 
 const std::string kCases = std::string(CEMDEM_SOURCE_DIR) + "/cases/swave/quick/";
 
+// Where the run of case `name` writes (scratch_dir, without clearing it).
+std::filesystem::path out_dir(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("cemdem-test-swave-" + name);
+}
+
 struct Probe {
   double p, vs;
 };
@@ -117,7 +122,7 @@ TEST_CASE("Quick uncemented series: Vs ~ sigma^beta, beta from Hertz and the fab
           "[swave][regression]") {
   const auto& pr = probes("lbc_cc0", "isotropic_lbc_cc0.prm");
   REQUIRE(pr.size() == 5);
-  const auto dir = scratch_dir("swave-lbc_cc0");
+  const auto dir = out_dir("lbc_cc0");
   const auto c = consolidated(dir);
   REQUIRE(c.size() == 5);
   const double beta_emt =
