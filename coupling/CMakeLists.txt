@@ -13,6 +13,12 @@ add_library(cemdem_coupling STATIC
   snapshots.cc
   hdf5_archive.cc
   run_checkpoint.cc
+  travel_time.cc
+  power_law_fit.cc
+  swave_probe.cc
+  swave_stage.cc
+  swave_output.cc
+  restore_point.cc
 )
 target_include_directories(cemdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cemdem_coupling PUBLIC cemdem_dem cemdem_fem_membrane PRIVATE cemdem_warnings)

@@ -86,6 +86,8 @@ void StageLoop::save(StateArchive& a) const {
   a.put_scalar("steps", steps);
   a.put_scalar("confining_stress", confining_stress, "Pa");
   a.put_scalar("next_vtk_strain", next_vtk_strain, "1");
+  a.put_scalar("sigma_bonded", sigma_bonded, "Pa");
+  a.put_scalar("next_probe", next_probe);
 }
 
 void StageLoop::load(const StateArchive& a) {
@@ -96,6 +98,8 @@ void StageLoop::load(const StateArchive& a) {
   steps = a.get_scalar<std::size_t>("steps");
   confining_stress = a.get_scalar<double>("confining_stress");
   next_vtk_strain = a.get_scalar<double>("next_vtk_strain");
+  sigma_bonded = a.get_scalar<double>("sigma_bonded");
+  next_probe = a.get_scalar<std::size_t>("next_probe");
 }
 
 void check_stable(const Simulation& sim, const TriaxialCell& cell) {

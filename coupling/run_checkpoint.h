@@ -55,6 +55,8 @@ struct StageLoop {
   std::size_t steps = 0;       // steps since the specimen was generated
   double confining_stress = 0; // of the last consolidation [Pa]
   double next_vtk_strain = 0;  // axial strain of the next ParaView snapshot in a shear [-]
+  double sigma_bonded = -1;    // confining stress when the bonds went in (< 0: none) [Pa]
+  std::size_t next_probe = 0;  // next of the shear stage's probe strains
 
   void save(StateArchive& a) const;
   void load(const StateArchive& a);

@@ -3,10 +3,13 @@
 #include "coupling/fe_shell.h"
 #include "coupling/hdf5_archive.h"
 #include "coupling/measurements.h"
+#include "coupling/restore_point.h"
 #include "coupling/run_checkpoint.h"
 #include "coupling/specimen.h"
 #include "coupling/stacked_walls.h"
 #include "coupling/stages.h"
+#include "coupling/swave_output.h"
+#include "coupling/swave_stage.h"
 #include "coupling/triaxial_cell.h"
 #include "coupling/triaxial_output.h"
 #include "dem/bond_installation.h"
@@ -56,6 +59,7 @@ void declare_triaxial_case(ParameterSet& prm) {
   declare_specimen_parameters(prm);
   declare_stage_parameters(prm);
   declare_fe_shell_parameters(prm);
+  declare_swave_parameters(prm);
 }
 
 namespace {
@@ -70,6 +74,7 @@ struct CaseSettings {
   double vtk_strain;
   SpecimenOptions specimen;
   std::vector<Stage> stages;
+  SwaveSettings swave;
 };
 
 double inertial_number(double rate, double d, double density, double p) {
@@ -121,6 +126,22 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     cs.vtk_strain = prm.get_double("vtk strain interval");
     cs.specimen = parse_specimen_parameters(prm);
     cs.stages = parse_stage_parameters(prm);
+    cs.swave = parse_swave_parameters(prm);
+  }
+  bool probes = false;
+  for (const Stage& g : cs.stages)
+    probes = probes || g.type == Stage::Type::probe || !g.probe_strains.empty();
+  if (probes && settings.density_scaling != 1.0) {
+    // A wave's speed depends on the true inertia.
+    Subsection s(prm, "Integration");
+    prm.fail("density scaling", "must be 1 in a run with shear-wave probes");
+  }
+  if (probes && cs.fe_shell) {
+    // A probe returns to the pre-probe state through Simulation::save, which
+    // the FE shell does not implement yet.
+    Subsection s(prm, "Triaxial");
+    prm.fail("lateral boundary", "shear-wave probes need 'stacked walls' (the FE shell's state "
+                                 "cannot be saved and restored yet)");
   }
   const Material& gm = sim.materials[grain];
   {
@@ -157,7 +178,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     settings.skin = 0.1 * cs.specimen.gsd.d_min;
   bool cemented = false;
   for (const Stage& g : cs.stages)
-    cemented = cemented || g.type == Stage::Type::install_bonds;
+    cemented = cemented || g.type == Stage::Type::install_bonds || g.cement_for_probe;
   BondedHertzMindlinLaw* bonded = nullptr;
   if (cemented) {
     auto law = std::make_unique<BondedHertzMindlinLaw>();
@@ -312,6 +333,72 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
                         checkpoint_file.string());
   };
 
+  auto install = [&](std::size_t stage) {
+    const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
+    const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
+    // Stiff bonds may need a shorter step than the contacts alone. Their
+    // limit 2/omega_max is a stability bound (not the Rayleigh wave
+    // criterion the safety factor is for): half of it is margin enough.
+    if (sim.time_step() > 0.5 * r.stable_time_step)
+      sim.set_time_step(0.5 * r.stable_time_step);
+    out.set_bond_installation({{"stage", stage},
+                               {"candidates", r.candidates},
+                               {"installed", r.installed},
+                               {"fraction", r.fraction},
+                               {"bond_radius", bo.radius_mode ==
+                                                       BondInstallationOptions::Radius::absolute
+                                                   ? bo.radius
+                                                   : 0.0},
+                               {"cement_content", r.cement_content},
+                               {"requested_cement_content", bond_parameters.cement_content},
+                               {"time_step", sim.time_step()}});
+    if (options.progress)
+      std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
+                << " candidate contacts, cement content " << 100.0 * r.cement_content
+                << " %\n";
+    loop.sigma_bonded = loop.confining_stress;
+  };
+
+  // Shear-wave probes: from the current state, which is restored after them.
+  SwaveOutput swave(options.output_dir);
+  RestorePoint before_probe, rested;
+  auto probe = [&](std::size_t stage, bool during_shear, bool cement) {
+    ProbeInfo info;
+    info.stage = stage;
+    info.during_shear = during_shear;
+    info.state = cell.state();
+    info.axial_strain = out.axial_strain();
+    info.time = sim.time();
+    before_probe.save(sim, cell);
+    if (cement)
+      install(stage);
+    const bool bonds = bonded && bonded->counts().total() > 0;
+    info.history = !bonds ? "uncemented" : (loop.sigma_bonded == loop.confining_stress ? "LBC" : "CBL");
+    info.cement_content = bonds ? bond_parameters.cement_content : 0.0;
+    const int id = swave.next_id();
+    ProbeHooks hooks;
+    hooks.step = [&] {
+      if (bonded)
+        bonded->set_loading_state(out.axial_strain());
+      cell.before_step();
+      sim.step();
+      cell.after_step();
+    };
+    hooks.save = [&] { rested.save(sim, cell); };
+    hooks.restore = [&] { rested.restore(sim, cell); };
+    hooks.snapshot = [&](double t, std::size_t ref) { return out.probe_snapshot(id, t, ref); };
+    const ProbeOutcome o = run_swave_probe(sim, cell, cs.swave, cs.specimen.d50, hooks);
+    before_probe.restore(sim, cell);
+    if (cement)
+      loop.sigma_bonded = -1;
+    swave.add(info, o);
+    if (options.progress)
+      std::cerr << "cemdem: probe " << id << " (" << info.history << ", p = "
+                << info.state.p() / 1e3 << " kPa, axial strain " << 100 * info.axial_strain
+                << " %): Vs = " << o.analysis.vs_sts_ls << " m/s start-to-start, "
+                << o.analysis.vs_cc_ls << " m/s cross-correlation at " << o.frequency
+                << " Hz\n";
+  };
   try {
   for (; loop.stage < cs.stages.size(); ++loop.stage, loop.started = false) {
     const std::size_t k = loop.stage;
@@ -348,42 +435,32 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       }
       break;
     }
-    case Stage::Type::install_bonds: {
-      const BondInstallationOptions bo = resolve_bond_options(bond_parameters, sim);
-      const BondInstallationReport r = install_bonds(sim, bo, bond_parameters.cement);
-      // Stiff bonds may need a shorter step than the contacts alone. Their
-      // limit 2/omega_max is a stability bound (not the Rayleigh wave
-      // criterion the safety factor is for): half of it is margin enough.
-      if (sim.time_step() > 0.5 * r.stable_time_step)
-        sim.set_time_step(0.5 * r.stable_time_step);
-      out.set_bond_installation({{"stage", k + 1},
-                                 {"candidates", r.candidates},
-                                 {"installed", r.installed},
-                                 {"fraction", r.fraction},
-                                 {"bond_radius", bo.radius_mode ==
-                                                         BondInstallationOptions::Radius::absolute
-                                                     ? bo.radius
-                                                     : 0.0},
-                                 {"cement_content", r.cement_content},
-                                 {"requested_cement_content", bond_parameters.cement_content},
-                                 {"time_step", sim.time_step()}});
-      if (options.progress)
-        std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
-                  << " candidate contacts, cement content " << 100.0 * r.cement_content << " %\n";
+    case Stage::Type::install_bonds:
+      install(k + 1);
       break;
-    }
+    case Stage::Type::probe:
+      probe(k + 1, false, g.cement_for_probe);
+      break;
     case Stage::Type::shear: {
       if (!loop.started) {
         out.begin_shear();
         cell.shear(g.strain_rate, loop.confining_stress);
         loop.next_vtk_strain = out.axial_strain() + cs.vtk_strain;
+        loop.next_probe = 0;
         loop.stage_steps = 0;
         loop.started = true;
       }
+      // Probes at the start of shear (axial strain 0) come before its first step.
+      while (loop.next_probe < g.probe_strains.size() &&
+             out.axial_strain() >= g.probe_strains[loop.next_probe] - 1e-12)
+        probe(k + 1, true, false), ++loop.next_probe;
       while (out.axial_strain() < g.axial_strain) {
         top_of_iteration();
         advance(k + 1);
         ++loop.stage_steps;
+        while (loop.next_probe < g.probe_strains.size() &&
+               out.axial_strain() >= g.probe_strains[loop.next_probe])
+          probe(k + 1, true, false), ++loop.next_probe;
         if (cs.vtk_strain > 0 && out.axial_strain() >= loop.next_vtk_strain) {
           out.snapshot();
           loop.next_vtk_strain += cs.vtk_strain;
@@ -400,7 +477,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     progress.finish();
     // Installing bonds rebuilds the pair list: the last step's pair forces no
     // longer match it until the next step, so there is nothing new to record.
-    if (g.type != Stage::Type::install_bonds) {
+    if (g.type != Stage::Type::install_bonds && g.type != Stage::Type::probe) {
       out.record(k + 1);
       out.end_stage(k + 1);
       out.snapshot();
@@ -426,6 +503,10 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       }
     }
     out.fail(e.what(), kept);
+  }
+  if (!swave.empty()) {
+    out.add_summary("swave", swave.summary());
+    swave.write_plots();
   }
   const double wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -1,0 +1,30 @@
+#pragma once
+// A saved state of the triaxial system in memory, to return to it exactly:
+// after a shear-wave probe the shear resumes from the state before the probe,
+// bit for bit, as if the probe had not run.
+//
+// The state is the one a checkpoint holds (Simulation::save: particles, clock,
+// pair list and history, neighbour search, the pair law's bond store, every
+// boundary; TriaxialCell::save: the control law), kept in a MemoryArchive.
+// Restoring loads it into the same objects, so references to the boundaries
+// stay valid.
+
+#include "dem/state_archive.h"
+
+namespace cemdem {
+
+class Simulation;
+class TriaxialCell;
+
+class RestorePoint {
+public:
+  void save(const Simulation& sim, const TriaxialCell& cell);
+  // Throws Error when nothing was saved.
+  void restore(Simulation& sim, TriaxialCell& cell) const;
+
+private:
+  MemoryArchive archive_;
+  bool saved_ = false;
+};
+
+} // namespace cemdem
