@@ -3,6 +3,7 @@
 #include "dem/error.h"
 #include "dem/hertz_mindlin.h"
 #include "dem/parameters.h"
+#include "dem/state_archive.h"
 
 #include <algorithm>
 #include <chrono>
@@ -377,6 +378,111 @@ void FeShell::write_paraview(const std::filesystem::path& dir, double) {
   }
   m.set_contact_pressure(pressure);
   m.write_output(dir.string(), "membrane");
+}
+
+namespace {
+
+std::vector<Vec3> to_vec3(const std::vector<std::array<double, 3>>& a) {
+  std::vector<Vec3> v(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k)
+    v[k] = vec(a[k]);
+  return v;
+}
+
+std::vector<std::array<double, 3>> to_arrays(const std::vector<Vec3>& v) {
+  std::vector<std::array<double, 3>> a(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k)
+    a[k] = {v[k].x, v[k].y, v[k].z};
+  return a;
+}
+
+} // namespace
+
+void FeShell::save(StateArchive& a) const {
+  const membrane::Membrane::State m = membrane_->state();
+  {
+    ArchiveScope s(a, "sleeve");
+    a.put("position", to_vec3(m.x), "m");
+    a.put("velocity", to_vec3(m.v), "m/s");
+    a.put("previous_velocity", to_vec3(m.v_prev), "m/s");
+    a.put("thickness_stretch_cache", m.c33, "1");
+    a.put_scalar("time", m.time, "s");
+    a.put_scalar("largest_stretch", m.cmax, "1");
+    a.put_scalar("largest_stress", m.smax, "Pa");
+    a.put_scalar("started", m.started);
+    a.put_scalar("bounds_valid", m.valid);
+  }
+  {
+    ArchiveScope s(a, "contacts");
+    contacts_.save(a);
+  }
+  a.put("nodal_force", to_vec3(node_force_), "N");
+  a.put_scalar("material", material_);
+  a.put_scalar("frozen", frozen_);
+  a.put_scalar("z_bottom", z_bottom_, "m");
+  a.put_scalar("z_top", z_top_, "m");
+  a.put_scalar("vz_bottom", vz_bottom_, "m/s");
+  a.put_scalar("vz_top", vz_top_, "m/s");
+  a.put_scalar("t_platens", t_platens_, "s");
+  a.put_scalar("time", time_, "s");
+  a.put_scalar("target_pressure", target_, "Pa");
+  a.put_scalar("ramp_from", ramp_from_, "Pa");
+  a.put_scalar("ramp_start", ramp_start_, "s");
+  a.put_scalar("force", force_, "N");
+  a.put_scalar("radial_force", radial_force_, "N");
+  a.put_scalar("work", work_, "J");
+  a.put_scalar("pressure_work", pressure_work_, "J");
+  a.put_scalar("volume", volume_, "m^3");
+  a.put_scalar("skin", skin_, "m");
+  a.put_scalar("shell_steps", static_cast<std::uint64_t>(substeps_));
+}
+
+void FeShell::load(const StateArchive& a) {
+  membrane::Membrane::State m;
+  {
+    ArchiveScope s(a, "sleeve");
+    m.x = to_arrays(a.get_array<Vec3>("position"));
+    m.v = to_arrays(a.get_array<Vec3>("velocity"));
+    m.v_prev = to_arrays(a.get_array<Vec3>("previous_velocity"));
+    m.c33 = a.get_array<double>("thickness_stretch_cache");
+    m.time = a.get_scalar<double>("time");
+    m.cmax = a.get_scalar<double>("largest_stretch");
+    m.smax = a.get_scalar<double>("largest_stress");
+    m.started = a.get_scalar<bool>("started");
+    m.valid = a.get_scalar<bool>("bounds_valid");
+  }
+  try {
+    membrane_->set_state(m);
+  } catch (const std::invalid_argument& e) {
+    throw Error(a.description() + ": " + e.what());
+  }
+  if (a.get_scalar<std::uint16_t>("material") != material_)
+    throw Error(a.description() + ": the FE shell was saved with another wall material");
+  {
+    ArchiveScope s(a, "contacts");
+    contacts_.load(a);
+  }
+  node_force_ = to_arrays(a.get_array<Vec3>("nodal_force"));
+  if (node_force_.size() != membrane_->n_nodes())
+    throw Error(a.description() + ": the FE shell was saved with another mesh");
+  frozen_ = a.get_scalar<bool>("frozen");
+  z_bottom_ = a.get_scalar<double>("z_bottom");
+  z_top_ = a.get_scalar<double>("z_top");
+  vz_bottom_ = a.get_scalar<double>("vz_bottom");
+  vz_top_ = a.get_scalar<double>("vz_top");
+  t_platens_ = a.get_scalar<double>("t_platens");
+  time_ = a.get_scalar<double>("time");
+  target_ = a.get_scalar<double>("target_pressure");
+  ramp_from_ = a.get_scalar<double>("ramp_from");
+  ramp_start_ = a.get_scalar<double>("ramp_start");
+  force_ = a.get_scalar<Vec3>("force");
+  radial_force_ = a.get_scalar<double>("radial_force");
+  work_ = a.get_scalar<double>("work");
+  pressure_work_ = a.get_scalar<double>("pressure_work");
+  volume_ = a.get_scalar<double>("volume");
+  skin_ = a.get_scalar<double>("skin");
+  substeps_ = a.get_scalar<std::uint64_t>("shell_steps");
+  neighbours_ = FacetNeighbours{};
 }
 
 } // namespace cemdem

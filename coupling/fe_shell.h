@@ -98,6 +98,12 @@ public:
   std::vector<std::array<double, 2>> radius_profile() const override;
   double mean_radius() const override;
   nlohmann::json report() const override;
+  // Everything the next step depends on: the sleeve's integration state, the
+  // contact histories, the forces waiting for its next step, the platens'
+  // motion and the pressure ramp (the particle-facet list is rebuilt: the
+  // contacts do not depend on it).
+  void save(StateArchive& a) const override;
+  void load(const StateArchive& a) override;
   void write_paraview(const std::filesystem::path& dir, double time) override;
 
   // The radial stress the sleeve adds to the cell pressure by its own

@@ -20,9 +20,9 @@
 #include "dem/vtk_output.h"
 
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <iomanip>
-#include <cmath>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -44,7 +44,8 @@ void declare_triaxial_case(ParameterSet& prm) {
   prm.declare_double("servo gain", 0.5, 1e-6, 1.0,
                      "Fraction alpha of the stress error a servo removes per step [-].");
   prm.declare_double("servo max speed", 0.2, 1e-12, 1e6,
-                     "Largest speed of a servo-controlled platen or ring [m/s]; at most a small fraction of a contact overlap per step, or the boundary chatters.");
+                     "Largest speed of a servo-controlled platen or ring [m/s]; at most a small "
+                     "fraction of a contact overlap per step, or the boundary chatters.");
   prm.declare_double("stress tolerance", 0.01, 1e-6, 1.0,
                      "A consolidation is done when every boundary stress is within this "
                      "fraction of the target [-]...");
@@ -89,8 +90,9 @@ membrane::MembraneParameters sleeve_on_specimen(membrane::MembraneParameters m,
   m.height = sp.height();
   const double h = element_size * sp.d50;
   m.element_size = 0;
-  m.cells_around = 4 * std::max(1u, static_cast<unsigned int>(
-                                         std::lround(2 * std::numbers::pi * m.radius / h / 4)));
+  m.cells_around =
+      4 *
+      std::max(1u, static_cast<unsigned int>(std::lround(2 * std::numbers::pi * m.radius / h / 4)));
   m.cells_along = std::max(2u, static_cast<unsigned int>(std::lround(m.height / h)));
   return m;
 }
@@ -136,13 +138,6 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     Subsection s(prm, "Integration");
     prm.fail("density scaling", "must be 1 in a run with shear-wave probes");
   }
-  if (probes && cs.fe_shell) {
-    // A probe returns to the pre-probe state through Simulation::save, which
-    // the FE shell does not implement yet.
-    Subsection s(prm, "Triaxial");
-    prm.fail("lateral boundary", "shear-wave probes need 'stacked walls' (the FE shell's state "
-                                 "cannot be saved and restored yet)");
-  }
   const Material& gm = sim.materials[grain];
   {
     // The inertial number of each shear at its cell pressure.
@@ -166,12 +161,12 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     }
   }
   if (settings.time_step > 0) {
-    const double limit = rayleigh_time_step(0.5 * cs.specimen.gsd.d_min,
-                                            gm.density * settings.density_scaling, gm);
+    const double limit =
+        rayleigh_time_step(0.5 * cs.specimen.gsd.d_min, gm.density * settings.density_scaling, gm);
     if (settings.time_step > limit) {
       Subsection s(prm, "Integration");
-      prm.fail("time step", "above the Rayleigh step " + std::to_string(limit) +
-                                " s of the smallest grain");
+      prm.fail("time step",
+               "above the Rayleigh step " + std::to_string(limit) + " s of the smallest grain");
     }
   }
   if (settings.skin == 0)
@@ -186,8 +181,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     sim.set_pair_interaction(std::move(law));
     if (bond_parameters.gap_tolerance > settings.skin) {
       Subsection s(prm, "Bonds");
-      prm.fail("gap tolerance", "must not exceed the Verlet skin " +
-                                    std::to_string(settings.skin) + " m");
+      prm.fail("gap tolerance",
+               "must not exceed the Verlet skin " + std::to_string(settings.skin) + " m");
     }
   }
   apply_simulation_settings(settings, sim, prm, false);
@@ -341,21 +336,19 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     // criterion the safety factor is for): half of it is margin enough.
     if (sim.time_step() > 0.5 * r.stable_time_step)
       sim.set_time_step(0.5 * r.stable_time_step);
-    out.set_bond_installation({{"stage", stage},
-                               {"candidates", r.candidates},
-                               {"installed", r.installed},
-                               {"fraction", r.fraction},
-                               {"bond_radius", bo.radius_mode ==
-                                                       BondInstallationOptions::Radius::absolute
-                                                   ? bo.radius
-                                                   : 0.0},
-                               {"cement_content", r.cement_content},
-                               {"requested_cement_content", bond_parameters.cement_content},
-                               {"time_step", sim.time_step()}});
+    out.set_bond_installation(
+        {{"stage", stage},
+         {"candidates", r.candidates},
+         {"installed", r.installed},
+         {"fraction", r.fraction},
+         {"bond_radius",
+          bo.radius_mode == BondInstallationOptions::Radius::absolute ? bo.radius : 0.0},
+         {"cement_content", r.cement_content},
+         {"requested_cement_content", bond_parameters.cement_content},
+         {"time_step", sim.time_step()}});
     if (options.progress)
       std::cerr << "cemdem: " << r.installed << " bonds on " << r.candidates
-                << " candidate contacts, cement content " << 100.0 * r.cement_content
-                << " %\n";
+                << " candidate contacts, cement content " << 100.0 * r.cement_content << " %\n";
     loop.sigma_bonded = loop.confining_stress;
   };
 
@@ -373,7 +366,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     if (cement)
       install(stage);
     const bool bonds = bonded && bonded->counts().total() > 0;
-    info.history = !bonds ? "uncemented" : (loop.sigma_bonded == loop.confining_stress ? "LBC" : "CBL");
+    info.history =
+        !bonds ? "uncemented" : (loop.sigma_bonded == loop.confining_stress ? "LBC" : "CBL");
     info.cement_content = bonds ? bond_parameters.cement_content : 0.0;
     const int id = swave.next_id();
     ProbeHooks hooks;
@@ -393,100 +387,100 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       loop.sigma_bonded = -1;
     swave.add(info, o);
     if (options.progress)
-      std::cerr << "cemdem: probe " << id << " (" << info.history << ", p = "
-                << info.state.p() / 1e3 << " kPa, axial strain " << 100 * info.axial_strain
-                << " %): Vs = " << o.analysis.vs_sts_ls << " m/s start-to-start, "
-                << o.analysis.vs_cc_ls << " m/s cross-correlation at " << o.frequency
-                << " Hz\n";
+      std::cerr << "cemdem: probe " << id << " (" << info.history
+                << ", p = " << info.state.p() / 1e3 << " kPa, axial strain "
+                << 100 * info.axial_strain << " %): Vs = " << o.analysis.vs_sts_ls
+                << " m/s start-to-start, " << o.analysis.vs_cc_ls << " m/s cross-correlation at "
+                << o.frequency << " Hz\n";
   };
   try {
-  for (; loop.stage < cs.stages.size(); ++loop.stage, loop.started = false) {
-    const std::size_t k = loop.stage;
-    const Stage& g = cs.stages[k];
-    out.begin_stage(k + 1, g);
-    Progress progress("stage " + std::to_string(k + 1) + " " + g.name(), options.progress);
-    switch (g.type) {
-    case Stage::Type::consolidate: {
-      if (!loop.started) {
-        loop.confining_stress = g.confining_stress;
-        cell.isotropic(g.confining_stress);
-        loop.stage_steps = 0;
-        loop.started = true;
-      }
-      for (;;) {
-        top_of_iteration();
-        advance(k + 1);
-        const std::size_t n = ++loop.stage_steps;
-        if (n % 100 == 0) {
-          const double err = cell.stress_error();
-          if (err < cs.stress_tol && unbalanced_force_ratio(sim) < cs.ufr_tol)
-            break;
-          std::ostringstream d;
-          d << "stress error " << std::setprecision(3) << err;
-          progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)), d.str());
+    for (; loop.stage < cs.stages.size(); ++loop.stage, loop.started = false) {
+      const std::size_t k = loop.stage;
+      const Stage& g = cs.stages[k];
+      out.begin_stage(k + 1, g);
+      Progress progress("stage " + std::to_string(k + 1) + " " + g.name(), options.progress);
+      switch (g.type) {
+      case Stage::Type::consolidate: {
+        if (!loop.started) {
+          loop.confining_stress = g.confining_stress;
+          cell.isotropic(g.confining_stress);
+          loop.stage_steps = 0;
+          loop.started = true;
         }
-        if (g.max_steps && n >= g.max_steps) {
-          std::ostringstream m;
-          m << "stage " << k + 1 << " (consolidate to " << g.confining_stress
-            << " Pa) did not converge in " << n << " steps: stress error " << cell.stress_error()
-            << ", unbalanced force ratio " << unbalanced_force_ratio(sim);
-          throw Error(m.str());
+        for (;;) {
+          top_of_iteration();
+          advance(k + 1);
+          const std::size_t n = ++loop.stage_steps;
+          if (n % 100 == 0) {
+            const double err = cell.stress_error();
+            if (err < cs.stress_tol && unbalanced_force_ratio(sim) < cs.ufr_tol)
+              break;
+            std::ostringstream d;
+            d << "stress error " << std::setprecision(3) << err;
+            progress.update(std::min(0.99, cs.stress_tol / std::max(err, cs.stress_tol)), d.str());
+          }
+          if (g.max_steps && n >= g.max_steps) {
+            std::ostringstream m;
+            m << "stage " << k + 1 << " (consolidate to " << g.confining_stress
+              << " Pa) did not converge in " << n << " steps: stress error " << cell.stress_error()
+              << ", unbalanced force ratio " << unbalanced_force_ratio(sim);
+            throw Error(m.str());
+          }
         }
+        break;
       }
-      break;
-    }
-    case Stage::Type::install_bonds:
-      install(k + 1);
-      break;
-    case Stage::Type::probe:
-      probe(k + 1, false, g.cement_for_probe);
-      break;
-    case Stage::Type::shear: {
-      if (!loop.started) {
-        out.begin_shear();
-        cell.shear(g.strain_rate, loop.confining_stress);
-        loop.next_vtk_strain = out.axial_strain() + cs.vtk_strain;
-        loop.next_probe = 0;
-        loop.stage_steps = 0;
-        loop.started = true;
-      }
-      // Probes at the start of shear (axial strain 0) come before its first step.
-      while (loop.next_probe < g.probe_strains.size() &&
-             out.axial_strain() >= g.probe_strains[loop.next_probe] - 1e-12)
-        probe(k + 1, true, false), ++loop.next_probe;
-      while (out.axial_strain() < g.axial_strain) {
-        top_of_iteration();
-        advance(k + 1);
-        ++loop.stage_steps;
+      case Stage::Type::install_bonds:
+        install(k + 1);
+        break;
+      case Stage::Type::probe:
+        probe(k + 1, false, g.cement_for_probe);
+        break;
+      case Stage::Type::shear: {
+        if (!loop.started) {
+          out.begin_shear();
+          cell.shear(g.strain_rate, loop.confining_stress);
+          loop.next_vtk_strain = out.axial_strain() + cs.vtk_strain;
+          loop.next_probe = 0;
+          loop.stage_steps = 0;
+          loop.started = true;
+        }
+        // Probes at the start of shear (axial strain 0) come before its first step.
         while (loop.next_probe < g.probe_strains.size() &&
-               out.axial_strain() >= g.probe_strains[loop.next_probe])
+               out.axial_strain() >= g.probe_strains[loop.next_probe] - 1e-12)
           probe(k + 1, true, false), ++loop.next_probe;
-        if (cs.vtk_strain > 0 && out.axial_strain() >= loop.next_vtk_strain) {
-          out.snapshot();
-          loop.next_vtk_strain += cs.vtk_strain;
+        while (out.axial_strain() < g.axial_strain) {
+          top_of_iteration();
+          advance(k + 1);
+          ++loop.stage_steps;
+          while (loop.next_probe < g.probe_strains.size() &&
+                 out.axial_strain() >= g.probe_strains[loop.next_probe])
+            probe(k + 1, true, false), ++loop.next_probe;
+          if (cs.vtk_strain > 0 && out.axial_strain() >= loop.next_vtk_strain) {
+            out.snapshot();
+            loop.next_vtk_strain += cs.vtk_strain;
+          }
+          if (loop.steps % 200 == 0) {
+            std::ostringstream d;
+            d << "axial strain " << std::setprecision(3) << 100.0 * out.axial_strain() << " %";
+            progress.update(out.axial_strain() / g.axial_strain, d.str());
+          }
         }
-        if (loop.steps % 200 == 0) {
-          std::ostringstream d;
-          d << "axial strain " << std::setprecision(3) << 100.0 * out.axial_strain() << " %";
-          progress.update(out.axial_strain() / g.axial_strain, d.str());
-        }
+        break;
       }
-      break;
+      }
+      progress.finish();
+      // Installing bonds rebuilds the pair list: the last step's pair forces no
+      // longer match it until the next step, so there is nothing new to record.
+      if (g.type != Stage::Type::install_bonds && g.type != Stage::Type::probe) {
+        out.record(k + 1);
+        out.end_stage(k + 1);
+        out.snapshot();
+        recorded = true;
+      }
     }
-    }
-    progress.finish();
-    // Installing bonds rebuilds the pair list: the last step's pair forces no
-    // longer match it until the next step, so there is nothing new to record.
-    if (g.type != Stage::Type::install_bonds && g.type != Stage::Type::probe) {
-      out.record(k + 1);
-      out.end_stage(k + 1);
-      out.snapshot();
-      recorded = true;
-    }
-  }
-  check_stable(sim, cell);
-  if (checkpoints)
-    write_checkpoint(save_state, sim.steps_done());
+    check_stable(sim, cell);
+    if (checkpoints)
+      write_checkpoint(save_state, sim.steps_done());
   } catch (const Interrupted&) {
     throw;
   } catch (const Error& e) {

@@ -20,8 +20,10 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 using namespace cemdem::testing;
 
@@ -44,8 +46,7 @@ nlohmann::json run_fe(const std::string& name, const std::string& sets) {
 } // namespace
 
 TEST_CASE("isotropic confinement through the FE shell equals the cell pressure", "[regression]") {
-  const nlohmann::json s =
-      run_fe("cc0_100kPa", " --set 'Triaxial/Stages/number of stages=1'");
+  const nlohmann::json s = run_fe("cc0_100kPa", " --set 'Triaxial/Stages/number of stages=1'");
   const nlohmann::json& st = s["stages"][0];
   const double cell = 100e3;
   const double sleeve = st["lateral_boundary"]["membrane_stress"].get<double>();
@@ -68,10 +69,10 @@ TEST_CASE("the FE shell and the stacked walls agree up to the peak on the quick 
   const double end = 0.03;
   const nlohmann::json s = run_fe(
       "cc5_100kPa", " --set 'Triaxial/Stages/Stage 3/axial strain=" + std::to_string(end) + "'");
-  const Curve fe = sample(std::filesystem::path(s["directory"].get<std::string>()) / "history.csv",
-                          3, end);
-  const Curve ref = read_reference(std::filesystem::path(CEMDEM_SOURCE_DIR) /
-                                   "cases/reference/cc5_100kPa.csv");
+  const Curve fe =
+      sample(std::filesystem::path(s["directory"].get<std::string>()) / "history.csv", 3, end);
+  const Curve ref =
+      read_reference(std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/reference/cc5_100kPa.csv");
   std::size_t peak = 0;
   for (std::size_t k = 0; k < ref.q.size(); ++k)
     if (ref.q[k] > ref.q[peak])
@@ -92,4 +93,37 @@ TEST_CASE("the FE shell and the stacked walls agree up to the peak on the quick 
   WARN("largest |q_fe - q_walls| / peak: " << worst_pre << " up to the peak (at " << ref.ea[peak]
                                            << "), " << worst_post << " after it (to " << end
                                            << ")");
+}
+
+// Checkpoint and restart with the sleeve: its integration state, contact
+// histories and pending nodal forces are part of the checkpoint, so a run
+// stopped in the shear and restarted ends byte-identical to one that was not.
+TEST_CASE("FE shell: an interrupted and restarted run ends identical", "[regression]") {
+  namespace fs = std::filesystem;
+  const auto prm = fs::path(CEMDEM_SOURCE_DIR) / "cases/triaxial_fe/quick/cc0_100kPa.prm";
+  const std::string base =
+      "run " + prm.string() + " -q --threads 1 --set 'Triaxial/Stages/Stage 2/axial strain=0.004'";
+  const fs::path a = scratch_dir("fe-restart-a"), b = scratch_dir("fe-restart-b");
+  const auto whole = run_cemdem(base + " -o " + a.string());
+  INFO(whole.output);
+  REQUIRE(whole.status == 0);
+  const auto stopped = run_cemdem(base + " -o " + b.string() + " --stop-after-steps 12000");
+  INFO(stopped.output);
+  REQUIRE(stopped.status == 3);
+  const auto resumed = run_cemdem(base + " --restart " + (b / "checkpoint.h5").string());
+  INFO(resumed.output);
+  REQUIRE(resumed.status == 0);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  const std::string h = slurp(a / "history.csv");
+  CHECK(std::count(h.begin(), h.end(), '\n') > 10); // rows after the restart point too
+  CHECK(slurp(b / "history.csv") == h);
+  const auto sa = nlohmann::json::parse(slurp(a / "summary.json"));
+  const auto sb = nlohmann::json::parse(slurp(b / "summary.json"));
+  CHECK(sa["lateral_boundary"]["membrane_stress"] == sb["lateral_boundary"]["membrane_stress"]);
+  CHECK(sa["energy"] == sb["energy"]);
 }

@@ -118,61 +118,61 @@ std::vector<Consolidated> consolidated(const std::filesystem::path& dir) {
 
 } // namespace
 
-TEST_CASE("Quick uncemented series: Vs ~ sigma^beta, beta from Hertz and the fabric",
-          "[swave][regression]") {
-  const auto& pr = probes("lbc_cc0", "isotropic_lbc_cc0.prm");
-  REQUIRE(pr.size() == 5);
-  const auto dir = out_dir("lbc_cc0");
-  const auto c = consolidated(dir);
-  REQUIRE(c.size() == 5);
-  const double beta_emt =
-      1.0 / 6.0 + (std::log(c.back().cn / c.front().cn) / 3.0 -
-                   std::log((1 - c.back().porosity) / (1 - c.front().porosity)) / 6.0) /
-                      std::log(c.back().p / c.front().p);
-  std::ifstream in(dir / "summary.json");
-  const auto s = nlohmann::json::parse(in);
-  bool found = false;
-  for (const auto& f : s["swave"]["fits"])
-    if (f["history"] == "uncemented" && f["method"] == "start-to-start") {
-      found = true;
-      INFO("alpha = " << f["alpha"] << " m/s, beta = " << f["beta"] << " +- " << f["beta_std"]
-                      << "; effective-medium beta " << beta_emt << " (CN " << c.front().cn << " -> "
-                      << c.back().cn << ")");
-      CHECK(f["beta"].get<double>() >= 0.14);
-      CHECK(std::abs(f["beta"].get<double>() - beta_emt) < 0.03);
-      CHECK(f["points"] == 5);
-    }
-  CHECK(found);
-  for (std::size_t k = 1; k < pr.size(); ++k)
-    CHECK(pr[k].vs > pr[k - 1].vs);
-}
-
-TEST_CASE("Quick LBC: Vs rises with cement content", "[swave][regression]") {
-  const auto& c0 = probes("lbc_cc0", "isotropic_lbc_cc0.prm");
-  const auto& c1 = probes("lbc_cc1-2", "isotropic_lbc_cc1.prm", kTwoStresses);
-  const auto& c25 = probes("lbc_cc2_5-2", "isotropic_lbc_cc2_5.prm", kTwoStresses);
-  const auto& c5 = probes("lbc_cc5-2", "isotropic_lbc_cc5.prm", kTwoStresses);
-  REQUIRE(c1.size() == 2);
-  REQUIRE(c25.size() == 2);
-  REQUIRE(c5.size() == 2);
-  for (std::size_t k = 0; k < 2; ++k) {
-    INFO("p = " << c0[k].p << " Pa: Vs = " << c0[k].vs << ", " << c1[k].vs << ", " << c25[k].vs
-                << ", " << c5[k].vs << " m/s at 0, 1, 2.5, 5 %");
-    CHECK(c0[k].p == Approx(c5[k].p).epsilon(1e-12)); // the same uncemented path
-    CHECK(c1[k].vs > c0[k].vs);
-    CHECK(c25[k].vs > c1[k].vs);
-    CHECK(c5[k].vs > c25[k].vs);
+// One ctest test: the sections share the runs of the cases (each is run once
+// per process), and two processes must not write one run directory at once.
+TEST_CASE("Quick shear-wave series", "[swave][regression]") {
+  SECTION("Quick uncemented series: Vs ~ sigma^beta, beta from Hertz and the fabric") {
+    const auto& pr = probes("lbc_cc0", "isotropic_lbc_cc0.prm");
+    REQUIRE(pr.size() == 5);
+    const auto dir = out_dir("lbc_cc0");
+    const auto c = consolidated(dir);
+    REQUIRE(c.size() == 5);
+    const double beta_emt =
+        1.0 / 6.0 + (std::log(c.back().cn / c.front().cn) / 3.0 -
+                     std::log((1 - c.back().porosity) / (1 - c.front().porosity)) / 6.0) /
+                        std::log(c.back().p / c.front().p);
+    std::ifstream in(dir / "summary.json");
+    const auto s = nlohmann::json::parse(in);
+    bool found = false;
+    for (const auto& f : s["swave"]["fits"])
+      if (f["history"] == "uncemented" && f["method"] == "start-to-start") {
+        found = true;
+        INFO("alpha = " << f["alpha"] << " m/s, beta = " << f["beta"] << " +- " << f["beta_std"]
+                        << "; effective-medium beta " << beta_emt << " (CN " << c.front().cn
+                        << " -> " << c.back().cn << ")");
+        CHECK(f["beta"].get<double>() >= 0.14);
+        CHECK(std::abs(f["beta"].get<double>() - beta_emt) < 0.03);
+        CHECK(f["points"] == 5);
+      }
+    CHECK(found);
+    for (std::size_t k = 1; k < pr.size(); ++k)
+      CHECK(pr[k].vs > pr[k - 1].vs);
   }
-}
-
-TEST_CASE("Quick uncemented: doubling the source amplitude changes Vs by < 1 %",
-          "[swave][regression]") {
-  const auto& a1 = probes("lbc_cc0", "isotropic_lbc_cc0.prm");
-  const auto& a2 = probes("lbc_cc0-amp2", "isotropic_lbc_cc0.prm",
-                          kTwoStresses + " --set 'Triaxial/Shear wave probe/amplitude=0.01'");
-  REQUIRE(a2.size() == 2);
-  for (std::size_t k = 0; k < 2; ++k) {
-    INFO("p = " << a1[k].p << " Pa: Vs = " << a1[k].vs << " m/s, doubled amplitude " << a2[k].vs);
-    CHECK(std::abs(a2[k].vs - a1[k].vs) < 0.01 * a1[k].vs);
+  SECTION("Quick LBC: Vs rises with cement content") {
+    const auto& c0 = probes("lbc_cc0", "isotropic_lbc_cc0.prm");
+    const auto& c1 = probes("lbc_cc1-2", "isotropic_lbc_cc1.prm", kTwoStresses);
+    const auto& c25 = probes("lbc_cc2_5-2", "isotropic_lbc_cc2_5.prm", kTwoStresses);
+    const auto& c5 = probes("lbc_cc5-2", "isotropic_lbc_cc5.prm", kTwoStresses);
+    REQUIRE(c1.size() == 2);
+    REQUIRE(c25.size() == 2);
+    REQUIRE(c5.size() == 2);
+    for (std::size_t k = 0; k < 2; ++k) {
+      INFO("p = " << c0[k].p << " Pa: Vs = " << c0[k].vs << ", " << c1[k].vs << ", " << c25[k].vs
+                  << ", " << c5[k].vs << " m/s at 0, 1, 2.5, 5 %");
+      CHECK(c0[k].p == Approx(c5[k].p).epsilon(1e-12)); // the same uncemented path
+      CHECK(c1[k].vs > c0[k].vs);
+      CHECK(c25[k].vs > c1[k].vs);
+      CHECK(c5[k].vs > c25[k].vs);
+    }
+  }
+  SECTION("Quick uncemented: doubling the source amplitude changes Vs by < 1 %") {
+    const auto& a1 = probes("lbc_cc0", "isotropic_lbc_cc0.prm");
+    const auto& a2 = probes("lbc_cc0-amp2", "isotropic_lbc_cc0.prm",
+                            kTwoStresses + " --set 'Triaxial/Shear wave probe/amplitude=0.01'");
+    REQUIRE(a2.size() == 2);
+    for (std::size_t k = 0; k < 2; ++k) {
+      INFO("p = " << a1[k].p << " Pa: Vs = " << a1[k].vs << " m/s, doubled amplitude " << a2[k].vs);
+      CHECK(std::abs(a2[k].vs - a1[k].vs) < 0.01 * a1[k].vs);
+    }
   }
 }
