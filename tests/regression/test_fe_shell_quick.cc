@@ -8,7 +8,8 @@
 //   axially.
 // - On the quick 5 % cemented case, the very compliant sleeve (E t / (p R) of
 //   a laboratory latex membrane) and the stacked walls carry the same q up to
-//   the peak within 5 % of the peak: before the peak the specimen deforms
+//   the earlier of their peaks within 5 % of the reference peak: before the
+//   peak the specimen deforms
 //   uniformly and the boundary's flexibility does not matter. After the peak
 //   the two are expected to part (Qu et al. 2019); the difference is
 //   reported, not asserted. The shear runs to 3 % only, well past the peak
@@ -73,15 +74,21 @@ TEST_CASE("the FE shell and the stacked walls agree up to the peak on the quick 
       sample(std::filesystem::path(s["directory"].get<std::string>()) / "history.csv", 3, end);
   const Curve ref =
       read_reference(std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/reference/cc5_100kPa.csv");
-  std::size_t peak = 0;
-  for (std::size_t k = 0; k < ref.q.size(); ++k)
-    if (ref.q[k] > ref.q[peak])
-      peak = k;
-  REQUIRE(fe.ea.size() >= peak + 1);
+  // "Up to the peak": the pre-peak branch of both curves, up to the earlier
+  // of the two peaks (as `cemdem compare` measures it); and the peak values.
+  std::size_t peak_ref = 0;
+  for (std::size_t i = 0; i < ref.q.size(); ++i)
+    if (ref.q[i] > ref.q[peak_ref])
+      peak_ref = i;
+  const double fe_peak = s["peak_q"].get<double>();
+  const double fe_peak_strain = s["axial_strain_at_peak"].get<double>();
+  const double pre_peak = std::min(fe_peak_strain, ref.ea[peak_ref]);
+  REQUIRE(fe.ea.size() >= peak_ref + 1);
+  CHECK(std::abs(fe_peak - ref.q[peak_ref]) < 0.05 * ref.q[peak_ref]);
   double worst_pre = 0, worst_post = 0;
   for (std::size_t k = 0; k < fe.ea.size(); ++k) {
-    const double d = std::abs(fe.q[k] - ref.q[k]) / ref.q[peak];
-    if (k <= peak) {
+    const double d = std::abs(fe.q[k] - ref.q[k]) / ref.q[peak_ref];
+    if (fe.ea[k] <= pre_peak) {
       INFO("axial strain " << ref.ea[k] << ": FE shell q " << fe.q[k] << " Pa, stacked walls "
                            << ref.q[k] << " Pa");
       CHECK(d < 0.05);
@@ -90,7 +97,10 @@ TEST_CASE("the FE shell and the stacked walls agree up to the peak on the quick 
       worst_post = std::max(worst_post, d);
     }
   }
-  WARN("largest |q_fe - q_walls| / peak: " << worst_pre << " up to the peak (at " << ref.ea[peak]
+  WARN("peaks: FE shell " << fe_peak << " Pa at " << fe_peak_strain
+                          << ", stacked walls (sampled every 0.25 %) " << ref.q[peak_ref]
+                          << " Pa at " << ref.ea[peak_ref]);
+  WARN("largest |q_fe - q_walls| / peak: " << worst_pre << " up to the peak (at " << pre_peak
                                            << "), " << worst_post << " after it (to " << end
                                            << ")");
 }
