@@ -45,10 +45,6 @@ namespace {
 const double cos_merge_angle = std::cos(std::numbers::pi / 4);
 constexpr std::uint64_t max_contacts_per_grain = 4;
 
-Vec3 vec(const std::array<double, 3>& a) {
-  return {a[0], a[1], a[2]};
-}
-
 struct Timer {
   double& total;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
@@ -177,13 +173,7 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
   contacts_.begin_step();
   Vec3 total;
   double power = 0, radial = 0;
-  struct Touch {
-    ClosestPoint cp;
-    std::uint32_t facet;
-    Vec3 n;
-    double overlap;
-  };
-  std::vector<Touch> touches;
+  std::vector<Touch>& touches = touches_;
   for (std::size_t k = 0; k < p.size(); ++k) {
     const auto [first, last] = neighbours_.of(k);
     if (first == last)
@@ -192,7 +182,7 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
     touches.clear();
     for (const std::uint32_t* f = first; f != last; ++f) {
       const auto& nd = facets_[*f].node;
-      const Vec3 a = vec(x[nd[0]]), b = vec(x[nd[1]]), c = vec(x[nd[2]]);
+      const Vec3 a = to_vec3(x[nd[0]]), b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
       const ClosestPoint cp = closest_point_on_triangle(p.x[k], a, b, c);
       if (!(cp.distance2 < r2))
         continue;
@@ -229,7 +219,7 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
       const auto& nd = facets_[c.facet].node;
       Vec3 vs;
       for (int i = 0; i < 3; ++i)
-        vs += c.cp.w[i] * vec(v[nd[i]]);
+        vs += c.cp.w[i] * to_vec3(v[nd[i]]);
       // History by grain and by depth rank among its contacts with the sleeve.
       const std::uint64_t key = p.id[k] * max_contacts_per_grain + t;
       const Vec3 f =
@@ -366,14 +356,15 @@ void FeShell::write_paraview(const std::filesystem::path& dir, double) {
   const auto& nf = node_force_;
   for (unsigned int c = 0; c < m.n_cells(); ++c) {
     const auto nd = m.cell_nodes(c);
-    const Vec3 d1 = vec(x[nd[3]]) - vec(x[nd[0]]), d2 = vec(x[nd[2]]) - vec(x[nd[1]]);
+    const Vec3 d1 = to_vec3(x[nd[3]]) - to_vec3(x[nd[0]]),
+               d2 = to_vec3(x[nd[2]]) - to_vec3(x[nd[1]]);
     const double area = 0.5 * norm(cross(d1, d2));
     Vec3 normal = cross(d1, d2);
     normal = normal / std::max(norm(normal), 1e-300);
     double f = 0;
     // Each node's force shared among the four cells around it.
     for (unsigned int q = 0; q < 4; ++q)
-      f += 0.25 * dot(vec(nf[nd[q]]), normal);
+      f += 0.25 * dot(to_vec3(nf[nd[q]]), normal);
     pressure[c] = area > 0 ? f / area : 0.0;
   }
   m.set_contact_pressure(pressure);
@@ -382,10 +373,10 @@ void FeShell::write_paraview(const std::filesystem::path& dir, double) {
 
 namespace {
 
-std::vector<Vec3> to_vec3(const std::vector<std::array<double, 3>>& a) {
+std::vector<Vec3> to_vec3s(const std::vector<std::array<double, 3>>& a) {
   std::vector<Vec3> v(a.size());
   for (std::size_t k = 0; k < a.size(); ++k)
-    v[k] = vec(a[k]);
+    v[k] = to_vec3(a[k]);
   return v;
 }
 
@@ -402,9 +393,9 @@ void FeShell::save(StateArchive& a) const {
   const membrane::Membrane::State m = membrane_->state();
   {
     ArchiveScope s(a, "sleeve");
-    a.put("position", to_vec3(m.x), "m");
-    a.put("velocity", to_vec3(m.v), "m/s");
-    a.put("previous_velocity", to_vec3(m.v_prev), "m/s");
+    a.put("position", to_vec3s(m.x), "m");
+    a.put("velocity", to_vec3s(m.v), "m/s");
+    a.put("previous_velocity", to_vec3s(m.v_prev), "m/s");
     a.put("thickness_stretch_cache", m.c33, "1");
     a.put_scalar("time", m.time, "s");
     a.put_scalar("largest_stretch", m.cmax, "1");
@@ -416,7 +407,7 @@ void FeShell::save(StateArchive& a) const {
     ArchiveScope s(a, "contacts");
     contacts_.save(a);
   }
-  a.put("nodal_force", to_vec3(node_force_), "N");
+  a.put("nodal_force", to_vec3s(node_force_), "N");
   a.put_scalar("material", material_);
   a.put_scalar("frozen", frozen_);
   a.put_scalar("z_bottom", z_bottom_, "m");

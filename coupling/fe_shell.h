@@ -133,7 +133,14 @@ private:
   std::vector<Facet> facets_;
   std::vector<bool> end_node_; // on an end ring
   FacetNeighbours neighbours_;
-  double skin_ = 0; // of the particle-facet Verlet list [m]
+  struct Touch { // a facet a grain overlaps
+    ClosestPoint cp;
+    std::uint32_t facet;
+    Vec3 n;
+    double overlap;
+  };
+  std::vector<Touch> touches_; // scratch of add_forces, kept to not allocate per step
+  double skin_ = 0;            // of the particle-facet Verlet list [m]
   BoundaryContacts contacts_;
   std::vector<std::array<double, 3>> node_force_;
   std::vector<double> node_stiffness_; // sum k w^2 per node [N/m]

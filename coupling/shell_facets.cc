@@ -6,12 +6,6 @@
 
 namespace cemdem {
 
-namespace {
-Vec3 to_vec(const std::array<double, 3>& a) {
-  return {a[0], a[1], a[2]};
-}
-} // namespace
-
 // By the Voronoi regions of the triangle's vertices, edges and face, in the
 // order that needs the fewest dot products (Ericson, Real-Time Collision
 // Detection, 5.1.5). Degenerate (zero-area) triangles fall into a vertex or
@@ -73,9 +67,9 @@ void FacetGrid::build(const std::vector<Facet>& facets, const std::vector<std::a
   std::vector<std::array<Vec3, 2>>& box = box_;
   box.resize(facets.size());
   for (std::size_t f = 0; f < facets.size(); ++f) {
-    Vec3 a = to_vec(x[facets[f].node[0]]), b = a;
+    Vec3 a = to_vec3(x[facets[f].node[0]]), b = a;
     for (int k = 1; k < 3; ++k) {
-      const Vec3 q = to_vec(x[facets[f].node[k]]);
+      const Vec3 q = to_vec3(x[facets[f].node[k]]);
       a = {std::min(a.x, q.x), std::min(a.y, q.y), std::min(a.z, q.z)};
       b = {std::max(b.x, q.x), std::max(b.y, q.y), std::max(b.z, q.z)};
     }
@@ -151,7 +145,7 @@ bool FacetNeighbours::stale(const std::vector<std::array<double, 3>>& x, const P
     dr = std::max(dr, p.radius[k] - radii_[k]);
   }
   for (std::size_t k = 0; k < x.size(); ++k)
-    dn = std::max(dn, norm2(to_vec(x[k]) - to_vec(x_nodes_[k])));
+    dn = std::max(dn, norm2(to_vec3(x[k]) - to_vec3(x_nodes_[k])));
   return std::sqrt(dp) + std::sqrt(dn) + dr >= skin;
 }
 
@@ -173,7 +167,7 @@ void FacetNeighbours::update(const std::vector<Facet>& facets,
       if (grid_.box_distance2(*f, p.x[k]) >= reach2)
         continue;
       const auto& nd = facets[*f].node;
-      if (closest_point_on_triangle(p.x[k], to_vec(x[nd[0]]), to_vec(x[nd[1]]), to_vec(x[nd[2]]))
+      if (closest_point_on_triangle(p.x[k], to_vec3(x[nd[0]]), to_vec3(x[nd[1]]), to_vec3(x[nd[2]]))
               .distance2 < reach2)
         items_.push_back(*f);
     }

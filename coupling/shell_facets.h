@@ -29,6 +29,11 @@
 
 namespace cemdem {
 
+// fem_membrane's nodal vectors (std::array) as the DEM's Vec3.
+inline Vec3 to_vec3(const std::array<double, 3>& a) {
+  return {a[0], a[1], a[2]};
+}
+
 struct Facet {
   std::array<std::uint32_t, 3> node;
 };

@@ -347,7 +347,7 @@ void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
   summary_["energy"] = energy_json(sim_.energy());
   summary_["lateral_boundary"] = cell_.lateral().report();
   summary_["lateral_boundary_time_fraction"] =
-      cell_.lateral().report().value("wall_time_s", 0.0) / wall_time;
+      summary_["lateral_boundary"].value("wall_time_s", 0.0) / wall_time;
   if (!shear_.empty()) {
     std::size_t ipk = 0;
     for (std::size_t k = 0; k < shear_.size(); ++k)

@@ -19,10 +19,6 @@ using namespace cemdem;
 
 namespace {
 
-Vec3 vec(const std::array<double, 3>& a) {
-  return {a[0], a[1], a[2]};
-}
-
 membrane::MembraneParameters sleeve(double radius, double height, unsigned around, unsigned along) {
   membrane::MembraneParameters m;
   m.radius = radius;
@@ -91,7 +87,7 @@ TEST_CASE("a sphere pressed into the shell: equal and opposite forces and moment
   const auto& x = shell.membrane().positions();
   const unsigned cell = 4 * 16 + 3;
   const auto cn = shell.membrane().cell_nodes(cell);
-  const Vec3 x0 = vec(x[cn[0]]), x1 = vec(x[cn[1]]), x3 = vec(x[cn[3]]);
+  const Vec3 x0 = to_vec3(x[cn[0]]), x1 = to_vec3(x[cn[1]]), x3 = to_vec3(x[cn[3]]);
   const Vec3 inward = cross(x3 - x0, x1 - x0) / norm(cross(x3 - x0, x1 - x0));
   const double r = 0.05, overlap = 2e-4;
 
@@ -100,7 +96,7 @@ TEST_CASE("a sphere pressed into the shell: equal and opposite forces and moment
     Vec3 surface_point; // where the sphere touches
     Vec3 normal;        // from the surface to the centre
   };
-  const Vec3 bottom = vec(x[shell.membrane().node(5, 0)]);
+  const Vec3 bottom = to_vec3(x[shell.membrane().node(5, 0)]);
   // Straight below an end-ring node: the one direction from inside the
   // sleeve whose closest feature is a vertex (every other feature seen from
   // inside the cylinder is concave).
@@ -127,8 +123,8 @@ TEST_CASE("a sphere pressed into the shell: equal and opposite forces and moment
       Vec3 sum, moment = cross(centre, f) + p.t[0];
       const auto& nf = shell.nodal_forces();
       for (std::size_t n = 0; n < nf.size(); ++n) {
-        sum += vec(nf[n]);
-        moment += cross(vec(x[n]), vec(nf[n]));
+        sum += to_vec3(nf[n]);
+        moment += cross(to_vec3(x[n]), to_vec3(nf[n]));
       }
       CHECK(norm(sum + f) <= 1e-13 * norm(f));
       CHECK(norm(moment) <= 1e-12 * norm(f) * norm(centre));
@@ -159,14 +155,15 @@ TEST_CASE("the neighbour list finds the closest facet that brute force finds", "
     for (std::size_t k = 0; k < p.size(); ++k) {
       double brute = std::numeric_limits<double>::max(), listed = brute;
       for (const Facet& f : facets)
-        brute = std::min(brute, closest_point_on_triangle(p.x[k], vec(x[f.node[0]]),
-                                                          vec(x[f.node[1]]), vec(x[f.node[2]]))
-                                    .distance2);
+        brute =
+            std::min(brute, closest_point_on_triangle(p.x[k], to_vec3(x[f.node[0]]),
+                                                      to_vec3(x[f.node[1]]), to_vec3(x[f.node[2]]))
+                                .distance2);
       const auto [first, last] = list.of(k);
       for (const std::uint32_t* f = first; f != last; ++f)
-        listed = std::min(listed, closest_point_on_triangle(p.x[k], vec(x[facets[*f].node[0]]),
-                                                            vec(x[facets[*f].node[1]]),
-                                                            vec(x[facets[*f].node[2]]))
+        listed = std::min(listed, closest_point_on_triangle(p.x[k], to_vec3(x[facets[*f].node[0]]),
+                                                            to_vec3(x[facets[*f].node[1]]),
+                                                            to_vec3(x[facets[*f].node[2]]))
                                       .distance2);
       if (brute < p.radius[k] * p.radius[k])
         CHECK(listed == brute);
