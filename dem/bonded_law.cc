@@ -271,6 +271,8 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
   // pairs with one through the kernel below; both on compact copies of their
   // part of the list, scattered back afterwards.
   const std::size_t np = pairs.size();
+  if (pairs.touching.size() != np)
+    pairs.set_touching_unknown();
   bonded_.clear();
   free_.clear();
   for (std::size_t q = 0; q < np; ++q)
@@ -284,11 +286,13 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
     sub.i.resize(n);
     sub.j.resize(n);
     sub.state.resize(n);
+    sub.touching.resize(n);
 #pragma omp parallel for schedule(static) if (n >= parallel_min_items)
     for (std::size_t k = 0; k < n; ++k) {
       sub.i[k] = pairs.i[idx[k]];
       sub.j[k] = pairs.j[idx[k]];
       sub.state[k] = pairs.state[idx[k]];
+      sub.touching[k] = pairs.touching[idx[k]];
     }
   };
   auto scatter = [&](const std::vector<std::uint32_t>& idx, const PairList& sub,
@@ -297,7 +301,10 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
 #pragma omp parallel for schedule(static) if (n >= parallel_min_items)
     for (std::size_t k = 0; k < n; ++k) {
       pairs.state[idx[k]] = sub.state[k];
-      out[idx[k]] = sub_out[k];
+      pairs.touching[idx[k]] = sub.touching[k];
+      // A pair the kernel skipped (apart, and apart before) left its slot of
+      // the reused buffer as it was.
+      out[idx[k]] = sub.touching[k] ? sub_out[k] : PairOutput{};
     }
   };
   if (!free_.empty()) {

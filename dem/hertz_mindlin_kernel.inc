@@ -57,10 +57,13 @@ inline Vec3 lane(const V3& a, int l) {
   return {a.x[l], a.y[l], a.z[l]};
 }
 
-// One chunk of pairs: a first pass finds the touching pairs (and clears the
-// others), a second computes hertz::force() for W touching pairs at a time.
+// One chunk of pairs: a first pass finds the touching pairs and those that
+// have just come apart (without a branch: a third of the pairs within the
+// skin are apart, in no predictable order), a second computes hertz::force()
+// for W touching pairs at a time.
 __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::size_t c,
-                                                      std::uint32_t* touch, double* geo) {
+                                                      std::uint32_t* touch, std::uint32_t* gone,
+                                                      double* geo) {
   constexpr int W = lanes;
   constexpr std::size_t chunk = kPairChunk;
   const std::size_t np = A.np, nm = A.nm;
@@ -74,30 +77,33 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
   const std::uint32_t* __restrict pj = A.pj;
   PairState* __restrict st = A.st;
   PairOutput* __restrict o = A.o;
+  std::uint8_t* __restrict touching = A.touching;
   const hertz::Constants* __restrict cst = A.cst;
   const Image& image = A.image;
   EnergyTally* partial = A.partial;
   const vd vdt = splat(A.dt);
   const std::size_t begin = c * chunk, end = std::min(np, (c + 1) * chunk);
-  std::size_t nt = 0;
+  std::size_t nt = 0, ng = 0;
   for (std::size_t q = begin; q < end; ++q) {
     const Vec3 d = image(x[pj[q]] - x[pi[q]]);
     const double rs = rad[pi[q]] + rad[pj[q]];
     const double dist2 = norm2(d);
-    if (dist2 < rs * rs) {
-      double* g = &geo[4 * nt];
-      g[0] = d.x;
-      g[1] = d.y;
-      g[2] = d.z;
-      g[3] = dist2;
-      touch[nt++] = static_cast<std::uint32_t>(q);
-      continue;
-    }
-    // Apart (within the skin): no force, and the history is forgotten.
-    ShearHistory& h = st[q].shear;
-    if (h.n.x != 0 || h.n.y != 0 || h.n.z != 0 || norm2(h.fs) != 0)
-      h = {};
-    o[q] = {};
+    const bool now = dist2 < rs * rs;
+    double* g = &geo[4 * nt];
+    g[0] = d.x;
+    g[1] = d.y;
+    g[2] = d.z;
+    g[3] = dist2;
+    touch[nt] = static_cast<std::uint32_t>(q);
+    nt += now;
+    gone[ng] = static_cast<std::uint32_t>(q);
+    ng += !now & (touching[q] != 0);
+    touching[q] = now;
+  }
+  // Apart now (within the skin): no force, and the history is forgotten.
+  for (std::size_t k = 0; k < ng; ++k) {
+    st[gone[k]].shear = {};
+    o[gone[k]] = {};
   }
 
   EnergyTally local;
@@ -232,6 +238,6 @@ void run(const KernelArgs& A) {
     Scratch s;
 #pragma omp for schedule(static)
     for (std::size_t c = 0; c < A.nchunks; ++c)
-      chunk_work(A, c, s.touch.data(), s.geo.data());
+      chunk_work(A, c, s.touch.data(), s.gone.data(), s.geo.data());
   }
 }

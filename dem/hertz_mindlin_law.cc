@@ -1,4 +1,5 @@
 #include "dem/hertz_mindlin_law.h"
+#include "dem/error.h"
 #include "dem/parallel.h"
 
 #include <immintrin.h>
@@ -47,6 +48,7 @@ struct KernelArgs {
   const std::uint32_t* pj;
   PairState* st;
   PairOutput* o;
+  std::uint8_t* touching;
   const hertz::Constants* cst;
   std::size_t nm;
   std::size_t np;
@@ -57,9 +59,11 @@ struct KernelArgs {
 };
 
 // The touching pairs of a chunk with their branch vector (x, y, z) and
-// |d|^2 from the first pass, per thread.
+// |d|^2, and the pairs that have just come apart, from the first pass; per
+// thread.
 struct Scratch {
   std::vector<std::uint32_t> touch = std::vector<std::uint32_t>(kPairChunk);
+  std::vector<std::uint32_t> gone = std::vector<std::uint32_t>(kPairChunk);
   std::vector<double> geo = std::vector<double>(4 * kPairChunk);
 };
 
@@ -67,6 +71,8 @@ struct Scratch {
 // x86-64 baseline (SSE2), 4 where the CPU has AVX2 (chosen at run time; AVX2
 // without FMA, so no contraction changes the rounding). The kernel is
 // latency-bound (sqrt -> div -> sqrt ...), so the extra lanes come nearly free.
+// With AVX-512 the lanes stay 4 (8 were no faster): what it brings is 32
+// vector registers instead of 16, and the 4-lane kernel spills less.
 namespace sse2 {
 using vd = double __attribute__((vector_size(16)));
 inline vd vsqrt(vd a) {
@@ -88,6 +94,19 @@ inline vd vsqrt(vd a) {
 } // namespace avx2
 #pragma GCC pop_options
 
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx512vl")
+#pragma GCC optimize("fp-contract=off") // AVX-512 has FMA: no contraction
+namespace avx512 {
+using vd = double __attribute__((vector_size(32)));
+inline vd vsqrt(vd a) {
+  return _mm256_sqrt_pd(a);
+}
+#include "dem/hertz_mindlin_kernel.inc"
+
+} // namespace avx512
+#pragma GCC pop_options
+
 } // namespace
 
 void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
@@ -105,6 +124,8 @@ void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
           materials.pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b)));
 
   const std::size_t np = pairs.size();
+  if (pairs.touching.size() != np)
+    pairs.set_touching_unknown();
   const std::size_t nchunks = (np + kPairChunk - 1) / kPairChunk;
   partial_.assign(nchunks, EnergyTally{});
   const KernelArgs args{p.x.data(),
@@ -117,6 +138,7 @@ void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                         pairs.j.data(),
                         pairs.state.data(),
                         out.data(),
+                        pairs.touching.data(),
                         constants.data(),
                         nm,
                         np,
@@ -124,13 +146,55 @@ void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                         dt,
                         partial_.data(),
                         Image(domain)};
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2)
+  KernelIsa isa = isa_;
+  if (isa == KernelIsa::widest) {
+    static const KernelIsa widest = cpu_supports(KernelIsa::avx512) ? KernelIsa::avx512
+                                    : cpu_supports(KernelIsa::avx2) ? KernelIsa::avx2
+                                                                    : KernelIsa::sse2;
+    isa = widest;
+  }
+  switch (isa) {
+  case KernelIsa::avx512:
+    avx512::run(args);
+    break;
+  case KernelIsa::avx2:
     avx2::run(args);
-  else
+    break;
+  default:
     sse2::run(args);
+  }
   for (std::size_t c = 0; c < nchunks; ++c)
     dissipated += partial_[c];
+}
+
+bool cpu_supports(KernelIsa isa) {
+  switch (isa) {
+  case KernelIsa::avx512:
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  case KernelIsa::avx2:
+    return __builtin_cpu_supports("avx2");
+  default:
+    return true;
+  }
+}
+
+const char* to_string(KernelIsa isa) {
+  switch (isa) {
+  case KernelIsa::sse2:
+    return "sse2";
+  case KernelIsa::avx2:
+    return "avx2";
+  case KernelIsa::avx512:
+    return "avx512";
+  default:
+    return "widest";
+  }
+}
+
+void HertzMindlinLaw::set_kernel_isa(KernelIsa isa) {
+  if (!cpu_supports(isa))
+    throw Error(std::string("this CPU has no ") + to_string(isa) + " for the contact kernel");
+  isa_ = isa;
 }
 
 double HertzMindlinLaw::strain_energy(const Particles& p, const Domain& domain,

@@ -34,6 +34,13 @@ inline bool touching_pair(const Particles& p, const PairGeometry& g, PairContact
   return true;
 }
 
+// The instruction sets the vectorised kernel is compiled for. Each lane does
+// the IEEE operations of the scalar hertz::force() in its order, without FMA,
+// so every one gives the same bits; `widest` takes the widest the CPU has.
+enum class KernelIsa { widest, sse2, avx2, avx512 };
+bool cpu_supports(KernelIsa isa);
+const char* to_string(KernelIsa isa);
+
 class HertzMindlinLaw : public PairInteraction {
 public:
   std::string name() const override { return "hertz-mindlin"; }
@@ -43,7 +50,13 @@ public:
   double strain_energy(const Particles& p, const Domain& domain, const MaterialTable& materials,
                        const PairList& pairs) const override;
 
+  // Pins the instruction set (for tests and benchmarks); refused if the CPU
+  // lacks it.
+  void set_kernel_isa(KernelIsa isa);
+  KernelIsa kernel_isa() const { return isa_; }
+
 private:
+  KernelIsa isa_ = KernelIsa::widest;
   std::vector<EnergyTally> partial_; // per-chunk energy sums, kept to avoid reallocation
 };
 

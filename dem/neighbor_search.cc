@@ -295,6 +295,7 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
       pairs.tpair[fill[pairs.j[q]]++] = static_cast<std::uint32_t>(q);
   }
 
+  pairs.set_touching_unknown();
   x_at_build_ = p.x;
   return reordered;
 }
@@ -356,6 +357,7 @@ void load_pair_list(const StateArchive& a, PairList& pairs) {
   pairs.state.resize(n);
   for (std::size_t q = 0; q < n; ++q)
     pairs.state[q] = PairState{{fs[q], sn[q], ks[q]}, bond[q]};
+  pairs.set_touching_unknown();
 }
 
 std::vector<std::pair<GlobalId, GlobalId>> brute_force_pairs(const Particles& p,

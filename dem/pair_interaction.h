@@ -8,10 +8,10 @@
 // written once for every law.
 
 #include "dem/boundary.h"
-#include "dem/parallel.h"
 #include "dem/domain.h"
 #include "dem/material.h"
 #include "dem/pair_list.h"
+#include "dem/parallel.h"
 #include "dem/particles.h"
 #include "dem/state_archive.h"
 
@@ -96,6 +96,8 @@ void for_each_pair(const Particles& p, const Domain& domain, PairList& pairs,
   }
   for (const EnergyTally& e : partial)
     dissipated += e;
+  // Every output was written; whether a pair touched is the kernel's business.
+  pairs.set_touching_unknown();
 }
 
 // Adds the pair forces to the particles in a fixed order per particle.

@@ -25,13 +25,21 @@ struct PairState {
 };
 
 struct PairList {
-  std::vector<std::uint32_t> i, j;     // the two particles of each pair
-  std::vector<PairState> state;        // history of each pair
-  std::vector<std::uint32_t> begin;    // pairs of particle k as i: [begin[k], begin[k+1])
-  std::vector<std::uint32_t> tbegin;   // pairs of particle k as j: tpair[tbegin[k] .. tbegin[k+1])
+  std::vector<std::uint32_t> i, j;   // the two particles of each pair
+  std::vector<PairState> state;      // history of each pair
+  std::vector<std::uint32_t> begin;  // pairs of particle k as i: [begin[k], begin[k+1])
+  std::vector<std::uint32_t> tbegin; // pairs of particle k as j: tpair[tbegin[k] .. tbegin[k+1])
   std::vector<std::uint32_t> tpair;
+  // 1 if the pair may have touched at the last force evaluation. A pair with 0
+  // has a cleared shear history and a zero output, so the force loop skips it
+  // unless it touches now: the pairs within the skin but apart (a third of the
+  // list in a dense packing) then cost neither their state's nor their
+  // output's cache line. Whoever builds or reorders a list sets 1 for pairs
+  // whose state it does not know (set_touching_unknown()).
+  std::vector<std::uint8_t> touching;
 
   std::size_t size() const { return i.size(); }
+  void set_touching_unknown() { touching.assign(i.size(), 1); }
 };
 
 // Per-pair output of the force loop: the force on j (i gets its negative) and

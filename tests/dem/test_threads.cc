@@ -6,6 +6,7 @@
 #include "packing.h"
 #include "support.h"
 
+#include "dem/hertz_mindlin_law.h"
 #include "dem/plane_wall.h"
 #include "dem/simulation.h"
 
@@ -29,9 +30,12 @@ struct State {
   Vec3 floor_force;
 };
 
-State run_dense_packing(int threads) {
+State run_dense_packing(int threads, KernelIsa isa = KernelIsa::widest) {
   ThreadCount tc(threads);
   Simulation sim;
+  auto law = std::make_unique<HertzMindlinLaw>();
+  law->set_kernel_isa(isa);
+  sim.set_pair_interaction(std::move(law));
   const auto m = sim.materials.add(table1(0.3, 0.1, 0.1));
   Rng rng(77);
   LatticeSpec spec;
@@ -99,4 +103,22 @@ TEST_CASE("One and two threads give the identical trajectory", "[dem][threads]")
   CHECK(one.contacts == two.contacts);
   CHECK(std::memcmp(&one.energy, &two.energy, sizeof(EnergyBalance)) == 0);
   CHECK(std::memcmp(&one.floor_force, &two.floor_force, sizeof(Vec3)) == 0);
+}
+
+// The vectorised contact kernel exists once per instruction set (SSE2, AVX2,
+// AVX-512); each lane does the scalar law's IEEE operations in its order, so a
+// run must not depend on which one the machine picks.
+TEST_CASE("Every instruction set of the contact kernel gives the identical trajectory",
+          "[dem][threads]") {
+  const State widest = run_dense_packing(1);
+  for (KernelIsa isa : {KernelIsa::sse2, KernelIsa::avx2, KernelIsa::avx512}) {
+    if (!cpu_supports(isa))
+      continue;
+    const State s = run_dense_packing(1, isa);
+    INFO("kernel " << to_string(isa));
+    CHECK(same_bits(widest.x, s.x));
+    CHECK(same_bits(widest.v, s.v));
+    CHECK(same_bits(widest.w, s.w));
+    CHECK(std::memcmp(&widest.energy, &s.energy, sizeof(EnergyBalance)) == 0);
+  }
 }
