@@ -30,6 +30,18 @@ std::vector<int> contact_counts(const Simulation& sim) {
   return c;
 }
 
+std::vector<int> force_carrying_counts(const Simulation& sim) {
+  std::vector<int> c(sim.particles.size(), 0);
+  const PairList& pl = sim.pairs();
+  const auto out = sim.pair_output();
+  for (std::size_t q = 0; q < pl.size() && q < out.size(); ++q)
+    if (norm2(out[q].force) > 0) {
+      ++c[pl.i[q]];
+      ++c[pl.j[q]];
+    }
+  return c;
+}
+
 ContactStatistics contact_statistics(const Simulation& sim) {
   ContactStatistics s;
   const Particles& p = sim.particles;

@@ -10,6 +10,9 @@ namespace cemdem {
 
 // Touching pairs per particle.
 std::vector<int> contact_counts(const Simulation& sim);
+// Pairs per particle that carried a force at the last evaluation: contacts
+// and intact bonds, also across a gap.
+std::vector<int> force_carrying_counts(const Simulation& sim);
 
 struct ContactStatistics {
   double coordination = 0;     // 2 x touching pairs / particles [-]

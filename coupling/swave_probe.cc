@@ -14,7 +14,7 @@ namespace cemdem {
 
 ProbeGeometry select_probe_geometry(const Particles& p, double z_bottom, double z_top,
                                     double zone_diameter, double zone_thickness, int receivers,
-                                    int per_receiver) {
+                                    int per_receiver, std::span<const int> load_paths) {
   ProbeGeometry g;
   const double rz = 0.5 * zone_diameter;
   const double z_source = z_top - zone_thickness;
@@ -49,7 +49,8 @@ ProbeGeometry select_probe_geometry(const Particles& p, double z_bottom, double 
     for (std::size_t q = 0; q < d.size() && ids.size() < m; ++q) {
       const GlobalId id = d[q].second;
       if (std::find(taken.begin(), taken.end(), id) != taken.end() ||
-          std::binary_search(g.source.begin(), g.source.end(), id))
+          std::binary_search(g.source.begin(), g.source.end(), id) ||
+          (!load_paths.empty() && load_paths[at[id]] < 3))
         continue;
       taken.push_back(id);
       ids.push_back(id);

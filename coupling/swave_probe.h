@@ -36,6 +36,7 @@
 #include "dem/particles.h"
 
 #include <functional>
+#include <span>
 #include <vector>
 
 namespace cemdem {
@@ -51,11 +52,14 @@ struct ProbeGeometry {
 
 // Source zone of diameter `zone_diameter` about the z axis and thickness
 // `zone_thickness` below `z_top`, and `receivers` receivers of `per_receiver`
-// particles above `z_bottom` [m]. Throws Error when the zone is empty or the
-// receivers are not in order from top to bottom.
+// particles above `z_bottom` [m]. With `load_paths` (force-carrying pairs per
+// particle, local order) a receiver passes over floaters (fewer than 3): a
+// rattler in a pore does not move with the wave, and one grain per receiver,
+// as at paper scale, then records nothing. Throws Error when the zone is
+// empty or the receivers are not in order from top to bottom.
 ProbeGeometry select_probe_geometry(const Particles& p, double z_bottom, double z_top,
                                     double zone_diameter, double zone_thickness, int receivers,
-                                    int per_receiver = 1);
+                                    int per_receiver = 1, std::span<const int> load_paths = {});
 
 struct ProbeTraces {
   std::vector<double> t;                    // time since the start of the probe [s]

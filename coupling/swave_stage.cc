@@ -1,5 +1,6 @@
 #include "coupling/swave_stage.h"
 
+#include "coupling/measurements.h"
 #include "coupling/triaxial_cell.h"
 #include "dem/bonded_law.h"
 #include "dem/error.h"
@@ -116,7 +117,8 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
   const double z_bottom = cell.bottom().point().z, z_top = cell.top().point().z;
   o.geometry = select_probe_geometry(sim.particles, z_bottom, z_top,
                                      s.zone_diameter_fraction * 2.0 * cell.lateral().mean_radius(),
-                                     s.zone_thickness_d50 * d50, s.receivers, s.per_receiver);
+                                     s.zone_thickness_d50 * d50, s.receivers, s.per_receiver,
+                                     force_carrying_counts(sim));
   const std::size_t start =
       hooks.snapshot ? hooks.snapshot(0.0, std::numeric_limits<std::size_t>::max()) : 0;
   o.snapshots.push_back(start);

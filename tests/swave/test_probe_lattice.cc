@@ -73,3 +73,29 @@ TEST_CASE("Probe on a Hertz lattice measures its shear-wave speed", "[swave][pro
   CHECK(rel_err(b.vs_sts_ls, a.vs_sts_ls) < 0.01);
   CHECK(rel_err(b.vs_cc_ls, a.vs_cc_ls) < 0.01);
 }
+
+// A receiver is the grain nearest to its point on the axis, unless that grain
+// is a floater (fewer than 3 force-carrying pairs): a rattler in a pore does
+// not move with the wave.
+TEST_CASE("Receivers pass over floaters", "[swave][probe]") {
+  Particles p;
+  const double r = 0.01;
+  // A column on the axis, z = 0 .. 0.38 m, and one grain beside the axis at
+  // the height of the first receiver point (z = 0.35 - 0.35/2 = 0.175 m for
+  // one receiver below a source zone 0.05 m thick under z_top = 0.4 m).
+  for (int k = 0; k < 20; ++k)
+    p.add(static_cast<GlobalId>(k), {0, 0, 0.02 * k}, r, 2650, 0);
+  const std::size_t rattler = p.add(100, {0.001, 0, 0.175}, r, 2650, 0);
+  std::vector<int> paths(p.size(), 4);
+  paths[rattler] = 0;
+
+  const ProbeGeometry plain = select_probe_geometry(p, 0.0, 0.4, 0.05, 0.05, 1, 1);
+  REQUIRE(plain.receivers.size() == 1);
+  CHECK(plain.receivers[0] == std::vector<GlobalId>{100});
+
+  const ProbeGeometry carried = select_probe_geometry(p, 0.0, 0.4, 0.05, 0.05, 1, 1, paths);
+  REQUIRE(carried.receivers.size() == 1);
+  // The nearest grain of the column: z = 0.18 m (k = 9), 5 mm from the point.
+  CHECK(carried.receivers[0] == std::vector<GlobalId>{9});
+  CHECK(carried.receiver_z[0] == Approx(0.18));
+}
