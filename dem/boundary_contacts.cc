@@ -33,9 +33,7 @@ Vec3 BoundaryContacts::apply_branch(Particles& p, std::size_t k, const Vec3& n, 
   kin.twist_rate = 0.5 * dot(p.w[k], n);
 
   Contact c{key, {}, overlap, r, p.material[k], {}, branch, p.mass[k]};
-  const auto old = std::lower_bound(old_.begin(), old_.end(), c.id,
-                                    [](const Contact& a, GlobalId id) { return a.id < id; });
-  if (old != old_.end() && old->id == c.id)
+  if (const Contact* old = previous(key))
     c.shear = old->shear;
 
   const ContactResult res = hertz::force(kin, m, dt, c.shear);
@@ -48,45 +46,61 @@ Vec3 BoundaryContacts::apply_branch(Particles& p, std::size_t k, const Vec3& n, 
   return res.force;
 }
 
+const BoundaryContacts::Contact* BoundaryContacts::previous(std::uint64_t key) {
+  if (cursor_ < old_.size() && old_[cursor_].id == key)
+    return &old_[cursor_++];
+  const auto it =
+      std::lower_bound(index_.begin(), index_.end(), key,
+                       [&](std::uint32_t q, std::uint64_t id) { return old_[q].id < id; });
+  if (it == index_.end() || old_[*it].id != key)
+    return nullptr;
+  cursor_ = *it + 1;
+  return &old_[*it];
+}
+
 void BoundaryContacts::end_step() {
-  std::sort(now_.begin(), now_.end(),
-            [](const Contact& a, const Contact& b) { return a.id < b.id; });
   old_.swap(now_);
+  cursor_ = 0;
+  index_.resize(old_.size());
+  for (std::size_t q = 0; q < old_.size(); ++q)
+    index_[q] = static_cast<std::uint32_t>(q);
+  std::sort(index_.begin(), index_.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return old_[a].id < old_[b].id; });
 }
 
 double BoundaryContacts::strain_energy(const MaterialTable& materials,
                                        std::uint16_t boundary_material) const {
   double e = 0;
-  for (const Contact& c : old_) {
+  for_each_sorted([&](const Contact& c) {
     const PairMaterial& m = materials.pair(boundary_material, c.material);
     e += hertz::normal_energy(m, c.radius, c.overlap) +
          hertz::shear_energy(m, c.radius, c.overlap, c.shear.fs);
-  }
+  });
   return e;
 }
 
 void BoundaryContacts::add_contact_stress(Tensor3& sum) const {
-  for (const Contact& c : old_)
-    add_outer(sum, c.force, c.branch, -1.0);
+  for_each_sorted([&](const Contact& c) { add_outer(sum, c.force, c.branch, -1.0); });
 }
 
 double BoundaryContacts::normal_stiffness(const MaterialTable& materials,
                                           std::uint16_t boundary_material) const {
   double k = 0;
-  for (const Contact& c : old_)
+  for_each_sorted([&](const Contact& c) {
     k += hertz::normal_stiffness_tangent(materials.pair(boundary_material, c.material), c.radius,
                                          c.overlap);
+  });
   return k;
 }
 
 double BoundaryContacts::servo_stiffness(const MaterialTable& materials,
                                          std::uint16_t boundary_material, double dt) const {
   double k = 0;
-  for (const Contact& c : old_) {
+  for_each_sorted([&](const Contact& c) {
     const PairMaterial& m = materials.pair(boundary_material, c.material);
     const double kn = hertz::normal_stiffness_tangent(m, c.radius, c.overlap);
     k += kn + hertz::normal_damping(m, c.mass, kn) / dt;
-  }
+  });
   return k;
 }
 
@@ -101,7 +115,7 @@ void BoundaryContacts::save(StateArchive& a) const {
   std::vector<double> ks(n), overlap(n), radius(n), mass(n);
   std::vector<std::uint16_t> material(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const Contact& c = old_[k];
+    const Contact& c = old_[index_[k]]; // in key order, as restored
     id[k] = c.id;
     fs[k] = c.shear.fs;
     sn[k] = c.shear.n;
@@ -145,10 +159,18 @@ void BoundaryContacts::load(const StateArchive& a) {
       throw Error(a.description() + ": boundary contacts under '" + a.prefix() +
                   "' have arrays of different lengths");
   old_.resize(n);
+  cursor_ = 0;
   for (std::size_t k = 0; k < n; ++k)
     old_[k] = Contact{
         id[k],  {fs[k], sn[k], ks[k]}, overlap[k], radius[k], material[k], force[k], branch[k],
         mass[k]};
+  index_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0 && !(old_[k - 1].id < old_[k].id))
+      throw Error(a.description() + ": boundary contacts under '" + a.prefix() +
+                  "' are not in key order");
+    index_[k] = static_cast<std::uint32_t>(k);
+  }
   now_.clear();
 }
 

@@ -5,8 +5,15 @@
 // touches with its own geometry and hands each contact here: the Hertz–Mindlin
 // force with R* = R and m* = m (the boundary is flat on the grain scale and
 // infinitely massive), applied to the particle with its torque. The shear
-// history is kept by particle global id, sorted, so it survives re-sorting of
-// the particles.
+// history is kept by particle global id (or a key derived from it), so it
+// survives re-sorting of the particles.
+//
+// A boundary visits its particles in the same order every step, so the
+// contacts of a step mostly come in the order of the last step's: each one's
+// history is looked for first where the previous lookup left off, and only on
+// a miss through the index sorted by key. Sums over the contacts (energy,
+// stress, servo stiffness) run in key order, which does not depend on the
+// particles' local order.
 
 #include "dem/boundary.h"
 #include "dem/hertz_mindlin.h"
@@ -18,7 +25,10 @@ namespace cemdem {
 class BoundaryContacts {
 public:
   // Starts a step: contacts not applied again before end_step() are gone.
-  void begin_step() { now_.clear(); }
+  void begin_step() {
+    now_.clear();
+    cursor_ = 0;
+  }
 
   // Particle k touches the boundary with overlap U > 0; `n` is the unit normal
   // from the boundary to the particle, `v_surface` the boundary's velocity at
@@ -70,7 +80,18 @@ private:
     Vec3 branch; // contact point minus centre [m]
     double mass; // of the particle [kg]
   };
-  std::vector<Contact> old_, now_; // old_ sorted by id
+  const Contact* previous(std::uint64_t key);
+
+  // Visits the last step's contacts in key order.
+  template <typename F>
+  void for_each_sorted(F&& f) const {
+    for (std::uint32_t q : index_)
+      f(old_[q]);
+  }
+
+  std::vector<Contact> old_, now_;   // in the order they were applied
+  std::vector<std::uint32_t> index_; // old_ positions sorted by key
+  std::size_t cursor_ = 0;           // where in old_ the next lookup starts
 };
 
 } // namespace cemdem
