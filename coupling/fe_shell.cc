@@ -168,6 +168,17 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
       skin_ = std::max(skin_, 0.25 * r);
   }
   neighbours_.update(facets_, x, p, skin_);
+  // The facets' planes, once per step: a grain farther than its radius from a
+  // candidate's plane cannot touch it, which spares most closest-point
+  // searches (a candidate is any facet within the skin).
+  inward_.resize(facets_.size());
+  for (std::size_t f = 0; f < facets_.size(); ++f) {
+    const auto& nd = facets_[f].node;
+    const Vec3 a = to_vec3(x[nd[0]]), b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
+    const Vec3 inward_raw = cross(c - a, b - a);
+    const double twice_area = norm(inward_raw);
+    inward_[f] = twice_area > 0 ? inward_raw / twice_area : Vec3{};
+  }
   std::fill(node_force_.begin(), node_force_.end(), std::array<double, 3>{0, 0, 0});
   std::fill(node_stiffness_.begin(), node_stiffness_.end(), 0.0);
   contacts_.begin_step();
@@ -181,16 +192,20 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
     const double r = p.radius[k], r2 = r * r;
     touches.clear();
     for (const std::uint32_t* f = first; f != last; ++f) {
+      const Vec3& inward = inward_[*f];
+      if (norm2(inward) == 0)
+        continue; // a collapsed facet; its neighbours carry the contact
       const auto& nd = facets_[*f].node;
-      const Vec3 a = to_vec3(x[nd[0]]), b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
+      const Vec3 a = to_vec3(x[nd[0]]);
+      // The plane distance never exceeds the closest-point distance; the
+      // margin keeps round-off from dropping a contact the search would keep.
+      const double h = dot(p.x[k] - a, inward);
+      if (h * h > r2 * (1 + 1e-9))
+        continue;
+      const Vec3 b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
       const ClosestPoint cp = closest_point_on_triangle(p.x[k], a, b, c);
       if (!(cp.distance2 < r2))
         continue;
-      const Vec3 inward_raw = cross(c - a, b - a);
-      const double twice_area = norm(inward_raw);
-      if (!(twice_area > 0))
-        continue; // a collapsed facet; its neighbours carry the contact
-      const Vec3 inward = inward_raw / twice_area;
       const Vec3 d = p.x[k] - cp.point;
       const double dist = std::sqrt(cp.distance2);
       if (dot(d, inward) >= 0)
@@ -299,7 +314,10 @@ double FeShell::stress_error() const {
 }
 
 double FeShell::enclosed_volume() const {
-  return membrane_->enclosed_volume();
+  // The shell moves only in advance(), which evaluates the volume after every
+  // shell step for the pressure's work; the cell asks for it several times a
+  // step (platen area, strains, stresses).
+  return volume_;
 }
 
 double FeShell::mean_radius() const {

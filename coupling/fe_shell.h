@@ -140,6 +140,7 @@ private:
     double overlap;
   };
   std::vector<Touch> touches_; // scratch of add_forces, kept to not allocate per step
+  std::vector<Vec3> inward_;   // unit inward normal of each facet this step (0: collapsed)
   double skin_ = 0;            // of the particle-facet Verlet list [m]
   BoundaryContacts contacts_;
   std::vector<std::array<double, 3>> node_force_;
