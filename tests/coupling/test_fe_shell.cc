@@ -335,3 +335,71 @@ TEST_CASE("a pretensioned circular membrane under a central grain deflects as F 
   }
   CHECK(checked >= 8);
 }
+
+// A quartz grain thrown at a very light sleeve: its contact stiffness makes
+// the nodes it touches unstable at the DEM step (critical step 2 sqrt(m/k)
+// below the step). Without node mass scaling the run stops with the
+// diagnostic before any state goes bad; with it, the touched nodes get the
+// mass that puts the step at 'node stability' of their critical step, keeping
+// their momentum, so no energy appears beyond the error of the explicit
+// exchange (the sleeve feels the contact force a step late: first order in
+// dt/t_c, t_c = 2.868 (m^2/(R E*^2 v))^(1/5) the Hertz impact duration), and
+// the grain comes back.
+TEST_CASE("a light sleeve under a stiff grain: node mass scaling or a clear stop", "[fe_shell]") {
+  auto run = [](bool scaling, double& worst_gain, double& vx_end, double& added) {
+    Simulation sim;
+    Material g = grain_material();
+    g.friction = 0;
+    g.damping_normal = g.damping_shear = 0;
+    const auto mg = sim.materials.add(g);
+    Material w = g;
+    w.name = "wall";
+    const auto mw = sim.materials.add(w);
+    membrane::MembraneParameters mp = sleeve(1.0, 1.0, 16, 8);
+    mp.model = membrane::MaterialModel::st_venant_kirchhoff;
+    mp.density = 1.0;          // nodes of ~5e-4 kg against a quartz contact
+    mp.youngs_modulus = 1.4e7; // stiff enough to throw the grain back soon
+    FeShellSettings settings;
+    settings.pressure_ramp_time = 0;
+    settings.node_mass_scaling = scaling;
+    auto owner = std::make_unique<FeShell>(mp, mw, settings);
+    FeShell& shell = *owner;
+    shell.follow_platens(0.0, 1.0);
+    shell.set_confining_stress(0.0);
+    sim.add_boundary(std::move(owner));
+    sim.particles.add(1, {0.87, 0.05, 0.5}, 0.1, g.density, mg, {1.0, 0.0, 0.0});
+    sim.neighbor_search().set_skin(0.01);
+    sim.set_time_step(1e-5);
+    sim.initialise();
+    auto total = [&] {
+      const EnergyBalance e = sim.energy();
+      const membrane::Energies s = shell.membrane().last_step_energies();
+      return e.kinetic_translational + e.kinetic_rotational + e.strain_boundaries + s.kinetic +
+             s.membrane + s.bending;
+    };
+    const double kinetic0 = sim.energy().kinetic_translational;
+    sim.step(); // the sleeve's first step starts its leapfrog (and its prestress energy)
+    const double e0 = total();
+    worst_gain = 0;
+    for (int n = 0; n < 10000; ++n) {
+      sim.step();
+      worst_gain = std::max(worst_gain, (total() - e0) / kinetic0);
+    }
+    vx_end = sim.particles.v[0].x;
+    added = shell.report()["added_node_mass_kg"].get<double>();
+  };
+  double gain = 0, vx = 0, added = 0;
+  CHECK_THROWS_WITH(run(false, gain, vx, added), Catch::Contains("too light"));
+  run(true, gain, vx, added);
+  INFO("largest energy gain " << gain << " of the grain's kinetic energy; mass added " << added
+                              << " kg; grain's final vx " << vx << " m/s");
+  CHECK(added > 0);
+  // t_c of the grain (R = 0.1 m, quartz, 1 m/s) on a rigid quartz wall.
+  const Material g = grain_material();
+  const double e_star = g.youngs_modulus() / (2 * (1 - g.poisson_ratio * g.poisson_ratio));
+  const double m = 4.0 / 3.0 * std::numbers::pi * 1e-3 * g.density;
+  const double t_c = 2.868 * std::pow(m * m / (0.1 * e_star * e_star * 1.0), 0.2);
+  INFO("Hertz impact duration " << t_c << " s, dt / t_c = " << 1e-5 / t_c);
+  CHECK(gain < 1e-5 / t_c);
+  CHECK(vx < 0); // thrown back into the specimen
+}
