@@ -8,10 +8,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <iostream>
 #include <numbers>
 #include <sstream>
-#include <stdexcept>
 
 namespace cemdem {
 
@@ -26,18 +24,7 @@ void declare_fe_shell_parameters(ParameterSet& prm) {
                      "A sudden pressure throws the light sleeve onto the grains.");
   prm.declare_double("node stability", 0.5, 1e-3, 1.0,
                      "Largest allowed fraction of the critical step of a shell node on its "
-                     "particle contacts, 2 sqrt(m / sum k w^2) [-]; beyond it the node gets "
-                     "mass (node mass scaling) or the run stops.");
-  prm.declare_bool("node mass scaling", false,
-                   "Give a shell node whose particle contacts exceed 'node stability' the mass "
-                   "that brings it back within it (selective mass scaling: the sleeve's "
-                   "inertia is immaterial in a quasi-static test; the added mass is reported "
-                   "in summary.json). false: stop the run with a diagnostic instead.");
-  prm.declare_integer("max shell steps per step", 50, 1, 100000,
-                      "Largest number of shell sub-steps in one DEM step [-]. The shell's "
-                      "stable step shrinks with its largest stretch; a cell stretched far "
-                      "(a grain pushing through between nodes) makes the run crawl, and "
-                      "beyond this many sub-steps it stops with a diagnostic instead.");
+                     "particle contacts, 2 sqrt(m / sum k w^2) [-]; beyond it the run stops.");
 }
 
 FeShellSettings parse_fe_shell_parameters(ParameterSet& prm) {
@@ -46,8 +33,6 @@ FeShellSettings parse_fe_shell_parameters(ParameterSet& prm) {
   f.element_size = prm.get_double("element size over D50");
   f.pressure_ramp_time = prm.get_double("pressure ramp time");
   f.node_stability = prm.get_double("node stability");
-  f.node_mass_scaling = prm.get_bool("node mass scaling");
-  f.max_substeps = static_cast<int>(prm.get_integer("max shell steps per step"));
   return f;
 }
 
@@ -101,8 +86,6 @@ FeShell::FeShell(const membrane::MembraneParameters& parameters, std::uint16_t m
   // Positive membrane pressure inflates; the cell pressure presses inwards.
   m.set_pressure([this](double t) { return -pressure_at(t); }, false);
   volume_ = m.enclosed_volume();
-  for (double mk : m.nodal_masses())
-    sleeve_mass_ += mk;
 }
 
 FeShell::~FeShell() = default;
@@ -155,15 +138,6 @@ void FeShell::advance(double time, double dt) {
     while (t < end) {
       const double stable = m.stable_time_step();
       const int left = static_cast<int>(std::ceil((end - t) / stable - 1e-12));
-      if (left > settings_.max_substeps && t == time) {
-        std::ostringstream s;
-        s << "the sleeve's stable step fell to " << stable << " s, " << left
-          << " shell steps for the DEM step of " << dt
-          << " s (more than 'max shell steps per step' = " << settings_.max_substeps
-          << "): a cell is stretched far, typically by a grain pushing through between its "
-             "nodes; refine the sleeve ('element size over D50')";
-        throw std::runtime_error(s.str());
-      }
       const double h = left <= 1 ? end - t : (end - t) / left;
       // Forces on prescribed components (clamped rings) are reactions: the
       // membrane keeps those components where they are prescribed.
@@ -291,19 +265,6 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
   for (std::size_t k = 0; k < mass.size(); ++k) {
     if (end_node_[k] || !(node_stiffness_[k] * dt * dt > limit * limit * mass[k]))
       continue;
-    if (settings_.node_mass_scaling) {
-      // The mass at which this step is `node_stability` of the node's critical
-      // step; it only grows, so the node stays stable as the contact relaxes.
-      const double needed = node_stiffness_[k] * dt * dt / (limit * limit);
-      if (added_mass_ == 0)
-        std::cerr << "cemdem: FE shell: node " << k << " gets mass for its particle contacts ("
-                  << mass[k] << " -> " << needed
-                  << " kg; node mass scaling, total in summary.json)\n";
-      added_mass_ += needed - mass[k];
-      ++mass_scalings_;
-      membrane_->set_nodal_mass(static_cast<unsigned int>(k), needed);
-      continue;
-    }
     const double critical = 2.0 * std::sqrt(mass[k] / node_stiffness_[k]);
     std::ostringstream s;
     s << "FE shell: node " << k << " is too light for its particle contacts: the time step " << dt
@@ -396,9 +357,6 @@ nlohmann::json FeShell::report() const {
           {"cell_pressure", applied_pressure()},
           {"membrane_stress", membrane_stress()},
           {"shell_steps", substeps_},
-          {"added_node_mass_kg", added_mass_},
-          {"node_mass_scalings", mass_scalings_},
-          {"sleeve_mass_kg", sleeve_mass_},
           {"contact_list_builds", neighbours_.builds()},
           {"stable_time_step", m.stable_time_step()},
           {"energy",
@@ -457,7 +415,6 @@ void FeShell::save(StateArchive& a) const {
     a.put("velocity", to_vec3s(m.v), "m/s");
     a.put("previous_velocity", to_vec3s(m.v_prev), "m/s");
     a.put("thickness_stretch_cache", m.c33, "1");
-    a.put("nodal_mass", m.mass, "kg");
     a.put_scalar("time", m.time, "s");
     a.put_scalar("largest_stretch", m.cmax, "1");
     a.put_scalar("largest_stress", m.smax, "Pa");
@@ -487,8 +444,6 @@ void FeShell::save(StateArchive& a) const {
   a.put_scalar("volume", volume_, "m^3");
   a.put_scalar("skin", skin_, "m");
   a.put_scalar("shell_steps", static_cast<std::uint64_t>(substeps_));
-  a.put_scalar("added_node_mass", added_mass_, "kg");
-  a.put_scalar("node_mass_scalings", static_cast<std::uint64_t>(mass_scalings_));
 }
 
 void FeShell::load(const StateArchive& a) {
@@ -499,7 +454,6 @@ void FeShell::load(const StateArchive& a) {
     m.v = to_arrays(a.get_array<Vec3>("velocity"));
     m.v_prev = to_arrays(a.get_array<Vec3>("previous_velocity"));
     m.c33 = a.get_array<double>("thickness_stretch_cache");
-    m.mass = a.get_array<double>("nodal_mass");
     m.time = a.get_scalar<double>("time");
     m.cmax = a.get_scalar<double>("largest_stretch");
     m.smax = a.get_scalar<double>("largest_stress");
@@ -537,8 +491,6 @@ void FeShell::load(const StateArchive& a) {
   volume_ = a.get_scalar<double>("volume");
   skin_ = a.get_scalar<double>("skin");
   substeps_ = a.get_scalar<std::uint64_t>("shell_steps");
-  added_mass_ = a.get_scalar<double>("added_node_mass");
-  mass_scalings_ = a.get_scalar<std::uint64_t>("node_mass_scalings");
   neighbours_ = FacetNeighbours{};
 }
 

@@ -54,11 +54,9 @@ class ParameterSet;
 // The coupling's own parameters, subsection "FE shell" of "Triaxial". The
 // sleeve's material is the top-level "Membrane" subsection of fem_membrane.
 struct FeShellSettings {
-  double element_size = 1.0;      // shell cell size / D50 [-]
-  double pressure_ramp_time = 0;  // time to raise the cell pressure to a new value [s]
-  double node_stability = 0.5;    // allowed fraction of the nodes' contact critical step [-]
-  bool node_mass_scaling = false; // beyond it, add mass to the node (else stop the run)
-  int max_substeps = 50;          // shell steps per DEM step before the run stops [-]
+  double element_size = 1.0;     // shell cell size / D50 [-]
+  double pressure_ramp_time = 0; // time to raise the cell pressure to a new value [s]
+  double node_stability = 0.5;   // allowed fraction of the nodes' contact critical step [-]
 };
 void declare_fe_shell_parameters(ParameterSet& prm);
 FeShellSettings parse_fe_shell_parameters(ParameterSet& prm);
@@ -165,9 +163,6 @@ private:
   double wall_time_ = 0;
   double wall_time_shell_ = 0; // of that, in the shell's own steps
   std::size_t substeps_ = 0;
-  double added_mass_ = 0; // by node mass scaling [kg]
-  std::size_t mass_scalings_ = 0;
-  double sleeve_mass_ = 0; // of the sheet itself, before any scaling [kg]
 };
 
 } // namespace cemdem

@@ -86,19 +86,6 @@ const std::vector<double>& Membrane::nodal_masses() const {
   return impl->mass;
 }
 
-void Membrane::set_nodal_mass(unsigned int node, double mass) {
-  if (node >= impl->mass.size() || !(mass > 0))
-    throw std::invalid_argument("Membrane::set_nodal_mass: node " + std::to_string(node) + " of " +
-                                std::to_string(impl->mass.size()) + ", mass " +
-                                std::to_string(mass) + " kg (must be positive)");
-  const double keep = impl->mass[node] / mass;
-  for (int c = 0; c < 3; ++c) {
-    impl->v[node][c] *= keep;
-    impl->v_prev[node][c] *= keep;
-  }
-  impl->mass[node] = mass;
-}
-
 void Membrane::set_positions(const std::vector<Vec3>& x) {
   if (x.size() != impl->X.size())
     throw std::invalid_argument("Membrane::set_positions: wrong number of nodes");
@@ -294,14 +281,13 @@ std::vector<std::array<double, 3>> Membrane::bending_moments() const {
 
 Membrane::State Membrane::state() const {
   const Impl& m = *impl;
-  return {m.x,          m.v,          m.v_prev,  m.c33,         m.t,
-          m.state_cmax, m.state_smax, m.started, m.state_valid, m.mass};
+  return {m.x, m.v, m.v_prev, m.c33, m.t, m.state_cmax, m.state_smax, m.started, m.state_valid};
 }
 
 void Membrane::set_state(const State& s) {
   Impl& m = *impl;
   if (s.x.size() != m.X.size() || s.v.size() != m.X.size() || s.v_prev.size() != m.X.size() ||
-      s.c33.size() != m.c33.size() || s.mass.size() != m.X.size())
+      s.c33.size() != m.c33.size())
     throw std::invalid_argument("Membrane::set_state: the state is of another mesh (" +
                                 std::to_string(s.x.size()) + " nodes, this one has " +
                                 std::to_string(m.X.size()) + ")");
@@ -314,7 +300,6 @@ void Membrane::set_state(const State& s) {
   m.state_smax = s.smax;
   m.started = s.started;
   m.state_valid = s.valid;
-  m.mass = s.mass;
 }
 
 } // namespace cemdem::membrane

@@ -130,11 +130,6 @@ public:
   // Mid-step velocities v_{n+1/2}, the ones with which the nodes moved last.
   const std::vector<Vec3>& velocities() const;
   const std::vector<double>& nodal_masses() const;
-  // Sets one node's lumped mass [kg] (selective mass scaling of nodes that
-  // particle contacts would make unstable; the stable step of the sheet
-  // itself does not depend on it). The node keeps its momentum, so the
-  // change never adds kinetic energy.
-  void set_nodal_mass(unsigned int node, double mass);
   void set_positions(const std::vector<Vec3>& x);
   void set_velocities(const std::vector<Vec3>& v);
   double time() const;
@@ -197,8 +192,7 @@ public:
   // What the explicit integration carries from one step to the next: the
   // positions, the last two mid-step velocities, the time, the neo-Hookean
   // thickness-stretch cache (the start of each point's Newton solve) and the
-  // stiffness bounds of the last force evaluation (they set the stable step),
-  // and the lumped masses (set_nodal_mass may have changed them).
+  // stiffness bounds of the last force evaluation (they set the stable step).
   // Restored into a membrane built from the same parameters, the next steps
   // are bitwise those of the original. Loads and constraints are not part of
   // it: the owner sets them again.
@@ -207,7 +201,6 @@ public:
     std::vector<double> c33;
     double time = 0, cmax = 0, smax = 0;
     bool started = false, valid = false;
-    std::vector<double> mass;
   };
   State state() const;
   // Throws std::invalid_argument if the sizes do not fit this mesh.
