@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 namespace cemdem {
 
@@ -25,6 +26,11 @@ void declare_fe_shell_parameters(ParameterSet& prm) {
   prm.declare_double("node stability", 0.5, 1e-3, 1.0,
                      "Largest allowed fraction of the critical step of a shell node on its "
                      "particle contacts, 2 sqrt(m / sum k w^2) [-]; beyond it the run stops.");
+  prm.declare_integer("max shell steps per step", 50, 1, 100000,
+                      "Largest number of shell sub-steps in one DEM step [-]. The shell's "
+                      "stable step shrinks with its largest stretch; a cell stretched far "
+                      "(a grain pushing through between nodes) makes the run crawl, and "
+                      "beyond this many sub-steps it stops with a diagnostic instead.");
 }
 
 FeShellSettings parse_fe_shell_parameters(ParameterSet& prm) {
@@ -33,6 +39,7 @@ FeShellSettings parse_fe_shell_parameters(ParameterSet& prm) {
   f.element_size = prm.get_double("element size over D50");
   f.pressure_ramp_time = prm.get_double("pressure ramp time");
   f.node_stability = prm.get_double("node stability");
+  f.max_substeps = static_cast<int>(prm.get_integer("max shell steps per step"));
   return f;
 }
 
@@ -138,6 +145,15 @@ void FeShell::advance(double time, double dt) {
     while (t < end) {
       const double stable = m.stable_time_step();
       const int left = static_cast<int>(std::ceil((end - t) / stable - 1e-12));
+      if (left > settings_.max_substeps && t == time) {
+        std::ostringstream s;
+        s << "the sleeve's stable step fell to " << stable << " s, " << left
+          << " shell steps for the DEM step of " << dt
+          << " s (more than 'max shell steps per step' = " << settings_.max_substeps
+          << "): a cell is stretched far, typically by a grain pushing through between its "
+             "nodes; refine the sleeve ('element size over D50')";
+        throw std::runtime_error(s.str());
+      }
       const double h = left <= 1 ? end - t : (end - t) / left;
       // Forces on prescribed components (clamped rings) are reactions: the
       // membrane keeps those components where they are prescribed.

@@ -57,6 +57,7 @@ struct FeShellSettings {
   double element_size = 1.0;     // shell cell size / D50 [-]
   double pressure_ramp_time = 0; // time to raise the cell pressure to a new value [s]
   double node_stability = 0.5;   // allowed fraction of the nodes' contact critical step [-]
+  int max_substeps = 50;         // shell steps per DEM step before the run stops [-]
 };
 void declare_fe_shell_parameters(ParameterSet& prm);
 FeShellSettings parse_fe_shell_parameters(ParameterSet& prm);

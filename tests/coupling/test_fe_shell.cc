@@ -335,3 +335,25 @@ TEST_CASE("a pretensioned circular membrane under a central grain deflects as F 
   }
   CHECK(checked >= 8);
 }
+
+// A sleeve whose stable step is far below the DEM step would crawl through
+// thousands of sub-steps per step; beyond 'max shell steps per step' the run
+// stops and says why. The stable step of a sheet is about h / c with
+// c = sqrt(E / ((1 - nu^2) rho)): here h = 0.2 m, c ~ 4e5 m/s, so ~1e-7 s
+// against a step of 1e-4 s.
+TEST_CASE("a sleeve far too stiff for the step stops with a diagnostic", "[fe_shell]") {
+  membrane::MembraneParameters mp = sleeve(1.0, 1.0, 32, 5);
+  mp.youngs_modulus = 1.4e11;
+  mp.density = 1.0;
+  FeShellSettings settings;
+  settings.max_substeps = 50;
+  FeShell shell(mp, 0, settings);
+  shell.follow_platens(0.0, 1.0);
+  shell.set_confining_stress(100.0);
+  CHECK_THROWS_WITH(shell.advance(0.0, 1e-4), Catch::Contains("max shell steps per step"));
+  // Within the limit it steps.
+  settings.max_substeps = 100000;
+  FeShell patient(mp, 0, settings);
+  patient.follow_platens(0.0, 1.0);
+  CHECK_NOTHROW(patient.advance(0.0, 1e-5));
+}
