@@ -12,6 +12,8 @@
 #include <iostream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <string_view>
 
 namespace cemdem {
 
@@ -25,12 +27,35 @@ namespace {
 GrowingFile open_history(const std::filesystem::path& dir, const StateArchive* resume) {
   if (!resume)
     return GrowingFile(dir / "history.csv");
-  return GrowingFile(dir / "history.csv", resume->get_scalar<std::uint64_t>("output/history_bytes"));
+  return GrowingFile(dir / "history.csv",
+                     resume->get_scalar<std::uint64_t>("output/history_bytes"));
 }
 SnapshotFile open_snapshots(const std::filesystem::path& dir, const StateArchive* resume) {
   if (!resume)
     return SnapshotFile(dir / "snapshots.h5");
   return SnapshotFile(dir / "snapshots.h5", resume->get_scalar<std::size_t>("output/snapshots"));
+}
+} // namespace
+
+namespace {
+// The leading columns of history.csv (the energy terms follow).
+constexpr const char* history_columns =
+    "step,time,stage,axial_strain,volumetric_strain,q,p,sigma_axial,sigma_radial,"
+    "love_weber_axial,love_weber_radial,porosity,coordination_number,bonds_intact,"
+    "bonds_broken_normal,bonds_broken_shear,inertial_number,unbalanced_force_ratio,"
+    "height,volume,";
+
+// gnuplot's 1-based number of a leading column of history.csv.
+int column(std::string_view name) {
+  const std::string_view all = history_columns;
+  int k = 1;
+  for (std::size_t at = 0; at < all.size(); ++k) {
+    const std::size_t comma = all.find(',', at);
+    if (all.substr(at, comma - at) == name)
+      return k;
+    at = comma + 1;
+  }
+  throw std::logic_error("history.csv has no column " + std::string(name));
 }
 } // namespace
 
@@ -45,10 +70,7 @@ TriaxialOutput::TriaxialOutput(const std::filesystem::path& dir, Simulation& sim
     load(*resume);
     return;
   }
-  h << "step,time,stage,axial_strain,volumetric_strain,q,p,sigma_axial,sigma_radial,"
-       "love_weber_axial,love_weber_radial,porosity,coordination_number,bonds_intact,"
-       "bonds_broken_normal,bonds_broken_shear,inertial_number,unbalanced_force_ratio,"
-       "height,volume,";
+  h << history_columns;
   write_energy_header(h);
   h << '\n';
 }
@@ -186,7 +208,9 @@ void TriaxialOutput::begin_shear() {
   shear_.clear();
 }
 
-double TriaxialOutput::axial_strain() const { return (h_ref_ - cell_.state().height) / h_ref_; }
+double TriaxialOutput::axial_strain() const {
+  return (h_ref_ - cell_.state().height) / h_ref_;
+}
 
 double TriaxialOutput::volumetric_strain() const {
   return (v_ref_ - cell_.lateral().enclosed_volume()) / v_ref_;
@@ -203,11 +227,9 @@ void TriaxialOutput::record(std::size_t stage) {
       r += x;
     return r / static_cast<double>(std::max<std::size_t>(1, sim_.particles.size()));
   }();
-  const double density = sim_.particles.empty()
-                             ? 0.0
-                             : sim_.materials[sim_.particles.material[0]].density;
-  const double inertial =
-      p > 0 ? strain_rate_ * d50 * std::sqrt(density / p) : 0.0;
+  const double density =
+      sim_.particles.empty() ? 0.0 : sim_.materials[sim_.particles.material[0]].density;
+  const double inertial = p > 0 ? strain_rate_ * d50 * std::sqrt(density / p) : 0.0;
   const double ea = axial_strain(), ev = volumetric_strain();
   BondCounts bonds;
   if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
@@ -216,13 +238,12 @@ void TriaxialOutput::record(std::size_t stage) {
   }
   std::ostream& h = history_.stream();
   h << sim_.steps_done() << ',' << sim_.time() << ',' << stage << ',' << ea << ',' << ev << ','
-    << s.q() << ',' << p << ',' << s.sigma_axial << ',' << s.sigma_radial << ',' << lw[2][2]
-    << ',' << 0.5 * (lw[0][0] + lw[1][1]) << ','
-    << 1.0 - solid_volume(sim_.particles) / s.volume << ',' << c.coordination << ','
-    << bonds.intact << ',' << bonds.broken_normal << ',' << bonds.broken_shear << ','
+    << s.q() << ',' << p << ',' << s.sigma_axial << ',' << s.sigma_radial << ',' << lw[2][2] << ','
+    << 0.5 * (lw[0][0] + lw[1][1]) << ',' << 1.0 - solid_volume(sim_.particles) / s.volume << ','
+    << c.coordination << ',' << bonds.intact << ',' << bonds.broken_normal << ','
+    << bonds.broken_shear << ','
 
-    << inertial << ',' << unbalanced_force_ratio(sim_) << ',' << s.height << ',' << s.volume
-    << ',';
+    << inertial << ',' << unbalanced_force_ratio(sim_) << ',' << s.height << ',' << s.volume << ',';
   write_energy_row(h, sim_.energy());
   h << '\n';
   h.flush(); // so that a long run can be watched
@@ -264,8 +285,8 @@ void TriaxialOutput::snapshot() {
   else if (stage_ended_)
     label << "end of stage " << stage_number_ << " (" << stage_->name() << ")";
   else
-    label << "stage " << stage_number_ << " (" << stage_->name() << "), axial strain "
-          << std::fixed << std::setprecision(2) << 100.0 * ea << " %";
+    label << "stage " << stage_number_ << " (" << stage_->name() << "), axial strain " << std::fixed
+          << std::setprecision(2) << 100.0 * ea << " %";
   snapshots_.write(label.str(), sim_, state_attributes());
   write_profile(snapshots_.size() - 1, axial_strain());
 }
@@ -289,10 +310,10 @@ nlohmann::json TriaxialOutput::state_attributes() const {
 std::size_t TriaxialOutput::probe_snapshot(int id, double time, std::size_t reference) {
   const std::size_t index = snapshots_.size();
   nlohmann::json a = state_attributes();
-  a["probe"] = {{"id", id},
-                {"time", time},
-                {"reference", reference == std::numeric_limits<std::size_t>::max() ? index
-                                                                                  : reference}};
+  a["probe"] = {
+      {"id", id},
+      {"time", time},
+      {"reference", reference == std::numeric_limits<std::size_t>::max() ? index : reference}};
   std::ostringstream label;
   label << "probe " << id << ", t = " << std::fixed << std::setprecision(2) << 1000.0 * time
         << " ms";
@@ -326,8 +347,7 @@ void TriaxialOutput::fail(const std::string& why, const std::string& checkpoint)
     summary_["last_checkpoint"] = checkpoint;
   write_atomically(dir_ / "summary.json", [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
   throw Error(why + "; the last good state is in " + (dir_ / "last_good_state.csv").string() +
-              (checkpoint.empty() ? std::string()
-                                  : ", the last good checkpoint is " + checkpoint));
+              (checkpoint.empty() ? std::string() : ", the last good checkpoint is " + checkpoint));
 }
 
 void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
@@ -382,13 +402,13 @@ void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
   if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
     write_bond_events();
     const BondCounts b = law->counts();
-    summary_["bonds"] = {{"intact", b.intact},
-                         {"broken_normal", b.broken_normal},
-                         {"broken_shear", b.broken_shear},
-                         {"shear_over_normal_breakage",
-                          b.broken_normal ? static_cast<double>(b.broken_shear) /
-                                                static_cast<double>(b.broken_normal)
-                                          : 0.0}};
+    summary_["bonds"] = {
+        {"intact", b.intact},
+        {"broken_normal", b.broken_normal},
+        {"broken_shear", b.broken_shear},
+        {"shear_over_normal_breakage", b.broken_normal ? static_cast<double>(b.broken_shear) /
+                                                             static_cast<double>(b.broken_normal)
+                                                       : 0.0}};
   }
   if (events_)
     events_->commit();
@@ -399,22 +419,31 @@ void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
 }
 
 void TriaxialOutput::write_plots() const {
+  // Curves of the shear stages only: the rows with an inertial number (zero
+  // outside shear). Axial strain restarts at each shear, so the consolidation
+  // rows would draw a line back to the origin.
   const auto plots = dir_ / "plots";
   std::filesystem::create_directories(plots);
   const auto script = plots / "triaxial.gp";
   write_atomically(script, [&](std::ostream& o) {
     const std::string h = (dir_ / "history.csv").string();
+    std::ostringstream x; // the axial strain of shear rows, undefined elsewhere
+    x << "($" << column("inertial_number") << ">0 ? 100*$" << column("axial_strain") << " : 1/0)";
     o << "set datafile separator ','\nset terminal pngcairo size 900,600\nset grid\n"
       << "set key autotitle columnhead\nset xlabel 'axial strain [%]'\n"
       << "set output '" << (plots / "q_axial_strain.png").string() << "'\n"
       << "set ylabel 'deviator stress q [kPa]'\n"
-      << "plot '" << h << "' every ::1 using ($3>0 ? 100*$4 : 1/0):($6/1000) with lines lw 2 title 'q'\n"
+      << "plot '" << h << "' every ::1 using " << x.str() << ":($" << column("q")
+      << "/1000) with lines lw 2 title 'q'\n"
       << "set output '" << (plots / "volumetric_strain_axial_strain.png").string() << "'\n"
       << "set ylabel 'volumetric strain [%] (contraction positive)'\n"
-      << "plot '" << h << "' every ::1 using ($3>0 ? 100*$4 : 1/0):(100*$5) with lines lw 2 title 'eps_v'\n"
+      << "plot '" << h << "' every ::1 using " << x.str() << ":(100*$"
+      << column("volumetric_strain") << ") with lines lw 2 title 'eps_v'\n"
       << "set output '" << (plots / "bonds_axial_strain.png").string() << "'\n"
       << "set ylabel 'broken bonds'\n"
-      << "plot '" << h << "' every ::1 using (100*$4):15 with lines lw 2 title 'normal', '' every ::1 using (100*$4):16 with lines lw 2 title 'shear'\n";
+      << "plot '" << h << "' every ::1 using " << x.str() << ":" << column("bonds_broken_normal")
+      << " with lines lw 2 title 'normal', '' every ::1 using " << x.str() << ":"
+      << column("bonds_broken_shear") << " with lines lw 2 title 'shear'\n";
   });
   const std::string cmd = "gnuplot " + script.string() + " > /dev/null 2>&1";
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0 || std::system(cmd.c_str()) != 0)
