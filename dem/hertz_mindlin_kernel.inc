@@ -231,11 +231,11 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
 }
 
 // The pair loop of this instruction set: chunks over the threads, each thread
-// with its own scratch.
+// with its own scratch, kept from step to step (a chunk writes before it reads).
 void run(const KernelArgs& A) {
 #pragma omp parallel if (A.nchunks >= parallel_min_chunks)
   {
-    Scratch s;
+    static thread_local Scratch s;
 #pragma omp for schedule(static)
     for (std::size_t c = 0; c < A.nchunks; ++c)
       chunk_work(A, c, s.touch.data(), s.gone.data(), s.geo.data());
