@@ -18,6 +18,7 @@
 // The specimen is always generated first; a sequence must consolidate before it
 // shears or cements.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -25,13 +26,20 @@ namespace cemdem {
 
 class ParameterSet;
 
+// Inertial number I = rate d sqrt(density / p) of a shear at strain rate
+// `rate` [1/s], grain size d [m], grain density [kg/m^3] and mean stress p [Pa]:
+// quasi-static below ~1e-3.
+inline double inertial_number(double rate, double d, double density, double p) {
+  return rate * d * std::sqrt(density / p);
+}
+
 struct Stage {
   enum class Type { consolidate, install_bonds, shear, probe };
   Type type = Type::consolidate;
-  double confining_stress = 100e3; // [Pa]
-  double axial_strain = 0.1;       // end of shear [-]
-  double strain_rate = 0.01;       // [1/s]
-  std::size_t max_steps = 0;       // 0: no limit
+  double confining_stress = 100e3;   // [Pa]
+  double axial_strain = 0.1;         // end of shear [-]
+  double strain_rate = 0.01;         // [1/s]
+  std::size_t max_steps = 0;         // 0: no limit
   std::vector<double> probe_strains; // shear: probe at these axial strains [-], ascending
   bool cement_for_probe = false;     // probe: install bonds for this probe only (LBC)
   std::string name() const;

@@ -78,10 +78,6 @@ struct CaseSettings {
   SwaveSettings swave;
 };
 
-double inertial_number(double rate, double d, double density, double p) {
-  return rate * d * std::sqrt(density / p);
-}
-
 // The sleeve on the specimen: its radius and height, cells of about the
 // chosen size (a multiple of 4 around, as the mesh requires).
 membrane::MembraneParameters sleeve_on_specimen(membrane::MembraneParameters m,

@@ -35,9 +35,7 @@ SnapshotFile open_snapshots(const std::filesystem::path& dir, const StateArchive
     return SnapshotFile(dir / "snapshots.h5");
   return SnapshotFile(dir / "snapshots.h5", resume->get_scalar<std::size_t>("output/snapshots"));
 }
-} // namespace
 
-namespace {
 // The leading columns of history.csv (the energy terms follow).
 constexpr const char* history_columns =
     "step,time,stage,axial_strain,volumetric_strain,q,p,sigma_axial,sigma_radial,"
@@ -229,7 +227,7 @@ void TriaxialOutput::record(std::size_t stage) {
   }();
   const double density =
       sim_.particles.empty() ? 0.0 : sim_.materials[sim_.particles.material[0]].density;
-  const double inertial = p > 0 ? strain_rate_ * d50 * std::sqrt(density / p) : 0.0;
+  const double inertial = p > 0 ? inertial_number(strain_rate_, d50, density, p) : 0.0;
   const double ea = axial_strain(), ev = volumetric_strain();
   BondCounts bonds;
   if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
