@@ -34,15 +34,15 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "Run a case from a parameter file");
   run->add_option("case", case_file, "Parameter file (.prm)")->required();
   run->add_option("--output,-o", output_dir, "Output directory (default: out/<case name>)");
-  run->add_option("--set", overrides, "Override a parameter: section/sub/name=value")
-      ->take_all();
+  run->add_option("--set", overrides, "Override a parameter: section/sub/name=value")->take_all();
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
   run->add_flag("--quiet,-q", quiet, "No progress line");
   std::string restart;
   std::uint64_t stop_after = 0;
   run->add_option("--restart", restart,
                   "Continue the run of CASE.prm from DIR/checkpoint.h5 (written every "
-                  "'Checkpoint/interval' steps and at the end); the output continues in DIR");
+                  "'Checkpoint/interval' steps and at the end); give the file or DIR. The "
+                  "output continues in DIR");
   run->add_option("--stop-after-steps", stop_after,
                   "Write a checkpoint at the first loop iteration at or after this simulation "
                   "step and exit with status 3, as an interrupted run would (for testing "
@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
                       "(0.01) or percent (1%): the nearest snapshots (default: every snapshot)");
   analyze->add_option("--output,-o", analyze_output, "Where to write (default: DIR/analysis)");
 
-  CLI::App* print = app.add_subcommand(
-      "print-parameters", "Print every parameter with its default, unit and meaning");
+  CLI::App* print = app.add_subcommand("print-parameters",
+                                       "Print every parameter with its default, unit and meaning");
 
   cemdem::BenchOptions bench_options;
   CLI::App* bench = app.add_subcommand(
@@ -125,13 +125,15 @@ int main(int argc, char** argv) {
       prm.parse(case_file, overrides);
       cemdem::RunOptions options;
       options.case_file = case_file;
+      // A run directory stands for the checkpoint it holds.
+      if (!restart.empty() && std::filesystem::is_directory(restart))
+        restart = (std::filesystem::path(restart) / "checkpoint.h5").string();
       options.restart = restart;
       options.stop_after_steps = stop_after;
       options.output_dir = !output_dir.empty() ? std::filesystem::path(output_dir)
-                           : !restart.empty()
-                               ? std::filesystem::path(restart).parent_path()
-                               : std::filesystem::path("out") /
-                                     std::filesystem::path(case_file).stem();
+                           : !restart.empty()  ? std::filesystem::path(restart).parent_path()
+                                               : std::filesystem::path("out") /
+                                                    std::filesystem::path(case_file).stem();
       if (options.output_dir.empty())
         options.output_dir = ".";
       options.parameters = nlohmann::json::parse(prm.json());

@@ -226,7 +226,16 @@ BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOpti
     volume += bond_cement_volume(rbar, ra, rb, dist);
     made.push_back(b);
   }
-  for (std::size_t k = 0; k < made.size(); ++k)
+  // The store takes the bonds in the order of the pair list, not of the ids:
+  // the kernel visits the bonded pairs in list order, and a store in id order
+  // (spatially random after the particles' sort) made nearly every bond a
+  // cache miss. The list's order drifts only as far as the grains move.
+  std::vector<std::size_t> order(made.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t u, std::size_t v) { return cand[u].pair < cand[v].pair; });
+  for (std::size_t k : order)
     sim.pairs().state[cand[k].pair].bond = law.add_bond(made[k]);
 
   BondInstallationReport rep;

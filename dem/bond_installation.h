@@ -11,6 +11,7 @@
 // depend on the thread count, the local order of the particles or the
 // platform. Each bond is oriented from the smaller global id (a) to the
 // larger (b), aligned with the current normal and stress-free (parallel_bond.h).
+// The bond store holds them in the order of the pair list at installation.
 //
 // Bond radius: R̄ = λ min(R_a, R_b) (PC2004), or one R̄ for every bond (the
 // reference paper keeps the bond radius fixed), or the R̄ that a cement content

@@ -268,8 +268,8 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
   clock_set_ = false;
 
   // Pairs without a bond go through the unbonded law's vectorised kernel,
-  // pairs with one through the kernel below; both on compact copies of their
-  // part of the list, scattered back afterwards.
+  // pairs with one through the kernel below; both in place, each on its index
+  // list.
   const std::size_t np = pairs.size();
   if (pairs.touching.size() != np)
     pairs.set_touching_unknown();
@@ -281,130 +281,96 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
     contact_.compute(p, domain, materials, pairs, dt, out, dissipated);
     return;
   }
-  auto gather = [&](const std::vector<std::uint32_t>& idx, PairList& sub) {
-    const std::size_t n = idx.size();
-    sub.i.resize(n);
-    sub.j.resize(n);
-    sub.state.resize(n);
-    sub.touching.resize(n);
-#pragma omp parallel for schedule(static) if (n >= parallel_min_items)
-    for (std::size_t k = 0; k < n; ++k) {
-      sub.i[k] = pairs.i[idx[k]];
-      sub.j[k] = pairs.j[idx[k]];
-      sub.state[k] = pairs.state[idx[k]];
-      sub.touching[k] = pairs.touching[idx[k]];
-    }
-  };
-  auto scatter = [&](const std::vector<std::uint32_t>& idx, const PairList& sub,
-                     const std::vector<PairOutput>& sub_out) {
-    const std::size_t n = idx.size();
-#pragma omp parallel for schedule(static) if (n >= parallel_min_items)
-    for (std::size_t k = 0; k < n; ++k) {
-      pairs.state[idx[k]] = sub.state[k];
-      pairs.touching[idx[k]] = sub.touching[k];
-      // A pair the kernel skipped (apart, and apart before) left its slot of
-      // the reused buffer as it was.
-      out[idx[k]] = sub.touching[k] ? sub_out[k] : PairOutput{};
-    }
-  };
-  if (!free_.empty()) {
-    gather(free_, sub_free_);
-    out_free_.resize(free_.size());
-    contact_.compute(p, domain, materials, sub_free_, dt, out_free_, dissipated);
-    scatter(free_, sub_free_, out_free_);
-  }
-  gather(bonded_, sub_bonded_);
-  out_bonded_.resize(bonded_.size());
+  if (!free_.empty())
+    contact_.compute_subset(p, domain, materials, pairs, free_, dt, out, dissipated);
 
   scratch_.resize(static_cast<std::size_t>(max_threads()));
   for (auto& s : scratch_)
     s.clear();
   Bond* const bonds = bonds_.data();
-  const PairState* const state0 = sub_bonded_.state.data();
-  const std::uint32_t* const pair_of = bonded_.data();
+  const PairState* const state0 = pairs.state.data();
   const std::size_t step = step_;
   const double time = time_, loading = loading_;
   auto& scratch = scratch_;
 
-  for_each_pair(
-      p, domain, sub_bonded_, out_bonded_, dissipated,
-      [&](const PairGeometry& g, PairState& s, EnergyTally& e) -> PairOutput {
-        PairOutput o{};
-        bool bonded = false;
-        if (s.bond >= 0 && bonds[s.bond].intact()) {
-          Bond& b = bonds[s.bond];
-          // The bond's frame is a -> b by global id; the pair's is i -> j.
-          const bool a_is_i = p.id[g.i] == b.gid_a;
-          const std::uint32_t ia = a_is_i ? g.i : g.j, ib = a_is_i ? g.j : g.i;
-          // Geometry at the end of the step (the plane the bond is carried
-          // into) and at its middle, x - v dt/2: the contact-point velocity
-          // is evaluated there, so that the displacement increment is the
-          // midpoint rule over the step and a rigid rotation of the pair
-          // loads the bond only at third order in the step's angle.
-          const Vec3 d_end = a_is_i ? g.d : -g.d;
-          const Vec3 dv = p.v[ib] - p.v[ia];
-          const Vec3 d_mid = d_end - (0.5 * dt) * dv;
-          const double dist_mid = std::sqrt(norm2(d_mid));
-          const Vec3 n_mid = d_mid / dist_mid;
-          const double ra = p.radius[ia], rb = p.radius[ib];
-          const double half_gap_mid = 0.5 * (dist_mid - ra - rb);
-          BondKinematics k;
-          k.n = d_end / std::sqrt(g.dist2);
-          k.n_mid = n_mid;
-          k.v_rel = dv + cross(p.w[ib], -(rb + half_gap_mid) * n_mid) -
-                    cross(p.w[ia], (ra + half_gap_mid) * n_mid);
-          k.spin_rel = p.w[ib] - p.w[ia];
-          k.twist_rate = 0.5 * dot(p.w[ia] + p.w[ib], n_mid);
-          // Branches at the end of the step, for the torques.
-          const double half_gap = 0.5 * (std::sqrt(g.dist2) - ra - rb);
-          const Vec3 br_a = (ra + half_gap) * k.n;  // contact point - centre a
-          const Vec3 br_b = -(rb + half_gap) * k.n; // contact point - centre b
-          BondStresses sg;
-          const BondState now = parallel_bond::update(b, k, dt, sg);
-          if (now == BondState::intact) {
-            bonded = true;
-            const Vec3 f = parallel_bond::force_on_b(b);
-            const Vec3 m = parallel_bond::moment_on_b(b);
-            const Vec3 ta = cross(br_a, -f) - m;
-            const Vec3 tb = cross(br_b, f) + m;
-            o = a_is_i ? PairOutput{f, ta, tb} : PairOutput{-f, tb, ta};
-          } else {
-            BondFailureEvent ev;
-            ev.step = step;
-            ev.time = time;
-            ev.position = p.x[ia] + br_a;
-            if (domain.any_periodic())
-              ev.position = domain.wrap(ev.position);
-            ev.mode = now;
-            ev.sigma = sg.sigma;
-            ev.tau = sg.tau;
-            ev.loading = loading;
-            ev.energy = parallel_bond::strain_energy(b);
-            ev.bond = static_cast<std::uint32_t>(s.bond);
-            ev.gid_a = b.gid_a;
-            ev.gid_b = b.gid_b;
-            b.state = now;
-            s.bond = -1;
-            scratch[static_cast<std::size_t>(thread_id())].push_back({pair_of[&s - state0], ev});
-          }
-        }
-        PairContact c;
-        if (!touching_pair(p, g, c)) {
-          s.shear = {};
-          return o;
-        }
-        // No slip while the bond is intact (reference paper §3).
-        const ContactResult r = hertz::force(
-            c.kin, materials.pair(p.material[g.i], p.material[g.j]), dt, s.shear, !bonded);
-        e.damping += r.dissipated_damping;
-        e.friction += r.dissipated_friction;
-        o.force += r.force;
-        o.torque_i += cross(c.branch_i, -r.force);
-        o.torque_j += cross(c.branch_j, r.force);
-        return o;
-      });
-
-  scatter(bonded_, sub_bonded_, out_bonded_);
+  for_each_pair_of(p, domain, pairs, bonded_, out, dissipated,
+                   [&](const PairGeometry& g, PairState& s, EnergyTally& e) -> PairOutput {
+                     PairOutput o{};
+                     bool bonded = false;
+                     if (s.bond >= 0 && bonds[s.bond].intact()) {
+                       Bond& b = bonds[s.bond];
+                       // The bond's frame is a -> b by global id; the pair's is i -> j.
+                       const bool a_is_i = p.id[g.i] == b.gid_a;
+                       const std::uint32_t ia = a_is_i ? g.i : g.j, ib = a_is_i ? g.j : g.i;
+                       // Geometry at the end of the step (the plane the bond is carried
+                       // into) and at its middle, x - v dt/2: the contact-point velocity
+                       // is evaluated there, so that the displacement increment is the
+                       // midpoint rule over the step and a rigid rotation of the pair
+                       // loads the bond only at third order in the step's angle.
+                       const Vec3 d_end = a_is_i ? g.d : -g.d;
+                       const Vec3 dv = p.v[ib] - p.v[ia];
+                       const Vec3 d_mid = d_end - (0.5 * dt) * dv;
+                       const double dist_mid = std::sqrt(norm2(d_mid));
+                       const Vec3 n_mid = d_mid / dist_mid;
+                       const double ra = p.radius[ia], rb = p.radius[ib];
+                       const double half_gap_mid = 0.5 * (dist_mid - ra - rb);
+                       BondKinematics k;
+                       k.n = d_end / std::sqrt(g.dist2);
+                       k.n_mid = n_mid;
+                       k.v_rel = dv + cross(p.w[ib], -(rb + half_gap_mid) * n_mid) -
+                                 cross(p.w[ia], (ra + half_gap_mid) * n_mid);
+                       k.spin_rel = p.w[ib] - p.w[ia];
+                       k.twist_rate = 0.5 * dot(p.w[ia] + p.w[ib], n_mid);
+                       // Branches at the end of the step, for the torques.
+                       const double half_gap = 0.5 * (std::sqrt(g.dist2) - ra - rb);
+                       const Vec3 br_a = (ra + half_gap) * k.n;  // contact point - centre a
+                       const Vec3 br_b = -(rb + half_gap) * k.n; // contact point - centre b
+                       BondStresses sg;
+                       const BondState now = parallel_bond::update(b, k, dt, sg);
+                       if (now == BondState::intact) {
+                         bonded = true;
+                         const Vec3 f = parallel_bond::force_on_b(b);
+                         const Vec3 m = parallel_bond::moment_on_b(b);
+                         const Vec3 ta = cross(br_a, -f) - m;
+                         const Vec3 tb = cross(br_b, f) + m;
+                         o = a_is_i ? PairOutput{f, ta, tb} : PairOutput{-f, tb, ta};
+                       } else {
+                         BondFailureEvent ev;
+                         ev.step = step;
+                         ev.time = time;
+                         ev.position = p.x[ia] + br_a;
+                         if (domain.any_periodic())
+                           ev.position = domain.wrap(ev.position);
+                         ev.mode = now;
+                         ev.sigma = sg.sigma;
+                         ev.tau = sg.tau;
+                         ev.loading = loading;
+                         ev.energy = parallel_bond::strain_energy(b);
+                         ev.bond = static_cast<std::uint32_t>(s.bond);
+                         ev.gid_a = b.gid_a;
+                         ev.gid_b = b.gid_b;
+                         b.state = now;
+                         s.bond = -1;
+                         scratch[static_cast<std::size_t>(thread_id())].push_back(
+                             {static_cast<std::size_t>(&s - state0), ev});
+                       }
+                     }
+                     PairContact c;
+                     if (!touching_pair(p, g, c)) {
+                       s.shear = {};
+                       return o;
+                     }
+                     // No slip while the bond is intact (reference paper §3).
+                     const ContactResult r =
+                         hertz::force(c.kin, materials.pair(p.material[g.i], p.material[g.j]), dt,
+                                      s.shear, !bonded);
+                     e.damping += r.dissipated_damping;
+                     e.friction += r.dissipated_friction;
+                     o.force += r.force;
+                     o.torque_i += cross(c.branch_i, -r.force);
+                     o.torque_j += cross(c.branch_j, r.force);
+                     return o;
+                   });
 
   // Events in pair order, whatever thread found them.
   std::vector<std::pair<std::size_t, BondFailureEvent>> found;

@@ -30,8 +30,8 @@
 // compares p.id[i] with gid_a to apply the bond's force with the right sign.
 //
 // Speed: the pairs without a bond are computed by the unbonded law's
-// vectorised kernel (HertzMindlinLaw) on a compact copy of their part of the
-// pair list; only the bonded pairs run the scalar kernel of this law.
+// vectorised kernel (HertzMindlinLaw::compute_subset); only the bonded pairs
+// run the scalar kernel of this law. Both work in place on index lists.
 //
 // Failure events are collected per thread with the index of their pair and
 // sorted by it after the loop (the order of the pair list, i.e. of the chunks),
@@ -138,8 +138,6 @@ private:
   HertzMindlinLaw contact_;
   // Per-step split of the pair list (kept to avoid reallocation).
   std::vector<std::uint32_t> bonded_, free_;
-  PairList sub_bonded_, sub_free_;
-  std::vector<PairOutput> out_bonded_, out_free_;
   double loading_ = 0;
   double released_ = 0;
   std::size_t step_ = 0;

@@ -82,9 +82,11 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
   const Image& image = A.image;
   EnergyTally* partial = A.partial;
   const vd vdt = splat(A.dt);
+  const std::uint32_t* __restrict idx = A.idx;
   const std::size_t begin = c * chunk, end = std::min(np, (c + 1) * chunk);
   std::size_t nt = 0, ng = 0;
-  for (std::size_t q = begin; q < end; ++q) {
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::size_t q = idx ? idx[k] : k;
     const Vec3 d = image(x[pj[q]] - x[pi[q]]);
     const double rs = rad[pi[q]] + rad[pj[q]];
     const double dist2 = norm2(d);

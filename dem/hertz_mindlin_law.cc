@@ -51,7 +51,8 @@ struct KernelArgs {
   std::uint8_t* touching;
   const hertz::Constants* cst;
   std::size_t nm;
-  std::size_t np;
+  const std::uint32_t* idx; // the pairs to compute (nullptr: all, 0 .. np-1)
+  std::size_t np;           // how many
   std::size_t nchunks;
   double dt;
   EnergyTally* partial;
@@ -112,6 +113,23 @@ inline vd vsqrt(vd a) {
 void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                               const MaterialTable& materials, PairList& pairs, double dt,
                               std::span<PairOutput> out, EnergyTally& dissipated) {
+  if (pairs.touching.size() != pairs.size())
+    pairs.set_touching_unknown();
+  run(p, domain, materials, pairs, nullptr, pairs.size(), dt, out, dissipated);
+}
+
+void HertzMindlinLaw::compute_subset(const Particles& p, const Domain& domain,
+                                     const MaterialTable& materials, PairList& pairs,
+                                     const std::vector<std::uint32_t>& idx, double dt,
+                                     std::span<PairOutput> out, EnergyTally& dissipated) {
+  if (pairs.touching.size() != pairs.size())
+    pairs.set_touching_unknown();
+  run(p, domain, materials, pairs, idx.data(), idx.size(), dt, out, dissipated);
+}
+
+void HertzMindlinLaw::run(const Particles& p, const Domain& domain, const MaterialTable& materials,
+                          PairList& pairs, const std::uint32_t* idx, std::size_t np, double dt,
+                          std::span<PairOutput> out, EnergyTally& dissipated) {
   // The pair loop of for_each_pair (pair_interaction.h) written out for the
   // law every run uses, with the same chunks (so the same energy sums) and the
   // kinematics of touching_pair(). Term by term this is hertz::force(); a
@@ -123,9 +141,6 @@ void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
       constants[a * nm + b] = hertz::Constants(
           materials.pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b)));
 
-  const std::size_t np = pairs.size();
-  if (pairs.touching.size() != np)
-    pairs.set_touching_unknown();
   const std::size_t nchunks = (np + kPairChunk - 1) / kPairChunk;
   partial_.assign(nchunks, EnergyTally{});
   const KernelArgs args{p.x.data(),
@@ -141,6 +156,7 @@ void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                         pairs.touching.data(),
                         constants.data(),
                         nm,
+                        idx,
                         np,
                         nchunks,
                         dt,

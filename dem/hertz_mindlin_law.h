@@ -49,6 +49,13 @@ public:
                EnergyTally& dissipated) override;
   double strain_energy(const Particles& p, const Domain& domain, const MaterialTable& materials,
                        const PairList& pairs) const override;
+  // compute() for the pairs idx[0] < idx[1] < ... of the list only, in place:
+  // out, the states and the touching flags of the other pairs are left alone.
+  // The energy is summed over chunks of kPairChunk entries of idx, so it is
+  // the sum compute() would give on the sub-list of those pairs.
+  void compute_subset(const Particles& p, const Domain& domain, const MaterialTable& materials,
+                      PairList& pairs, const std::vector<std::uint32_t>& idx, double dt,
+                      std::span<PairOutput> out, EnergyTally& dissipated);
 
   // Pins the instruction set (for tests and benchmarks); refused if the CPU
   // lacks it.
@@ -56,6 +63,10 @@ public:
   KernelIsa kernel_isa() const { return isa_; }
 
 private:
+  void run(const Particles& p, const Domain& domain, const MaterialTable& materials,
+           PairList& pairs, const std::uint32_t* idx, std::size_t n, double dt,
+           std::span<PairOutput> out, EnergyTally& dissipated);
+
   KernelIsa isa_ = KernelIsa::widest;
   std::vector<EnergyTally> partial_; // per-chunk energy sums, kept to avoid reallocation
 };

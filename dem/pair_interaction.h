@@ -100,6 +100,47 @@ void for_each_pair(const Particles& p, const Domain& domain, PairList& pairs,
   pairs.set_touching_unknown();
 }
 
+// The same over the pairs idx[0], idx[1], ... of the list (increasing), in
+// chunks of kPairChunk entries of idx: a law that runs another kernel on the
+// other pairs computes its part in place, without copying it out and back.
+// The pairs computed are marked touching-unknown; the others keep their flag.
+template <typename Kernel>
+void for_each_pair_of(const Particles& p, const Domain& domain, PairList& pairs,
+                      const std::vector<std::uint32_t>& idx, std::span<PairOutput> out,
+                      EnergyTally& dissipated, Kernel&& kernel) {
+  constexpr std::size_t chunk = kPairChunk;
+  const std::size_t n = idx.size();
+  const std::size_t nchunks = (n + chunk - 1) / chunk;
+  std::vector<EnergyTally> partial(nchunks);
+  const bool periodic = domain.any_periodic();
+  const Vec3* x = p.x.data();
+  const std::uint32_t* pi = pairs.i.data();
+  const std::uint32_t* pj = pairs.j.data();
+  PairState* st = pairs.state.data();
+  std::uint8_t* touching = pairs.touching.data();
+
+#pragma omp parallel for schedule(static) if (nchunks >= parallel_min_chunks)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    EnergyTally local;
+    const std::size_t end = std::min(n, (c + 1) * chunk);
+    for (std::size_t k = c * chunk; k < end; ++k) {
+      const std::uint32_t q = idx[k];
+      PairGeometry g;
+      g.i = pi[q];
+      g.j = pj[q];
+      g.d = x[g.j] - x[g.i];
+      if (periodic)
+        g.d = domain.minimum_image(g.d);
+      g.dist2 = norm2(g.d);
+      out[q] = kernel(g, st[q], local);
+      touching[q] = 1;
+    }
+    partial[c] = local;
+  }
+  for (const EnergyTally& e : partial)
+    dissipated += e;
+}
+
 // Adds the pair forces to the particles in a fixed order per particle.
 void gather_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p);
 // The same, but sets f and t to the pair sums (as zero_forces() then

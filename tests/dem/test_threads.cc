@@ -122,3 +122,78 @@ TEST_CASE("Every instruction set of the contact kernel gives the identical traje
     CHECK(std::memcmp(&widest.energy, &s.energy, sizeof(EnergyBalance)) == 0);
   }
 }
+
+// The cemented law computes its unbonded pairs in place, through an index
+// list (HertzMindlinLaw::compute_subset). That must be the kernel run on the
+// sub-list of those pairs, bit for bit, and must leave every other pair alone.
+TEST_CASE("The contact kernel on a subset of the pairs is the kernel on their sub-list",
+          "[dem][threads]") {
+  Simulation sim;
+  sim.set_pair_interaction(std::make_unique<HertzMindlinLaw>());
+  const auto m = sim.materials.add(table1(0.3, 0.1, 0.1));
+  Rng rng(5);
+  LatticeSpec spec;
+  spec.nx = spec.ny = spec.nz = 16;
+  spec.r0 = 0.01;
+  spec.spacing = 1.97 * spec.r0;
+  spec.polydispersity = 0.03;
+  spec.jitter = 0.002 * spec.r0;
+  spec.speed = 0.05;
+  spec.spin = 5;
+  add_lattice(sim, m, spec, rng);
+  sim.neighbor_search().set_skin(0.2 * spec.r0);
+  sim.set_time_step(0.2 * sim.rayleigh_time_step());
+  sim.initialise();
+  sim.run(20); // shear histories and pairs that are in the list but apart
+
+  const PairList base = sim.pairs();
+  // Every third pair, and runs of neighbours: the subset spans several chunks.
+  std::vector<std::uint32_t> idx;
+  for (std::uint32_t q = 0; q < base.size(); ++q)
+    if (q % 3 == 0 || (q / 500) % 2 == 1)
+      idx.push_back(q);
+  REQUIRE(idx.size() > 2 * kPairChunk);
+
+  PairList sub;
+  for (std::uint32_t q : idx) {
+    sub.i.push_back(base.i[q]);
+    sub.j.push_back(base.j[q]);
+    sub.state.push_back(base.state[q]);
+    sub.touching.push_back(base.touching[q]);
+  }
+  HertzMindlinLaw law;
+  const double dt = sim.time_step();
+  std::vector<PairOutput> sub_out(idx.size());
+  EnergyTally sub_e;
+  law.compute(sim.particles, sim.domain, sim.materials, sub, dt, sub_out, sub_e);
+
+  PairList in_place = base;
+  const PairOutput sentinel{{1, 2, 3}, {4, 5, 6}, {7, 8, 9}};
+  std::vector<PairOutput> out(base.size(), sentinel);
+  EnergyTally e;
+  law.compute_subset(sim.particles, sim.domain, sim.materials, in_place, idx, dt, out, e);
+
+  CHECK(std::memcmp(&e, &sub_e, sizeof e) == 0);
+  std::size_t k = 0, wrong = 0, touched_outside = 0, touching = 0;
+  for (std::uint32_t q = 0; q < base.size(); ++q) {
+    if (k < idx.size() && idx[k] == q) {
+      touching += sub.touching[k];
+      // A pair apart before and now keeps its (zero) output untouched.
+      const bool out_same = !sub.touching[k] && !base.touching[q]
+                                ? std::memcmp(&out[q], &sentinel, sizeof sentinel) == 0
+                                : std::memcmp(&out[q], &sub_out[k], sizeof sentinel) == 0;
+      wrong += !out_same ||
+               std::memcmp(&in_place.state[q], &sub.state[k], sizeof(PairState)) != 0 ||
+               in_place.touching[q] != sub.touching[k];
+      ++k;
+    } else {
+      touched_outside += std::memcmp(&out[q], &sentinel, sizeof sentinel) != 0 ||
+                         std::memcmp(&in_place.state[q], &base.state[q], sizeof(PairState)) != 0 ||
+                         in_place.touching[q] != base.touching[q];
+    }
+  }
+  CHECK(touching > 0);
+  CHECK(touching < idx.size()); // some pairs of the subset are apart
+  CHECK(wrong == 0);
+  CHECK(touched_outside == 0);
+}
