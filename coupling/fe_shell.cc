@@ -224,7 +224,15 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
         continue;
       const Vec3 d = p.x[k] - cp.point;
       const double dist = std::sqrt(cp.distance2);
-      if (dot(d, inward) >= 0)
+      // A centre behind the facet's plane means penetration only where the
+      // closest point lies inside the facet. At an edge or a vertex it is the
+      // rim of a pocket: a grain that bulges the sleeve outward sits beyond
+      // the planes of the flat facets around the pocket and touches their
+      // edges from the pocket's side, a contact along d like any other.
+      // Taken as penetration, it claimed an overlap r + dist and threw the
+      // rim's nodes off (the quick cemented FE case at 6.5 % axial strain).
+      const bool on_face = cp.w[0] > 0 && cp.w[1] > 0 && cp.w[2] > 0;
+      if (dot(d, inward) >= 0 || (!on_face && dist > 0))
         touches.push_back({cp, *f, dist > 0 ? d / dist : inward, r - dist});
       else
         touches.push_back({cp, *f, inward, r + dist});
@@ -338,6 +346,13 @@ double FeShell::enclosed_volume() const {
 
 double FeShell::mean_radius() const {
   return std::sqrt(enclosed_volume() / (std::numbers::pi * height()));
+}
+
+double FeShell::max_radius() const {
+  double r = 0;
+  for (const auto& x : membrane_->positions())
+    r = std::max(r, std::hypot(x[0], x[1]));
+  return r;
 }
 
 std::vector<std::array<double, 2>> FeShell::radius_profile() const {

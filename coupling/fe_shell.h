@@ -98,6 +98,7 @@ public:
   double lateral_area() const override;
   std::vector<std::array<double, 2>> radius_profile() const override;
   double mean_radius() const override;
+  double max_radius() const override;
   nlohmann::json report() const override;
   // Everything the next step depends on: the sleeve's integration state, the
   // contact histories, the forces waiting for its next step, the platens'

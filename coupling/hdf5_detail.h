@@ -404,8 +404,9 @@ inline void write_dataset_raw(hid_t group, const char* name, hid_t file_type, hi
     check(H5Pset_shuffle(dcpl.get()), file, "H5Pset_shuffle");
     check(H5Pset_deflate(dcpl.get(), kDeflateLevel), file, "H5Pset_deflate");
   }
-  Handle ds = checked(H5Dcreate2(group, name, file_type, space.get(), lcpl, dcpl.get(), H5P_DEFAULT),
-                      H5Dclose, file, std::string("cannot create dataset ") + name);
+  Handle ds =
+      checked(H5Dcreate2(group, name, file_type, space.get(), lcpl, dcpl.get(), H5P_DEFAULT),
+              H5Dclose, file, std::string("cannot create dataset ") + name);
   if (rank == 0 || rows > 0)
     check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file,
           std::string("cannot write dataset ") + name);
@@ -417,9 +418,8 @@ template <typename T>
 void write_dataset(hid_t group, const char* name, const std::vector<T>& data, const char* units,
                    const fs::path& file) {
   constexpr hsize_t cols = columns<T>();
-  write_dataset_raw(group, name, H5Types<T>::file(), H5Types<T>::mem(),
-                    sizeof(T) / cols, data.data(), cols == 1 ? 1 : 2, data.size(), cols, units,
-                    file);
+  write_dataset_raw(group, name, H5Types<T>::file(), H5Types<T>::mem(), sizeof(T) / cols,
+                    data.data(), cols == 1 ? 1 : 2, data.size(), cols, units, file);
 }
 
 // Reads dataset `name` of `group` (1-D, or (N,3) for Vec3).

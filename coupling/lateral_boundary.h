@@ -35,6 +35,10 @@ public:
   virtual std::vector<std::array<double, 2>> radius_profile() const = 0;
   // A radius whose circle has the area of the mean cross-section [m].
   virtual double mean_radius() const = 0;
+  // The farthest any part of the boundary is from the axis [m]: a grain
+  // farther out than this has left the cell. (A ring's profile radius is a
+  // mean; a grain in a local pocket of the FE sleeve lies beyond it.)
+  virtual double max_radius() const = 0;
   // What is particular to this boundary, for summary.json (its own stress
   // shares, mesh, cost ...).
   virtual nlohmann::json report() const = 0;

@@ -15,9 +15,9 @@ std::vector<int> contact_counts(const Simulation& sim);
 std::vector<int> force_carrying_counts(const Simulation& sim);
 
 struct ContactStatistics {
-  double coordination = 0;     // 2 x touching pairs / particles [-]
-  std::size_t floaters = 0;    // particles with fewer than 3 touching pairs
-  double mean_overlap = 0;     // mean overlap of touching pairs / their mean diameter [-]
+  double coordination = 0;      // 2 x touching pairs / particles [-]
+  std::size_t floaters = 0;     // particles with fewer than 3 touching pairs
+  double mean_overlap = 0;      // mean overlap of touching pairs / their mean diameter [-]
   double mean_normal_force = 0; // [N]
 };
 ContactStatistics contact_statistics(const Simulation& sim);

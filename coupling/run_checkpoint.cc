@@ -106,9 +106,7 @@ void check_stable(const Simulation& sim, const TriaxialCell& cell) {
   const Particles& p = sim.particles;
   const double z0 = cell.bottom().point().z;
   const double z1 = cell.top().point().z;
-  double r_cell = 0;
-  for (const auto& zr : cell.lateral().radius_profile())
-    r_cell = std::max(r_cell, zr[1]);
+  const double r_cell = cell.lateral().max_radius();
   auto cause = [&] {
     std::ostringstream c;
     c << "; likely cause: a time step too large for the contact or bond stiffness (dt = "

@@ -15,8 +15,8 @@
 namespace cemdem {
 
 struct ServoGain {
-  double alpha = 0.3;       // fraction of the stress error removed per step [-]
-  double max_speed = 1.0;   // bound on the boundary speed [m/s]
+  double alpha = 0.3;     // fraction of the stress error removed per step [-]
+  double max_speed = 1.0; // bound on the boundary speed [m/s]
 };
 
 inline double servo_speed(const ServoGain& g, double area, double stiffness, double dt,

@@ -73,7 +73,9 @@ std::vector<Vec3> place_without_overlap(const std::vector<double>& r, double R, 
                                         Rng& rng) {
   const double rmax = *std::max_element(r.begin(), r.end());
   const double cell = 2.0 * rmax;
-  auto key = [&](long a, long b, long c) { return (a * 73856093L) ^ (b * 19349663L) ^ (c * 83492791L); };
+  auto key = [&](long a, long b, long c) {
+    return (a * 73856093L) ^ (b * 19349663L) ^ (c * 83492791L);
+  };
   std::unordered_map<long, std::vector<std::uint32_t>> grid;
   std::vector<Vec3> x(r.size());
   for (std::size_t k = 0; k < r.size(); ++k) {
@@ -81,7 +83,8 @@ std::vector<Vec3> place_without_overlap(const std::vector<double>& r, double R, 
     for (int attempt = 0; attempt < 20000 && !placed; ++attempt) {
       const double rho = (R - r[k]) * std::sqrt(uniform01(rng));
       const double th = 2.0 * std::numbers::pi * uniform01(rng);
-      const Vec3 c{rho * std::cos(th), rho * std::sin(th), r[k] + (H - 2.0 * r[k]) * uniform01(rng)};
+      const Vec3 c{rho * std::cos(th), rho * std::sin(th),
+                   r[k] + (H - 2.0 * r[k]) * uniform01(rng)};
       const long ia = static_cast<long>(std::floor(c.x / cell));
       const long ib = static_cast<long>(std::floor(c.y / cell));
       const long ic = static_cast<long>(std::floor(c.z / cell));

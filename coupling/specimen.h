@@ -19,12 +19,12 @@ namespace cemdem {
 class ParameterSet;
 
 struct SpecimenOptions {
-  double d50 = 0.205;                 // [m]
-  double diameter_over_d50 = 43.9;    // D / D50 [-]
-  double height_over_d50 = 29.3;      // H / D50 [-]
+  double d50 = 0.205;              // [m]
+  double diameter_over_d50 = 43.9; // D / D50 [-]
+  double height_over_d50 = 29.3;   // H / D50 [-]
   LinearMassGsd gsd;
-  double porosity = 0.38;             // target after generation [-]
-  double generation_friction = 0.0;   // friction while growing [-]
+  double porosity = 0.38;           // target after generation [-]
+  double generation_friction = 0.0; // friction while growing [-]
   std::uint64_t seed = 1;
   std::size_t growth_steps = 4000;
   std::size_t relax_steps = 2000;
@@ -37,10 +37,10 @@ struct SpecimenOptions {
 
 struct SpecimenReport {
   std::size_t particles = 0;
-  double porosity = 0;              // after relaxation, from the cell volume [-]
-  double coordination = 0;          // mean contacts per particle (pairs) [-]
-  std::size_t floaters = 0;         // particles with fewer than 3 contacts
-  double mean_overlap = 0;          // mean overlap / mean diameter of touching pairs [-]
+  double porosity = 0;      // after relaxation, from the cell volume [-]
+  double coordination = 0;  // mean contacts per particle (pairs) [-]
+  std::size_t floaters = 0; // particles with fewer than 3 contacts
+  double mean_overlap = 0;  // mean overlap / mean diameter of touching pairs [-]
   std::size_t steps = 0;
 };
 

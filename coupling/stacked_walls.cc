@@ -199,6 +199,13 @@ std::vector<std::array<double, 2>> StackedWalls::radius_profile() const {
   return out;
 }
 
+double StackedWalls::max_radius() const {
+  double r = 0;
+  for (const auto& ring : rings_)
+    r = std::max(r, ring.radius);
+  return r;
+}
+
 double StackedWalls::mean_radius() const {
   return std::sqrt(enclosed_volume() / (std::numbers::pi * (z_top_ - z_bottom_)));
 }

@@ -48,6 +48,7 @@ public:
   double lateral_area() const override;
   std::vector<std::array<double, 2>> radius_profile() const override;
   double mean_radius() const override;
+  double max_radius() const override;
   nlohmann::json report() const override;
   // DIR/rings.pvd: each ring as a band of quadrilaterals, with its stress.
   void write_paraview(const std::filesystem::path& dir, double time) override;

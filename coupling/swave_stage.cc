@@ -115,10 +115,9 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
   }
   hooks.save();
   const double z_bottom = cell.bottom().point().z, z_top = cell.top().point().z;
-  o.geometry = select_probe_geometry(sim.particles, z_bottom, z_top,
-                                     s.zone_diameter_fraction * 2.0 * cell.lateral().mean_radius(),
-                                     s.zone_thickness_d50 * d50, s.receivers, s.per_receiver,
-                                     force_carrying_counts(sim));
+  o.geometry = select_probe_geometry(
+      sim.particles, z_bottom, z_top, s.zone_diameter_fraction * 2.0 * cell.lateral().mean_radius(),
+      s.zone_thickness_d50 * d50, s.receivers, s.per_receiver, force_carrying_counts(sim));
   const std::size_t start =
       hooks.snapshot ? hooks.snapshot(0.0, std::numeric_limits<std::size_t>::max()) : 0;
   o.snapshots.push_back(start);

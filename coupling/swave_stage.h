@@ -58,7 +58,7 @@ struct SwaveSettings {
   PickOptions pick;
   double window_periods = 1.0; // cross-correlation window, in periods of the pulse [-]
   bool subtract_ambient = true;
-  double rest_time = 0.02; // [s]; 0: probe the state as it is
+  double rest_time = 0.02;   // [s]; 0: probe the state as it is
   double wavelength_d50 = 0; // [-]; 0: the frequency as given
 };
 

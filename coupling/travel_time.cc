@@ -67,8 +67,7 @@ double first_arrival(std::span<const double> t, std::span<const double> s, const
   return -1;
 }
 
-double first_lobe_time(std::span<const double> t, std::span<const double> s,
-                       const PickOptions& o) {
+double first_lobe_time(std::span<const double> t, std::span<const double> s, const PickOptions& o) {
   if (t.size() != s.size())
     throw Error("first_lobe_time: times and samples differ in size");
   if (s.size() < 2)

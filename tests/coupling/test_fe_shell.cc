@@ -133,6 +133,60 @@ TEST_CASE("a sphere pressed into the shell: equal and opposite forces and moment
   }
 }
 
+// A grain that bulges the sleeve outward sits in a pocket, its centre beyond
+// the planes of the flat facets around it, and touches their edges and
+// vertices at the pocket's rim from inside. Geometry bounds the answer: no
+// contact can be deeper than r - d_min, d_min the distance from the centre to
+// the nearest point of the sleeve, so each of the (at most four) contacts
+// pushes with at most the Hertz force of that overlap. Read as penetration of
+// the flat facets, the rim would claim r + d instead, ~60 times the force.
+TEST_CASE("a grain in an outward pocket of the sleeve feels the rim, not a penetration",
+          "[fe_shell]") {
+  MaterialTable materials;
+  const Material g = grain_material();
+  Material w = g;
+  w.name = "wall";
+  const auto mg = materials.add(g), mw = materials.add(w);
+  FeShell shell(sleeve(1.0, 1.0, 16, 8), mw, FeShellSettings{});
+  membrane::Membrane& m = shell.membrane();
+  // The pocket: node (4, 4) pushed 0.3 m radially outward.
+  membrane::Membrane::State st = m.state();
+  const unsigned apex = m.node(4, 4);
+  const Vec3 a0 = to_vec3(st.x[apex]);
+  const Vec3 radial = Vec3{a0.x, a0.y, 0} / std::hypot(a0.x, a0.y);
+  const Vec3 moved = a0 + 0.3 * radial;
+  st.x[apex] = {moved.x, moved.y, moved.z};
+  m.set_state(st);
+  // The centre 0.04 m outside the undeformed cylinder, in the pocket; the
+  // rim's nodes (4, 3) and (4, 5) are 0.13 m away, closer than the radius.
+  const double r = 0.15;
+  const Vec3 centre = a0 + 0.04 * radial;
+  const auto& x = m.positions();
+  double d_min = std::numeric_limits<double>::max();
+  std::size_t behind_rim = 0;
+  for (unsigned c = 0; c < m.n_cells(); ++c) {
+    const auto n = m.cell_nodes(c);
+    for (const auto& tri : {std::array<unsigned, 3>{n[0], n[1], n[3]}, {n[0], n[3], n[2]}}) {
+      const Vec3 a = to_vec3(x[tri[0]]), b = to_vec3(x[tri[1]]), cc = to_vec3(x[tri[2]]);
+      const ClosestPoint cp = closest_point_on_triangle(centre, a, b, cc);
+      d_min = std::min(d_min, std::sqrt(cp.distance2));
+      const bool on_face = cp.w[0] > 0 && cp.w[1] > 0 && cp.w[2] > 0;
+      behind_rim += cp.distance2 < r * r && !on_face && dot(centre - a, cross(cc - a, b - a)) < 0;
+    }
+  }
+  REQUIRE(behind_rim > 0); // the configuration has the rim case
+  REQUIRE(d_min < r);
+  Particles p;
+  p.add(1, centre, r, g.density, mg);
+  EnergyTally tally;
+  shell.add_forces(p, materials, 1e-5, tally);
+  REQUIRE(shell.contacts() >= 1);
+  const Vec3 f = p.f[0];
+  CHECK(norm(f) > 0);
+  CHECK(norm(f) <= 4 * hertz_force(g, w, r, r - d_min) * (1 + 1e-12));
+  CHECK(dot(f, radial) < 0); // pushed back into the specimen
+}
+
 TEST_CASE("the neighbour list finds the closest facet that brute force finds", "[fe_shell]") {
   membrane::Membrane m(sleeve(1.0, 1.0, 24, 12));
   std::vector<std::array<unsigned, 4>> cells(m.n_cells());
