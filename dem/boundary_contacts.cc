@@ -61,11 +61,19 @@ const BoundaryContacts::Contact* BoundaryContacts::previous(std::uint64_t key) {
 void BoundaryContacts::end_step() {
   old_.swap(now_);
   cursor_ = 0;
+  // Most steps touch the same grains in the same order as the last one, so
+  // the last permutation usually still sorts the keys; it is kept when it
+  // does (keys are unique, so a strictly increasing order is the order).
+  const auto by_key = [&](std::uint32_t a, std::uint32_t b) { return old_[a].id < old_[b].id; };
+  bool still_sorted = index_.size() == old_.size();
+  for (std::size_t q = 1; still_sorted && q < index_.size(); ++q)
+    still_sorted = old_[index_[q - 1]].id < old_[index_[q]].id;
+  if (still_sorted)
+    return;
   index_.resize(old_.size());
   for (std::size_t q = 0; q < old_.size(); ++q)
     index_[q] = static_cast<std::uint32_t>(q);
-  std::sort(index_.begin(), index_.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return old_[a].id < old_[b].id; });
+  std::sort(index_.begin(), index_.end(), by_key);
 }
 
 double BoundaryContacts::strain_energy(const MaterialTable& materials,
