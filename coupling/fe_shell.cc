@@ -318,18 +318,41 @@ double FeShell::radial_stress() const {
   return radial_force_ / lateral_area();
 }
 
-double FeShell::membrane_stress() const {
+// Node by node, a free node at rest balances the grains' push c, the
+// pressure load P and the membrane's pull -f_int: c = f_int - P. Summed
+// outward over all nodes, what the grains feel is therefore
+//   sigma_r A = sum_free f_int + sum_ring (c + P) - sum_all P,
+// the sleeve's stiffness, the clamped rings' share and the pressure load
+// (p A up to the faceting of the surface, A = 2 pi R_mean H). The rings take
+// the pressure on the half cells next to them, while the grains there may
+// push less or more than that (a gap opens at the platens' corners when the
+// specimen shrinks under the pressure): on the paper-scale sleeve this share
+// is about -2 % of p, more than the tolerance of the consolidation, which
+// therefore never converged while it was left out.
+SleeveShare FeShell::sleeve_share() const {
   const std::vector<membrane::Vec3> f = membrane_->internal_forces();
+  const std::vector<membrane::Vec3> load = membrane_->pressure_forces();
   const auto& x = membrane_->positions();
-  double outward = 0;
+  double stiffness = 0, rings = 0, pressure = 0;
   for (std::size_t k = 0; k < f.size(); ++k) {
-    if (end_node_[k])
-      continue;
     const double rho = std::hypot(x[k][0], x[k][1]);
-    if (rho > 0)
-      outward += (f[k][0] * x[k][0] + f[k][1] * x[k][1]) / rho;
+    if (!(rho > 0))
+      continue;
+    auto outward = [&](const std::array<double, 3>& v) {
+      return (v[0] * x[k][0] + v[1] * x[k][1]) / rho;
+    };
+    pressure -= outward(load[k]);
+    if (end_node_[k])
+      rings += outward(node_force_[k]) + outward(load[k]);
+    else
+      stiffness += outward(f[k]);
   }
-  return outward / lateral_area();
+  const double a = lateral_area();
+  return {stiffness / a, rings / a, pressure / a - applied_pressure()};
+}
+
+double FeShell::membrane_stress() const {
+  return sleeve_share().total();
 }
 
 double FeShell::stress_error() const {
@@ -381,12 +404,17 @@ ShellEnergy FeShell::shell_energy() const {
 nlohmann::json FeShell::report() const {
   const membrane::Membrane& m = *membrane_;
   const ShellEnergy e = shell_energy();
+  const SleeveShare share = sleeve_share();
   return {{"type", "fe shell"},
           {"cells_around", m.cells_around()},
           {"cells_along", m.cells_along()},
           {"nodes", m.n_nodes()},
           {"cell_pressure", applied_pressure()},
-          {"membrane_stress", membrane_stress()},
+          {"membrane_stress", share.total()},
+          {"membrane_stress_parts",
+           {{"stiffness", share.stiffness},
+            {"end_rings", share.end_rings},
+            {"pressure_area", share.pressure_area}}},
           {"shell_steps", substeps_},
           {"contact_list_builds", neighbours_.builds()},
           {"stable_time_step", m.stable_time_step()},

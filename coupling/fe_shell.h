@@ -69,6 +69,11 @@ struct ShellEnergy {
   double pressure_work = 0; // work of the follower pressure on the shell since the start
 };
 
+struct SleeveShare {
+  double stiffness = 0, end_rings = 0, pressure_area = 0; // [Pa]
+  double total() const { return stiffness + end_rings + pressure_area; }
+};
+
 class FeShell : public LateralBoundary {
 public:
   // A shell of the given parameters whose facets the particles touch with the
@@ -108,10 +113,15 @@ public:
   void load(const StateArchive& a) override;
   void write_paraview(const std::filesystem::path& dir, double time) override;
 
-  // The radial stress the sleeve adds to the cell pressure by its own
-  // stiffness (hoop tension > 0) [Pa]: the outward part of its internal forces
-  // on the free nodes, over the lateral area. In equilibrium the particles
-  // feel cell pressure + this.
+  // The radial stress the sleeve adds to the cell pressure [Pa]; in
+  // equilibrium the particles feel cell pressure + this (fe_shell.cc):
+  //  - stiffness: the outward part of its internal forces on the free nodes
+  //    over the lateral area (hoop tension > 0);
+  //  - end rings: what the grains push on the clamped rings' nodes minus the
+  //    pressure load those nodes take (the rings' reaction), over the area;
+  //  - pressure area: the pressure load over the lateral area minus the
+  //    pressure (the faceted surface against 2 pi R_mean H).
+  SleeveShare sleeve_share() const;
   double membrane_stress() const;
   // The cell pressure acting now (ramped) [Pa].
   double applied_pressure() const;

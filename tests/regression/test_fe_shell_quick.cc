@@ -51,15 +51,18 @@ TEST_CASE("isotropic confinement through the FE shell equals the cell pressure",
   const nlohmann::json& st = s["stages"][0];
   const double cell = 100e3;
   const double sleeve = st["lateral_boundary"]["membrane_stress"].get<double>();
+  const double hoop = st["lateral_boundary"]["membrane_stress_parts"]["stiffness"].get<double>();
   const double lw_radial = st["love_weber_radial"].get<double>();
   const double lw_axial = st["love_weber_axial"].get<double>();
   const double boundary_radial = st["sigma_radial"].get<double>();
   WARN("sleeve's own radial stress " << sleeve << " Pa; Love-Weber radial " << lw_radial
                                      << " Pa, axial " << lw_axial << " Pa; from the sleeve's "
                                      << "contacts " << boundary_radial << " Pa");
-  // A compliant sleeve: its share is positive (hoop tension) and small.
-  CHECK(sleeve > 0);
-  CHECK(sleeve < 0.02 * cell);
+  // A compliant, prestretched sleeve: its stiffness adds a small positive
+  // share (hoop tension), and its whole share, with the clamped rings', is small.
+  CHECK(hoop > 0);
+  CHECK(hoop < 0.02 * cell);
+  CHECK(std::abs(sleeve) < 0.02 * cell);
   CHECK(std::abs(lw_radial - sleeve - cell) < 0.02 * cell);
   CHECK(std::abs(boundary_radial - sleeve - cell) < 0.02 * cell);
   CHECK(std::abs(lw_axial - cell) < 0.02 * cell);
