@@ -1,5 +1,7 @@
 #include "apps/bench.h"
 
+#include "dem/bond_installation.h"
+#include "dem/bonded_law.h"
 #include "dem/error.h"
 #include "dem/lammps_data.h"
 #include "dem/packing.h"
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <numbers>
 #include <numeric>
 #include <vector>
@@ -31,6 +34,12 @@ constexpr double kRestitution = 0.5;
 constexpr double kTimeStep = 5.976061e-05;
 constexpr double kSkin = 0.0205;
 constexpr std::size_t kWarmup = 100;
+// --bonds: Table 1 of the reference paper, per unit area (parallel_bond.h),
+// and the bond radius of its 5 % specimens (cases/triaxial/cc5_100kPa.prm).
+constexpr double kBondNormalStiffness = 5e8; // [Pa/m]
+constexpr double kBondShearStiffness = 1e9;  // [Pa/m]
+constexpr double kBondStrength = 5e6;        // [Pa]
+constexpr double kBondRadius = 0.0475;       // [m]
 
 // FNV-1a over the bits of positions, velocities and spins in global-id order:
 // equal for two runs exactly when their states are bit-identical.
@@ -125,7 +134,21 @@ int run_bench(const BenchOptions& o) {
 
   const std::size_t n = sim.particles.size();
   sim.neighbor_search().set_skin(kSkin);
-  sim.set_time_step(kTimeStep);
+  std::size_t bonds = 0;
+  if (o.bonds) {
+    sim.set_pair_interaction(std::make_unique<BondedHertzMindlinLaw>());
+    BondInstallationOptions b;
+    b.radius_mode = BondInstallationOptions::Radius::absolute;
+    b.radius = kBondRadius;
+    b.kn = kBondNormalStiffness;
+    b.ks = kBondShearStiffness;
+    b.sigma_c = b.tau_c = kBondStrength;
+    const BondInstallationReport rep = install_bonds(sim, b);
+    bonds = rep.installed;
+    sim.set_time_step(std::min(kTimeStep, rep.stable_time_step));
+  } else {
+    sim.set_time_step(kTimeStep);
+  }
   const Vec3 len = sim.domain.length();
   std::printf("cemdem bench: %zu spheres (%s, %.1f s), periodic box %.4g x %.4g x %.4g m, "
               "solid fraction %.3f\n",
@@ -135,6 +158,9 @@ int run_bench(const BenchOptions& o) {
               "skin %.4g m\n",
               m.shear_modulus, m.poisson_ratio, m.friction, kRestitution, m.damping_normal,
               sim.time_step(), kSkin);
+  if (o.bonds)
+    std::printf("  %zu parallel bonds (every touching pair), radius %.4g m, k %.3g / %.3g Pa/m\n",
+                bonds, kBondRadius, kBondNormalStiffness, kBondShearStiffness);
   std::fflush(stdout);
 
   sim.run(kWarmup);
@@ -187,9 +213,9 @@ int run_bench(const BenchOptions& o) {
   std::printf("  state hash            %016" PRIx64 "\n", state_hash(sim.particles));
   std::printf("BENCH particles=%zu steps=%zu threads=%d seconds=%.6g particle_steps_per_s=%.6g "
               "contacts_per_particle=%.4f rebuilds=%zu rebuild_fraction=%.4f cpu_seconds=%.6g "
-              "hash=%016" PRIx64 "\n",
+              "bonds=%zu hash=%016" PRIx64 "\n",
               n, o.steps, threads, total, ps, z, builds, total > 0 ? t_rebuild / total : 0.0, cpu,
-              state_hash(sim.particles));
+              bonds, state_hash(sim.particles));
   return 0;
 }
 

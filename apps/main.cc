@@ -4,7 +4,7 @@
 //              [--restart DIR/checkpoint.h5] [--stop-after-steps N]
 //   cemdem analyze DIR [--at-strain LIST] [--output OUT]
 //   cemdem print-parameters
-//   cemdem bench [--packing FILE] [--particles N] [--steps M] [--threads T]
+//   cemdem bench [--packing FILE] [--particles N] [--steps M] [--threads T] [--bonds]
 //   cemdem compare DIR_A DIR_B [--output REPORT_DIR] [--at-strain LIST]
 //
 // Every problem with the input is reported as one line naming the file and the
@@ -71,6 +71,8 @@ int main(int argc, char** argv) {
   bench->add_option("--particles", bench_options.particles, "Size of a built packing");
   bench->add_option("--steps", bench_options.steps, "Timed steps");
   bench->add_option("--threads", bench_options.threads, "OpenMP threads (default: all cores)");
+  bench->add_flag("--bonds", bench_options.bonds,
+                  "Bond every touching pair (the cemented kernel of the 5 % cases)");
 
   cemdem::CompareOptions compare_options;
   std::string dir_a, dir_b, report_dir;

@@ -32,6 +32,10 @@ int main(int argc, char** argv) {
     const std::string opt = argv[a];
     if (opt == "-h" || opt == "--help")
       usage("times the DEM step loop on a dense packing at rest");
+    if (opt == "--bonds") {
+      o.bonds = true;
+      continue;
+    }
     if (a + 1 >= argc)
       usage(("missing value for " + opt).c_str());
     const char* val = argv[++a];
