@@ -419,7 +419,14 @@ void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
 void TriaxialOutput::write_plots() const {
   // Curves of the shear stages only: the rows with an inertial number (zero
   // outside shear). Axial strain restarts at each shear, so the consolidation
-  // rows would draw a line back to the origin.
+  // rows would draw a line back to the origin. A run without a shear stage
+  // (consolidation, an isotropic probe series) has no curves to draw.
+  bool shear = false;
+  if (summary_.contains("stages"))
+    for (const auto& st : summary_["stages"])
+      shear = shear || st.value("type", std::string()) == "shear";
+  if (!shear)
+    return;
   const auto plots = dir_ / "plots";
   std::filesystem::create_directories(plots);
   const auto script = plots / "triaxial.gp";
