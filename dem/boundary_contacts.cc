@@ -67,7 +67,7 @@ void BoundaryContacts::end_step() {
   const auto by_key = [&](std::uint32_t a, std::uint32_t b) { return old_[a].id < old_[b].id; };
   bool still_sorted = index_.size() == old_.size();
   for (std::size_t q = 1; still_sorted && q < index_.size(); ++q)
-    still_sorted = old_[index_[q - 1]].id < old_[index_[q]].id;
+    still_sorted = by_key(index_[q - 1], index_[q]);
   if (still_sorted)
     return;
   index_.resize(old_.size());

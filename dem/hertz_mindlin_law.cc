@@ -113,8 +113,6 @@ inline vd vsqrt(vd a) {
 void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                               const MaterialTable& materials, PairList& pairs, double dt,
                               std::span<PairOutput> out, EnergyTally& dissipated) {
-  if (pairs.touching.size() != pairs.size())
-    pairs.set_touching_unknown();
   run(p, domain, materials, pairs, nullptr, pairs.size(), dt, out, dissipated);
 }
 
@@ -122,14 +120,14 @@ void HertzMindlinLaw::compute_subset(const Particles& p, const Domain& domain,
                                      const MaterialTable& materials, PairList& pairs,
                                      const std::vector<std::uint32_t>& idx, double dt,
                                      std::span<PairOutput> out, EnergyTally& dissipated) {
-  if (pairs.touching.size() != pairs.size())
-    pairs.set_touching_unknown();
   run(p, domain, materials, pairs, idx.data(), idx.size(), dt, out, dissipated);
 }
 
 void HertzMindlinLaw::run(const Particles& p, const Domain& domain, const MaterialTable& materials,
                           PairList& pairs, const std::uint32_t* idx, std::size_t np, double dt,
                           std::span<PairOutput> out, EnergyTally& dissipated) {
+  if (pairs.touching.size() != pairs.size())
+    pairs.set_touching_unknown();
   // The pair loop of for_each_pair (pair_interaction.h) written out for the
   // law every run uses, with the same chunks (so the same energy sums) and the
   // kinematics of touching_pair(). Term by term this is hertz::force(); a

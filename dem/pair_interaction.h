@@ -63,53 +63,14 @@ public:
 // over the chunks in order, so they do not depend on the thread count.
 inline constexpr std::size_t kPairChunk = 2048;
 
-// Runs `kernel(geometry, state, tally) -> PairOutput` over all pairs. Chunks of
-// fixed size keep the energy sums independent of the thread count.
+namespace detail {
+// The loop of for_each_pair and for_each_pair_of: pairs idx[0 .. n) of the
+// list, or 0 .. n) without idx, in chunks of kPairChunk; a subset's pairs are
+// marked touching-unknown as they are computed.
 template <typename Kernel>
-void for_each_pair(const Particles& p, const Domain& domain, PairList& pairs,
-                   std::span<PairOutput> out, EnergyTally& dissipated, Kernel&& kernel) {
+void pair_loop(const Particles& p, const Domain& domain, PairList& pairs, const std::uint32_t* idx,
+               std::size_t n, std::span<PairOutput> out, EnergyTally& dissipated, Kernel& kernel) {
   constexpr std::size_t chunk = kPairChunk;
-  const std::size_t np = pairs.size();
-  const std::size_t nchunks = (np + chunk - 1) / chunk;
-  std::vector<EnergyTally> partial(nchunks);
-  const bool periodic = domain.any_periodic();
-  const Vec3* x = p.x.data();
-  const std::uint32_t* pi = pairs.i.data();
-  const std::uint32_t* pj = pairs.j.data();
-  PairState* st = pairs.state.data();
-
-#pragma omp parallel for schedule(static) if (nchunks >= parallel_min_chunks)
-  for (std::size_t c = 0; c < nchunks; ++c) {
-    EnergyTally local;
-    const std::size_t end = std::min(np, (c + 1) * chunk);
-    for (std::size_t q = c * chunk; q < end; ++q) {
-      PairGeometry g;
-      g.i = pi[q];
-      g.j = pj[q];
-      g.d = x[g.j] - x[g.i];
-      if (periodic)
-        g.d = domain.minimum_image(g.d);
-      g.dist2 = norm2(g.d);
-      out[q] = kernel(g, st[q], local);
-    }
-    partial[c] = local;
-  }
-  for (const EnergyTally& e : partial)
-    dissipated += e;
-  // Every output was written; whether a pair touched is the kernel's business.
-  pairs.set_touching_unknown();
-}
-
-// The same over the pairs idx[0], idx[1], ... of the list (increasing), in
-// chunks of kPairChunk entries of idx: a law that runs another kernel on the
-// other pairs computes its part in place, without copying it out and back.
-// The pairs computed are marked touching-unknown; the others keep their flag.
-template <typename Kernel>
-void for_each_pair_of(const Particles& p, const Domain& domain, PairList& pairs,
-                      const std::vector<std::uint32_t>& idx, std::span<PairOutput> out,
-                      EnergyTally& dissipated, Kernel&& kernel) {
-  constexpr std::size_t chunk = kPairChunk;
-  const std::size_t n = idx.size();
   const std::size_t nchunks = (n + chunk - 1) / chunk;
   std::vector<EnergyTally> partial(nchunks);
   const bool periodic = domain.any_periodic();
@@ -124,7 +85,7 @@ void for_each_pair_of(const Particles& p, const Domain& domain, PairList& pairs,
     EnergyTally local;
     const std::size_t end = std::min(n, (c + 1) * chunk);
     for (std::size_t k = c * chunk; k < end; ++k) {
-      const std::uint32_t q = idx[k];
+      const std::size_t q = idx ? idx[k] : k;
       PairGeometry g;
       g.i = pi[q];
       g.j = pj[q];
@@ -133,12 +94,36 @@ void for_each_pair_of(const Particles& p, const Domain& domain, PairList& pairs,
         g.d = domain.minimum_image(g.d);
       g.dist2 = norm2(g.d);
       out[q] = kernel(g, st[q], local);
-      touching[q] = 1;
+      if (idx)
+        touching[q] = 1;
     }
     partial[c] = local;
   }
   for (const EnergyTally& e : partial)
     dissipated += e;
+}
+} // namespace detail
+
+// Runs `kernel(geometry, state, tally) -> PairOutput` over all pairs. Chunks of
+// fixed size keep the energy sums independent of the thread count.
+template <typename Kernel>
+void for_each_pair(const Particles& p, const Domain& domain, PairList& pairs,
+                   std::span<PairOutput> out, EnergyTally& dissipated, Kernel&& kernel) {
+  detail::pair_loop(p, domain, pairs, nullptr, pairs.size(), out, dissipated, kernel);
+  // Every output was written; whether a pair touched is the kernel's business.
+  pairs.set_touching_unknown();
+}
+
+// The same over the pairs idx[0], idx[1], ... of the list (increasing), in
+// chunks of kPairChunk entries of idx: a law that runs another kernel on the
+// other pairs computes its part in place, without copying it out and back.
+// The pairs computed are marked touching-unknown; the others keep their flag.
+// The list's touching flags must be sized (PairList::set_touching_unknown()).
+template <typename Kernel>
+void for_each_pair_of(const Particles& p, const Domain& domain, PairList& pairs,
+                      const std::vector<std::uint32_t>& idx, std::span<PairOutput> out,
+                      EnergyTally& dissipated, Kernel&& kernel) {
+  detail::pair_loop(p, domain, pairs, idx.data(), idx.size(), out, dissipated, kernel);
 }
 
 // Adds the pair forces to the particles in a fixed order per particle.
