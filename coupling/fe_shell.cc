@@ -2,6 +2,7 @@
 
 #include "dem/error.h"
 #include "dem/hertz_mindlin.h"
+#include "dem/parallel.h"
 #include "dem/parameters.h"
 #include "dem/state_archive.h"
 
@@ -172,39 +173,18 @@ void FeShell::advance(double time, double dt) {
   }
 }
 
-void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt,
-                         EnergyTally& dissipated) {
-  Timer timer{wall_time_};
+// The contacts of the grains near[lo, hi) with the sleeve, into `out`.
+void FeShell::find_contacts(const Particles& p, const MaterialTable& materials, std::size_t lo,
+                            std::size_t hi, ChunkContacts& out) const {
   const auto& x = membrane_->positions();
   const auto& v = membrane_->velocities();
-  if (!(skin_ > 0)) {
-    // A quarter of the largest radius: a rebuild every few hundred steps of
-    // quasi-static motion, a handful of candidate facets per grain.
-    for (double r : p.radius)
-      skin_ = std::max(skin_, 0.25 * r);
-  }
-  neighbours_.update(facets_, x, p, skin_);
-  // The facets' planes, once per step: a grain farther than its radius from a
-  // candidate's plane cannot touch it, which spares most closest-point
-  // searches (a candidate is any facet within the skin).
-  inward_.resize(facets_.size());
-  for (std::size_t f = 0; f < facets_.size(); ++f) {
-    const auto& nd = facets_[f].node;
-    const Vec3 a = to_vec3(x[nd[0]]), b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
-    const Vec3 inward_raw = cross(c - a, b - a);
-    const double twice_area = norm(inward_raw);
-    inward_[f] = twice_area > 0 ? inward_raw / twice_area : Vec3{};
-  }
-  std::fill(node_force_.begin(), node_force_.end(), std::array<double, 3>{0, 0, 0});
-  std::fill(node_stiffness_.begin(), node_stiffness_.end(), 0.0);
-  contacts_.begin_step();
-  Vec3 total;
-  double power = 0, radial = 0;
-  std::vector<Touch>& touches = touches_;
-  for (std::size_t k = 0; k < p.size(); ++k) {
+  const std::vector<std::uint32_t>& near = neighbours_.near();
+  std::vector<Touch>& touches = out.touches;
+  out.requests.clear();
+  out.scatter.clear();
+  for (std::size_t i = lo; i < hi; ++i) {
+    const std::size_t k = near[i];
     const auto [first, last] = neighbours_.of(k);
-    if (first == last)
-      continue;
     const double r = p.radius[k], r2 = r * r;
     touches.clear();
     for (const std::uint32_t* f = first; f != last; ++f) {
@@ -257,26 +237,83 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
       const Touch& c = touches[t];
       const auto& nd = facets_[c.facet].node;
       Vec3 vs;
-      for (int i = 0; i < 3; ++i)
-        vs += c.cp.w[i] * to_vec3(v[nd[i]]);
+      for (int a = 0; a < 3; ++a)
+        vs += c.cp.w[a] * to_vec3(v[nd[a]]);
       // History by grain and by depth rank among its contacts with the sleeve.
       const std::uint64_t key = p.id[k] * max_contacts_per_grain + t;
-      const Vec3 f =
-          contacts_.apply_at(p, k, c.n, c.overlap, c.cp.point, vs, pm, dt, dissipated, key);
-      const double kn = hertz::normal_stiffness_tangent(pm, r, c.overlap);
-      for (int i = 0; i < 3; ++i) {
-        auto& nf = node_force_[nd[i]];
-        nf[0] -= c.cp.w[i] * f.x;
-        nf[1] -= c.cp.w[i] * f.y;
-        nf[2] -= c.cp.w[i] * f.z;
-        node_stiffness_[nd[i]] += kn * c.cp.w[i] * c.cp.w[i];
-      }
-      total -= f;
-      power += dot(f, vs);
-      const double rho = std::hypot(c.cp.point.x, c.cp.point.y);
-      if (rho > 0)
-        radial -= (f.x * c.cp.point.x + f.y * c.cp.point.y) / rho;
+      out.requests.push_back(
+          {static_cast<std::uint32_t>(k), &pm, c.n, c.overlap, c.cp.point - p.x[k], vs, key});
+      out.scatter.push_back(
+          {c.facet, c.cp.w, hertz::normal_stiffness_tangent(pm, r, c.overlap), c.cp.point});
     }
+  }
+}
+
+void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt,
+                         EnergyTally& dissipated) {
+  Timer timer{wall_time_};
+  const auto& x = membrane_->positions();
+  if (!(skin_ > 0)) {
+    // A quarter of the largest radius: a rebuild every few hundred steps of
+    // quasi-static motion, a handful of candidate facets per grain.
+    for (double r : p.radius)
+      skin_ = std::max(skin_, 0.25 * r);
+  }
+  neighbours_.update(facets_, x, p, skin_);
+  // The facets' planes, once per step: a grain farther than its radius from a
+  // candidate's plane cannot touch it, which spares most closest-point
+  // searches (a candidate is any facet within the skin).
+  inward_.resize(facets_.size());
+  const long n_facets = static_cast<long>(facets_.size());
+#pragma omp parallel for schedule(static) if (facets_.size() >= parallel_min_items)
+  for (long f = 0; f < n_facets; ++f) {
+    const auto& nd = facets_[f].node;
+    const Vec3 a = to_vec3(x[nd[0]]), b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
+    const Vec3 inward_raw = cross(c - a, b - a);
+    const double twice_area = norm(inward_raw);
+    inward_[f] = twice_area > 0 ? inward_raw / twice_area : Vec3{};
+  }
+  // The grains' contacts, found on all threads: each grain's depend on it and
+  // the shell alone. Chunks of the grains near the shell fill their own lists,
+  // joined in grain order, so what follows sees the contacts in the same order
+  // on any number of threads.
+  const std::vector<std::uint32_t>& near = neighbours_.near();
+  const std::size_t n_chunks = near.size() >= parallel_min_items ? chunks_.size() : 1;
+#pragma omp parallel for schedule(dynamic) if (n_chunks > 1)
+  for (std::size_t chunk = 0; chunk < n_chunks; ++chunk)
+    find_contacts(p, materials, near.size() * chunk / n_chunks,
+                  near.size() * (chunk + 1) / n_chunks, chunks_[chunk]);
+  requests_.clear();
+  scatter_.clear();
+  for (std::size_t chunk = 0; chunk < n_chunks; ++chunk) {
+    requests_.insert(requests_.end(), chunks_[chunk].requests.begin(),
+                     chunks_[chunk].requests.end());
+    scatter_.insert(scatter_.end(), chunks_[chunk].scatter.begin(), chunks_[chunk].scatter.end());
+  }
+  contacts_.begin_step();
+  contacts_.apply_all(p, requests_, dt, dissipated, forces_);
+  // The reactions on the nodes, in contact order: the nodal sums do not
+  // depend on the number of threads either.
+  std::fill(node_force_.begin(), node_force_.end(), std::array<double, 3>{0, 0, 0});
+  std::fill(node_stiffness_.begin(), node_stiffness_.end(), 0.0);
+  Vec3 total;
+  double power = 0, radial = 0;
+  for (std::size_t q = 0; q < requests_.size(); ++q) {
+    const Vec3& f = forces_[q];
+    const Scatter& c = scatter_[q];
+    const auto& nd = facets_[c.facet].node;
+    for (int i = 0; i < 3; ++i) {
+      auto& nf = node_force_[nd[i]];
+      nf[0] -= c.w[i] * f.x;
+      nf[1] -= c.w[i] * f.y;
+      nf[2] -= c.w[i] * f.z;
+      node_stiffness_[nd[i]] += c.kn * c.w[i] * c.w[i];
+    }
+    total -= f;
+    power += dot(f, requests_[q].v_surface);
+    const double rho = std::hypot(c.point.x, c.point.y);
+    if (rho > 0)
+      radial -= (f.x * c.point.x + f.y * c.point.y) / rho;
   }
   contacts_.end_step();
   force_ = total;

@@ -151,9 +151,25 @@ private:
     Vec3 n;
     double overlap;
   };
-  std::vector<Touch> touches_; // scratch of add_forces, kept to not allocate per step
-  std::vector<Vec3> inward_;   // unit inward normal of each facet this step (0: collapsed)
-  double skin_ = 0;            // of the particle-facet Verlet list [m]
+  struct Scatter { // how a contact's reaction reaches the shell
+    std::uint32_t facet;
+    std::array<double, 3> w; // barycentric weights of the contact point
+    double kn;               // tangent normal stiffness [N/m]
+    Vec3 point;              // contact point [m]
+  };
+  struct ChunkContacts { // one chunk's share of add_forces, kept to not allocate per step
+    std::vector<Touch> touches;
+    std::vector<BoundaryContacts::Request> requests;
+    std::vector<Scatter> scatter;
+  };
+  void find_contacts(const Particles& p, const MaterialTable& materials, std::size_t lo,
+                     std::size_t hi, ChunkContacts& out) const;
+  std::vector<ChunkContacts> chunks_ = std::vector<ChunkContacts>(64);
+  std::vector<BoundaryContacts::Request> requests_; // this step's contacts, in grain order
+  std::vector<Scatter> scatter_;                    // ... and their reactions' weights
+  std::vector<Vec3> forces_;                        // ... and their forces on the grains
+  std::vector<Vec3> inward_; // unit inward normal of each facet this step (0: collapsed)
+  double skin_ = 0;          // of the particle-facet Verlet list [m]
   BoundaryContacts contacts_;
   std::vector<std::array<double, 3>> node_force_;
   std::vector<double> node_stiffness_; // sum k w^2 per node [N/m]

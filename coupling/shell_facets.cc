@@ -1,5 +1,7 @@
 #include "coupling/shell_facets.h"
 
+#include "dem/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -139,8 +141,12 @@ bool FacetNeighbours::stale(const std::vector<std::array<double, 3>>& x, const P
       !std::equal(ids_.begin(), ids_.end(), p.id.begin()))
     return true;
   // A growing radius (specimen generation) eats into the skin like motion.
+  // Maxima are exact in any order: the same answer on any number of threads.
   double dp = 0, dn = 0, dr = 0;
-  for (std::size_t k = 0; k < p.size(); ++k) {
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static) reduction(max                                            \
+                                                    : dp, dr) if (p.size() >= parallel_min_items)
+  for (long k = 0; k < n; ++k) {
     dp = std::max(dp, norm2(p.x[k] - x_particles_[k]));
     dr = std::max(dr, p.radius[k] - radii_[k]);
   }
@@ -160,6 +166,7 @@ void FacetNeighbours::update(const std::vector<Facet>& facets,
   grid_.build(facets, x, r_max + skin);
   start_.assign(p.size() + 1, 0);
   items_.clear();
+  near_.clear();
   for (std::size_t k = 0; k < p.size(); ++k) {
     const double reach = p.radius[k] + skin, reach2 = reach * reach;
     const auto [first, last] = grid_.candidates(p.x[k]);
@@ -172,6 +179,8 @@ void FacetNeighbours::update(const std::vector<Facet>& facets,
         items_.push_back(*f);
     }
     start_[k + 1] = static_cast<std::uint32_t>(items_.size());
+    if (start_[k + 1] > start_[k])
+      near_.push_back(static_cast<std::uint32_t>(k));
   }
   ids_ = p.id;
   x_particles_ = p.x;

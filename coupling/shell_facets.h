@@ -92,13 +92,15 @@ public:
   std::pair<const std::uint32_t*, const std::uint32_t*> of(std::size_t k) const {
     return {items_.data() + start_[k], items_.data() + start_[k + 1]};
   }
+  // The particles with at least one candidate, in increasing index.
+  const std::vector<std::uint32_t>& near() const { return near_; }
   std::size_t builds() const { return builds_; }
 
 private:
   bool stale(const std::vector<std::array<double, 3>>& x, const Particles& p, double skin) const;
 
   FacetGrid grid_;
-  std::vector<std::uint32_t> start_{0}, items_;
+  std::vector<std::uint32_t> start_{0}, items_, near_;
   std::vector<GlobalId> ids_;
   std::vector<Vec3> x_particles_;
   std::vector<double> radii_;

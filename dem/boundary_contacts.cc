@@ -1,8 +1,10 @@
 #include "dem/boundary_contacts.h"
 
 #include "dem/error.h"
+#include "dem/parallel.h"
 
 #include <algorithm>
+#include <array>
 
 namespace cemdem {
 
@@ -19,10 +21,10 @@ Vec3 BoundaryContacts::apply_at(Particles& p, std::size_t k, const Vec3& n, doub
   return apply_branch(p, k, n, overlap, point - p.x[k], v_surface, m, dt, dissipated, key);
 }
 
-Vec3 BoundaryContacts::apply_branch(Particles& p, std::size_t k, const Vec3& n, double overlap,
-                                    const Vec3& branch, const Vec3& v_surface,
-                                    const PairMaterial& m, double dt, EnergyTally& dissipated,
-                                    std::uint64_t key) {
+BoundaryContacts::Contact
+BoundaryContacts::evaluate(const Particles& p, std::size_t k, const Vec3& n, double overlap,
+                           const Vec3& branch, const Vec3& v_surface, const hertz::Constants& m,
+                           double dt, std::uint64_t key, const Contact* old, ContactResult& res) {
   const double r = p.radius[k];
   ContactKinematics kin;
   kin.n = n;
@@ -33,28 +35,83 @@ Vec3 BoundaryContacts::apply_branch(Particles& p, std::size_t k, const Vec3& n, 
   kin.twist_rate = 0.5 * dot(p.w[k], n);
 
   Contact c{key, {}, overlap, r, p.material[k], {}, branch, p.mass[k]};
-  if (const Contact* old = previous(key))
+  if (old)
     c.shear = old->shear;
-
-  const ContactResult res = hertz::force(kin, m, dt, c.shear);
+  res = hertz::force(kin, m, dt, c.shear);
   c.force = res.force;
+  return c;
+}
+
+Vec3 BoundaryContacts::apply_branch(Particles& p, std::size_t k, const Vec3& n, double overlap,
+                                    const Vec3& branch, const Vec3& v_surface,
+                                    const PairMaterial& m, double dt, EnergyTally& dissipated,
+                                    std::uint64_t key) {
+  ContactResult res;
+  now_.push_back(evaluate(p, k, n, overlap, branch, v_surface, hertz::Constants(m), dt, key,
+                          previous(key, cursor_), res));
   p.f[k] += res.force;
   p.t[k] += cross(branch, res.force);
   dissipated.damping += res.dissipated_damping;
   dissipated.friction += res.dissipated_friction;
-  now_.push_back(c);
   return res.force;
 }
 
-const BoundaryContacts::Contact* BoundaryContacts::previous(std::uint64_t key) {
-  if (cursor_ < old_.size() && old_[cursor_].id == key)
-    return &old_[cursor_++];
+void BoundaryContacts::apply_all(Particles& p, std::span<const Request> requests, double dt,
+                                 EnergyTally& dissipated, std::vector<Vec3>& forces) {
+  const std::size_t n = requests.size(), base = now_.size();
+  now_.resize(base + n);
+  forces.resize(n);
+  dissipated_.resize(n);
+  // Contiguous chunks, each with its own lookup cursor: a boundary hands its
+  // contacts in about the order of the last step, so most lookups still hit
+  // at the cursor. The chunking only decides who computes what.
+  constexpr std::size_t chunks = 64;
+  const std::size_t n_chunks = n >= parallel_min_items ? chunks : 1;
+  const auto run = [&](std::size_t chunk) {
+    const std::size_t lo = n * chunk / n_chunks, hi = n * (chunk + 1) / n_chunks;
+    std::size_t cursor = 0;
+    const PairMaterial* material = nullptr;
+    hertz::Constants constants;
+    for (std::size_t q = lo; q < hi; ++q) {
+      const Request& r = requests[q];
+      if (r.material != material) {
+        material = r.material;
+        constants = hertz::Constants(*material);
+      }
+      ContactResult res;
+      now_[base + q] = evaluate(p, r.particle, r.n, r.overlap, r.branch, r.v_surface, constants, dt,
+                                r.key, previous(r.key, cursor), res);
+      forces[q] = res.force;
+      dissipated_[q] = {res.dissipated_damping, res.dissipated_friction};
+    }
+  };
+  if (n_chunks == 1)
+    run(0);
+  else {
+#pragma omp parallel for schedule(dynamic)
+    for (std::size_t chunk = 0; chunk < n_chunks; ++chunk)
+      run(chunk);
+  }
+  // In request order, as apply_at() would have added them.
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t k = requests[q].particle;
+    p.f[k] += forces[q];
+    p.t[k] += cross(requests[q].branch, forces[q]);
+    dissipated.damping += dissipated_[q][0];
+    dissipated.friction += dissipated_[q][1];
+  }
+}
+
+const BoundaryContacts::Contact* BoundaryContacts::previous(std::uint64_t key,
+                                                            std::size_t& cursor) const {
+  if (cursor < old_.size() && old_[cursor].id == key)
+    return &old_[cursor++];
   const auto it =
       std::lower_bound(index_.begin(), index_.end(), key,
                        [&](std::uint32_t q, std::uint64_t id) { return old_[q].id < id; });
   if (it == index_.end() || old_[*it].id != key)
     return nullptr;
-  cursor_ = *it + 1;
+  cursor = *it + 1;
   return &old_[*it];
 }
 
@@ -70,10 +127,29 @@ void BoundaryContacts::end_step() {
     still_sorted = by_key(index_[q - 1], index_[q]);
   if (still_sorted)
     return;
-  index_.resize(old_.size());
-  for (std::size_t q = 0; q < old_.size(); ++q)
+  // Otherwise a least-significant-digit radix sort, a byte per pass over the
+  // bytes the largest key uses: a contact set changes a little every step of
+  // a deforming shell, and with thousands of contacts std::sort's n log n
+  // indirect comparisons cost more than the contact law. Keys are unique, so
+  // this is the order std::sort would give.
+  const std::size_t n = old_.size();
+  index_.resize(n);
+  radix_.resize(n);
+  std::uint64_t max_key = 0;
+  for (std::size_t q = 0; q < n; ++q) {
     index_[q] = static_cast<std::uint32_t>(q);
-  std::sort(index_.begin(), index_.end(), by_key);
+    max_key = std::max(max_key, old_[q].id);
+  }
+  for (int shift = 0; shift < 64 && (max_key >> shift) != 0; shift += 8) {
+    std::array<std::uint32_t, 257> start{};
+    for (std::uint32_t q : index_)
+      ++start[((old_[q].id >> shift) & 0xff) + 1];
+    for (std::size_t b = 0; b < 256; ++b)
+      start[b + 1] += start[b];
+    for (std::uint32_t q : index_)
+      radix_[start[(old_[q].id >> shift) & 0xff]++] = q;
+    index_.swap(radix_);
+  }
 }
 
 double BoundaryContacts::strain_energy(const MaterialTable& materials,

@@ -18,6 +18,7 @@
 #include "dem/boundary.h"
 #include "dem/hertz_mindlin.h"
 
+#include <span>
 #include <vector>
 
 namespace cemdem {
@@ -44,6 +45,25 @@ public:
   Vec3 apply_at(Particles& p, std::size_t k, const Vec3& n, double overlap, const Vec3& point,
                 const Vec3& v_surface, const PairMaterial& m, double dt, EnergyTally& dissipated,
                 std::uint64_t key);
+
+  // A contact as apply_at() takes it, for apply_all().
+  struct Request {
+    std::uint32_t particle;       // local index
+    const PairMaterial* material; // of the boundary against the particle
+    Vec3 n;                       // unit normal from the boundary to the particle
+    double overlap;               // [m], > 0
+    Vec3 branch;                  // contact point minus particle centre [m]
+    Vec3 v_surface;               // boundary velocity at the contact point [m/s]
+    std::uint64_t key;            // history key, unique within the step
+  };
+  // All of a boundary's contacts of a step at once: the force-law evaluations
+  // run on all threads, and the forces, torques, histories and energies are
+  // bit for bit those of apply_at() called on the requests in their order
+  // (each evaluation depends only on its own request and history; the sums
+  // into particles and tallies then run serially in request order).
+  // forces[q] receives request q's force on the particle.
+  void apply_all(Particles& p, std::span<const Request> requests, double dt,
+                 EnergyTally& dissipated, std::vector<Vec3>& forces);
 
   void end_step();
 
@@ -80,7 +100,13 @@ private:
     Vec3 branch; // contact point minus centre [m]
     double mass; // of the particle [kg]
   };
-  const Contact* previous(std::uint64_t key);
+  // The contact of the last step with this key, or null; looked for first
+  // at `cursor`, which is left after it.
+  const Contact* previous(std::uint64_t key, std::size_t& cursor) const;
+  // One evaluation of the contact law, without touching the particle.
+  static Contact evaluate(const Particles& p, std::size_t k, const Vec3& n, double overlap,
+                          const Vec3& branch, const Vec3& v_surface, const hertz::Constants& m,
+                          double dt, std::uint64_t key, const Contact* old, ContactResult& res);
 
   // Visits the last step's contacts in key order.
   template <typename F>
@@ -89,9 +115,11 @@ private:
       f(old_[q]);
   }
 
-  std::vector<Contact> old_, now_;   // in the order they were applied
-  std::vector<std::uint32_t> index_; // old_ positions sorted by key
-  std::size_t cursor_ = 0;           // where in old_ the next lookup starts
+  std::vector<Contact> old_, now_;                // in the order they were applied
+  std::vector<std::uint32_t> index_;              // old_ positions sorted by key
+  std::size_t cursor_ = 0;                        // where in old_ the next lookup starts
+  std::vector<std::array<double, 2>> dissipated_; // scratch of apply_all, per request
+  std::vector<std::uint32_t> radix_;              // scratch of end_step
 };
 
 } // namespace cemdem

@@ -150,16 +150,17 @@ double Membrane::Impl::assemble_bending_forces(const std::vector<Vec3>& pos,
                                                std::vector<Vec3>& f) const {
   const long ns = static_cast<long>(stencils.size());
   stencil_force.resize(27 * stencils.size());
-  double energy = 0.0;
+  item_energy.resize(stencils.size());
 // Small meshes run serially: a parallel region costs more than their work.
-#pragma omp parallel for schedule(static) reduction(+ : energy) if (ns > 2048)
+#pragma omp parallel for schedule(static) if (ns > 2048)
   for (long s = 0; s < ns; ++s) {
     double xs[27];
     for (int k = 0; k < 9; ++k)
       for (int d = 0; d < 3; ++d)
         xs[3 * k + d] = pos[stencils[s].nodes[k]][d];
-    energy += stencil_kernel(*this, stencils[s], xs, &stencil_force[27 * s]);
+    item_energy[s] = stencil_kernel(*this, stencils[s], xs, &stencil_force[27 * s]);
   }
+  const double energy = ordered_sum(item_energy);
   // Gather: node (i, j) is entry (di, dj) of the stencil centred at (i-di, j-dj).
   const long n_a = n_around, n_z = n_along;
 #pragma omp parallel for schedule(static) if (ns > 2048)

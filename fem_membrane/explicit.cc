@@ -99,12 +99,11 @@ void Membrane::step(double dt) {
 
   const double alpha = m.prm.damping;
   const double c_old = 1.0 - 0.5 * alpha * dt, c_new = 1.0 / (1.0 + 0.5 * alpha * dt);
-  double kinetic = 0;
   const unsigned int nn = m.n_nodes();
-  // The diagnostic kinetic energy is summed in thread order; positions and
-  // velocities do not depend on the number of threads.
-#pragma omp parallel for schedule(static) reduction(+ : kinetic) if (nn > 4096)
+  m.item_energy.resize(nn);
+#pragma omp parallel for schedule(static) if (nn > 2048)
   for (unsigned int n = 0; n < nn; ++n) {
+    double kinetic = 0;
     const double inv_m = 1.0 / m.mass[n];
     for (unsigned int c = 0; c < 3; ++c) {
       const double a = -r[n][c] * inv_m;
@@ -124,7 +123,9 @@ void Membrane::step(double dt) {
       m.v[n][c] = v_new;
       m.x[n][c] += dt * v_new;
     }
+    m.item_energy[n] = kinetic;
   }
+  const double kinetic = ordered_sum(m.item_energy);
   m.last_energies = Energies{kinetic, em, eb};
   // Prescribed components: position from d(t + dt), velocity from its change.
   const double t_new = m.t + dt;

@@ -50,7 +50,7 @@ struct Membrane::Impl {
   std::vector<double> contact_pressure;
   std::vector<std::array<unsigned int, 4>> cells; // deal.II lexicographic vertex order
   std::vector<ReferencePoint> qp;                 // 4 per cell
-  mutable std::vector<double> c33;                // thickness stretch^2 cache per qp
+  mutable std::vector<double> c33;                // per qp: ln C33 and C33 - 1 (material.h)
   std::vector<BendingStencil> stencils;
   std::vector<unsigned int> stencil_of_node; // index or invalid
   double h_min1 = 0, h_min2 = 0;             // smallest reference spacings
@@ -72,6 +72,7 @@ struct Membrane::Impl {
   mutable std::vector<double> cell_force;    // 12 per cell
   mutable std::vector<Vec3> step_residual;   // of the explicit step, kept between steps
   mutable std::vector<double> stencil_force; // 27 per stencil
+  mutable std::vector<double> item_energy;   // per cell, stencil or node of a sum
 
   std::unique_ptr<DealiiSide> dealii_side;
   unsigned int output_counter = 0;
@@ -102,6 +103,15 @@ struct Membrane::Impl {
   bool is_constrained(unsigned int n, unsigned int c) const;
   void apply_prescribed(double time, std::vector<Vec3>& pos) const;
 };
+
+// Sum in index order: energies summed by OpenMP reductions would depend on
+// the number of threads in their last bits.
+inline double ordered_sum(const std::vector<double>& a) {
+  double s = 0.0;
+  for (double x : a)
+    s += x;
+  return s;
+}
 
 // Element-level kernels shared by the explicit loop and the finite-difference
 // tangent of the implicit solver.

@@ -37,32 +37,38 @@ inline LawResult svk_plane_stress(const double Eg[3], double E_plane, double nu)
 // Compressible neo-Hookean, W = mu/2 (I1 - 3) - mu ln J + lambda/2 (ln J)^2.
 // S33 = 0 reads mu (C33 - 1) + lambda ln J = 0 with ln J = (ln det C2 + ln C33)/2;
 // in y = ln C33 the left side is increasing and convex, so Newton from the
-// cached root of the previous evaluation (y itself is cached, saving a log)
-// converges monotonically in 1-2 steps.
+// root of the previous evaluation converges monotonically in 1-2 steps.
+// `cache` holds that root y and C33 - 1 = e^y - 1 with it: a step of the
+// explicit shell changes the strain by ~1e-7, so most evaluations start
+// next to the root, and the cached e^y - 1 spares the expm1 the first
+// Newton residual would need (an expm1 per quadrature point per step was a
+// tenth of the shell's time).
 // Then S = mu (I - C^-1) + lambda ln J C^-1 in the plane. Nearly incompressible
 // sheets (nu -> 0.5) are fine: the plane-stress condition removes the volumetric
 // stiffness from the membrane, there is no locking.
 inline LawResult neo_hookean_plane_stress(const double Eg[3], double mu, double lambda,
-                                          double& y_cache) {
+                                          double* cache) {
   // det C = 1 + dq, dq = 2 tr E + 4 det E, without cancellation.
   const double dq = 2.0 * (Eg[0] + Eg[1]) + 4.0 * (Eg[0] * Eg[1] - Eg[2] * Eg[2]);
   const double det = 1.0 + dq;
   const double ln_det = std::log1p(dq);
-  // Newton on y = ln C33 from the cached root: one expm1 per iteration.
-  double y = y_cache, em = std::expm1(y);
+  double y = cache[0], em = cache[1];
   for (int it = 0; it < 30; ++it) {
     const double f = mu * em + 0.5 * lambda * (ln_det + y);
     const double dy = -f / (mu * (1.0 + em) + 0.5 * lambda);
     y += dy;
     // Newton's error after a step dy is ~dy^2/2 (f''/f' <= 1 in y), so a step
-    // below 1e-8 leaves ~5e-17: stop, and update e^y - 1 to first order.
+    // below 1e-8 leaves ~5e-17: stop, and update e^y - 1 to second order
+    // (third-order error ~2e-25: the cached value does not drift from e^y - 1
+    // over the evaluations of a long hold).
     if (std::abs(dy) < 1e-8) {
-      em += (1.0 + em) * dy;
+      em += (1.0 + em) * (dy + 0.5 * dy * dy);
       break;
     }
     em = std::expm1(y);
   }
-  y_cache = y;
+  cache[0] = y;
+  cache[1] = em;
   const double lnJ = 0.5 * (ln_det + y);
   const double inv_det = 1.0 / det;
   // S = mu (I - C^-1) + lambda lnJ C^-1, with I - C^-1 = (det I - adj C)/det.

@@ -221,7 +221,7 @@ std::vector<PointState> Membrane::point_states() const {
       const double C[3] = {1 + 2 * Eg[0], 1 + 2 * Eg[1], 2 * Eg[2]};
       double En[3] = {m.pre2 * Eg[0] + 0.5 * (m.pre2 - 1), m.pre2 * Eg[1] + 0.5 * (m.pre2 - 1),
                       m.pre2 * Eg[2]};
-      double cache = m.c33[4 * c + q];
+      double cache[2] = {m.c33[2 * (4 * c + q)], m.c33[2 * (4 * c + q) + 1]};
       const LawResult law = m.prm.model == MaterialModel::neo_hookean
                                 ? neo_hookean_plane_stress(En, m.mu, m.lambda, cache)
                                 : svk_plane_stress(En, m.E_plane, m.prm.poisson_ratio);

@@ -16,9 +16,10 @@
 // function; 2x2 Gauss integrates it exactly for bilinear x (degree 3 per
 // direction), which is why the closed-surface load balances to round-off.
 //
-// Threads: cells write their 12 forces into a private slot, then every node
-// gathers its (at most four) cells in a fixed order, so results are bitwise
-// independent of the number of threads.
+// Threads: cells write their 12 forces and their energy into a private slot,
+// then every node gathers its (at most four) cells in a fixed order and the
+// energies are summed in cell order, so results are bitwise independent of
+// the number of threads.
 #include "internal.h"
 #include "material.h"
 
@@ -75,8 +76,9 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
     // Natural-state strain with the prestretch: C_n = pre^2 C.
     double En[3] = {m.pre2 * Eg[0] + 0.5 * (m.pre2 - 1), m.pre2 * Eg[1] + 0.5 * (m.pre2 - 1),
                     m.pre2 * Eg[2]};
-    const LawResult law = nh ? neo_hookean_plane_stress(En, m.mu, m.lambda, m.c33[4 * cell + q])
-                             : svk_plane_stress(En, m.E_plane, m.prm.poisson_ratio);
+    const LawResult law =
+        nh ? neo_hookean_plane_stress(En, m.mu, m.lambda, &m.c33[2 * (4 * cell + q)])
+           : svk_plane_stress(En, m.E_plane, m.prm.poisson_ratio);
     energy += rp.weight * t0 / m.pre2 * law.W;
     if (stats) {
       const double ca = 1 + 2 * En[0], cb = 1 + 2 * En[1], cc = 2 * En[2];
@@ -122,21 +124,22 @@ double Membrane::Impl::assemble_cell_forces(const std::vector<Vec3>& pos, double
                                             bool with_pressure, std::vector<Vec3>& f) const {
   const long nc = static_cast<long>(cells.size());
   cell_force.resize(12 * cells.size());
-  double energy = 0.0, cmax = 0.0, smax = 0.0;
+  item_energy.resize(cells.size());
+  double cmax = 0.0, smax = 0.0;
 // Small meshes run serially: a parallel region costs more than their work.
-#pragma omp parallel for schedule(static) reduction(+ : energy) reduction(max : cmax, smax) \
-    if (nc > 2048)
+#pragma omp parallel for schedule(static) reduction(max : cmax, smax) if (nc > 2048)
   for (long c = 0; c < nc; ++c) {
     double xc[12];
     for (int a = 0; a < 4; ++a)
       for (int d = 0; d < 3; ++d)
         xc[3 * a + d] = pos[cells[c][a]][d];
     double stats[2] = {0.0, 0.0};
-    energy += cell_kernel(*this, static_cast<unsigned int>(c), xc, p, with_pressure,
-                          &cell_force[12 * c], stats);
+    item_energy[c] = cell_kernel(*this, static_cast<unsigned int>(c), xc, p, with_pressure,
+                                 &cell_force[12 * c], stats);
     cmax = std::max(cmax, stats[0]);
     smax = std::max(smax, stats[1]);
   }
+  const double energy = ordered_sum(item_energy);
   state_cmax = cmax;
   state_smax = smax;
   state_valid = true;

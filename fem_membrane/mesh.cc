@@ -102,7 +102,7 @@ void Membrane::Impl::build_mesh() {
 
   // Reference data at the Gauss points.
   qp.resize(4 * cells.size());
-  c33.assign(qp.size(), 0.0); // ln C33 of the neo-Hookean law
+  c33.assign(2 * qp.size(), 0.0); // ln C33 and C33 - 1 of the neo-Hookean law
   mass.assign(X.size(), 0.0);
   h_min1 = h_min2 = std::numeric_limits<double>::max();
   const double areal_mass = prm.density * prm.thickness / pre2;
