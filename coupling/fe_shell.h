@@ -157,7 +157,10 @@ private:
     double kn;               // tangent normal stiffness [N/m]
     Vec3 point;              // contact point [m]
   };
-  struct ChunkContacts { // one chunk's share of add_forces, kept to not allocate per step
+  // One chunk's share of add_forces, kept to not allocate per step; a cache
+  // line of its own, or threads filling neighbouring chunks share the
+  // vectors' end pointers and the search runs at half speed.
+  struct alignas(64) ChunkContacts {
     std::vector<Touch> touches;
     std::vector<BoundaryContacts::Request> requests;
     std::vector<Scatter> scatter;

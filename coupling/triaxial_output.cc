@@ -6,6 +6,7 @@
 #include "dem/error.h"
 #include "dem/particle_file.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
@@ -175,6 +176,8 @@ void TriaxialOutput::begin_stage(std::size_t number, const Stage& stage) {
   stage_number_ = number;
   stage_ended_ = false;
   strain_rate_ = stage.type == Stage::Type::shear ? stage.strain_rate : 0.0;
+  stage_clock_ = std::chrono::steady_clock::now();
+  stage_boundary_time_ = cell_.lateral().report().value("wall_time_s", 0.0);
 }
 
 void TriaxialOutput::end_stage(std::size_t number) {
@@ -194,6 +197,16 @@ void TriaxialOutput::end_stage(std::size_t number) {
   j["axial_strain"] = axial_strain();
   j["volumetric_strain"] = volumetric_strain();
   j["lateral_boundary"] = cell_.lateral().report();
+  // The stage's own cost and the boundary's share of it (over the part of
+  // the stage this process ran, when it was restarted within the stage).
+  // The run's fraction in the summary also counts the specimen's generation,
+  // in which an FE sleeve takes contacts but does not step.
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_clock_).count();
+  j["wall_time_s"] = wall;
+  if (wall > 0 && j["lateral_boundary"].contains("wall_time_s"))
+    j["lateral_boundary_time_fraction"] =
+        (j["lateral_boundary"].value("wall_time_s", 0.0) - stage_boundary_time_) / wall;
   summary_["stages"].push_back(j);
   stage_ended_ = true;
 }

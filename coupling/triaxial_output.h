@@ -16,6 +16,7 @@
 #include "dem/state_archive.h"
 #include "dem/vtk_output.h"
 
+#include <chrono>
 #include <nlohmann/json.hpp>
 
 #include <memory>
@@ -87,6 +88,8 @@ private:
   bool shearing_ = false;
   const Stage* stage_ = nullptr;
   std::size_t stage_number_ = 0;
+  std::chrono::steady_clock::time_point stage_clock_; // the stage's start, for its cost
+  double stage_boundary_time_ = 0; // lateral boundary's wall time at the stage's start [s]
   bool stage_ended_ = false;
   double strain_rate_ = 0;
   nlohmann::json summary_;

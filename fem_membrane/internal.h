@@ -104,6 +104,33 @@ struct Membrane::Impl {
   void apply_prescribed(double time, std::vector<Vec3>& pos) const;
 };
 
+// For the length of a scope, a force evaluation that only looks: the C33
+// start values of the neo-Hookean law and the stiffness bounds of the stable
+// step are the solver's state, and an evaluation moves them (to the root at
+// the evaluated strain). Output, reports and diagnostics evaluate at other
+// moments than the steps do; without this, writing a report changed the
+// trajectory in its last bits, and a restarted run, reporting at other steps,
+// was no longer the uninterrupted one.
+class SolverStateKeeper {
+public:
+  explicit SolverStateKeeper(const Membrane::Impl& m)
+      : m_(m), c33_(m.c33), cmax_(m.state_cmax), smax_(m.state_smax), valid_(m.state_valid) {}
+  ~SolverStateKeeper() {
+    m_.c33.swap(c33_);
+    m_.state_cmax = cmax_;
+    m_.state_smax = smax_;
+    m_.state_valid = valid_;
+  }
+  SolverStateKeeper(const SolverStateKeeper&) = delete;
+  SolverStateKeeper& operator=(const SolverStateKeeper&) = delete;
+
+private:
+  const Membrane::Impl& m_;
+  std::vector<double> c33_;
+  double cmax_, smax_;
+  bool valid_;
+};
+
 // Sum in index order: energies summed by OpenMP reductions would depend on
 // the number of threads in their last bits.
 inline double ordered_sum(const std::vector<double>& a) {

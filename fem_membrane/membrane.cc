@@ -153,6 +153,7 @@ void Membrane::set_contact_pressure(const std::vector<double>& per_cell) {
 }
 
 std::vector<Vec3> Membrane::internal_forces() const {
+  const SolverStateKeeper keep(*impl);
   std::vector<Vec3> f(impl->X.size(), Vec3{0, 0, 0});
   impl->assemble_cell_forces(impl->x, 0.0, false, f);
   if (impl->prm.bending)
@@ -163,6 +164,7 @@ std::vector<Vec3> Membrane::internal_forces() const {
 std::vector<Vec3> Membrane::pressure_forces() const {
   // The cell kernel returns f_int - f_pressure; the difference with f_int
   // alone is the pressure load.
+  const SolverStateKeeper keep(*impl);
   const double p = pressure();
   std::vector<Vec3> with(impl->X.size(), Vec3{0, 0, 0}), without = with;
   impl->assemble_cell_forces(impl->x, p, true, with);
@@ -181,6 +183,7 @@ double Membrane::enclosed_volume() const {
 }
 
 Energies Membrane::energies() const {
+  const SolverStateKeeper keep(*impl);
   Energies e;
   std::vector<Vec3> f(impl->X.size(), Vec3{0, 0, 0});
   e.membrane = impl->assemble_cell_forces(impl->x, 0.0, false, f);

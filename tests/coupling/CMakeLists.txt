@@ -4,6 +4,7 @@ cemdem_add_test(NAME test_coupling
   SOURCES
     test_snapshots.cc
     test_fe_shell.cc
+    test_fe_shell_threads.cc
   LIBS cemdem_coupling
   LABEL unit)
 

@@ -7,6 +7,7 @@ cemdem_add_test(NAME test_dem
     test_hertz_impact.cc
     test_oblique_wall.cc
     test_moving_wall.cc
+    test_boundary_contacts.cc
     test_time_step.cc
     test_neighbor_search.cc
     test_energy.cc

@@ -138,3 +138,37 @@ TEST_CASE("end rings follow the platen motion given as a function of time",
   // The free middle has moved (pulled by the rings, pushed by the force).
   CHECK(std::abs(m.positions()[m.node(3, 2)][2] - m.reference_positions()[m.node(3, 2)][2]) > 0);
 }
+
+// Energies, internal and pressure forces are evaluated for output at moments
+// the steps do not choose; they must not move what the next step starts from
+// (the neo-Hookean law's C33 start values, the stable step's bounds), or an
+// output interval, or a restart that reports at other steps, changes the
+// trajectory. The same free vibration stepped with and without diagnostic
+// evaluations between the steps ends at the same positions, bit for bit.
+TEST_CASE("diagnostic evaluations do not change an explicit trajectory", "[membrane][explicit]") {
+  MembraneParameters prm = tube(32, 8, MaterialModel::neo_hookean);
+  prm.bending = true;
+  prm.prestretch = 1.05;
+  const auto run = [&](bool look) {
+    Membrane m(prm);
+    std::vector<Vec3> x = m.reference_positions();
+    for (auto& p : x) {
+      const double theta = std::atan2(p[1], p[0]);
+      p[0] += 1e-2 * std::cos(2 * theta) * std::cos(theta);
+      p[1] += 1e-2 * std::cos(2 * theta) * std::sin(theta);
+    }
+    m.set_positions(x);
+    m.set_pressure(1e3);
+    const double dt = 0.5 * m.stable_time_step();
+    for (int s = 0; s < 200; ++s) {
+      m.step(dt);
+      if (look && s % 7 == 3) {
+        (void)m.energies();
+        (void)m.internal_forces();
+        (void)m.pressure_forces();
+      }
+    }
+    return m.positions();
+  };
+  CHECK(run(true) == run(false));
+}

@@ -1,0 +1,134 @@
+// The particle-shell exchange on several threads (coupling/fe_shell.h): a
+// sleeve with thousands of grains pressed into it, so that the contact search
+// and the contact law run on all threads, gives the same forces, torques,
+// nodal reactions, histories and shell motion to the last bit on one and on
+// two threads, and Newton's third law holds over all contacts together, for
+// forces and for moments, to round-off.
+
+#include "coupling/fe_shell.h"
+#include "coupling/shell_facets.h"
+#include "dem/parallel.h"
+
+#include <catch2/catch.hpp>
+#include <omp.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+using namespace cemdem;
+
+namespace {
+
+struct Outcome {
+  std::vector<Vec3> f, t;                   // on the grains, last evaluation
+  std::vector<std::array<double, 3>> nodal; // on the shell, last evaluation
+  std::vector<std::array<double, 3>> x;     // shell nodes after the last step
+  EnergyTally dissipated;
+  std::size_t contacts = 0;
+  Vec3 force_sum, moment_sum; // sum over grains and nodes [N], [N m]
+  double force_scale = 0;     // sum of |f| over the grains [N]
+};
+
+// Grains on 40 rings of 152 just inside a sleeve of radius 1 m, each pressed into it
+// by up to 15 % of its radius, sliding and spinning; three steps of exchange
+// and shell motion, the grains moving with their velocities.
+Outcome run(int threads) {
+  const int previous_threads = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  MaterialTable materials;
+  Material g;
+  g.shear_modulus = 2.9e9;
+  g.poisson_ratio = 0.31;
+  g.friction = 0.3;
+  const auto mg = materials.add(g);
+  Material w = g;
+  w.name = "wall";
+  const auto mw = materials.add(w);
+
+  membrane::MembraneParameters mp;
+  mp.radius = 1.0;
+  mp.height = 1.0;
+  mp.cells_around = 152;
+  mp.cells_along = 40;
+  mp.youngs_modulus = 1.4e6;
+  mp.thickness = 0.01;
+  mp.density = 1e6; // heavy nodes: stable under the stiff grain contacts at this step
+  FeShellSettings settings;
+  settings.pressure_ramp_time = 0;
+  FeShell shell(mp, mw, settings);
+  shell.follow_platens(0.0, 1.0);
+  shell.set_confining_stress(1e3);
+
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  Particles p;
+  GlobalId id = 0;
+  for (int j = 0; j < 40; ++j)
+    for (int i = 0; i < 152; ++i) {
+      const double r = 0.018 + 0.002 * u(rng);
+      const double a = 2 * std::numbers::pi * (i + 0.5 * (j % 2) + 0.2 * u(rng)) / 152;
+      const double rho = 1.0 - r + 0.15 * r * u(rng), z = (j + 0.5) / 40;
+      p.add(id++, {rho * std::cos(a), rho * std::sin(a), z}, r, 2650, mg,
+            0.1 * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5},
+            10.0 * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5});
+    }
+
+  Outcome out;
+  const double dt = 1e-6;
+  for (int step = 0; step < 3; ++step) {
+    std::fill(p.f.begin(), p.f.end(), Vec3{});
+    std::fill(p.t.begin(), p.t.end(), Vec3{});
+    shell.add_forces(p, materials, dt, out.dissipated);
+    if (step < 2) {
+      shell.advance(step * dt, dt);
+      for (std::size_t k = 0; k < p.size(); ++k)
+        p.x[k] += dt * p.v[k];
+    }
+  }
+  out.f = p.f;
+  out.t = p.t;
+  out.nodal = shell.nodal_forces();
+  out.x = shell.membrane().positions();
+  out.contacts = shell.contacts();
+  const auto& x = shell.membrane().positions();
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    out.force_sum += p.f[k];
+    out.moment_sum += cross(p.x[k], p.f[k]) + p.t[k];
+    out.force_scale += norm(p.f[k]);
+  }
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    out.force_sum += to_vec3(out.nodal[n]);
+    out.moment_sum += cross(to_vec3(x[n]), to_vec3(out.nodal[n]));
+  }
+  omp_set_num_threads(previous_threads);
+  return out;
+}
+
+bool same(const Vec3& a, const Vec3& b) {
+  return a.x == b.x && a.y == b.y && a.z == b.z;
+}
+
+} // namespace
+
+TEST_CASE("the sleeve's exchange with thousands of grains is the same on one and two threads",
+          "[fe_shell][threads]") {
+  const Outcome one = run(1), two = run(2);
+  // Enough contacts that the contact search and the contact law take their
+  // parallel paths (dem/parallel.h).
+  REQUIRE(one.contacts >= parallel_min_items);
+  REQUIRE(two.contacts == one.contacts);
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < one.f.size(); ++k)
+    differ += !same(one.f[k], two.f[k]) || !same(one.t[k], two.t[k]);
+  CHECK(differ == 0);
+  CHECK(one.nodal == two.nodal);
+  CHECK(one.x == two.x);
+  CHECK(one.dissipated.damping == two.dissipated.damping);
+  CHECK(one.dissipated.friction == two.dissipated.friction);
+  // Third law over all contacts at once: every contact's force and moment
+  // balance by the shape-function weights (sum w = 1, sum w x = contact
+  // point), so the sums vanish to the round-off of adding ~1e4 forces.
+  CHECK(norm(one.force_sum) < 1e-12 * one.force_scale);
+  CHECK(norm(one.moment_sum) < 1e-12 * one.force_scale);
+}
