@@ -2,6 +2,7 @@
 #include "dealii_side.h"
 #include "material.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -224,7 +225,8 @@ std::vector<PointState> Membrane::point_states() const {
       const double C[3] = {1 + 2 * Eg[0], 1 + 2 * Eg[1], 2 * Eg[2]};
       double En[3] = {m.pre2 * Eg[0] + 0.5 * (m.pre2 - 1), m.pre2 * Eg[1] + 0.5 * (m.pre2 - 1),
                       m.pre2 * Eg[2]};
-      double cache[2] = {m.c33[2 * (4 * c + q)], m.c33[2 * (4 * c + q) + 1]};
+      double cache[NeoHookeanCache::size];
+      std::copy_n(&m.c33[NeoHookeanCache::size * (4 * c + q)], NeoHookeanCache::size, cache);
       const LawResult law = m.prm.model == MaterialModel::neo_hookean
                                 ? neo_hookean_plane_stress(En, m.mu, m.lambda, cache)
                                 : svk_plane_stress(En, m.E_plane, m.prm.poisson_ratio);

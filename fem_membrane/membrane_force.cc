@@ -50,6 +50,10 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
   for (int a = 0; a < 4; ++a)
     for (int d = 0; d < 3; ++d)
       uc[3 * a + d] = xc[3 * a + d] - m.X[m.cells[cell][a]][d];
+  // Strains at the four points, then the law at all four together (its
+  // Newton iterations interleave, material.h), then the forces, each sum in
+  // point order.
+  double F[4][3][2], En[4][3];
   for (unsigned int q = 0; q < 4; ++q) {
     const ReferencePoint& rp = m.qp[4 * cell + q];
     double H[3][2] = {{0, 0}, {0, 0}, {0, 0}};
@@ -58,10 +62,10 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
         H[d][0] += uc[3 * a + d] * rp.g[a][0];
         H[d][1] += uc[3 * a + d] * rp.g[a][1];
       }
-    double F[3][2], Eg[3] = {0, 0, 0}, FH[2][2] = {{0, 0}, {0, 0}};
+    double Eg[3] = {0, 0, 0}, FH[2][2] = {{0, 0}, {0, 0}};
     for (int d = 0; d < 3; ++d) {
-      F[d][0] = rp.E1[d] + H[d][0];
-      F[d][1] = rp.E2[d] + H[d][1];
+      F[q][d][0] = rp.E1[d] + H[d][0];
+      F[q][d][1] = rp.E2[d] + H[d][1];
       FH[0][0] += rp.E1[d] * H[d][0];
       FH[0][1] += rp.E1[d] * H[d][1];
       FH[1][0] += rp.E2[d] * H[d][0];
@@ -74,18 +78,25 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
     Eg[1] += FH[1][1];
     Eg[2] += 0.5 * (FH[0][1] + FH[1][0]);
     // Natural-state strain with the prestretch: C_n = pre^2 C.
-    double En[3] = {m.pre2 * Eg[0] + 0.5 * (m.pre2 - 1), m.pre2 * Eg[1] + 0.5 * (m.pre2 - 1),
-                    m.pre2 * Eg[2]};
-    const LawResult law =
-        nh ? neo_hookean_plane_stress(En, m.mu, m.lambda, &m.c33[2 * (4 * cell + q)])
-           : svk_plane_stress(En, m.E_plane, m.prm.poisson_ratio);
-    energy += rp.weight * t0 / m.pre2 * law.W;
+    En[q][0] = m.pre2 * Eg[0] + 0.5 * (m.pre2 - 1);
+    En[q][1] = m.pre2 * Eg[1] + 0.5 * (m.pre2 - 1);
+    En[q][2] = m.pre2 * Eg[2];
+  }
+  LawResult law[4];
+  if (nh)
+    neo_hookean_plane_stress<4>(En, m.mu, m.lambda, &m.c33[NeoHookeanCache::size * 4 * cell], law);
+  else
+    for (unsigned int q = 0; q < 4; ++q)
+      law[q] = svk_plane_stress(En[q], m.E_plane, m.prm.poisson_ratio);
+  for (unsigned int q = 0; q < 4; ++q) {
+    const ReferencePoint& rp = m.qp[4 * cell + q];
+    energy += rp.weight * t0 / m.pre2 * law[q].W;
+    const double* S = law[q].S;
     if (stats) {
-      const double ca = 1 + 2 * En[0], cb = 1 + 2 * En[1], cc = 2 * En[2];
+      const double ca = 1 + 2 * En[q][0], cb = 1 + 2 * En[q][1], cc = 2 * En[q][2];
       const double cmax = 0.5 * (ca + cb) + std::sqrt(0.25 * (ca - cb) * (ca - cb) + cc * cc);
       const double smax =
-          0.5 * (law.S[0] + law.S[1]) +
-          std::sqrt(0.25 * (law.S[0] - law.S[1]) * (law.S[0] - law.S[1]) + law.S[2] * law.S[2]);
+          0.5 * (S[0] + S[1]) + std::sqrt(0.25 * (S[0] - S[1]) * (S[0] - S[1]) + S[2] * S[2]);
       stats[0] = std::max(stats[0], cmax);
       stats[1] = std::max(stats[1], smax);
     }
@@ -93,8 +104,8 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
     // P = F S (3x2), then f_a = w P g_a.
     double P[3][2];
     for (int d = 0; d < 3; ++d) {
-      P[d][0] = w * (F[d][0] * law.S[0] + F[d][1] * law.S[2]);
-      P[d][1] = w * (F[d][0] * law.S[2] + F[d][1] * law.S[1]);
+      P[d][0] = w * (F[q][d][0] * S[0] + F[q][d][1] * S[2]);
+      P[d][1] = w * (F[q][d][0] * S[2] + F[q][d][1] * S[1]);
     }
     for (int a = 0; a < 4; ++a)
       for (int d = 0; d < 3; ++d)

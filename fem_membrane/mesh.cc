@@ -14,6 +14,7 @@
 // the weight |X_xi cross X_eta| / 4. Lumped masses are the row sums of the
 // consistent mass matrix of the natural sheet.
 #include "dealii_side.h"
+#include "material.h"
 
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/grid/manifold_lib.h>
@@ -102,7 +103,7 @@ void Membrane::Impl::build_mesh() {
 
   // Reference data at the Gauss points.
   qp.resize(4 * cells.size());
-  c33.assign(2 * qp.size(), 0.0); // ln C33 and C33 - 1 of the neo-Hookean law
+  c33.assign(NeoHookeanCache::size * qp.size(), 0.0); // neo-Hookean start values (material.h)
   mass.assign(X.size(), 0.0);
   h_min1 = h_min2 = std::numeric_limits<double>::max();
   const double areal_mass = prm.density * prm.thickness / pre2;

@@ -5,6 +5,7 @@ cemdem_add_test(NAME test_fem_membrane
     mpi_support.cc
     test_inflation.cc
     test_patch.cc
+    test_law.cc
     test_dynamics.cc
     test_bad_input.cc
     test_pinched.cc

@@ -1,0 +1,57 @@
+// The plane-stress neo-Hookean law of fem_membrane/material.h along a strain
+// path as the explicit shell visits it: many small changes, now and then a
+// jump. With its cache (the last root and the series updates of ln det C2
+// and e^y) it must give what the law solved afresh gives, to round-off, and
+// both must satisfy the plane-stress condition S33 = 0,
+//   mu (C33 - 1) + lambda ln J = 0,  ln J = ln(det C2 C33) / 2,
+// evaluated here with std::log.
+#include "fem_membrane/material.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+using namespace cemdem::membrane;
+
+TEST_CASE("the cached neo-Hookean law follows a strain path as the law solved afresh",
+          "[membrane][material]") {
+  // Latex: E = 1.4 MPa, nu = 0.49.
+  const double E = 1.4e6, nu = 0.49;
+  const double mu = E / (2 * (1 + nu)), lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double cache[NeoHookeanCache::size] = {0, 0, 0, 0, 0};
+  // A 2 % prestretch, then a random walk of the strain with steps of 1e-9 to
+  // 1e-5 and a jump of up to 1e-2 every 1000 evaluations.
+  double Eg[3] = {0.0202, 0.0202, 0.0};
+  double worst_s = 0, worst_c33 = 0, worst_w = 0, worst_s33 = 0;
+  for (int n = 0; n < 200000; ++n) {
+    const double size = n % 1000 == 999 ? 1e-2 : std::pow(10.0, -9 + 4 * (0.5 + 0.5 * u(rng)));
+    for (double& e : Eg)
+      e += size * u(rng);
+    Eg[0] = std::clamp(Eg[0], -0.05, 0.2);
+    Eg[1] = std::clamp(Eg[1], -0.05, 0.2);
+    Eg[2] = std::clamp(Eg[2], -0.05, 0.05);
+    const LawResult cached = neo_hookean_plane_stress(Eg, mu, lambda, cache);
+    double fresh_cache[NeoHookeanCache::size] = {0, 0, 0, 0, 0};
+    const LawResult fresh = neo_hookean_plane_stress(Eg, mu, lambda, fresh_cache);
+    const double s_scale = std::max({std::abs(fresh.S[0]), std::abs(fresh.S[1]), mu * 1e-3});
+    for (int k = 0; k < 3; ++k)
+      worst_s = std::max(worst_s, std::abs(cached.S[k] - fresh.S[k]) / s_scale);
+    worst_c33 = std::max(worst_c33, std::abs(cached.C33 - fresh.C33) / fresh.C33);
+    worst_w = std::max(worst_w, std::abs(cached.W - fresh.W) / std::max(fresh.W, mu * 1e-6));
+    const double det2 = (1 + 2 * Eg[0]) * (1 + 2 * Eg[1]) - 4 * Eg[2] * Eg[2];
+    for (const LawResult* r : {&cached, &fresh}) {
+      const double lnJ = 0.5 * std::log(det2 * r->C33);
+      worst_s33 = std::max(worst_s33, std::abs(mu * (r->C33 - 1) + lambda * lnJ) / mu);
+    }
+  }
+  INFO("stress " << worst_s << ", C33 " << worst_c33 << ", energy " << worst_w << ", S33/mu "
+                 << worst_s33);
+  CHECK(worst_s < 1e-13);
+  CHECK(worst_c33 < 1e-14);
+  CHECK(worst_w < 1e-12);
+  CHECK(worst_s33 < 1e-12);
+}
