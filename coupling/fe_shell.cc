@@ -183,6 +183,16 @@ void FeShell::find_contacts(const Particles& p, const MaterialTable& materials, 
   out.requests.clear();
   out.scatter.clear();
   for (std::size_t i = lo; i < hi; ++i) {
+    // The grains near the sleeve are a sparse subset of the particle arrays:
+    // ask for their data a few grains ahead (BoundaryContacts::apply_all).
+    if (i + 8 < hi) {
+      const std::size_t k8 = near[i + 8];
+      __builtin_prefetch(&p.x[k8]);
+      __builtin_prefetch(&p.radius[k8]);
+      __builtin_prefetch(&p.id[k8]);
+      __builtin_prefetch(&p.material[k8]);
+      neighbours_.prefetch(k8);
+    }
     const std::size_t k = near[i];
     const auto [first, last] = neighbours_.of(k);
     const double r = p.radius[k], r2 = r * r;
@@ -198,6 +208,10 @@ void FeShell::find_contacts(const Particles& p, const MaterialTable& materials, 
       const double h = dot(p.x[k] - a, inward);
       if (h * h > r2 * (1 + 1e-9))
         continue;
+      // The nodes' velocities, wanted if the facet touches: fetched while
+      // the closest point is found.
+      for (const std::uint32_t node : nd)
+        __builtin_prefetch(&v[node]);
       const Vec3 b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
       const ClosestPoint cp = closest_point_on_triangle(p.x[k], a, b, c);
       if (!(cp.distance2 < r2))

@@ -92,6 +92,7 @@ public:
   std::pair<const std::uint32_t*, const std::uint32_t*> of(std::size_t k) const {
     return {items_.data() + start_[k], items_.data() + start_[k + 1]};
   }
+  void prefetch(std::size_t k) const { __builtin_prefetch(&start_[k]); }
   // The particles with at least one candidate, in increasing index.
   const std::vector<std::uint32_t>& near() const { return near_; }
   std::size_t builds() const { return builds_; }

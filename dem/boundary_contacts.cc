@@ -65,7 +65,7 @@ void BoundaryContacts::apply_all(Particles& p, std::span<const Request> requests
   // Contiguous chunks, each with its own lookup cursor: a boundary hands its
   // contacts in about the order of the last step, so most lookups still hit
   // at the cursor. The chunking only decides who computes what.
-  constexpr std::size_t chunks = 64;
+  constexpr std::size_t chunks = 64, prefetch_distance = 8;
   const std::size_t n_chunks = n >= parallel_min_items ? chunks : 1;
   const auto run = [&](std::size_t chunk) {
     const std::size_t lo = n * chunk / n_chunks, hi = n * (chunk + 1) / n_chunks;
@@ -73,6 +73,16 @@ void BoundaryContacts::apply_all(Particles& p, std::span<const Request> requests
     const PairMaterial* material = nullptr;
     hertz::Constants constants;
     for (std::size_t q = lo; q < hi; ++q) {
+      // A boundary's grains are a sparse subset of the particle arrays, one
+      // cache miss per array and contact; ask for them a few contacts ahead.
+      if (q + prefetch_distance < hi) {
+        const std::size_t k = requests[q + prefetch_distance].particle;
+        __builtin_prefetch(&p.v[k]);
+        __builtin_prefetch(&p.w[k]);
+        __builtin_prefetch(&p.radius[k]);
+        __builtin_prefetch(&p.mass[k]);
+        __builtin_prefetch(&p.material[k]);
+      }
       const Request& r = requests[q];
       if (r.material != material) {
         material = r.material;
