@@ -291,11 +291,18 @@ Membrane::State Membrane::state() const {
 
 void Membrane::set_state(const State& s) {
   Impl& m = *impl;
-  if (s.x.size() != m.X.size() || s.v.size() != m.X.size() || s.v_prev.size() != m.X.size() ||
-      s.c33.size() != m.c33.size())
+  if (s.x.size() != m.X.size() || s.v.size() != m.X.size() || s.v_prev.size() != m.X.size())
     throw std::invalid_argument("Membrane::set_state: the state is of another mesh (" +
                                 std::to_string(s.x.size()) + " nodes, this one has " +
                                 std::to_string(m.X.size()) + ")");
+  // The law's cache per Gauss point grew with the series updates (material.h):
+  // a state written before them has fewer values per point.
+  if (s.c33.size() != m.c33.size())
+    throw std::invalid_argument(
+        "Membrane::set_state: the material cache has " + std::to_string(s.c33.size()) +
+        " values, this mesh needs " + std::to_string(m.c33.size()) + " (" +
+        std::to_string(NeoHookeanCache::size) +
+        " per Gauss point); the state was written by another version of the membrane");
   m.x = s.x;
   m.v = s.v;
   m.v_prev = s.v_prev;
