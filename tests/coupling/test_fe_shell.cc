@@ -8,6 +8,7 @@
 #include "coupling/fe_shell.h"
 #include "coupling/shell_facets.h"
 #include "dem/simulation.h"
+#include "shell_support.h"
 
 #include <catch2/catch.hpp>
 
@@ -16,28 +17,9 @@
 #include <random>
 
 using namespace cemdem;
+using namespace cemdem::test;
 
 namespace {
-
-membrane::MembraneParameters sleeve(double radius, double height, unsigned around, unsigned along) {
-  membrane::MembraneParameters m;
-  m.radius = radius;
-  m.height = height;
-  m.cells_around = around;
-  m.cells_along = along;
-  m.youngs_modulus = 1.4e6;
-  m.thickness = 0.01 * radius;
-  m.density = 1000;
-  return m;
-}
-
-Material grain_material() {
-  Material g;
-  g.shear_modulus = 2.9e9;
-  g.poisson_ratio = 0.31;
-  g.friction = 0.3;
-  return g;
-}
 
 // 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2; F = 4/3 E* sqrt(R) U^1.5 for a
 // sphere of radius R on a flat surface.

@@ -8,6 +8,7 @@
 #include "coupling/fe_shell.h"
 #include "coupling/shell_facets.h"
 #include "dem/parallel.h"
+#include "shell_support.h"
 
 #include <catch2/catch.hpp>
 #include <omp.h>
@@ -17,6 +18,7 @@
 #include <random>
 
 using namespace cemdem;
+using namespace cemdem::test;
 
 namespace {
 
@@ -37,22 +39,13 @@ Outcome run(int threads) {
   const int previous_threads = omp_get_max_threads();
   omp_set_num_threads(threads);
   MaterialTable materials;
-  Material g;
-  g.shear_modulus = 2.9e9;
-  g.poisson_ratio = 0.31;
-  g.friction = 0.3;
+  const Material g = grain_material();
   const auto mg = materials.add(g);
   Material w = g;
   w.name = "wall";
   const auto mw = materials.add(w);
 
-  membrane::MembraneParameters mp;
-  mp.radius = 1.0;
-  mp.height = 1.0;
-  mp.cells_around = 152;
-  mp.cells_along = 40;
-  mp.youngs_modulus = 1.4e6;
-  mp.thickness = 0.01;
+  membrane::MembraneParameters mp = sleeve(1.0, 1.0, 152, 40);
   mp.density = 1e6; // heavy nodes: stable under the stiff grain contacts at this step
   FeShellSettings settings;
   settings.pressure_ramp_time = 0;

@@ -59,7 +59,8 @@ TEST_CASE("A boundary's contacts applied at once are the contacts applied one by
     for (std::uint32_t k : order) {
       if (u(rng) < 0.1)
         continue;
-      for (std::uint64_t c = 0; c < (u(rng) < 0.3 ? 2u : 1u); ++c) {
+      const std::uint64_t n_contacts = u(rng) < 0.3 ? 2 : 1;
+      for (std::uint64_t c = 0; c < n_contacts; ++c) {
         Vec3 nrm{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
         nrm = nrm / norm(nrm);
         const double overlap = 1e-4 * p.radius[k] * (0.1 + u(rng));
