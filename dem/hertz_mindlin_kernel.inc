@@ -45,13 +45,21 @@ template <class F>
 inline vd gather(F&& f) {
   if constexpr (lanes == 2)
     return vd{f(0), f(1)};
-  else
+  else if constexpr (lanes == 4)
     return vd{f(0), f(1), f(2), f(3)};
+  else
+    return vd{f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7)};
 }
 template <class F>
 inline V3 gather3(F&& f) {
   return {gather([&](int l) { return f(l).x; }), gather([&](int l) { return f(l).y; }),
           gather([&](int l) { return f(l).z; })};
+}
+// The vector at p (unaligned).
+inline vd load(const double* p) {
+  vd r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
 }
 inline Vec3 lane(const V3& a, int l) {
   return {a.x[l], a.y[l], a.z[l]};
@@ -64,6 +72,13 @@ inline Vec3 lane(const V3& a, int l) {
 __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::size_t c,
                                                       std::uint32_t* touch, std::uint32_t* gone,
                                                       double* geo) {
+  constexpr std::size_t stride = Scratch::stride;
+  double* __restrict gx = geo;
+  double* __restrict gy = gx + stride;
+  double* __restrict gz = gy + stride;
+  double* __restrict gd2 = gz + stride;
+  double* __restrict gri = gd2 + stride;
+  double* __restrict grj = gri + stride;
   constexpr int W = lanes;
   constexpr std::size_t chunk = kPairChunk;
   const std::size_t np = A.np, nm = A.nm;
@@ -88,20 +103,32 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
   for (std::size_t k = begin; k < end; ++k) {
     const std::size_t q = idx ? idx[k] : k;
     const Vec3 d = image(x[pj[q]] - x[pi[q]]);
-    const double rs = rad[pi[q]] + rad[pj[q]];
+    // What the second pass reads of a pair, fetched now: one chunk's worth
+    // fits in L2, and the second pass's loads then wait on L2 instead of memory.
+    __builtin_prefetch(&st[q]);
+    __builtin_prefetch(&v[pj[q]]);
+    __builtin_prefetch(&w[pj[q]]);
+    __builtin_prefetch(&o[q], 1);
+    const double ri = rad[pi[q]], rj = rad[pj[q]];
+    const double rs = ri + rj;
     const double dist2 = norm2(d);
     const bool now = dist2 < rs * rs;
-    double* g = &geo[4 * nt];
-    g[0] = d.x;
-    g[1] = d.y;
-    g[2] = d.z;
-    g[3] = dist2;
+    gx[nt] = d.x;
+    gy[nt] = d.y;
+    gz[nt] = d.z;
+    gd2[nt] = dist2;
+    gri[nt] = ri;
+    grj[nt] = rj;
     touch[nt] = static_cast<std::uint32_t>(q);
     nt += now;
     gone[ng] = static_cast<std::uint32_t>(q);
     ng += !now & (touching[q] != 0);
     touching[q] = now;
   }
+  // Lanes past the end repeat the last contact; they are not stored.
+  for (int l = 0; nt > 0 && l < W; ++l)
+    for (double* col : {gx, gy, gz, gd2, gri, grj})
+      col[nt + l] = col[nt - 1];
   // Apart now (within the skin): no force, and the history is forgotten.
   for (std::size_t k = 0; k < ng; ++k) {
     st[gone[k]].shear = {};
@@ -122,12 +149,10 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
     }
     // Vectors are built in registers from scalar loads (building them through
     // memory lane by lane stalls store forwarding).
-    const V3 d{gather([&](int l) { return geo[4 * kl[l]]; }),
-               gather([&](int l) { return geo[4 * kl[l] + 1]; }),
-               gather([&](int l) { return geo[4 * kl[l] + 2]; })};
-    const vd dist2 = gather([&](int l) { return geo[4 * kl[l] + 3]; });
-    const vd ri = gather([&](int l) { return rad[i[l]]; });
-    const vd rj = gather([&](int l) { return rad[j[l]]; });
+    const V3 d{load(gx + k), load(gy + k), load(gz + k)};
+    const vd dist2 = load(gd2 + k);
+    const vd ri = load(gri + k);
+    const vd rj = load(grj + k);
     const vd mi = gather([&](int l) { return mass[i[l]]; });
     const vd mj = gather([&](int l) { return mass[j[l]]; });
     const V3 vi = gather3([&](int l) -> const Vec3& { return v[i[l]]; });
@@ -137,14 +162,19 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
     const V3 fs_old = gather3([&](int l) -> const Vec3& { return st[q[l]].shear.fs; });
     const V3 n_old = gather3([&](int l) -> const Vec3& { return st[q[l]].shear.n; });
     const vd ks_old = gather([&](int l) { return st[q[l]].shear.ks; });
-    const hertz::Constants* m[W];
-    for (int l = 0; l < W; ++l)
-      m[l] = &cst[static_cast<std::size_t>(mat[i[l]]) * nm + mat[j[l]]];
-    const vd fn_coef = gather([&](int l) { return m[l]->fn_coef; });
-    const vd ks_coef = gather([&](int l) { return m[l]->ks_coef; });
-    const vd cn_coef = gather([&](int l) { return m[l]->cn_coef; });
-    const vd cs_coef = gather([&](int l) { return m[l]->cs_coef; });
-    const vd friction = gather([&](int l) { return m[l]->friction; });
+    // One material (the usual case): its constants in every lane.
+    vd fn_coef = splat(cst->fn_coef), ks_coef = splat(cst->ks_coef), cn_coef = splat(cst->cn_coef),
+       cs_coef = splat(cst->cs_coef), friction = splat(cst->friction);
+    if (nm > 1) {
+      const hertz::Constants* m[W];
+      for (int l = 0; l < W; ++l)
+        m[l] = &cst[static_cast<std::size_t>(mat[i[l]]) * nm + mat[j[l]]];
+      fn_coef = gather([&](int l) { return m[l]->fn_coef; });
+      ks_coef = gather([&](int l) { return m[l]->ks_coef; });
+      cn_coef = gather([&](int l) { return m[l]->cn_coef; });
+      cs_coef = gather([&](int l) { return m[l]->cs_coef; });
+      friction = gather([&](int l) { return m[l]->friction; });
+    }
     const vd rs = ri + rj;
     const vd dist = vsqrt(dist2);
     const V3 n = d * (splat(1.0) / dist);

@@ -5,6 +5,7 @@
 #include <immintrin.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace cemdem {
@@ -59,21 +60,25 @@ struct KernelArgs {
   Image image;
 };
 
-// The touching pairs of a chunk with their branch vector (x, y, z) and
-// |d|^2, and the pairs that have just come apart, from the first pass; per
-// thread.
+// The touching pairs of a chunk, found by the first pass, with columns of
+// their branch vector (x, y, z), |d|^2 and the two radii, which the second
+// pass loads as vectors; and the pairs that have just come apart. Per thread.
 struct Scratch {
+  static constexpr std::size_t columns = 6, stride = kPairChunk + 8; // 8: a vector's padding
   std::vector<std::uint32_t> touch = std::vector<std::uint32_t>(kPairChunk);
   std::vector<std::uint32_t> gone = std::vector<std::uint32_t>(kPairChunk);
-  std::vector<double> geo = std::vector<double>(4 * kPairChunk);
+  std::vector<double> geo = std::vector<double>(columns * stride);
 };
 
 // Contacts are computed `lanes` at a time in GCC vector types: 2 with the
 // x86-64 baseline (SSE2), 4 where the CPU has AVX2 (chosen at run time; AVX2
 // without FMA, so no contraction changes the rounding). The kernel is
 // latency-bound (sqrt -> div -> sqrt ...), so the extra lanes come nearly free.
-// With AVX-512 the lanes stay 4 (8 were no faster): what it brings is 32
-// vector registers instead of 16, and the 4-lane kernel spills less.
+// With AVX-512, 8 lanes (and 32 vector registers): once the first pass has
+// asked for each pair's state and j's velocities, the second pass is bound by
+// those chains, not by memory, and 8 lanes hide more of them than 4 (+15 % on
+// the 50k benchmark at 1 thread, bench/RESULTS.md run G; they were no faster
+// while the loads waited on memory).
 namespace sse2 {
 using vd = double __attribute__((vector_size(16)));
 inline vd vsqrt(vd a) {
@@ -99,9 +104,12 @@ inline vd vsqrt(vd a) {
 #pragma GCC target("avx512f,avx512vl")
 #pragma GCC optimize("fp-contract=off") // AVX-512 has FMA: no contraction
 namespace avx512 {
-using vd = double __attribute__((vector_size(32)));
+using vd = double __attribute__((vector_size(64)));
+// (The zero-masked form: GCC 12's _mm512_sqrt_pd passes an undefined vector
+// through and warns -Wmaybe-uninitialized; with all lanes set it is the same
+// instruction.)
 inline vd vsqrt(vd a) {
-  return _mm256_sqrt_pd(a);
+  return _mm512_maskz_sqrt_pd(static_cast<__mmask8>(0xff), a);
 }
 #include "dem/hertz_mindlin_kernel.inc"
 
