@@ -4,7 +4,10 @@
 # the medians as a table. The LIGGGHTS input and run parameters are those of
 # ../shared/bench/peers/ (README.md, bench.liggghts); only the timed loop
 # counts (LIGGGHTS' second 'Loop time', cemdem's timed steps), both after 100
-# untimed warm-up steps from the same state.
+# untimed warm-up steps from the same state. The 1-thread runs of both codes
+# are pinned to the same core (taskset, util-linux): the two virtual cores of
+# a shared machine can differ by 20 % in speed, which is otherwise a coin
+# toss per run.
 #
 # usage: bench/peers.sh [--packing FILE] [--steps N] [--reps R] [--cemdem "CMD"]
 #   --packing  LAMMPS data file, .xz allowed (default: the standard 50k packing)
@@ -49,12 +52,14 @@ case "$packing" in
 esac
 natoms=$(awk '$2 == "atoms" { print $1; exit }' "$data")
 mpi_root=""
+pin=""
+command -v taskset >/dev/null && pin="taskset -c 0"
 [ "$(id -u)" = 0 ] && mpi_root="--allow-run-as-root"
 
 run_liggghts() { # threads rep -> "ps/s z"
   local np=$1 log="$work/lig_$1_$2.log"
   (cd "$work" && if [ "$np" = 1 ]; then
-       OMP_NUM_THREADS=1 liggghts -in "$peers/bench.liggghts" -var data "$data" -var nsteps "$steps" -log "$log" > /dev/null
+       OMP_NUM_THREADS=1 $pin liggghts -in "$peers/bench.liggghts" -var data "$data" -var nsteps "$steps" -log "$log" > /dev/null
      else
        OMP_NUM_THREADS=1 mpirun $mpi_root -np "$np" liggghts -in "$peers/bench.liggghts" -var data "$data" -var nsteps "$steps" -log "$log" > /dev/null
      fi)
@@ -66,13 +71,16 @@ run_liggghts() { # threads rep -> "ps/s z"
 
 run_cemdem() { # threads -> "ps/s z hash"
   local line
-  line=$($cemdem --packing "$packing" --steps "$steps" --threads "$1" | grep '^BENCH')
+  local p=""
+  [ "$1" = 1 ] && p="$pin"
+  line=$($p $cemdem --packing "$packing" --steps "$steps" --threads "$1" | grep '^BENCH')
   echo "$line" | sed 's/.*particle_steps_per_s=\([^ ]*\).*contacts_per_particle=\([^ ]*\).*hash=\([^ ]*\).*/\1 \2 \3/'
 }
 
 echo "packing $packing ($natoms spheres), $steps timed steps, $reps repetitions"
 echo "cemdem: $cemdem"
 echo "machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "1-thread runs pinned: ${pin:-no (taskset not found)}"
 results="$work/results"
 : > "$results"
 for r in $(seq "$reps"); do
