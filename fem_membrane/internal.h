@@ -20,6 +20,14 @@ struct ReferencePoint {
   Vec3 E1, E2;    // local orthonormal reference basis (hoop-like, axial-like)
 };
 
+// A cell's four ReferencePoints as columns, point q in lane q, for the
+// force kernel (membrane_force.cc), which works on the four points at once.
+struct alignas(32) CellReference {
+  double g[4][2][4]; // g[a][alpha][q]
+  double E1[3][4], E2[3][4];
+  double weight[4];
+};
+
 // The 3x3 node patch of the bending stencil (bending.cc).
 struct BendingStencil {
   unsigned int nodes[9]; // (di, dj) in {-1,0,1}^2, index (dj+1)*3 + (di+1)
@@ -50,6 +58,7 @@ struct Membrane::Impl {
   std::vector<double> contact_pressure;
   std::vector<std::array<unsigned int, 4>> cells; // deal.II lexicographic vertex order
   std::vector<ReferencePoint> qp;                 // 4 per cell
+  std::vector<CellReference> cell_ref;            // the same by cell, as columns
   mutable std::vector<double> c33;                // per qp: ln C33 and C33 - 1 (material.h)
   std::vector<BendingStencil> stencils;
   std::vector<unsigned int> stencil_of_node; // index or invalid

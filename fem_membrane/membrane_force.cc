@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace cemdem::membrane {
 
@@ -33,15 +34,36 @@ namespace {
 constexpr double gp_lo = 0.5 - 0.28867513459481288225; // 1/2 - 1/(2 sqrt 3)
 constexpr double gp_hi = 0.5 + 0.28867513459481288225;
 constexpr double gauss[4][2] = {{gp_lo, gp_lo}, {gp_hi, gp_lo}, {gp_lo, gp_hi}, {gp_hi, gp_hi}};
+
+// Four doubles, one per Gauss point of a cell (two SSE2 registers at the
+// baseline instruction set). No FMA is formed at that level, so each lane
+// rounds as the scalar code did. (-Wpsabi: these helpers have internal
+// linkage and are inlined; no vector crosses a call boundary.)
+#pragma GCC diagnostic ignored "-Wpsabi"
+using v4 = double __attribute__((vector_size(32)));
+inline v4 splat4(double a) {
+  return v4{a, a, a, a};
+}
+inline v4 load4(const double* p) {
+  v4 r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+// ((0 + t0) + t1) + t2) + t3: the scalar code's sum over the points.
+inline double sum_in_order(v4 t) {
+  double s = 0.0;
+  for (int q = 0; q < 4; ++q)
+    s += t[q];
+  return s;
+}
 } // namespace
 
 double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc, double p,
                    bool with_pressure, double* f, double* stats) {
-  for (int k = 0; k < 12; ++k)
-    f[k] = 0.0;
   double energy = 0.0;
   const double t0 = m.prm.thickness;
   const bool nh = (m.prm.model == MaterialModel::neo_hookean);
+  const CellReference& R = m.cell_ref[cell];
   // Displacements, not positions, enter the strain: E = sym(F0^T H) + H^T H / 2
   // with F0 = [E1 E2] the reference tangent map and H = sum_a u_a (x) g_a. This
   // keeps the strain accurate to round-off at the tiny strains of a stiff sleeve
@@ -50,37 +72,42 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
   for (int a = 0; a < 4; ++a)
     for (int d = 0; d < 3; ++d)
       uc[3 * a + d] = xc[3 * a + d] - m.X[m.cells[cell][a]][d];
+  // The four points side by side, point q in lane q: each lane does the
+  // operations of one point in their order, so the bits are those of the
+  // points one at a time; the sums over the points run in point order.
   // Strains at the four points, then the law at all four together (its
-  // Newton iterations interleave, material.h), then the forces, each sum in
-  // point order.
-  double F[4][3][2], En[4][3];
-  for (unsigned int q = 0; q < 4; ++q) {
-    const ReferencePoint& rp = m.qp[4 * cell + q];
-    double H[3][2] = {{0, 0}, {0, 0}, {0, 0}};
-    for (int a = 0; a < 4; ++a)
-      for (int d = 0; d < 3; ++d) {
-        H[d][0] += uc[3 * a + d] * rp.g[a][0];
-        H[d][1] += uc[3 * a + d] * rp.g[a][1];
-      }
-    double Eg[3] = {0, 0, 0}, FH[2][2] = {{0, 0}, {0, 0}};
+  // Newton iterations interleave, material.h), then the forces.
+  v4 H[3][2] = {};
+  for (int a = 0; a < 4; ++a)
     for (int d = 0; d < 3; ++d) {
-      F[q][d][0] = rp.E1[d] + H[d][0];
-      F[q][d][1] = rp.E2[d] + H[d][1];
-      FH[0][0] += rp.E1[d] * H[d][0];
-      FH[0][1] += rp.E1[d] * H[d][1];
-      FH[1][0] += rp.E2[d] * H[d][0];
-      FH[1][1] += rp.E2[d] * H[d][1];
-      Eg[0] += 0.5 * H[d][0] * H[d][0];
-      Eg[1] += 0.5 * H[d][1] * H[d][1];
-      Eg[2] += 0.5 * H[d][0] * H[d][1];
+      const v4 u = splat4(uc[3 * a + d]);
+      H[d][0] += u * load4(R.g[a][0]);
+      H[d][1] += u * load4(R.g[a][1]);
     }
-    Eg[0] += FH[0][0];
-    Eg[1] += FH[1][1];
-    Eg[2] += 0.5 * (FH[0][1] + FH[1][0]);
-    // Natural-state strain with the prestretch: C_n = pre^2 C.
-    En[q][0] = m.pre2 * Eg[0] + 0.5 * (m.pre2 - 1);
-    En[q][1] = m.pre2 * Eg[1] + 0.5 * (m.pre2 - 1);
-    En[q][2] = m.pre2 * Eg[2];
+  v4 F[3][2], Eg[3] = {}, FH[2][2] = {};
+  for (int d = 0; d < 3; ++d) {
+    const v4 e1 = load4(R.E1[d]), e2 = load4(R.E2[d]);
+    F[d][0] = e1 + H[d][0];
+    F[d][1] = e2 + H[d][1];
+    FH[0][0] += e1 * H[d][0];
+    FH[0][1] += e1 * H[d][1];
+    FH[1][0] += e2 * H[d][0];
+    FH[1][1] += e2 * H[d][1];
+    Eg[0] += splat4(0.5) * H[d][0] * H[d][0];
+    Eg[1] += splat4(0.5) * H[d][1] * H[d][1];
+    Eg[2] += splat4(0.5) * H[d][0] * H[d][1];
+  }
+  Eg[0] += FH[0][0];
+  Eg[1] += FH[1][1];
+  Eg[2] += splat4(0.5) * (FH[0][1] + FH[1][0]);
+  // Natural-state strain with the prestretch: C_n = pre^2 C.
+  const v4 pre2 = splat4(m.pre2), shift = splat4(0.5 * (m.pre2 - 1));
+  const v4 En0 = pre2 * Eg[0] + shift, En1 = pre2 * Eg[1] + shift, En2 = pre2 * Eg[2];
+  double En[4][3];
+  for (int q = 0; q < 4; ++q) {
+    En[q][0] = En0[q];
+    En[q][1] = En1[q];
+    En[q][2] = En2[q];
   }
   LawResult law[4];
   if (nh)
@@ -89,10 +116,9 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
     for (unsigned int q = 0; q < 4; ++q)
       law[q] = svk_plane_stress(En[q], m.E_plane, m.prm.poisson_ratio);
   for (unsigned int q = 0; q < 4; ++q) {
-    const ReferencePoint& rp = m.qp[4 * cell + q];
-    energy += rp.weight * t0 / m.pre2 * law[q].W;
-    const double* S = law[q].S;
+    energy += R.weight[q] * t0 / m.pre2 * law[q].W;
     if (stats) {
+      const double* S = law[q].S;
       const double ca = 1 + 2 * En[q][0], cb = 1 + 2 * En[q][1], cc = 2 * En[q][2];
       const double cmax = 0.5 * (ca + cb) + std::sqrt(0.25 * (ca - cb) * (ca - cb) + cc * cc);
       const double smax =
@@ -100,33 +126,42 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
       stats[0] = std::max(stats[0], cmax);
       stats[1] = std::max(stats[1], smax);
     }
-    const double w = rp.weight * t0;
-    // P = F S (3x2), then f_a = w P g_a.
-    double P[3][2];
-    for (int d = 0; d < 3; ++d) {
-      P[d][0] = w * (F[q][d][0] * S[0] + F[q][d][1] * S[2]);
-      P[d][1] = w * (F[q][d][0] * S[2] + F[q][d][1] * S[1]);
-    }
-    for (int a = 0; a < 4; ++a)
-      for (int d = 0; d < 3; ++d)
-        f[3 * a + d] += P[d][0] * rp.g[a][0] + P[d][1] * rp.g[a][1];
+  }
+  // P = F S (3x2), then f_a = w P g_a.
+  const v4 w = load4(R.weight) * splat4(t0);
+  const v4 S0{law[0].S[0], law[1].S[0], law[2].S[0], law[3].S[0]};
+  const v4 S1{law[0].S[1], law[1].S[1], law[2].S[1], law[3].S[1]};
+  const v4 S2{law[0].S[2], law[1].S[2], law[2].S[2], law[3].S[2]};
+  v4 P[3][2];
+  for (int d = 0; d < 3; ++d) {
+    P[d][0] = w * (F[d][0] * S0 + F[d][1] * S2);
+    P[d][1] = w * (F[d][0] * S2 + F[d][1] * S1);
+  }
+  for (int a = 0; a < 4; ++a) {
+    const v4 ga0 = load4(R.g[a][0]), ga1 = load4(R.g[a][1]);
+    for (int d = 0; d < 3; ++d)
+      f[3 * a + d] = sum_in_order(P[d][0] * ga0 + P[d][1] * ga1);
   }
   if (with_pressure && p != 0.0) {
-    for (unsigned int q = 0; q < 4; ++q) {
-      const double xi = gauss[q][0], eta = gauss[q][1];
-      // x_xi = (1-eta)(x1-x0) + eta(x3-x2); x_eta = (1-xi)(x2-x0) + xi(x3-x1)
-      double tx[3], te[3];
-      for (int d = 0; d < 3; ++d) {
-        tx[d] = (1 - eta) * (xc[3 + d] - xc[d]) + eta * (xc[9 + d] - xc[6 + d]);
-        te[d] = (1 - xi) * (xc[6 + d] - xc[d]) + xi * (xc[9 + d] - xc[3 + d]);
-      }
-      const double n[3] = {tx[1] * te[2] - tx[2] * te[1], tx[2] * te[0] - tx[0] * te[2],
-                           tx[0] * te[1] - tx[1] * te[0]};
-      const double Nq[4] = {(1 - xi) * (1 - eta), xi * (1 - eta), (1 - xi) * eta, xi * eta};
-      for (int a = 0; a < 4; ++a)
-        for (int d = 0; d < 3; ++d)
-          f[3 * a + d] -= 0.25 * p * Nq[a] * n[d];
+    // x_xi = (1-eta)(x1-x0) + eta(x3-x2); x_eta = (1-xi)(x2-x0) + xi(x3-x1)
+    const v4 xi{gauss[0][0], gauss[1][0], gauss[2][0], gauss[3][0]};
+    const v4 eta{gauss[0][1], gauss[1][1], gauss[2][1], gauss[3][1]};
+    const v4 one = splat4(1.0);
+    v4 tx[3], te[3];
+    for (int d = 0; d < 3; ++d) {
+      tx[d] = (one - eta) * splat4(xc[3 + d] - xc[d]) + eta * splat4(xc[9 + d] - xc[6 + d]);
+      te[d] = (one - xi) * splat4(xc[6 + d] - xc[d]) + xi * splat4(xc[9 + d] - xc[3 + d]);
     }
+    const v4 n[3] = {tx[1] * te[2] - tx[2] * te[1], tx[2] * te[0] - tx[0] * te[2],
+                     tx[0] * te[1] - tx[1] * te[0]};
+    const v4 Nq[4] = {(one - xi) * (one - eta), xi * (one - eta), (one - xi) * eta, xi * eta};
+    const v4 p4 = splat4(0.25 * p);
+    for (int a = 0; a < 4; ++a)
+      for (int d = 0; d < 3; ++d) {
+        const v4 t = p4 * Nq[a] * n[d];
+        for (int q = 0; q < 4; ++q)
+          f[3 * a + d] -= t[q];
+      }
   }
   return energy;
 }

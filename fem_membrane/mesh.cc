@@ -152,6 +152,20 @@ void Membrane::Impl::build_mesh() {
       }
     }
   }
+  cell_ref.resize(cells.size());
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    for (unsigned int q = 0; q < 4; ++q) {
+      const ReferencePoint& rp = qp[4 * c + q];
+      CellReference& r = cell_ref[c];
+      for (int a = 0; a < 4; ++a)
+        for (int al = 0; al < 2; ++al)
+          r.g[a][al][q] = rp.g[a][al];
+      for (int d = 0; d < 3; ++d) {
+        r.E1[d][q] = rp.E1[d];
+        r.E2[d][q] = rp.E2[d];
+      }
+      r.weight[q] = rp.weight;
+    }
 }
 
 } // namespace cemdem::membrane
