@@ -44,16 +44,16 @@ struct PatchGeometry {
   double b[3];
 };
 
-inline PatchGeometry patch_geometry(const double* xs, double s1, double s2) {
+inline PatchGeometry patch_geometry(const double* xs, const BendingStencil& s) {
   PatchGeometry g;
-  const double i11 = 1.0 / (s1 * s1), i22 = 1.0 / (s2 * s2), i12 = 0.25 / (s1 * s2);
+  const double i11 = s.i11, i22 = s.i22, i12 = s.i12;
   for (int k = 0; k < 3; ++k) {
     const double c = xs[12 + k];
     g.d[0][k] = (xs[15 + k] - 2 * c + xs[9 + k]) * i11;
     g.d[1][k] = (xs[21 + k] - 2 * c + xs[3 + k]) * i22;
     g.d[2][k] = (xs[24 + k] - xs[6 + k] - xs[18 + k] + xs[k]) * i12;
-    g.a1[k] = (xs[15 + k] - xs[9 + k]) * (0.5 / s1);
-    g.a2[k] = (xs[21 + k] - xs[3 + k]) * (0.5 / s2);
+    g.a1[k] = (xs[15 + k] - xs[9 + k]) * s.h1;
+    g.a2[k] = (xs[21 + k] - xs[3 + k]) * s.h2;
   }
   double m[3];
   cross(g.a1, g.a2, m);
@@ -81,12 +81,17 @@ void Membrane::Impl::setup_bending() {
           s.nodes[(dj + 1) * 3 + (di + 1)] = node(i + n_around + di, j + dj);
       s.s1 = s1;
       s.s2 = s2;
+      s.i11 = 1.0 / (s1 * s1);
+      s.i22 = 1.0 / (s2 * s2);
+      s.i12 = 0.25 / (s1 * s2);
+      s.h1 = 0.5 / s1;
+      s.h2 = 0.5 / s2;
       s.area = 0;
       double xs[27];
       for (int k = 0; k < 9; ++k)
         for (int d = 0; d < 3; ++d)
           xs[3 * k + d] = X[s.nodes[k]][d];
-      const PatchGeometry g = patch_geometry(xs, s1, s2);
+      const PatchGeometry g = patch_geometry(xs, s);
       for (int ab = 0; ab < 3; ++ab)
         s.B[ab] = g.b[ab];
       stencil_of_node[node(i, j)] = static_cast<unsigned int>(stencils.size());
@@ -107,7 +112,7 @@ void Membrane::Impl::setup_bending() {
 
 double stencil_kernel(const Membrane::Impl& m, const BendingStencil& s, const double* xs, double* f,
                       double* moments) {
-  const PatchGeometry g = patch_geometry(xs, s.s1, s.s2);
+  const PatchGeometry g = patch_geometry(xs, s);
   const double nu = m.prm.poisson_ratio;
   const double k11 = g.b[0] - s.B[0], k22 = g.b[1] - s.B[1], k12 = g.b[2] - s.B[2];
   const double AD = s.area * m.D;
@@ -129,8 +134,7 @@ double stencil_kernel(const Membrane::Impl& m, const BendingStencil& s, const do
     w[k] = (v[k] - vn * g.n[k]) / g.mnorm;
   cross(g.a2, w, g1);
   cross(w, g.a1, g2);
-  const double i11 = 1.0 / (s.s1 * s.s1), i22 = 1.0 / (s.s2 * s.s2), i12 = 0.25 / (s.s1 * s.s2);
-  const double h1 = 0.5 / s.s1, h2 = 0.5 / s.s2;
+  const double i11 = s.i11, i22 = s.i22, i12 = s.i12, h1 = s.h1, h2 = s.h2;
   for (int k = 0; k < 3; ++k) {
     const double n11 = M[0] * i11 * g.n[k], n22 = M[1] * i22 * g.n[k], n12 = M[2] * i12 * g.n[k];
     f[0 + k] = n12;

@@ -32,8 +32,11 @@ struct alignas(32) CellReference {
 struct BendingStencil {
   unsigned int nodes[9]; // (di, dj) in {-1,0,1}^2, index (dj+1)*3 + (di+1)
   double s1, s2;         // reference spacings, m
-  double area;           // tributary reference area, m^2
-  double B[3];           // reference curvature b11, b22, b12 (1/m)
+  // The difference quotients' factors 1/s1^2, 1/s2^2, 1/(4 s1 s2), 1/(2 s1),
+  // 1/(2 s2), formed once: the same values the kernel formed every step.
+  double i11, i22, i12, h1, h2;
+  double area; // tributary reference area, m^2
+  double B[3]; // reference curvature b11, b22, b12 (1/m)
 };
 
 struct Impl_constraints {
