@@ -20,43 +20,16 @@
 // then every node gathers its (at most four) cells in a fixed order and the
 // energies are summed in cell order, so results are bitwise independent of
 // the number of threads.
+#include "gauss_points.h"
 #include "internal.h"
 #include "material.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace cemdem::membrane {
 
-namespace {
-// 2x2 Gauss points on the unit square in deal.II's lexicographic order.
-constexpr double gp_lo = 0.5 - 0.28867513459481288225; // 1/2 - 1/(2 sqrt 3)
-constexpr double gp_hi = 0.5 + 0.28867513459481288225;
-constexpr double gauss[4][2] = {{gp_lo, gp_lo}, {gp_hi, gp_lo}, {gp_lo, gp_hi}, {gp_hi, gp_hi}};
-
-// Four doubles, one per Gauss point of a cell (two SSE2 registers at the
-// baseline instruction set). No FMA is formed at that level, so each lane
-// rounds as the scalar code did. (-Wpsabi: these helpers have internal
-// linkage and are inlined; no vector crosses a call boundary.)
-#pragma GCC diagnostic ignored "-Wpsabi"
-using v4 = double __attribute__((vector_size(32)));
-inline v4 splat4(double a) {
-  return v4{a, a, a, a};
-}
-inline v4 load4(const double* p) {
-  v4 r;
-  std::memcpy(&r, p, sizeof r);
-  return r;
-}
-// ((0 + t0) + t1) + t2) + t3: the scalar code's sum over the points.
-inline double sum_in_order(v4 t) {
-  double s = 0.0;
-  for (int q = 0; q < 4; ++q)
-    s += t[q];
-  return s;
-}
-} // namespace
+using namespace lanes;
 
 double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc, double p,
                    bool with_pressure, double* f, double* stats) {
@@ -144,8 +117,7 @@ double cell_kernel(const Membrane::Impl& m, unsigned int cell, const double* xc,
   }
   if (with_pressure && p != 0.0) {
     // x_xi = (1-eta)(x1-x0) + eta(x3-x2); x_eta = (1-xi)(x2-x0) + xi(x3-x1)
-    const v4 xi{gauss[0][0], gauss[1][0], gauss[2][0], gauss[3][0]};
-    const v4 eta{gauss[0][1], gauss[1][1], gauss[2][1], gauss[3][1]};
+    const v4 xi = gauss_xi(), eta = gauss_eta();
     const v4 one = splat4(1.0);
     v4 tx[3], te[3];
     for (int d = 0; d < 3; ++d) {

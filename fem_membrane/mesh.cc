@@ -14,6 +14,7 @@
 // the weight |X_xi cross X_eta| / 4. Lumped masses are the row sums of the
 // consistent mass matrix of the natural sheet.
 #include "dealii_side.h"
+#include "gauss_points.h"
 #include "material.h"
 
 #include <deal.II/dofs/dof_handler.h>
@@ -25,12 +26,6 @@
 #include <random>
 
 namespace cemdem::membrane {
-
-namespace {
-constexpr double gp_lo = 0.5 - 0.28867513459481288225;
-constexpr double gp_hi = 0.5 + 0.28867513459481288225;
-constexpr double gauss[4][2] = {{gp_lo, gp_lo}, {gp_hi, gp_lo}, {gp_lo, gp_hi}, {gp_hi, gp_hi}};
-} // namespace
 
 void Membrane::Impl::build_mesh() {
   const unsigned int na = n_around, nz = n_along;

@@ -12,15 +12,12 @@
 // transfer preserves force and moment exactly, and with the exact integration
 // on the cells the net force and moment of the pressure on the closed surface
 // vanish to round-off (oint n dA = 0, oint x cross n dA = 0).
+#include "gauss_points.h"
 #include "internal.h"
 
 namespace cemdem::membrane {
 
 namespace {
-constexpr double gp_lo = 0.5 - 0.28867513459481288225;
-constexpr double gp_hi = 0.5 + 0.28867513459481288225;
-constexpr double gauss[4][2] = {{gp_lo, gp_lo}, {gp_hi, gp_lo}, {gp_lo, gp_hi}, {gp_hi, gp_hi}};
-
 inline Vec3 sub(const Vec3& a, const Vec3& b) {
   return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
 }
@@ -63,20 +60,24 @@ void Membrane::Impl::add_cap_pressure(const std::vector<Vec3>& pos, double p,
 }
 
 double Membrane::Impl::volume(const std::vector<Vec3>& pos) const {
+  using namespace lanes;
+  // The four points of a cell side by side (gauss_points.h), summed in
+  // (cell, point) order.
+  const v4 xi = gauss_xi(), eta = gauss_eta(), one = splat4(1.0);
+  const v4 n0 = (one - xi) * (one - eta), n1 = xi * (one - eta), n2 = (one - xi) * eta,
+           n3 = xi * eta;
   double vol = 0;
   for (const auto& cell : cells) {
     const Vec3 &x0 = pos[cell[0]], &x1 = pos[cell[1]], &x2 = pos[cell[2]], &x3 = pos[cell[3]];
-    for (const auto& gq : gauss) {
-      const double xi = gq[0], eta = gq[1];
-      Vec3 xq, tx, te;
-      for (int d = 0; d < 3; ++d) {
-        xq[d] = (1 - xi) * (1 - eta) * x0[d] + xi * (1 - eta) * x1[d] + (1 - xi) * eta * x2[d] +
-                xi * eta * x3[d];
-        tx[d] = (1 - eta) * (x1[d] - x0[d]) + eta * (x3[d] - x2[d]);
-        te[d] = (1 - xi) * (x2[d] - x0[d]) + xi * (x3[d] - x1[d]);
-      }
-      vol += 0.25 * dot(xq, cross(tx, te)) / 3.0;
+    v4 xq[3], tx[3], te[3];
+    for (int d = 0; d < 3; ++d) {
+      xq[d] = n0 * splat4(x0[d]) + n1 * splat4(x1[d]) + n2 * splat4(x2[d]) + n3 * splat4(x3[d]);
+      tx[d] = (one - eta) * splat4(x1[d] - x0[d]) + eta * splat4(x3[d] - x2[d]);
+      te[d] = (one - xi) * splat4(x2[d] - x0[d]) + xi * splat4(x3[d] - x1[d]);
     }
+    const v4 c0 = tx[1] * te[2] - tx[2] * te[1], c1 = tx[2] * te[0] - tx[0] * te[2],
+             c2 = tx[0] * te[1] - tx[1] * te[0];
+    vol = sum_in_order(splat4(0.25) * (xq[0] * c0 + xq[1] * c1 + xq[2] * c2) / splat4(3.0), vol);
   }
   for (unsigned int ring = 0; ring < 2; ++ring) {
     const unsigned int j = ring == 0 ? 0 : n_along;

@@ -1,0 +1,52 @@
+// The 2x2 Gauss points of a bilinear cell, and four-lane vectors over them.
+//
+// The per-step loops over cells (membrane_force.cc, pressure.cc) work on a
+// cell's four points side by side, point q in lane q. Each lane does the
+// operations the scalar loop did for its point, in their order, and sums over
+// the points run in point order (sum_in_order), so the vectors change no bits.
+// At the x86-64 baseline a lane vector is two SSE2 registers; no FMA is formed
+// there, so every lane rounds as scalar code does.
+#pragma once
+
+#include <cstring>
+
+namespace cemdem::membrane {
+
+// Points on the unit square in deal.II's lexicographic order.
+inline constexpr double gp_lo = 0.5 - 0.28867513459481288225; // 1/2 - 1/(2 sqrt 3)
+inline constexpr double gp_hi = 0.5 + 0.28867513459481288225;
+inline constexpr double gauss[4][2] = {
+    {gp_lo, gp_lo}, {gp_hi, gp_lo}, {gp_lo, gp_hi}, {gp_hi, gp_hi}};
+
+namespace lanes {
+// -Wpsabi warns, at every call, that a 32-byte vector is passed differently
+// with and without AVX. These helpers are inline and no vector crosses an
+// interface another translation unit sees, so the warning is off in the files
+// that include this header (it fires at the call sites, so a push/pop around
+// the helpers would not silence it).
+#pragma GCC diagnostic ignored "-Wpsabi"
+using v4 = double __attribute__((vector_size(32)));
+inline v4 splat4(double a) {
+  return v4{a, a, a, a};
+}
+inline v4 load4(const double* p) {
+  v4 r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+// The points' coordinates xi and eta, lane q = point q.
+inline v4 gauss_xi() {
+  return v4{gauss[0][0], gauss[1][0], gauss[2][0], gauss[3][0]};
+}
+inline v4 gauss_eta() {
+  return v4{gauss[0][1], gauss[1][1], gauss[2][1], gauss[3][1]};
+}
+// ((0 + t0) + t1) + t2) + t3, added to s: the scalar loop's sum over the points.
+inline double sum_in_order(v4 t, double s = 0.0) {
+  for (int q = 0; q < 4; ++q)
+    s += t[q];
+  return s;
+}
+} // namespace lanes
+
+} // namespace cemdem::membrane
