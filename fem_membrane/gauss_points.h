@@ -42,7 +42,7 @@ inline v4 gauss_eta() {
   return v4{gauss[0][1], gauss[1][1], gauss[2][1], gauss[3][1]};
 }
 // ((0 + t0) + t1) + t2) + t3, added to s: the scalar loop's sum over the points.
-inline double sum_in_order(v4 t, double s = 0.0) {
+inline double sum_in_order(const v4& t, double s = 0.0) {
   for (int q = 0; q < 4; ++q)
     s += t[q];
   return s;
