@@ -147,8 +147,9 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
       i[l] = pi[q[l]];
       j[l] = pj[q[l]];
     }
-    // Vectors are built in registers from scalar loads (building them through
-    // memory lane by lane stalls store forwarding).
+    // The first pass's columns are vectors already; the rest are built in
+    // registers from scalar loads (building them through memory lane by lane
+    // stalls store forwarding).
     const V3 d{load(gx + k), load(gy + k), load(gz + k)};
     const vd dist2 = load(gd2 + k);
     const vd ri = load(gri + k);
