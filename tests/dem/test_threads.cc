@@ -197,3 +197,74 @@ TEST_CASE("The contact kernel on a subset of the pairs is the kernel on their su
   CHECK(wrong == 0);
   CHECK(touched_outside == 0);
 }
+
+// With one material the kernel splats its constants; with several it gathers
+// them per lane. Every instruction set shares that code, so the check is
+// against the scalar law: each touching pair's force and shear history, from
+// hertz::force() on touching_pair()'s kinematics, to round-off (the kernel
+// forms the relative velocity in another order, so the last bits may differ).
+TEST_CASE("With two materials the contact kernel is the scalar law to round-off",
+          "[dem][threads]") {
+  Simulation sim;
+  sim.set_pair_interaction(std::make_unique<HertzMindlinLaw>());
+  const auto m0 = sim.materials.add(table1(0.3, 0.1, 0.1));
+  Material other = table1(0.5, 0.3, 0.2);
+  other.name = "other";
+  other.shear_modulus = 8.7e9; // same density: the masses stay those of m0's lattice
+  other.poisson_ratio = 0.2;
+  const auto m1 = sim.materials.add(other);
+  Rng rng(11);
+  LatticeSpec spec;
+  spec.nx = spec.ny = spec.nz = 12;
+  spec.r0 = 0.01;
+  spec.spacing = 1.97 * spec.r0;
+  spec.polydispersity = 0.03;
+  spec.jitter = 0.002 * spec.r0;
+  spec.speed = 0.05;
+  spec.spin = 5;
+  add_lattice(sim, m0, spec, rng);
+  for (std::size_t k = 0; k < sim.particles.size(); k += 3)
+    sim.particles.material[k] = m1;
+  sim.neighbor_search().set_skin(0.2 * spec.r0);
+  sim.set_time_step(0.2 * sim.rayleigh_time_step());
+  sim.initialise();
+  sim.run(20); // shear histories, some in slip
+
+  const Particles& p = sim.particles;
+  const PairList before = sim.pairs();
+  PairList pairs = before;
+  std::vector<PairOutput> out(pairs.size());
+  EnergyTally e;
+  const double dt = sim.time_step();
+  HertzMindlinLaw law;
+  law.compute(p, sim.domain, sim.materials, pairs, dt, out, e);
+
+  std::size_t touching = 0, mixed = 0, wrong = 0;
+  double f_max = 0, fs_max = 0;
+  for (std::size_t q = 0; q < pairs.size(); ++q)
+    f_max = std::max(f_max, norm(out[q].force));
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    PairGeometry g{pairs.i[q], pairs.j[q], {}, 0};
+    g.d = sim.domain.minimum_image(p.x[g.j] - p.x[g.i]);
+    g.dist2 = norm2(g.d);
+    PairContact c;
+    if (!touching_pair(p, g, c)) {
+      wrong += norm2(out[q].force) != 0;
+      continue;
+    }
+    ++touching;
+    mixed += p.material[g.i] != p.material[g.j];
+    ShearHistory h = before.state[q].shear;
+    const ContactResult r =
+        hertz::force(c.kin, sim.materials.pair(p.material[g.i], p.material[g.j]), dt, h);
+    fs_max = std::max(fs_max, norm(h.fs));
+    wrong += !(norm(out[q].force - r.force) <= 1e-12 * f_max) ||
+             !(norm(pairs.state[q].shear.fs - h.fs) <= 1e-12 * f_max) ||
+             !(std::abs(pairs.state[q].shear.ks - h.ks) <= 1e-12 * h.ks);
+  }
+  INFO(touching << " touching pairs, " << mixed << " of two materials");
+  CHECK(mixed > 100);
+  CHECK(touching > mixed);
+  CHECK(fs_max > 0);
+  CHECK(wrong == 0);
+}
