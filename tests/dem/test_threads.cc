@@ -74,6 +74,28 @@ State run_dense_packing(int threads, KernelIsa isa = KernelIsa::widest) {
   return s;
 }
 
+// An n^3 lattice of moving, spinning spheres at 1.97 radii: contacts, and
+// pairs in the list but apart.
+LatticeSpec loose_lattice(int n) {
+  LatticeSpec spec;
+  spec.nx = spec.ny = spec.nz = n;
+  spec.r0 = 0.01;
+  spec.spacing = 1.97 * spec.r0;
+  spec.polydispersity = 0.03;
+  spec.jitter = 0.002 * spec.r0;
+  spec.speed = 0.05;
+  spec.spin = 5;
+  return spec;
+}
+
+// 20 steps of such a lattice, so that pairs carry shear histories.
+void run_in(Simulation& sim, const LatticeSpec& spec) {
+  sim.neighbor_search().set_skin(0.2 * spec.r0);
+  sim.set_time_step(0.2 * sim.rayleigh_time_step());
+  sim.initialise();
+  sim.run(20);
+}
+
 template <typename T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
@@ -132,19 +154,9 @@ TEST_CASE("The contact kernel on a subset of the pairs is the kernel on their su
   sim.set_pair_interaction(std::make_unique<HertzMindlinLaw>());
   const auto m = sim.materials.add(table1(0.3, 0.1, 0.1));
   Rng rng(5);
-  LatticeSpec spec;
-  spec.nx = spec.ny = spec.nz = 16;
-  spec.r0 = 0.01;
-  spec.spacing = 1.97 * spec.r0;
-  spec.polydispersity = 0.03;
-  spec.jitter = 0.002 * spec.r0;
-  spec.speed = 0.05;
-  spec.spin = 5;
+  const LatticeSpec spec = loose_lattice(16);
   add_lattice(sim, m, spec, rng);
-  sim.neighbor_search().set_skin(0.2 * spec.r0);
-  sim.set_time_step(0.2 * sim.rayleigh_time_step());
-  sim.initialise();
-  sim.run(20); // shear histories and pairs that are in the list but apart
+  run_in(sim, spec); // shear histories and pairs that are in the list but apart
 
   const PairList base = sim.pairs();
   // Every third pair, and runs of neighbours: the subset spans several chunks.
@@ -214,21 +226,11 @@ TEST_CASE("With two materials the contact kernel is the scalar law to round-off"
   other.poisson_ratio = 0.2;
   const auto m1 = sim.materials.add(other);
   Rng rng(11);
-  LatticeSpec spec;
-  spec.nx = spec.ny = spec.nz = 12;
-  spec.r0 = 0.01;
-  spec.spacing = 1.97 * spec.r0;
-  spec.polydispersity = 0.03;
-  spec.jitter = 0.002 * spec.r0;
-  spec.speed = 0.05;
-  spec.spin = 5;
+  const LatticeSpec spec = loose_lattice(12);
   add_lattice(sim, m0, spec, rng);
   for (std::size_t k = 0; k < sim.particles.size(); k += 3)
     sim.particles.material[k] = m1;
-  sim.neighbor_search().set_skin(0.2 * spec.r0);
-  sim.set_time_step(0.2 * sim.rayleigh_time_step());
-  sim.initialise();
-  sim.run(20); // shear histories, some in slip
+  run_in(sim, spec); // shear histories, some in slip
 
   const Particles& p = sim.particles;
   const PairList before = sim.pairs();
