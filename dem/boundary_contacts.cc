@@ -83,11 +83,22 @@ void BoundaryContacts::apply_all(Particles& p, std::span<const Request> requests
   // at the cursor. Then the law on lanes of contacts (boundary_lane_forces).
   // The chunking only decides who computes what.
   constexpr std::size_t chunks = 64;
+  constexpr std::size_t kAhead = 8;
   const std::size_t n_chunks = n >= parallel_min_items ? chunks : 1;
   const auto run = [&](std::size_t chunk) {
     const std::size_t lo = n * chunk / n_chunks, hi = n * (chunk + 1) / n_chunks;
     std::size_t cursor = 0;
     for (std::size_t q = lo; q < hi; ++q) {
+      // What the law and the sums then read and write of a grain, asked for
+      // a few contacts ahead: the grains are a sparse subset of the arrays.
+      if (q + kAhead < hi) {
+        const std::size_t k = requests[q + kAhead].particle;
+        __builtin_prefetch(&p.v[k]);
+        __builtin_prefetch(&p.w[k]);
+        __builtin_prefetch(&p.mass[k]);
+        __builtin_prefetch(&p.f[k], 1);
+        __builtin_prefetch(&p.t[k], 1);
+      }
       const Contact* old = previous(requests[q].key, cursor);
       history_[q] = old ? &old->shear : nullptr;
     }
