@@ -7,8 +7,8 @@
 #include "dem/state_archive.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -55,14 +55,6 @@ namespace {
 // sleeve wrapped round a grain).
 const double cos_merge_angle = std::cos(std::numbers::pi / 4);
 constexpr std::uint64_t max_contacts_per_grain = 4;
-
-struct Timer {
-  double& total;
-  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
-  ~Timer() {
-    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
-};
 
 } // namespace
 
@@ -131,7 +123,7 @@ void FeShell::follow_platens(double z_bottom, double z_top) {
 }
 
 void FeShell::advance(double time, double dt) {
-  Timer timer{wall_time_};
+  WallTimer timer{wall_time_};
   membrane::Membrane& m = *membrane_;
   time_ = time + dt;
   if (frozen_) {
@@ -143,7 +135,7 @@ void FeShell::advance(double time, double dt) {
   try {
     // Sub-steps as long as the shell's stable step allows, re-evaluated each
     // time: the step shrinks as the sleeve stretches.
-    Timer shell_timer{wall_time_shell_};
+    WallTimer shell_timer{wall_time_shell_};
     double t = time;
     const double end = time + dt;
     while (t < end) {
@@ -201,21 +193,21 @@ void FeShell::find_contacts(const Particles& p, const MaterialTable& materials, 
     const double r = p.radius[k], r2 = r * r;
     touches.clear();
     for (const std::uint32_t* f = first; f != last; ++f) {
-      const Vec3& inward = inward_[*f];
-      if (norm2(inward) == 0)
-        continue; // a collapsed facet; its neighbours carry the contact
-      const auto& nd = facets_[*f].node;
-      const Vec3 a = to_vec3(x[nd[0]]);
-      // The plane distance never exceeds the closest-point distance; the
-      // margin keeps round-off from dropping a contact the search would keep.
-      const double h = dot(p.x[k] - a, inward);
+      // The plane distance never exceeds the closest-point distance. The
+      // margin keeps round-off from dropping a contact the search would keep:
+      // it is 1e-9 r^2, the round-off of dot(x, n) - offset about 1e-16 |x| r.
+      // A collapsed facet is infinitely far; its neighbours carry the contact.
+      const Plane& plane = planes_[*f];
+      const double h = dot(p.x[k], plane.inward) - plane.offset;
       if (h * h > r2 * (1 + 1e-9))
         continue;
+      const Vec3& inward = plane.inward;
+      const auto& nd = facets_[*f].node;
       // The nodes' velocities, wanted if the facet touches: fetched while
       // the closest point is found.
       for (const std::uint32_t node : nd)
         __builtin_prefetch(&v[node]);
-      const Vec3 b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
+      const Vec3 a = to_vec3(x[nd[0]]), b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
       const ClosestPoint cp = closest_point_on_triangle(p.x[k], a, b, c);
       if (!(cp.distance2 < r2))
         continue;
@@ -268,7 +260,7 @@ void FeShell::find_contacts(const Particles& p, const MaterialTable& materials, 
 
 void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt,
                          EnergyTally& dissipated) {
-  Timer timer{wall_time_};
+  WallTimer timer{wall_time_};
   const auto& x = membrane_->positions();
   if (!(skin_ > 0)) {
     // A quarter of the largest radius: a rebuild every few hundred steps of
@@ -279,8 +271,9 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
   neighbours_.update(facets_, x, p, skin_);
   // The facets' planes, once per step: a grain farther than its radius from a
   // candidate's plane cannot touch it, which spares most closest-point
-  // searches (a candidate is any facet within the skin).
-  inward_.resize(facets_.size());
+  // searches (a candidate is any facet within the skin). With the offset the
+  // test reads one record per candidate instead of the plane and a corner.
+  planes_.resize(facets_.size());
   const long n_facets = static_cast<long>(facets_.size());
 #pragma omp parallel for schedule(static) if (facets_.size() >= parallel_min_items)
   for (long f = 0; f < n_facets; ++f) {
@@ -288,7 +281,11 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
     const Vec3 a = to_vec3(x[nd[0]]), b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
     const Vec3 inward_raw = cross(c - a, b - a);
     const double twice_area = norm(inward_raw);
-    inward_[f] = twice_area > 0 ? inward_raw / twice_area : Vec3{};
+    if (twice_area > 0) {
+      const Vec3 inward = inward_raw / twice_area;
+      planes_[f] = {inward, dot(a, inward)};
+    } else
+      planes_[f] = {Vec3{}, -std::numeric_limits<double>::infinity()};
   }
   // The grains' contacts, found on all threads: each grain's depend on it and
   // the shell alone. Chunks of the grains near the shell fill their own lists,

@@ -41,6 +41,7 @@
 
 #include "coupling/lateral_boundary.h"
 #include "coupling/shell_facets.h"
+#include "coupling/wall_timer.h"
 #include "dem/boundary_contacts.h"
 #include "fem_membrane/membrane.h"
 
@@ -173,7 +174,11 @@ private:
   std::vector<Vec3> forces_;                         // ... and their forces on the grains
   std::vector<std::array<double, 2>> contact_terms_; // ... their power and radial push
   std::vector<std::size_t> chunk_offset_;            // where each chunk's contacts start
-  std::vector<Vec3> inward_; // unit inward normal of each facet this step (0: collapsed)
+  struct Plane { // of a facet this step: inward . x = offset
+    Vec3 inward;   // unit inward normal (0: collapsed)
+    double offset; // [m] (-inf: collapsed, so that no point is within reach)
+  };
+  std::vector<Plane> planes_;
   double skin_ = 0;          // of the particle-facet Verlet list [m]
   BoundaryContacts contacts_;
   std::vector<std::array<double, 3>> node_force_;

@@ -31,6 +31,7 @@ void StackedWalls::follow_platens(double z_bottom, double z_top) {
 
 void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, double dt,
                               EnergyTally& dissipated) {
+  WallTimer timer{wall_time_};
   dt_ = dt;
   const double h = ring_height();
   const long n_rings = static_cast<long>(rings_.size());
@@ -70,6 +71,7 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
 }
 
 void StackedWalls::advance(double, double dt) {
+  WallTimer timer{wall_time_};
   const double h = ring_height();
   for (Ring& r : rings_) {
     if (servo_on_ && dt_ > 0) {
@@ -221,6 +223,7 @@ nlohmann::json StackedWalls::report() const {
   }
   j["ring_stress"] = stress;
   j["ring_radius"] = radius;
+  j["wall_time_s"] = wall_time_;
   return j;
 }
 

@@ -13,6 +13,7 @@
 
 #include "coupling/lateral_boundary.h"
 #include "coupling/servo.h"
+#include "coupling/wall_timer.h"
 #include "dem/boundary_contacts.h"
 
 #include <memory>
@@ -77,6 +78,7 @@ private:
   double dt_ = 0;
   Vec3 force_;
   double work_ = 0;
+  double wall_time_ = 0; // in add_forces and advance [s]
   std::unique_ptr<VtkSeries> vtk_;
 };
 
