@@ -174,12 +174,14 @@ private:
   std::vector<Vec3> forces_;                         // ... and their forces on the grains
   std::vector<std::array<double, 2>> contact_terms_; // ... their power and radial push
   std::vector<std::size_t> chunk_offset_;            // where each chunk's contacts start
-  struct Plane { // of a facet this step: inward . x = offset
+
+  // Each facet's plane this step: inward . x = offset.
+  struct Plane {
     Vec3 inward;   // unit inward normal (0: collapsed)
-    double offset; // [m] (-inf: collapsed, so that no point is within reach)
+    double offset; // [m]; -inf when collapsed, so that no point is within reach
   };
   std::vector<Plane> planes_;
-  double skin_ = 0;          // of the particle-facet Verlet list [m]
+  double skin_ = 0; // of the particle-facet Verlet list [m]
   BoundaryContacts contacts_;
   std::vector<std::array<double, 3>> node_force_;
   std::vector<double> node_stiffness_; // sum k w^2 per node [N/m]

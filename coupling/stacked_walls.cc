@@ -2,6 +2,7 @@
 
 #include "dem/atomic_file.h"
 #include "dem/error.h"
+#include "dem/parallel.h"
 #include "dem/vtk_output.h"
 
 #include <algorithm>
@@ -35,37 +36,66 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   dt_ = dt;
   const double h = ring_height();
   const long n_rings = static_cast<long>(rings_.size());
+  // The grains beyond their ring's radius, found on all threads in chunks of
+  // the particle arrays and joined in index order; then each ring's contacts
+  // at once (BoundaryContacts::apply_all), which gives what apply() one grain
+  // after the other gave, bit for bit. A grain touches one ring, its
+  // height's, so the particle sums do not depend on the rings' order either;
+  // only the dissipation tally is summed ring by ring.
+  const std::size_t n = p.size();
+  const std::size_t n_chunks = n >= parallel_min_items ? touching_.size() : 1;
+#pragma omp parallel for schedule(static) if (n_chunks > 1)
+  for (std::size_t c = 0; c < n_chunks; ++c) {
+    std::vector<Touch>& out = touching_[c];
+    out.clear();
+    for (std::size_t k = n * c / n_chunks; k < n * (c + 1) / n_chunks; ++k) {
+      const Vec3& x = p.x[k];
+      const long idx =
+          std::clamp(static_cast<long>(std::floor((x.z - z_bottom_) / h)), 0L, n_rings - 1);
+      const double radius = rings_[static_cast<std::size_t>(idx)].radius;
+      const double reach = radius - p.radius[k];
+      const double rho2 = x.x * x.x + x.y * x.y;
+      if (reach > 0 && rho2 <= reach * reach)
+        continue;
+      const double rho = std::sqrt(rho2);
+      if (rho == 0)
+        continue;
+      out.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(idx),
+                     rho + p.radius[k] - radius, Vec3{x.x / rho, x.y / rho, 0.0}});
+    }
+  }
+  for (Ring& r : rings_)
+    r.requests.clear();
+  for (std::size_t c = 0; c < n_chunks; ++c)
+    for (const Touch& t : touching_[c]) {
+      Ring& ring = rings_[t.ring];
+      const Vec3 n_in = -t.outward; // from the ring to the grain
+      ring.requests.push_back({t.particle, &materials.pair(material_, p.material[t.particle]), n_in,
+                               t.overlap, -(p.radius[t.particle] - 0.5 * t.overlap) * n_in,
+                               ring.speed * t.outward, p.id[t.particle]});
+    }
   for (Ring& r : rings_) {
     r.contacts.begin_step();
-    r.radial_force = 0;
-  }
-  Vec3 total;
-  double power = 0;
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const Vec3& x = p.x[k];
-    const long idx =
-        std::clamp(static_cast<long>(std::floor((x.z - z_bottom_) / h)), 0L, n_rings - 1);
-    Ring& ring = rings_[static_cast<std::size_t>(idx)];
-    const double reach = ring.radius - p.radius[k];
-    const double rho2 = x.x * x.x + x.y * x.y;
-    if (reach > 0 && rho2 <= reach * reach)
-      continue;
-    const double rho = std::sqrt(rho2);
-    if (rho == 0)
-      continue;
-    const double overlap = rho + p.radius[k] - ring.radius;
-    const Vec3 outward{x.x / rho, x.y / rho, 0.0};
-    const Vec3 v_surface = ring.speed * outward;
-    const Vec3 f = ring.contacts.apply(p, k, -outward, overlap, v_surface,
-                                       materials.pair(material_, p.material[k]), dt, dissipated);
-    total -= f;
-    ring.radial_force -= dot(f, outward);
-    power += dot(f, v_surface);
-  }
-  for (Ring& r : rings_) {
+    r.contacts.apply_all(p, r.requests, dt, dissipated, r.forces);
     r.contacts.end_step();
     r.stiffness = r.contacts.servo_stiffness(materials, material_, dt);
+    r.radial_force = 0;
+    for (std::size_t q = 0; q < r.requests.size(); ++q)
+      r.radial_force += dot(r.forces[q], r.requests[q].n);
   }
+  // The sums over all rings in grain order, as the contacts came.
+  Vec3 total;
+  double power = 0;
+  for (Ring& r : rings_)
+    r.next = 0;
+  for (std::size_t c = 0; c < n_chunks; ++c)
+    for (const Touch& t : touching_[c]) {
+      Ring& ring = rings_[t.ring];
+      const Vec3& f = ring.forces[ring.next];
+      total -= f;
+      power += dot(f, ring.requests[ring.next].v_surface);
+      ++ring.next;
+    }
   force_ = total;
   work_ += power * dt;
 }

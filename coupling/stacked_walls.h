@@ -65,6 +65,11 @@ private:
     double radial_force = 0; // outward force of the particles on it [N]
     double stiffness = 0;    // servo stiffness of its contacts, K + C/dt [N/m]
     BoundaryContacts contacts;
+    // Scratch of add_forces: this step's contacts in grain order, their
+    // forces on the grains, and a cursor for the sums over all rings.
+    std::vector<BoundaryContacts::Request> requests;
+    std::vector<Vec3> forces;
+    std::size_t next = 0;
   };
 
   double ring_height() const { return (z_top_ - z_bottom_) / static_cast<double>(rings_.size()); }
@@ -79,6 +84,14 @@ private:
   Vec3 force_;
   double work_ = 0;
   double wall_time_ = 0; // in add_forces and advance [s]
+  // A grain beyond its ring's radius (add_forces), per chunk of the particle
+  // arrays.
+  struct Touch {
+    std::uint32_t particle, ring;
+    double overlap; // [m]
+    Vec3 outward;   // unit radial direction at the grain
+  };
+  std::vector<std::vector<Touch>> touching_ = std::vector<std::vector<Touch>>(16);
   std::unique_ptr<VtkSeries> vtk_;
 };
 

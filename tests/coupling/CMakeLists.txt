@@ -5,6 +5,7 @@ cemdem_add_test(NAME test_coupling
     test_snapshots.cc
     test_fe_shell.cc
     test_fe_shell_threads.cc
+    test_stacked_walls.cc
   LIBS cemdem_coupling
   LABEL unit)
 
