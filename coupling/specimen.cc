@@ -183,6 +183,9 @@ SpecimenReport generate_specimen(Simulation& sim, TriaxialCell& cell, std::uint1
     v = {};
   for (Vec3& w : sim.particles.w)
     w = {};
+  // The balance of the test starts here: growing the grains and stopping them
+  // changed their energy by hand, not through any force.
+  sim.rebase_energy();
 
   const ContactStatistics cs = contact_statistics(sim);
   rep.particles = n;

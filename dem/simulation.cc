@@ -84,11 +84,18 @@ void Simulation::set_density_scaling(double factor) {
   if (!(factor > 0))
     throw Error("density scaling factor must be positive");
   const double ratio = factor / density_scaling_;
+  const auto kinetic = [&] {
+    const EnergyBalance e = energy();
+    return e.kinetic_translational + e.kinetic_rotational;
+  };
+  const double before = initialised_ ? kinetic() : 0.0;
   for (std::size_t k = 0; k < particles.size(); ++k) {
     particles.mass[k] *= ratio;
     particles.inertia[k] *= ratio;
   }
   density_scaling_ = factor;
+  if (initialised_)
+    energy_initial_ += kinetic() - before;
 }
 
 void Simulation::initialise() {
@@ -174,6 +181,10 @@ std::size_t Simulation::contacts() const {
   return c;
 }
 
+void Simulation::rebase_energy() {
+  energy_initial_ += energy().error();
+}
+
 EnergyBalance Simulation::energy() const {
   const Particles& p = particles;
   EnergyBalance e;
@@ -202,8 +213,8 @@ void Simulation::check_finite() const {
     if (!ok) {
       std::ostringstream s;
       s << "unstable at step " << step_ << " (t = " << time_ << " s): particle " << p.id[k]
-        << " has a non-finite position or velocity (x = (" << p.x[k].x << ", " << p.x[k].y
-        << ", " << p.x[k].z << ") m, v = (" << p.v[k].x << ", " << p.v[k].y << ", " << p.v[k].z
+        << " has a non-finite position or velocity (x = (" << p.x[k].x << ", " << p.x[k].y << ", "
+        << p.x[k].z << ") m, v = (" << p.v[k].x << ", " << p.v[k].y << ", " << p.v[k].z
         << ") m/s); likely cause: a time step too large for the contact or bond stiffness (dt = "
         << dt_ << " s): reduce the time step";
       throw Error(s.str());
@@ -283,7 +294,8 @@ void Simulation::load(const StateArchive& a) {
     ArchiveScope sb(a, "boundaries/" + std::to_string(k));
     if (a.get_string("boundary_name") != boundaries_[k]->name())
       throw Error(a.description() + ": boundary " + std::to_string(k) + " is '" +
-                  a.get_string("boundary_name") + "', this case has '" + boundaries_[k]->name() + "'");
+                  a.get_string("boundary_name") + "', this case has '" + boundaries_[k]->name() +
+                  "'");
   }
   {
     ArchiveScope sp(a, "particles");

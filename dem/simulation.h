@@ -68,7 +68,9 @@ public:
   double time_step() const { return dt_; }
 
   // Multiplies every particle's mass and inertia by `factor` relative to the
-  // true density (1 = no scaling). Quasi-static stages only.
+  // true density (1 = no scaling). Quasi-static stages only. The kinetic
+  // energy this changes without any work done goes into the energy balance's
+  // reference, so that its error stays what the numerics did.
   void set_density_scaling(double factor);
   double density_scaling() const { return density_scaling_; }
 
@@ -87,6 +89,11 @@ public:
   // Number of touching particle pairs now.
   std::size_t contacts() const;
   EnergyBalance energy() const;
+  // Takes the present state as the energy balance's reference: error() is 0
+  // now and from here on counts what the numerics create or lose. For changes
+  // made by hand that no force did, such as grains grown into place and
+  // stopped (coupling/specimen.cc); the tallies go on accumulating.
+  void rebase_energy();
 
   // Throws Error naming the first particle whose state is not finite.
   void check_finite() const;

@@ -127,3 +127,53 @@ TEST_CASE("Energy is conserved in an undamped frictionless box of 1000 spheres",
   CHECK(b.dissipated_damping == 0);
   CHECK(b.dissipated_friction == 0);
 }
+
+TEST_CASE("The energy balance holds across a change of density scaling and after a rebase",
+          "[dem][energy]") {
+  ThreadCount one_thread(1);
+  Simulation sim;
+  const Material mat = table1(0.0, 0.0, 0.0);
+  const auto m = sim.materials.add(mat);
+  Rng rng(7);
+  LatticeSpec spec;
+  spec.nx = spec.ny = spec.nz = 6;
+  spec.spacing = 0.0285;
+  spec.r0 = 0.01;
+  spec.polydispersity = 0.2;
+  spec.jitter = 0.002;
+  spec.speed = 1.0;
+  spec.spin = 100.0;
+  REQUIRE(add_lattice(sim, m, spec, rng) == 216);
+  sim.domain.lo = {0, 0, 0};
+  sim.domain.hi = {spec.nx * spec.spacing, spec.ny * spec.spacing, spec.nz * spec.spacing};
+  sim.domain.periodic = {true, true, true};
+  sim.neighbor_search().set_skin(0.2 * spec.r0);
+  sim.set_time_step(0.2 * sim.rayleigh_time_step());
+  sim.initialise();
+  const double e0 = sim.energy().kinetic_translational + sim.energy().kinetic_rotational;
+  sim.run(2000);
+  REQUIRE(sim.contacts() > 0);
+  // Heavier grains with the velocities they had: 50 x the kinetic energy,
+  // which no force supplied. The slower dynamics then conserve it again.
+  sim.set_density_scaling(50.0);
+  const EnergyBalance scaled = sim.energy();
+  CHECK(std::abs(scaled.error()) < 1e-4 * e0); // what the first 2,000 steps left
+  const double held_scaled = scaled.kinetic_translational + scaled.kinetic_rotational +
+                             scaled.strain_pairs + scaled.strain_boundaries;
+  sim.run(2000);
+  CHECK(std::abs(sim.energy().error()) < 1e-4 * held_scaled);
+  // Grains grown by hand by 0.2 %: strain energy from nowhere, taken as the
+  // new reference; from there the balance closes as before.
+  for (double& r : sim.particles.radius)
+    r *= 1.002;
+  sim.neighbor_search().invalidate();
+  const double grown = sim.energy().error();
+  REQUIRE(std::abs(grown) > 1e-3 * e0);
+  sim.rebase_energy();
+  const EnergyBalance rebased = sim.energy();
+  CHECK(std::abs(rebased.error()) < 1e-12 * e0);
+  const double held = rebased.kinetic_translational + rebased.kinetic_rotational +
+                      rebased.strain_pairs + rebased.strain_boundaries;
+  sim.run(2000);
+  CHECK(std::abs(sim.energy().error()) < 1e-4 * held);
+}
