@@ -42,8 +42,13 @@ target_link_libraries(cemdem_dealii INTERFACE ${DEAL_II_LIBRARIES_RELEASE})
 
 # Warnings for our own code.
 add_library(cemdem_warnings INTERFACE)
+# -Wno-psabi: GCC notes at every function taking a 32- or 64-byte vector
+# that such vectors are passed differently with and without AVX. The kernels'
+# lane vectors (dem/hertz_mindlin_law.cc, fem_membrane/gauss_points.h) never
+# cross an interface another translation unit sees, so the note says nothing
+# here; and GCC 12 emits it past a diagnostic pragma.
 target_compile_options(cemdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                                                 -Wnon-virtual-dtor -Woverloaded-virtual)
+                                                 -Wnon-virtual-dtor -Woverloaded-virtual -Wno-psabi)
 
 add_subdirectory(dem)
 add_subdirectory(fem_membrane)

@@ -9,13 +9,7 @@
 // product is fused and every lane rounds as scalar code does.
 #pragma once
 
-// -Wpsabi warns, at every call, that a 32-byte vector is passed differently
-// with and without AVX. These helpers are inline and no vector crosses an
-// interface another translation unit sees, so the warning is off in the files
-// that include this header (it fires at the call sites, so a push/pop around
-// the helpers would not silence it). It comes before material.h, whose laws
-// are instantiated here on lanes.
-#pragma GCC diagnostic ignored "-Wpsabi"
+// (-Wpsabi is off project-wide: the top-level CMakeLists.txt says why.)
 
 #include "material.h"
 
