@@ -14,8 +14,6 @@
 #include <omp.h>
 
 #include <cmath>
-#include <numbers>
-#include <random>
 
 using namespace cemdem;
 using namespace cemdem::test;
@@ -38,34 +36,18 @@ struct Outcome {
 Outcome run(int threads) {
   const int previous_threads = omp_get_max_threads();
   omp_set_num_threads(threads);
-  MaterialTable materials;
-  const Material g = grain_material();
-  const auto mg = materials.add(g);
-  Material w = g;
-  w.name = "wall";
-  const auto mw = materials.add(w);
+  const GrainAndWall m = grain_and_wall();
+  const MaterialTable& materials = m.table;
 
   membrane::MembraneParameters mp = sleeve(1.0, 1.0, 152, 40);
   mp.density = 1e6; // heavy nodes: stable under the stiff grain contacts at this step
   FeShellSettings settings;
   settings.pressure_ramp_time = 0;
-  FeShell shell(mp, mw, settings);
+  FeShell shell(mp, m.wall, settings);
   shell.follow_platens(0.0, 1.0);
   shell.set_confining_stress(1e3);
 
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(0, 1);
-  Particles p;
-  GlobalId id = 0;
-  for (int j = 0; j < 40; ++j)
-    for (int i = 0; i < 152; ++i) {
-      const double r = 0.018 + 0.002 * u(rng);
-      const double a = 2 * std::numbers::pi * (i + 0.5 * (j % 2) + 0.2 * u(rng)) / 152;
-      const double rho = 1.0 - r + 0.15 * r * u(rng), z = (j + 0.5) / 40;
-      p.add(id++, {rho * std::cos(a), rho * std::sin(a), z}, r, 2650, mg,
-            0.1 * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5},
-            10.0 * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5});
-    }
+  Particles p = grains_pressed_into_cylinder(40, 152, m.grain, 5);
 
   Outcome out;
   const double dt = 1e-6;

@@ -13,7 +13,6 @@
 
 #include <cmath>
 #include <numbers>
-#include <random>
 
 using namespace cemdem;
 using namespace cemdem::test;
@@ -34,27 +33,11 @@ struct Outcome {
 Outcome run(int threads) {
   const int previous_threads = omp_get_max_threads();
   omp_set_num_threads(threads);
-  MaterialTable materials;
-  const auto mg = materials.add(grain_material());
-  Material w = grain_material();
-  w.name = "wall";
-  const auto mw = materials.add(w);
-  StackedWalls walls(6, 1.0, 0.0, 1.0, mw, ServoGain{});
+  const GrainAndWall m = grain_and_wall();
+  const MaterialTable& materials = m.table;
+  StackedWalls walls(6, 1.0, 0.0, 1.0, m.wall, ServoGain{});
   walls.set_confining_stress(50e3);
-
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(0, 1);
-  Particles p;
-  GlobalId id = 0;
-  for (int j = 0; j < 30; ++j)
-    for (int i = 0; i < 120; ++i) {
-      const double r = 0.018 + 0.002 * u(rng);
-      const double a = 2 * std::numbers::pi * (i + 0.5 * (j % 2) + 0.2 * u(rng)) / 120;
-      const double rho = 1.0 - r + 0.15 * r * u(rng), z = (j + 0.5) / 30;
-      p.add(id++, {rho * std::cos(a), rho * std::sin(a), z}, r, 2650, mg,
-            0.1 * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5},
-            10.0 * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5});
-    }
+  Particles p = grains_pressed_into_cylinder(30, 120, m.grain, 7);
   Outcome out;
   const double dt = 1e-6;
   for (int step = 0; step < 3; ++step) {
@@ -84,20 +67,17 @@ bool same(const Vec3& a, const Vec3& b) {
 } // namespace
 
 TEST_CASE("a grain pressed into a ring feels the Hertz force of its overlap", "[stacked]") {
-  MaterialTable materials;
-  const auto mg = materials.add(grain_material());
-  Material w = grain_material();
-  w.name = "wall";
-  const auto mw = materials.add(w);
-  StackedWalls walls(4, 0.5, 0.0, 1.0, mw, ServoGain{});
+  const GrainAndWall m = grain_and_wall();
+  const MaterialTable& materials = m.table;
+  StackedWalls walls(4, 0.5, 0.0, 1.0, m.wall, ServoGain{});
   Particles p;
   const double r = 0.02, overlap = 1e-4, angle = 0.7;
   const double rho = 0.5 - r + overlap;
-  p.add(0, {rho * std::cos(angle), rho * std::sin(angle), 0.6}, r, 2650, mg);
+  p.add(0, {rho * std::cos(angle), rho * std::sin(angle), 0.6}, r, 2650, m.grain);
   EnergyTally dissipated;
   walls.add_forces(p, materials, 1e-6, dissipated);
   // Wall flat and rigid on the grain's scale: R* = r, the pair's E*.
-  const double fn = hertz::normal_force(materials.pair(mw, mg), r, overlap);
+  const double fn = hertz::normal_force(materials.pair(m.wall, m.grain), r, overlap);
   CHECK(p.f[0].x == Approx(-fn * std::cos(angle)).epsilon(1e-12));
   CHECK(p.f[0].y == Approx(-fn * std::sin(angle)).epsilon(1e-12));
   CHECK(std::abs(p.f[0].z) < 1e-12 * fn);

@@ -60,6 +60,20 @@ Energy mechanical_energy(const Simulation& sim, const Material& mat, double floo
   return e;
 }
 
+// n^3 spheres of radius 10 mm +- 20 %, 28.5 mm apart (no overlap at the
+// start: 2 x 1.2 r0 + 2 x 2 x jitter < spacing), moving and spinning.
+LatticeSpec moving_lattice(int n) {
+  LatticeSpec spec;
+  spec.nx = spec.ny = spec.nz = n;
+  spec.spacing = 0.0285;
+  spec.r0 = 0.01;
+  spec.polydispersity = 0.2;
+  spec.jitter = 0.002;
+  spec.speed = 1.0;
+  spec.spin = 100.0;
+  return spec;
+}
+
 } // namespace
 
 TEST_CASE("Energy is conserved in an undamped frictionless box of 1000 spheres", "[dem][energy]") {
@@ -68,15 +82,7 @@ TEST_CASE("Energy is conserved in an undamped frictionless box of 1000 spheres",
   const Material mat = table1(0.0, 0.0, 0.0);
   const auto m = sim.materials.add(mat);
   Rng rng(2024);
-  LatticeSpec spec;
-  spec.nx = spec.ny = spec.nz = 10;
-  // No overlap at the start: 2 x 1.2 r0 + 2 x 2 x jitter < spacing.
-  spec.spacing = 0.0285;
-  spec.r0 = 0.01;
-  spec.polydispersity = 0.2;
-  spec.jitter = 0.002;
-  spec.speed = 1.0;
-  spec.spin = 100.0;
+  const LatticeSpec spec = moving_lattice(10);
   REQUIRE(add_lattice(sim, m, spec, rng) == 1000);
   // Periodic in x and y, rigid walls below and above.
   const double h = spec.nz * spec.spacing;
@@ -135,14 +141,7 @@ TEST_CASE("The energy balance holds across a change of density scaling and after
   const Material mat = table1(0.0, 0.0, 0.0);
   const auto m = sim.materials.add(mat);
   Rng rng(7);
-  LatticeSpec spec;
-  spec.nx = spec.ny = spec.nz = 6;
-  spec.spacing = 0.0285;
-  spec.r0 = 0.01;
-  spec.polydispersity = 0.2;
-  spec.jitter = 0.002;
-  spec.speed = 1.0;
-  spec.spin = 100.0;
+  const LatticeSpec spec = moving_lattice(6);
   REQUIRE(add_lattice(sim, m, spec, rng) == 216);
   sim.domain.lo = {0, 0, 0};
   sim.domain.hi = {spec.nx * spec.spacing, spec.ny * spec.spacing, spec.nz * spec.spacing};
@@ -150,7 +149,11 @@ TEST_CASE("The energy balance holds across a change of density scaling and after
   sim.neighbor_search().set_skin(0.2 * spec.r0);
   sim.set_time_step(0.2 * sim.rayleigh_time_step());
   sim.initialise();
-  const double e0 = sim.energy().kinetic_translational + sim.energy().kinetic_rotational;
+  // The energy the system holds: kinetic plus strain.
+  const auto held = [](const EnergyBalance& e) {
+    return e.kinetic_translational + e.kinetic_rotational + e.strain_pairs + e.strain_boundaries;
+  };
+  const double e0 = held(sim.energy()); // no contact yet: all kinetic
   sim.run(2000);
   REQUIRE(sim.contacts() > 0);
   // Heavier grains with the velocities they had: 50 x the kinetic energy,
@@ -158,10 +161,8 @@ TEST_CASE("The energy balance holds across a change of density scaling and after
   sim.set_density_scaling(50.0);
   const EnergyBalance scaled = sim.energy();
   CHECK(std::abs(scaled.error()) < 1e-4 * e0); // what the first 2,000 steps left
-  const double held_scaled = scaled.kinetic_translational + scaled.kinetic_rotational +
-                             scaled.strain_pairs + scaled.strain_boundaries;
   sim.run(2000);
-  CHECK(std::abs(sim.energy().error()) < 1e-4 * held_scaled);
+  CHECK(std::abs(sim.energy().error()) < 1e-4 * held(scaled));
   // Grains grown by hand by 0.2 %: strain energy from nowhere, taken as the
   // new reference; from there the balance closes as before.
   for (double& r : sim.particles.radius)
@@ -172,8 +173,6 @@ TEST_CASE("The energy balance holds across a change of density scaling and after
   sim.rebase_energy();
   const EnergyBalance rebased = sim.energy();
   CHECK(std::abs(rebased.error()) < 1e-12 * e0);
-  const double held = rebased.kinetic_translational + rebased.kinetic_rotational +
-                      rebased.strain_pairs + rebased.strain_boundaries;
   sim.run(2000);
-  CHECK(std::abs(sim.energy().error()) < 1e-4 * held);
+  CHECK(std::abs(sim.energy().error()) < 1e-4 * held(rebased));
 }
