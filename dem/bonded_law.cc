@@ -326,6 +326,8 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                        const Vec3 br_a = (ra + half_gap) * k.n;  // contact point - centre a
                        const Vec3 br_b = -(rb + half_gap) * k.n; // contact point - centre b
                        BondStresses sg;
+                       const double fn0 = b.fn, mt0 = b.mt;
+                       const Vec3 fs0 = b.fs, mb0 = b.mb, n0 = b.n;
                        const BondState now = parallel_bond::update(b, k, dt, sg);
                        if (now == BondState::intact) {
                          bonded = true;
@@ -345,7 +347,21 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                          ev.sigma = sg.sigma;
                          ev.tau = sg.tau;
                          ev.loading = loading;
-                         ev.energy = parallel_bond::strain_energy(b);
+                         // What leaves with the bond: its energy at the step's
+                         // start plus the half of the step's work the grains
+                         // did against it (velocity Verlet's half kick with the
+                         // force it last applied), F_start F_end / (2k) for a
+                         // spring.
+                         Bond start = b;
+                         start.fn = fn0;
+                         start.fs = fs0;
+                         start.mt = mt0;
+                         start.mb = mb0;
+                         start.n = n0;
+                         ev.energy = parallel_bond::strain_energy(start) -
+                                     0.5 * dt *
+                                         (dot(parallel_bond::force_on_b(start), k.v_rel) +
+                                          dot(parallel_bond::moment_on_b(start), k.spin_rel));
                          ev.bond = static_cast<std::uint32_t>(s.bond);
                          ev.gid_a = b.gid_a;
                          ev.gid_b = b.gid_b;
@@ -357,6 +373,12 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                      }
                      PairContact c;
                      if (!touching_pair(p, g, c)) {
+                       // A contact held in stick can open with shear force
+                       // stored (no Coulomb limit brought it down with the
+                       // normal force); it lets go of that force, a slip at
+                       // the zero limit of an open contact: friction's.
+                       if (s.shear.ks > 0)
+                         e.friction += 0.5 * norm2(s.shear.fs) / s.shear.ks;
                        s.shear = {};
                        return o;
                      }

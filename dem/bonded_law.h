@@ -46,8 +46,11 @@
 // half step (normally zero, as after installation at rest or from a packing).
 //
 // Energy. Bond strain energy is part of strain_energy(). The elastic energy a
-// bond holds when it breaks leaves the system; it is summed in
-// energy_released() (the simulation's EnergyBalance has no field for it yet).
+// bond holds when it breaks leaves the system: its energy at the start of the
+// step it broke in, plus half the work the grains did on it in that step
+// (velocity Verlet applies half of the step's last force); summed in
+// energy_released(), which the simulation's energy balance books beside the
+// dissipation.
 //
 // Not modelled: damping in the bond itself (PC2004 has none; the contact
 // dashpots act only where the spheres overlap).
@@ -72,7 +75,7 @@ struct BondFailureEvent {
   double sigma = 0;       // σ at failure, tension positive [Pa]
   double tau = 0;         // τ at failure [Pa]
   double loading = 0;     // the loading state set by the driver (e.g. axial strain)
-  double energy = 0;      // elastic energy the bond held when it broke [J]
+  double energy = 0;      // elastic energy that left with the bond (BondedHertzMindlinLaw) [J]
   std::uint32_t bond = 0; // index in the bond store
   GlobalId gid_a = 0, gid_b = 0;
 };
@@ -129,7 +132,7 @@ public:
   // Intact / broken-normal / broken-shear bonds of the store now (O(bonds)).
   BondCounts counts() const;
   // Cumulative elastic energy of bonds at the moment they broke [J].
-  double energy_released() const { return released_; }
+  double energy_released() const override { return released_; }
 
 private:
   std::vector<Bond> bonds_;

@@ -6,13 +6,14 @@
 namespace cemdem {
 
 namespace {
-std::array<std::pair<const char*, double>, 9> terms(const EnergyBalance& e) {
+std::array<std::pair<const char*, double>, 10> terms(const EnergyBalance& e) {
   return {{{"kinetic_translational", e.kinetic_translational},
            {"kinetic_rotational", e.kinetic_rotational},
            {"strain_pairs", e.strain_pairs},
            {"strain_boundaries", e.strain_boundaries},
            {"dissipated_damping", e.dissipated_damping},
            {"dissipated_friction", e.dissipated_friction},
+           {"released_bonds", e.released_bonds},
            {"work_boundaries", e.work_boundaries},
            {"work_gravity", e.work_gravity},
            {"energy_error", e.error()}}};

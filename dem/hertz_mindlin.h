@@ -25,24 +25,24 @@
 namespace cemdem {
 
 struct ContactKinematics {
-  Vec3 n;                 // unit normal from a to b
-  double overlap = 0;     // U [m], > 0 in contact
-  double r_eff = 0;       // R* = RaRb/(Ra+Rb); Ra against a wall [m]
-  double m_eff = 0;       // m* = mamb/(ma+mb); ma against a wall [kg]
-  Vec3 v_rel;             // relative surface velocity at the contact point [m/s]
-  double twist_rate = 0;  // mean spin of the bodies about n [rad/s]
+  Vec3 n;                // unit normal from a to b
+  double overlap = 0;    // U [m], > 0 in contact
+  double r_eff = 0;      // R* = RaRb/(Ra+Rb); Ra against a wall [m]
+  double m_eff = 0;      // m* = mamb/(ma+mb); ma against a wall [kg]
+  Vec3 v_rel;            // relative surface velocity at the contact point [m/s]
+  double twist_rate = 0; // mean spin of the bodies about n [rad/s]
 };
 
 // State a contact carries from step to step.
 struct ShearHistory {
-  Vec3 fs;  // elastic shear force on b [N]
-  Vec3 n;   // the normal fs was last aligned with (zero before the first step)
+  Vec3 fs;       // elastic shear force on b [N]
+  Vec3 n;        // the normal fs was last aligned with (zero before the first step)
   double ks = 0; // shear stiffness fs was stored with: its energy is 0.5 |fs|^2 / ks [N/m]
 };
 
 struct ContactResult {
-  Vec3 force;                  // total force on b [N]
-  double normal_force = 0;     // total normal force, >= 0 [N]
+  Vec3 force;                     // total force on b [N]
+  double normal_force = 0;        // total normal force, >= 0 [N]
   double dissipated_damping = 0;  // energy taken by the dashpots this step [J]
   double dissipated_friction = 0; // energy taken by Coulomb slip this step [J]
   bool sliding = false;
@@ -50,7 +50,9 @@ struct ContactResult {
 
 namespace hertz {
 
-inline double contact_radius(double r_eff, double overlap) { return std::sqrt(r_eff * overlap); }
+inline double contact_radius(double r_eff, double overlap) {
+  return std::sqrt(r_eff * overlap);
+}
 
 // Elastic normal force (4/3) E* sqrt(R*) U^(3/2) [N].
 inline double normal_force(const PairMaterial& m, double r_eff, double overlap) {
@@ -105,11 +107,11 @@ inline Vec3 rotate_with_contact_plane(const Vec3& v, const Vec3& n_old, const Ve
 // The constants of a material pair in the form the per-contact code uses, so
 // that a force loop derives them once per pair of materials, not per contact.
 struct Constants {
-  double fn_coef = 0;  // (4/3) E*: F_el = fn_coef a U
-  double kn_coef = 0;  // 2 E*: tangent normal stiffness kn_coef a
-  double ks_coef = 0;  // 8 G*: shear stiffness ks_coef a
-  double cn_coef = 0;  // 2 beta_n sqrt(2 E*): c_n = cn_coef sqrt(m* a) = 2 beta_n sqrt(m* k_t)
-  double cs_coef = 0;  // 2 beta_s sqrt(8 G*): c_s = cs_coef sqrt(m* a) = 2 beta_s sqrt(m* k_s)
+  double fn_coef = 0; // (4/3) E*: F_el = fn_coef a U
+  double kn_coef = 0; // 2 E*: tangent normal stiffness kn_coef a
+  double ks_coef = 0; // 8 G*: shear stiffness ks_coef a
+  double cn_coef = 0; // 2 beta_n sqrt(2 E*): c_n = cn_coef sqrt(m* a) = 2 beta_n sqrt(m* k_t)
+  double cs_coef = 0; // 2 beta_s sqrt(8 G*): c_s = cs_coef sqrt(m* a) = 2 beta_s sqrt(m* k_s)
   double friction = 0;
 
   Constants() = default;
@@ -161,17 +163,20 @@ inline ContactResult force(const ContactKinematics& k, const Constants& m, doubl
     // one the change of k_s with the overlap would go unbooked).
     const double es_old = h.ks > 0 ? 0.5 * norm2(fs_rotated) / h.ks : 0.0;
     const double es_new = ks > 0 ? 0.5 * norm2(ft) / ks : 0.0;
-    out.dissipated_friction = -dot(ft, vt) * dt - (es_new - es_old);
+    out.dissipated_friction = -0.5 * dot(fs_rotated + ft, vt) * dt - (es_new - es_old);
     fs = ft;
     out.sliding = true;
   } else {
     out.dissipated_damping += cs * norm2(vt) * dt;
     // In stick the incremental spring is not conservative either (k_s varies
     // with the overlap): book its work minus its change of energy, so that
-    // the balance closes.
+    // the balance closes. The work is the step's mean force (the last step's
+    // and this one's) on its displacement, as velocity Verlet does it; with
+    // this step's force alone a spring of constant stiffness would book
+    // k_s |v_t dt|^2 / 2 every step that it never dissipated.
     const double es_old = h.ks > 0 ? 0.5 * norm2(fs_rotated) / h.ks : 0.0;
     const double es_new = ks > 0 ? 0.5 * norm2(fs) / ks : 0.0;
-    out.dissipated_friction = -dot(fs, vt) * dt - (es_new - es_old);
+    out.dissipated_friction = -0.5 * dot(fs_rotated + fs, vt) * dt - (es_new - es_old);
   }
 
   h.fs = fs;

@@ -139,7 +139,7 @@ __attribute__((always_inline)) inline LaneResult lane_force(const LaneContact& c
   const auto stiff = ks > splat(0.0);
   const vd ks_safe = stiff ? ks : splat(1.0);
   const vd es_stick = stiff ? splat(0.5) * dot(fs, fs) / ks_safe : splat(0.0);
-  vd friction_loss = -dot(fs, vt) * vdt - (es_stick - es_old);
+  vd friction_loss = splat(-0.5) * dot(fs_rotated + fs, vt) * vdt - (es_stick - es_old);
   bool any_slip = false;
   for (int l = 0; l < valid; ++l)
     any_slip = any_slip || slip[l];
@@ -148,7 +148,7 @@ __attribute__((always_inline)) inline LaneResult lane_force(const LaneContact& c
     const vd s = nonzero ? limit / vsqrt(nonzero ? ft2 : splat(1.0)) : splat(0.0);
     const V3 ft_slip = ft * s;
     const vd es_new = stiff ? splat(0.5) * dot(ft_slip, ft_slip) / ks_safe : splat(0.0);
-    const vd loss = -dot(ft_slip, vt) * vdt - (es_new - es_old);
+    const vd loss = splat(-0.5) * dot(fs_rotated + ft_slip, vt) * vdt - (es_new - es_old);
     friction_loss = slip ? loss : friction_loss;
     ft = select(slip, ft_slip, ft);
     fs = select(slip, ft_slip, fs);

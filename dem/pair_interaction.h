@@ -48,6 +48,9 @@ public:
   // Elastic energy stored in all pairs now [J].
   virtual double strain_energy(const Particles& p, const Domain& domain,
                                const MaterialTable& materials, const PairList& pairs) const = 0;
+  // Elastic energy that left the pairs' strain energy without any force's
+  // work, summed since the start: what a bond held when it broke [J].
+  virtual double energy_released() const { return 0; }
 
   // Stiffest translational spring per unit mass over all pairs, for the time
   // step (bonds add their own) [1/s^2]; 0 when the law adds nothing beyond Hertz.

@@ -199,6 +199,7 @@ EnergyBalance Simulation::energy() const {
   }
   e.dissipated_damping = dissipated_.damping;
   e.dissipated_friction = dissipated_.friction;
+  e.released_bonds = law_->energy_released();
   e.work_gravity = work_gravity_;
   e.initial = energy_initial_;
   return e;

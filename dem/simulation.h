@@ -25,13 +25,14 @@ struct EnergyBalance {
   double strain_boundaries = 0;     // elastic energy in boundary contacts [J]
   double dissipated_damping = 0;    // cumulative, dashpots [J]
   double dissipated_friction = 0;   // cumulative, Coulomb slip [J]
+  double released_bonds = 0;        // cumulative, strain energy of bonds when they broke [J]
   double work_boundaries = 0;       // cumulative work of boundaries on particles [J]
   double work_gravity = 0;          // cumulative work of gravity [J]
   double initial = 0;               // kinetic + strain at the start [J]
 
   double total() const {
     return kinetic_translational + kinetic_rotational + strain_pairs + strain_boundaries +
-           dissipated_damping + dissipated_friction;
+           dissipated_damping + dissipated_friction + released_bonds;
   }
   // Energy created (>0) or lost (<0) by the numerics since the start [J].
   double error() const { return total() - initial - work_boundaries - work_gravity; }

@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <numbers>
 
 using namespace cemdem;
 using cemdem::test::rel_err;
@@ -119,6 +120,40 @@ TEST_CASE("Incremental shear force equals k_s times the tangential displacement"
   CHECK(rel_err(-ft.y, ks * s) < 1e-6);
   CHECK(std::abs(ft.x) < 1e-6 * ks * s);
   CHECK(std::abs(ft.z) < 1e-6 * ks * s);
+}
+
+TEST_CASE("A stuck contact of constant stiffness books no friction over a shear cycle",
+          "[dem][hertz][energy]") {
+  // Constant overlap, so k_s is constant and the tangential spring is
+  // conservative: over a full cycle of tangential displacement A sin(w t) the
+  // law, held in stick, must book no friction loss. (The step's end force on
+  // its displacement would book k_s |v dt|^2 / 2 every step, pi w dt of the
+  // peak spring energy per cycle: 2 % here.)
+  const PairMaterial m = [] {
+    MaterialTable t;
+    const auto a = t.add(test::table1(0.0));
+    return t.pair(a, a);
+  }();
+  ContactKinematics k;
+  k.n = {0, 0, 1};
+  k.overlap = 1e-5;
+  k.r_eff = 0.05;
+  k.m_eff = 10;
+  const double ks = 8 * m.g_star * std::sqrt(k.r_eff * k.overlap);
+  const double amplitude = 1e-7, omega = 2 * std::numbers::pi * 1000;
+  const int steps = 1000;
+  const double dt = 2 * std::numbers::pi / omega / steps;
+  ShearHistory h;
+  double booked = 0, peak = 0;
+  for (int s = 0; s < steps; ++s) {
+    const double t = (s + 0.5) * dt; // the velocity of the step's middle
+    k.v_rel = {amplitude * omega * std::cos(omega * t), 0, 0};
+    const ContactResult r = hertz::force(k, m, dt, h, false);
+    booked += r.dissipated_friction;
+    peak = std::max(peak, 0.5 * norm2(h.fs) / ks);
+  }
+  REQUIRE(peak == Approx(0.5 * ks * amplitude * amplitude).epsilon(1e-3));
+  CHECK(std::abs(booked) < 1e-12 * peak);
 }
 
 namespace {

@@ -309,9 +309,44 @@ TEST_CASE("After a shear failure the contact slips at the Coulomb limit", "[bond
   CHECK(fn_hertz > fn); // the centres moved apart at second order
   // The pair no longer refers to the bond.
   CHECK(bp.sim.pairs().state[0].bond == -1);
-  // The released energy is the bond's elastic energy at failure, that of the
-  // shear spring up to the normal force of the second-order tilt (~1e-7).
+  // The released energy is the shear spring's at the start of the failing
+  // step plus half that step's work, F_start F_end / (2 ks), F_end the force
+  // whose stress failed and F_start one increment ks v dt less; up to the
+  // normal force of the second-order tilt (~1e-7).
   const double fs = bp.law->events()[0].tau * bp.area();
-  CHECK(rel_err(bp.law->energy_released(), fs * fs / (2 * s.ks_bond)) < 1e-6);
+  const double fs_start = fs - s.ks_bond * v * s.dt;
+  CHECK(rel_err(bp.law->energy_released(), fs * fs_start / (2 * s.ks_bond)) < 1e-6);
   CHECK(rel_err(bp.law->events()[0].energy, bp.law->energy_released()) < 1e-15);
+}
+
+TEST_CASE("A bond pulled apart until it breaks takes its strain energy out of the balance",
+          "[bonds][pair][energy]") {
+  // The two spheres free, flying apart at 1 m/s each: the bond stretches,
+  // takes up part of their kinetic energy and breaks in tension; they leave
+  // with what is left. Kinetic + strain + released energy stays at the start's.
+  BondPairSpec s;
+  BondPair bp(s);
+  Particles& p = bp.p();
+  p.fixed[bp.a] = p.fixed[bp.b] = 0;
+  const Vec3 n = s.axis / norm(s.axis);
+  p.v[bp.a] = -1.0 * n;
+  p.v[bp.b] = 1.0 * n;
+  bp.sim.rebase_energy(); // the velocities were set by hand
+  const double e0 = bp.sim.energy().kinetic_translational;
+  for (int k = 0; k < 20000 && bp.law->events().empty(); ++k)
+    bp.sim.step();
+  REQUIRE(bp.law->events().size() == 1);
+  CHECK(bp.law->events()[0].mode == BondState::broken_normal);
+  bp.sim.run(100);
+  const EnergyBalance e = bp.sim.energy();
+  // It broke in the step its tension passed sigma_c A, an increment of at
+  // most kn (2 v) dt: F_start in [sigma_c A - kn 2 v dt, sigma_c A], and it
+  // took F_start F_end / (2 kn) with it.
+  const double f = s.sigma_c * bp.area(), df = s.kn_bond * 2.0 * s.dt;
+  CHECK(e.released_bonds >= (f - df) * f / (2 * s.kn_bond));
+  CHECK(e.released_bonds <= f * (f + df) / (2 * s.kn_bond));
+  REQUIRE(e.released_bonds > 0.1 * e0); // the balance would miss it by far
+  CHECK(e.strain_pairs == 0.0);
+  // Velocity Verlet on the bond's spring, omega dt = 0.01: (omega dt)^2 / 8.
+  CHECK(std::abs(e.error()) < 2e-5 * e0);
 }
