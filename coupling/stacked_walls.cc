@@ -26,6 +26,13 @@ StackedWalls::StackedWalls(int rings, double radius, double z_bottom, double z_t
 }
 
 void StackedWalls::follow_platens(double z_bottom, double z_top) {
+  // The rings' ends move with the platens; their speeds, from the last
+  // step's displacement, are the surface velocities of the rims (work) and,
+  // along the faces, what wall friction slides against.
+  if (dt_ > 0) {
+    vz_bottom_ = (z_bottom - z_bottom_) / dt_;
+    vz_top_ = (z_top - z_top_) / dt_;
+  }
   z_bottom_ = z_bottom;
   z_top_ = z_top;
 }
@@ -36,11 +43,17 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   dt_ = dt;
   const double h = ring_height();
   const long n_rings = static_cast<long>(rings_.size());
-  // The grains beyond their ring's radius, found on all threads in chunks of
-  // the particle arrays and joined in index order; then each ring's contacts
-  // at once (BoundaryContacts::apply_all), which gives what apply() one grain
-  // after the other gave, bit for bit. A grain touches one ring, its
-  // height's, so the particle sums do not depend on the rings' order either;
+  const auto band = [&](double z) {
+    return std::clamp(static_cast<long>(std::floor((z - z_bottom_) / h)), 0L, n_rings - 1);
+  };
+  const auto axial_speed = [&](double z) {
+    return vz_bottom_ + (z - z_bottom_) / (z_top_ - z_bottom_) * (vz_top_ - vz_bottom_);
+  };
+  // The grains that touch a ring, found on all threads in chunks of the
+  // particle arrays and joined in index order; then each ring's contacts at
+  // once (BoundaryContacts::apply_all), which gives what apply() one contact
+  // after the other gave, bit for bit. A ring holds at most one contact per
+  // grain, so the particle sums do not depend on the rings' order either;
   // only the dissipation tally is summed ring by ring.
   const std::size_t n = p.size();
   const std::size_t n_chunks = n >= parallel_min_items ? touching_.size() : 1;
@@ -50,18 +63,44 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
     out.clear();
     for (std::size_t k = n * c / n_chunks; k < n * (c + 1) / n_chunks; ++k) {
       const Vec3& x = p.x[k];
-      const long idx =
-          std::clamp(static_cast<long>(std::floor((x.z - z_bottom_) / h)), 0L, n_rings - 1);
-      const double radius = rings_[static_cast<std::size_t>(idx)].radius;
-      const double reach = radius - p.radius[k];
+      const double r = p.radius[k];
+      const long own = band(x.z), lo = band(x.z - r), hi = band(x.z + r);
+      double inner = rings_[static_cast<std::size_t>(lo)].radius;
+      for (long j = lo + 1; j <= hi; ++j)
+        inner = std::min(inner, rings_[static_cast<std::size_t>(j)].radius);
+      // Clear of every ring within its reach: the interior's grains.
+      const double reach = inner - r;
       const double rho2 = x.x * x.x + x.y * x.y;
       if (reach > 0 && rho2 <= reach * reach)
         continue;
       const double rho = std::sqrt(rho2);
       if (rho == 0)
         continue;
-      out.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(idx),
-                     rho + p.radius[k] - radius, Vec3{x.x / rho, x.y / rho, 0.0}});
+      const Vec3 radial{x.x / rho, x.y / rho, 0.0};
+      for (long j = lo; j <= hi; ++j) {
+        const double radius = rings_[static_cast<std::size_t>(j)].radius;
+        const double speed = rings_[static_cast<std::size_t>(j)].speed;
+        if (j == own) {
+          // The face of the grain's own ring: one-sided, so a grain that has
+          // got beyond it is still pushed back in.
+          const double overlap = rho + r - radius;
+          if (overlap > 0)
+            out.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(j), overlap,
+                           -radial, speed * radial + Vec3{0, 0, axial_speed(x.z)}, radial});
+          continue;
+        }
+        // A neighbour's rim, the circle at its end nearest the grain: the
+        // closest point of that ring to the grain's centre.
+        const double z_rim = z_bottom_ + static_cast<double>(j < own ? j + 1 : j) * h;
+        const double d_rho = rho - radius, d_z = x.z - z_rim;
+        const double d2 = d_rho * d_rho + d_z * d_z;
+        if (!(d2 < r * r) || d2 == 0)
+          continue;
+        const double d = std::sqrt(d2);
+        out.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(j), r - d,
+                       (d_rho / d) * radial + Vec3{0, 0, d_z / d},
+                       speed * radial + Vec3{0, 0, axial_speed(z_rim)}, radial});
+      }
     }
   }
   for (Ring& r : rings_)
@@ -69,10 +108,9 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   for (std::size_t c = 0; c < n_chunks; ++c)
     for (const Touch& t : touching_[c]) {
       Ring& ring = rings_[t.ring];
-      const Vec3 n_in = -t.outward; // from the ring to the grain
-      ring.requests.push_back({t.particle, &materials.pair(material_, p.material[t.particle]), n_in,
-                               t.overlap, -(p.radius[t.particle] - 0.5 * t.overlap) * n_in,
-                               ring.speed * t.outward, p.id[t.particle]});
+      ring.requests.push_back(
+          {t.particle, &materials.pair(material_, p.material[t.particle]), t.n_in, t.overlap,
+           -(p.radius[t.particle] - 0.5 * t.overlap) * t.n_in, t.v_surface, p.id[t.particle]});
     }
   for (Ring& r : rings_) {
     r.contacts.begin_step();
@@ -80,20 +118,19 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
     r.contacts.end_step();
     r.stiffness = r.contacts.servo_stiffness(materials, material_, dt);
     r.radial_force = 0;
-    for (std::size_t q = 0; q < r.requests.size(); ++q)
-      r.radial_force += dot(r.forces[q], r.requests[q].n);
+    r.next = 0;
   }
-  // The sums over all rings in grain order, as the contacts came.
+  // The sums over all rings in grain order, as the contacts came: a ring's
+  // radial force is the outward part of what its grains push it with.
   Vec3 total;
   double power = 0;
-  for (Ring& r : rings_)
-    r.next = 0;
   for (std::size_t c = 0; c < n_chunks; ++c)
     for (const Touch& t : touching_[c]) {
       Ring& ring = rings_[t.ring];
       const Vec3& f = ring.forces[ring.next];
       total -= f;
-      power += dot(f, ring.requests[ring.next].v_surface);
+      ring.radial_force -= dot(f, t.radial);
+      power += dot(f, t.v_surface);
       ++ring.next;
     }
   force_ = total;
@@ -152,6 +189,8 @@ void StackedWalls::save(StateArchive& a) const {
   }
   a.put_scalar("z_bottom", z_bottom_, "m");
   a.put_scalar("z_top", z_top_, "m");
+  a.put_scalar("vz_bottom", vz_bottom_, "m/s");
+  a.put_scalar("vz_top", vz_top_, "m/s");
   a.put_scalar("material", material_);
   a.put_scalar("target_stress", target_, "Pa");
   a.put_scalar("servo_on", servo_on_);
@@ -183,6 +222,8 @@ void StackedWalls::load(const StateArchive& a) {
   }
   z_bottom_ = a.get_scalar<double>("z_bottom");
   z_top_ = a.get_scalar<double>("z_top");
+  vz_bottom_ = a.get_scalar<double>("vz_bottom");
+  vz_top_ = a.get_scalar<double>("vz_top");
   target_ = a.get_scalar<double>("target_stress");
   servo_on_ = a.get_scalar<bool>("servo_on");
   dt_ = a.get_scalar<double>("last_time_step");

@@ -5,11 +5,22 @@
 // barrel while the cell pressure is held ring by ring.
 //
 // The rings divide the current platen gap into N equal heights (they follow
-// the platens affinely); a particle belongs to the ring whose height range
-// holds its centre, so the stack is closed and no particle meets two rings.
-// Ring–particle contacts are Hertz–Mindlin with R* = R_particle (the ring's
-// concave curvature, R_ring >> R_particle, is neglected) and the normal
-// towards the axis.
+// the platens affinely). Each ring is a finite cylindrical band, and a grain
+// touches the point of each band nearest its centre: the face of the ring
+// whose height holds its centre, and the rim (the end circle) of a neighbour
+// it reaches across. Where two rings of different radius meet, a grain
+// passing from the wider to the narrower one rolls over the narrower one's
+// rim, so its overlap, force and energy change continuously. (Assigning each
+// grain to the one ring at its centre's height, the simplest reading of the
+// method, makes a grain's overlap jump by the two radii's difference as its
+// centre crosses over, which at 8 % strain is up to 40 % of a grain radius:
+// a kick of no work, seen as bursts of kinetic energy and as the triaxial
+// energy balance failing.) The end rings' faces continue past the platens, so
+// the stack is closed. Ring–particle contacts, face and rim, are Hertz–
+// Mindlin with R* = R_particle (the ring is flat on the grain's scale, and
+// its rims are treated as PFC treats a wall's edges) and the normal from the
+// closest point to the centre; a ring holds the radial part of its contacts'
+// forces against its servo.
 
 #include "coupling/lateral_boundary.h"
 #include "coupling/servo.h"
@@ -56,6 +67,8 @@ public:
 
   std::size_t rings() const { return rings_.size(); }
   double ring_radius(std::size_t k) const { return rings_[k].radius; }
+  // Sets ring k's radius [m]: a prescribed profile, before the servo moves it.
+  void set_ring_radius(std::size_t k, double radius) { rings_.at(k).radius = radius; }
   double ring_stress(std::size_t k) const;
 
 private:
@@ -81,15 +94,17 @@ private:
   double target_ = 0;
   bool servo_on_ = true;
   double dt_ = 0;
+  double vz_bottom_ = 0, vz_top_ = 0; // the platens' last axial speeds [m/s]
   Vec3 force_;
   double work_ = 0;
   double wall_time_ = 0; // in add_forces and advance [s]
-  // A grain beyond its ring's radius (add_forces), per chunk of the particle
-  // arrays.
+  // A grain touching a ring (add_forces), per chunk of the particle arrays.
   struct Touch {
     std::uint32_t particle, ring;
     double overlap; // [m]
-    Vec3 outward;   // unit radial direction at the grain
+    Vec3 n_in;      // unit normal from the ring's closest point to the grain
+    Vec3 v_surface; // the ring's velocity there [m/s]
+    Vec3 radial;    // unit radial direction at the grain
   };
   std::vector<std::vector<Touch>> touching_ = std::vector<std::vector<Touch>>(16);
   std::unique_ptr<VtkSeries> vtk_;

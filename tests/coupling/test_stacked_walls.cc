@@ -1,8 +1,11 @@
 // The paper's stacked-wall membrane (coupling/stacked_walls.h): a grain pressed
-// into a ring feels the Hertz force of its overlap, the rings' reaction is
-// what the grains feel, and with thousands of grains, so that the search and
-// the contact law run on all threads, one and two threads give the same
-// forces, torques, ring stresses and ring motion to the last bit.
+// into a ring feels the Hertz force of its overlap, on the ring's face or on
+// the rim of a narrower neighbour; a grain passing from a wide ring to a
+// narrow one bounces off the rim as off a fixed edge, keeping its energy;
+// the rings' reaction is what the grains feel, and with thousands of grains,
+// so that the search and the contact law run on all threads, one and two
+// threads give the same forces, torques, ring stresses and ring motion to the
+// last bit.
 
 #include "coupling/stacked_walls.h"
 #include "dem/hertz_mindlin.h"
@@ -85,6 +88,91 @@ TEST_CASE("a grain pressed into a ring feels the Hertz force of its overlap", "[
   CHECK(walls.ring_stress(2) == Approx(fn / (2 * std::numbers::pi * 0.5 * 0.25)).epsilon(1e-12));
   CHECK(walls.ring_stress(1) == 0.0);
   CHECK(walls.contacts() == 1);
+}
+
+TEST_CASE("a grain reaching across to a narrower ring feels the Hertz force of its rim",
+          "[stacked]") {
+  const GrainAndWall m = grain_and_wall();
+  const MaterialTable& materials = m.table;
+  // Ring 0 (z in [0, 1]) of radius 1 m, ring 1 (z in [1, 2]) of 0.95 m. The
+  // grain's centre is in ring 0's height, clear of its face, and its surface
+  // reaches 0.95 m at z = 1 m: ring 1's lower rim, at 40 degrees below it.
+  StackedWalls walls(2, 1.0, 0.0, 2.0, m.wall, ServoGain{});
+  walls.set_ring_radius(1, 0.95);
+  const double r = 0.1, overlap = 1e-3, theta = 40 * std::numbers::pi / 180, angle = 2.1;
+  const double d = r - overlap;
+  const double rho = 0.95 - d * std::cos(theta), z = 1.0 - d * std::sin(theta);
+  REQUIRE(rho + r < 1.0);
+  Particles p;
+  p.add(0, {rho * std::cos(angle), rho * std::sin(angle), z}, r, 2650, m.grain);
+  EnergyTally dissipated;
+  walls.add_forces(p, materials, 1e-6, dissipated);
+  // The rim is a wall's edge: R* = r, along the line from the rim to the centre.
+  const double fn = hertz::normal_force(materials.pair(m.wall, m.grain), r, overlap);
+  CHECK(p.f[0].x == Approx(-fn * std::cos(theta) * std::cos(angle)).epsilon(1e-12));
+  CHECK(p.f[0].y == Approx(-fn * std::cos(theta) * std::sin(angle)).epsilon(1e-12));
+  CHECK(p.f[0].z == Approx(-fn * std::sin(theta)).epsilon(1e-12));
+  CHECK(norm(p.t[0]) < 1e-12 * fn * r); // a new contact: no shear force yet
+  // Ring 1 holds the outward part of it; ring 0 nothing.
+  CHECK(walls.ring_stress(1) ==
+        Approx(fn * std::cos(theta) / (2 * std::numbers::pi * 0.95 * 1.0)).epsilon(1e-12));
+  CHECK(walls.ring_stress(0) == 0.0);
+  CHECK(walls.contacts() == 1);
+}
+
+TEST_CASE("a grain sliding from a wide ring to a narrow one bounces off the rim and keeps its "
+          "energy",
+          "[stacked]") {
+  // Frictionless and undamped, the rings still: the grain's kinetic energy
+  // plus the contacts' strain energy is conserved. It slides up along ring 0
+  // (radius 1 m) towards ring 1 (0.97 m): its surface, 1 m out, would sit
+  // 0.03 m (30 % of its radius) inside ring 1. It meets ring 1's rim instead
+  // and leaves as from a fixed edge: v' = v - 2 (v.n) n, n the unit vector
+  // from the rim to the centre at first touch.
+  MaterialTable materials;
+  Material g;
+  g.friction = 0;
+  const std::uint16_t grain = materials.add(g);
+  g.name = "wall";
+  const std::uint16_t wall = materials.add(g);
+  StackedWalls walls(2, 1.0, 0.0, 2.0, wall, ServoGain{});
+  walls.set_ring_radius(1, 0.97);
+  walls.set_frozen(true);
+  const double r = 0.1, rho = 1.0 - r - 1e-4, angle = 0.4, v0 = 1.0;
+  Particles p;
+  p.add(0, {rho * std::cos(angle), rho * std::sin(angle), 0.92}, r, 2650, grain);
+  p.v[0] = {0, 0, v0};
+  const double dt = 1e-6;
+  EnergyTally dissipated;
+  const auto energy = [&] {
+    return 0.5 * p.mass[0] * norm2(p.v[0]) + walls.strain_energy(p, materials);
+  };
+  walls.add_forces(p, materials, dt, dissipated);
+  const double e0 = energy();
+  double worst = 0;
+  // 100 ms: the approach (9 ms), the bounce, and past the time the centre
+  // would have crossed into ring 1's height had it gone straight on (80 ms).
+  for (int step = 0; step < 100000; ++step) {
+    p.v[0] += (0.5 * dt / p.mass[0]) * p.f[0];
+    p.x[0] += dt * p.v[0];
+    p.f[0] = {};
+    p.t[0] = {};
+    walls.add_forces(p, materials, dt, dissipated);
+    p.v[0] += (0.5 * dt / p.mass[0]) * p.f[0];
+    worst = std::max(worst, std::abs(energy() - e0));
+  }
+  CHECK(walls.contacts() == 0); // it has left the rim
+  CHECK(worst < 1e-6 * e0);
+  // First touch: |centre - rim| = r, with the centre still on rho.
+  const double d_rho = rho - 0.97, d_z = -std::sqrt(r * r - d_rho * d_rho);
+  const Vec3 radial{std::cos(angle), std::sin(angle), 0};
+  const Vec3 n = (d_rho / r) * radial + Vec3{0, 0, d_z / r};
+  const Vec3 v_in{0, 0, v0};
+  const Vec3 expected = v_in - 2 * dot(v_in, n) * n;
+  // During the 1.7 ms contact the grain moves about 1 mm along the rim and
+  // the normal turns by that over r, 1 %: the tolerance on the direction.
+  CHECK(norm(p.v[0]) == Approx(v0).epsilon(1e-6));
+  CHECK(norm(p.v[0] - expected) < 0.02 * v0);
 }
 
 TEST_CASE("stacked walls give the same contacts on one and two threads, and the rings' reaction "

@@ -26,7 +26,7 @@ namespace {
 
 struct Run {
   nlohmann::json summary;
-  Curve curve;        // sampled shear curve
+  Curve curve;          // sampled shear curve
   double sigma_iso = 0; // radial and axial stress at the end of consolidation
   double sigma_iso_axial = 0;
 };
@@ -61,8 +61,8 @@ const Run& run_case(const std::string& name) {
 
 void compare_with_reference(const std::string& name) {
   const Run& run = run_case(name);
-  const auto ref_file = std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/reference" /
-                        (name + ".csv");
+  const auto ref_file =
+      std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/reference" / (name + ".csv");
   if (std::getenv("CEMDEM_WRITE_REFERENCE")) {
     std::ofstream o(ref_file);
     o << "# " << name << ": quick stacked-wall reference, written by tests/regression\n"
@@ -86,7 +86,9 @@ void compare_with_reference(const std::string& name) {
   }
 }
 
-double peak(const Run& r) { return r.summary["peak_q"].get<double>(); }
+double peak(const Run& r) {
+  return r.summary["peak_q"].get<double>();
+}
 // Brittleness: peak over the mean q of the last 2 % of axial strain.
 double brittleness(const Run& r) {
   double s = 0;
@@ -112,6 +114,16 @@ TEST_CASE("quick triaxial cases match their stacked-wall references and the tren
   CHECK(c0.sigma_iso == Approx(100e3).epsilon(0.01));
   CHECK(c0.sigma_iso_axial == Approx(100e3).epsilon(0.01));
   CHECK(c5.sigma_iso == Approx(100e3).epsilon(0.01));
+  // The energy balance closes over the whole test: what the platens and the
+  // rings put in is held, dissipated or taken by broken bonds. (Velocity
+  // Verlet's error over ~1e5 steps with bonds failing one by one; a grain
+  // kicked by a ring it crossed into, or a bond's or an opened stuck
+  // contact's energy gone unbooked, miss it by 50-300 %.)
+  for (const Run* r : {&c0, &c5}) {
+    const auto& e = r->summary["energy"];
+    INFO("energy error " << e["energy_error"] << " J of " << e["work_boundaries"] << " J");
+    CHECK(std::abs(e["energy_error"].get<double>()) < 3e-3 * e["work_boundaries"].get<double>());
+  }
   // Fig. 6: cement raises the peak, makes the response brittle and more dilative.
   CHECK(peak(c5) > peak(c0));
   CHECK(brittleness(c5) > brittleness(c0));
