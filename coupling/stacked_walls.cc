@@ -78,28 +78,27 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
         continue;
       const Vec3 radial{x.x / rho, x.y / rho, 0.0};
       for (long j = lo; j <= hi; ++j) {
-        const double radius = rings_[static_cast<std::size_t>(j)].radius;
-        const double speed = rings_[static_cast<std::size_t>(j)].speed;
+        const Ring& ring = rings_[static_cast<std::size_t>(j)];
+        const auto particle = static_cast<std::uint32_t>(k), index = static_cast<std::uint32_t>(j);
         if (j == own) {
           // The face of the grain's own ring: one-sided, so a grain that has
           // got beyond it is still pushed back in.
-          const double overlap = rho + r - radius;
+          const double overlap = rho + r - ring.radius;
           if (overlap > 0)
-            out.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(j), overlap,
-                           -radial, speed * radial + Vec3{0, 0, axial_speed(x.z)}, radial});
+            out.push_back({particle, index, overlap, -radial,
+                           ring.speed * radial + Vec3{0, 0, axial_speed(x.z)}, radial});
           continue;
         }
         // A neighbour's rim, the circle at its end nearest the grain: the
         // closest point of that ring to the grain's centre.
         const double z_rim = z_bottom_ + static_cast<double>(j < own ? j + 1 : j) * h;
-        const double d_rho = rho - radius, d_z = x.z - z_rim;
+        const double d_rho = rho - ring.radius, d_z = x.z - z_rim;
         const double d2 = d_rho * d_rho + d_z * d_z;
         if (!(d2 < r * r) || d2 == 0)
           continue;
         const double d = std::sqrt(d2);
-        out.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(j), r - d,
-                       (d_rho / d) * radial + Vec3{0, 0, d_z / d},
-                       speed * radial + Vec3{0, 0, axial_speed(z_rim)}, radial});
+        out.push_back({particle, index, r - d, (d_rho / d) * radial + Vec3{0, 0, d_z / d},
+                       ring.speed * radial + Vec3{0, 0, axial_speed(z_rim)}, radial});
       }
     }
   }
