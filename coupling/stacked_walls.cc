@@ -57,6 +57,9 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   // only the dissipation tally is summed ring by ring.
   const std::size_t n = p.size();
   const std::size_t n_chunks = n >= parallel_min_items ? touching_.size() : 1;
+  double narrowest = rings_.front().radius;
+  for (const Ring& ring : rings_)
+    narrowest = std::min(narrowest, ring.radius);
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
   for (std::size_t c = 0; c < n_chunks; ++c) {
     std::vector<Touch>& out = touching_[c];
@@ -64,13 +67,16 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
     for (std::size_t k = n * c / n_chunks; k < n * (c + 1) / n_chunks; ++k) {
       const Vec3& x = p.x[k];
       const double r = p.radius[k];
+      const double rho2 = x.x * x.x + x.y * x.y;
+      // Most grains are clear of the narrowest ring: no band to look up.
+      if (const double clear = narrowest - r; clear > 0 && rho2 <= clear * clear)
+        continue;
       const long own = band(x.z), lo = band(x.z - r), hi = band(x.z + r);
       double inner = rings_[static_cast<std::size_t>(lo)].radius;
       for (long j = lo + 1; j <= hi; ++j)
         inner = std::min(inner, rings_[static_cast<std::size_t>(j)].radius);
       // Clear of every ring within its reach: the interior's grains.
       const double reach = inner - r;
-      const double rho2 = x.x * x.x + x.y * x.y;
       if (reach > 0 && rho2 <= reach * reach)
         continue;
       const double rho = std::sqrt(rho2);
