@@ -260,6 +260,25 @@ BondCounts BondedHertzMindlinLaw::counts() const {
 void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                                     const MaterialTable& materials, PairList& pairs, double dt,
                                     std::span<PairOutput> out, EnergyTally& dissipated) {
+  if (split(pairs, dt))
+    compute_split(p, domain, materials, pairs, dt, out, dissipated);
+  else
+    contact_.compute(p, domain, materials, pairs, dt, out, dissipated);
+}
+
+void BondedHertzMindlinLaw::compute_and_assign(Particles& p, const Domain& domain,
+                                               const MaterialTable& materials, PairList& pairs,
+                                               double dt, std::span<PairOutput> out,
+                                               EnergyTally& dissipated) {
+  if (split(pairs, dt)) {
+    compute_split(p, domain, materials, pairs, dt, out, dissipated);
+    assign_pair_forces(pairs, out, p);
+  } else {
+    contact_.compute_and_assign(p, domain, materials, pairs, dt, out, dissipated);
+  }
+}
+
+bool BondedHertzMindlinLaw::split(PairList& pairs, double dt) {
   if (started_ && !clock_set_) {
     ++step_;
     time_ += dt;
@@ -277,10 +296,13 @@ void BondedHertzMindlinLaw::compute(const Particles& p, const Domain& domain,
   free_.clear();
   for (std::size_t q = 0; q < np; ++q)
     (pairs.state[q].bond >= 0 ? bonded_ : free_).push_back(static_cast<std::uint32_t>(q));
-  if (bonded_.empty()) {
-    contact_.compute(p, domain, materials, pairs, dt, out, dissipated);
-    return;
-  }
+  return !bonded_.empty();
+}
+
+void BondedHertzMindlinLaw::compute_split(const Particles& p, const Domain& domain,
+                                          const MaterialTable& materials, PairList& pairs,
+                                          double dt, std::span<PairOutput> out,
+                                          EnergyTally& dissipated) {
   if (!free_.empty())
     contact_.compute_subset(p, domain, materials, pairs, free_, dt, out, dissipated);
 

@@ -94,6 +94,10 @@ public:
   void compute(const Particles& p, const Domain& domain, const MaterialTable& materials,
                PairList& pairs, double dt, std::span<PairOutput> out,
                EnergyTally& dissipated) override;
+  // Without bonds, the unbonded law's one pass; with bonds, compute() and the gather.
+  void compute_and_assign(Particles& p, const Domain& domain, const MaterialTable& materials,
+                          PairList& pairs, double dt, std::span<PairOutput> out,
+                          EnergyTally& dissipated) override;
   // Hertz–Mindlin energy of the touching pairs plus the energy of every intact bond.
   double strain_energy(const Particles& p, const Domain& domain, const MaterialTable& materials,
                        const PairList& pairs) const override;
@@ -135,6 +139,14 @@ public:
   double energy_released() const override { return released_; }
 
 private:
+  // Advances the bonds' clock and splits the pairs into bonded_ and free_;
+  // false when no pair has a bond (the unbonded law then does everything).
+  bool split(PairList& pairs, double dt);
+  // compute() after a split() that found bonds.
+  void compute_split(const Particles& p, const Domain& domain, const MaterialTable& materials,
+                     PairList& pairs, double dt, std::span<PairOutput> out,
+                     EnergyTally& dissipated);
+
   std::vector<Bond> bonds_;
   std::vector<BondFailureEvent> events_;
   std::vector<std::vector<std::pair<std::size_t, BondFailureEvent>>> scratch_;

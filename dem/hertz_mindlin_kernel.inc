@@ -33,6 +33,8 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
   const std::uint32_t* __restrict pj = A.pj;
   PairState* __restrict st = A.st;
   PairOutput* __restrict o = A.o;
+  Vec3* __restrict pf = A.f;
+  Vec3* __restrict pt = A.t;
   std::uint8_t* __restrict touching = A.touching;
   const hertz::Constants* __restrict cst = A.cst;
   const Image& image = A.image;
@@ -145,6 +147,16 @@ __attribute__((always_inline)) inline void chunk_work(const KernelArgs& A, std::
       local.damping += damping[l];
       local.friction += friction_loss[l];
     }
+    // One thread: the particles' sums here, while their lines are in cache,
+    // instead of reading the outputs back in the gather.
+    if (pf)
+      for (int l = 0; l < valid; ++l) {
+        const Vec3 fl = lane(force, l);
+        pf[i[l]] -= fl;
+        pt[i[l]] += lane(ti, l);
+        pf[j[l]] += fl;
+        pt[j[l]] += lane(tj, l);
+      }
   }
   partial[c] = local;
 }

@@ -4,6 +4,7 @@
 #include "dem/parallel.h"
 
 #include <immintrin.h>
+#include <omp.h>
 
 #include <cmath>
 #include <cstring>
@@ -50,6 +51,8 @@ struct KernelArgs {
   const std::uint32_t* pj;
   PairState* st;
   PairOutput* o;
+  Vec3* f; // where the kernel adds the pairs' forces and torques itself (nullptr: it doesn't)
+  Vec3* t;
   std::uint8_t* touching;
   const hertz::Constants* cst;
   std::size_t nm;
@@ -139,6 +142,19 @@ void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
   run(p, domain, materials, pairs, nullptr, pairs.size(), dt, out, dissipated);
 }
 
+void HertzMindlinLaw::compute_and_assign(Particles& p, const Domain& domain,
+                                         const MaterialTable& materials, PairList& pairs, double dt,
+                                         std::span<PairOutput> out, EnergyTally& dissipated) {
+  const std::size_t nchunks = (pairs.size() + kPairChunk - 1) / kPairChunk;
+  if (omp_get_max_threads() > 1 && nchunks >= parallel_min_chunks) {
+    PairInteraction::compute_and_assign(p, domain, materials, pairs, dt, out, dissipated);
+    return;
+  }
+  std::fill(p.f.begin(), p.f.end(), Vec3{});
+  std::fill(p.t.begin(), p.t.end(), Vec3{});
+  run(p, domain, materials, pairs, nullptr, pairs.size(), dt, out, dissipated, &p);
+}
+
 void HertzMindlinLaw::compute_subset(const Particles& p, const Domain& domain,
                                      const MaterialTable& materials, PairList& pairs,
                                      const std::vector<std::uint32_t>& idx, double dt,
@@ -148,7 +164,7 @@ void HertzMindlinLaw::compute_subset(const Particles& p, const Domain& domain,
 
 void HertzMindlinLaw::run(const Particles& p, const Domain& domain, const MaterialTable& materials,
                           PairList& pairs, const std::uint32_t* idx, std::size_t np, double dt,
-                          std::span<PairOutput> out, EnergyTally& dissipated) {
+                          std::span<PairOutput> out, EnergyTally& dissipated, Particles* assign) {
   if (pairs.touching.size() != pairs.size())
     pairs.set_touching_unknown();
   // The pair loop of for_each_pair (pair_interaction.h) written out for the
@@ -174,6 +190,8 @@ void HertzMindlinLaw::run(const Particles& p, const Domain& domain, const Materi
                         pairs.j.data(),
                         pairs.state.data(),
                         out.data(),
+                        assign ? assign->f.data() : nullptr,
+                        assign ? assign->t.data() : nullptr,
                         pairs.touching.data(),
                         constants.data(),
                         nm,

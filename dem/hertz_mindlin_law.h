@@ -49,6 +49,12 @@ public:
   void compute(const Particles& p, const Domain& domain, const MaterialTable& materials,
                PairList& pairs, double dt, std::span<PairOutput> out,
                EnergyTally& dissipated) override;
+  // On one thread the kernel adds each pair to its two particles as it goes,
+  // in increasing pair order, which is the gather's order: the same bits
+  // without reading the outputs back.
+  void compute_and_assign(Particles& p, const Domain& domain, const MaterialTable& materials,
+                          PairList& pairs, double dt, std::span<PairOutput> out,
+                          EnergyTally& dissipated) override;
   double strain_energy(const Particles& p, const Domain& domain, const MaterialTable& materials,
                        const PairList& pairs) const override;
   // compute() for the pairs idx[0] < idx[1] < ... of the list only, in place:
@@ -67,7 +73,7 @@ public:
 private:
   void run(const Particles& p, const Domain& domain, const MaterialTable& materials,
            PairList& pairs, const std::uint32_t* idx, std::size_t n, double dt,
-           std::span<PairOutput> out, EnergyTally& dissipated);
+           std::span<PairOutput> out, EnergyTally& dissipated, Particles* assign = nullptr);
 
   KernelIsa isa_ = KernelIsa::widest;
   std::vector<EnergyTally> partial_; // per-chunk energy sums, kept to avoid reallocation

@@ -20,14 +20,16 @@ void gather(const PairList& pairs, std::span<const PairOutput> out, Particles& p
       f = pf[k];
       t = pt[k];
     }
-    for (std::uint32_t q = begin[k]; q < begin[k + 1]; ++q) {
-      f -= o[q].force;
-      t += o[q].torque_i;
-    }
+    // In increasing pair order (pairs as j come before those as i): the order
+    // a one-thread pair loop adds them in (HertzMindlinLaw::compute_and_assign).
     for (std::uint32_t s = tbegin[k]; s < tbegin[k + 1]; ++s) {
       const std::uint32_t q = tpair[s];
       f += o[q].force;
       t += o[q].torque_j;
+    }
+    for (std::uint32_t q = begin[k]; q < begin[k + 1]; ++q) {
+      f -= o[q].force;
+      t += o[q].torque_i;
     }
     pf[k] = f;
     pt[k] = t;
@@ -37,6 +39,13 @@ void gather(const PairList& pairs, std::span<const PairOutput> out, Particles& p
 
 void gather_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p) {
   gather<true>(pairs, out, p);
+}
+
+void PairInteraction::compute_and_assign(Particles& p, const Domain& domain,
+                                         const MaterialTable& materials, PairList& pairs, double dt,
+                                         std::span<PairOutput> out, EnergyTally& dissipated) {
+  compute(p, domain, materials, pairs, dt, out, dissipated);
+  assign_pair_forces(pairs, out, p);
 }
 
 void assign_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p) {

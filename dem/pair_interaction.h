@@ -45,6 +45,13 @@ public:
                        PairList& pairs, double dt, std::span<PairOutput> out,
                        EnergyTally& dissipated) = 0;
 
+  // compute(), then p.f and p.t set to the pair sums as assign_pair_forces()
+  // sets them. The default does just that; a law may do both in one pass, bit
+  // for bit.
+  virtual void compute_and_assign(Particles& p, const Domain& domain,
+                                  const MaterialTable& materials, PairList& pairs, double dt,
+                                  std::span<PairOutput> out, EnergyTally& dissipated);
+
   // Elastic energy stored in all pairs now [J].
   virtual double strain_energy(const Particles& p, const Domain& domain,
                                const MaterialTable& materials, const PairList& pairs) const = 0;

@@ -116,9 +116,8 @@ void Simulation::initialise() {
 
 void Simulation::compute_forces() {
   out_.resize(pairs_.size());
-  law_->compute(particles, domain, materials, pairs_, dt_, out_, dissipated_);
-  // Sets f and t to the pair sums (the zeroing and the gather in one pass).
-  assign_pair_forces(pairs_, out_, particles);
+  // Sets f and t to the pair sums (no zeroing pass before).
+  law_->compute_and_assign(particles, domain, materials, pairs_, dt_, out_, dissipated_);
   for (auto& b : boundaries_)
     b->add_forces(particles, materials, dt_, dissipated_);
   if (norm2(gravity) > 0) {

@@ -145,6 +145,50 @@ TEST_CASE("Every instruction set of the contact kernel gives the identical traje
   }
 }
 
+// On one thread the kernel adds each pair to its particles as it computes it
+// (HertzMindlinLaw::compute_and_assign); on more, the pairs are gathered per
+// particle afterwards. Both sum a particle's pairs in increasing pair order,
+// so the forces and torques must agree bit for bit, on every instruction set.
+TEST_CASE("Adding the pairs in the kernel gives the bits of the gather", "[dem][threads]") {
+  Simulation sim;
+  sim.set_pair_interaction(std::make_unique<HertzMindlinLaw>());
+  const auto m = sim.materials.add(table1(0.3, 0.1, 0.1));
+  Rng rng(9);
+  const LatticeSpec spec = loose_lattice(16);
+  add_lattice(sim, m, spec, rng);
+  run_in(sim, spec);
+  REQUIRE(sim.pairs().size() > 4 * kPairChunk); // the two-thread path runs in parallel
+
+  const double dt = sim.time_step();
+  for (KernelIsa isa : {KernelIsa::sse2, KernelIsa::avx2, KernelIsa::avx512}) {
+    if (!cpu_supports(isa))
+      continue;
+    INFO("kernel " << to_string(isa));
+    HertzMindlinLaw law;
+    law.set_kernel_isa(isa);
+    PairList pairs_a = sim.pairs(), pairs_b = sim.pairs();
+    Particles a = sim.particles, b = sim.particles;
+    std::vector<PairOutput> out_a(pairs_a.size()), out_b(pairs_b.size());
+    EnergyTally e_a, e_b;
+    {
+      ThreadCount tc(1);
+      law.compute_and_assign(a, sim.domain, sim.materials, pairs_a, dt, out_a, e_a);
+    }
+    {
+      ThreadCount tc(2);
+      law.compute_and_assign(b, sim.domain, sim.materials, pairs_b, dt, out_b, e_b);
+    }
+    std::size_t forced = 0;
+    for (const Vec3& f : a.f)
+      forced += norm2(f) > 0;
+    CHECK(forced > a.size() / 2);
+    CHECK(same_bits(a.f, b.f));
+    CHECK(same_bits(a.t, b.t));
+    CHECK(same_bits(out_a, out_b));
+    CHECK(std::memcmp(&e_a, &e_b, sizeof e_a) == 0);
+  }
+}
+
 // The cemented law computes its unbonded pairs in place, through an index
 // list (HertzMindlinLaw::compute_subset). That must be the kernel run on the
 // sub-list of those pairs, bit for bit, and must leave every other pair alone.

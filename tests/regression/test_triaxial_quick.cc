@@ -5,8 +5,11 @@
 // 0.25 % of axial strain, are compared with cases/reference/<case>.csv:
 // q within 3 % of the reference peak q, eps_v within 0.05 % (absolute). The
 // run is deterministic, so on the machine that wrote the reference the match
-// is exact; the tolerances admit another compiler's rounding, not a change of
-// physics. Set CEMDEM_WRITE_REFERENCE=1 to rewrite the references instead.
+// is exact. Up to the peak the tolerances admit another rounding; after it
+// they do not: reordering the sum of each grain's contact forces moved the
+// post-peak q by up to 6 % of the peak (cc0) and eps_v by up to 0.34 % (cc5).
+// So a change of the floating-point operations rewrites the references. Set
+// CEMDEM_WRITE_REFERENCE=1 to rewrite them instead of comparing.
 
 #include "curves.h"
 #include "run_cemdem.h"
