@@ -318,13 +318,14 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
   // Each contact's power and radial push first, on all threads; the sums
   // then run in contact order.
   const long n_contacts = static_cast<long>(requests_.size());
+  const std::span<const Vec3> f_start = contacts_.previous_forces();
   contact_terms_.resize(requests_.size());
 #pragma omp parallel for schedule(static) if (requests_.size() >= parallel_min_items)
   for (long q = 0; q < n_contacts; ++q) {
     const Vec3& f = forces_[q];
     const Vec3& at = scatter_[q].point;
     const double rho = std::hypot(at.x, at.y);
-    contact_terms_[q] = {dot(f, requests_[q].v_surface),
+    contact_terms_[q] = {mean_power(f_start[q], f, requests_[q].v_surface),
                          rho > 0 ? (f.x * at.x + f.y * at.y) / rho : 0.0};
   }
   std::fill(node_force_.begin(), node_force_.end(), std::array<double, 3>{0, 0, 0});

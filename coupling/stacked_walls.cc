@@ -135,7 +135,7 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
       const Vec3& f = ring.forces[ring.next];
       total -= f;
       ring.radial_force -= dot(f, t.radial);
-      power += dot(f, t.v_surface);
+      power += mean_power(ring.contacts.previous_forces()[ring.next], f, t.v_surface);
       ++ring.next;
     }
   force_ = total;

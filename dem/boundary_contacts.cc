@@ -63,6 +63,7 @@ void BoundaryContacts::apply_all(Particles& p, std::span<const Request> requests
   forces.resize(n);
   dissipated_.resize(n);
   history_.resize(n);
+  previous_.resize(n);
   material_index_.resize(n);
   results_.resize(n);
   // The materials' constants, once per material and step (a boundary has
@@ -101,6 +102,7 @@ void BoundaryContacts::apply_all(Particles& p, std::span<const Request> requests
       }
       const Contact* old = previous(requests[q].key, cursor);
       history_[q] = old ? &old->shear : nullptr;
+      previous_[q] = old ? old->force : Vec3{};
     }
     boundary_lane_forces({&p, requests.data(), material_index_.data(), constants_.data(),
                           history_.data(), lo, hi, dt, results_.data()},

@@ -31,6 +31,15 @@ struct BoundaryLaneResult {
   double damping, friction; // dissipated this step [J]
 };
 
+// A boundary's power on a particle through one contact over a step: the mean
+// of its force at the step's start and end on the surface's velocity over the
+// step. This is the trapezoid rule by which velocity Verlet moves the
+// particles; the force at the end alone would book k |v dt|^2 / 2 of work per
+// step that no spring received on a contact whose surface vibrates [W].
+inline double mean_power(const Vec3& force_start, const Vec3& force_end, const Vec3& v_surface) {
+  return 0.5 * dot(force_start + force_end, v_surface);
+}
+
 class BoundaryContacts {
 public:
   // Starts a step: contacts not applied again before end_step() are gone.
@@ -74,6 +83,11 @@ public:
                  EnergyTally& dissipated, std::vector<Vec3>& forces);
 
   void end_step();
+
+  // For each request of the last apply_all(), the force on its particle one
+  // step earlier, from the contact of the same key (zero for a contact new in
+  // this step), for the work the boundary does (mean_power, below).
+  std::span<const Vec3> previous_forces() const { return previous_; }
 
   // Pins the instruction set of apply_all's law (tests); refused if the CPU
   // lacks it.
@@ -135,6 +149,7 @@ private:
   // Scratch of apply_all, per request: the history found, the material's
   // entry in the constants table, the law's results.
   std::vector<const ShearHistory*> history_;
+  std::vector<Vec3> previous_;
   std::vector<std::uint32_t> material_index_;
   std::vector<const PairMaterial*> materials_;
   std::vector<hertz::Constants> constants_;

@@ -249,27 +249,37 @@ TEST_CASE("energy of a grain bouncing on a pressurised shell", "[fe_shell]") {
   // All terms at the start t_n of a step: the particle's before it, the
   // sleeve's from the step (its leapfrog-consistent kinetic energy
   // 1/2 v_{n-1/2} M v_{n+1/2}, fem_membrane/membrane.h).
+  // The grain's side alone: its energy changes by the work the sleeve does
+  // on it (FeShell::work()), which the sleeve's motion feeds in and out.
+  double grain_side = 0;
   auto step_and_total = [&] {
     const EnergyBalance e = sim.energy();
     const double grain = e.kinetic_translational + e.kinetic_rotational + e.strain_boundaries;
     const double work = shell.shell_energy().pressure_work;
+    grain_side = grain - shell.work();
     sim.step();
     const membrane::Energies s = shell.membrane().last_step_energies();
     return grain + s.kinetic + s.membrane + s.bending - work;
   };
   const double kinetic0 = sim.energy().kinetic_translational;
   step_and_total(); // the sleeve's first step starts its leapfrog
-  const double e0 = step_and_total();
-  double worst = 0;
+  const double e0 = step_and_total(), g0 = grain_side;
+  double worst = 0, worst_grain = 0, sleeve_work = 0;
   std::size_t touching = 0;
   for (int n = 0; n < 20000; ++n) {
     worst = std::max(worst, std::abs(step_and_total() - e0));
+    worst_grain = std::max(worst_grain, std::abs(grain_side - g0));
+    sleeve_work = std::max(sleeve_work, std::abs(shell.work()));
     touching += shell.contacts();
   }
   INFO("steps in contact " << touching << ", pressure work " << shell.shell_energy().pressure_work);
   REQUIRE(touching > 100); // several impacts
   INFO("largest energy drift " << worst << " J; grain's kinetic energy " << kinetic0 << " J");
   CHECK(worst < 1e-3 * kinetic0);
+  INFO("largest drift of the grain's energy less the sleeve's work "
+       << worst_grain << " J; the work reached " << sleeve_work << " J");
+  REQUIRE(sleeve_work > 1e-2 * kinetic0); // the sleeve moves: its work is a real term
+  CHECK(worst_grain < 1e-3 * kinetic0);
 }
 
 // A flat membrane of radius a under isotropic tension T (the prestretch of a
