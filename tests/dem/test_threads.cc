@@ -146,9 +146,10 @@ TEST_CASE("Every instruction set of the contact kernel gives the identical traje
 }
 
 // On one thread the kernel adds each pair to its particles as it computes it
-// (HertzMindlinLaw::compute_and_assign); on more, the pairs are gathered per
-// particle afterwards. Both sum a particle's pairs in increasing pair order,
-// so the forces and torques must agree bit for bit, on every instruction set.
+// (HertzMindlinLaw::compute_and_assign); the gather (compute(), then
+// assign_pair_forces(), what more threads do) sums the outputs per particle
+// afterwards. Both add a particle's pairs in increasing pair order, so the
+// forces and torques must agree bit for bit, on every instruction set.
 TEST_CASE("Adding the pairs in the kernel gives the bits of the gather", "[dem][threads]") {
   Simulation sim;
   sim.set_pair_interaction(std::make_unique<HertzMindlinLaw>());
@@ -166,26 +167,31 @@ TEST_CASE("Adding the pairs in the kernel gives the bits of the gather", "[dem][
     INFO("kernel " << to_string(isa));
     HertzMindlinLaw law;
     law.set_kernel_isa(isa);
-    PairList pairs_a = sim.pairs(), pairs_b = sim.pairs();
-    Particles a = sim.particles, b = sim.particles;
-    std::vector<PairOutput> out_a(pairs_a.size()), out_b(pairs_b.size());
-    EnergyTally e_a, e_b;
-    {
-      ThreadCount tc(1);
-      law.compute_and_assign(a, sim.domain, sim.materials, pairs_a, dt, out_a, e_a);
-    }
-    {
-      ThreadCount tc(2);
-      law.compute_and_assign(b, sim.domain, sim.materials, pairs_b, dt, out_b, e_b);
-    }
+    PairList pairs_g = sim.pairs();
+    Particles gathered = sim.particles;
+    std::vector<PairOutput> out_g(pairs_g.size());
+    EnergyTally e_g;
+    law.compute(gathered, sim.domain, sim.materials, pairs_g, dt, out_g, e_g);
+    assign_pair_forces(pairs_g, out_g, gathered);
     std::size_t forced = 0;
-    for (const Vec3& f : a.f)
+    for (const Vec3& f : gathered.f)
       forced += norm2(f) > 0;
-    CHECK(forced > a.size() / 2);
-    CHECK(same_bits(a.f, b.f));
-    CHECK(same_bits(a.t, b.t));
-    CHECK(same_bits(out_a, out_b));
-    CHECK(std::memcmp(&e_a, &e_b, sizeof e_a) == 0);
+    CHECK(forced > gathered.size() / 2);
+    for (int threads : {1, 2}) {
+      INFO(threads << " thread(s)");
+      PairList pairs = sim.pairs();
+      Particles p = sim.particles;
+      std::vector<PairOutput> out(pairs.size());
+      EnergyTally e;
+      {
+        ThreadCount tc(threads);
+        law.compute_and_assign(p, sim.domain, sim.materials, pairs, dt, out, e);
+      }
+      CHECK(same_bits(p.f, gathered.f));
+      CHECK(same_bits(p.t, gathered.t));
+      CHECK(same_bits(out, out_g));
+      CHECK(std::memcmp(&e, &e_g, sizeof e) == 0);
+    }
   }
 }
 
