@@ -145,6 +145,8 @@ void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
 void HertzMindlinLaw::compute_and_assign(Particles& p, const Domain& domain,
                                          const MaterialTable& materials, PairList& pairs, double dt,
                                          std::span<PairOutput> out, EnergyTally& dissipated) {
+  // The kernel's chunks run at once when its parallel region opens (run()'s
+  // condition), and two of them may add into one particle: then the gather.
   const std::size_t nchunks = (pairs.size() + kPairChunk - 1) / kPairChunk;
   if (omp_get_max_threads() > 1 && nchunks >= parallel_min_chunks) {
     PairInteraction::compute_and_assign(p, domain, materials, pairs, dt, out, dissipated);
