@@ -66,6 +66,12 @@ TEST_CASE("isotropic confinement through the FE shell equals the cell pressure",
   CHECK(std::abs(lw_radial - sleeve - cell) < 0.02 * cell);
   CHECK(std::abs(boundary_radial - sleeve - cell) < 0.02 * cell);
   CHECK(std::abs(lw_axial - cell) < 0.02 * cell);
+  // Reported, not asserted: while the ramped pressure closes the sleeve onto
+  // the specimen, the vibrating nodes' exchange with the grains leaves the
+  // trapezoid's O((omega dt)^2) error, 5.7e-3 of the work here.
+  const auto& e = s["energy"];
+  WARN("energy error " << e["energy_error"] << " J of " << e["work_boundaries"]
+                       << " J of boundary work");
 }
 
 TEST_CASE("the FE shell and the stacked walls agree up to the peak on the quick cemented case",
@@ -100,6 +106,12 @@ TEST_CASE("the FE shell and the stacked walls agree up to the peak on the quick 
       worst_post = std::max(worst_post, d);
     }
   }
+  // The energy balance closes as on the stacked walls (test_triaxial_quick.cc):
+  // the sleeve's work on the grains is booked with each contact's mean force
+  // over the step. With the end-of-step force it missed by 6.5e-3.
+  const auto& e = s["energy"];
+  INFO("energy error " << e["energy_error"] << " J of " << e["work_boundaries"] << " J");
+  CHECK(std::abs(e["energy_error"].get<double>()) < 3e-3 * e["work_boundaries"].get<double>());
   WARN("peaks: FE shell " << fe_peak << " Pa at " << fe_peak_strain
                           << ", stacked walls (sampled every 0.25 %) " << ref.q[peak_ref]
                           << " Pa at " << ref.ea[peak_ref]);
