@@ -96,6 +96,17 @@ void run_in(Simulation& sim, const LatticeSpec& spec) {
   sim.run(20);
 }
 
+// A 16^3 loose lattice of one material under the Hertz-Mindlin law, run in:
+// shear histories, and pairs that are in the list but apart.
+void run_in_loose_lattice(Simulation& sim, std::uint64_t seed) {
+  sim.set_pair_interaction(std::make_unique<HertzMindlinLaw>());
+  const auto m = sim.materials.add(table1(0.3, 0.1, 0.1));
+  Rng rng(seed);
+  const LatticeSpec spec = loose_lattice(16);
+  add_lattice(sim, m, spec, rng);
+  run_in(sim, spec);
+}
+
 template <typename T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
@@ -152,12 +163,7 @@ TEST_CASE("Every instruction set of the contact kernel gives the identical traje
 // forces and torques must agree bit for bit, on every instruction set.
 TEST_CASE("Adding the pairs in the kernel gives the bits of the gather", "[dem][threads]") {
   Simulation sim;
-  sim.set_pair_interaction(std::make_unique<HertzMindlinLaw>());
-  const auto m = sim.materials.add(table1(0.3, 0.1, 0.1));
-  Rng rng(9);
-  const LatticeSpec spec = loose_lattice(16);
-  add_lattice(sim, m, spec, rng);
-  run_in(sim, spec);
+  run_in_loose_lattice(sim, 9);
   REQUIRE(sim.pairs().size() > 4 * kPairChunk); // the two-thread path runs in parallel
 
   const double dt = sim.time_step();
@@ -201,12 +207,7 @@ TEST_CASE("Adding the pairs in the kernel gives the bits of the gather", "[dem][
 TEST_CASE("The contact kernel on a subset of the pairs is the kernel on their sub-list",
           "[dem][threads]") {
   Simulation sim;
-  sim.set_pair_interaction(std::make_unique<HertzMindlinLaw>());
-  const auto m = sim.materials.add(table1(0.3, 0.1, 0.1));
-  Rng rng(5);
-  const LatticeSpec spec = loose_lattice(16);
-  add_lattice(sim, m, spec, rng);
-  run_in(sim, spec); // shear histories and pairs that are in the list but apart
+  run_in_loose_lattice(sim, 5);
 
   const PairList base = sim.pairs();
   // Every third pair, and runs of neighbours: the subset spans several chunks.
