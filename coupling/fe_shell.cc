@@ -268,7 +268,8 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
     for (double r : p.radius)
       skin_ = std::max(skin_, 0.25 * r);
   }
-  neighbours_.update(facets_, x, p, skin_);
+  neighbours_.update(facets_, x, p, skin_, drift_ ? &*drift_ : nullptr);
+  drift_.reset();
   // The facets' planes, once per step: a grain farther than its radius from a
   // candidate's plane cannot touch it, which spares most closest-point
   // searches (a candidate is any facet within the skin). With the offset the

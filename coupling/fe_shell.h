@@ -47,6 +47,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace cemdem {
 
@@ -88,6 +89,7 @@ public:
   void add_forces(Particles& p, const MaterialTable& materials, double dt,
                   EnergyTally& dissipated) override;
   void advance(double time, double dt) override;
+  void set_drift(const ParticleDrift& d) override { drift_ = d; }
   Vec3 force() const override { return force_; }
   double work() const override { return work_; }
   double strain_energy(const Particles& p, const MaterialTable& materials) const override;
@@ -146,7 +148,8 @@ private:
   std::vector<Facet> facets_;
   std::vector<bool> end_node_; // on an end ring
   FacetNeighbours neighbours_;
-  struct Touch { // a facet a grain overlaps
+  std::optional<ParticleDrift> drift_; // for the next add_forces only
+  struct Touch {                       // a facet a grain overlaps
     ClosestPoint cp;
     std::uint32_t facet;
     Vec3 n;

@@ -95,13 +95,21 @@ FacetGrid::candidates(const Vec3& point) const {
 }
 
 bool FacetNeighbours::stale(const std::vector<std::array<double, 3>>& x, const Particles& p,
-                            double skin) const {
-  if (builds_ == 0 || p.size() != ids_.size() || x.size() != x_nodes_.size() ||
-      !std::equal(ids_.begin(), ids_.end(), p.id.begin()))
+                            double skin, const ParticleDrift* drift) const {
+  if (builds_ == 0 || p.size() != ids_.size() || x.size() != x_nodes_.size())
+    return true;
+  double dn = 0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    dn = std::max(dn, norm2(to_vec3(x[k]) - to_vec3(x_nodes_[k])));
+  // Within the epoch of the build the particles are the build's, in its order.
+  if (drift)
+    if (const double a = mark_.approach(*drift); std::isfinite(a))
+      return a + std::sqrt(dn) >= skin;
+  if (!std::equal(ids_.begin(), ids_.end(), p.id.begin()))
     return true;
   // A growing radius (specimen generation) eats into the skin like motion.
   // Maxima are exact in any order: the same answer on any number of threads.
-  double dp = 0, dn = 0, dr = 0;
+  double dp = 0, dr = 0;
   const long n = static_cast<long>(p.size());
 #pragma omp parallel for schedule(static) reduction(max                                            \
                                                     : dp, dr) if (p.size() >= parallel_min_items)
@@ -109,15 +117,13 @@ bool FacetNeighbours::stale(const std::vector<std::array<double, 3>>& x, const P
     dp = std::max(dp, norm2(p.x[k] - x_particles_[k]));
     dr = std::max(dr, p.radius[k] - radii_[k]);
   }
-  for (std::size_t k = 0; k < x.size(); ++k)
-    dn = std::max(dn, norm2(to_vec3(x[k]) - to_vec3(x_nodes_[k])));
   return std::sqrt(dp) + std::sqrt(dn) + dr >= skin;
 }
 
 void FacetNeighbours::update(const std::vector<Facet>& facets,
                              const std::vector<std::array<double, 3>>& x, const Particles& p,
-                             double skin) {
-  if (!stale(x, p, skin))
+                             double skin, const ParticleDrift* drift) {
+  if (!stale(x, p, skin, drift))
     return;
   double r_max = 0;
   for (double r : p.radius)
@@ -145,6 +151,7 @@ void FacetNeighbours::update(const std::vector<Facet>& facets,
   x_particles_ = p.x;
   radii_ = p.radius;
   x_nodes_ = x;
+  mark_ = drift ? DriftMark::at(*drift) : DriftMark{};
   ++builds_;
 }
 

@@ -19,6 +19,7 @@
 // particle centre then lists in the grid cell that holds the centre, so one
 // cell is all a particle has to look at.
 
+#include "dem/boundary.h"
 #include "dem/particles.h"
 #include "dem/vec3.h"
 
@@ -122,13 +123,17 @@ private:
 // The facets each particle may touch: a Verlet list over the deforming shell.
 // A pair enters when the particle is within its radius plus `skin` of the
 // facet. A facet point moves no more than the farthest node does, so the list
-// holds every touching pair until the largest particle displacement plus the
-// largest node displacement since the build exceed the skin; then, or when
-// the particles were re-sorted, added or removed, it is rebuilt.
+// holds every touching pair until the particles' approach (motion plus radius
+// growth) plus the largest node displacement since the build exceed the
+// skin; then, or when the particles were re-sorted, added or removed, it is
+// rebuilt. The particles' approach comes from the neighbour search's drift
+// when the step loop gives it (the particles' own sweep, 4 arrays of every
+// particle each step, was most of this list's cost); without it, from
+// comparing every particle with its state at the build.
 class FacetNeighbours {
 public:
   void update(const std::vector<Facet>& facets, const std::vector<std::array<double, 3>>& x,
-              const Particles& p, double skin);
+              const Particles& p, double skin, const ParticleDrift* drift = nullptr);
   // Candidate facets of particle k, in increasing index.
   std::pair<const std::uint32_t*, const std::uint32_t*> of(std::size_t k) const {
     return {items_.data() + start_[k], items_.data() + start_[k + 1]};
@@ -139,7 +144,8 @@ public:
   std::size_t builds() const { return builds_; }
 
 private:
-  bool stale(const std::vector<std::array<double, 3>>& x, const Particles& p, double skin) const;
+  bool stale(const std::vector<std::array<double, 3>>& x, const Particles& p, double skin,
+             const ParticleDrift* drift) const;
 
   FacetGrid grid_;
   std::vector<std::uint32_t> start_{0}, items_, near_;
@@ -147,6 +153,7 @@ private:
   std::vector<Vec3> x_particles_;
   std::vector<double> radii_;
   std::vector<std::array<double, 3>> x_nodes_;
+  DriftMark mark_;
   std::size_t builds_ = 0;
 };
 

@@ -164,7 +164,9 @@ SpecimenReport generate_specimen(Simulation& sim, TriaxialCell& cell, std::uint1
       p.mass[k] = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
       p.inertia[k] = 0.4 * p.mass[k] * r * r;
     }
-    grown_since_build += (1.0 - c) * rmax_full / static_cast<double>(o.growth_steps);
+    const double dr = (1.0 - c) * rmax_full / static_cast<double>(o.growth_steps);
+    sim.neighbor_search().note_growth(dr);
+    grown_since_build += dr;
     if (grown_since_build > 0.25 * skin) {
       sim.neighbor_search().invalidate();
       grown_since_build = 0;

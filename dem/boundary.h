@@ -11,6 +11,9 @@
 #include "dem/particles.h"
 #include "dem/state_archive.h"
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 
 namespace cemdem {
@@ -26,6 +29,46 @@ struct EnergyTally {
   }
 };
 
+// How far the particles may have come, as the neighbour search measures it
+// every step (dem/neighbor_search.h), so that a boundary can keep a list of
+// the particles near it instead of looking at all of them every step.
+//
+// Within one epoch the particles keep their indices. `displacement` is the
+// largest distance of any particle from its position at the neighbour list's
+// last build; `travelled` adds the displacements at the earlier builds of the
+// epoch. Between two moments t0 <= t of an epoch no particle moved farther
+// than travelled(t) - travelled(t0) + 2 displacement(t0) (the triangle
+// inequality through the builds in between), and no radius grew by more
+// than grown(t) - grown(t0). DriftMark keeps t0's side of that.
+struct ParticleDrift {
+  std::uint64_t epoch = 0;
+  double travelled = 0;    // [m]
+  double displacement = 0; // [m]; infinite when unknown
+  double grown = 0;        // radius growth since the start [m]
+};
+
+struct DriftMark {
+  bool valid = false;
+  std::uint64_t epoch = 0;
+  double base = 0, grown = 0;
+
+  // At the build of a list; unknown drift gives a mark that never holds.
+  static DriftMark at(const ParticleDrift& d) {
+    if (!std::isfinite(d.displacement))
+      return {};
+    return {true, d.epoch, d.travelled - 2.0 * d.displacement, d.grown};
+  }
+  // The most any particle came closer to anything fixed since the mark (its
+  // motion plus its radius growth) [m]; infinite across epochs.
+  double approach(const ParticleDrift& d) const {
+    if (!valid || d.epoch != epoch || !std::isfinite(d.displacement))
+      return std::numeric_limits<double>::infinity();
+    // The sums round: 1e-12 of their size covers it (a bound equal to the
+    // displacement, as right after a build, would otherwise fall an ulp short).
+    return d.travelled - base + d.grown - grown + 1e-12 * (d.travelled + std::abs(base) + d.grown);
+  }
+};
+
 class Boundary {
 public:
   virtual ~Boundary() = default;
@@ -36,6 +79,9 @@ public:
   // records the reaction on the boundary itself.
   virtual void add_forces(Particles& p, const MaterialTable& materials, double dt,
                           EnergyTally& dissipated) = 0;
+  // The particles' drift for the next add_forces only; the step loop gives it
+  // just before. Without it a boundary looks at every particle.
+  virtual void set_drift(const ParticleDrift&) {}
 
   // Moves the boundary over one step (prescribed motion, or a servo law).
   virtual void advance(double time, double dt) = 0;

@@ -115,18 +115,35 @@ struct OldPair {
 
 } // namespace
 
-bool NeighborSearch::needs_rebuild(const Particles& p) const {
-  if (x_at_build_.size() != p.size())
-    return true;
-  const double limit2 = 0.25 * skin_ * skin_;
+namespace {
+
+// The largest distance of a particle from its position at the last build, or
+// infinity when the particles are not those of the build (or one is not a
+// number). A maximum is exact in any order: the same on any number of threads.
+double largest_displacement(const Particles& p, const std::vector<Vec3>& x_at_build) {
+  if (x_at_build.size() != p.size())
+    return std::numeric_limits<double>::infinity();
   const std::size_t n = p.size();
-  int moved = 0;
-#pragma omp parallel for reduction(| : moved) schedule(static) if (n >= parallel_min_items)
-  for (std::size_t k = 0; k < n; ++k)
-    // Written so that a NaN position also triggers a rebuild (and its check).
-    if (!(norm2(p.x[k] - x_at_build_[k]) <= limit2))
-      moved |= 1;
-  return moved != 0;
+  double d2 = 0;
+  int nan = 0;
+#pragma omp parallel for reduction(max                                                             \
+                                   : d2) reduction(|                                               \
+                                                   : nan)                                          \
+    schedule(static) if (n >= parallel_min_items)
+  for (std::size_t k = 0; k < n; ++k) {
+    const double m = norm2(p.x[k] - x_at_build[k]);
+    d2 = std::max(d2, m);
+    nan |= m != m;
+  }
+  return nan ? std::numeric_limits<double>::infinity() : std::sqrt(d2);
+}
+
+} // namespace
+
+bool NeighborSearch::needs_rebuild(const Particles& p) {
+  displacement_ = largest_displacement(p, x_at_build_);
+  // Written so that a NaN position also triggers a rebuild (and its check).
+  return forced_ || !(displacement_ <= 0.5 * skin_);
 }
 
 void NeighborSearch::sort_particles(Particles& p, const std::vector<std::size_t>& cell_of) {
@@ -141,6 +158,9 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
   const std::size_t n = p.size();
   if (n > std::numeric_limits<std::uint32_t>::max() - 1)
     throw Error("more particles than the pair list can index");
+
+  // How far the particles came since the last build, before anything moves.
+  const double came = largest_displacement(p, x_at_build_);
 
   // Keep the history of the old list by global ids before anything moves.
   std::vector<std::pair<std::array<GlobalId, 2>, PairState>> kept;
@@ -297,6 +317,15 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
 
   pairs.set_touching_unknown();
   x_at_build_ = p.x;
+  // A new epoch of drift() when the particles changed their order or number,
+  // or the periodic box may have wrapped some (a jump of a box length).
+  if (reordered || !std::isfinite(came) || domain.any_periodic()) {
+    ++epoch_;
+    travelled_ = 0;
+  } else
+    travelled_ += came;
+  displacement_ = 0;
+  forced_ = false;
   return reordered;
 }
 
@@ -306,6 +335,10 @@ void NeighborSearch::save(StateArchive& a) const {
   a.put_scalar("sort_interval", static_cast<std::int32_t>(sort_every_));
   a.put_scalar("builds", builds_);
   a.put("x_at_build", x_at_build_, "m");
+  a.put_scalar("forced", static_cast<std::int32_t>(forced_));
+  a.put_scalar("epoch", epoch_);
+  a.put_scalar("travelled", travelled_, "m");
+  a.put_scalar("grown", grown_, "m");
 }
 
 void NeighborSearch::load(const StateArchive& a) {
@@ -314,6 +347,20 @@ void NeighborSearch::load(const StateArchive& a) {
   sort_every_ = a.get_scalar<std::int32_t>("sort_interval");
   builds_ = a.get_scalar<std::size_t>("builds");
   x_at_build_ = a.get_array<Vec3>("x_at_build");
+  // Checkpoints from before the drift counters: a rebuild at the next step
+  // (an invalidated list was saved as no positions) and a new epoch.
+  if (a.contains("epoch")) {
+    forced_ = a.get_scalar<std::int32_t>("forced") != 0;
+    epoch_ = a.get_scalar<std::uint64_t>("epoch");
+    travelled_ = a.get_scalar<double>("travelled");
+    grown_ = a.get_scalar<double>("grown");
+  } else {
+    forced_ = false;
+    epoch_ = 1;
+    travelled_ = grown_ = 0;
+  }
+  // Unknown until needs_rebuild() measures it against the loaded positions.
+  displacement_ = std::numeric_limits<double>::infinity();
 }
 
 void save_pair_list(StateArchive& a, const PairList& pairs) {

@@ -7,6 +7,7 @@
 // the particles may be re-sorted along the grid for memory locality, and the
 // pair history is carried over by the global ids of the two particles.
 
+#include "dem/boundary.h"
 #include "dem/domain.h"
 #include "dem/pair_list.h"
 #include "dem/particles.h"
@@ -27,10 +28,18 @@ public:
   void set_sort_interval(int rebuilds) { sort_every_ = rebuilds; }
 
   // Forces a rebuild at the next step (e.g. after the radii changed).
-  void invalidate() { x_at_build_.clear(); }
+  void invalidate() { forced_ = true; }
+  // The radii grew by up to dr since the last call [m]; kept for drift().
+  void note_growth(double dr) { grown_ += dr; }
 
-  // True when the list may have missed a contact.
-  bool needs_rebuild(const Particles& p) const;
+  // True when the list may have missed a contact. Also measures how far the
+  // particles are from their positions at the build, for drift().
+  bool needs_rebuild(const Particles& p);
+  // The particles' motion as the last needs_rebuild() or build() left it
+  // (dem/boundary.h): what lets the boundaries keep lists of their own.
+  ParticleDrift drift() const {
+    return {epoch_, travelled_ + displacement_, displacement_, grown_};
+  }
 
   // Rebuilds `pairs`, keeping the history of pairs that persist. Wraps
   // positions into the periodic box and, every `sort_every` rebuilds, reorders
@@ -39,8 +48,9 @@ public:
 
   std::size_t builds() const { return builds_; }
 
-  // Skin, sort interval, rebuild count (it decides when the next sort is due)
-  // and the positions of the last build (when the next rebuild is due).
+  // Skin, sort interval, rebuild count (it decides when the next sort is due),
+  // the positions of the last build (when the next rebuild is due) and the
+  // drift's counters.
   void save(StateArchive& a) const;
   void load(const StateArchive& a);
 
@@ -51,6 +61,10 @@ private:
   int sort_every_;
   std::size_t builds_ = 0;
   std::vector<Vec3> x_at_build_;
+  bool forced_ = false;
+  // drift(): builds since the epoch began add their displacement to travelled_.
+  std::uint64_t epoch_ = 0;
+  double travelled_ = 0, displacement_ = 0, grown_ = 0;
 };
 
 // Every pair closer than `skin`, by brute force: the reference the grid search is

@@ -3,6 +3,9 @@
 #include "dem/error.h"
 #include "dem/parallel.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace cemdem {
 
 PlaneWall::PlaneWall(std::string name, const Vec3& point, const Vec3& normal,
@@ -14,25 +17,60 @@ PlaneWall::PlaneWall(std::string name, const Vec3& point, const Vec3& normal,
   normal_ = normal / len;
 }
 
+bool PlaneWall::near_list_holds(const Particles& p) const {
+  return p.size() == particles_at_build_ &&
+         mark_.approach(*drift_) + std::abs(dot(point_, normal_) - offset_at_build_) < margin_;
+}
+
+void PlaneWall::build_near_list(const Particles& p) {
+  // Half the largest radius: a layer of grains a little thicker than the
+  // touching one, rebuilt every few hundred steps of quasi-static motion.
+  double r_max = 0;
+  for (double r : p.radius)
+    r_max = std::max(r_max, r);
+  margin_ = 0.5 * r_max;
+  near_.clear();
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (dot(p.x[k] - point_, normal_) < p.radius[k] + margin_)
+      near_.push_back(static_cast<std::uint32_t>(k));
+  mark_ = DriftMark::at(*drift_);
+  offset_at_build_ = dot(point_, normal_);
+  particles_at_build_ = p.size();
+}
+
 void PlaneWall::add_forces(Particles& p, const MaterialTable& materials, double dt,
                            EnergyTally& dissipated) {
-  // The grains it touches, found on all threads in chunks of the particle
-  // arrays and joined in index order; then their contacts at once
-  // (BoundaryContacts::apply_all), which gives what apply() one grain after
-  // the other gave, bit for bit.
-  const std::size_t n = p.size();
-  const std::size_t n_chunks = n >= parallel_min_items ? touching_.size() : 1;
-#pragma omp parallel for schedule(static) if (n_chunks > 1)
-  for (std::size_t c = 0; c < n_chunks; ++c) {
-    std::vector<BoundaryContacts::Request>& out = touching_[c];
-    out.clear();
-    for (std::size_t k = n * c / n_chunks; k < n * (c + 1) / n_chunks; ++k) {
-      const double overlap = p.radius[k] - dot(p.x[k] - point_, normal_);
-      if (overlap <= 0)
-        continue;
+  const auto touch = [&](std::size_t k, std::vector<BoundaryContacts::Request>& out) {
+    const double overlap = p.radius[k] - dot(p.x[k] - point_, normal_);
+    if (overlap > 0)
       out.push_back({static_cast<std::uint32_t>(k), &materials.pair(material_, p.material[k]),
                      normal_, overlap, -(p.radius[k] - 0.5 * overlap) * normal_, velocity_,
                      p.id[k]});
+  };
+  // The grains it touches, in index order either way (the list keeps it), so
+  // the contacts are the same bit for bit: from the list of the grains near
+  // it when the step loop gave the drift, else found on all threads in
+  // chunks of the particle arrays and joined. Then their contacts at once
+  // (BoundaryContacts::apply_all), which gives what apply() one grain after
+  // the other gave.
+  const std::size_t n = p.size();
+  std::size_t n_chunks = 1;
+  if (drift_) {
+    if (!near_list_holds(p))
+      build_near_list(p);
+    drift_.reset();
+    std::vector<BoundaryContacts::Request>& out = touching_[0];
+    out.clear();
+    for (const std::uint32_t k : near_)
+      touch(k, out);
+  } else {
+    n_chunks = n >= parallel_min_items ? touching_.size() : 1;
+#pragma omp parallel for schedule(static) if (n_chunks > 1)
+    for (std::size_t c = 0; c < n_chunks; ++c) {
+      std::vector<BoundaryContacts::Request>& out = touching_[c];
+      out.clear();
+      for (std::size_t k = n * c / n_chunks; k < n * (c + 1) / n_chunks; ++k)
+        touch(k, out);
     }
   }
   requests_.clear();

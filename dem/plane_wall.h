@@ -6,6 +6,7 @@
 #include "dem/boundary_contacts.h"
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace cemdem {
@@ -20,6 +21,7 @@ public:
   void add_forces(Particles& p, const MaterialTable& materials, double dt,
                   EnergyTally& dissipated) override;
   void advance(double time, double dt) override;
+  void set_drift(const ParticleDrift& d) override { drift_ = d; }
   Vec3 force() const override { return force_; }
   double work() const override { return work_; }
   double strain_energy(const Particles& p, const MaterialTable& materials) const override;
@@ -51,6 +53,19 @@ private:
       std::vector<std::vector<BoundaryContacts::Request>>(16);
   std::vector<BoundaryContacts::Request> requests_;
   std::vector<Vec3> forces_;
+
+  // With the particles' drift (dem/boundary.h): the particles within their
+  // radius plus margin_ of the plane at the list's build, in increasing
+  // index. The list holds while their approach plus the wall's own normal
+  // travel since then stay below the margin.
+  bool near_list_holds(const Particles& p) const;
+  void build_near_list(const Particles& p);
+  std::optional<ParticleDrift> drift_; // for the next add_forces only
+  std::vector<std::uint32_t> near_;
+  DriftMark mark_;
+  double margin_ = 0;          // [m]
+  double offset_at_build_ = 0; // dot(point, normal) at the build [m]
+  std::size_t particles_at_build_ = 0;
 };
 
 } // namespace cemdem

@@ -118,8 +118,11 @@ void Simulation::compute_forces() {
   out_.resize(pairs_.size());
   // Sets f and t to the pair sums (no zeroing pass before).
   law_->compute_and_assign(particles, domain, materials, pairs_, dt_, out_, dissipated_);
-  for (auto& b : boundaries_)
+  const ParticleDrift drift = search_.drift();
+  for (auto& b : boundaries_) {
+    b->set_drift(drift);
     b->add_forces(particles, materials, dt_, dissipated_);
+  }
   if (norm2(gravity) > 0) {
     const std::size_t n = particles.size();
 #pragma omp parallel for schedule(static) if (n >= parallel_min_items)

@@ -5,15 +5,20 @@
 // two threads, and Newton's third law holds over all contacts together, for
 // forces and for moments, to round-off.
 
+#include "../dem/support.h"
+#include "../dem/without_drift.h"
 #include "coupling/fe_shell.h"
 #include "coupling/shell_facets.h"
 #include "dem/parallel.h"
 #include "shell_support.h"
 
+#include "dem/simulation.h"
+
 #include <catch2/catch.hpp>
 #include <omp.h>
 
 #include <cmath>
+#include <memory>
 
 using namespace cemdem;
 using namespace cemdem::test;
@@ -106,4 +111,72 @@ TEST_CASE("the sleeve's exchange with thousands of grains is the same on one and
   // point), so the sums vanish to the round-off of adding ~1e4 forces.
   CHECK(norm(one.force_sum) < 1e-12 * one.force_scale);
   CHECK(norm(one.moment_sum) < 1e-12 * one.force_scale);
+}
+
+// The sleeve's list of the facets each grain may touch (coupling/shell_facets.h)
+// holds on the particles' drift from the step loop, instead of comparing
+// every grain with its state at the list's build every step. In a
+// simulation of grains thrown against the sleeve it must find the same
+// contacts, in the same order: the same run to the last bit.
+TEST_CASE("The sleeve's facet list on the particles' drift runs as the sweep of every grain",
+          "[fe_shell][lists]") {
+  ThreadCount one_thread(1);
+  struct Run {
+    std::unique_ptr<Simulation> sim;
+    FeShell* shell;
+  };
+  auto make = [](bool lists) {
+    Run r{std::make_unique<Simulation>(), nullptr};
+    Simulation& sim = *r.sim;
+    const std::uint16_t grain = sim.materials.add(grain_material());
+    Material w = grain_material();
+    w.name = "wall";
+    const std::uint16_t wall = sim.materials.add(w);
+    membrane::MembraneParameters mp = sleeve(1.0, 1.0, 76, 20);
+    mp.density = 1e5; // stable under the stiff grain contacts at this step
+    FeShellSettings settings;
+    settings.pressure_ramp_time = 0;
+    auto shell = std::make_unique<FeShell>(mp, wall, settings);
+    r.shell = shell.get();
+    shell->follow_platens(0.0, 1.0);
+    shell->set_confining_stress(1e3);
+    if (lists)
+      sim.add_boundary(std::move(shell));
+    else
+      sim.add_boundary(std::make_unique<WithoutDrift>(std::move(shell)));
+    // 10 rings of 76 grains, 4 cm apart, just inside the sleeve (6 mm in
+    // from pressing into it), thrown at it at 0.5 m/s and about at up to
+    // 1 m/s.
+    Particles p = grains_pressed_into_cylinder(10, 76, grain, 7);
+    Rng rng(3);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const Vec3 x{0.994 * p.x[k].x, 0.994 * p.x[k].y, p.x[k].z}, out{x.x, x.y, 0};
+      sim.particles.add(p.id[k], x, p.radius[k], 2650, grain,
+                        0.5 * out / norm(out) + rng.in_cube(1.0), p.w[k]);
+    }
+    sim.neighbor_search().set_skin(0.002);
+    sim.neighbor_search().set_sort_interval(0); // one epoch: long enough to leave the skin
+    sim.set_time_step(0.2 * sim.rayleigh_time_step());
+    sim.initialise();
+    return r;
+  };
+  Run with = make(true), without = make(false);
+  std::size_t touches = 0;
+  for (int s = 0; s < 1500; ++s) {
+    with.sim->step();
+    without.sim->step();
+    touches += with.shell->contacts();
+  }
+  INFO(touches << " sleeve contacts, " << with.sim->neighbor_search().builds()
+               << " neighbour builds, epoch " << with.sim->neighbor_search().drift().epoch);
+  REQUIRE(touches > 10000);
+  REQUIRE(with.sim->neighbor_search().builds() > 10);
+  std::size_t differ = 0;
+  const Particles &a = with.sim->particles, &b = without.sim->particles;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    differ += a.id[k] != b.id[k] || !same(a.x[k], b.x[k]) || !same(a.v[k], b.v[k]) ||
+              !same(a.w[k], b.w[k]);
+  CHECK(differ == 0);
+  CHECK(with.shell->membrane().positions() == without.shell->membrane().positions());
+  CHECK(with.shell->work() == without.shell->work());
 }

@@ -13,6 +13,7 @@ cemdem_add_test(NAME test_dem
     test_energy.cc
     test_threads.cc
     test_settling.cc
+    test_boundary_lists.cc
   LIBS cemdem_dem
   LABEL unit)
 

@@ -1,0 +1,34 @@
+#pragma once
+// A boundary that keeps the particles' drift (dem/boundary.h) from the one it
+// holds, which therefore looks at every particle every step: the reference
+// the boundaries' lists of nearby particles are tested against.
+
+#include "dem/boundary.h"
+
+#include <memory>
+
+namespace cemdem::test {
+
+class WithoutDrift : public Boundary {
+public:
+  explicit WithoutDrift(std::unique_ptr<Boundary> b) : b_(std::move(b)) {}
+  Boundary& inner() { return *b_; }
+
+  std::string name() const override { return b_->name(); }
+  void add_forces(Particles& p, const MaterialTable& m, double dt, EnergyTally& d) override {
+    b_->add_forces(p, m, dt, d);
+  }
+  void advance(double time, double dt) override { b_->advance(time, dt); }
+  Vec3 force() const override { return b_->force(); }
+  double work() const override { return b_->work(); }
+  double strain_energy(const Particles& p, const MaterialTable& m) const override {
+    return b_->strain_energy(p, m);
+  }
+  std::size_t contacts() const override { return b_->contacts(); }
+  void add_contact_stress(Tensor3& sum) const override { b_->add_contact_stress(sum); }
+
+private:
+  std::unique_ptr<Boundary> b_;
+};
+
+} // namespace cemdem::test
