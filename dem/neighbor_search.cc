@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -319,10 +320,9 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
   x_at_build_ = p.x;
   // A new epoch of drift() when the particles changed their order or number,
   // or the periodic box may have wrapped some (a jump of a box length).
-  if (reordered || !std::isfinite(came) || domain.any_periodic()) {
-    ++epoch_;
-    travelled_ = 0;
-  } else
+  if (reordered || !std::isfinite(came) || domain.any_periodic())
+    new_epoch();
+  else
     travelled_ += came;
   displacement_ = 0;
   forced_ = false;
@@ -336,9 +336,14 @@ void NeighborSearch::save(StateArchive& a) const {
   a.put_scalar("builds", builds_);
   a.put("x_at_build", x_at_build_, "m");
   a.put_scalar("forced", static_cast<std::int32_t>(forced_));
-  a.put_scalar("epoch", epoch_);
-  a.put_scalar("travelled", travelled_, "m");
-  a.put_scalar("grown", grown_, "m");
+}
+
+void NeighborSearch::new_epoch() {
+  // Unique in the process: a boundary's list from before a load (or from
+  // another simulation) never matches the epoch of this state.
+  static std::atomic<std::uint64_t> last{0};
+  epoch_ = ++last;
+  travelled_ = grown_ = 0;
 }
 
 void NeighborSearch::load(const StateArchive& a) {
@@ -347,18 +352,11 @@ void NeighborSearch::load(const StateArchive& a) {
   sort_every_ = a.get_scalar<std::int32_t>("sort_interval");
   builds_ = a.get_scalar<std::size_t>("builds");
   x_at_build_ = a.get_array<Vec3>("x_at_build");
-  // Checkpoints from before the drift counters: a rebuild at the next step
-  // (an invalidated list was saved as no positions) and a new epoch.
-  if (a.contains("epoch")) {
-    forced_ = a.get_scalar<std::int32_t>("forced") != 0;
-    epoch_ = a.get_scalar<std::uint64_t>("epoch");
-    travelled_ = a.get_scalar<double>("travelled");
-    grown_ = a.get_scalar<double>("grown");
-  } else {
-    forced_ = false;
-    epoch_ = 1;
-    travelled_ = grown_ = 0;
-  }
+  // Checkpoints from before the flag saved an invalidated list as no positions.
+  forced_ = a.contains("forced") && a.get_scalar<std::int32_t>("forced") != 0;
+  // The drift starts anew: the boundaries rebuild their lists (which changes
+  // no result, only what they look at).
+  new_epoch();
   // Unknown until needs_rebuild() measures it against the loaded positions.
   displacement_ = std::numeric_limits<double>::infinity();
 }

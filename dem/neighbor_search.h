@@ -48,21 +48,23 @@ public:
 
   std::size_t builds() const { return builds_; }
 
-  // Skin, sort interval, rebuild count (it decides when the next sort is due),
-  // the positions of the last build (when the next rebuild is due) and the
-  // drift's counters.
+  // Skin, sort interval, rebuild count (it decides when the next sort is due)
+  // and the positions of the last build and a pending invalidation (when the
+  // next rebuild is due). A load starts a new epoch of the drift.
   void save(StateArchive& a) const;
   void load(const StateArchive& a);
 
 private:
   void sort_particles(Particles& p, const std::vector<std::size_t>& cell_of);
+  void new_epoch();
 
   double skin_;
   int sort_every_;
   std::size_t builds_ = 0;
   std::vector<Vec3> x_at_build_;
   bool forced_ = false;
-  // drift(): builds since the epoch began add their displacement to travelled_.
+  // drift(): builds since the epoch began add their displacement to
+  // travelled_; 0 is no epoch yet (the first build starts one).
   std::uint64_t epoch_ = 0;
   double travelled_ = 0, displacement_ = 0, grown_ = 0;
 };
