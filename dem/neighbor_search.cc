@@ -160,7 +160,9 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
   if (n > std::numeric_limits<std::uint32_t>::max() - 1)
     throw Error("more particles than the pair list can index");
 
-  // How far the particles came since the last build, before anything moves.
+  // How far the particles came since the last build, before anything moves;
+  // measured here, not taken from needs_rebuild(): set-up code builds
+  // without asking it first (once per build, against a build's cost).
   const double came = largest_displacement(p, x_at_build_);
 
   // Keep the history of the old list by global ids before anything moves.

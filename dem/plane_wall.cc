@@ -53,18 +53,16 @@ void PlaneWall::add_forces(Particles& p, const MaterialTable& materials, double 
   // chunks of the particle arrays and joined. Then their contacts at once
   // (BoundaryContacts::apply_all), which gives what apply() one grain after
   // the other gave.
-  const std::size_t n = p.size();
-  std::size_t n_chunks = 1;
+  requests_.clear();
   if (drift_) {
     if (!near_list_holds(p))
       build_near_list(p);
     drift_.reset();
-    std::vector<BoundaryContacts::Request>& out = touching_[0];
-    out.clear();
     for (const std::uint32_t k : near_)
-      touch(k, out);
+      touch(k, requests_);
   } else {
-    n_chunks = n >= parallel_min_items ? touching_.size() : 1;
+    const std::size_t n = p.size();
+    const std::size_t n_chunks = n >= parallel_min_items ? touching_.size() : 1;
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
     for (std::size_t c = 0; c < n_chunks; ++c) {
       std::vector<BoundaryContacts::Request>& out = touching_[c];
@@ -72,10 +70,9 @@ void PlaneWall::add_forces(Particles& p, const MaterialTable& materials, double 
       for (std::size_t k = n * c / n_chunks; k < n * (c + 1) / n_chunks; ++k)
         touch(k, out);
     }
+    for (std::size_t c = 0; c < n_chunks; ++c)
+      requests_.insert(requests_.end(), touching_[c].begin(), touching_[c].end());
   }
-  requests_.clear();
-  for (std::size_t c = 0; c < n_chunks; ++c)
-    requests_.insert(requests_.end(), touching_[c].begin(), touching_[c].end());
   contacts_.begin_step();
   contacts_.apply_all(p, requests_, dt, dissipated, forces_);
   contacts_.end_step();

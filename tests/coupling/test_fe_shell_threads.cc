@@ -85,10 +85,6 @@ Outcome run(int threads) {
   return out;
 }
 
-bool same(const Vec3& a, const Vec3& b) {
-  return a.x == b.x && a.y == b.y && a.z == b.z;
-}
-
 } // namespace
 
 TEST_CASE("the sleeve's exchange with thousands of grains is the same on one and two threads",
@@ -171,12 +167,7 @@ TEST_CASE("The sleeve's facet list on the particles' drift runs as the sweep of 
                << " neighbour builds, epoch " << with.sim->neighbor_search().drift().epoch);
   REQUIRE(touches > 10000);
   REQUIRE(with.sim->neighbor_search().builds() > 10);
-  std::size_t differ = 0;
-  const Particles &a = with.sim->particles, &b = without.sim->particles;
-  for (std::size_t k = 0; k < a.size(); ++k)
-    differ += a.id[k] != b.id[k] || !same(a.x[k], b.x[k]) || !same(a.v[k], b.v[k]) ||
-              !same(a.w[k], b.w[k]);
-  CHECK(differ == 0);
+  CHECK(differing_grains(with.sim->particles, without.sim->particles) == 0);
   CHECK(with.shell->membrane().positions() == without.shell->membrane().positions());
   CHECK(with.shell->work() == without.shell->work());
 }

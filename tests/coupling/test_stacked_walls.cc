@@ -7,6 +7,7 @@
 // threads give the same forces, torques, ring stresses and ring motion to the
 // last bit.
 
+#include "../dem/support.h"
 #include "coupling/stacked_walls.h"
 #include "dem/hertz_mindlin.h"
 #include "shell_support.h"
@@ -61,10 +62,6 @@ Outcome run(int threads) {
   out.contacts = walls.contacts();
   omp_set_num_threads(previous_threads);
   return out;
-}
-
-bool same(const Vec3& a, const Vec3& b) {
-  return a.x == b.x && a.y == b.y && a.z == b.z;
 }
 
 } // namespace

@@ -62,6 +62,11 @@ inline double rel_err(double got, double want) {
   return std::abs(got - want) / std::abs(want);
 }
 
+// Equal to the last bit, component by component.
+inline bool same(const Vec3& a, const Vec3& b) {
+  return a.x == b.x && a.y == b.y && a.z == b.z;
+}
+
 // Deterministic generator: the same numbers on every machine for a given seed.
 class Rng {
 public:

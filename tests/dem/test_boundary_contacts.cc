@@ -19,14 +19,6 @@
 using namespace cemdem;
 using namespace cemdem::test;
 
-namespace {
-
-bool same(const Vec3& a, const Vec3& b) {
-  return a.x == b.x && a.y == b.y && a.z == b.z;
-}
-
-} // namespace
-
 TEST_CASE("A boundary's contacts applied at once are the contacts applied one by one",
           "[dem][wall][threads]") {
   // On every instruction set of the law's lanes, with the grains in a

@@ -61,10 +61,6 @@ std::unique_ptr<Simulation> box_with_lid(bool lists, double speed, int sort_inte
   return sim;
 }
 
-bool same(const Vec3& a, const Vec3& b) {
-  return a.x == b.x && a.y == b.y && a.z == b.z;
-}
-
 } // namespace
 
 TEST_CASE("Plane walls with lists of the grains near them run as when they look at every grain",
@@ -88,13 +84,7 @@ TEST_CASE("Plane walls with lists of the grains near them run as when they look 
   REQUIRE(touches > 3000);
   REQUIRE(with->neighbor_search().builds() > 20);
   REQUIRE(d.epoch > 2);
-  std::size_t differ = 0;
-  for (std::size_t k = 0; k < with->particles.size(); ++k)
-    differ += with->particles.id[k] != without->particles.id[k] ||
-              !same(with->particles.x[k], without->particles.x[k]) ||
-              !same(with->particles.v[k], without->particles.v[k]) ||
-              !same(with->particles.w[k], without->particles.w[k]);
-  CHECK(differ == 0);
+  CHECK(differing_grains(with->particles, without->particles) == 0);
   for (std::size_t b = 0; b < with->boundaries().size(); ++b) {
     CHECK(same(with->boundaries()[b]->force(), without->boundaries()[b]->force()));
     CHECK(with->boundaries()[b]->work() == without->boundaries()[b]->work());

@@ -3,6 +3,8 @@
 // holds, which therefore looks at every particle every step: the reference
 // the boundaries' lists of nearby particles are tested against.
 
+#include "support.h"
+
 #include "dem/boundary.h"
 
 #include <memory>
@@ -30,5 +32,15 @@ public:
 private:
   std::unique_ptr<Boundary> b_;
 };
+
+// Grains whose id, position, velocity or spin differ in any bit between two
+// runs of the same case.
+inline std::size_t differing_grains(const Particles& a, const Particles& b) {
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    differ += a.id[k] != b.id[k] || !same(a.x[k], b.x[k]) || !same(a.v[k], b.v[k]) ||
+              !same(a.w[k], b.w[k]);
+  return differ;
+}
 
 } // namespace cemdem::test
