@@ -150,8 +150,6 @@ SpecimenReport generate_specimen(Simulation& sim, TriaxialCell& cell, std::uint1
   cell.hold();
   // The step of the smallest grains at their smallest; kept while they grow.
   sim.set_time_step(0.2 * sim.stable_time_step());
-  const double skin = sim.neighbor_search().skin();
-  double grown_since_build = 0;
   const double rmax_full = r_full.front();
   SpecimenReport rep;
   for (std::size_t s = 1; s <= o.growth_steps; ++s) {
@@ -164,13 +162,8 @@ SpecimenReport generate_specimen(Simulation& sim, TriaxialCell& cell, std::uint1
       p.mass[k] = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
       p.inertia[k] = 0.4 * p.mass[k] * r * r;
     }
-    const double dr = (1.0 - c) * rmax_full / static_cast<double>(o.growth_steps);
-    sim.neighbor_search().note_growth(dr);
-    grown_since_build += dr;
-    if (grown_since_build > 0.25 * skin) {
-      sim.neighbor_search().invalidate();
-      grown_since_build = 0;
-    }
+    // The neighbour list counts the growth against its skin like motion.
+    sim.neighbor_search().note_growth((1.0 - c) * rmax_full / static_cast<double>(o.growth_steps));
     cell.before_step();
     sim.step();
     cell.after_step();

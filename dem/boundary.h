@@ -44,7 +44,7 @@ struct ParticleDrift {
   std::uint64_t epoch = 0;
   double travelled = 0;    // [m]
   double displacement = 0; // [m]; infinite when unknown
-  double grown = 0;        // radius growth since the start [m]
+  double grown = 0;        // radius growth since the epoch began [m]
 };
 
 struct DriftMark {

@@ -144,7 +144,7 @@ double largest_displacement(const Particles& p, const std::vector<Vec3>& x_at_bu
 bool NeighborSearch::needs_rebuild(const Particles& p) {
   displacement_ = largest_displacement(p, x_at_build_);
   // Written so that a NaN position also triggers a rebuild (and its check).
-  return forced_ || !(displacement_ <= 0.5 * skin_);
+  return forced_ || !(displacement_ + (grown_ - grown_at_build_) <= 0.5 * skin_);
 }
 
 void NeighborSearch::sort_particles(Particles& p, const std::vector<std::size_t>& cell_of) {
@@ -327,6 +327,7 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
   else
     travelled_ += came;
   displacement_ = 0;
+  grown_at_build_ = grown_;
   forced_ = false;
   return reordered;
 }
@@ -338,6 +339,7 @@ void NeighborSearch::save(StateArchive& a) const {
   a.put_scalar("builds", builds_);
   a.put("x_at_build", x_at_build_, "m");
   a.put_scalar("forced", static_cast<std::int32_t>(forced_));
+  a.put_scalar("grown_since_build", grown_ - grown_at_build_, "m");
 }
 
 void NeighborSearch::new_epoch() {
@@ -359,6 +361,8 @@ void NeighborSearch::load(const StateArchive& a) {
   // The drift starts anew: the boundaries rebuild their lists (which changes
   // no result, only what they look at).
   new_epoch();
+  grown_at_build_ =
+      a.contains("grown_since_build") ? -a.get_scalar<double>("grown_since_build") : 0.0;
   // Unknown until needs_rebuild() measures it against the loaded positions.
   displacement_ = std::numeric_limits<double>::infinity();
 }

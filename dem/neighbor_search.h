@@ -2,8 +2,9 @@
 // Verlet list with a skin, built on a uniform cell grid.
 //
 // A pair enters the list when its surfaces are closer than the skin. The list
-// stays valid until some particle has moved more than half the skin since the
-// build: then no pair outside the list can have come into contact. At a rebuild
+// stays valid until some particle has moved, or grown, more than half the
+// skin since the build: until then no pair outside the list can have come
+// into contact. At a rebuild
 // the particles may be re-sorted along the grid for memory locality, and the
 // pair history is carried over by the global ids of the two particles.
 
@@ -29,11 +30,14 @@ public:
 
   // Forces a rebuild at the next step (e.g. after the radii changed).
   void invalidate() { forced_ = true; }
-  // The radii grew by up to dr since the last call [m]; kept for drift().
+  // The radii grew by up to dr since the last call [m]: growth closes gaps
+  // like motion, so it counts against the skin and goes into drift().
   void note_growth(double dr) { grown_ += dr; }
 
-  // True when the list may have missed a contact. Also measures how far the
-  // particles are from their positions at the build, for drift().
+  // True when the list may have missed a contact: some particle may have come
+  // half the skin closer to another (its displacement plus its growth since
+  // the build; two of them close a gap by twice that). Also measures how far
+  // the particles are from their positions at the build, for drift().
   bool needs_rebuild(const Particles& p);
   // The particles' motion as the last needs_rebuild() or build() left it
   // (dem/boundary.h): what lets the boundaries keep lists of their own.
@@ -67,6 +71,7 @@ private:
   // travelled_; 0 is no epoch yet (the first build starts one).
   std::uint64_t epoch_ = 0;
   double travelled_ = 0, displacement_ = 0, grown_ = 0;
+  double grown_at_build_ = 0; // grown_ at the last build [m]
 };
 
 // Every pair closer than `skin`, by brute force: the reference the grid search is

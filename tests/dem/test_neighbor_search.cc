@@ -7,6 +7,7 @@
 
 #include "dem/error.h"
 #include "dem/neighbor_search.h"
+#include "dem/simulation.h"
 
 #include <catch2/catch.hpp>
 
@@ -284,4 +285,33 @@ TEST_CASE("Pair history survives a rebuild with re-sorting, keyed by global ids"
   CHECK(!std::binary_search(now.begin(), now.end(), stretched));
   const PairSet listed = listed_pairs(p, list);
   CHECK(std::binary_search(listed.begin(), listed.end(), stretched));
+}
+
+TEST_CASE("Two grains growing towards each other touch at the step their radii close the gap",
+          "[dem][neighbor]") {
+  // Held in place 3.01 mm apart, beyond the 2 mm skin (so not in the list),
+  // each growing 10 um a step: the gap closes 20 um a step and the surfaces
+  // overlap first at step 151. Growth alone moves no particle, so a list
+  // that counted only motion against its skin would never see them meet.
+  ThreadCount one_thread(1);
+  Simulation sim;
+  const Material mat = table1(0.0, 0.0, 0.0);
+  const auto m = sim.materials.add(mat);
+  const double r = 0.01, dr = 1e-5;
+  sim.particles.add(0, {0, 0, 0}, r, mat.density, m);
+  sim.particles.add(1, {2 * r + 0.00301, 0, 0}, r, mat.density, m);
+  sim.particles.fixed = {1, 1};
+  sim.neighbor_search().set_skin(0.002);
+  sim.set_time_step(0.2 * sim.rayleigh_time_step());
+  sim.initialise();
+  std::size_t first = 0;
+  for (std::size_t s = 1; s <= 300 && first == 0; ++s) {
+    for (double& radius : sim.particles.radius)
+      radius += dr;
+    sim.neighbor_search().note_growth(dr);
+    sim.step();
+    if (sim.contacts() > 0)
+      first = s;
+  }
+  CHECK(first == 151);
 }
