@@ -55,16 +55,39 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   // after the other gave, bit for bit. A ring holds at most one contact per
   // grain, so the particle sums do not depend on the rings' order either;
   // only the dissipation tally is summed ring by ring.
-  const std::size_t n = p.size();
-  const std::size_t n_chunks = n >= parallel_min_items ? touching_.size() : 1;
   double narrowest = rings_.front().radius;
   for (const Ring& ring : rings_)
     narrowest = std::min(narrowest, ring.radius);
+  // The grains to look at: those near the rings when the step loop gave the
+  // drift (in index order, as all of them are, so the same contacts), else all.
+  const bool listed = drift_.has_value();
+  if (listed) {
+    if (p.size() != particles_at_build_ ||
+        !(mark_.approach(*drift_) + std::max(0.0, narrowest_at_build_ - narrowest) < margin_)) {
+      double r_max = 0;
+      for (double r : p.radius)
+        r_max = std::max(r_max, r);
+      margin_ = 0.5 * r_max; // as the plane walls (dem/plane_wall.cc)
+      near_.clear();
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        const double in = narrowest - p.radius[k] - margin_;
+        if (in <= 0 || p.x[k].x * p.x[k].x + p.x[k].y * p.x[k].y > in * in)
+          near_.push_back(static_cast<std::uint32_t>(k));
+      }
+      mark_ = DriftMark::at(*drift_);
+      narrowest_at_build_ = narrowest;
+      particles_at_build_ = p.size();
+    }
+    drift_.reset();
+  }
+  const std::size_t n = listed ? near_.size() : p.size();
+  const std::size_t n_chunks = n >= parallel_min_items ? touching_.size() : 1;
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
   for (std::size_t c = 0; c < n_chunks; ++c) {
     std::vector<Touch>& out = touching_[c];
     out.clear();
-    for (std::size_t k = n * c / n_chunks; k < n * (c + 1) / n_chunks; ++k) {
+    for (std::size_t i = n * c / n_chunks; i < n * (c + 1) / n_chunks; ++i) {
+      const std::size_t k = listed ? near_[i] : i;
       const Vec3& x = p.x[k];
       const double r = p.radius[k];
       const double rho2 = x.x * x.x + x.y * x.y;

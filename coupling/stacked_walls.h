@@ -28,6 +28,7 @@
 #include "dem/boundary_contacts.h"
 
 #include <memory>
+#include <optional>
 
 namespace cemdem {
 
@@ -43,6 +44,7 @@ public:
   void add_forces(Particles& p, const MaterialTable& materials, double dt,
                   EnergyTally& dissipated) override;
   void advance(double time, double dt) override;
+  void set_drift(const ParticleDrift& d) override { drift_ = d; }
   Vec3 force() const override { return force_; }
   double work() const override { return work_; }
   double strain_energy(const Particles& p, const MaterialTable& materials) const override;
@@ -108,6 +110,17 @@ private:
   };
   std::vector<std::vector<Touch>> touching_ = std::vector<std::vector<Touch>>(16);
   std::unique_ptr<VtkSeries> vtk_;
+
+  // With the particles' drift (dem/boundary.h): the grains that were within
+  // their radius plus margin_ of the narrowest ring's radius at the list's
+  // build, in increasing index (a grain touches a ring only beyond the
+  // narrowest radius less its own). The list holds while their approach plus
+  // the narrowest ring's shrinking since then stay below the margin.
+  std::optional<ParticleDrift> drift_; // for the next add_forces only
+  std::vector<std::uint32_t> near_;
+  DriftMark mark_;
+  double margin_ = 0, narrowest_at_build_ = 0; // [m]
+  std::size_t particles_at_build_ = 0;
 };
 
 } // namespace cemdem

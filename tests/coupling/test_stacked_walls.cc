@@ -8,14 +8,17 @@
 // last bit.
 
 #include "../dem/support.h"
+#include "../dem/without_drift.h"
 #include "coupling/stacked_walls.h"
 #include "dem/hertz_mindlin.h"
+#include "dem/simulation.h"
 #include "shell_support.h"
 
 #include <catch2/catch.hpp>
 #include <omp.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 using namespace cemdem;
@@ -195,4 +198,82 @@ TEST_CASE("stacked walls give the same contacts on one and two threads, and the 
     scale += norm(f);
   }
   CHECK(norm(sum + a.wall_force) < 1e-12 * scale);
+}
+
+// The rings' list of the grains near them (coupling/stacked_walls.h) holds on
+// the particles' drift from the step loop and on the narrowest ring's radius,
+// instead of looking at every grain every step. In simulations of grains
+// thrown about inside rings that the servo drives inwards it must find the
+// same contacts, in the same order: the same runs to the last bit.
+namespace {
+
+struct RingsRun {
+  std::unique_ptr<Simulation> sim;
+  StackedWalls* walls;
+};
+
+// Layers of 10 rings of 76 grains, 4 cm apart, at `scales` of the radius at
+// which they press 6 mm into the rings; thrown outwards at 0.5 m/s and about
+// at up to `speed`. The rings, untouched at first, come in at the servo's
+// 1 m/s. One epoch of the drift: long enough to leave the list's margin.
+RingsRun grains_in_rings(bool lists, std::initializer_list<double> scales, double speed) {
+  RingsRun r{std::make_unique<Simulation>(), nullptr};
+  Simulation& sim = *r.sim;
+  const std::uint16_t grain = sim.materials.add(grain_material());
+  Material w = grain_material();
+  w.name = "wall";
+  const std::uint16_t wall = sim.materials.add(w);
+  auto walls = std::make_unique<StackedWalls>(6, 1.0, 0.0, 1.0, wall, ServoGain{});
+  r.walls = walls.get();
+  walls->set_confining_stress(1e3);
+  if (lists)
+    sim.add_boundary(std::move(walls));
+  else
+    sim.add_boundary(std::make_unique<WithoutDrift>(std::move(walls)));
+  const Particles p = grains_pressed_into_cylinder(10, 76, grain, 7);
+  Rng rng(3);
+  for (const double scale : scales)
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const Vec3 x{scale * p.x[k].x, scale * p.x[k].y, p.x[k].z}, out{x.x, x.y, 0};
+      sim.particles.add(sim.particles.size(), x, p.radius[k], 2650, grain,
+                        0.5 * out / norm(out) + rng.in_cube(speed), p.w[k]);
+    }
+  sim.neighbor_search().set_skin(0.002);
+  sim.neighbor_search().set_sort_interval(0);
+  sim.set_time_step(0.2 * sim.rayleigh_time_step());
+  sim.initialise();
+  return r;
+}
+
+void same_runs(std::initializer_list<double> scales, double speed, std::size_t min_touches) {
+  RingsRun with = grains_in_rings(true, scales, speed),
+           without = grains_in_rings(false, scales, speed);
+  std::size_t touches = 0;
+  for (int s = 0; s < 1500; ++s) {
+    with.sim->step();
+    without.sim->step();
+    touches += with.walls->contacts();
+  }
+  INFO(touches << " ring contacts, " << with.sim->neighbor_search().builds()
+               << " neighbour builds; ring 0 at " << with.walls->ring_radius(0) << " m");
+  REQUIRE(touches > min_touches);
+  REQUIRE(with.sim->neighbor_search().builds() > 10);
+  CHECK(differing_grains(with.sim->particles, without.sim->particles) == 0);
+  for (std::size_t k = 0; k < with.walls->rings(); ++k)
+    CHECK(with.walls->ring_radius(k) == without.walls->ring_radius(k));
+  CHECK(with.walls->work() == without.walls->work());
+}
+
+} // namespace
+
+TEST_CASE("The rings' list of nearby grains on the particles' drift runs as the sweep of every "
+          "grain",
+          "[stacked][lists]") {
+  ThreadCount one_thread(1);
+  SECTION("grains from within the list's reach and beyond it, fast") {
+    same_runs({0.994, 0.95}, 3.0, 10000);
+  }
+  SECTION("grains beyond the list's reach, the rings coming to them") {
+    same_runs({0.975}, 0.2, 1000);
+  }
 }
