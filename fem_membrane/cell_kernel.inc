@@ -82,10 +82,20 @@ double cell_forces(const Membrane::Impl& m, unsigned int cell, const double* xc,
     P[d][0] = w * (F[d][0] * S[0] + F[d][1] * S[2]);
     P[d][1] = w * (F[d][0] * S[2] + F[d][1] * S[1]);
   }
+  // Force component i = 3a + d is the sum over the points of lane vector
+  // s[i]. Transposed four at a time, the sums run down the lanes of four
+  // components at once, in point order as sum_in_order adds them.
+  v4 s[12];
   for (int a = 0; a < 4; ++a) {
     const v4 ga0 = load4(R.g[a][0]), ga1 = load4(R.g[a][1]);
     for (int d = 0; d < 3; ++d)
-      f[3 * a + d] = sum_in_order(P[d][0] * ga0 + P[d][1] * ga1);
+      s[3 * a + d] = P[d][0] * ga0 + P[d][1] * ga1;
+  }
+  v4 fg[3];
+  for (int g = 0; g < 3; ++g) {
+    v4 by_point[4];
+    transpose4(&s[4 * g], by_point);
+    fg[g] = sum_in_order(by_point);
   }
   if (with_pressure && p != 0.0) {
     // x_xi = (1-eta)(x1-x0) + eta(x3-x2); x_eta = (1-xi)(x2-x0) + xi(x3-x1)
@@ -100,13 +110,21 @@ double cell_forces(const Membrane::Impl& m, unsigned int cell, const double* xc,
                      tx[0] * te[1] - tx[1] * te[0]};
     const v4 Nq[4] = {(one - xi) * (one - eta), xi * (one - eta), (one - xi) * eta, xi * eta};
     const v4 p4 = splat4(0.25 * p);
+    // Each point's load taken off the component's sum in point order, four
+    // components at once as above.
+    v4 t[12];
     for (int a = 0; a < 4; ++a)
-      for (int d = 0; d < 3; ++d) {
-        const v4 t = p4 * Nq[a] * n[d];
-        for (int q = 0; q < 4; ++q)
-          f[3 * a + d] -= t[q];
-      }
+      for (int d = 0; d < 3; ++d)
+        t[3 * a + d] = p4 * Nq[a] * n[d];
+    for (int g = 0; g < 3; ++g) {
+      v4 by_point[4];
+      transpose4(&t[4 * g], by_point);
+      for (int q = 0; q < 4; ++q)
+        fg[g] -= by_point[q];
+    }
   }
+  for (int g = 0; g < 3; ++g)
+    std::memcpy(f + 4 * g, &fg[g], sizeof fg[g]);
   return energy;
 }
 

@@ -50,6 +50,26 @@ using m4 = std::int64_t __attribute__((vector_size(32))); // a comparison's lane
     s += t[q];
   return s;
 }
+// The lane vectors' sum in point order, lane by lane: (((0 + t[0]) + t[1]) +
+// t[2]) + t[3], as sum_in_order forms each lane's sum of a transposed vector.
+[[gnu::always_inline]] inline v4 sum_in_order(const v4 (&t)[4]) {
+  v4 s = splat4(0.0);
+  for (int q = 0; q < 4; ++q)
+    s += t[q];
+  return s;
+}
+// out[q] = {in[0][q], in[1][q], in[2][q], in[3][q]}: four quantities' values
+// at the points become the four quantities' values at each point.
+[[gnu::always_inline]] inline void transpose4(const v4* in, v4 (&out)[4]) {
+  const v4 lo01 = __builtin_shufflevector(in[0], in[1], 0, 4, 2, 6);
+  const v4 hi01 = __builtin_shufflevector(in[0], in[1], 1, 5, 3, 7);
+  const v4 lo23 = __builtin_shufflevector(in[2], in[3], 0, 4, 2, 6);
+  const v4 hi23 = __builtin_shufflevector(in[2], in[3], 1, 5, 3, 7);
+  out[0] = __builtin_shufflevector(lo01, lo23, 0, 1, 4, 5);
+  out[1] = __builtin_shufflevector(hi01, hi23, 0, 1, 4, 5);
+  out[2] = __builtin_shufflevector(lo01, lo23, 2, 3, 6, 7);
+  out[3] = __builtin_shufflevector(hi01, hi23, 2, 3, 6, 7);
+}
 // The lanes' square roots, one per instruction set of the kernel files
 // (membrane_force.cc, bending.cc): at the baseline as two SSE2 halves, with
 // AVX2 at once.
@@ -76,6 +96,8 @@ struct Lanes<lanes::v4> {
   [[gnu::always_inline]] static bool lane(Mask m, int k) { return m[k] != 0; }
   [[gnu::always_inline]] static double get(V v, int k) { return v[k]; }
   [[gnu::always_inline]] static void set(V& v, int k, double x) { v[k] = x; }
+  [[gnu::always_inline]] static V load(const double* p) { return lanes::load4(p); }
+  [[gnu::always_inline]] static void store(double* p, V v) { std::memcpy(p, &v, sizeof v); }
   [[gnu::always_inline]] static Mask lnot(Mask m) { return ~m; }
   // |a| as std::abs forms it: the sign bit cleared.
   [[gnu::always_inline]] static V abs(V a) {

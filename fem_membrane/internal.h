@@ -63,7 +63,9 @@ struct Membrane::Impl {
   std::vector<std::array<unsigned int, 4>> cells; // deal.II lexicographic vertex order
   std::vector<ReferencePoint> qp;                 // 4 per cell
   std::vector<CellReference> cell_ref;            // the same by cell, as columns
-  mutable std::vector<double> c33;                // per qp: ln C33 and C33 - 1 (material.h)
+  // The neo-Hookean law's cache (material.h), a block per cell: field f of
+  // the cell's point q at NeoHookeanCache::size * 4 * cell + 4 f + q.
+  mutable std::vector<double> c33;
   std::vector<BendingStencil> stencils;
   std::vector<unsigned int> stencil_of_node; // index or invalid
   double h_min1 = 0, h_min2 = 0;             // smallest reference spacings

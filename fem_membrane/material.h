@@ -95,10 +95,14 @@ struct Lanes<double> {
   static void set(double& v, int, double x) { v = x; }
   static bool lnot(bool m) { return !m; }
   static double abs(double a) { return std::abs(a); }
+  static double load(const double* p) { return *p; }
+  static void store(double* p, double v) { *p = v; }
 };
 
-// The law at the Lanes<V>::n points of `cache` (consecutive NeoHookeanCache
-// entries): strains Eg, results S, W and C33 per lane. The points' Newton
+// The law at the Lanes<V>::n points of `cache`, a block of NeoHookeanCache
+// entries stored field by field (field f of lane k at cache[n f + k], so each
+// field of the lanes is one vector load): strains Eg, results S, W and C33
+// per lane. The points' Newton
 // iterations run together; a lane that has converged is left as it is, so
 // each lane takes exactly the steps it takes alone.
 template <class V>
@@ -115,15 +119,9 @@ template <class V>
   using L = Lanes<V>;
   using M = typename L::Mask;
   constexpr int n = L::n;
-  V c_y, c_em, c_dq, c_ln, c_age;
-  for (int k = 0; k < n; ++k) {
-    const double* c = cache + C::size * k;
-    L::set(c_y, k, c[C::y]);
-    L::set(c_em, k, c[C::em]);
-    L::set(c_dq, k, c[C::dq]);
-    L::set(c_ln, k, c[C::ln_det]);
-    L::set(c_age, k, c[C::age]);
-  }
+  const V c_y = L::load(cache + n * C::y), c_em = L::load(cache + n * C::em),
+          c_dq = L::load(cache + n * C::dq), c_ln = L::load(cache + n * C::ln_det),
+          c_age = L::load(cache + n * C::age);
   const V zero = V{};
   // det C = 1 + dq, dq = 2 tr E + 4 det E, without cancellation.
   const V dq = 2.0 * (Eg[0] + Eg[1]) + 4.0 * (Eg[0] * Eg[1] - Eg[2] * Eg[2]);
@@ -159,14 +157,11 @@ template <class V>
           L::set(em, k, std::expm1(L::get(y, k)));
     active = active & L::lnot(converged);
   }
-  for (int k = 0; k < n; ++k) {
-    double* c = cache + C::size * k;
-    c[C::y] = L::get(y, k);
-    c[C::em] = L::get(em, k);
-    c[C::dq] = L::get(dq, k);
-    c[C::ln_det] = L::get(ln_det, k);
-    c[C::age] = L::lane(exact, k) ? 0.0 : L::get(c_age, k) + 1;
-  }
+  L::store(cache + n * C::y, y);
+  L::store(cache + n * C::em, em);
+  L::store(cache + n * C::dq, dq);
+  L::store(cache + n * C::ln_det, ln_det);
+  L::store(cache + n * C::age, L::select(exact, zero, c_age + 1.0));
   const V lnJ = 0.5 * (ln_det + y);
   const V inv_det = 1.0 / det;
   // S = mu (I - C^-1) + lambda lnJ C^-1, with I - C^-1 = (det I - adj C)/det.

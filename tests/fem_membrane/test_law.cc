@@ -104,7 +104,7 @@ TEST_CASE("the neo-Hookean law on four points at once is the law at each point a
                      alone.S[2] != together.S[2][q] || alone.W != together.W[q] ||
                      alone.C33 != together.C33[q];
       for (int k = 0; k < NeoHookeanCache::size; ++k)
-        differences += alone_cache[q][k] != lanes_cache[NeoHookeanCache::size * q + k];
+        differences += alone_cache[q][k] != lanes_cache[4 * k + q]; // field by field
       worst_s33 = std::max(worst_s33, s33_residual(Eg[q], together.C33[q]));
     }
   }
