@@ -44,9 +44,11 @@ inline LawResult svk_plane_stress(const double Eg[3], double E_plane, double nu)
 //
 // The cache of a quadrature point carries the last root from evaluation to
 // evaluation (NeoHookeanCache). A step of the explicit shell changes the strain
-// by ~1e-7, and the logarithm and exponential the law needs (ln det C2, e^y)
-// follow from their last values by series in the small change, exact to
-// round-off for changes below 1e-4:
+// by ~1e-7 where it rests and by up to ~1e-4 where grains push its nodes to and
+// fro (a paper-scale consolidation: |d ln det C2| >= 1e-5 at three points in
+// four, >= 1e-4 at one in seven, >= 1e-3 at two in 10^5), and the logarithm and
+// exponential the law needs (ln det C2, e^y) follow from their last values by
+// series in the small change, exact to round-off for changes below 1e-3:
 //   ln det' = ln det + log1p(x),         x = (det' - det) / det,
 //   e^y' - 1 = (e^y - 1) + e^y expm1(dy);
 // log1p and expm1 per point and step were a third of the sleeve's force
@@ -61,17 +63,23 @@ struct NeoHookeanCache {
 };
 
 namespace detail {
-// Series of log1p and expm1 for |x| < 1e-4: the first omitted terms are
-// x^6/6 < 2e-25 and x^6/720 < 2e-27, far below the rounding of the results.
+// Series of log1p and expm1 for |x| < 1e-3: the first omitted terms are
+// x^8/8 < 1.3e-25 and x^8/8! < 2.5e-29, far below the rounding of the sums
+// they update (ln det C2 ~ 0.04 and e^y - 1 ~ -0.04 have ulps of ~7e-18).
 template <class V>
 inline V log1p_small(V x) {
-  return x * (1.0 + x * (-0.5 + x * (1.0 / 3.0 + x * (-0.25 + x * 0.2))));
+  return x * (1.0 +
+              x * (-0.5 +
+                   x * (1.0 / 3.0 + x * (-0.25 + x * (0.2 + x * (-1.0 / 6.0 + x * (1.0 / 7.0)))))));
 }
 template <class V>
 inline V expm1_small(V x) {
-  return x * (1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0 + x * (1.0 / 120.0)))));
+  return x *
+         (1.0 + x * (0.5 + x * (1.0 / 6.0 +
+                                x * (1.0 / 24.0 +
+                                     x * (1.0 / 120.0 + x * (1.0 / 720.0 + x * (1.0 / 5040.0)))))));
 }
-constexpr double series_limit = 1e-4;
+constexpr double series_limit = 1e-3;
 constexpr double exact_every = 64;
 } // namespace detail
 

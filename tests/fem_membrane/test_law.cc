@@ -48,11 +48,12 @@ TEST_CASE("the cached neo-Hookean law follows a strain path as the law solved af
   std::uniform_real_distribution<double> u(-1, 1);
   double cache[NeoHookeanCache::size] = {0, 0, 0, 0, 0};
   // A 2 % prestretch, then a random walk of the strain with steps of 1e-9 to
-  // 1e-5 and a jump of up to 1e-2 every 1000 evaluations.
+  // 1e-3 (the series' range, material.h) and a jump of up to 1e-2 every 1000
+  // evaluations.
   double Eg[3] = {0.0202, 0.0202, 0.0};
   double worst_s = 0, worst_c33 = 0, worst_w = 0, worst_s33 = 0;
   for (int n = 0; n < 200000; ++n) {
-    walk(Eg, n % 1000 == 999 ? 1e-2 : std::pow(10.0, -9 + 4 * (0.5 + 0.5 * u(rng))), u, rng);
+    walk(Eg, n % 1000 == 999 ? 1e-2 : std::pow(10.0, -9 + 6 * (0.5 + 0.5 * u(rng))), u, rng);
     const LawResult cached = neo_hookean_plane_stress(Eg, mu, lambda, cache);
     double fresh_cache[NeoHookeanCache::size] = {0, 0, 0, 0, 0};
     const LawResult fresh = neo_hookean_plane_stress(Eg, mu, lambda, fresh_cache);
