@@ -129,23 +129,41 @@ void FacetNeighbours::update(const std::vector<Facet>& facets,
   for (double r : p.radius)
     r_max = std::max(r_max, r);
   grid_.build(facets, x, r_max + skin);
-  start_.assign(p.size() + 1, 0);
+  // Every particle against the grid, in chunks of particles on all threads
+  // (a build every few dozen steps, each a sweep of every particle), then
+  // joined in chunk order: the lists are those of one sweep in particle order.
+  const std::size_t n = p.size();
+  const std::size_t n_chunks = n >= parallel_min_items ? chunks_.size() : 1;
+  start_.assign(n + 1, 0);
+#pragma omp parallel for schedule(dynamic) if (n_chunks > 1)
+  for (std::size_t chunk = 0; chunk < n_chunks; ++chunk) {
+    std::vector<std::uint32_t>& items = chunks_[chunk];
+    items.clear();
+    for (std::size_t k = n * chunk / n_chunks; k < n * (chunk + 1) / n_chunks; ++k) {
+      const double reach = p.radius[k] + skin, reach2 = reach * reach;
+      const auto [first, last] = grid_.candidates(p.x[k]);
+      for (const std::uint32_t* f = first; f != last; ++f) {
+        if (grid_.box_distance2(*f, p.x[k]) >= reach2)
+          continue;
+        const auto& nd = facets[*f].node;
+        if (closest_point_on_triangle(p.x[k], to_vec3(x[nd[0]]), to_vec3(x[nd[1]]),
+                                      to_vec3(x[nd[2]]))
+                .distance2 < reach2)
+          items.push_back(*f);
+      }
+      start_[k + 1] = static_cast<std::uint32_t>(items.size()); // within the chunk, for now
+    }
+  }
   items_.clear();
   near_.clear();
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const double reach = p.radius[k] + skin, reach2 = reach * reach;
-    const auto [first, last] = grid_.candidates(p.x[k]);
-    for (const std::uint32_t* f = first; f != last; ++f) {
-      if (grid_.box_distance2(*f, p.x[k]) >= reach2)
-        continue;
-      const auto& nd = facets[*f].node;
-      if (closest_point_on_triangle(p.x[k], to_vec3(x[nd[0]]), to_vec3(x[nd[1]]), to_vec3(x[nd[2]]))
-              .distance2 < reach2)
-        items_.push_back(*f);
+  for (std::size_t chunk = 0; chunk < n_chunks; ++chunk) {
+    const std::uint32_t offset = static_cast<std::uint32_t>(items_.size());
+    for (std::size_t k = n * chunk / n_chunks; k < n * (chunk + 1) / n_chunks; ++k) {
+      start_[k + 1] += offset;
+      if (start_[k + 1] > start_[k])
+        near_.push_back(static_cast<std::uint32_t>(k));
     }
-    start_[k + 1] = static_cast<std::uint32_t>(items_.size());
-    if (start_[k + 1] > start_[k])
-      near_.push_back(static_cast<std::uint32_t>(k));
+    items_.insert(items_.end(), chunks_[chunk].begin(), chunks_[chunk].end());
   }
   ids_ = p.id;
   x_particles_ = p.x;

@@ -149,6 +149,7 @@ private:
 
   FacetGrid grid_;
   std::vector<std::uint32_t> start_{0}, items_, near_;
+  std::vector<std::vector<std::uint32_t>> chunks_ = std::vector<std::vector<std::uint32_t>>(64);
   std::vector<GlobalId> ids_;
   std::vector<Vec3> x_particles_;
   std::vector<double> radii_;

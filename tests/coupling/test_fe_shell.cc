@@ -178,17 +178,22 @@ TEST_CASE("the neighbour list finds the closest facet that brute force finds", "
   std::vector<std::array<double, 3>> x = m.positions();
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
+  // Few grains are swept in one piece, many in chunks joined afterwards.
+  const auto [n_grains, rounds] = GENERATE(table<int, int>({{400, 30}, {3000, 8}}));
   Particles p;
-  for (GlobalId k = 0; k < 400; ++k) {
+  for (GlobalId k = 0; k < static_cast<GlobalId>(n_grains); ++k) {
     const double a = 2 * std::numbers::pi * u(rng), rho = 0.8 + 0.25 * u(rng);
     p.add(k, {rho * std::cos(a), rho * std::sin(a), 1.2 * u(rng) - 0.1}, 0.03 + 0.04 * u(rng), 1000,
           0);
   }
   FacetNeighbours list;
   const double skin = 0.02;
-  for (int round = 0; round < 30; ++round) {
+  for (int round = 0; round < rounds; ++round) {
     list.update(facets, x, p, skin);
+    const std::vector<std::uint32_t>& near = list.near();
     for (std::size_t k = 0; k < p.size(); ++k) {
+      const auto [begin, end] = list.of(k);
+      CHECK((begin != end) == std::binary_search(near.begin(), near.end(), k));
       double brute = std::numeric_limits<double>::max(), listed = brute;
       for (const Facet& f : facets)
         brute =
@@ -212,7 +217,7 @@ TEST_CASE("the neighbour list finds the closest facet that brute force finds", "
         c += 0.004 * (u(rng) - 0.5);
   }
   CHECK(list.builds() > 1);
-  CHECK(list.builds() < 30);
+  CHECK(list.builds() < static_cast<std::size_t>(rounds));
 }
 
 // An undamped grain bounces inside a sleeve that an internal pressure keeps
