@@ -22,6 +22,11 @@ public:
   virtual void set_frozen(bool frozen) = 0;
   // The cell pressure the boundary must apply to the particles [Pa].
   virtual void set_confining_stress(double sigma) = 0;
+  // Whether the specimen is being sheared: the boundary then holds the cell
+  // pressure on a specimen that keeps moving under it (dilating), not one that
+  // comes to rest (consolidation). A stress servo needs integral action for
+  // that (coupling/servo.h); a boundary under the pressure itself does not.
+  virtual void set_tracking(bool) {}
   // Radial stress the particles feel from the boundary now [Pa].
   virtual double radial_stress() const = 0;
   // Largest relative deviation of any part of the boundary from the confining

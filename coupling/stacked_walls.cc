@@ -165,13 +165,22 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   work_ += power * dt;
 }
 
+void StackedWalls::set_tracking(bool on) {
+  tracking_ = on;
+  if (!on)
+    for (Ring& r : rings_)
+      r.integral = 0;
+}
+
 void StackedWalls::advance(double, double dt) {
   WallTimer timer{wall_time_};
   const double h = ring_height();
   for (Ring& r : rings_) {
     if (servo_on_ && dt_ > 0) {
       const double area = 2.0 * std::numbers::pi * r.radius * h;
-      r.speed = servo_speed(gain_, area, r.stiffness, dt_, r.radial_force / area, target_);
+      const double sigma = r.radial_force / area;
+      r.speed = tracking_ ? servo_speed(gain_, area, r.stiffness, dt_, sigma, target_, r.integral)
+                          : servo_speed(gain_, area, r.stiffness, dt_, sigma, target_);
     } else {
       r.speed = 0;
     }
@@ -200,15 +209,17 @@ void StackedWalls::add_contact_stress(Tensor3& sum) const {
 
 void StackedWalls::save(StateArchive& a) const {
   const std::size_t n = rings_.size();
-  std::vector<double> radius(n), speed(n), radial_force(n), stiffness(n);
+  std::vector<double> radius(n), speed(n), integral(n), radial_force(n), stiffness(n);
   for (std::size_t k = 0; k < n; ++k) {
     radius[k] = rings_[k].radius;
     speed[k] = rings_[k].speed;
+    integral[k] = rings_[k].integral;
     radial_force[k] = rings_[k].radial_force;
     stiffness[k] = rings_[k].stiffness;
   }
   a.put("ring_radius", radius, "m");
   a.put("ring_speed", speed, "m/s");
+  a.put("ring_servo_integral", integral, "m/s");
   a.put("ring_radial_force", radial_force, "N");
   a.put("ring_servo_stiffness", stiffness, "N/m");
   for (std::size_t k = 0; k < n; ++k) {
@@ -222,6 +233,7 @@ void StackedWalls::save(StateArchive& a) const {
   a.put_scalar("material", material_);
   a.put_scalar("target_stress", target_, "Pa");
   a.put_scalar("servo_on", servo_on_);
+  a.put_scalar("servo_tracking", tracking_);
   a.put_scalar("last_time_step", dt_, "s");
   a.put_scalar("force", force_, "N");
   a.put_scalar("work", work_, "J");
@@ -232,17 +244,22 @@ void StackedWalls::load(const StateArchive& a) {
   const auto speed = a.get_array<double>("ring_speed");
   const auto radial_force = a.get_array<double>("ring_radial_force");
   const auto stiffness = a.get_array<double>("ring_servo_stiffness");
+  // Checkpoints from before the servo's integral action start it at rest.
+  const auto integral = a.contains("ring_servo_integral")
+                            ? a.get_array<double>("ring_servo_integral")
+                            : std::vector<double>(radius.size(), 0.0);
   if (radius.size() != rings_.size())
     throw Error(a.description() + ": saved with " + std::to_string(radius.size()) +
                 " rings, this case has " + std::to_string(rings_.size()));
   if (speed.size() != radius.size() || radial_force.size() != radius.size() ||
-      stiffness.size() != radius.size())
+      stiffness.size() != radius.size() || integral.size() != radius.size())
     throw Error(a.description() + ": ring arrays of different lengths");
   if (a.get_scalar<std::uint16_t>("material") != material_)
     throw Error(a.description() + ": the rings were saved with another wall material");
   for (std::size_t k = 0; k < rings_.size(); ++k) {
     rings_[k].radius = radius[k];
     rings_[k].speed = speed[k];
+    rings_[k].integral = integral[k];
     rings_[k].radial_force = radial_force[k];
     rings_[k].stiffness = stiffness[k];
     ArchiveScope s(a, "ring_" + std::to_string(k));
@@ -254,6 +271,7 @@ void StackedWalls::load(const StateArchive& a) {
   vz_top_ = a.get_scalar<double>("vz_top");
   target_ = a.get_scalar<double>("target_stress");
   servo_on_ = a.get_scalar<bool>("servo_on");
+  tracking_ = a.contains("servo_tracking") && a.get_scalar<bool>("servo_tracking");
   dt_ = a.get_scalar<double>("last_time_step");
   force_ = a.get_scalar<Vec3>("force");
   work_ = a.get_scalar<double>("work");

@@ -56,6 +56,9 @@ public:
   void follow_platens(double z_bottom, double z_top) override;
   void set_frozen(bool frozen) override { servo_on_ = !frozen; }
   void set_confining_stress(double sigma) override { target_ = sigma; }
+  // In shear the rings' servos gain integral action (the gain's beta), in
+  // consolidation they are proportional, like the platens'.
+  void set_tracking(bool on) override;
   double radial_stress() const override;
   double stress_error() const override;
   double enclosed_volume() const override;
@@ -77,6 +80,7 @@ private:
   struct Ring {
     double radius;
     double speed = 0;        // radial speed, > 0 outwards [m/s]
+    double integral = 0;     // the servo's integral speed (coupling/servo.h) [m/s]
     double radial_force = 0; // outward force of the particles on it [N]
     double stiffness = 0;    // servo stiffness of its contacts, K + C/dt [N/m]
     BoundaryContacts contacts;
@@ -95,6 +99,7 @@ private:
   ServoGain gain_;
   double target_ = 0;
   bool servo_on_ = true;
+  bool tracking_ = false;
   double dt_ = 0;
   double vz_bottom_ = 0, vz_top_ = 0; // the platens' last axial speeds [m/s]
   Vec3 force_;

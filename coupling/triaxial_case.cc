@@ -43,6 +43,13 @@ void declare_triaxial_case(ParameterSet& prm) {
                       "order of D50.");
   prm.declare_double("servo gain", 0.5, 1e-6, 1.0,
                      "Fraction alpha of the stress error a servo removes per step [-].");
+  prm.declare_double("servo integral gain", 0.02, 0.0, 1.0,
+                     "Integral action of the rings' servos in shear: the fraction beta of "
+                     "the proportional speed added to a ring's integral speed per step [-] "
+                     "(coupling/servo.h). Without it (0) a ring lags behind the dilating "
+                     "specimen and holds more than the cell pressure; above about servo gain "
+                     "/ 4 it overshoots. In consolidation the rings' servos, like the "
+                     "platens', are proportional.");
   prm.declare_double("servo max speed", 0.2, 1e-12, 1e6,
                      "Largest speed of a servo-controlled platen or ring [m/s]; at most a small "
                      "fraction of a contact overlap per step, or the boundary chatters.");
@@ -118,6 +125,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     cs.rings = static_cast<int>(prm.get_integer("number of rings"));
     cs.gain.alpha = prm.get_double("servo gain");
     cs.gain.max_speed = prm.get_double("servo max speed");
+    cs.gain.beta = prm.get_double("servo integral gain");
     cs.stress_tol = prm.get_double("stress tolerance");
     cs.ufr_tol = prm.get_double("unbalanced force ratio");
     cs.output_every = static_cast<std::size_t>(prm.get_integer("output interval"));

@@ -6,6 +6,7 @@ cemdem_add_test(NAME test_coupling
     test_fe_shell.cc
     test_fe_shell_threads.cc
     test_stacked_walls.cc
+    test_servo.cc
   LIBS cemdem_coupling
   LABEL unit)
 

@@ -14,6 +14,7 @@ namespace cemdem::testing {
 
 struct Curve {
   std::vector<double> ea, q, ev;
+  std::vector<double> sr; // radial stress [Pa] (runs only, not in the references)
 };
 
 inline std::vector<std::string> split(const std::string& line) {
@@ -27,7 +28,8 @@ inline std::vector<std::string> split(const std::string& line) {
 
 // The rows of stage `shear_stage` of history.csv, linearly interpolated at
 // 0.25 %, 0.5 %, ... up to `max_strain`.
-inline Curve sample(const std::filesystem::path& history, int shear_stage, double max_strain = 0.1) {
+inline Curve sample(const std::filesystem::path& history, int shear_stage,
+                    double max_strain = 0.1) {
   std::ifstream in(history);
   std::string line;
   std::getline(in, line);
@@ -35,7 +37,7 @@ inline Curve sample(const std::filesystem::path& history, int shear_stage, doubl
   std::map<std::string, std::size_t> col;
   for (std::size_t k = 0; k < head.size(); ++k)
     col[head[k]] = k;
-  std::vector<double> ea, q, ev;
+  std::vector<double> ea, q, ev, sr;
   while (std::getline(in, line)) {
     const auto f = split(line);
     if (std::stoi(f[col["stage"]]) != shear_stage)
@@ -43,6 +45,7 @@ inline Curve sample(const std::filesystem::path& history, int shear_stage, doubl
     ea.push_back(std::stod(f[col["axial_strain"]]));
     q.push_back(std::stod(f[col["q"]]));
     ev.push_back(std::stod(f[col["volumetric_strain"]]));
+    sr.push_back(std::stod(f[col["sigma_radial"]]));
   }
   Curve c;
   for (int i = 1; 0.0025 * i <= max_strain + 1e-12; ++i) {
@@ -53,6 +56,7 @@ inline Curve sample(const std::filesystem::path& history, int shear_stage, doubl
         c.ea.push_back(e);
         c.q.push_back(q[k - 1] + t * (q[k] - q[k - 1]));
         c.ev.push_back(ev[k - 1] + t * (ev[k] - ev[k - 1]));
+        c.sr.push_back(sr[k - 1] + t * (sr[k] - sr[k - 1]));
         break;
       }
   }

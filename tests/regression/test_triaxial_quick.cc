@@ -10,9 +10,9 @@
 // post-peak q by up to 6 % of the peak (cc0) and eps_v by up to 0.34 % (cc5);
 // counting the grains' growth against the neighbour list's skin (another
 // specimen, rebuilt at other steps) moved the post-peak q by up to 10 % of
-// the peak (cc5; 7 % cc0) and eps_v by up to 0.30 % (cc5). So a change of the floating-point operations
-// rewrites the references. Set CEMDEM_WRITE_REFERENCE=1 to rewrite them
-// instead of comparing.
+// the peak (cc5; 7 % cc0) and eps_v by up to 0.30 % (cc5). So a change of the floating-point
+// operations rewrites the references. Set CEMDEM_WRITE_REFERENCE=1 to rewrite them instead of
+// comparing.
 
 #include "curves.h"
 #include "run_cemdem.h"
@@ -120,6 +120,17 @@ TEST_CASE("quick triaxial cases match their stacked-wall references and the tren
   CHECK(c0.sigma_iso == Approx(100e3).epsilon(0.01));
   CHECK(c0.sigma_iso_axial == Approx(100e3).epsilon(0.01));
   CHECK(c5.sigma_iso == Approx(100e3).epsilon(0.01));
+  // The rings hold the cell pressure in shear while the specimen dilates
+  // under them (their servos' integral action; the proportional law alone
+  // held 105-106 kPa in the quick cc0 shear, 9-13 % over at paper scale).
+  // The cemented specimen from 4 % on: through its brittle failure (1.2-3 %)
+  // bursts of breaking bonds throw the rings off, up to 9 % in history.csv.
+  for (const auto& [r, from] : {std::pair{&c0, 0.0}, std::pair{&c5, 0.04}})
+    for (std::size_t k = 0; k < r->curve.ea.size(); ++k)
+      if (r->curve.ea[k] >= from) {
+        INFO("radial stress at axial strain " << r->curve.ea[k]);
+        CHECK(r->curve.sr[k] == Approx(100e3).epsilon(0.01));
+      }
   // The energy balance closes over the whole test: what the platens and the
   // rings put in is held, dissipated or taken by broken bonds. (Velocity
   // Verlet's error over ~1e5 steps with bonds failing one by one; a grain
