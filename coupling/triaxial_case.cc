@@ -43,7 +43,7 @@ void declare_triaxial_case(ParameterSet& prm) {
                       "order of D50.");
   prm.declare_double("servo gain", 0.5, 1e-6, 1.0,
                      "Fraction alpha of the stress error a servo removes per step [-].");
-  prm.declare_double("servo integral gain", 0.02, 0.0, 1.0,
+  prm.declare_double("servo integral gain", 0.005, 0.0, 1.0,
                      "Integral action of the rings' servos in shear: the fraction beta of "
                      "the proportional speed added to a ring's integral speed per step [-] "
                      "(coupling/servo.h). Without it (0) a ring lags behind the dilating "
