@@ -37,13 +37,15 @@ inline double servo_speed(const ServoGain& g, double area, double stiffness, dou
 // for the rings of the paper-scale uncemented specimen about 10 % of the cell
 // pressure. `integral` [m/s], the boundary's own state, gathers beta times the
 // proportional speed every step and supplies v_d, so the lag decays to zero.
-// For a contact stiffness K the loop is, with j the integral in stress units
-// (K dt / A times the integral speed, updated before it is used),
-//   e' = (1 - alpha (1 + beta)) e - j,   j' = j + beta alpha e',
+// For a contact stiffness K the loop is, with e the stress error and j the
+// last step's integral in stress units (K dt / A times the integral speed),
+//   e' = (1 - alpha (1 + beta)) e - j,   j' = j + beta alpha e,
 // whose roots solve lambda^2 - (2 - alpha (1 + beta)) lambda + 1 - alpha = 0:
 // stable for every alpha, beta in (0, 1], without overshoot while
 // alpha (1 + beta)^2 >= 4 beta (about beta <= alpha / 4), and the lag's slow
-// mode shrinks by about (1 - beta) per step. The integral is bounded by the
+// mode shrinks by about (1 - beta) per step. Grains that yield under the
+// boundary respond less stiffly than its contacts, which lowers the loop's
+// effective alpha: keep beta well below alpha / 4. The integral is bounded by the
 // speed bound (no wind-up) and cleared when the boundary loses its contacts.
 inline double servo_speed(const ServoGain& g, double area, double stiffness, double dt,
                           double sigma, double target, double& integral) {

@@ -47,8 +47,9 @@ void declare_triaxial_case(ParameterSet& prm) {
                      "Integral action of the rings' servos in shear: the fraction beta of "
                      "the proportional speed added to a ring's integral speed per step [-] "
                      "(coupling/servo.h). Without it (0) a ring lags behind the dilating "
-                     "specimen and holds more than the cell pressure; above about servo gain "
-                     "/ 4 it overshoots. In consolidation the rings' servos, like the "
+                     "specimen and holds more than the cell pressure. Too large, the loop rings "
+                     "where grains yield under a ring (0.02 did at paper scale; keep it well "
+                     "below servo gain / 4). In consolidation the rings' servos, like the "
                      "platens', are proportional.");
   prm.declare_double("servo max speed", 0.2, 1e-12, 1e6,
                      "Largest speed of a servo-controlled platen or ring [m/s]; at most a small "
