@@ -47,8 +47,7 @@ double cell_forces(const Membrane::Impl& m, unsigned int cell, const double* xc,
   const v4 En[3] = {pre2 * Eg[0] + shift, pre2 * Eg[1] + shift, pre2 * Eg[2]};
   v4 S[3], W;
   if (m.prm.model == MaterialModel::neo_hookean) {
-    const LawLanes<v4> law =
-        neo_hookean_lanes(En, m.mu, m.lambda, &m.c33[NeoHookeanCache::size * 4 * cell]);
+    const LawLanes<v4> law = neo_hookean_lanes(En, m.mu, m.lambda, &m.c33[cache_index(cell, 0, 0)]);
     S[0] = law.S[0];
     S[1] = law.S[1];
     S[2] = law.S[2];

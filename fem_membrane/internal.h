@@ -4,6 +4,7 @@
 // are behind the forward-declared DealiiSide.
 #pragma once
 
+#include "material.h"
 #include "membrane.h"
 
 #include <cmath>
@@ -63,8 +64,8 @@ struct Membrane::Impl {
   std::vector<std::array<unsigned int, 4>> cells; // deal.II lexicographic vertex order
   std::vector<ReferencePoint> qp;                 // 4 per cell
   std::vector<CellReference> cell_ref;            // the same by cell, as columns
-  // The neo-Hookean law's cache (material.h), a block per cell: field f of
-  // the cell's point q at NeoHookeanCache::size * 4 * cell + 4 f + q.
+  // The neo-Hookean law's cache (material.h), a block per cell, field by
+  // field (cache_index below).
   mutable std::vector<double> c33;
   std::vector<BendingStencil> stencils;
   std::vector<unsigned int> stencil_of_node; // index or invalid
@@ -157,6 +158,13 @@ inline double ordered_sum(const std::vector<double>& a) {
 
 // Whether the per-step kernels take their AVX2 build (membrane_force.cc).
 bool use_avx2(CellKernelIsa isa);
+
+// Where field f of point q of a cell's law cache sits in Impl::c33: a block of
+// NeoHookeanCache::size * 4 values per cell, each field's four points side by
+// side (one vector load per field in the kernel).
+inline std::size_t cache_index(std::size_t cell, std::size_t q, std::size_t f) {
+  return NeoHookeanCache::size * 4 * cell + 4 * f + q;
+}
 
 // Element-level kernels shared by the explicit loop and the finite-difference
 // tangent of the implicit solver.

@@ -233,7 +233,7 @@ std::vector<PointState> Membrane::point_states() const {
                       m.pre2 * Eg[2]};
       double cache[NeoHookeanCache::size];
       for (int f = 0; f < NeoHookeanCache::size; ++f)
-        cache[f] = m.c33[NeoHookeanCache::size * 4 * c + 4 * f + q];
+        cache[f] = m.c33[cache_index(c, q, f)];
       const LawResult law = m.prm.model == MaterialModel::neo_hookean
                                 ? neo_hookean_plane_stress(En, m.mu, m.lambda, cache)
                                 : svk_plane_stress(En, m.E_plane, m.prm.poisson_ratio);
@@ -294,31 +294,27 @@ std::vector<std::array<double, 3>> Membrane::bending_moments() const {
 namespace {
 // The law's cache as the state holds it, point by point (NeoHookeanCache::size
 // values each, in cell-major point order), from the cells' blocks of it
-// (internal.h), and back: the kernel's layout stays out of the checkpoints.
-std::vector<double> cache_by_point(const std::vector<double>& by_cell) {
+// (cache_index), or back: the kernel's layout stays out of the checkpoints.
+std::vector<double> reorder_cache(const std::vector<double>& in, bool to_cells) {
   constexpr std::size_t n = NeoHookeanCache::size;
-  std::vector<double> out(by_cell.size());
-  for (std::size_t c = 0; c < by_cell.size() / (4 * n); ++c)
+  std::vector<double> out(in.size());
+  for (std::size_t c = 0; c < in.size() / (4 * n); ++c)
     for (std::size_t q = 0; q < 4; ++q)
-      for (std::size_t f = 0; f < n; ++f)
-        out[n * (4 * c + q) + f] = by_cell[4 * n * c + 4 * f + q];
-  return out;
-}
-std::vector<double> cache_by_cell(const std::vector<double>& by_point) {
-  constexpr std::size_t n = NeoHookeanCache::size;
-  std::vector<double> out(by_point.size());
-  for (std::size_t c = 0; c < by_point.size() / (4 * n); ++c)
-    for (std::size_t q = 0; q < 4; ++q)
-      for (std::size_t f = 0; f < n; ++f)
-        out[4 * n * c + 4 * f + q] = by_point[n * (4 * c + q) + f];
+      for (std::size_t f = 0; f < n; ++f) {
+        const std::size_t by_cell = cache_index(c, q, f), by_point = n * (4 * c + q) + f;
+        if (to_cells)
+          out[by_cell] = in[by_point];
+        else
+          out[by_point] = in[by_cell];
+      }
   return out;
 }
 } // namespace
 
 Membrane::State Membrane::state() const {
   const Impl& m = *impl;
-  return {m.x,          m.v,          m.v_prev,  cache_by_point(m.c33), m.t,
-          m.state_cmax, m.state_smax, m.started, m.state_valid};
+  return {m.x,          m.v,       m.v_prev,     reorder_cache(m.c33, false), m.t, m.state_cmax,
+          m.state_smax, m.started, m.state_valid};
 }
 
 void Membrane::set_state(const State& s) {
@@ -338,7 +334,7 @@ void Membrane::set_state(const State& s) {
   m.x = s.x;
   m.v = s.v;
   m.v_prev = s.v_prev;
-  m.c33 = cache_by_cell(s.c33);
+  m.c33 = reorder_cache(s.c33, true);
   m.t = s.time;
   m.state_cmax = s.cmax;
   m.state_smax = s.smax;
