@@ -22,12 +22,18 @@ struct ServoGain {
                           // added to the boundary's integral speed per step [-]
 };
 
+// The law above before its bound (stiffness > 0).
+inline double proportional_speed(const ServoGain& g, double area, double stiffness, double dt,
+                                 double sigma, double target) {
+  return g.alpha * area * (sigma - target) / (stiffness * dt);
+}
+
 inline double servo_speed(const ServoGain& g, double area, double stiffness, double dt,
                           double sigma, double target) {
   if (!(stiffness > 0))
     return -g.max_speed;
-  const double v = g.alpha * area * (sigma - target) / (stiffness * dt);
-  return std::clamp(v, -g.max_speed, g.max_speed);
+  return std::clamp(proportional_speed(g, area, stiffness, dt, sigma, target), -g.max_speed,
+                    g.max_speed);
 }
 
 // With integral action. A boundary that must move at a steady speed v_d to
@@ -53,7 +59,7 @@ inline double servo_speed(const ServoGain& g, double area, double stiffness, dou
     integral = 0;
     return -g.max_speed;
   }
-  const double v = g.alpha * area * (sigma - target) / (stiffness * dt);
+  const double v = proportional_speed(g, area, stiffness, dt, sigma, target);
   integral = std::clamp(integral + g.beta * v, -g.max_speed, g.max_speed);
   return std::clamp(v + integral, -g.max_speed, g.max_speed);
 }
