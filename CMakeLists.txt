@@ -54,6 +54,7 @@ add_subdirectory(dem)
 add_subdirectory(fem_membrane)
 add_subdirectory(coupling)
 add_subdirectory(analysis)
+add_subdirectory(gap)
 add_subdirectory(bench)
 add_subdirectory(apps)
 

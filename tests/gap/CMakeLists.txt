@@ -1,0 +1,3 @@
+# Tests of the sim-to-real gap tool (gap/): observables on hand-built
+# histories, the reference parser, the fit and evidence ranking on synthetic
+# linear responses, and the blind twin diagnoses (regression / slow).
