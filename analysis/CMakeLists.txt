@@ -11,7 +11,6 @@ add_library(cemdem_analysis STATIC
   spherical_histogram.cc
   displacement_gradient.cc
   polydata.cc
-  gnuplot.cc
   snapshot_analysis.cc
   snapshot_plots.cc
   wave_field.cc

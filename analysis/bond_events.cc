@@ -1,6 +1,6 @@
 #include "analysis/bond_events.h"
 
-#include "analysis/gnuplot.h"
+#include "dem/gnuplot.h"
 #include "dem/atomic_file.h"
 #include "dem/error.h"
 

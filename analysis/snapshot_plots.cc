@@ -1,6 +1,6 @@
 #include "analysis/snapshot_plots.h"
 
-#include "analysis/gnuplot.h"
+#include "dem/gnuplot.h"
 
 #include <algorithm>
 #include <array>

@@ -1,7 +1,7 @@
 #include "analysis/wave_field.h"
 
 #include "analysis/displacement_gradient.h"
-#include "analysis/gnuplot.h"
+#include "dem/gnuplot.h"
 #include "analysis/polydata.h"
 #include "analysis/specimen_geometry.h"
 #include "dem/atomic_file.h"

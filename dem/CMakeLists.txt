@@ -13,6 +13,7 @@ add_library(cemdem_dem STATIC
   packing.cc
   parameters.cc
   atomic_file.cc
+  gnuplot.cc
   particle_file.cc
   vtk_output.cc
   progress.cc

@@ -1,11 +1,11 @@
-#include "analysis/gnuplot.h"
+#include "dem/gnuplot.h"
 
 #include "dem/atomic_file.h"
 
 #include <cstdlib>
 #include <system_error>
 
-namespace cemdem::analysis {
+namespace cemdem {
 
 namespace {
 std::filesystem::path part(const std::filesystem::path& p) {
@@ -43,4 +43,4 @@ bool run_gnuplot(const std::filesystem::path& script,
   return ok;
 }
 
-} // namespace cemdem::analysis
+} // namespace cemdem

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace cemdem::analysis {
+namespace cemdem {
 
 // The gnuplot line that sends the next plot to `png`.
 std::string png_output(const std::filesystem::path& png);
@@ -25,4 +25,4 @@ bool run_gnuplot(const std::filesystem::path& script,
 // A path quoted for a gnuplot string.
 std::string quoted(const std::filesystem::path& p);
 
-} // namespace cemdem::analysis
+} // namespace cemdem
