@@ -1,0 +1,832 @@
+#include "gap/fit.h"
+
+#include "dem/error.h"
+
+#include <algorithm>
+#include <array>
+#include <numbers>
+#include <sstream>
+#include <tuple>
+
+namespace cemdem::gap {
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+[[noreturn]] void fail(const std::string& what) {
+  throw Error("gap fit: " + what);
+}
+
+std::string num(double x, int precision = 6) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << x;
+  return s.str();
+}
+
+std::string effect_name(const Response& r) {
+  return "effect '" + r.effect + "'";
+}
+
+double sq(double x) {
+  return x * x;
+}
+
+// Baseline runs are shared; a round trip through a file may move them by an ulp.
+bool same(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+}
+
+std::size_t baseline_index(const Response& r) {
+  const auto it = std::find(r.magnitudes.begin(), r.magnitudes.end(), 0.0);
+  if (it == r.magnitudes.end())
+    fail(effect_name(r) + ": its magnitudes do not include 0, the baseline without the effect");
+  return static_cast<std::size_t>(it - r.magnitudes.begin());
+}
+
+double range_low(const Response& r) {
+  return r.binary ? 0.0 : std::max(r.prior_low, r.magnitudes.front());
+}
+double range_high(const Response& r) {
+  return r.binary ? 1.0 : std::min(r.prior_high, r.magnitudes.back());
+}
+
+// Piecewise-linear interpolation: magnitudes[k] ≤ m ≤ magnitudes[k + 1].
+struct Weights {
+  std::size_t k = 0;
+  double u = 0;
+};
+
+Weights locate(const std::vector<double>& x, double m) {
+  const auto above = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), m) - x.begin());
+  const std::size_t k = std::min(above == 0 ? 0 : above - 1, x.size() - 2);
+  return {k, std::clamp((m - x[k]) / (x[k + 1] - x[k]), 0.0, 1.0)};
+}
+
+// One effect's share of a prediction: its change from the baseline (taken
+// difference first, so that an effect that moves nothing is exactly 0), the
+// variance of its non-baseline runs and the weight it puts on the baseline runs.
+struct Term {
+  double delta = 0;
+  double var_runs = 0;
+  double w_base = 0;
+};
+
+Term term(const Response& r, std::size_t b, const Weights& w, std::size_t t) {
+  const std::size_t k = w.k, k1 = w.k + 1;
+  const double base = r.mean[b][t];
+  Term out;
+  out.delta = (1 - w.u) * (r.mean[k][t] - base) + w.u * (r.mean[k1][t] - base);
+  out.var_runs =
+      (k != b ? (1 - w.u) * sq(r.sem[k][t]) : 0.0) + (k1 != b ? w.u * sq(r.sem[k1][t]) : 0.0);
+  out.w_base = (k == b ? 1 - w.u : 0.0) + (k1 == b ? w.u : 0.0);
+  return out;
+}
+
+double residual_var(const Target& target, double y, double var) {
+  double d = y - target.reference;
+  if (target.kind == TargetKind::lower_bound)
+    d = std::min(0.0, d);
+  else if (target.kind == TargetKind::upper_bound)
+    d = std::max(0.0, d);
+  return d / std::sqrt(var);
+}
+
+// --- validation -------------------------------------------------------------
+
+void validate_rows(const Response& r, const std::vector<std::vector<double>>& rows,
+                   const char* what, const std::vector<Target>& targets) {
+  if (rows.size() != r.magnitudes.size())
+    fail(effect_name(r) + ": " + what + " has " + std::to_string(rows.size()) + " rows for " +
+         std::to_string(r.magnitudes.size()) + " magnitudes");
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (rows[k].size() != targets.size())
+      fail(effect_name(r) + ": " + what + "[" + std::to_string(k) + "] has " +
+           std::to_string(rows[k].size()) + " values for " + std::to_string(targets.size()) +
+           " targets");
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      const double x = rows[k][t];
+      const bool sem = std::string(what) == "sem";
+      if (!std::isfinite(x) || (sem && x < 0))
+        fail(effect_name(r) + ": " + what + "[" + std::to_string(k) + "] for target '" +
+             targets[t].id + "' is " + num(x) +
+             (sem ? " (must be finite and >= 0)" : " (not finite)"));
+    }
+  }
+}
+
+void validate_response(const Response& r, const std::vector<Target>& targets) {
+  const auto& m = r.magnitudes;
+  if (m.size() < 2)
+    fail(effect_name(r) + ": needs at least two magnitudes (the baseline 0 and one more)");
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    if (!std::isfinite(m[k]))
+      fail(effect_name(r) + ": magnitudes[" + std::to_string(k) + "] is not finite");
+    if (k > 0 && !(m[k] > m[k - 1]))
+      fail(effect_name(r) + ": magnitudes must be strictly increasing (magnitudes[" +
+           std::to_string(k) + "] = " + num(m[k]) + " after " + num(m[k - 1]) + ")");
+  }
+  baseline_index(r);
+  if (r.binary && !(m.size() == 2 && m[0] == 0.0 && m[1] == 1.0))
+    fail(effect_name(r) + ": a binary effect is measured at exactly the magnitudes {0, 1}");
+  if (!r.binary) {
+    if (!std::isfinite(r.prior_low) || !std::isfinite(r.prior_high) ||
+        !(r.prior_low < r.prior_high))
+      fail(effect_name(r) + ": the prior [" + num(r.prior_low) + ", " + num(r.prior_high) +
+           "] is not a finite interval");
+    if (!(range_low(r) < range_high(r)))
+      fail(effect_name(r) + ": the prior [" + num(r.prior_low) + ", " + num(r.prior_high) +
+           "] and the measured magnitudes [" + num(m.front()) + ", " + num(m.back()) +
+           "] do not overlap in an interval");
+  }
+  validate_rows(r, r.mean, "mean", targets);
+  validate_rows(r, r.sem, "sem", targets);
+}
+
+void validate_baselines(const std::vector<Target>& targets, const std::vector<Response>& cands) {
+  const Response& first = cands.front();
+  const std::size_t b0 = baseline_index(first);
+  for (const Response& r : cands) {
+    const std::size_t b = baseline_index(r);
+    for (std::size_t t = 0; t < targets.size(); ++t)
+      if (!same(r.mean[b][t], first.mean[b0][t]) || !same(r.sem[b][t], first.sem[b0][t]))
+        fail(effect_name(r) + ": its baseline (magnitude 0) on target '" + targets[t].id + "' is " +
+             num(r.mean[b][t]) + " ± " + num(r.sem[b][t]) + ", " + effect_name(first) + "'s is " +
+             num(first.mean[b0][t]) + " ± " + num(first.sem[b0][t]) +
+             "; all effects must share the baseline runs");
+  }
+}
+
+// --- the problem and its models ----------------------------------------------
+
+class Problem {
+public:
+  Problem(const std::vector<Target>& targets, const std::vector<Response>& candidates)
+      : targets_(targets), candidates_(candidates) {
+    for (std::size_t t = 0; t < targets.size(); ++t)
+      if (targets[t].calibrate)
+        calibration_.push_back(t);
+    for (const Response& r : candidates)
+      baseline_.push_back(baseline_index(r));
+    count_informative();
+  }
+
+  const std::vector<Target>& targets() const { return targets_; }
+  const Response& candidate(std::size_t i) const { return candidates_[i]; }
+  std::size_t baseline(std::size_t i) const { return baseline_[i]; }
+  const std::vector<std::size_t>& calibration() const { return calibration_; }
+  int informative() const { return informative_; }
+
+private:
+  // A bound counts only if some model can violate it. Predictions are
+  // piecewise linear in each magnitude and additive, so their extremes over
+  // the ranges are at the knots and the range ends.
+  void count_informative() {
+    for (const std::size_t t : calibration_) {
+      const Target& tg = targets_[t];
+      if (tg.kind == TargetKind::value) {
+        ++informative_;
+        continue;
+      }
+      const bool lower = tg.kind == TargetKind::lower_bound;
+      std::vector<double> extreme; // per candidate: its most violating change
+      for (std::size_t i = 0; i < candidates_.size(); ++i) {
+        const Response& r = candidates_[i];
+        std::vector<double> at = {range_low(r), range_high(r)};
+        for (const double m : r.magnitudes)
+          if (m > range_low(r) && m < range_high(r))
+            at.push_back(m);
+        const double inf = std::numeric_limits<double>::infinity();
+        double e = lower ? inf : -inf;
+        for (const double m : at) {
+          const double d = term(r, baseline_[i], locate(r.magnitudes, m), t).delta;
+          e = lower ? std::min(e, d) : std::max(e, d);
+        }
+        extreme.push_back(lower ? e : -e); // as "smaller is more violating"
+      }
+      std::sort(extreme.begin(), extreme.end());
+      double worst = 0; // the null
+      if (!extreme.empty())
+        worst = std::min(worst, extreme[0]);
+      if (extreme.size() > 1)
+        worst = std::min(worst, extreme[0] + extreme[1]);
+      const double base = candidates_[0].mean[baseline_[0]][t];
+      if (lower ? base + worst < tg.reference : base - worst > tg.reference)
+        ++informative_;
+    }
+  }
+
+  const std::vector<Target>& targets_;
+  const std::vector<Response>& candidates_;
+  std::vector<std::size_t> calibration_;
+  std::vector<std::size_t> baseline_;
+  int informative_ = 0;
+};
+
+struct Dim {
+  const Response* r = nullptr;
+  std::size_t b = 0;
+  double lo = 0, hi = 0;
+  bool binary = false;
+};
+
+using Point = std::array<double, 2>;
+
+class Model {
+public:
+  Model(const Problem& p, const std::vector<std::size_t>& which) : p_(p) {
+    for (const std::size_t i : which) {
+      const Response& r = p.candidate(i);
+      dims_.push_back({&r, p.baseline(i), range_low(r), range_high(r), r.binary});
+    }
+  }
+
+  std::size_t dims() const { return dims_.size(); }
+  const Dim& dim(std::size_t d) const { return dims_[d]; }
+
+  double chi2(const Point& m) const {
+    std::array<Weights, 2> w{};
+    for (std::size_t d = 0; d < dims_.size(); ++d)
+      w[d] = locate(dims_[d].r->magnitudes, m[d]);
+    const Response& first = p_.candidate(0);
+    const std::size_t b0 = p_.baseline(0);
+    // The baseline runs enter with weight Σ w_base − (E − 1) (see the header).
+    const double base_weight_offset = static_cast<double>(dims_.size()) - 1.0;
+    double sum = 0;
+    for (const std::size_t t : p_.calibration()) {
+      double y = first.mean[b0][t], var_runs = 0, w_base = 0;
+      for (std::size_t d = 0; d < dims_.size(); ++d) {
+        const Term x = term(*dims_[d].r, dims_[d].b, w[d], t);
+        y += x.delta;
+        var_runs += x.var_runs;
+        w_base += x.w_base;
+      }
+      const Target& tg = p_.targets()[t];
+      const double var = sq(tg.reference_sigma) + var_runs +
+                         std::abs(w_base - base_weight_offset) * sq(first.sem[b0][t]);
+      sum += sq(residual_var(tg, y, var));
+    }
+    return sum;
+  }
+
+private:
+  const Problem& p_;
+  std::vector<Dim> dims_;
+};
+
+// --- one-dimensional tools -----------------------------------------------------
+
+std::vector<double> grid_points(const Dim& d, int n) {
+  if (d.binary)
+    return {0.0, 1.0};
+  std::vector<double> x;
+  for (int i = 0; i < n; ++i)
+    x.push_back(i == n - 1 ? d.hi : d.lo + (d.hi - d.lo) * i / (n - 1));
+  for (const double m : d.r->magnitudes) // the kinks of the interpolation
+    if (m > d.lo && m < d.hi)
+      x.push_back(m);
+  std::sort(x.begin(), x.end());
+  x.erase(std::unique(x.begin(), x.end()), x.end());
+  return x;
+}
+
+struct Min1 {
+  double x = 0, f = 0;
+};
+
+// The grid's best point (the first, on ties: a flat χ² stays at the range's
+// start), then a golden section between its neighbours.
+template <class F>
+Min1 minimise(const F& f, const Dim& d, int n) {
+  const std::vector<double> x = grid_points(d, n);
+  std::size_t best = 0;
+  std::vector<double> fx(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    fx[i] = f(x[i]);
+    if (fx[i] < fx[best])
+      best = i;
+  }
+  Min1 out{x[best], fx[best]};
+  if (d.binary)
+    return out;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = x[best > 0 ? best - 1 : 0], b = x[std::min(best + 1, x.size() - 1)];
+  double c = b - g * (b - a), e = a + g * (b - a);
+  double fc = f(c), fe = f(e);
+  for (int it = 0; it < 200 && b - a > 1e-13 * (d.hi - d.lo); ++it) {
+    if (fc <= fe) {
+      b = e, e = c, fe = fc, c = b - g * (b - a), fc = f(c);
+    } else {
+      a = c, c = e, fc = fe, e = a + g * (b - a), fe = f(e);
+    }
+  }
+  if (fc < out.f)
+    out = {c, fc};
+  if (fe < out.f)
+    out = {e, fe};
+  return out;
+}
+
+// Where f first exceeds fmin + 1 on each side of x0, by a walk on the grid's
+// spacing and a bisection; an end of the range when it never does.
+template <class F>
+std::pair<double, double> delta_chi2_interval(const F& f, const Dim& d, double x0, double fmin,
+                                              int n) {
+  const double level = fmin + 1, h = (d.hi - d.lo) / (n - 1);
+  const auto side = [&](double dir, double end) {
+    double inside = x0;
+    for (int j = 1;; ++j) {
+      double x = x0 + dir * j * h;
+      const bool last = dir < 0 ? x <= end : x >= end;
+      if (last)
+        x = end;
+      if (inside != x && f(x) > level) {
+        double out = x;
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (inside + out);
+          (f(mid) > level ? out : inside) = mid;
+        }
+        return 0.5 * (inside + out);
+      }
+      if (last)
+        return end;
+      inside = x;
+    }
+  };
+  return {side(-1, d.lo), side(+1, d.hi)};
+}
+
+template <class F>
+double simpson(const F& f, double a, double b, double fa, double fm, double fb, double whole,
+               double tol, int depth) {
+  const double m = 0.5 * (a + b), flm = f(0.5 * (a + m)), frm = f(0.5 * (m + b));
+  const double left = (m - a) / 6 * (fa + 4 * flm + fm), right = (b - m) / 6 * (fm + 4 * frm + fb);
+  const double delta = left + right - whole;
+  const bool forced = depth > 12; // the first levels always split: no feature hides in 5 points
+  if (depth <= 0 || (!forced && std::abs(delta) <= 15 * tol))
+    return left + right + delta / 15;
+  return simpson(f, a, m, fa, flm, fm, left, tol / 2, depth - 1) +
+         simpson(f, m, b, fm, frm, fb, right, tol / 2, depth - 1);
+}
+
+// The prior mean of f over one magnitude. A continuous one is integrated by
+// adaptive Simpson between breakpoints at the knots (kinks), the peak and a
+// few widths around it (so that a peak narrower than any panel is found), to
+// rel_tol of the peak's own mass.
+template <class F>
+double prior_mean(const F& f, const Dim& d, double peak, double width, double fpeak,
+                  double rel_tol) {
+  if (d.binary)
+    return 0.5 * (f(0.0) + f(1.0));
+  const double span = d.hi - d.lo, w = std::max(width, 1e-9 * span);
+  std::vector<double> br = {d.lo, d.hi};
+  for (const double m : d.r->magnitudes)
+    if (m > d.lo && m < d.hi)
+      br.push_back(m);
+  for (const double s : {0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0})
+    for (const double sign : {-1.0, 1.0})
+      br.push_back(std::clamp(peak + sign * s * w, d.lo, d.hi));
+  std::sort(br.begin(), br.end());
+  br.erase(std::unique(br.begin(), br.end()), br.end());
+  const double tol = rel_tol * w * std::max(fpeak, 1e-300);
+  double sum = 0;
+  for (std::size_t i = 0; i + 1 < br.size(); ++i) {
+    const double a = br[i], b = br[i + 1], fa = f(a), fm = f(0.5 * (a + b)), fb = f(b);
+    sum += simpson(f, a, b, fa, fm, fb, (b - a) / 6 * (fa + 4 * fm + fb), tol * (b - a) / span, 14);
+  }
+  return sum / span;
+}
+
+// --- fitting a model -------------------------------------------------------------
+
+double fraction(double chi2, double chi2_null) {
+  return chi2_null > 0 ? 1 - chi2 / chi2_null : 0.0;
+}
+
+// χ² with magnitude d at x and the other one minimised out.
+double profile(const Model& model, std::size_t d, double x, int n) {
+  if (model.dims() == 1)
+    return model.chi2({x, 0});
+  const std::size_t o = 1 - d;
+  const auto f = [&](double y) {
+    Point m{};
+    m[d] = x;
+    m[o] = y;
+    return model.chi2(m);
+  };
+  return minimise(f, model.dim(o), n).f;
+}
+
+// ln det of the Hessian of χ²/2 at an interior optimum of continuous
+// magnitudes, by central differences; NaN otherwise or when not positive.
+double laplace_ln_det(const Model& model, const Point& m) {
+  const std::size_t k = model.dims();
+  Point h{};
+  for (std::size_t d = 0; d < k; ++d) {
+    const Dim& dm = model.dim(d);
+    h[d] = 1e-4 * (dm.hi - dm.lo);
+    if (dm.binary || m[d] - h[d] <= dm.lo || m[d] + h[d] >= dm.hi)
+      return nan;
+  }
+  const auto f = [&](double dx, double dy) { return 0.5 * model.chi2({m[0] + dx, m[1] + dy}); };
+  const double f0 = f(0, 0);
+  const double hxx = (f(h[0], 0) - 2 * f0 + f(-h[0], 0)) / sq(h[0]);
+  if (k == 1)
+    return hxx > 0 ? std::log(hxx) : nan;
+  const double hyy = (f(0, h[1]) - 2 * f0 + f(0, -h[1])) / sq(h[1]);
+  const double hxy =
+      (f(h[0], h[1]) - f(h[0], -h[1]) - f(-h[0], h[1]) + f(-h[0], -h[1])) / (4 * h[0] * h[1]);
+  const double det = hxx * hyy - hxy * hxy;
+  return hxx > 0 && det > 0 ? std::log(det) : nan;
+}
+
+// The log prior mean of exp(−(χ² − χ²min)/2) over the model's magnitudes.
+double ln_evidence_excess(const Model& model, const Point& m, double chi2min,
+                          const std::vector<Magnitude>& mags, int n) {
+  const auto like = [&](const Point& x) { return std::exp(-0.5 * (model.chi2(x) - chi2min)); };
+  if (model.dims() == 1)
+    return std::log(prior_mean(
+        [&](double x) {
+          return like({x, 0});
+        },
+        model.dim(0), m[0], mags[0].sigma, 1.0, 1e-8));
+  const Dim& d1 = model.dim(1);
+  // The conditional width of the inner magnitude at the optimum: narrower
+  // than its marginal when the two are correlated.
+  const auto at_opt = [&](double y) { return model.chi2({m[0], y}); };
+  double w1 = 0;
+  if (!d1.binary) {
+    const auto [lo, hi] = delta_chi2_interval(at_opt, d1, m[1], at_opt(m[1]), n);
+    w1 = 0.5 * (hi - lo);
+  }
+  const auto inner = [&](double x) {
+    const auto fy = [&](double y) { return like({x, y}); };
+    if (d1.binary)
+      return prior_mean(fy, d1, 0, 0, 1, 0);
+    const Min1 c = minimise([&](double y) { return model.chi2({x, y}); }, d1, n);
+    return prior_mean(fy, d1, c.x, w1, std::exp(-0.5 * (c.f - chi2min)), 1e-8);
+  };
+  // Looser outside: the inner integral's own error must not drive the outer
+  // one to its depth limit.
+  return std::log(prior_mean(inner, model.dim(0), m[0], mags[0].sigma, inner(m[0]), 1e-6));
+}
+
+Fit fit_model(const Problem& p, const Model& model, double chi2_null, const FitOptions& o) {
+  const std::size_t k = model.dims();
+  const int n = k == 1 ? o.grid_single : o.grid_pair;
+  Point m{};
+  if (k == 1) {
+    m[0] = minimise([&](double x) { return model.chi2({x, 0}); }, model.dim(0), n).x;
+  } else if (k == 2) {
+    m[0] = minimise([&](double x) { return profile(model, 0, x, n); }, model.dim(0), n).x;
+    m[1] = minimise([&](double y) { return model.chi2({m[0], y}); }, model.dim(1), n).x;
+  }
+  Fit fit;
+  fit.chi2 = model.chi2(m);
+  fit.n = p.informative();
+  fit.k = static_cast<int>(k);
+  fit.bic = fit.chi2 + fit.k * std::log(std::max(fit.n, 1));
+  fit.explained = fraction(fit.chi2, std::isnan(chi2_null) ? fit.chi2 : chi2_null);
+  double ln_width = 0;
+  for (std::size_t d = 0; d < k; ++d) {
+    const Dim& dm = model.dim(d);
+    Magnitude g;
+    g.effect = dm.r->effect;
+    g.binary = dm.binary;
+    g.value = g.lower = g.upper = m[d];
+    g.range_low = dm.lo;
+    g.range_high = dm.hi;
+    if (!dm.binary) {
+      const auto f = [&](double x) { return profile(model, d, x, n); };
+      std::tie(g.lower, g.upper) = delta_chi2_interval(f, dm, m[d], fit.chi2, n);
+      g.sigma = 0.5 * (g.upper - g.lower);
+      const double eps = 1e-9 * (dm.hi - dm.lo);
+      g.on_bound = m[d] - dm.lo <= eps || dm.hi - m[d] <= eps;
+      g.at_bound = g.lower - dm.lo <= eps || dm.hi - g.upper <= eps;
+      ln_width += std::log(dm.hi - dm.lo);
+    }
+    fit.magnitudes.push_back(g);
+  }
+  fit.ln_z = -0.5 * fit.chi2;
+  if (k > 0)
+    fit.ln_z += ln_evidence_excess(model, m, fit.chi2, fit.magnitudes, n);
+  const double ln_det = k > 0 ? laplace_ln_det(model, m) : 0.0;
+  if (!std::isnan(ln_det))
+    fit.ln_z_laplace = -0.5 * fit.chi2 +
+                       0.5 * static_cast<double>(k) * std::log(2 * std::numbers::pi) -
+                       0.5 * ln_det - ln_width;
+  return fit;
+}
+
+// --- the regularised incomplete gamma function (for the χ² quantile) ------------
+
+double gamma_p(double a, double x) {
+  if (x <= 0)
+    return 0;
+  const double ln_front = -x + a * std::log(x) - std::lgamma(a);
+  if (x < a + 1) { // series
+    double term = 1 / a, sum = term;
+    for (int i = 1; i < 10000 && std::abs(term) > 1e-17 * std::abs(sum); ++i) {
+      term *= x / (a + i);
+      sum += term;
+    }
+    return sum * std::exp(ln_front);
+  }
+  // continued fraction for Q (modified Lentz)
+  const double tiny = 1e-300;
+  double b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
+  for (int i = 1; i < 10000; ++i) {
+    const double an = -i * (i - a);
+    b += 2;
+    d = an * d + b;
+    d = std::abs(d) < tiny ? tiny : d;
+    c = b + an / c;
+    c = std::abs(c) < tiny ? tiny : c;
+    d = 1 / d;
+    const double step = d * c;
+    h *= step;
+    if (std::abs(step - 1) < 1e-16)
+      break;
+  }
+  return 1 - std::exp(ln_front) * h;
+}
+
+// --- the verdict -------------------------------------------------------------------
+
+const Fit* best_of(const std::vector<Fit>& fits, const Fit* skip = nullptr) {
+  const Fit* best = nullptr;
+  for (const Fit& f : fits)
+    if (&f != skip && (best == nullptr || f.ln_z > best->ln_z))
+      best = &f;
+  return best;
+}
+
+std::size_t index_of(const std::vector<Fit>& fits, const Fit* f) {
+  return static_cast<std::size_t>(f - fits.data());
+}
+
+void decide(Diagnosis& dg, const std::vector<Fit>& singles, const std::vector<Fit>& pairs,
+            const FitOptions& o) {
+  const Fit& null = dg.null;
+  const double thr = o.evidence_threshold;
+  const std::string over_null = " over the null";
+  if (null.n == 0 || null.chi2 < dg.chi2_null_quantile) {
+    dg.verdict = Verdict::no_gap;
+    dg.explanation = "The model without any effect already fits: chi2 = " + num(null.chi2, 4) +
+                     " on " + std::to_string(null.n) + " targets, below the " +
+                     num(100 * o.no_gap_level, 3) + " % quantile " + num(dg.chi2_null_quantile, 4) +
+                     " of chi2(" + std::to_string(null.n) + ").";
+    return;
+  }
+  const Fit* s1 = best_of(singles);
+  const Fit* s2 = best_of(singles, s1);
+  const Fit* pr = best_of(pairs);
+  const Fit* top = pr != nullptr && pr->ln_z > s1->ln_z ? pr : s1;
+  if (top->ln_z - null.ln_z <= thr) {
+    dg.verdict = Verdict::none;
+    dg.explanation = "None of these effects explains the gap: the best, " + top->name() +
+                     ", raises ln Z by " + num(top->ln_z - null.ln_z, 3) + over_null +
+                     " (threshold " + num(thr, 3) + "), chi2 = " + num(null.chi2, 4) + " on " +
+                     std::to_string(null.n) + " targets.";
+    return;
+  }
+  if (top == pr && (pr->ln_z - s1->ln_z > thr || s1->ln_z - null.ln_z <= thr)) {
+    dg.verdict = Verdict::pair;
+    dg.winners = {pr->magnitudes[0].effect, pr->magnitudes[1].effect};
+    dg.explanation = pr->name() + " together explain the gap: ln Z " +
+                     num(pr->ln_z - null.ln_z, 3) + over_null + ", " + num(pr->ln_z - s1->ln_z, 3) +
+                     " over the best single effect (" + s1->name() + "), explaining " +
+                     num(100 * pr->explained, 3) + " % of chi2.";
+    return;
+  }
+  if (s2 != nullptr && s1->ln_z - s2->ln_z <= thr) {
+    const double c = dg.cosine[index_of(singles, s1)][index_of(singles, s2)];
+    if (std::abs(c) > o.collinear_cosine) {
+      dg.verdict = Verdict::ambiguous;
+      dg.winners = {s1->name(), s2->name()};
+      dg.explanation = "Ambiguous between " + s1->name() + " and " + s2->name() + ": ln Z within " +
+                       num(s1->ln_z - s2->ln_z, 3) + " (threshold " + num(thr, 3) +
+                       ") and collinear fingerprints (cosine " + num(c, 3) +
+                       "); targets that tell them apart are needed.";
+      return;
+    }
+  }
+  const Magnitude& g = s1->magnitudes[0];
+  dg.verdict = Verdict::effect;
+  dg.winners = {s1->name()};
+  dg.explanation =
+      s1->name() + " explains the gap: magnitude " + num(g.value, 4) +
+      (g.binary ? "" : " +- " + num(g.sigma, 2)) + ", ln Z " + num(s1->ln_z - null.ln_z, 3) +
+      over_null +
+      (s2 != nullptr ? ", " + num(s1->ln_z - s2->ln_z, 3) + " over " + s2->name() : "") +
+      ", explaining " + num(100 * s1->explained, 3) + " % of chi2.";
+}
+
+} // namespace
+
+// --- public ---------------------------------------------------------------------------
+
+std::string Fit::name() const {
+  if (magnitudes.empty())
+    return "null";
+  std::string s = magnitudes[0].effect;
+  for (std::size_t i = 1; i < magnitudes.size(); ++i)
+    s += " + " + magnitudes[i].effect;
+  return s;
+}
+
+void validate(const std::vector<Target>& targets, const std::vector<Response>& candidates) {
+  if (targets.empty())
+    fail("no targets");
+  bool any_calibration = false;
+  for (const Target& t : targets) {
+    if (!std::isfinite(t.reference))
+      fail("target '" + t.id + "': reference is " + num(t.reference) + " (not finite)");
+    if (!std::isfinite(t.reference_sigma) || !(t.reference_sigma > 0))
+      fail("target '" + t.id + "': reference_sigma is " + num(t.reference_sigma) +
+           " (must be finite and > 0)");
+    any_calibration = any_calibration || t.calibrate;
+  }
+  if (!any_calibration)
+    fail("no calibration target (every target is held out)");
+  if (candidates.empty())
+    fail("no candidate effects (the baseline comes from their runs)");
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (candidates[i].effect.empty())
+      fail("candidate " + std::to_string(i) + " has no name");
+    for (std::size_t j = 0; j < i; ++j)
+      if (candidates[j].effect == candidates[i].effect)
+        fail(effect_name(candidates[i]) + " is given twice");
+    validate_response(candidates[i], targets);
+  }
+  validate_baselines(targets, candidates);
+}
+
+Prediction predict(const Response& r, std::size_t t, double m) {
+  if (r.magnitudes.size() < 2 || !(m >= r.magnitudes.front() && m <= r.magnitudes.back()))
+    fail(effect_name(r) + ": magnitude " + num(m) +
+         " is outside its measured magnitudes (no extrapolation)");
+  if (r.mean.size() != r.magnitudes.size() || r.sem.size() != r.magnitudes.size() ||
+      t >= r.mean.front().size())
+    fail(effect_name(r) + ": no target " + std::to_string(t));
+  const Weights w = locate(r.magnitudes, m);
+  const double mean = (1 - w.u) * r.mean[w.k][t] + w.u * r.mean[w.k + 1][t];
+  const double var = (1 - w.u) * sq(r.sem[w.k][t]) + w.u * sq(r.sem[w.k + 1][t]);
+  return {mean, std::sqrt(var)};
+}
+
+double residual(const Target& target, double y, double sem) {
+  return residual_var(target, y, sq(target.reference_sigma) + sq(sem));
+}
+
+std::vector<double> fingerprint(const std::vector<Target>& targets, const Response& response,
+                                double m) {
+  const std::size_t b = baseline_index(response);
+  std::vector<double> out;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    if (!targets[t].calibrate)
+      continue;
+    const Prediction y = predict(response, t, m);
+    out.push_back((y.mean - response.mean[b][t]) /
+                  std::sqrt(sq(targets[t].reference_sigma) + sq(y.sem)));
+  }
+  return out;
+}
+
+double cosine(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size())
+    fail("cosine of fingerprints of different lengths");
+  double ab = 0, aa = 0, bb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ab += a[i] * b[i];
+    aa += a[i] * a[i];
+    bb += b[i] * b[i];
+  }
+  return aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : 0.0;
+}
+
+std::vector<std::vector<double>> cosine_matrix(const std::vector<std::vector<double>>& fps) {
+  std::vector<std::vector<double>> c(fps.size(), std::vector<double>(fps.size()));
+  for (std::size_t i = 0; i < fps.size(); ++i)
+    for (std::size_t j = 0; j < fps.size(); ++j)
+      c[i][j] = cosine(fps[i], fps[j]);
+  return c;
+}
+
+double chi_square_quantile(double p, double dof) {
+  if (!(p > 0 && p < 1) || !(dof > 0))
+    fail("chi-square quantile needs 0 < p < 1 and dof > 0 (got p = " + num(p) +
+         ", dof = " + num(dof) + ")");
+  double lo = 0, hi = std::max(1.0, dof);
+  while (gamma_p(0.5 * dof, 0.5 * hi) < p)
+    hi *= 2;
+  for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (gamma_p(0.5 * dof, 0.5 * mid) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+Fit fit(const std::vector<Target>& targets, const std::vector<Response>& candidates,
+        const std::vector<std::size_t>& which, const FitOptions& options) {
+  validate(targets, candidates);
+  if (which.size() > 2 || (which.size() == 2 && which[0] == which[1]))
+    fail("a model is the null, one effect or a pair of two different effects");
+  for (const std::size_t i : which)
+    if (i >= candidates.size())
+      fail("no candidate " + std::to_string(i) + " (there are " +
+           std::to_string(candidates.size()) + ")");
+  const Problem p(targets, candidates);
+  const double chi2_null = Model(p, {}).chi2({0, 0});
+  return fit_model(p, Model(p, which), chi2_null, options);
+}
+
+Diagnosis diagnose(const std::vector<Target>& targets, const std::vector<Response>& candidates,
+                   const FitOptions& o) {
+  validate(targets, candidates);
+  if (o.grid_single < 3 || o.grid_pair < 3)
+    fail("the grids need at least 3 points per magnitude");
+  const Problem p(targets, candidates);
+  Diagnosis dg;
+  dg.null = fit_model(p, Model(p, {}), nan, o);
+  dg.chi2_null_quantile = dg.null.n > 0 ? chi_square_quantile(o.no_gap_level, dg.null.n) : 0.0;
+  std::vector<Fit> singles, pairs;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    singles.push_back(fit_model(p, Model(p, {i}), dg.null.chi2, o));
+    dg.effects.push_back(candidates[i].effect);
+    const Response& r = candidates[i];
+    double m = singles.back().magnitudes[0].value;
+    if (m == 0) // not called for: show which way it pushes at full strength
+      m = range_high(r) != 0 ? range_high(r) : range_low(r);
+    dg.fingerprint_magnitudes.push_back(m);
+    dg.fingerprints.push_back(fingerprint(targets, r, m));
+  }
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    for (std::size_t j = i + 1; j < candidates.size(); ++j)
+      pairs.push_back(fit_model(p, Model(p, {i, j}), dg.null.chi2, o));
+  dg.cosine = cosine_matrix(dg.fingerprints);
+  dg.ranked.push_back(dg.null);
+  dg.ranked.insert(dg.ranked.end(), singles.begin(), singles.end());
+  dg.ranked.insert(dg.ranked.end(), pairs.begin(), pairs.end());
+  std::stable_sort(dg.ranked.begin(), dg.ranked.end(),
+                   [](const Fit& a, const Fit& b) { return a.ln_z > b.ln_z; });
+  decide(dg, singles, pairs, o);
+  return dg;
+}
+
+const char* to_string(Verdict v) {
+  switch (v) {
+  case Verdict::no_gap:
+    return "no_gap";
+  case Verdict::none:
+    return "none";
+  case Verdict::effect:
+    return "effect";
+  case Verdict::pair:
+    return "pair";
+  case Verdict::ambiguous:
+    return "ambiguous";
+  }
+  return "?";
+}
+
+nlohmann::json to_json(const Fit& f) {
+  nlohmann::json mags = nlohmann::json::array();
+  for (const Magnitude& g : f.magnitudes)
+    mags.push_back({{"effect", g.effect},
+                    {"binary", g.binary},
+                    {"value", g.value},
+                    {"sigma", g.sigma},
+                    {"interval", {g.lower, g.upper}},
+                    {"range", {g.range_low, g.range_high}},
+                    {"on_bound", g.on_bound},
+                    {"at_bound", g.at_bound}});
+  return {{"model", f.name()},
+          {"magnitudes", mags},
+          {"chi2", f.chi2},
+          {"n", f.n},
+          {"k", f.k},
+          {"bic", f.bic},
+          {"ln_z", f.ln_z},
+          {"ln_z_laplace",
+           std::isnan(f.ln_z_laplace) ? nlohmann::json() : nlohmann::json(f.ln_z_laplace)},
+          {"explained_share", f.explained}};
+}
+
+nlohmann::json to_json(const Diagnosis& d) {
+  nlohmann::json ranked = nlohmann::json::array();
+  for (const Fit& f : d.ranked)
+    ranked.push_back(to_json(f));
+  return {{"verdict", to_string(d.verdict)},
+          {"winners", d.winners},
+          {"explanation", d.explanation},
+          {"null", to_json(d.null)},
+          {"chi2_null_quantile", d.chi2_null_quantile},
+          {"ranked", ranked},
+          {"effects", d.effects},
+          {"fingerprint_magnitudes", d.fingerprint_magnitudes},
+          {"fingerprints", d.fingerprints},
+          {"cosine", d.cosine}};
+}
+
+} // namespace cemdem::gap
