@@ -63,33 +63,22 @@ Weights locate(const std::vector<double>& x, double m) {
   return {k, std::clamp((m - x[k]) / (x[k + 1] - x[k]), 0.0, 1.0)};
 }
 
-// One effect's share of a prediction: its change from the baseline (taken
-// difference first, so that an effect that moves nothing is exactly 0), the
-// variance of its non-baseline runs and the weight it puts on the baseline runs.
-struct Term {
-  double delta = 0;
-  double var_runs = 0;
-  double w_base = 0;
-};
-
-Term term(const Response& r, std::size_t b, const Weights& w, std::size_t t) {
-  const std::size_t k = w.k, k1 = w.k + 1;
+// An effect's change from the baseline on target t (differences first, so
+// that an effect that moves nothing is exactly 0).
+double delta_at(const Response& r, std::size_t b, double m, std::size_t t) {
+  const Weights w = locate(r.magnitudes, m);
   const double base = r.mean[b][t];
-  Term out;
-  out.delta = (1 - w.u) * (r.mean[k][t] - base) + w.u * (r.mean[k1][t] - base);
-  out.var_runs =
-      (k != b ? (1 - w.u) * sq(r.sem[k][t]) : 0.0) + (k1 != b ? w.u * sq(r.sem[k1][t]) : 0.0);
-  out.w_base = (k == b ? 1 - w.u : 0.0) + (k1 == b ? w.u : 0.0);
-  return out;
+  return (1 - w.u) * (r.mean[w.k][t] - base) + w.u * (r.mean[w.k + 1][t] - base);
 }
 
-double residual_var(const Target& target, double y, double var) {
-  double d = y - target.reference;
-  if (target.kind == TargetKind::lower_bound)
-    d = std::min(0.0, d);
-  else if (target.kind == TargetKind::upper_bound)
-    d = std::max(0.0, d);
-  return d / std::sqrt(var);
+// The part of y − ref on the wrong side of the target.
+double miss(TargetKind kind, double y, double ref) {
+  const double d = y - ref;
+  if (kind == TargetKind::lower_bound)
+    return std::min(0.0, d);
+  if (kind == TargetKind::upper_bound)
+    return std::max(0.0, d);
+  return d;
 }
 
 // --- validation -------------------------------------------------------------
@@ -199,7 +188,7 @@ private:
         const double inf = std::numeric_limits<double>::infinity();
         double e = lower ? inf : -inf;
         for (const double m : at) {
-          const double d = term(r, baseline_[i], locate(r.magnitudes, m), t).delta;
+          const double d = delta_at(r, baseline_[i], m, t);
           e = lower ? std::min(e, d) : std::max(e, d);
         }
         extreme.push_back(lower ? e : -e); // as "smaller is more violating"
@@ -232,12 +221,35 @@ struct Dim {
 
 using Point = std::array<double, 2>;
 
+// χ² of one model, evaluated many thousand times per fit: the runs are laid
+// out per magnitude as contiguous rows over the calibration targets, changes
+// from the baseline and variances of the non-baseline runs precomputed.
 class Model {
 public:
-  Model(const Problem& p, const std::vector<std::size_t>& which) : p_(p) {
+  Model(const Problem& p, const std::vector<std::size_t>& which) {
+    const auto& cal = p.calibration();
+    const Response& first = p.candidate(0);
+    const std::size_t b0 = p.baseline(0);
+    for (const std::size_t t : cal) {
+      const Target& tg = p.targets()[t];
+      base_.push_back(first.mean[b0][t]);
+      base_var_.push_back(sq(first.sem[b0][t]));
+      ref_.push_back(tg.reference);
+      ref_var_.push_back(sq(tg.reference_sigma));
+      kind_.push_back(tg.kind);
+    }
     for (const std::size_t i : which) {
       const Response& r = p.candidate(i);
-      dims_.push_back({&r, p.baseline(i), range_low(r), range_high(r), r.binary});
+      const std::size_t b = p.baseline(i);
+      Dim d{&r, b, range_low(r), range_high(r), r.binary};
+      Rows rows;
+      for (std::size_t k = 0; k < r.magnitudes.size(); ++k)
+        for (const std::size_t t : cal) {
+          rows.delta.push_back(r.mean[k][t] - r.mean[b][t]);
+          rows.var_runs.push_back(k != b ? sq(r.sem[k][t]) : 0.0);
+        }
+      dims_.push_back(d);
+      rows_.push_back(std::move(rows));
     }
   }
 
@@ -245,33 +257,40 @@ public:
   const Dim& dim(std::size_t d) const { return dims_[d]; }
 
   double chi2(const Point& m) const {
-    std::array<Weights, 2> w{};
-    for (std::size_t d = 0; d < dims_.size(); ++d)
-      w[d] = locate(dims_[d].r->magnitudes, m[d]);
-    const Response& first = p_.candidate(0);
-    const std::size_t b0 = p_.baseline(0);
-    // The baseline runs enter with weight Σ w_base − (E − 1) (see the header).
-    const double base_weight_offset = static_cast<double>(dims_.size()) - 1.0;
+    const std::size_t nt = base_.size(), e = dims_.size();
+    std::array<const double*, 2> d0{}, d1{}, v0{}, v1{};
+    std::array<double, 2> u{};
+    // The baseline runs enter with weight |Σ w_base − (E − 1)| (see the header).
+    double w_base = 1.0 - static_cast<double>(e);
+    for (std::size_t d = 0; d < e; ++d) {
+      const Weights w = locate(dims_[d].r->magnitudes, m[d]);
+      const std::size_t k = w.k, b = dims_[d].b;
+      d0[d] = &rows_[d].delta[k * nt], d1[d] = &rows_[d].delta[(k + 1) * nt];
+      v0[d] = &rows_[d].var_runs[k * nt], v1[d] = &rows_[d].var_runs[(k + 1) * nt];
+      u[d] = w.u;
+      w_base += (k == b ? 1 - w.u : 0.0) + (k + 1 == b ? w.u : 0.0);
+    }
+    w_base = std::abs(w_base);
     double sum = 0;
-    for (const std::size_t t : p_.calibration()) {
-      double y = first.mean[b0][t], var_runs = 0, w_base = 0;
-      for (std::size_t d = 0; d < dims_.size(); ++d) {
-        const Term x = term(*dims_[d].r, dims_[d].b, w[d], t);
-        y += x.delta;
-        var_runs += x.var_runs;
-        w_base += x.w_base;
+    for (std::size_t j = 0; j < nt; ++j) {
+      double y = base_[j], var = ref_var_[j] + w_base * base_var_[j];
+      for (std::size_t d = 0; d < e; ++d) {
+        y += (1 - u[d]) * d0[d][j] + u[d] * d1[d][j];
+        var += (1 - u[d]) * v0[d][j] + u[d] * v1[d][j];
       }
-      const Target& tg = p_.targets()[t];
-      const double var = sq(tg.reference_sigma) + var_runs +
-                         std::abs(w_base - base_weight_offset) * sq(first.sem[b0][t]);
-      sum += sq(residual_var(tg, y, var));
+      sum += sq(miss(kind_[j], y, ref_[j])) / var;
     }
     return sum;
   }
 
 private:
-  const Problem& p_;
+  struct Rows {
+    std::vector<double> delta, var_runs; // [magnitude][calibration target]
+  };
+  std::vector<double> base_, base_var_, ref_, ref_var_;
+  std::vector<TargetKind> kind_;
   std::vector<Dim> dims_;
+  std::vector<Rows> rows_;
 };
 
 // --- one-dimensional tools -----------------------------------------------------
@@ -297,7 +316,7 @@ struct Min1 {
 // The grid's best point (the first, on ties: a flat χ² stays at the range's
 // start), then a golden section between its neighbours.
 template <class F>
-Min1 minimise(const F& f, const Dim& d, int n) {
+Min1 minimise(const F& f, const Dim& d, int n, double tol = 1e-13) {
   const std::vector<double> x = grid_points(d, n);
   std::size_t best = 0;
   std::vector<double> fx(x.size());
@@ -313,7 +332,7 @@ Min1 minimise(const F& f, const Dim& d, int n) {
   double a = x[best > 0 ? best - 1 : 0], b = x[std::min(best + 1, x.size() - 1)];
   double c = b - g * (b - a), e = a + g * (b - a);
   double fc = f(c), fe = f(e);
-  for (int it = 0; it < 200 && b - a > 1e-13 * (d.hi - d.lo); ++it) {
+  for (int it = 0; it < 200 && b - a > tol * (d.hi - d.lo); ++it) {
     if (fc <= fe) {
       b = e, e = c, fe = fc, c = b - g * (b - a), fc = f(c);
     } else {
@@ -356,44 +375,64 @@ std::pair<double, double> delta_chi2_interval(const F& f, const Dim& d, double x
   return {side(-1, d.lo), side(+1, d.hi)};
 }
 
+// Gauss–Kronrod 7–15 (the nodes and weights of QUADPACK's qk15), bisected
+// until the two rules agree to tol: 15 evaluations per smooth piece.
+constexpr std::array<double, 8> kronrod_x = {
+    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+    0.207784955007898467600689403773245, 0.0};
+constexpr std::array<double, 8> kronrod_w = {
+    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+constexpr std::array<double, 4> gauss_w = {
+    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+
 template <class F>
-double simpson(const F& f, double a, double b, double fa, double fm, double fb, double whole,
-               double tol, int depth) {
-  const double m = 0.5 * (a + b), flm = f(0.5 * (a + m)), frm = f(0.5 * (m + b));
-  const double left = (m - a) / 6 * (fa + 4 * flm + fm), right = (b - m) / 6 * (fm + 4 * frm + fb);
-  const double delta = left + right - whole;
-  const bool forced = depth > 12; // the first levels always split: no feature hides in 5 points
-  if (depth <= 0 || (!forced && std::abs(delta) <= 15 * tol))
-    return left + right + delta / 15;
-  return simpson(f, a, m, fa, flm, fm, left, tol / 2, depth - 1) +
-         simpson(f, m, b, fm, frm, fb, right, tol / 2, depth - 1);
+double kronrod(const F& f, double a, double b, double tol, int depth) {
+  const double c = 0.5 * (a + b), h = 0.5 * (b - a), fc = f(c);
+  double k = kronrod_w[7] * fc, g = gauss_w[3] * fc;
+  for (std::size_t i = 0; i < 7; ++i) {
+    const double x = h * kronrod_x[i], fs = f(c - x) + f(c + x);
+    k += kronrod_w[i] * fs;
+    if (i % 2 == 1)
+      g += gauss_w[i / 2] * fs;
+  }
+  k *= h, g *= h;
+  if (depth <= 0 || std::abs(k - g) <= tol)
+    return k;
+  return kronrod(f, a, c, tol / 2, depth - 1) + kronrod(f, c, b, tol / 2, depth - 1);
 }
 
-// The prior mean of f over one magnitude. A continuous one is integrated by
-// adaptive Simpson between breakpoints at the knots (kinks), the peak and a
-// few widths around it (so that a peak narrower than any panel is found), to
-// rel_tol of the peak's own mass.
+// The prior mean of f over one magnitude. A continuous one is integrated
+// between breakpoints at the knots (kinks of the interpolation), the peak and
+// 1, 3 and 8 widths either side (so that a peak narrower than any panel is
+// found) and tenths of the range (so that a broad second mode is), to rel_tol
+// of the peak's own mass.
 template <class F>
 double prior_mean(const F& f, const Dim& d, double peak, double width, double fpeak,
                   double rel_tol) {
   if (d.binary)
     return 0.5 * (f(0.0) + f(1.0));
   const double span = d.hi - d.lo, w = std::max(width, 1e-9 * span);
-  std::vector<double> br = {d.lo, d.hi};
+  std::vector<double> br;
+  for (int i = 0; i <= 10; ++i)
+    br.push_back(i == 10 ? d.hi : d.lo + span * i / 10);
   for (const double m : d.r->magnitudes)
     if (m > d.lo && m < d.hi)
       br.push_back(m);
-  for (const double s : {0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0})
+  for (const double s : {0.0, 1.0, 3.0, 8.0}) // beyond 8 widths: Δχ² > 64
     for (const double sign : {-1.0, 1.0})
       br.push_back(std::clamp(peak + sign * s * w, d.lo, d.hi));
   std::sort(br.begin(), br.end());
   br.erase(std::unique(br.begin(), br.end()), br.end());
   const double tol = rel_tol * w * std::max(fpeak, 1e-300);
   double sum = 0;
-  for (std::size_t i = 0; i + 1 < br.size(); ++i) {
-    const double a = br[i], b = br[i + 1], fa = f(a), fm = f(0.5 * (a + b)), fb = f(b);
-    sum += simpson(f, a, b, fa, fm, fb, (b - a) / 6 * (fa + 4 * fm + fb), tol * (b - a) / span, 14);
-  }
+  for (std::size_t i = 0; i + 1 < br.size(); ++i)
+    sum += kronrod(f, br[i], br[i + 1], tol * (br[i + 1] - br[i]) / span, 12);
   return sum / span;
 }
 
@@ -463,8 +502,9 @@ double ln_evidence_excess(const Model& model, const Point& m, double chi2min,
     const auto fy = [&](double y) { return like({x, y}); };
     if (d1.binary)
       return prior_mean(fy, d1, 0, 0, 1, 0);
-    const Min1 c = minimise([&](double y) { return model.chi2({x, y}); }, d1, n);
-    return prior_mean(fy, d1, c.x, w1, std::exp(-0.5 * (c.f - chi2min)), 1e-8);
+    // Only a breakpoint: its place needs no more than a fraction of a width.
+    const Min1 c = minimise([&](double y) { return model.chi2({x, y}); }, d1, n, 1e-7);
+    return prior_mean(fy, d1, c.x, w1, std::exp(-0.5 * (c.f - chi2min)), 1e-7);
   };
   // Looser outside: the inner integral's own error must not drive the outer
   // one to its depth limit.
@@ -676,7 +716,7 @@ Prediction predict(const Response& r, std::size_t t, double m) {
 }
 
 double residual(const Target& target, double y, double sem) {
-  return residual_var(target, y, sq(target.reference_sigma) + sq(sem));
+  return miss(target.kind, y, target.reference) / std::sqrt(sq(target.reference_sigma) + sq(sem));
 }
 
 std::vector<double> fingerprint(const std::vector<Target>& targets, const Response& response,

@@ -38,13 +38,17 @@
 // binary effect (an on/off switch) is uniform on {0, 1}.
 //
 // Evidence. ln Z = ln ∫ L(m) p(m) dm, integrated numerically (adaptive
-// Simpson, nested in 2-D, with the knots, the optimum and points a few
-// profile widths around it as breakpoints, so that a posterior narrower than
-// any grid is still resolved; a binary magnitude is a sum over {0, 1}). It
-// is exact for optima on a bound and for non-Gaussian shapes, where the Laplace
-// approximation, −χ²min/2 + (k/2) ln 2π + ½ ln det Σ − Σ ln(width), is not;
-// the latter is reported beside it (NaN when an optimum is on a bound or a
-// magnitude is binary). BIC = χ²min + k ln n (Schwarz 1978) is reported too;
+// Gauss–Kronrod 7–15, nested in 2-D with the inner magnitude's conditional
+// optimum found afresh for each outer point; breakpoints at the knots, the
+// optimum, 1, 3 and 8 profile widths either side and tenths of the range, so
+// that a posterior narrower than any grid is still resolved; to ~1e-6 in ln Z;
+// a binary magnitude is a sum over {0, 1}). It holds for optima on a bound
+// and for non-Gaussian shapes, where the Laplace approximation, −χ²min/2 +
+// (k/2) ln 2π + ½ ln det Σ − Σ ln(width) (Σ⁻¹ the Hessian of χ²/2 by central
+// differences), does not; the latter is reported beside it for comparison
+// (NaN when an optimum is within 1e-4 of its range from a bound, the Hessian is
+// not positive definite or a magnitude is binary; it ignores the truncation by
+// the range). BIC = χ²min + k ln n (Schwarz 1978) is reported too;
 // k = the fitted magnitudes (binary ones included), n = the calibration targets
 // that carry information: every value target, and a bound only if some model
 // among the candidates (baseline, one effect or a pair, anywhere in the ranges)

@@ -30,6 +30,13 @@ namespace {
 const double sigma_m = 1 / std::sqrt(500.0); // a magnitude's half-width, σ = 1 on (20, 10)
 const double chi2_noise = 0.05;
 
+// prefix + i, appended (GCC 12 warns falsely, -Wrestrict, on "t" + to_string).
+std::string label(const char* prefix, std::size_t i) {
+  std::string s = prefix;
+  s += std::to_string(i);
+  return s;
+}
+
 double base_of(std::size_t t) {
   return 10.0 + static_cast<double>(t);
 }
@@ -73,7 +80,7 @@ std::vector<double> slope_of(std::size_t e, std::size_t n_targets, double scale 
 std::vector<Response> four(std::size_t n_targets = 8) {
   std::vector<Response> rs;
   for (std::size_t e = 0; e < 4; ++e)
-    rs.push_back(linear("e" + std::to_string(e), slope_of(e, n_targets)));
+    rs.push_back(linear(label("e", e), slope_of(e, n_targets)));
   return rs;
 }
 
@@ -81,7 +88,7 @@ std::vector<Response> four(std::size_t n_targets = 8) {
 std::vector<Target> targets_at(const std::vector<double>& delta) {
   std::vector<Target> ts;
   for (std::size_t t = 0; t < delta.size(); ++t)
-    ts.push_back({"t" + std::to_string(t), "obs", "peak", TargetKind::value,
+    ts.push_back({label("t", t), "obs", "peak", TargetKind::value,
                   base_of(t) + delta[t] + noise_of(t), 1.0, true});
   return ts;
 }
@@ -174,7 +181,7 @@ TEST_CASE("Bounds contribute only on their wrong side; held-out targets never", 
     std::vector<double> slope = slope_of(e, nt);
     if (e == 1)
       slope[9] = -10;
-    rs.push_back(linear("e" + std::to_string(e), slope));
+    rs.push_back(linear(label("e", e), slope));
     for (auto& row : rs.back().mean)
       row[9] += 5 - base_of(9);
   }
@@ -217,6 +224,34 @@ TEST_CASE("Two true effects make a pair, both magnitudes recovered", "[gap][fit]
   // Either alone leaves the other's share: 0.6²·500 + 0.05 for e0 alone.
   CHECK(find(d, "e0").chi2 == Approx(180.05).epsilon(1e-9));
   CHECK(find(d, "e0").explained == Approx(1 - 180.05 / 225.05).epsilon(1e-9));
+}
+
+TEST_CASE("Correlated pairs: marginal widths and the Gaussian evidence, however narrow",
+          "[gap][fit]") {
+  // A = (20, 10, 0), B = (10, 0, 10) on three targets, truth (0.3, 0.4), no
+  // noise: χ² = Δᵀ F Δ with F = [[500, 200], [200, 200]]/σ², det F = 60000/σ⁴.
+  // The profile half-widths are the marginal σ_A = σ √(200/60000), σ_B = σ
+  // √(500/60000); Z = 2π/√det F (the prior box [0, 1]² holds > 4.4 σ).
+  const double s = GENERATE(1.0, 1e-3); // 1e-3: a peak 270 times narrower than the grid
+  const std::vector<Response> rs = {linear("A", {20, 10, 0}), linear("B", {10, 0, 10})};
+  std::vector<Target> ts;
+  for (std::size_t t = 0; t < 3; ++t)
+    ts.push_back(
+        {label("t", t), "obs", "peak", TargetKind::value,
+         base_of(t) + 0.3 * (rs[0].mean[2][t] - base_of(t)) + 0.4 * (rs[1].mean[2][t] - base_of(t)),
+         s, true});
+  const Fit f = fit(ts, rs, {0, 1});
+  CHECK(f.magnitudes[0].value == Approx(0.3).margin(1e-6 * s));
+  CHECK(f.magnitudes[1].value == Approx(0.4).margin(1e-6 * s));
+  CHECK(f.magnitudes[0].sigma == Approx(s * std::sqrt(200.0 / 60000)).epsilon(1e-5));
+  CHECK(f.magnitudes[1].sigma == Approx(s * std::sqrt(500.0 / 60000)).epsilon(1e-5));
+  const double ln_z = std::log(2 * std::numbers::pi) - 0.5 * std::log(60000 / std::pow(s, 4));
+  CHECK(f.ln_z == Approx(ln_z).margin(1e-4));
+  CHECK(f.ln_z_laplace == Approx(ln_z).margin(1e-4));
+  // A alone takes B's share along A: a = 0.3 + 0.4·200/500, at A's own width.
+  const Fit a = fit(ts, rs, {0});
+  CHECK(a.magnitudes[0].value == Approx((0.3 * 500 + 0.4 * 200) / 500).margin(1e-6 * s));
+  CHECK(a.magnitudes[0].sigma == Approx(s / std::sqrt(500.0)).epsilon(1e-6));
 }
 
 TEST_CASE("No gap, and gaps none of the candidates can produce", "[gap][fit]") {
