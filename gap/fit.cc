@@ -1,5 +1,7 @@
 #include "gap/fit.h"
 
+#include "gap/fit_numerics.h"
+
 #include "dem/error.h"
 
 #include <algorithm>
@@ -309,102 +311,19 @@ std::vector<double> grid_points(const Dim& d, int n) {
   return x;
 }
 
-struct Min1 {
-  double x = 0, f = 0;
-};
+using numerics::Min1;
 
-// The grid's best point (the first, on ties: a flat χ² stays at the range's
-// start), then a golden section between its neighbours.
 template <class F>
 Min1 minimise(const F& f, const Dim& d, int n, double tol = 1e-13) {
-  const std::vector<double> x = grid_points(d, n);
-  std::size_t best = 0;
-  std::vector<double> fx(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    fx[i] = f(x[i]);
-    if (fx[i] < fx[best])
-      best = i;
-  }
-  Min1 out{x[best], fx[best]};
-  if (d.binary)
-    return out;
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double a = x[best > 0 ? best - 1 : 0], b = x[std::min(best + 1, x.size() - 1)];
-  double c = b - g * (b - a), e = a + g * (b - a);
-  double fc = f(c), fe = f(e);
-  for (int it = 0; it < 200 && b - a > tol * (d.hi - d.lo); ++it) {
-    if (fc <= fe) {
-      b = e, e = c, fe = fc, c = b - g * (b - a), fc = f(c);
-    } else {
-      a = c, c = e, fc = fe, e = a + g * (b - a), fe = f(e);
-    }
-  }
-  if (fc < out.f)
-    out = {c, fc};
-  if (fe < out.f)
-    out = {e, fe};
-  return out;
+  return numerics::minimise(f, grid_points(d, n), d.binary ? 0.0 : tol * (d.hi - d.lo));
 }
 
-// Where f first exceeds fmin + 1 on each side of x0, by a walk on the grid's
-// spacing and a bisection; an end of the range when it never does.
+// Where the profile χ² first exceeds χ²min + 1 either side of the optimum,
+// walking on the grid's spacing.
 template <class F>
 std::pair<double, double> delta_chi2_interval(const F& f, const Dim& d, double x0, double fmin,
                                               int n) {
-  const double level = fmin + 1, h = (d.hi - d.lo) / (n - 1);
-  const auto side = [&](double dir, double end) {
-    double inside = x0;
-    for (int j = 1;; ++j) {
-      double x = x0 + dir * j * h;
-      const bool last = dir < 0 ? x <= end : x >= end;
-      if (last)
-        x = end;
-      if (inside != x && f(x) > level) {
-        double out = x;
-        for (int it = 0; it < 60; ++it) {
-          const double mid = 0.5 * (inside + out);
-          (f(mid) > level ? out : inside) = mid;
-        }
-        return 0.5 * (inside + out);
-      }
-      if (last)
-        return end;
-      inside = x;
-    }
-  };
-  return {side(-1, d.lo), side(+1, d.hi)};
-}
-
-// Gauss–Kronrod 7–15 (the nodes and weights of QUADPACK's qk15), bisected
-// until the two rules agree to tol: 15 evaluations per smooth piece.
-constexpr std::array<double, 8> kronrod_x = {
-    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-    0.207784955007898467600689403773245, 0.0};
-constexpr std::array<double, 8> kronrod_w = {
-    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
-constexpr std::array<double, 4> gauss_w = {
-    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
-
-template <class F>
-double kronrod(const F& f, double a, double b, double tol, int depth) {
-  const double c = 0.5 * (a + b), h = 0.5 * (b - a), fc = f(c);
-  double k = kronrod_w[7] * fc, g = gauss_w[3] * fc;
-  for (std::size_t i = 0; i < 7; ++i) {
-    const double x = h * kronrod_x[i], fs = f(c - x) + f(c + x);
-    k += kronrod_w[i] * fs;
-    if (i % 2 == 1)
-      g += gauss_w[i / 2] * fs;
-  }
-  k *= h, g *= h;
-  if (depth <= 0 || std::abs(k - g) <= tol)
-    return k;
-  return kronrod(f, a, c, tol / 2, depth - 1) + kronrod(f, c, b, tol / 2, depth - 1);
+  return numerics::level_interval(f, x0, fmin + 1, d.lo, d.hi, (d.hi - d.lo) / (n - 1));
 }
 
 // The prior mean of f over one magnitude. A continuous one is integrated
@@ -427,13 +346,7 @@ double prior_mean(const F& f, const Dim& d, double peak, double width, double fp
   for (const double s : {0.0, 1.0, 3.0, 8.0}) // beyond 8 widths: Δχ² > 64
     for (const double sign : {-1.0, 1.0})
       br.push_back(std::clamp(peak + sign * s * w, d.lo, d.hi));
-  std::sort(br.begin(), br.end());
-  br.erase(std::unique(br.begin(), br.end()), br.end());
-  const double tol = rel_tol * w * std::max(fpeak, 1e-300);
-  double sum = 0;
-  for (std::size_t i = 0; i + 1 < br.size(); ++i)
-    sum += kronrod(f, br[i], br[i + 1], tol * (br[i + 1] - br[i]) / span, 12);
-  return sum / span;
+  return numerics::integrate(f, br, rel_tol * w * std::max(fpeak, 1e-300)) / span;
 }
 
 // --- fitting a model -------------------------------------------------------------
@@ -558,39 +471,6 @@ Fit fit_model(const Problem& p, const Model& model, double chi2_null, const FitO
   return fit;
 }
 
-// --- the regularised incomplete gamma function (for the χ² quantile) ------------
-
-double gamma_p(double a, double x) {
-  if (x <= 0)
-    return 0;
-  const double ln_front = -x + a * std::log(x) - std::lgamma(a);
-  if (x < a + 1) { // series
-    double term = 1 / a, sum = term;
-    for (int i = 1; i < 10000 && std::abs(term) > 1e-17 * std::abs(sum); ++i) {
-      term *= x / (a + i);
-      sum += term;
-    }
-    return sum * std::exp(ln_front);
-  }
-  // continued fraction for Q (modified Lentz)
-  const double tiny = 1e-300;
-  double b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
-  for (int i = 1; i < 10000; ++i) {
-    const double an = -i * (i - a);
-    b += 2;
-    d = an * d + b;
-    d = std::abs(d) < tiny ? tiny : d;
-    c = b + an / c;
-    c = std::abs(c) < tiny ? tiny : c;
-    d = 1 / d;
-    const double step = d * c;
-    h *= step;
-    if (std::abs(step - 1) < 1e-16)
-      break;
-  }
-  return 1 - std::exp(ln_front) * h;
-}
-
 // --- the verdict -------------------------------------------------------------------
 
 const Fit* best_of(const std::vector<Fit>& fits, const Fit* skip = nullptr) {
@@ -665,15 +545,6 @@ void decide(Diagnosis& dg, const std::vector<Fit>& singles, const std::vector<Fi
 } // namespace
 
 // --- public ---------------------------------------------------------------------------
-
-std::string Fit::name() const {
-  if (magnitudes.empty())
-    return "null";
-  std::string s = magnitudes[0].effect;
-  for (std::size_t i = 1; i < magnitudes.size(); ++i)
-    s += " + " + magnitudes[i].effect;
-  return s;
-}
 
 void validate(const std::vector<Target>& targets, const std::vector<Response>& candidates) {
   if (targets.empty())
@@ -758,11 +629,11 @@ double chi_square_quantile(double p, double dof) {
     fail("chi-square quantile needs 0 < p < 1 and dof > 0 (got p = " + num(p) +
          ", dof = " + num(dof) + ")");
   double lo = 0, hi = std::max(1.0, dof);
-  while (gamma_p(0.5 * dof, 0.5 * hi) < p)
+  while (numerics::gamma_p(0.5 * dof, 0.5 * hi) < p)
     hi *= 2;
   for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (gamma_p(0.5 * dof, 0.5 * mid) < p ? lo : hi) = mid;
+    (numerics::gamma_p(0.5 * dof, 0.5 * mid) < p ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -812,61 +683,6 @@ Diagnosis diagnose(const std::vector<Target>& targets, const std::vector<Respons
                    [](const Fit& a, const Fit& b) { return a.ln_z > b.ln_z; });
   decide(dg, singles, pairs, o);
   return dg;
-}
-
-const char* to_string(Verdict v) {
-  switch (v) {
-  case Verdict::no_gap:
-    return "no_gap";
-  case Verdict::none:
-    return "none";
-  case Verdict::effect:
-    return "effect";
-  case Verdict::pair:
-    return "pair";
-  case Verdict::ambiguous:
-    return "ambiguous";
-  }
-  return "?";
-}
-
-nlohmann::json to_json(const Fit& f) {
-  nlohmann::json mags = nlohmann::json::array();
-  for (const Magnitude& g : f.magnitudes)
-    mags.push_back({{"effect", g.effect},
-                    {"binary", g.binary},
-                    {"value", g.value},
-                    {"sigma", g.sigma},
-                    {"interval", {g.lower, g.upper}},
-                    {"range", {g.range_low, g.range_high}},
-                    {"on_bound", g.on_bound},
-                    {"at_bound", g.at_bound}});
-  return {{"model", f.name()},
-          {"magnitudes", mags},
-          {"chi2", f.chi2},
-          {"n", f.n},
-          {"k", f.k},
-          {"bic", f.bic},
-          {"ln_z", f.ln_z},
-          {"ln_z_laplace",
-           std::isnan(f.ln_z_laplace) ? nlohmann::json() : nlohmann::json(f.ln_z_laplace)},
-          {"explained_share", f.explained}};
-}
-
-nlohmann::json to_json(const Diagnosis& d) {
-  nlohmann::json ranked = nlohmann::json::array();
-  for (const Fit& f : d.ranked)
-    ranked.push_back(to_json(f));
-  return {{"verdict", to_string(d.verdict)},
-          {"winners", d.winners},
-          {"explanation", d.explanation},
-          {"null", to_json(d.null)},
-          {"chi2_null_quantile", d.chi2_null_quantile},
-          {"ranked", ranked},
-          {"effects", d.effects},
-          {"fingerprint_magnitudes", d.fingerprint_magnitudes},
-          {"fingerprints", d.fingerprints},
-          {"cosine", d.cosine}};
 }
 
 } // namespace cemdem::gap
