@@ -546,7 +546,14 @@ void decide(Diagnosis& dg, const std::vector<Fit>& singles, const std::vector<Fi
 
 // --- public ---------------------------------------------------------------------------
 
-void validate(const std::vector<Target>& targets, const std::vector<Response>& candidates) {
+void validate(const std::vector<Target>& targets, const std::vector<Response>& candidates,
+              const FitOptions& options) {
+  if (options.grid_single < 3 || options.grid_pair < 3)
+    fail("the grids need at least 3 points per magnitude");
+  if (!(options.no_gap_level > 0 && options.no_gap_level < 1))
+    fail("no_gap_level must be inside (0, 1)");
+  if (!std::isfinite(options.evidence_threshold) || !std::isfinite(options.collinear_cosine))
+    fail("evidence_threshold and collinear_cosine must be finite");
   if (targets.empty())
     fail("no targets");
   bool any_calibration = false;
@@ -577,10 +584,11 @@ Prediction predict(const Response& r, std::size_t t, double m) {
   if (r.magnitudes.size() < 2 || !(m >= r.magnitudes.front() && m <= r.magnitudes.back()))
     fail(effect_name(r) + ": magnitude " + num(m) +
          " is outside its measured magnitudes (no extrapolation)");
-  if (r.mean.size() != r.magnitudes.size() || r.sem.size() != r.magnitudes.size() ||
-      t >= r.mean.front().size())
-    fail(effect_name(r) + ": no target " + std::to_string(t));
   const Weights w = locate(r.magnitudes, m);
+  for (const auto* rows : {&r.mean, &r.sem})
+    if (rows->size() != r.magnitudes.size() || t >= (*rows)[w.k].size() ||
+        t >= (*rows)[w.k + 1].size())
+      fail(effect_name(r) + ": no target " + std::to_string(t) + " in its runs");
   const double mean = (1 - w.u) * r.mean[w.k][t] + w.u * r.mean[w.k + 1][t];
   const double var = (1 - w.u) * sq(r.sem[w.k][t]) + w.u * sq(r.sem[w.k + 1][t]);
   return {mean, std::sqrt(var)};
@@ -640,7 +648,7 @@ double chi_square_quantile(double p, double dof) {
 
 Fit fit(const std::vector<Target>& targets, const std::vector<Response>& candidates,
         const std::vector<std::size_t>& which, const FitOptions& options) {
-  validate(targets, candidates);
+  validate(targets, candidates, options);
   if (which.size() > 2 || (which.size() == 2 && which[0] == which[1]))
     fail("a model is the null, one effect or a pair of two different effects");
   for (const std::size_t i : which)
@@ -654,9 +662,7 @@ Fit fit(const std::vector<Target>& targets, const std::vector<Response>& candida
 
 Diagnosis diagnose(const std::vector<Target>& targets, const std::vector<Response>& candidates,
                    const FitOptions& o) {
-  validate(targets, candidates);
-  if (o.grid_single < 3 || o.grid_pair < 3)
-    fail("the grids need at least 3 points per magnitude");
+  validate(targets, candidates, o);
   const Problem p(targets, candidates);
   Diagnosis dg;
   dg.null = fit_model(p, Model(p, {}), nan, o);

@@ -73,7 +73,11 @@
 //             in ln Z and their fingerprints are collinear (|cosine| >
 //             collinear_cosine, 0.9): the calibration targets cannot tell them
 //             apart, and targets that do are needed;
-//   effect    otherwise, the best single effect.
+//   effect    otherwise, the best single effect (a runner-up within the
+//             threshold but with a distinct fingerprint is left to the
+//             held-out targets, which can separate them).
+// Ambiguity is judged among single effects only; two pairs that explain the
+// data alike are both in the ranking, not in the verdict.
 // The fingerprint of an effect is the vector over calibration targets of
 // (y_t(m) − base_t)/σ_t(m) at its fitted magnitude (at the end of its range
 // away from 0 if it fitted 0, so that an effect that is not called for still
@@ -131,11 +135,11 @@ struct Magnitude {
   std::string effect;
   bool binary = false;
   double value = 0;                     // the fitted magnitude m*
-  double sigma = 0;                     // half-width of the Δχ² = 1 interval (0 if binary)
+  double sigma = 0;                     // half-width of the Δχ² = 1 interval (binary: 0)
   double lower = 0, upper = 0;          // that interval, clipped to the range
   double range_low = 0, range_high = 0; // where the magnitude was allowed
-  bool on_bound = false;                // m* at an end of the range
-  bool at_bound = false;                // the interval reaches an end of the range
+  bool on_bound = false;                // m* at an end of the range (binary: false)
+  bool at_bound = false;                // the interval reaches an end of the range (binary: false)
 };
 
 struct Fit {
@@ -168,8 +172,10 @@ struct Diagnosis {
 // Throws cemdem::Error naming the effect or target on ragged arrays,
 // non-increasing magnitudes, a missing or differing baseline, σ ≤ 0, a
 // non-finite number, a binary effect not measured at exactly {0, 1}, an empty
-// range, duplicate effect names or no calibration target.
-void validate(const std::vector<Target>& targets, const std::vector<Response>& candidates);
+// range, duplicate effect names, no calibration target, no candidate or
+// options out of range. fit() and diagnose() call it first.
+void validate(const std::vector<Target>& targets, const std::vector<Response>& candidates,
+              const FitOptions& options = {});
 
 // Target t of one effect at magnitude m (inside its measured magnitudes; Error
 // otherwise: no extrapolation).

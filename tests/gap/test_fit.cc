@@ -287,8 +287,8 @@ TEST_CASE("No gap, and gaps none of the candidates can produce", "[gap][fit]") {
 TEST_CASE("A scaled copy of the true effect makes the verdict ambiguous", "[gap][fit]") {
   auto rs = four();
   rs.push_back(linear("e1 twice", slope_of(1, 8, 2.0)));
-  const Diagnosis d =
-      diagnose(targets_at(plus(std::vector<double>(8, 0.0), slope_of(1, 8), 0.3)), rs);
+  const auto d_targets = targets_at(plus(std::vector<double>(8, 0.0), slope_of(1, 8), 0.3));
+  const Diagnosis d = diagnose(d_targets, rs);
   CHECK(d.verdict == Verdict::ambiguous);
   REQUIRE(d.winners == std::vector<std::string>{"e1", "e1 twice"});
   const Fit& a = find(d, "e1");
@@ -306,6 +306,17 @@ TEST_CASE("A scaled copy of the true effect makes the verdict ambiguous", "[gap]
                                                     (G(0.3 / s) - G(-0.7 / s)));
   CHECK(find(d, "e1 + e1 twice").ln_z == Approx(ln_pair).margin(1e-5));
   CHECK_THAT(d.explanation, Contains("Ambiguous between e1 and e1 twice"));
+
+  // Either gate alone decides for e1: fingerprints never "collinear", or a
+  // threshold below the ln 2 that separates them.
+  FitOptions o;
+  o.collinear_cosine = 1.5;
+  CHECK(diagnose(d_targets, rs, o).verdict == Verdict::effect);
+  o = {};
+  o.evidence_threshold = 0.5;
+  const Diagnosis strict = diagnose(d_targets, rs, o);
+  CHECK(strict.verdict == Verdict::effect);
+  CHECK(strict.winners == std::vector<std::string>{"e1"});
 }
 
 TEST_CASE("Piecewise responses are interpolated within the measured magnitudes only",
@@ -433,6 +444,16 @@ TEST_CASE("Bad inputs name the effect or the target", "[gap][fit][errors]") {
     rs = four();
     rs[3].effect = "e0";
     check(targets, rs, "effect 'e0'", "twice");
+  }
+  SECTION("options out of range") {
+    FitOptions o;
+    o.grid_pair = 2;
+    CHECK_THROWS_WITH(diagnose(targets, rs, o), Contains("grids"));
+    o = {};
+    o.no_gap_level = 1;
+    CHECK_THROWS_WITH(fit(targets, rs, {0}, o), Contains("no_gap_level"));
+    CHECK_THROWS_WITH(fit(targets, rs, {0, 0}), Contains("two different effects"));
+    CHECK_THROWS_WITH(fit(targets, rs, {7}), Contains("no candidate 7"));
   }
   SECTION("everything held out, or no candidate") {
     auto ts = targets;
