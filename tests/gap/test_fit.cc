@@ -159,7 +159,7 @@ TEST_CASE("One true effect among four is found, with its magnitude and evidence"
   CHECK_THAT(d.explanation, Contains("e1 explains the gap"));
 }
 
-TEST_CASE("Bounds contribute only on their wrong side; held-out targets never", "[gap][fit]") {
+TEST_CASE("Bounds contribute only on their wrong side, held-out targets never", "[gap][fit]") {
   Target lower{"lb", "q", "peak", TargetKind::lower_bound, 5.0, 2.0, true};
   CHECK(residual(lower, 6.0, 0.0) == 0.0);
   CHECK(residual(lower, 4.0, 0.0) == Approx(-0.5));
