@@ -594,6 +594,39 @@ Prediction predict(const Response& r, std::size_t t, double m) {
   return {mean, std::sqrt(var)};
 }
 
+Prediction predict(const std::vector<Response>& candidates, const Fit& f, std::size_t t) {
+  if (f.magnitudes.empty() || candidates.empty()) {
+    if (candidates.empty())
+      fail("no candidates to predict the null model from");
+    const Response& r = candidates.front();
+    const std::size_t b = baseline_index(r);
+    return {r.mean[b][t], r.sem[b][t]};
+  }
+  // The changes add (the pair model of the header); the baseline runs' variance
+  // enters with the weight |Σ w_base − (E − 1)| as in Model::chi2.
+  double mean = 0, var = 0, w_base = 1.0 - static_cast<double>(f.magnitudes.size());
+  const Response* base = nullptr;
+  for (const Magnitude& m : f.magnitudes) {
+    const Response* r = nullptr;
+    for (const Response& c : candidates)
+      if (c.effect == m.effect)
+        r = &c;
+    if (!r)
+      fail("the fit names '" + m.effect + "', which is not a candidate");
+    const std::size_t b = baseline_index(*r);
+    const Prediction y = predict(*r, t, m.value);
+    const Weights w = locate(r->magnitudes, m.value);
+    mean += y.mean - r->mean[b][t];
+    var += sq(y.sem) - ((w.k == b ? 1 - w.u : 0.0) + (w.k + 1 == b ? w.u : 0.0)) * sq(r->sem[b][t]);
+    w_base += (w.k == b ? 1 - w.u : 0.0) + (w.k + 1 == b ? w.u : 0.0);
+    base = r;
+  }
+  const std::size_t b = baseline_index(*base);
+  mean += base->mean[b][t];
+  var += std::abs(w_base) * sq(base->sem[b][t]);
+  return {mean, std::sqrt(std::max(0.0, var))};
+}
+
 double residual(const Target& target, double y, double sem) {
   return miss(target.kind, y, target.reference) / std::sqrt(sq(target.reference_sigma) + sq(sem));
 }

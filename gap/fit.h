@@ -181,6 +181,10 @@ void validate(const std::vector<Target>& targets, const std::vector<Response>& c
 // otherwise: no extrapolation).
 Prediction predict(const Response& response, std::size_t t, double m);
 
+// Target t as a fit predicts it: the null's baseline, one effect's
+// interpolation, or a pair's added changes, with the variance of the header.
+Prediction predict(const std::vector<Response>& candidates, const Fit& fit, std::size_t t);
+
 // The residual of one target, σ² = reference_sigma² + sem².
 double residual(const Target& target, double y, double sem);
 

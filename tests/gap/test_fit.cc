@@ -486,3 +486,33 @@ TEST_CASE("The same inputs give the same bits", "[gap][fit]") {
   CHECK(j["ranked"].size() == 11u);
   CHECK(j["cosine"].size() == 4u);
 }
+
+TEST_CASE("a fit's prediction of a target: baseline, one effect, a pair", "[gap][fit]") {
+  std::vector<Response> c = four();
+  // Scatter on the runs, so that the variance's weights show.
+  for (Response& r : c)
+    for (std::size_t k = 0; k < r.sem.size(); ++k)
+      for (double& s : r.sem[k])
+        s = 0.1 * static_cast<double>(k + 1);
+  Fit null;
+  CHECK(predict(c, null, 3).mean == base_of(3));
+  CHECK(predict(c, null, 3).sem == Approx(0.1));
+  Fit one;
+  one.magnitudes.push_back({"e1", false, 0.25});
+  // Target 2 of e1 at m = 0.25: 12 + 20·0.25; variance halfway between 0.1² and 0.2².
+  CHECK(predict(c, one, 2).mean == Approx(17.0));
+  CHECK(predict(c, one, 2).sem == Approx(std::sqrt(0.5 * 0.01 + 0.5 * 0.04)));
+  CHECK(predict(c, one, 2).mean == Approx(predict(c[1], 2, 0.25).mean));
+  Fit pair;
+  pair.magnitudes.push_back({"e0", false, 1.0});
+  pair.magnitudes.push_back({"e1", false, 0.5});
+  // e0 moves t0 by 20, e1 moves t2 by 10; y = A + B − base at the knots, so
+  // each set of runs adds its variance once: 0.3² (e0 at 1), 0.2² (e1 at
+  // 0.5), 0.1² (the baseline).
+  CHECK(predict(c, pair, 0).mean == Approx(base_of(0) + 20));
+  CHECK(predict(c, pair, 2).mean == Approx(base_of(2) + 10));
+  CHECK(predict(c, pair, 2).sem == Approx(std::sqrt(0.09 + 0.04 + 0.01)));
+  Fit unknown;
+  unknown.magnitudes.push_back({"nope", false, 0.5});
+  CHECK_THROWS_WITH(predict(c, unknown, 0), Contains("'nope', which is not a candidate"));
+}
