@@ -7,10 +7,11 @@ target_link_libraries(cemdem_app PUBLIC cemdem_dem cemdem_coupling cemdem_fem_me
                                  PRIVATE cemdem_dealii cemdem_warnings)
 
 # `cemdem compare`: two finished runs side by side (no deal.II).
-add_library(cemdem_compare STATIC compare.cc compare_run.cc compare_metrics.cc compare_plots.cc
-                                  compare_report.cc)
+# Its numbers and run files come from gap/ (curve_metrics, observables).
+add_library(cemdem_compare STATIC compare.cc compare_run.cc compare_plots.cc compare_report.cc)
 target_include_directories(cemdem_compare PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cemdem_compare PUBLIC cemdem_dem cemdem_coupling nlohmann_json::nlohmann_json
+target_link_libraries(cemdem_compare PUBLIC cemdem_dem cemdem_coupling cemdem_gap
+                                            nlohmann_json::nlohmann_json
                                      PRIVATE cemdem_warnings)
 
 add_executable(cemdem main.cc)

@@ -3,8 +3,8 @@
 // directory (report.md, report.json, PNGs through gnuplot). Everything is read
 // and checked before anything is written.
 
-#include "apps/compare_metrics.h"
 #include "apps/compare_run.h"
+#include "gap/curve_metrics.h"
 
 #include <array>
 #include <filesystem>

@@ -218,7 +218,7 @@ void write_markdown(std::ostream& o, const Comparison& c, const PlotOutcome& plo
        "q = σ_axial − σ_radial.\n"
     << "- Peak q: the largest q of the shear rows; its axial strain is that row's.\n"
     << "- E50: (q_peak / 2) / εa at the first crossing of q_peak / 2, linear between rows "
-       "(secant modulus; the same definition as summary.json).\n"
+       "(secant modulus); 0 if q starts at or above q_peak / 2.\n"
     << "- q at the end: q of the last shear row. Residual q: ∫ q dεa / (f εa_end) over "
        "[(1 − f) εa_end, εa_end], f = "
     << mo.residual_fraction << ", q linear between rows.\n";
@@ -227,12 +227,13 @@ void write_markdown(std::ostream& o, const Comparison& c, const PlotOutcome& plo
          "of εv against εa over the rows within ±"
       << 100 * mo.dilation_window / 2
       << " % axial strain of each row (rows whose window lies inside the shear); 0 if the "
-         "specimen never dilates. summary.json's `max_dilation_rate` is the row-to-row rate "
-         "(`--dilation-window 0`), noisier.\n";
+         "specimen never dilates.\n";
   else
     o << "- Maximum dilation rate: the largest −Δεv/Δεa between consecutive shear rows "
-         "(`--dilation-window 0`, the definition of summary.json); 0 if the specimen never "
-         "dilates.\n";
+         "(`--dilation-window 0`); 0 if the specimen never dilates.\n";
+  o << "- summary.json's peak, E50, end values and maximum dilation rate (window "
+    << 100 * MetricOptions{}.dilation_window
+    << " %) are computed by the same code (gap/curve_metrics.h) from the same rows.\n";
   o << "- Agreement: |q_A − q_B| at every shear row of either run (the other run linear "
        "between its rows), from the later first shear row to the earlier peak strain "
        "(pre-peak) and from there to the earlier end (post-peak); max and strain-average "

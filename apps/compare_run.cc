@@ -5,41 +5,13 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 namespace cemdem {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream s(line);
-  while (std::getline(s, cell, ','))
-    out.push_back(cell);
-  if (!line.empty() && line.back() == ',')
-    out.emplace_back();
-  return out;
-}
-
-std::string trim(std::string s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  const auto e = s.find_last_not_of(" \t\r");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
-
-// Where a finished run's file is missing, say what is there instead.
-std::string missing_file_note(const fs::path& dir, const std::string& file) {
-  if (file == "history.csv" && fs::exists(dir / "history.csv.part"))
-    return " (history.csv.part is there: the run did not finish)";
-  if (file == "summary.json" && fs::exists(dir / "summary.failed.json"))
-    return " (summary.failed.json is there: the run failed)";
-  return " (is this a triaxial run's output directory?)";
-}
 
 void flatten(const nlohmann::json& j, const std::string& prefix,
              std::map<std::string, std::string>& out) {
@@ -51,72 +23,7 @@ void flatten(const nlohmann::json& j, const std::string& prefix,
   }
 }
 
-nlohmann::json read_summary(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw Error(path.string() + ": cannot be read");
-  nlohmann::json s;
-  try {
-    s = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(path.string() + ": not valid JSON (" + e.what() + ")");
-  }
-  if (!s.is_object())
-    throw Error(path.string() + ": not a JSON object");
-  if (s.contains("scenario") && s["scenario"] != "triaxial")
-    throw Error(path.string() + ": scenario " + s["scenario"].dump() +
-                ", compare needs triaxial runs");
-  if (!s.contains("stages") || !s["stages"].is_array())
-    throw Error(path.string() + ": no \"stages\" list (not a triaxial run's summary?)");
-  for (const auto& g : s["stages"])
-    if (!g.is_object() || !g.contains("stage") || !g["stage"].is_number_unsigned() ||
-        !g.contains("type") || !g["type"].is_string())
-      throw Error(path.string() + ": a \"stages\" entry without a stage number and type");
-  return s;
-}
-
 } // namespace
-
-std::size_t CsvTable::column(const std::string& name) const {
-  const auto it = std::find(columns.begin(), columns.end(), name);
-  if (it == columns.end())
-    throw Error(path.string() + ": no column '" + name + "' in the header");
-  return static_cast<std::size_t>(it - columns.begin());
-}
-
-CsvTable read_csv(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw Error(path.string() + ": cannot be read");
-  CsvTable t;
-  t.path = path;
-  std::string line;
-  if (!std::getline(in, line))
-    throw Error(path.string() + ": empty (no header row)");
-  for (const std::string& c : split(line))
-    t.columns.push_back(trim(c));
-  std::size_t number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (trim(line).empty())
-      continue;
-    const std::vector<std::string> cells = split(line);
-    if (cells.size() != t.columns.size())
-      throw Error(path.string() + ": line " + std::to_string(number) + " has " +
-                  std::to_string(cells.size()) + " fields, the header names " +
-                  std::to_string(t.columns.size()));
-    std::vector<double> row(cells.size());
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-      const std::string c = trim(cells[k]);
-      const auto [end, ec] = std::from_chars(c.data(), c.data() + c.size(), row[k]);
-      if (c.empty() || ec != std::errc() || end != c.data() + c.size() || !std::isfinite(row[k]))
-        throw Error(path.string() + ": line " + std::to_string(number) + ", column '" +
-                    t.columns[k] + "': '" + c + "' is not a finite number");
-    }
-    t.rows.push_back(std::move(row));
-  }
-  return t;
-}
 
 std::string RunData::label() const {
   std::string l = summary.value("case", std::string("unknown case"));
@@ -148,18 +55,10 @@ RunData read_run(const fs::path& dir) {
   RunData r;
   r.dir = dir;
   r.name = (dir.has_filename() ? dir : dir.parent_path()).filename().string();
-  if (!fs::exists(dir))
-    throw Error(dir.string() + ": no such directory");
-  if (!fs::is_directory(dir))
-    throw Error(dir.string() + ": not a directory");
-  for (const char* f : {"summary.json", "history.csv"})
-    if (!fs::exists(dir / f))
-      throw Error((dir / f).string() + ": missing" + missing_file_note(dir, f));
+  require_run_files(dir, {"summary.json", "history.csv"});
 
-  r.summary = read_summary(dir / "summary.json");
-  for (const auto& g : r.summary["stages"])
-    if (g["type"] == "shear")
-      r.shear_stages.push_back(g["stage"].get<std::size_t>());
+  r.summary = read_run_summary(dir / "summary.json");
+  r.shear_stages = shear_stages(r.summary);
   if (r.shear_stages.empty())
     throw Error((dir / "summary.json").string() + ": no shear stage");
   r.cemented = r.summary.contains("bonds");
@@ -174,19 +73,7 @@ RunData read_run(const fs::path& dir) {
   const std::size_t first_shear = r.shear_stages.front();
 
   const CsvTable h = read_csv(dir / "history.csv");
-  const std::size_t stage = h.column("stage"), ea = h.column("axial_strain"),
-                    ev = h.column("volumetric_strain"), q = h.column("q"),
-                    intact = h.column("bonds_intact"), bn = h.column("bonds_broken_normal"),
-                    bs = h.column("bonds_broken_shear");
-  for (const auto& row : h.rows)
-    if (is_shear(row[stage])) {
-      r.shear.axial_strain.push_back(row[ea]);
-      r.shear.volumetric_strain.push_back(row[ev]);
-      r.shear.q.push_back(row[q]);
-      r.shear.bonds_intact.push_back(row[intact]);
-      r.shear.bonds_broken_normal.push_back(row[bn]);
-      r.shear.bonds_broken_shear.push_back(row[bs]);
-    }
+  r.shear = read_shear_curve(h, r.shear_stages);
   try {
     curve_metrics(r.shear, MetricOptions{}); // the curve's own checks
   } catch (const Error& e) {

@@ -2,10 +2,12 @@
 // One finished triaxial run as `cemdem compare` reads it from its output
 // directory (coupling/triaxial_output.h): summary.json and history.csv are
 // required, profiles.csv and snapshots.h5 are used when present. Every problem
-// is an Error naming the file.
+// is an Error naming the file. The files are read by gap/observables.h's
+// readers, the shear rows selected as the gap tool selects them.
 
-#include "apps/compare_metrics.h"
 #include "coupling/snapshots.h"
+#include "gap/curve_metrics.h"
+#include "gap/observables.h" // CsvTable, read_csv and the run files
 
 #include <nlohmann/json.hpp>
 
@@ -15,17 +17,6 @@
 #include <vector>
 
 namespace cemdem {
-
-// A CSV file with a header row naming its columns, every cell a number.
-struct CsvTable {
-  std::filesystem::path path;
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  // Index of `name`; throws Error naming the file if there is no such column.
-  std::size_t column(const std::string& name) const;
-};
-// Throws Error naming the file, and the line and column of a bad cell.
-CsvTable read_csv(const std::filesystem::path& path);
 
 // The boundary's radius along the height at one snapshot (profiles.csv).
 struct RadiusProfile {

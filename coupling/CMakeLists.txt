@@ -21,7 +21,11 @@ add_library(cemdem_coupling STATIC
   restore_point.cc
 )
 target_include_directories(cemdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cemdem_coupling PUBLIC cemdem_dem cemdem_fem_membrane PRIVATE cemdem_warnings)
+# summary.json's curve numbers come from gap/curve_metrics (the one definition
+# `cemdem compare` and the gap tool use too); a library of its own, defined in
+# gap/, depending on dem only.
+target_link_libraries(cemdem_coupling PUBLIC cemdem_dem cemdem_fem_membrane
+                                      PRIVATE cemdem_curve_metrics cemdem_warnings)
 
 # snapshots.h5 through the HDF5 C API, in the openmpi flavour that deal.II
 # links (never the serial one: both flavours can load into one process, but

@@ -5,6 +5,7 @@
 #include "dem/energy_output.h"
 #include "dem/error.h"
 #include "dem/particle_file.h"
+#include "gap/curve_metrics.h"
 
 #include <chrono>
 #include <cmath>
@@ -361,6 +362,33 @@ void TriaxialOutput::fail(const std::string& why, const std::string& checkpoint)
               (checkpoint.empty() ? std::string() : ", the last good checkpoint is " + checkpoint));
 }
 
+namespace {
+// The shear curve's numbers in summary.json: the definitions of `cemdem
+// compare` and the gap tool, with their default options (the dilation rate
+// over a 0.005 axial-strain window).
+void put_curve_numbers(const ShearCurve& c, nlohmann::json& summary) {
+  const MetricOptions options;
+  CurveMetrics m;
+  try {
+    m = curve_metrics(c, options);
+  } catch (const Error& e) {
+    // A shear of one row, or one whose strain went back: the run's other
+    // results stand; the curve has no numbers.
+    summary["curve_note"] = std::string("no peak, E50 or dilation rate: ") + e.what();
+    std::cerr << "cemdem: note: " << summary["curve_note"].get<std::string>() << '\n';
+    return;
+  }
+  summary["peak_q"] = m.peak_q;
+  summary["axial_strain_at_peak"] = m.strain_at_peak;
+  summary["q_end"] = m.q_end;
+  summary["volumetric_strain_end"] = m.volumetric_strain_end;
+  summary["axial_strain_end"] = m.strain_end;
+  summary["max_dilation_rate"] = m.max_dilation_rate;
+  summary["dilation_window"] = options.dilation_window;
+  summary["E50"] = m.e50;
+}
+} // namespace
+
 void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
   history_.commit();
   snapshots_.close();
@@ -380,35 +408,13 @@ void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
   summary_["lateral_boundary_time_fraction"] =
       summary_["lateral_boundary"].value("wall_time_s", 0.0) / wall_time;
   if (!shear_.empty()) {
-    std::size_t ipk = 0;
-    for (std::size_t k = 0; k < shear_.size(); ++k)
-      if (shear_[k].q > shear_[ipk].q)
-        ipk = k;
-    double max_dilation = 0;
-    for (std::size_t k = 1; k < shear_.size(); ++k) {
-      const double dea = shear_[k].ea - shear_[k - 1].ea;
-      if (dea > 0)
-        max_dilation = std::max(max_dilation, -(shear_[k].ev - shear_[k - 1].ev) / dea);
+    ShearCurve c;
+    for (const ShearPoint& p : shear_) {
+      c.axial_strain.push_back(p.ea);
+      c.volumetric_strain.push_back(p.ev);
+      c.q.push_back(p.q);
     }
-    // E50: secant modulus to half the peak deviator stress.
-    double e50 = 0;
-    const double half = 0.5 * shear_[ipk].q;
-    for (std::size_t k = 1; k <= ipk; ++k)
-      if (shear_[k].q >= half) {
-        const auto& a = shear_[k - 1];
-        const auto& b = shear_[k];
-        const double t = (half - a.q) / (b.q - a.q);
-        const double ea = a.ea + t * (b.ea - a.ea);
-        e50 = ea > 0 ? half / ea : 0.0;
-        break;
-      }
-    summary_["peak_q"] = shear_[ipk].q;
-    summary_["axial_strain_at_peak"] = shear_[ipk].ea;
-    summary_["q_end"] = shear_.back().q;
-    summary_["volumetric_strain_end"] = shear_.back().ev;
-    summary_["axial_strain_end"] = shear_.back().ea;
-    summary_["max_dilation_rate"] = max_dilation;
-    summary_["E50"] = e50;
+    put_curve_numbers(c, summary_);
   }
   if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
     write_bond_events();

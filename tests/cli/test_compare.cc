@@ -90,9 +90,9 @@ TEST_CASE("compare two tiny runs: report, figures and the runs' own numbers", "[
   REQUIRE(sb["bonds"]["broken_normal"].get<int>() + sb["bonds"]["broken_shear"].get<int>() > 0);
 
   const fs::path out = scratch_dir("compare-report");
-  // Row-to-row dilation rate: the definition summary.json uses.
+  // The default dilation window (0.005): the one summary.json uses.
   const auto r = run_cemdem("compare " + a.string() + " " + b.string() + " --output " +
-                            out.string() + " --dilation-window 0 --at-strain 0,0.5%,end");
+                            out.string() + " --at-strain 0,0.5%,end");
   INFO(r.output);
   REQUIRE(r.status == 0);
   REQUIRE(fs::exists(out / "report.md"));

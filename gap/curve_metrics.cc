@@ -1,4 +1,4 @@
-#include "apps/compare_metrics.h"
+#include "gap/curve_metrics.h"
 
 #include "dem/error.h"
 
@@ -54,12 +54,20 @@ double slope(const std::vector<double>& x, const std::vector<double>& y, std::si
 }
 
 void check_curve(const ShearCurve& c) {
-  if (c.size() < 2)
+  const std::size_t n = c.size();
+  if (n < 2)
     throw Error("fewer than two history rows in the shear stages");
-  for (std::size_t k = 1; k < c.size(); ++k)
+  const auto fits = [n](const std::vector<double>& v, bool optional) {
+    return v.size() == n || (optional && v.empty());
+  };
+  if (!fits(c.volumetric_strain, false) || !fits(c.q, false) || !fits(c.sigma_radial, true) ||
+      !fits(c.bonds_intact, true) || !fits(c.bonds_broken_normal, true) ||
+      !fits(c.bonds_broken_shear, true))
+    throw Error("the columns of the shear curve differ in length");
+  for (std::size_t k = 1; k < n; ++k)
     if (c.axial_strain[k] < c.axial_strain[k - 1])
       throw Error("the axial strain decreases in the shear stages (row " + std::to_string(k) +
-                  " of the shear rows); comparison needs monotonic loading");
+                  " of the shear rows); the curve's numbers need monotonic loading");
 }
 
 } // namespace
@@ -68,64 +76,120 @@ double q_at(const ShearCurve& c, double ea) {
   return interpolate(c.axial_strain, c.q, ea);
 }
 
-CurveMetrics curve_metrics(const ShearCurve& c, const MetricOptions& o) {
-  check_curve(c);
+namespace {
+
+// The peak, and E50 at the first crossing of half of it before the peak.
+void peak_and_e50(const ShearCurve& c, CurveMetrics& m) {
   const std::vector<double>& ea = c.axial_strain;
-  const std::vector<double>& ev = c.volumetric_strain;
-  const std::size_t n = c.size();
-  CurveMetrics m;
   std::size_t ipk = 0;
-  for (std::size_t k = 0; k < n; ++k)
+  for (std::size_t k = 0; k < c.size(); ++k)
     if (c.q[k] > c.q[ipk])
       ipk = k;
   m.peak_q = c.q[ipk];
   m.strain_at_peak = ea[ipk];
+  if (!c.sigma_radial.empty())
+    m.sigma_radial_at_peak = c.sigma_radial[ipk];
+  // A curve that starts at or above half its peak (a run restarted in the
+  // shear, a specimen loaded before the strains were zeroed) has no secant
+  // from the origin through its own half-peak point: E50 is 0, not a guess.
   const double half = 0.5 * m.peak_q;
-  for (std::size_t k = 1; k <= ipk && c.q.front() < half; ++k)
+  if (!(c.q.front() < half))
+    return;
+  for (std::size_t k = 1; k <= ipk; ++k)
     if (c.q[k] >= half && c.q[k - 1] < half) {
       const double t = (half - c.q[k - 1]) / (c.q[k] - c.q[k - 1]);
       const double e = ea[k - 1] + t * (ea[k] - ea[k - 1]);
       m.e50 = e > 0 ? half / e : 0.0;
-      break;
+      return;
     }
-  m.q_end = c.q.back();
-  m.strain_end = ea.back();
-  m.volumetric_strain_end = ev.back();
+}
 
-  const double e1 = ea.back();
-  const double e0 = std::max(ea.front(), e1 * (1.0 - o.residual_fraction));
-  m.residual_q = e1 > e0 ? integrate(ea, c.q, e0, e1) / (e1 - e0) : c.q.back();
-
+void max_dilation(const ShearCurve& c, double window, CurveMetrics& m) {
+  const std::vector<double>& ea = c.axial_strain;
+  const std::vector<double>& ev = c.volumetric_strain;
+  const std::size_t n = c.size();
   auto consider = [&](double rate, double at) {
     if (rate > m.max_dilation_rate) {
       m.max_dilation_rate = rate;
       m.strain_at_max_dilation = at;
     }
   };
-  if (o.dilation_window <= 0) {
+  if (window <= 0) {
     for (std::size_t k = 1; k < n; ++k) {
       const double dea = ea[k] - ea[k - 1];
       if (dea > 0)
         consider(-(ev[k] - ev[k - 1]) / dea, 0.5 * (ea[k] + ea[k - 1]));
     }
-  } else {
-    const double h = 0.5 * o.dilation_window;
-    std::size_t lo = 0, hi = 0; // rows [lo, hi) within ± h of row k
-    for (std::size_t k = 0; k < n; ++k) {
-      if (ea[k] - h < ea.front() || ea[k] + h > ea.back())
-        continue;
-      while (ea[lo] < ea[k] - h)
-        ++lo;
-      hi = std::max(hi, lo);
-      while (hi < n && ea[hi] <= ea[k] + h)
-        ++hi;
-      if (hi - lo >= 2)
-        consider(-slope(ea, ev, lo, hi), ea[k]);
-    }
+    return;
   }
-  m.bonds_intact = c.bonds_intact.empty() ? 0.0 : c.bonds_intact.back();
-  m.bonds_broken_normal = c.bonds_broken_normal.empty() ? 0.0 : c.bonds_broken_normal.back();
-  m.bonds_broken_shear = c.bonds_broken_shear.empty() ? 0.0 : c.bonds_broken_shear.back();
+  // A window wider than the row spacing: the row-to-row rate of history.csv
+  // (rows every few hundred steps) is dominated by the servo's noise.
+  const double h = 0.5 * window;
+  std::size_t lo = 0, hi = 0; // rows [lo, hi) within ± h of row k
+  for (std::size_t k = 0; k < n; ++k) {
+    if (ea[k] - h < ea.front() || ea[k] + h > ea.back())
+      continue;
+    while (ea[lo] < ea[k] - h)
+      ++lo;
+    hi = std::max(hi, lo);
+    while (hi < n && ea[hi] <= ea[k] + h)
+      ++hi;
+    if (hi - lo >= 2)
+      consider(-slope(ea, ev, lo, hi), ea[k]);
+  }
+}
+
+void breakage(const ShearCurve& c, double onset_fraction, CurveMetrics& m) {
+  if (c.bonds_intact.empty() || c.bonds_broken_normal.empty() || c.bonds_broken_shear.empty())
+    return;
+  const std::size_t last = c.size() - 1;
+  m.bonds_intact = c.bonds_intact[last];
+  m.bonds_broken_normal = c.bonds_broken_normal[last];
+  m.bonds_broken_shear = c.bonds_broken_shear[last];
+  const auto fraction = [&](std::size_t k) {
+    const double broken = c.bonds_broken_normal[k] + c.bonds_broken_shear[k];
+    const double installed = c.bonds_intact[k] + broken;
+    return installed > 0 ? broken / installed : 0.0;
+  };
+  if (m.bonds_intact + m.bonds_broken_normal + m.bonds_broken_shear > 0)
+    m.broken_fraction_end = fraction(last);
+  if (m.bonds_broken_normal > 0)
+    m.shear_over_normal_breakage_end = m.bonds_broken_shear / m.bonds_broken_normal;
+  for (std::size_t k = 0; k <= last; ++k)
+    if (fraction(k) >= onset_fraction) {
+      if (k == 0) {
+        m.strain_at_breakage_onset = c.axial_strain[0];
+      } else {
+        const double f0 = fraction(k - 1), f1 = fraction(k);
+        const double t = (onset_fraction - f0) / (f1 - f0);
+        m.strain_at_breakage_onset =
+            c.axial_strain[k - 1] + t * (c.axial_strain[k] - c.axial_strain[k - 1]);
+      }
+      return;
+    }
+}
+
+} // namespace
+
+CurveMetrics curve_metrics(const ShearCurve& c, const MetricOptions& o) {
+  check_curve(c);
+  const std::vector<double>& ea = c.axial_strain;
+  const std::vector<double>& ev = c.volumetric_strain;
+  CurveMetrics m;
+  peak_and_e50(c, m);
+  m.q_end = c.q.back();
+  m.strain_end = ea.back();
+  m.volumetric_strain_end = ev.back();
+  m.volumetric_strain_max = *std::max_element(ev.begin(), ev.end());
+  if (!c.sigma_radial.empty())
+    m.sigma_radial_end = c.sigma_radial.back();
+
+  const double e1 = ea.back();
+  const double e0 = std::max(ea.front(), e1 * (1.0 - o.residual_fraction));
+  m.residual_q = e1 > e0 ? integrate(ea, c.q, e0, e1) / (e1 - e0) : c.q.back();
+
+  max_dilation(c, o.dilation_window, m);
+  breakage(c, o.breakage_onset_fraction, m);
   return m;
 }
 
