@@ -14,6 +14,7 @@
 #include "coupling/triaxial_output.h"
 #include "dem/bond_installation.h"
 #include "dem/bonded_law.h"
+#include "dem/effects/registry.h"
 #include "dem/error.h"
 #include "dem/progress.h"
 #include "dem/simulation.h"
@@ -118,6 +119,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   }
   SimulationSettings settings = parse_simulation_parameters(prm);
   const BondParameters bond_parameters = parse_bond_parameters(prm);
+  const auto effects = std::make_shared<const ActiveEffects>(parse_effects(prm));
   CaseSettings cs;
   {
     Subsection s(prm, "Triaxial");
@@ -179,11 +181,10 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   bool cemented = false;
   for (const Stage& g : cs.stages)
     cemented = cemented || g.type == Stage::Type::install_bonds || g.cement_for_probe;
-  BondedHertzMindlinLaw* bonded = nullptr;
+  sim.set_pair_interaction(make_pair_law(cemented, effects));
+  // Also without cement when an effect acts on the contacts.
+  BondedHertzMindlinLaw* bonded = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction());
   if (cemented) {
-    auto law = std::make_unique<BondedHertzMindlinLaw>();
-    bonded = law.get();
-    sim.set_pair_interaction(std::move(law));
     if (bond_parameters.gap_tolerance > settings.skin) {
       Subsection s(prm, "Bonds");
       prm.fail("gap tolerance",

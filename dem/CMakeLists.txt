@@ -20,8 +20,16 @@ add_library(cemdem_dem STATIC
   energy_output.cc
   parallel_bond.cc
   bonded_law.cc
+  bonded_law_effects.cc
   bond_installation.cc
   state_archive.cc
+  effects/effect.cc
+  effects/registry.cc
+  effects/cement_contact_stiffness.cc
+  effects/cement_friction.cc
+  effects/rolling_resistance.cc
+  effects/bond_strength_scatter.cc
+  effects/compliant_membrane.cc
 )
 target_include_directories(cemdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cemdem_dem PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json

@@ -1,5 +1,6 @@
 #include "dem/bond_installation.h"
 
+#include "dem/effects/registry.h"
 #include "dem/error.h"
 #include "dem/parameters.h"
 
@@ -225,6 +226,18 @@ BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOpti
     b.n = d / dist;
     volume += bond_cement_volume(rbar, ra, rb, dist);
     made.push_back(b);
+  }
+  // The optional effects may change the new bonds (in id order, the order
+  // of `made`); add_bond() checks them after that.
+  if (const ActiveEffects* fx = law.effects(); fx && !fx->empty()) {
+    std::vector<BondSite> sites(made.size());
+    for (std::size_t k = 0; k < made.size(); ++k) {
+      const std::uint32_t i = pl.i[cand[k].pair], j = pl.j[cand[k].pair];
+      const bool a_is_i = p.id[i] == cand[k].a;
+      const std::uint32_t ia = a_is_i ? i : j, ib = a_is_i ? j : i;
+      sites[k] = {&sim.materials.pair(p.material[ia], p.material[ib]), p.radius[ia], p.radius[ib]};
+    }
+    fx->on_bonds_installed(made, sites, o.seed);
   }
   // The store takes the bonds in the order of the pair list, not of the ids:
   // the kernel visits the bonded pairs in list order, and a store in id order

@@ -2,6 +2,7 @@
 #include "dem/parallel.h"
 
 #include "dem/atomic_file.h"
+#include "dem/effects/pair_hooks.h"
 #include "dem/error.h"
 
 #include <algorithm>
@@ -160,6 +161,7 @@ void BondedHertzMindlinLaw::save(StateArchive& a) const {
   a.put_scalar("clock_time", time_, "s");
   a.put_scalar("started", started_);
   a.put_scalar("clock_set", clock_set_);
+  save_records(a);
 }
 
 void BondedHertzMindlinLaw::load(const StateArchive& a) {
@@ -245,6 +247,7 @@ void BondedHertzMindlinLaw::load(const StateArchive& a) {
   time_ = a.get_scalar<double>("clock_time");
   started_ = a.get_scalar<bool>("started");
   clock_set_ = a.get_scalar<bool>("clock_set");
+  load_records(a);
 }
 
 BondCounts BondedHertzMindlinLaw::counts() const {
@@ -294,9 +297,24 @@ bool BondedHertzMindlinLaw::split(PairList& pairs, double dt) {
     pairs.set_touching_unknown();
   bonded_.clear();
   free_.clear();
+  if (pair_effects()) {
+    // The effects' pairs (with a record, or all) join the bonded ones.
+    compact_records(pairs);
+    const bool all = effects_->pair_scope() == PairScope::all;
+    for (std::size_t q = 0; q < np; ++q) {
+      const PairState& st = pairs.state[q];
+      (all || st.bond >= 0 || st.effect >= 0 ? bonded_ : free_)
+          .push_back(static_cast<std::uint32_t>(q));
+    }
+    return !bonded_.empty();
+  }
   for (std::size_t q = 0; q < np; ++q)
     (pairs.state[q].bond >= 0 ? bonded_ : free_).push_back(static_cast<std::uint32_t>(q));
   return !bonded_.empty();
+}
+
+bool BondedHertzMindlinLaw::pair_effects() const {
+  return effects_ && effects_->any_pair_effect();
 }
 
 void BondedHertzMindlinLaw::compute_split(const Particles& p, const Domain& domain,
@@ -305,7 +323,17 @@ void BondedHertzMindlinLaw::compute_split(const Particles& p, const Domain& doma
                                           EnergyTally& dissipated) {
   if (!free_.empty())
     contact_.compute_subset(p, domain, materials, pairs, free_, dt, out, dissipated);
+  if (pair_effects())
+    compute_scalar<true>(p, domain, materials, pairs, dt, out, dissipated);
+  else
+    compute_scalar<false>(p, domain, materials, pairs, dt, out, dissipated);
+}
 
+template <bool kEffects>
+void BondedHertzMindlinLaw::compute_scalar(const Particles& p, const Domain& domain,
+                                           const MaterialTable& materials, PairList& pairs,
+                                           double dt, std::span<PairOutput> out,
+                                           EnergyTally& dissipated) {
   scratch_.resize(static_cast<std::size_t>(max_threads()));
   for (auto& s : scratch_)
     s.clear();
@@ -314,11 +342,18 @@ void BondedHertzMindlinLaw::compute_split(const Particles& p, const Domain& doma
   const std::size_t step = step_;
   const double time = time_, loading = loading_;
   auto& scratch = scratch_;
+  if constexpr (kEffects) {
+    new_records_.resize(static_cast<std::size_t>(max_threads()));
+    for (auto& s : new_records_)
+      s.clear();
+  }
+  const effects::PairHooks hooks{effects_.get(), records_.data(), new_records_};
 
   for_each_pair_of(p, domain, pairs, bonded_, out, dissipated,
                    [&](const PairGeometry& g, PairState& s, EnergyTally& e) -> PairOutput {
                      PairOutput o{};
                      bool bonded = false;
+                     [[maybe_unused]] const bool had_bond = s.bond >= 0;
                      if (s.bond >= 0 && bonds[s.bond].intact()) {
                        Bond& b = bonds[s.bond];
                        // The bond's frame is a -> b by global id; the pair's is i -> j.
@@ -402,6 +437,15 @@ void BondedHertzMindlinLaw::compute_split(const Particles& p, const Domain& doma
                        if (s.shear.ks > 0)
                          e.friction += 0.5 * norm2(s.shear.fs) / s.shear.ks;
                        s.shear = {};
+                       if constexpr (kEffects)
+                         hooks.apart(s, had_bond && !bonded, static_cast<std::size_t>(&s - state0),
+                                     thread_id(), e);
+                       return o;
+                     }
+                     if constexpr (kEffects) {
+                       hooks.contact(p, g, c, materials.pair(p.material[g.i], p.material[g.j]), dt,
+                                     s, bonded, had_bond, static_cast<std::size_t>(&s - state0),
+                                     thread_id(), o, e);
                        return o;
                      }
                      // No slip while the bond is intact (reference paper §3).
@@ -428,6 +472,8 @@ void BondedHertzMindlinLaw::compute_split(const Particles& p, const Domain& doma
       events_.push_back(ev);
     }
   }
+  if constexpr (kEffects)
+    add_new_records(pairs);
 }
 
 double BondedHertzMindlinLaw::strain_energy(const Particles& p, const Domain& domain,
@@ -436,6 +482,8 @@ double BondedHertzMindlinLaw::strain_energy(const Particles& p, const Domain& do
   double e = contact_.strain_energy(p, domain, materials, pairs);
   for (const Bond& b : bonds_)
     e += parallel_bond::strain_energy(b);
+  if (!records_.empty())
+    e += effects_strain_energy(pairs);
   return e;
 }
 

@@ -52,15 +52,31 @@
 // energy_released(), which the simulation's energy balance books beside the
 // dissipation.
 //
+// Optional effects (dem/effects/). With set_effects() and an effect that
+// claims pairs (PairScope), the claimed pairs (cemented ones, or all) run the
+// scalar kernel with the effects' hooks: the contact's friction and an added
+// moment. Their history beyond PairState lives in the law's store of
+// PairEffectRecord, indexed by PairState.effect like the bond store by
+// PairState.bond: whether the pair carried a bond (set when it breaks) and the
+// moment's history, kept in the pair's frame by global id, so that it needs no
+// flip when the list reorders the pair. The neighbour search carries the index
+// with the state; a pair that leaves the list leaves its record behind, and
+// the store is compacted (in pair order, dropping records back at their
+// initial state) at the first step that finds such orphans. Without effects,
+// or with effects that claim no pair, the kernel is the one without hooks,
+// bit for bit.
+//
 // Not modelled: damping in the bond itself (PC2004 has none; the contact
 // dashpots act only where the spheres overlap).
 
+#include "dem/effects/effect.h"
 #include "dem/hertz_mindlin_law.h"
 #include "dem/pair_interaction.h"
 #include "dem/parallel_bond.h"
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <ostream>
 #include <span>
 #include <vector>
@@ -78,6 +94,16 @@ struct BondFailureEvent {
   double energy = 0;      // elastic energy that left with the bond (BondedHertzMindlinLaw) [J]
   std::uint32_t bond = 0; // index in the bond store
   GlobalId gid_a = 0, gid_b = 0;
+};
+
+class ActiveEffects;
+
+// History of the optional effects of one pair (see above).
+struct PairEffectRecord {
+  MomentHistory moment;      // of the effect that adds a moment, in the frame a -> b by gid
+  std::uint8_t cemented = 0; // 1: a bond was installed on the pair and broke
+
+  bool initial() const { return !cemented && norm2(moment.m) == 0; }
 };
 
 struct BondCounts {
@@ -138,6 +164,13 @@ public:
   // Cumulative elastic energy of bonds at the moment they broke [J].
   double energy_released() const override { return released_; }
 
+  // The active optional effects (dem/effects/registry.h), shared with the
+  // bond installation; null: none.
+  void set_effects(std::shared_ptr<const ActiveEffects> effects) { effects_ = std::move(effects); }
+  const ActiveEffects* effects() const { return effects_.get(); }
+  // The effects' per-pair records; PairState.effect indexes them.
+  const std::vector<PairEffectRecord>& effect_records() const { return records_; }
+
 private:
   // Advances the bonds' clock and splits the pairs into bonded_ and free_;
   // false when no pair has a bond (the unbonded law then does everything).
@@ -146,10 +179,28 @@ private:
   void compute_split(const Particles& p, const Domain& domain, const MaterialTable& materials,
                      PairList& pairs, double dt, std::span<PairOutput> out,
                      EnergyTally& dissipated);
+  // The scalar kernel over bonded_, with the effects' hooks or without.
+  template <bool kEffects>
+  void compute_scalar(const Particles& p, const Domain& domain, const MaterialTable& materials,
+                      PairList& pairs, double dt, std::span<PairOutput> out,
+                      EnergyTally& dissipated);
+  bool pair_effects() const;
+  // Drops the records no pair refers to any more (see above).
+  void compact_records(PairList& pairs);
+  // Appends the records the kernel made, in pair order.
+  void add_new_records(PairList& pairs);
+  // Elastic energy of the effects' moments [J].
+  double effects_strain_energy(const PairList& pairs) const;
+  void save_records(StateArchive& a) const;
+  void load_records(const StateArchive& a);
 
   std::vector<Bond> bonds_;
   std::vector<BondFailureEvent> events_;
   std::vector<std::vector<std::pair<std::size_t, BondFailureEvent>>> scratch_;
+  std::shared_ptr<const ActiveEffects> effects_;
+  std::vector<PairEffectRecord> records_;
+  // Records made in the kernel, per thread with their pair, added after it.
+  std::vector<std::vector<std::pair<std::size_t, PairEffectRecord>>> new_records_;
   HertzMindlinLaw contact_;
   // Per-step split of the pair list (kept to avoid reallocation).
   std::vector<std::uint32_t> bonded_, free_;

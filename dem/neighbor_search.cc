@@ -372,12 +372,13 @@ void save_pair_list(StateArchive& a, const PairList& pairs) {
   const std::size_t n = pairs.size();
   std::vector<Vec3> fs(n), sn(n);
   std::vector<double> ks(n);
-  std::vector<std::int32_t> bond(n);
+  std::vector<std::int32_t> bond(n), effect(n);
   for (std::size_t q = 0; q < n; ++q) {
     fs[q] = pairs.state[q].shear.fs;
     sn[q] = pairs.state[q].shear.n;
     ks[q] = pairs.state[q].shear.ks;
     bond[q] = pairs.state[q].bond;
+    effect[q] = pairs.state[q].effect;
   }
   a.put("i", pairs.i);
   a.put("j", pairs.j);
@@ -388,6 +389,7 @@ void save_pair_list(StateArchive& a, const PairList& pairs) {
   a.put("shear_normal", sn, "1");
   a.put("shear_stiffness", ks, "N/m");
   a.put("bond", bond);
+  a.put("effect", effect);
 }
 
 void load_pair_list(const StateArchive& a, PairList& pairs) {
@@ -402,12 +404,16 @@ void load_pair_list(const StateArchive& a, PairList& pairs) {
   const auto ks = a.get_array<double>("shear_stiffness");
   const auto bond = a.get_array<std::int32_t>("bond");
   const std::size_t n = pairs.i.size();
+  // Checkpoints from before the optional effects have no records: none.
+  const auto effect =
+      a.contains("effect") ? a.get_array<std::int32_t>("effect") : std::vector<std::int32_t>(n, -1);
   if (pairs.j.size() != n || pairs.tpair.size() != n || fs.size() != n || sn.size() != n ||
-      ks.size() != n || bond.size() != n || pairs.begin.size() != pairs.tbegin.size())
+      ks.size() != n || bond.size() != n || effect.size() != n ||
+      pairs.begin.size() != pairs.tbegin.size())
     throw Error(a.description() + ": the pair list has arrays of different lengths");
   pairs.state.resize(n);
   for (std::size_t q = 0; q < n; ++q)
-    pairs.state[q] = PairState{{fs[q], sn[q], ks[q]}, bond[q]};
+    pairs.state[q] = PairState{{fs[q], sn[q], ks[q]}, bond[q], effect[q]};
   pairs.set_touching_unknown();
 }
 

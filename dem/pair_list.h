@@ -16,13 +16,18 @@
 namespace cemdem {
 
 // History of one pair. `bond` indexes the cement bond of the pair (-1: none);
-// a bonded pair stays in the list whatever its separation.
+// a bonded pair stays in the list whatever its separation. `effect` indexes
+// the pair's record in the pair law's store of optional-effect history
+// (dem/effects/; -1: none, always so when no effect is active); it fills the
+// padding after `bond`, so the state stays one cache line.
 struct PairState {
   ShearHistory shear;
   std::int32_t bond = -1;
+  std::int32_t effect = -1;
 
-  bool carries_history() const { return bond >= 0 || norm2(shear.fs) > 0; }
+  bool carries_history() const { return bond >= 0 || effect >= 0 || norm2(shear.fs) > 0; }
 };
+static_assert(sizeof(PairState) == 64, "PairState is one cache line");
 
 struct PairList {
   std::vector<std::uint32_t> i, j;   // the two particles of each pair

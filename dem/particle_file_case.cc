@@ -3,6 +3,7 @@
 #include "dem/atomic_file.h"
 #include "dem/bond_installation.h"
 #include "dem/bonded_law.h"
+#include "dem/effects/registry.h"
 #include "dem/energy_output.h"
 #include "dem/error.h"
 #include "dem/particle_file.h"
@@ -100,12 +101,14 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
 
   // Cement the packing as read, at t = 0, when asked (subsection Bonds).
   const BondParameters bp = parse_bond_parameters(prm);
-  BondedHertzMindlinLaw* bonded = nullptr;
+  const auto effects = std::make_shared<const ActiveEffects>(parse_effects(prm));
+  sim.set_pair_interaction(make_pair_law(bp.install, effects));
+  // (The bonded law also serves an uncemented run whose effects act on the
+  // contacts; bond outputs are for cemented runs.)
+  BondedHertzMindlinLaw* bonded =
+      bp.install ? dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction()) : nullptr;
   nlohmann::json bond_report;
   if (bp.install) {
-    auto law = std::make_unique<BondedHertzMindlinLaw>();
-    bonded = law.get();
-    sim.set_pair_interaction(std::move(law));
     const BondInstallationOptions bo = resolve_bond_options(bp, sim);
     const BondInstallationReport r = install_bonds(sim, bo, bp.cement);
     if (sim.time_step() > 0.5 * r.stable_time_step)

@@ -1,8 +1,8 @@
 #include "dem/simulation.h"
 #include "dem/parallel.h"
 
+#include "dem/effects/registry.h"
 #include "dem/error.h"
-#include "dem/hertz_mindlin_law.h"
 
 #include <cmath>
 #include <limits>
@@ -39,7 +39,7 @@ double rayleigh_time_step(double radius, double density, const Material& m) {
          (0.1631 * m.poisson_ratio + 0.8766);
 }
 
-Simulation::Simulation() : law_(std::make_unique<HertzMindlinLaw>()) {}
+Simulation::Simulation() : law_(make_pair_law(false, nullptr)) {}
 
 Boundary& Simulation::add_boundary(std::unique_ptr<Boundary> b) {
   boundaries_.push_back(std::move(b));
