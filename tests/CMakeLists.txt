@@ -20,6 +20,7 @@ endfunction()
 
 add_subdirectory(dem)
 add_subdirectory(dem_bonds)
+add_subdirectory(dem_effects)
 add_subdirectory(fem_membrane)
 add_subdirectory(cli)
 add_subdirectory(coupling)
