@@ -17,8 +17,9 @@
 // the overlap) is booked with friction, as hertz::force books the shear
 // spring. A contact that opens lets go of its moment the same way.
 //
-// `contacts = all`: every touching pair; `debris`: only pairs whose bond
-// broke (rolling resistance from the cement debris left at the contact).
+// `contacts = all`: every touching pair of particles; `debris`: only pairs
+// whose bond broke (rolling resistance from the cement debris left at the
+// contact). Contacts with the boundaries (walls, rings, the sleeve) have none.
 // The moment's rotational stiffness is below the contact's shear stiffness
 // per mass (k_r / I <= 0.625 k_s / m for R* <= R/2), which the Rayleigh step
 // already bounds.
