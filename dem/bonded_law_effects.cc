@@ -1,13 +1,18 @@
-// The store of the optional effects' per-pair records of
-// BondedHertzMindlinLaw (bonded_law.h has the design).
+// The optional effects' side of BondedHertzMindlinLaw (bonded_law.h has the
+// design): its kernel with the hooks, and the store of per-pair records.
 
 #include "dem/bonded_law.h"
 
+#include "dem/bonded_law_kernel.inc"
 #include "dem/error.h"
 
 #include <algorithm>
 
 namespace cemdem {
+
+template void BondedHertzMindlinLaw::compute_scalar<true>(const Particles&, const Domain&,
+                                                          const MaterialTable&, PairList&, double,
+                                                          std::span<PairOutput>, EnergyTally&);
 
 void BondedHertzMindlinLaw::compact_records(PairList& pairs) {
   std::size_t live = 0;
