@@ -57,17 +57,19 @@ enum class PairScope : std::uint8_t {
 // to b, a moment returned acts on a (b gets its negative).
 struct ContactSite {
   const PairMaterial* material = nullptr;
-  Vec3 n;                  // unit normal a -> b
-  Vec3 spin_a, spin_b;     // [rad/s]
-  double twist_rate = 0;   // mean spin of the two about n [rad/s]
-  double r_eff = 0;        // R* [m]
-  double overlap = 0;      // [m]
-  double dt = 0;           // [s]
-  bool bonded = false;     // an intact bond acts on the pair in this step
-  bool cemented = false;   // a bond was installed on the pair (intact or broken)
-  double normal_force = 0; // this step's contact normal force, >= 0 (moment hooks only) [N]
-  double shear_stiffness =
-      0; // this step's contact shear stiffness 8 G* a (moment hooks only) [N/m]
+  Vec3 n;                // unit normal a -> b
+  Vec3 spin_a, spin_b;   // [rad/s]
+  double twist_rate = 0; // mean spin of the two about n [rad/s]
+  double r_eff = 0;      // R* [m]
+  double overlap = 0;    // [m]
+  double dt = 0;         // [s]
+  bool bonded = false;   // an intact bond acts on the pair in this step
+  bool cemented = false; // a bond was installed on the pair (intact or broken)
+  // This step's contact normal force (>= 0) [N] and shear stiffness 8 G* a
+  // [N/m]: set for the moment hooks, 0 for the friction hook (which comes
+  // before the contact law).
+  double normal_force = 0;
+  double shear_stiffness = 0;
 
   bool debris() const { return cemented && !bonded; }
 };
