@@ -6,6 +6,9 @@
 //   cemdem print-parameters
 //   cemdem bench [--packing FILE] [--particles N] [--steps M] [--threads T] [--bonds]
 //   cemdem compare DIR_A DIR_B [--output REPORT_DIR] [--at-strain LIST]
+//   cemdem gap diagnose --reference R.csv --campaign C.prm --output DIR [...]
+//   cemdem gap twin --campaign C.prm --conditions R.csv --effect NAME=M --output T.csv
+//   cemdem gap effects
 //
 // Every problem with the input is reported as one line naming the file and the
 // parameter, before any output is written, and the exit status is non-zero.
@@ -14,6 +17,7 @@
 #include "apps/bench.h"
 #include "apps/compare.h"
 #include "apps/deal_parameters.h"
+#include "apps/gap_command.h"
 #include "apps/scenarios.h"
 #include "dem/error.h"
 
@@ -93,6 +97,45 @@ int main(int argc, char** argv) {
                    "Axial-strain window of the dilation-rate fit [-] (0: row to row)")
       ->capture_default_str();
 
+  cemdem::GapCommandOptions gap_options;
+  CLI::App* gap = app.add_subcommand(
+      "gap", "Sim-to-real gap: where a model misses reference data, which unmodelled effect "
+             "causes it, how far adding it closes the gap on held-out data");
+  gap->require_subcommand(1);
+  CLI::App* diagnose = gap->add_subcommand("diagnose", "Diagnose a reference file's gap");
+  diagnose->add_option("--reference", gap_options.reference, "Reference CSV (gap/README.md)")
+      ->required();
+  diagnose->add_option("--campaign", gap_options.campaign, "Campaign .prm: templates per test")
+      ->required();
+  diagnose->add_option("--effects", gap_options.effects,
+                       "Comma-separated candidate effects (default: all; `cemdem gap effects`)");
+  diagnose->add_option("--calibrate-on", gap_options.calibrate_on,
+                       "Selection of rows to fit on, e.g. 'test=triaxial' (default: all rows "
+                       "not held out)");
+  diagnose->add_option("--hold-out", gap_options.hold_out,
+                       "Selection of rows never used in the fit, e.g. 'cement_content=0.025'");
+  diagnose->add_option("--jobs", gap_options.jobs, "Runs at once")->capture_default_str();
+  diagnose->add_option("--cache", gap_options.cache, "Run cache (default: OUTPUT/runs)");
+  diagnose->add_flag("--quiet,-q", gap_options.quiet, "No progress line");
+  diagnose->add_option("--output,-o", gap_options.output, "Report directory")->required();
+  CLI::App* twin = gap->add_subcommand(
+      "twin", "Write a reference file from the model with hidden effects and noise");
+  twin->add_option("--campaign", gap_options.campaign, "Campaign .prm")->required();
+  twin->add_option("--conditions", gap_options.conditions,
+                   "Reference CSV whose rows give the conditions and observables")
+      ->required();
+  twin->add_option("--effect", gap_options.twin_effects, "Hidden effect NAME=MAGNITUDE")
+      ->take_all();
+  twin->add_option("--noise", gap_options.noise, "Relative 1-sigma noise")->capture_default_str();
+  twin->add_option("--seed", gap_options.seed, "Seed of the noise")->capture_default_str();
+  twin->add_option("--replicates", gap_options.twin_replicates, "Twin specimens per value")
+      ->capture_default_str();
+  twin->add_option("--jobs", gap_options.jobs, "Runs at once")->capture_default_str();
+  twin->add_option("--cache", gap_options.cache, "Run cache (default: beside OUTPUT, runs/)");
+  twin->add_flag("--quiet,-q", gap_options.quiet, "No progress line");
+  twin->add_option("--output,-o", gap_options.output, "Reference CSV to write")->required();
+  CLI::App* effects = gap->add_subcommand("effects", "List the registered effects");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -105,6 +148,14 @@ int main(int argc, char** argv) {
       const cemdem::Comparison c = cemdem::prepare_comparison(compare_options);
       std::cout << "cemdem: report in " << cemdem::write_comparison(c).string() << "/report.md\n";
       return 0;
+    }
+    if (*gap) {
+      if (*diagnose)
+        return cemdem::run_gap_diagnose(gap_options, std::cout);
+      if (*twin)
+        return cemdem::run_gap_twin(gap_options, std::cout);
+      if (*effects)
+        return cemdem::run_gap_effects(std::cout);
     }
     cemdem::DealParameterSet prm;
     cemdem::declare_all_parameters(prm);

@@ -57,6 +57,7 @@ public:
         .prior_low = 0,
         .prior_high = 0.8,
         .off = 0,
+        .cement_only = true,
     };
   }
   void declare(ParameterSet& prm) const override {

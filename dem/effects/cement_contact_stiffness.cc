@@ -36,6 +36,7 @@ public:
         .prior_low = 0,
         .prior_high = 1,
         .off = 0,
+        .cement_only = true,
     };
   }
   void declare(ParameterSet& prm) const override {

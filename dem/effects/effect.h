@@ -43,6 +43,10 @@ struct EffectInfo {
   double prior_low = 0, prior_high = 0;
   double off = 0;
   bool binary = false; // magnitude 0 or 1 only
+  // It acts through the cement alone (bonds, or contacts that carry or
+  // carried one): an uncemented run is the same with it on, so the gap tool
+  // reuses the baseline's uncemented runs.
+  bool cement_only = false;
 };
 
 // Which pairs an effect acts on in the force loop.

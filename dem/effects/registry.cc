@@ -91,7 +91,7 @@ std::vector<EffectMetadata> effect_metadata() {
   for (const auto& e : all_effects()) {
     const EffectInfo i = e->info();
     out.push_back({i.name, i.magnitude_path, i.unit, i.prior_low, i.prior_high, i.off, i.binary,
-                   i.summary, i.reference});
+                   i.cement_only, i.summary, i.reference});
   }
   return out;
 }

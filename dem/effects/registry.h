@@ -62,6 +62,7 @@ struct EffectMetadata {
   double prior_low = 0, prior_high = 0;
   double off = 0;
   bool binary = false;
+  bool cement_only = false; // inert without cement (EffectInfo::cement_only)
   std::string summary;
   std::string reference;
 };
