@@ -183,6 +183,7 @@ int main(int argc, char** argv) {
         restart = (std::filesystem::path(restart) / "checkpoint.h5").string();
       options.restart = restart;
       options.stop_after_steps = stop_after;
+      options.overrides = overrides;
       options.output_dir = !output_dir.empty() ? std::filesystem::path(output_dir)
                            : !restart.empty()  ? std::filesystem::path(restart).parent_path()
                                                : std::filesystem::path("out") /
@@ -196,7 +197,7 @@ int main(int argc, char** argv) {
     }
   } catch (const cemdem::Interrupted& e) {
     std::cerr << "cemdem: " << e.what() << '\n';
-    return 3;
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::cerr << "cemdem: error: " << e.what() << '\n';
     return 1;

@@ -518,6 +518,14 @@ void FeShell::write_paraview(const std::filesystem::path& dir, double) {
   m.write_output(dir.string(), "membrane");
 }
 
+LateralBoundary::ParaviewFrames FeShell::paraview_frames() const {
+  return membrane_->output_frames();
+}
+
+void FeShell::continue_paraview(const std::filesystem::path& dir, ParaviewFrames frames) {
+  membrane_->continue_output(dir.string(), "membrane", std::move(frames));
+}
+
 namespace {
 
 std::vector<Vec3> to_vec3s(const std::vector<std::array<double, 3>>& a) {

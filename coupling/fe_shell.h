@@ -115,6 +115,9 @@ public:
   void save(StateArchive& a) const override;
   void load(const StateArchive& a) override;
   void write_paraview(const std::filesystem::path& dir, double time) override;
+  // DIR/membrane.pvd, written by the membrane itself.
+  ParaviewFrames paraview_frames() const override;
+  void continue_paraview(const std::filesystem::path& dir, ParaviewFrames frames) override;
 
   // The radial stress the sleeve adds to the cell pressure [Pa]; in
   // equilibrium the particles feel cell pressure + this (fe_shell.cc):

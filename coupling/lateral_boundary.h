@@ -9,6 +9,8 @@
 
 #include <array>
 #include <filesystem>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace cemdem {
@@ -49,6 +51,13 @@ public:
   virtual nlohmann::json report() const = 0;
   // Adds the boundary's current shape to its ParaView series in `dir`.
   virtual void write_paraview(const std::filesystem::path& dir, double time) = 0;
+  // The frames of that series so far as (time, file name), for a checkpoint;
+  // continue_paraview() makes a restarted run's series in `dir` go on after
+  // them (its .pvd lists them, later files are deleted, the next frame gets
+  // the next number), as if the run had never stopped.
+  using ParaviewFrames = std::vector<std::pair<double, std::string>>;
+  virtual ParaviewFrames paraview_frames() const = 0;
+  virtual void continue_paraview(const std::filesystem::path& dir, ParaviewFrames frames) = 0;
 };
 
 } // namespace cemdem

@@ -390,4 +390,16 @@ void StackedWalls::write_paraview(const std::filesystem::path& dir, double time)
   vtk_->add(time);
 }
 
+LateralBoundary::ParaviewFrames StackedWalls::paraview_frames() const {
+  return vtk_ ? vtk_->entries() : ParaviewFrames{};
+}
+
+void StackedWalls::continue_paraview(const std::filesystem::path& dir, ParaviewFrames frames) {
+  if (!vtk_) {
+    std::filesystem::create_directories(dir);
+    vtk_ = std::make_unique<VtkSeries>(dir, "rings");
+  }
+  vtk_->restore(std::move(frames));
+}
+
 } // namespace cemdem

@@ -69,6 +69,8 @@ public:
   nlohmann::json report() const override;
   // DIR/rings.pvd: each ring as a band of quadrilaterals, with its stress.
   void write_paraview(const std::filesystem::path& dir, double time) override;
+  ParaviewFrames paraview_frames() const override;
+  void continue_paraview(const std::filesystem::path& dir, ParaviewFrames frames) override;
 
   std::size_t rings() const { return rings_.size(); }
   double ring_radius(std::size_t k) const { return rings_[k].radius; }

@@ -16,6 +16,7 @@
 #include "dem/bonded_law.h"
 #include "dem/effects/registry.h"
 #include "dem/error.h"
+#include "dem/interrupt.h"
 #include "dem/progress.h"
 #include "dem/simulation.h"
 #include "dem/vtk_output.h"
@@ -222,6 +223,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   }
   // A boundary that cannot save its state is found before any output.
   bool checkpoints = true;
+  std::string no_checkpoint_reason;
   try {
     MemoryArchive probe;
     for (std::size_t k = 0; k < sim.boundaries().size(); ++k) {
@@ -234,6 +236,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       prm.fail("interval", e.what());
     }
     checkpoints = false;
+    no_checkpoint_reason = e.what();
     std::cerr << "cemdem: note: no checkpoints for this case: " << e.what() << '\n';
   }
 
@@ -248,6 +251,9 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     std::filesystem::remove(checkpoint_file); // an earlier run's, whose outputs are replaced
   }
   TriaxialOutput out(options.output_dir, sim, cell, resume.get());
+  // From here on SIGINT and SIGTERM stop the run at the next step of the
+  // stage loop (a specimen being generated is finished first) with a checkpoint.
+  const InterruptGuard interrupt_guard;
   const auto wall_start = std::chrono::steady_clock::now();
 
   if (!resume) {
@@ -309,25 +315,46 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
                                {"bytes", std::filesystem::file_size(checkpoint_file)},
                                {"step", at}});
   };
+  // What continues the run, in the words of the command line.
+  const std::string restart_command = [&] {
+    std::string c = "cemdem run " + options.case_file.string();
+    for (const std::string& s : options.overrides)
+      c += " --set \"" + s + "\"";
+    return c + " --restart " + checkpoint_file.string();
+  }();
+  auto stop_on_signal = [&](int sig, std::uint64_t now) {
+    const std::string name = signal_name(sig);
+    out.interrupted(name, checkpoints ? restart_command : "", no_checkpoint_reason);
+    const std::string at = "interrupted by " + name + " at step " + std::to_string(now);
+    if (!checkpoints)
+      throw Interrupted(at + "; no checkpoint: this case cannot be restarted (" +
+                            no_checkpoint_reason + ")",
+                        4);
+    throw Interrupted(at + "; checkpoint written; continue with: " + restart_command, 4);
+  };
   auto top_of_iteration = [&] {
     if (skip_top) {
       skip_top = false;
       return;
     }
     const std::uint64_t now = sim.steps_done();
+    const int sig = interrupt_signal();
     const bool due = checkpoints && checkpoint.interval > 0 && now % checkpoint.interval == 0;
-    const bool stop = options.stop_after_steps > 0 && now >= options.stop_after_steps;
+    const bool stop =
+        sig != 0 || (options.stop_after_steps > 0 && now >= options.stop_after_steps);
     if (!recorded && !due && !stop)
       return;
     check_stable(sim, cell);
     recorded = false;
-    if (due || stop) {
+    if (checkpoints && (due || stop)) {
       write_checkpoint(save_state, now);
     } else if (checkpoints) {
       good.clear();
       save_state(good);
       good_step = now;
     }
+    if (sig != 0)
+      stop_on_signal(sig, now);
     if (stop)
       throw Interrupted("stopped after step " + std::to_string(now) +
                         " as asked (--stop-after-steps); continue with --restart " +

@@ -109,9 +109,12 @@ void TriaxialOutput::save(StateArchive& a) {
   a.put_scalar("history_bytes", static_cast<std::uint64_t>(history_.bytes()));
   a.put_scalar("has_bond_events", events_ != nullptr);
   a.put_scalar("bond_events_bytes", static_cast<std::uint64_t>(events_ ? events_->bytes() : 0));
+  a.put_scalar("has_profiles", profiles_ != nullptr);
+  a.put_scalar("profiles_bytes", static_cast<std::uint64_t>(profiles_ ? profiles_->bytes() : 0));
   a.put_scalar("snapshots", snapshots_.size());
   put_series(a, "vtk_particles", vtk_.entries());
   put_series(a, "vtk_bonds", vtk_bonds_.entries());
+  put_series(a, "vtk_lateral", cell_.lateral().paraview_frames());
   a.put_scalar("reference_height", h_ref_, "m");
   a.put_scalar("reference_volume", v_ref_, "m^3");
   a.put_scalar("shearing", shearing_);
@@ -135,8 +138,14 @@ void TriaxialOutput::load(const StateArchive& a) {
   if (a.get_scalar<bool>("has_bond_events"))
     events_ = std::make_unique<GrowingFile>(dir_ / "bond_events.csv",
                                             a.get_scalar<std::uint64_t>("bond_events_bytes"));
+  // Checkpoints written before profiles.csv and the boundary's series were
+  // part of the output state: those two start anew, as they did then.
+  if (a.contains("has_profiles") && a.get_scalar<bool>("has_profiles"))
+    open_profiles(a.get_scalar<std::uint64_t>("profiles_bytes"));
   vtk_.restore(get_series(a, "vtk_particles"));
   vtk_bonds_.restore(get_series(a, "vtk_bonds"));
+  if (a.contains("vtk_lateral_times"))
+    cell_.lateral().continue_paraview(dir_ / "vtk", get_series(a, "vtk_lateral"));
   h_ref_ = a.get_scalar<double>("reference_height");
   v_ref_ = a.get_scalar<double>("reference_volume");
   shearing_ = a.get_scalar<bool>("shearing");
@@ -332,11 +341,17 @@ std::size_t TriaxialOutput::probe_snapshot(int id, double time, std::size_t refe
   return snapshots_.write(label.str(), sim_, a);
 }
 
+void TriaxialOutput::open_profiles(std::optional<std::uintmax_t> keep) {
+  const auto path = dir_ / "profiles.csv";
+  profiles_ = keep ? std::make_unique<GrowingFile>(path, *keep) : std::make_unique<GrowingFile>(path);
+  profiles_->stream() << std::setprecision(10);
+  if (!keep)
+    profiles_->stream() << "snapshot,stage,axial_strain,z,radius\n";
+}
+
 void TriaxialOutput::write_profile(std::size_t snapshot, double axial_strain) {
-  if (!profiles_) {
-    profiles_ = std::make_unique<GrowingFile>(dir_ / "profiles.csv");
-    profiles_->stream() << std::setprecision(10) << "snapshot,stage,axial_strain,z,radius\n";
-  }
+  if (!profiles_)
+    open_profiles(std::nullopt);
   std::ostream& o = profiles_->stream();
   // Heights from the bottom platen, so that profiles of runs whose platens
   // moved differently line up.
@@ -360,6 +375,24 @@ void TriaxialOutput::fail(const std::string& why, const std::string& checkpoint)
   write_atomically(dir_ / "summary.json", [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
   throw Error(why + "; the last good state is in " + (dir_ / "last_good_state.csv").string() +
               (checkpoint.empty() ? std::string() : ", the last good checkpoint is " + checkpoint));
+}
+
+void TriaxialOutput::interrupted(const std::string& signal, const std::string& restart,
+                                 const std::string& why_not) {
+  history_.stream().flush();
+  if (events_)
+    events_->stream().flush();
+  if (profiles_)
+    profiles_->stream().flush();
+  summary_["status"] = "interrupted";
+  summary_["signal"] = signal;
+  summary_["interrupted_at_step"] = sim_.steps_done();
+  summary_["restartable"] = !restart.empty();
+  if (!restart.empty())
+    summary_["restart"] = restart;
+  else
+    summary_["not_restartable_because"] = why_not;
+  write_atomically(dir_ / "summary.json", [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
 }
 
 namespace {

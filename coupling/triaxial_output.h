@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include <memory>
+#include <optional>
 
 namespace cemdem {
 
@@ -27,8 +28,9 @@ class TriaxialOutput {
 public:
   // With `resume`, a checkpoint saved by save(): the files of the
   // interrupted run in `dir` continue from the checkpoint (history.csv and
-  // bond_events.csv cut to its rows, snapshots.h5 and the ParaView series to
-  // its snapshots) instead of starting anew.
+  // bond_events.csv and profiles.csv cut to its rows, snapshots.h5 and every
+  // ParaView series, the lateral boundary's included, to its snapshots)
+  // instead of starting anew.
   TriaxialOutput(const std::filesystem::path& dir, Simulation& sim, TriaxialCell& cell,
                  const StateArchive* resume = nullptr);
 
@@ -66,6 +68,11 @@ public:
   // Writes the last good state and what is known so far, then throws Error.
   // `checkpoint`: where the last good checkpoint is ("" when none).
   [[noreturn]] void fail(const std::string& why, const std::string& checkpoint = "");
+  // Records a run stopped by `signal` in summary.json (status "interrupted",
+  // the step) with what continues it: `restart`, the command, or when the
+  // case cannot save its state, `why_not`.
+  void interrupted(const std::string& signal, const std::string& restart,
+                   const std::string& why_not);
   void finish(const RunOptions& options, double wall_time);
 
 private:
@@ -76,6 +83,8 @@ private:
   void write_bond_events();
   // The lateral boundary's radius along the height into profiles.csv.
   void write_profile(std::size_t snapshot, double axial_strain);
+  // profiles.csv anew, or continued from its first `keep` bytes.
+  void open_profiles(std::optional<std::uintmax_t> keep);
 
   std::filesystem::path dir_;
   Simulation& sim_;

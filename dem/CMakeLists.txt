@@ -13,6 +13,7 @@ add_library(cemdem_dem STATIC
   packing.cc
   parameters.cc
   atomic_file.cc
+  interrupt.cc
   gnuplot.cc
   particle_file.cc
   vtk_output.cc

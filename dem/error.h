@@ -13,11 +13,17 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-// A run that stopped on request after writing its checkpoint (the program's
-// --stop-after-steps): not a failure; the program exits with status 3.
+// A run that stopped on request after writing its checkpoint: not a failure.
+// The program exits with `exit_status()`: 3 for --stop-after-steps, 4 for a
+// signal (SIGINT, SIGTERM), so that a script can tell the two apart.
 class Interrupted : public Error {
 public:
-  using Error::Error;
+  explicit Interrupted(const std::string& what, int exit_status = 3)
+      : Error(what), exit_status_(exit_status) {}
+  int exit_status() const { return exit_status_; }
+
+private:
+  int exit_status_;
 };
 
 } // namespace cemdem

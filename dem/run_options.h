@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +17,7 @@ struct RunOptions {
   bool progress = true;              // print the progress line
   std::filesystem::path restart;     // a checkpoint to continue from ("" : start anew)
   std::uint64_t stop_after_steps = 0; // write a checkpoint and stop at this step (0: never)
+  std::vector<std::string> overrides; // the --set options as given, for a restart command
 };
 
 } // namespace cemdem

@@ -119,6 +119,12 @@ void VtkSeries::add(double time) {
 void VtkSeries::restore(std::vector<std::pair<double, std::string>> entries) {
   entries_ = std::move(entries);
   write_pvd();
+  // The numbers go on without gaps, so the first missing one ends the stale tail.
+  for (std::size_t k = entries_.size();; ++k) {
+    std::error_code ec;
+    if (!std::filesystem::remove(dir_ / (name_ + "_" + std::to_string(k) + ".vtu"), ec))
+      break;
+  }
 }
 
 void VtkSeries::write_pvd() const {

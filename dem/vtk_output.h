@@ -24,8 +24,9 @@ public:
   const std::filesystem::path& pvd() const { return pvd_; }
 
   // The files listed so far as (time, file name); restore() continues a
-  // series after a restart with these (later files are dropped from the .pvd
-  // and overwritten as the run writes them again).
+  // series after a restart with these: later files, written after the
+  // checkpoint, are dropped from the .pvd and deleted, so that the series
+  // the restarted run writes is the one an uninterrupted run writes.
   const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
   void restore(std::vector<std::pair<double, std::string>> entries);
 

@@ -15,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dealii {
@@ -218,6 +219,13 @@ public:
   // Writes <directory>/<basename>_<counter>.vtu and the series file
   // <directory>/<basename>.pvd (written atomically) for ParaView.
   void write_output(const std::string& directory, const std::string& basename = "membrane");
+  // The files written so far as (time, file name), in order.
+  const std::vector<std::pair<double, std::string>>& output_frames() const;
+  // Continues a series of a run restarted from a checkpoint with its frames:
+  // rewrites the .pvd to list them, deletes the later files of the series, and
+  // numbers the next file after them.
+  void continue_output(const std::string& directory, const std::string& basename,
+                       std::vector<std::pair<double, std::string>> frames);
 
   struct Impl;
 

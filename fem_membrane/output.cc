@@ -11,6 +11,7 @@
 #include "dealii_side.h"
 
 #include <deal.II/base/data_out_base.h>
+#include <deal.II/base/utilities.h>
 #include <deal.II/fe/mapping_q_eulerian.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
@@ -34,6 +35,9 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
       throw std::runtime_error("error while writing output file " + path);
   }
   std::filesystem::rename(tmp, path);
+}
+std::string output_file_name(const std::string& basename, unsigned int k) {
+  return basename + "_" + dealii::Utilities::int_to_string(k, 5) + ".vtu";
 }
 } // namespace
 
@@ -93,13 +97,34 @@ void Membrane::write_output(const std::string& directory, const std::string& bas
   DataOutBase::VtkFlags flags;
   flags.time = m.t;
   data_out.set_flags(flags);
-  const std::string vtu = basename + "_" + Utilities::int_to_string(m.output_counter, 5) + ".vtu";
+  const std::string vtu = output_file_name(basename, m.output_counter);
   write_atomically(directory + "/" + vtu, [&](std::ostream& out) { data_out.write_vtu(out); });
   ++m.output_counter;
   m.output_records.emplace_back(m.t, vtu);
   write_atomically(directory + "/" + basename + ".pvd", [&](std::ostream& out) {
     DataOutBase::write_pvd_record(out, m.output_records);
   });
+}
+
+const std::vector<std::pair<double, std::string>>& Membrane::output_frames() const {
+  return impl->output_records;
+}
+
+void Membrane::continue_output(const std::string& directory, const std::string& basename,
+                               std::vector<std::pair<double, std::string>> frames) {
+  Impl& m = *impl;
+  m.output_records = std::move(frames);
+  m.output_counter = static_cast<unsigned int>(m.output_records.size());
+  std::filesystem::create_directories(directory);
+  write_atomically(directory + "/" + basename + ".pvd", [&](std::ostream& out) {
+    dealii::DataOutBase::write_pvd_record(out, m.output_records);
+  });
+  // The numbers go on without gaps, so the first missing one ends the stale tail.
+  for (unsigned int k = m.output_counter;; ++k) {
+    std::error_code ec;
+    if (!std::filesystem::remove(directory + "/" + output_file_name(basename, k), ec))
+      break;
+  }
 }
 
 } // namespace cemdem::membrane
