@@ -7,7 +7,8 @@
 // Cauchy membrane resultants (N/m), the current thickness, the bending moments
 // (average of the cell's nodes) and the contact pressure set by the coupling.
 // Files are written to a temporary name and renamed, so an interrupted run
-// never leaves a half-written file.
+// never leaves a half-written file, and carry no date, so that a run
+// restarted from a checkpoint writes the bytes of one never interrupted.
 #include "dealii_side.h"
 
 #include <deal.II/base/data_out_base.h>
@@ -19,6 +20,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <stdexcept>
 
 namespace cemdem::membrane {
@@ -38,6 +40,22 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
 }
 std::string output_file_name(const std::string& basename, unsigned int k) {
   return basename + "_" + dealii::Utilities::int_to_string(k, 5) + ".vtu";
+}
+
+// deal.II's DataOutBase::write_pvd_record without its date line: the series
+// of a restarted run must be byte for byte the one of a run never stopped.
+void write_pvd(const std::string& path,
+               const std::vector<std::pair<double, std::string>>& records) {
+  write_atomically(path, [&](std::ostream& out) {
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"Collection\" version=\"0.1\" ByteOrder=\"LittleEndian\">\n"
+        << "  <Collection>\n"
+        << std::setprecision(12);
+    for (const auto& [time, file] : records)
+      out << "    <DataSet timestep=\"" << time << "\" group=\"\" part=\"0\" file=\"" << file
+          << "\"/>\n";
+    out << "  </Collection>\n</VTKFile>\n";
+  });
 }
 } // namespace
 
@@ -96,14 +114,13 @@ void Membrane::write_output(const std::string& directory, const std::string& bas
 
   DataOutBase::VtkFlags flags;
   flags.time = m.t;
+  flags.print_date_and_time = false; // the same state gives the same bytes
   data_out.set_flags(flags);
   const std::string vtu = output_file_name(basename, m.output_counter);
   write_atomically(directory + "/" + vtu, [&](std::ostream& out) { data_out.write_vtu(out); });
   ++m.output_counter;
   m.output_records.emplace_back(m.t, vtu);
-  write_atomically(directory + "/" + basename + ".pvd", [&](std::ostream& out) {
-    DataOutBase::write_pvd_record(out, m.output_records);
-  });
+  write_pvd(directory + "/" + basename + ".pvd", m.output_records);
 }
 
 const std::vector<std::pair<double, std::string>>& Membrane::output_frames() const {
@@ -116,9 +133,7 @@ void Membrane::continue_output(const std::string& directory, const std::string& 
   m.output_records = std::move(frames);
   m.output_counter = static_cast<unsigned int>(m.output_records.size());
   std::filesystem::create_directories(directory);
-  write_atomically(directory + "/" + basename + ".pvd", [&](std::ostream& out) {
-    dealii::DataOutBase::write_pvd_record(out, m.output_records);
-  });
+  write_pvd(directory + "/" + basename + ".pvd", m.output_records);
   // The numbers go on without gaps, so the first missing one ends the stale tail.
   for (unsigned int k = m.output_counter;; ++k) {
     std::error_code ec;
