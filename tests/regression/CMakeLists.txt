@@ -22,3 +22,11 @@ cemdem_add_test(NAME test_restart SOURCES test_restart.cc
 target_compile_definitions(test_restart PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 target_include_directories(test_restart PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(test_restart cemdem)
+
+# Nothing lost across a restart (every output file and ParaView series), and
+# SIGINT/SIGTERM stopping a run with a checkpoint (exit status 4).
+cemdem_add_test(NAME test_restart_continuity SOURCES test_restart_continuity.cc
+                LIBS cemdem_coupling nlohmann_json::nlohmann_json LABEL regression)
+target_compile_definitions(test_restart_continuity PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
+target_include_directories(test_restart_continuity PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+add_dependencies(test_restart_continuity cemdem)
