@@ -12,6 +12,8 @@
 //
 // Every problem with the input is reported as one line naming the file and the
 // parameter, before any output is written, and the exit status is non-zero.
+// Exit status: 0 done, 1 error, 3 stopped by --stop-after-steps, 4 stopped by
+// SIGINT or SIGTERM with a checkpoint (a second signal: 128 + signal at once).
 
 #include "analysis/analyze.h"
 #include "apps/bench.h"
@@ -49,8 +51,8 @@ int main(int argc, char** argv) {
                   "output continues in DIR");
   run->add_option("--stop-after-steps", stop_after,
                   "Write a checkpoint at the first loop iteration at or after this simulation "
-                  "step and exit with status 3, as an interrupted run would (for testing "
-                  "restarts)");
+                  "step and exit with status 3 (for testing restarts; SIGINT or SIGTERM "
+                  "write a checkpoint at the next step and exit with status 4)");
 
   std::string analyze_dir, analyze_output, at_strain;
   CLI::App* analyze = app.add_subcommand(

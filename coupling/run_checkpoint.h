@@ -11,7 +11,8 @@
 //   loop/        StageLoop (stage, steps done in it, shear targets)
 //   output/      TriaxialOutput::save (how far each output file had got)
 // and is replaced atomically every `interval` steps, at the end of the run,
-// and, when a run goes unstable, by the last good state if that is newer.
+// at the step after a SIGINT or SIGTERM (dem/interrupt.h), and, when a run
+// goes unstable, by the last good state if that is newer.
 
 #include "dem/state_archive.h"
 
