@@ -15,10 +15,11 @@ void declare_checkpoint_parameters(ParameterSet& prm) {
   Subsection s(prm, "Checkpoint");
   prm.declare_integer("interval", 0, 0, 2000000000,
                       "Simulation steps between checkpoints DIR/checkpoint.h5 [-] (each one "
-                      "replaces the previous atomically); 0: only at the end of the run, on SIGINT or "
-                      "SIGTERM and, when the run goes unstable, its last good state. Restart with 'cemdem run "
-                      "CASE.prm --restart DIR/checkpoint.h5'. This section is not part of the "
-                      "case identity: it may change between a run and its restart.");
+                      "replaces the previous atomically); 0: only at the end of the run, on "
+                      "SIGINT or SIGTERM and, when the run goes unstable, its last good state. "
+                      "Restart with 'cemdem run CASE.prm --restart DIR/checkpoint.h5'. This "
+                      "section is not part of the case identity: it may change between a run "
+                      "and its restart.");
 }
 
 CheckpointSettings parse_checkpoint_parameters(ParameterSet& prm) {

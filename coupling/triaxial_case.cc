@@ -327,9 +327,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     out.interrupted(name, checkpoints ? restart_command : "", no_checkpoint_reason);
     const std::string at = "interrupted by " + name + " at step " + std::to_string(now);
     if (!checkpoints)
-      throw Interrupted(at + "; no checkpoint: this case cannot be restarted (" +
-                            no_checkpoint_reason + ")",
-                        4);
+      throw Interrupted(
+          at + "; no checkpoint: this case cannot be restarted (" + no_checkpoint_reason + ")", 4);
     throw Interrupted(at + "; checkpoint written; continue with: " + restart_command, 4);
   };
   auto top_of_iteration = [&] {
@@ -340,8 +339,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     const std::uint64_t now = sim.steps_done();
     const int sig = interrupt_signal();
     const bool due = checkpoints && checkpoint.interval > 0 && now % checkpoint.interval == 0;
-    const bool stop =
-        sig != 0 || (options.stop_after_steps > 0 && now >= options.stop_after_steps);
+    const bool stop = sig != 0 || (options.stop_after_steps > 0 && now >= options.stop_after_steps);
     if (!recorded && !due && !stop)
       return;
     check_stable(sim, cell);

@@ -343,7 +343,8 @@ std::size_t TriaxialOutput::probe_snapshot(int id, double time, std::size_t refe
 
 void TriaxialOutput::open_profiles(std::optional<std::uintmax_t> keep) {
   const auto path = dir_ / "profiles.csv";
-  profiles_ = keep ? std::make_unique<GrowingFile>(path, *keep) : std::make_unique<GrowingFile>(path);
+  profiles_ =
+      keep ? std::make_unique<GrowingFile>(path, *keep) : std::make_unique<GrowingFile>(path);
   profiles_->stream() << std::setprecision(10);
   if (!keep)
     profiles_->stream() << "snapshot,stage,axial_strain,z,radius\n";
@@ -385,6 +386,8 @@ void TriaxialOutput::interrupted(const std::string& signal, const std::string& r
   if (profiles_)
     profiles_->stream().flush();
   summary_["status"] = "interrupted";
+  summary_["scenario"] = "triaxial";
+  summary_["steps"] = sim_.steps_done();
   summary_["signal"] = signal;
   summary_["interrupted_at_step"] = sim_.steps_done();
   summary_["restartable"] = !restart.empty();

@@ -78,8 +78,8 @@ fs::path reference_run(const std::string& name, const std::string& extra = "") {
 // files byte for byte.
 void check_same_outputs(const fs::path& a, const fs::path& b, const std::string& lateral_pvd) {
   CHECK(files_in(a) == files_in(b));
-  for (const std::string f : {"history.csv", "bond_events.csv", "profiles.csv",
-                              "vtk/particles.pvd", "vtk/bonds.pvd", lateral_pvd.c_str()}) {
+  for (const std::string f : {"history.csv", "bond_events.csv", "profiles.csv", "vtk/particles.pvd",
+                              "vtk/bonds.pvd", lateral_pvd.c_str()}) {
     INFO(f);
     REQUIRE(fs::exists(a / f));
     CHECK(slurp(a / f) == slurp(b / f));
@@ -89,7 +89,8 @@ void check_same_outputs(const fs::path& a, const fs::path& b, const std::string&
 std::size_t frames(const fs::path& pvd) {
   const std::string s = slurp(pvd);
   std::size_t n = 0;
-  for (std::size_t at = s.find("<DataSet"); at != std::string::npos; at = s.find("<DataSet", at + 1))
+  for (std::size_t at = s.find("<DataSet"); at != std::string::npos;
+       at = s.find("<DataSet", at + 1))
     ++n;
   return n;
 }
@@ -98,9 +99,8 @@ void check_stop_and_restart(const std::string& name, const std::string& extra,
                             const std::string& lateral_pvd, std::uint64_t stop_at) {
   const fs::path ref = reference_run(name, extra);
   const fs::path d = scratch_dir("continuity-" + name);
-  const auto stopped = run_cemdem(kCase + extra + " -o " + d.string() + " --stop-after-steps " +
-                                      std::to_string(stop_at),
-                                  kEnv);
+  const auto stopped = run_cemdem(
+      kCase + extra + " -o " + d.string() + " --stop-after-steps " + std::to_string(stop_at), kEnv);
   INFO(stopped.output);
   REQUIRE(stopped.status == 3);
   // Stopped in the shear, between snapshots: each series has frames before
@@ -123,8 +123,8 @@ struct Spawned {
 
 // The program on the case, without a shell between, so that a signal reaches it.
 Spawned spawn_run(const fs::path& dir, const std::vector<std::string>& extra) {
-  std::vector<std::string> args = {CEMDEM_BINARY, "run",       kCaseFile,   "-q",
-                                   "--threads",   "1",         "-o",        dir.string()};
+  std::vector<std::string> args = {CEMDEM_BINARY, "run", kCaseFile, "-q",
+                                   "--threads",   "1",   "-o",      dir.string()};
   args.insert(args.end(), extra.begin(), extra.end());
   std::vector<char*> argv;
   for (std::string& s : args)
