@@ -88,9 +88,8 @@ int run_gap_twin(const GapCommandOptions& o, std::ostream& out) {
   t.seed = o.seed;
   t.replicates = o.twin_replicates;
   t.output = o.output;
-  const fs::path out_dir = fs::path(o.output).parent_path().empty()
-                               ? fs::path(".")
-                               : fs::path(o.output).parent_path();
+  const fs::path out_dir =
+      fs::path(o.output).parent_path().empty() ? fs::path(".") : fs::path(o.output).parent_path();
   t.pool = pool_options(o, out_dir);
   gap::make_twin(campaign, conditions, gap::candidate_effects(), t, std::cerr);
   out << "cemdem gap: twin reference in " << o.output << " (truth in " << o.output
@@ -103,8 +102,8 @@ int run_gap_effects(std::ostream& out) {
       << "|---|---|---|---|---|---|\n";
   for (const gap::CandidateEffect& e : gap::candidate_effects())
     out << "| " << e.name << " | " << (e.binary ? "on/off" : e.magnitude_path) << " | " << e.unit
-        << " | [" << e.prior_low << ", " << e.prior_high << "] | "
-        << (e.cement_only ? "yes" : "no") << " | " << e.summary << " |\n";
+        << " | [" << e.prior_low << ", " << e.prior_high << "] | " << (e.cement_only ? "yes" : "no")
+        << " | " << e.summary << " |\n";
   return 0;
 }
 

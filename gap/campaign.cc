@@ -81,8 +81,7 @@ void declare_campaign_parameters(ParameterSet& prm) {
     prm.declare_string("confining pressure parameters", "",
                        "Comma-separated parameters set to the condition's confining pressure "
                        "[Pa]; empty when one run spans the pressures (a series of probes).");
-    prm.declare_string("settings", "",
-                       "Overrides for every run of this test, ';'-separated.");
+    prm.declare_string("settings", "", "Overrides for every run of this test, ';'-separated.");
   }
 }
 
@@ -142,8 +141,8 @@ std::vector<RunSpec> runs_for(const Campaign& c, const Condition& condition) {
   if (it == tt.templates.end())
     throw Error(c.file.string() + ": test '" + condition.test +
                 "' has no template for cement content " +
-                template_key(condition.cement_content, condition.history) +
-                " (needed by " + condition.label() + ")");
+                template_key(condition.cement_content, condition.history) + " (needed by " +
+                condition.label() + ")");
   RunSpec base;
   base.test = condition.test;
   base.case_file = it->second;

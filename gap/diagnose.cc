@@ -116,6 +116,42 @@ void pool_scatter(std::vector<ModelValue>& base, std::vector<Response>& response
   }
 }
 
+// One effect's runs at its magnitudes on the calibration rows (the held-out
+// rows keep the baseline's values: the fit never reads them).
+Response respond(const Campaign& campaign, const std::vector<ReferenceRow>& reference,
+                 const std::vector<std::size_t>& cal, const std::vector<ModelValue>& base,
+                 const CandidateEffect& e, RunPool& pool, std::ostream& log,
+                 std::vector<std::vector<std::vector<double>>>& replicates) {
+  Response resp;
+  resp.effect = e.name;
+  resp.prior_low = e.prior_low;
+  resp.prior_high = e.prior_high;
+  resp.binary = e.binary;
+  resp.magnitudes = response_magnitudes(e, campaign.response_magnitudes);
+  std::vector<std::vector<std::vector<double>>> mine;
+  for (double m : resp.magnitudes) {
+    std::vector<double> mean, sem;
+    for (const ModelValue& b : base) {
+      mean.push_back(b.mean);
+      sem.push_back(b.sem);
+    }
+    if (m != 0) {
+      const std::vector<ModelValue> v =
+          measure(campaign, reference, cal, variant_of({&e}, {m}), pool, log);
+      mine.emplace_back(reference.size());
+      for (std::size_t k = 0; k < cal.size(); ++k) {
+        mean[cal[k]] = v[k].mean;
+        sem[cal[k]] = v[k].sem;
+        mine.back()[cal[k]] = v[k].replicates;
+      }
+    }
+    resp.mean.push_back(std::move(mean));
+    resp.sem.push_back(std::move(sem));
+  }
+  replicates.insert(replicates.end(), mine.begin(), mine.end());
+  return resp;
+}
+
 } // namespace
 
 DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<ReferenceRow>& reference,
@@ -125,7 +161,6 @@ DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<Refere
   const Selection calibrate(options.calibrate_on, "--calibrate-on");
   const Selection hold_out(options.hold_out, "--hold-out");
   DiagnosisReport rep;
-  rep.effects = effects;
   rep.calibrate_on = options.calibrate_on;
   rep.hold_out = options.hold_out;
   std::vector<std::size_t> all, cal, held;
@@ -153,34 +188,19 @@ DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<Refere
     replicates[0].push_back(b.replicates);
 
   // Responses on the calibration rows; the held-out rows keep the baseline.
+  // An effect whose runs fail (a model that goes unstable at some magnitude)
+  // leaves the candidates with the reason in the report; the others go on.
   for (const CandidateEffect& e : effects) {
-    Response resp;
-    resp.effect = e.name;
-    resp.prior_low = e.prior_low;
-    resp.prior_high = e.prior_high;
-    resp.binary = e.binary;
-    resp.magnitudes = response_magnitudes(e, campaign.response_magnitudes);
-    for (double m : resp.magnitudes) {
-      std::vector<double> mean, sem;
-      for (const ModelValue& b : base) {
-        mean.push_back(b.mean);
-        sem.push_back(b.sem);
-      }
-      if (m != 0) {
-        const std::vector<ModelValue> v =
-            measure(campaign, reference, cal, variant_of({&e}, {m}), pool, log);
-        replicates.emplace_back(reference.size());
-        for (std::size_t k = 0; k < cal.size(); ++k) {
-          mean[cal[k]] = v[k].mean;
-          sem[cal[k]] = v[k].sem;
-          replicates.back()[cal[k]] = v[k].replicates;
-        }
-      }
-      resp.mean.push_back(std::move(mean));
-      resp.sem.push_back(std::move(sem));
+    try {
+      rep.responses.push_back(respond(campaign, reference, cal, base, e, pool, log, replicates));
+      rep.candidates.push_back(e);
+    } catch (const Error& err) {
+      rep.dropped.push_back({e.name, err.what()});
+      log << "\ncemdem gap: " << e.name << " leaves the candidates: " << err.what() << '\n';
     }
-    rep.responses.push_back(std::move(resp));
   }
+  if (rep.responses.empty())
+    throw Error("gap: no candidate effect could be run (" + rep.dropped.front().second + ")");
 
   pool_scatter(base, rep.responses, replicates);
   std::vector<Target> targets;
@@ -197,25 +217,32 @@ DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<Refere
   // an ambiguous pair; none when nothing explains the gap.
   const Fit* best = nullptr;
   if (rep.diagnosis.verdict == Verdict::effect || rep.diagnosis.verdict == Verdict::pair ||
-      rep.diagnosis.verdict == Verdict::ambiguous)
+      rep.diagnosis.verdict == Verdict::ambiguous) {
+    // The verdict's fit: the pair it names, or its (first) single effect.
+    std::string name;
+    for (std::size_t k = 0; k < rep.diagnosis.winners.size(); ++k)
+      if (rep.diagnosis.verdict == Verdict::pair || k == 0)
+        name += (k ? " + " : "") + rep.diagnosis.winners[k];
     for (const Fit& f : rep.diagnosis.ranked)
-      if (!f.magnitudes.empty()) {
+      if (f.name() == name)
         best = &f;
-        break;
-      }
+  }
   std::vector<const CandidateEffect*> chosen;
   if (best)
     for (const Magnitude& m : best->magnitudes)
       for (const CandidateEffect& e : effects)
-        if (e.name == m.effect) {
+        if (e.name == m.effect && std::find_if(rep.candidates.begin(), rep.candidates.end(),
+                                               [&](const CandidateEffect& c) {
+                                                 return c.name == e.name;
+                                               }) != rep.candidates.end()) {
           chosen.push_back(&e);
           rep.chosen.push_back(e.name);
           rep.chosen_magnitudes.push_back(m.value);
         }
   for (std::size_t k = 0; k < rep.rows.size(); ++k) {
     RowResult& r = rep.rows[k];
-    const Prediction y = best ? predict(rep.responses, *best, k) : Prediction{r.baseline.mean,
-                                                                              r.baseline.sem};
+    const Prediction y =
+        best ? predict(rep.responses, *best, k) : Prediction{r.baseline.mean, r.baseline.sem};
     r.predicted = y.mean;
     r.gap_after = residual(targets[k], y.mean, y.sem);
   }
@@ -284,6 +311,9 @@ nlohmann::json to_json(const DiagnosisReport& r) {
                    {"mean", e.mean},
                    {"sem", e.sem}});
   j["responses"] = std::move(eff);
+  j["dropped"] = nlohmann::json::array();
+  for (const auto& [name, why] : r.dropped)
+    j["dropped"].push_back({{"effect", name}, {"why", why}});
   j["runs_made"] = r.runs_made;
   j["runs_reused"] = r.runs_reused;
   j["wall_time_s"] = r.wall_time;

@@ -55,16 +55,17 @@ struct RowResult {
   ReferenceRow row;
   bool calibrate = true;
   ModelValue baseline;
-  ModelValue fitted;    // measured at the fitted magnitude (held-out rows), when run
+  ModelValue fitted; // measured at the fitted magnitude (held-out rows), when run
   bool fitted_measured = false;
-  double predicted = 0; // the fit's prediction at the fitted magnitude (every row)
+  double predicted = 0;                 // the fit's prediction at the fitted magnitude (every row)
   double gap_before = 0, gap_after = 0; // normalised residuals (fit.h residual())
 };
 
 struct DiagnosisReport {
   std::vector<RowResult> rows;
-  std::vector<CandidateEffect> effects;
-  std::vector<Response> responses;
+  std::vector<CandidateEffect> candidates;                  // those whose runs all finished
+  std::vector<std::pair<std::string, std::string>> dropped; // effect, why its runs failed
+  std::vector<Response> responses;                          // of the candidates, in order
   Diagnosis diagnosis;
   std::vector<std::string> chosen;       // the effects run on the held-out rows
   std::vector<double> chosen_magnitudes; // at their fitted magnitudes

@@ -510,13 +510,14 @@ void decide(Diagnosis& dg, const std::vector<Fit>& singles, const std::vector<Fi
                      std::to_string(null.n) + " targets.";
     return;
   }
-  if (top == pr && (pr->ln_z - s1->ln_z > thr || s1->ln_z - null.ln_z <= thr)) {
+  if (top == pr && (pr->ln_z - s1->ln_z > o.pair_threshold || s1->ln_z - null.ln_z <= thr)) {
     dg.verdict = Verdict::pair;
     dg.winners = {pr->magnitudes[0].effect, pr->magnitudes[1].effect};
     dg.explanation = pr->name() + " together explain the gap: ln Z " +
                      num(pr->ln_z - null.ln_z, 3) + over_null + ", " + num(pr->ln_z - s1->ln_z, 3) +
-                     " over the best single effect (" + s1->name() + "), explaining " +
-                     num(100 * pr->explained, 3) + " % of chi2.";
+                     " over the best single effect (" + s1->name() + ", threshold " +
+                     num(o.pair_threshold, 3) + "), explaining " + num(100 * pr->explained, 3) +
+                     " % of chi2.";
     return;
   }
   if (s2 != nullptr && s1->ln_z - s2->ln_z <= thr) {
@@ -539,6 +540,10 @@ void decide(Diagnosis& dg, const std::vector<Fit>& singles, const std::vector<Fi
       (g.binary ? "" : " +- " + num(g.sigma, 2)) + ", ln Z " + num(s1->ln_z - null.ln_z, 3) +
       over_null +
       (s2 != nullptr ? ", " + num(s1->ln_z - s2->ln_z, 3) + " over " + s2->name() : "") +
+      (pr != nullptr && pr->ln_z > s1->ln_z
+           ? " (the pair " + pr->name() + " gains " + num(pr->ln_z - s1->ln_z, 3) + ", below the " +
+                 num(o.pair_threshold, 3) + " a second effect must earn)"
+           : std::string()) +
       ", explaining " + num(100 * s1->explained, 3) + " % of chi2.";
 }
 
@@ -552,8 +557,9 @@ void validate(const std::vector<Target>& targets, const std::vector<Response>& c
     fail("the grids need at least 3 points per magnitude");
   if (!(options.no_gap_level > 0 && options.no_gap_level < 1))
     fail("no_gap_level must be inside (0, 1)");
-  if (!std::isfinite(options.evidence_threshold) || !std::isfinite(options.collinear_cosine))
-    fail("evidence_threshold and collinear_cosine must be finite");
+  if (!std::isfinite(options.evidence_threshold) || !std::isfinite(options.collinear_cosine) ||
+      !std::isfinite(options.pair_threshold))
+    fail("evidence_threshold, pair_threshold and collinear_cosine must be finite");
   if (targets.empty())
     fail("no targets");
   bool any_calibration = false;

@@ -67,8 +67,9 @@
 //             model without any effect already fits, nothing to explain;
 //   none      no effect or pair raises ln Z over the null by more than
 //             evidence_threshold (ln 3): none of these effects explains it;
-//   pair      the best pair beats every single effect by the threshold (or it
-//             alone beats the null by the threshold while no single does);
+//   pair      the best pair beats every single effect by pair_threshold (ln 20,
+//             "strong": see FitOptions) (or it alone beats the null by the
+//             threshold while no single does);
 //   ambiguous the best and runner-up single effects are within the threshold
 //             in ln Z and their fingerprints are collinear (|cosine| >
 //             collinear_cosine, 0.9): the calibration targets cannot tell them
@@ -120,10 +121,16 @@ struct Response {
 
 struct FitOptions {
   double evidence_threshold = 1.0986122886681098; // ln 3: "positive" (Kass & Raftery)
-  double collinear_cosine = 0.9;                  // |cosine| above it: fingerprints collinear
-  double no_gap_level = 0.95;                     // quantile of χ²(n) below which no_gap
-  int grid_single = 201;                          // grid points of a magnitude, single effect
-  int grid_pair = 61;                             // grid points of each magnitude in a pair
+  // What a pair must gain over the best single effect: ln 20, "strong". A
+  // second effect with a free magnitude fits part of any scatter (the
+  // specimens of the reference are not the model's), and with E effects
+  // there are E(E-1)/2 pairs to try: positive evidence alone would let one
+  // of them through by chance.
+  double pair_threshold = 2.995732273553991;
+  double collinear_cosine = 0.9; // |cosine| above it: fingerprints collinear
+  double no_gap_level = 0.95;    // quantile of χ²(n) below which no_gap
+  int grid_single = 201;         // grid points of a magnitude, single effect
+  int grid_pair = 61;            // grid points of each magnitude in a pair
 };
 
 struct Prediction {

@@ -68,8 +68,8 @@ std::vector<RunRequest> row_requests(const Campaign& c, const ReferenceRow& row,
   for (int k = 0; k < c.replicates; ++k) {
     const bool cemented = row.condition.cement_content > 0;
     for (const RunSpec& s : rr.main)
-      out.push_back({s, k, variant.cement_only && !cemented ? std::vector<std::string>{}
-                                                              : variant.settings});
+      out.push_back(
+          {s, k, variant.cement_only && !cemented ? std::vector<std::string>{} : variant.settings});
     for (const RunSpec& s : rr.uncemented)
       out.push_back({s, k, variant.cement_only ? std::vector<std::string>{} : variant.settings});
   }
@@ -100,11 +100,14 @@ ModelValue row_value(const Campaign& c, const ReferenceRow& row,
   const std::string base = base_of(row.observable);
   std::vector<double> values;
   for (int k = 0; k < c.replicates; ++k) {
-    const auto first = dirs.begin() + static_cast<std::ptrdiff_t>(per * static_cast<std::size_t>(k));
-    const std::vector<std::filesystem::path> main(first, first + static_cast<std::ptrdiff_t>(rr.main.size()));
+    const auto first =
+        dirs.begin() + static_cast<std::ptrdiff_t>(per * static_cast<std::size_t>(k));
+    const std::vector<std::filesystem::path> main(
+        first, first + static_cast<std::ptrdiff_t>(rr.main.size()));
     double v = value_of(base, row.condition, main, row.id());
     if (is_ratio(row.observable)) {
-      const std::vector<std::filesystem::path> unc(first + static_cast<std::ptrdiff_t>(rr.main.size()),
+      const std::vector<std::filesystem::path> unc(first +
+                                                       static_cast<std::ptrdiff_t>(rr.main.size()),
                                                    first + static_cast<std::ptrdiff_t>(per));
       const double u = value_of(base, uncemented(row.condition), unc, row.id());
       if (u == 0)

@@ -43,9 +43,9 @@ std::string trim(const std::string& s) {
 }
 
 const std::vector<std::string>& columns() {
-  static const std::vector<std::string> c = {
-      "test",  "cement_content", "confining_pressure", "history", "observable",
-      "value", "uncertainty",    "kind",               "source"};
+  static const std::vector<std::string> c = {"test",        "cement_content", "confining_pressure",
+                                             "history",     "observable",     "value",
+                                             "uncertainty", "kind",           "source"};
   return c;
 }
 
@@ -149,8 +149,7 @@ std::vector<ReferenceRow> parse_reference(const std::string& text, const std::st
       continue;
     }
     if (f.size() != col.size())
-      fail("", std::to_string(f.size()) + " fields, the header has " +
-                   std::to_string(col.size()));
+      fail("", std::to_string(f.size()) + " fields, the header has " + std::to_string(col.size()));
     auto get = [&](const std::string& c) -> const std::string& { return f[col.at(c)]; };
     auto num = [&](const std::string& c, const std::string& s) {
       std::size_t used = 0;

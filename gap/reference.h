@@ -32,10 +32,10 @@ const char* to_string(ReferenceKind k);
 
 // The condition of a test: what a campaign turns into a run.
 struct Condition {
-  std::string test;                        // campaign test name
-  double cement_content = 0;               // [-]
-  std::vector<double> confining_pressure;  // [Pa], increasing, at least one
-  std::string history;                     // "LBC", "CBL" or ""
+  std::string test;                       // campaign test name
+  double cement_content = 0;              // [-]
+  std::vector<double> confining_pressure; // [Pa], increasing, at least one
+  std::string history;                    // "LBC", "CBL" or ""
 
   // "triaxial cc=0.05 p=100 kPa LBC" (for ids and reports).
   std::string label() const;

@@ -58,14 +58,14 @@ void write_where(std::ostream& o, const DiagnosisReport& r) {
   });
   for (std::size_t i = 0; i < order.size(); ++i) {
     const RowResult& x = r.rows[order[i]];
-    const std::string rel = x.row.kind == ReferenceKind::value   ? "= "
+    const std::string rel = x.row.kind == ReferenceKind::value         ? "= "
                             : x.row.kind == ReferenceKind::lower_bound ? "≥ "
                                                                        : "≤ ";
     o << "| " << i + 1 << " | " << x.row.condition.label() << " | " << x.row.observable << " | "
-      << regime_of(x.row.observable) << " | "
-      << rel << num(x.row.value) << " ± " << num(x.row.uncertainty, 2) << " | "
-      << num(x.baseline.mean) << " ± " << num(x.baseline.sem, 2) << " | "
-      << num(x.gap_before, 3) << " | " << (x.calibrate ? "calibrate" : "held out") << " |\n";
+      << regime_of(x.row.observable) << " | " << rel << num(x.row.value) << " ± "
+      << num(x.row.uncertainty, 2) << " | " << num(x.baseline.mean) << " ± "
+      << num(x.baseline.sem, 2) << " | " << num(x.gap_before, 3) << " | "
+      << (x.calibrate ? "calibrate" : "held out") << " |\n";
   }
   // By regime: the root mean square of the gaps.
   std::map<std::string, std::pair<double, int>> regime;
@@ -97,9 +97,9 @@ void write_which(std::ostream& o, const DiagnosisReport& r) {
               (m.binary ? std::string(" (on/off)") : " ± " + num(m.sigma, 2)) +
               (m.at_bound ? " (interval at a bound)" : "");
     }
-    o << "| " << rank++ << " | " << (f.magnitudes.empty() ? "(none: baseline)" : f.name())
-      << " | " << mags << " | " << num(f.chi2, 4) << " | " << f.n << " | " << num(f.bic, 4)
-      << " | " << num(f.ln_z, 4) << " | " << num(100 * f.explained, 3) << " % |\n";
+    o << "| " << rank++ << " | " << (f.magnitudes.empty() ? "(none: baseline)" : f.name()) << " | "
+      << mags << " | " << num(f.chi2, 4) << " | " << f.n << " | " << num(f.bic, 4) << " | "
+      << num(f.ln_z, 4) << " | " << num(100 * f.explained, 3) << " % |\n";
   }
   o << "\nFingerprints (change of each calibration row at the top of each effect's prior, in "
        "units of its σ) and their cosines:\n\n![fingerprints](fingerprints.png)\n\n";
@@ -138,14 +138,13 @@ void write_how_far(std::ostream& o, const DiagnosisReport& r) {
     if (x.calibrate || !x.fitted_measured)
       continue;
     any = true;
-    o << "| " << x.row.condition.label() << " | " << x.row.observable << " | "
-      << num(x.row.value) << " | " << num(x.baseline.mean)
-      << " ± " << num(x.baseline.sem, 2) << " | " << num(x.fitted.mean) << " ± "
-      << num(x.fitted.sem, 2) << " | " << num(x.gap_before, 3) << " | " << num(x.gap_after, 3)
-      << " | "
-      << (x.gap_before != 0 ? num(100 * (1 - std::abs(x.gap_after) / std::abs(x.gap_before)), 3) +
-                                  " %"
-                            : std::string("(no gap)"))
+    o << "| " << x.row.condition.label() << " | " << x.row.observable << " | " << num(x.row.value)
+      << " | " << num(x.baseline.mean) << " ± " << num(x.baseline.sem, 2) << " | "
+      << num(x.fitted.mean) << " ± " << num(x.fitted.sem, 2) << " | " << num(x.gap_before, 3)
+      << " | " << num(x.gap_after, 3) << " | "
+      << (x.gap_before != 0
+              ? num(100 * (1 - std::abs(x.gap_after) / std::abs(x.gap_before)), 3) + " %"
+              : std::string("(no gap)"))
       << " |\n";
   }
   if (!any)
@@ -155,10 +154,9 @@ void write_how_far(std::ostream& o, const DiagnosisReport& r) {
        "predicted | gap before [σ] | gap after [σ] |\n|---|---|---|---|---|---|---|\n";
   for (const RowResult& x : r.rows)
     if (x.calibrate)
-      o << "| " << x.row.condition.label() << " | " << x.row.observable << " | "
-        << num(x.row.value) << " | " << num(x.baseline.mean)
-        << " | " << num(x.predicted) << " | " << num(x.gap_before, 3) << " | "
-        << num(x.gap_after, 3) << " |\n";
+      o << "| " << x.row.condition.label() << " | " << x.row.observable << " | " << num(x.row.value)
+        << " | " << num(x.baseline.mean) << " | " << num(x.predicted) << " | "
+        << num(x.gap_before, 3) << " | " << num(x.gap_after, 3) << " |\n";
   o << "\n![q](q_axial_strain.png) ![Vs](vs_sigma.png)\n\n";
 }
 
@@ -189,7 +187,7 @@ void write_figures(const DiagnosisReport& r, const fs::path& dir) {
     if (x.row.condition.test == "isotropic vs")
       continue;
     for (int variant = 0; variant < 2; ++variant) {
-      const fs::path d = variant == 0 ? r.baseline_dirs[k]
+      const fs::path d = variant == 0               ? r.baseline_dirs[k]
                          : k < r.fitted_dirs.size() ? r.fitted_dirs[k]
                                                     : fs::path();
       if (d.empty() || seen[d] || !fs::exists(d / "history.csv"))
@@ -226,13 +224,14 @@ void write_figures(const DiagnosisReport& r, const fs::path& dir) {
     if (x.row.condition.test != "isotropic vs")
       continue;
     for (int variant = 0; variant < 2; ++variant) {
-      const fs::path d = variant == 0 ? r.baseline_dirs[k]
+      const fs::path d = variant == 0               ? r.baseline_dirs[k]
                          : k < r.fitted_dirs.size() ? r.fitted_dirs[k]
                                                     : fs::path();
       if (d.empty() || seen[d])
         continue;
       seen[d] = true;
-      const fs::path f = data / ("vs_" + std::to_string(k) + "_" + std::to_string(variant) + ".csv");
+      const fs::path f =
+          data / ("vs_" + std::to_string(k) + "_" + std::to_string(variant) + ".csv");
       const RunObservables ob = read_run_observables(d);
       write_atomically(f, [&](std::ostream& o) {
         o << "p,vs\n";
@@ -298,9 +297,11 @@ void write_report(const DiagnosisReport& r, const fs::path& dir) {
       << "Calibrate on: `" << (r.calibrate_on.empty() ? "all rows" : r.calibrate_on)
       << "`; held out: `" << (r.hold_out.empty() ? "none" : r.hold_out) << "`. Candidate "
       << "effects: ";
-    for (std::size_t k = 0; k < r.effects.size(); ++k)
-      o << (k ? ", " : "") << r.effects[k].name << " [" << num(r.effects[k].prior_low) << ", "
-        << num(r.effects[k].prior_high) << "]";
+    for (std::size_t k = 0; k < r.candidates.size(); ++k)
+      o << (k ? ", " : "") << r.candidates[k].name << " [" << num(r.candidates[k].prior_low) << ", "
+        << num(r.candidates[k].prior_high) << "]";
+    for (const auto& [name, why] : r.dropped)
+      o << "; " << name << " left out: its runs failed (" << why << ")";
     o << ". Runs made " << r.runs_made << ", reused from the cache " << r.runs_reused
       << "; wall time " << num(r.wall_time, 4) << " s.\n\n";
     write_where(o, r);

@@ -141,8 +141,8 @@ fs::path RunPool::directory(const RunRequest& r) const {
   return options_.cache / hash_hex(key);
 }
 
-std::vector<fs::path> RunPool::run(const std::vector<RunRequest>& requests,
-                                   const std::string& what, std::ostream& log) {
+std::vector<fs::path> RunPool::run(const std::vector<RunRequest>& requests, const std::string& what,
+                                   std::ostream& log) {
   std::vector<fs::path> dirs;
   std::vector<std::size_t> todo;
   std::map<fs::path, std::size_t> seen; // one run for requests that hash alike

@@ -90,8 +90,8 @@ std::vector<ReferenceRow> make_twin(const Campaign& campaign,
     const double noise = std::max(options.noise * std::abs(v.mean), 1e-3);
     r.value = v.mean + noise * normal(rng);
     r.uncertainty = std::hypot(noise, v.sem);
-    r.source = "twin: " + hidden.label + ", noise " + std::to_string(options.noise) +
-               ", seed " + std::to_string(options.seed);
+    r.source = "twin: " + hidden.label + ", noise " + std::to_string(options.noise) + ", seed " +
+               std::to_string(options.seed);
     out.push_back(std::move(r));
   }
   write_reference(options.output, out,

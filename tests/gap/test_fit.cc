@@ -226,6 +226,23 @@ TEST_CASE("Two true effects make a pair, both magnitudes recovered", "[gap][fit]
   CHECK(find(d, "e0").explained == Approx(1 - 180.05 / 225.05).epsilon(1e-9));
 }
 
+TEST_CASE("A second effect must earn strong evidence to make a pair", "[gap][fit]") {
+  // e2 at 0.13 adds 0.13²·500 = 8.45 to the single e0's χ²; the pair gains
+  // 8.45/2 + ln ∫₀¹ exp(−(m − 0.13)²/2σ_m²) dm ≈ 4.225 − 2.19 = 2.03 in ln Z:
+  // above ln 3, below ln 20.
+  std::vector<double> delta(8, 0.0);
+  delta = plus(plus(delta, slope_of(0, 8), 0.3), slope_of(2, 8), 0.13);
+  const Diagnosis d = diagnose(targets_at(delta), four());
+  const double gain = find(d, "e0 + e2").ln_z - find(d, "e0").ln_z;
+  CHECK(gain == Approx(0.5 * 8.45 + ln_gauss_mass(0.13, sigma_m, 0, 1)).margin(1e-5));
+  CHECK(d.verdict == Verdict::effect);
+  CHECK(d.winners == std::vector<std::string>{"e0"});
+  CHECK_THAT(d.explanation, Contains("below the 3 a second effect must earn"));
+  FitOptions weak;
+  weak.pair_threshold = weak.evidence_threshold;
+  CHECK(diagnose(targets_at(delta), four(), weak).verdict == Verdict::pair);
+}
+
 TEST_CASE("Correlated pairs: marginal widths and the Gaussian evidence, however narrow",
           "[gap][fit]") {
   // A = (20, 10, 0), B = (10, 0, 10) on three targets, truth (0.3, 0.4), no

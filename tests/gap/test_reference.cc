@@ -65,8 +65,7 @@ TEST_CASE("the columns may come in any order", "[gap][reference]") {
   CHECK(rows[0].condition.history == "LBC");
 }
 
-TEST_CASE("a malformed reference file is refused with file, line and column",
-          "[gap][reference]") {
+TEST_CASE("a malformed reference file is refused with file, line and column", "[gap][reference]") {
   const std::string good = "triaxial,0.05,100000,,q_peak,1e6,1e4,value,s\n";
   CHECK(refusal("") == "lab.csv: no header line");
   CHECK(refusal(header) == "lab.csv: no reference rows");
@@ -148,6 +147,5 @@ TEST_CASE("selections pick rows by condition and observable", "[gap][selection]"
                     Catch::StartsWith("--hold-out: unknown key 'cement'"));
   CHECK_THROWS_WITH(Selection("q_peak", "--calibrate-on"),
                     "--calibrate-on: 'q_peak' is not KEY=VALUE or KEY!=VALUE");
-  CHECK_THROWS_WITH(Selection("test=", "--hold-out"),
-                    "--hold-out: 'test=' has an empty value");
+  CHECK_THROWS_WITH(Selection("test=", "--hold-out"), "--hold-out: 'test=' has an empty value");
 }
