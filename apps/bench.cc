@@ -4,6 +4,7 @@
 #include "dem/bonded_law.h"
 #include "dem/error.h"
 #include "dem/lammps_data.h"
+#include "dem/laws/registry.h"
 #include "dem/packing.h"
 #include "dem/restitution.h"
 #include "dem/simulation.h"
@@ -135,8 +136,11 @@ int run_bench(const BenchOptions& o) {
   const std::size_t n = sim.particles.size();
   sim.neighbor_search().set_skin(kSkin);
   std::size_t bonds = 0;
+  // Hertz–Mindlin by name, not the registry's default: the peers run that law.
+  const LawChoice laws(make_pair_law_type("hertz-mindlin"), make_bond_law_type("parallel bond"),
+                       "cemdem bench");
+  sim.set_pair_interaction(make_pair_law(laws, o.bonds, nullptr));
   if (o.bonds) {
-    sim.set_pair_interaction(std::make_unique<BondedHertzMindlinLaw>());
     BondInstallationOptions b;
     b.radius_mode = BondInstallationOptions::Radius::absolute;
     b.radius = kBondRadius;

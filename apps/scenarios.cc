@@ -3,6 +3,7 @@
 #include "coupling/triaxial_case.h"
 #include "dem/bond_installation.h"
 #include "dem/effects/registry.h"
+#include "dem/laws/registry.h"
 #include "dem/error.h"
 
 #include "dem/material.h"
@@ -25,6 +26,7 @@ void declare_all_parameters(DealParameterSet& prm) {
   declare_plane_wall_parameters(prm);
   declare_bond_parameters(prm);
   declare_effect_parameters(prm);
+  declare_law_parameters(prm);
   declare_particle_file_case(prm);
   declare_triaxial_case(prm);
   membrane::declare_membrane_case_parameters(prm.handler());

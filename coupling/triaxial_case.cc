@@ -16,6 +16,7 @@
 #include "dem/bonded_law.h"
 #include "dem/effects/registry.h"
 #include "dem/error.h"
+#include "dem/laws/registry.h"
 #include "dem/progress.h"
 #include "dem/simulation.h"
 #include "dem/vtk_output.h"
@@ -120,6 +121,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   SimulationSettings settings = parse_simulation_parameters(prm);
   const BondParameters bond_parameters = parse_bond_parameters(prm);
   const auto effects = std::make_shared<const ActiveEffects>(parse_effects(prm));
+  const LawChoice laws = parse_laws(prm);
   CaseSettings cs;
   {
     Subsection s(prm, "Triaxial");
@@ -181,7 +183,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   bool cemented = false;
   for (const Stage& g : cs.stages)
     cemented = cemented || g.type == Stage::Type::install_bonds || g.cement_for_probe;
-  sim.set_pair_interaction(make_pair_law(cemented, effects));
+  sim.set_pair_interaction(make_pair_law(laws, cemented, effects));
   // Also without cement when an effect acts on the contacts.
   BondedHertzMindlinLaw* bonded = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction());
   if (cemented) {

@@ -31,6 +31,10 @@ add_library(cemdem_dem STATIC
   effects/rolling_resistance.cc
   effects/bond_strength_scatter.cc
   effects/compliant_membrane.cc
+  laws/registry.cc
+  laws/hertz_mindlin.cc
+  laws/linear_spring_dashpot.cc
+  laws/parallel_bond.cc
 )
 target_include_directories(cemdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cemdem_dem PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json

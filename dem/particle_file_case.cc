@@ -5,6 +5,7 @@
 #include "dem/bonded_law.h"
 #include "dem/effects/registry.h"
 #include "dem/energy_output.h"
+#include "dem/laws/registry.h"
 #include "dem/error.h"
 #include "dem/particle_file.h"
 #include "dem/plane_wall.h"
@@ -97,12 +98,13 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   for (auto& w : parse_plane_wall_parameters(prm, wall_material))
     sim.add_boundary(std::move(w));
   const SimulationSettings settings = parse_simulation_parameters(prm);
+  // The pair law before the time step: a law's own stiffness may bound it.
+  const BondParameters bp = parse_bond_parameters(prm);
+  const auto effects = std::make_shared<const ActiveEffects>(parse_effects(prm));
+  sim.set_pair_interaction(make_pair_law(parse_laws(prm), bp.install, effects));
   apply_simulation_settings(settings, sim, prm);
 
   // Cement the packing as read, at t = 0, when asked (subsection Bonds).
-  const BondParameters bp = parse_bond_parameters(prm);
-  const auto effects = std::make_shared<const ActiveEffects>(parse_effects(prm));
-  sim.set_pair_interaction(make_pair_law(bp.install, effects));
   // (The bonded law also serves an uncemented run whose effects act on the
   // contacts; bond outputs are for cemented runs.)
   BondedHertzMindlinLaw* bonded =

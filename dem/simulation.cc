@@ -1,7 +1,7 @@
 #include "dem/simulation.h"
 #include "dem/parallel.h"
 
-#include "dem/effects/registry.h"
+#include "dem/laws/registry.h"
 #include "dem/error.h"
 
 #include <cmath>

@@ -1,8 +1,6 @@
 #include "dem/effects/registry.h"
 
-#include "dem/bonded_law.h"
 #include "dem/error.h"
-#include "dem/hertz_mindlin_law.h"
 #include "dem/parameters.h"
 
 #include <cmath>
@@ -135,17 +133,6 @@ ActiveEffects parse_effects(ParameterSet& prm) {
   } catch (const Error& e) {
     throw Error(prm.source() + ": subsection " + kSection + ": " + e.what());
   }
-}
-
-std::unique_ptr<PairInteraction> make_pair_law(bool bonds,
-                                               std::shared_ptr<const ActiveEffects> effects) {
-  const bool hooks = effects && !effects->empty();
-  if (!bonds && !(hooks && effects->any_pair_effect()))
-    return std::make_unique<HertzMindlinLaw>();
-  auto law = std::make_unique<BondedHertzMindlinLaw>();
-  if (hooks)
-    law->set_effects(std::move(effects));
-  return law;
 }
 
 } // namespace cemdem

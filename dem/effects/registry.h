@@ -7,9 +7,10 @@
 // gives the `--set` overrides that switch one on at magnitude m (empty for
 // the off value of a binary effect). For a case: declare_effect_parameters()
 // beside the other sections, parse_effects() before anything is built, and
-// make_pair_law() wherever a pair law is constructed.
+// make_pair_law() (dem/laws/registry.h) wherever a pair law is constructed.
 
 #include "dem/effects/effect.h"
+#include "dem/laws/registry.h" // make_pair_law(), which builds the law that runs the hooks
 #include "dem/pair_interaction.h"
 
 #include <memory>
@@ -75,12 +76,5 @@ std::vector<std::string> effect_settings(std::string_view name, double magnitude
 void declare_effect_parameters(ParameterSet& prm);
 // Reads them; a bad value is one Error naming the file and the parameter.
 ActiveEffects parse_effects(ParameterSet& prm);
-
-// The pair law of a case: Hertz–Mindlin, or Hertz–Mindlin with parallel
-// bonds when the case installs bonds or a pair effect is active (that law
-// runs the effects' hooks, so rolling resistance also acts in an uncemented
-// run). The law keeps `effects` for the bond installation.
-std::unique_ptr<PairInteraction> make_pair_law(bool bonds,
-                                               std::shared_ptr<const ActiveEffects> effects);
 
 } // namespace cemdem
