@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
 
 namespace cemdem::test {
 
@@ -20,6 +22,10 @@ struct ImpactSetup {
   double steps_per_contact = 2000;   // sets the time step from Hertz's t_c ...
   double dt = 0;                     // ... unless a time step is given here [s]
   bool across_periodic_face = false; // meet through the periodic x faces of a box
+  // Another pair law than the default, and its contact duration, which then
+  // sets the step and the length of the run in place of Hertz's t_c [s].
+  std::function<std::unique_ptr<PairInteraction>()> law;
+  double contact_time = 0;
 };
 
 struct ImpactResult {
@@ -28,6 +34,7 @@ struct ImpactResult {
   double restitution = 0;      // separation speed / approach speed
   double min_normal_force = 0; // smallest force pushing b away from a in contact [N]
   double dt = 0;               // [s]
+  EnergyBalance energy;        // the code's balance in free flight after the impact
 };
 
 // Hertz closed forms (Johnson 1985, Sect. 11.4) with F = (4/3) E* sqrt(R*) U^(3/2).
@@ -44,7 +51,7 @@ inline ImpactResult head_on_impact(const ImpactSetup& s) {
   const double m_eff = ma * mb / (ma + mb), r_eff = s.ra * s.rb / (s.ra + s.rb);
   const double e_eff = e_star(s.mat_a, s.mat_b);
   // The undamped duration sets the step; damping shortens the contact a little.
-  const double tc = hertz_contact_time(m_eff, r_eff, e_eff, s.v0);
+  const double tc = s.contact_time > 0 ? s.contact_time : hertz_contact_time(m_eff, r_eff, e_eff, s.v0);
   const double dt = s.dt > 0 ? s.dt : tc / s.steps_per_contact;
 
   Simulation sim;
@@ -65,6 +72,8 @@ inline ImpactResult head_on_impact(const ImpactSetup& s) {
   }
   sim.particles.add(7, xa, s.ra, s.mat_a.density, a, {s.v0 * mb / (ma + mb), 0, 0});
   sim.particles.add(3, xb, s.rb, s.mat_b.density, b, {-s.v0 * ma / (ma + mb), 0, 0});
+  if (s.law)
+    sim.set_pair_interaction(s.law()); // before the step: its limit may be the law's
   sim.neighbor_search().set_skin(std::max(4 * gap0, 0.05 * std::min(s.ra, s.rb)));
   sim.set_time_step(dt);
   sim.initialise();
@@ -109,6 +118,7 @@ inline ImpactResult head_on_impact(const ImpactSetup& s) {
   r.contact_time = t_end - t_start;
   sim.step(); // one more step in free flight
   r.restitution = rel_speed() / s.v0;
+  r.energy = sim.energy();
   return r;
 }
 
