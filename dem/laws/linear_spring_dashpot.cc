@@ -15,7 +15,7 @@
 //    other law here (a contact never pulls; LIGGGHTS' limitForce, PFC's
 //    no-tension modes): the force vanishes before the overlap does, at a phase
 //    of π - atan(2ζ sqrt(1-ζ²) / (1 - 2ζ²)), and the rebound is faster than e
-//    (Schwager & Pöschel 2007, Granular Matter 9:465; 0.552 for e = 0.5).
+//    (Schwager & Pöschel 2007, Granular Matter 9:465; 0.550 for e = 0.5).
 //  - tangential: an incremental spring k_t = (k_t/k_n) k_n, carried with the
 //    contact plane as the Hertz–Mindlin shear force is
 //    (hertz::rotate_with_contact_plane), capped at μ F_n; no tangential
