@@ -1,8 +1,8 @@
 #include "dem/simulation.h"
 #include "dem/parallel.h"
 
-#include "dem/laws/registry.h"
 #include "dem/error.h"
+#include "dem/laws/registry.h"
 
 #include <cmath>
 #include <limits>

@@ -43,9 +43,9 @@ namespace {
 constexpr const char* kName = "linear spring-dashpot";
 
 struct LinearConstants {
-  double kn = 1e6;                // [N/m]
-  double kt_over_kn = 2.0 / 7.0;  // [-]
-  double restitution = 0.5;       // [-]
+  double kn = 1e6;               // [N/m]
+  double kt_over_kn = 2.0 / 7.0; // [-]
+  double restitution = 0.5;      // [-]
   bool dashpot_tension = false;
 
   // ζ of the dashpot for the restitution e of an unclamped linear oscillator.
@@ -142,7 +142,8 @@ PairOutput LinearSpringDashpotLaw::contact(const Particles& p, const MaterialTab
     fs = hertz::rotate_with_contact_plane(fs, h.n, n, k.twist_rate * dt);
   const Vec3 fs_rotated = fs;
   fs -= (kt_ * dt) * vt;
-  const double limit = materials.pair(p.material[g.i], p.material[g.j]).friction * std::max(fn, 0.0);
+  const double limit =
+      materials.pair(p.material[g.i], p.material[g.j]).friction * std::max(fn, 0.0);
   const double fs2 = norm2(fs);
   if (fs2 > limit * limit) {
     fs *= fs2 > 0 ? limit / std::sqrt(fs2) : 0.0;

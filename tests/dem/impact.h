@@ -51,7 +51,8 @@ inline ImpactResult head_on_impact(const ImpactSetup& s) {
   const double m_eff = ma * mb / (ma + mb), r_eff = s.ra * s.rb / (s.ra + s.rb);
   const double e_eff = e_star(s.mat_a, s.mat_b);
   // The undamped duration sets the step; damping shortens the contact a little.
-  const double tc = s.contact_time > 0 ? s.contact_time : hertz_contact_time(m_eff, r_eff, e_eff, s.v0);
+  const double tc =
+      s.contact_time > 0 ? s.contact_time : hertz_contact_time(m_eff, r_eff, e_eff, s.v0);
   const double dt = s.dt > 0 ? s.dt : tc / s.steps_per_contact;
 
   Simulation sim;

@@ -34,8 +34,7 @@ struct Oscillator {
     return v0 / wd * std::exp(-zeta * w0 * t) * std::sin(wd * t);
   }
   double rate(double v0, double t) const {
-    return v0 * std::exp(-zeta * w0 * t) *
-           (std::cos(wd * t) - zeta * w0 / wd * std::sin(wd * t));
+    return v0 * std::exp(-zeta * w0 * t) * (std::cos(wd * t) - zeta * w0 / wd * std::sin(wd * t));
   }
   // With the clamp the force k δ + c δ' first vanishes at ωd t = θ*, with
   // tan θ* = -2ζ sqrt(1-ζ²) / (1 - 2ζ²) in (π/2, π].
@@ -101,8 +100,7 @@ TEST_CASE("Linear dashpot allowed to pull: contact time pi/omega_d and restituti
                    << "), e = " << r.restitution << ", dt = " << r.dt << " s");
       CHECK(rel_err(r.contact_time, tc) < 1e-3);
       CHECK(rel_err(r.restitution, e) < 1e-3);
-      CHECK(rel_err(r.max_overlap, o.overlap(1.0, std::atan2(o.wd, o.zeta * o.w0) / o.wd)) <
-            1e-3);
+      CHECK(rel_err(r.max_overlap, o.overlap(1.0, std::atan2(o.wd, o.zeta * o.w0) / o.wd)) < 1e-3);
     }
 }
 
@@ -177,7 +175,8 @@ void linear_box(Simulation& sim, int n, double friction, double e, bool dense = 
 
 } // namespace
 
-TEST_CASE("Linear law in a box of 512 spheres: the energy balance closes", "[laws][linear][energy]") {
+TEST_CASE("Linear law in a box of 512 spheres: the energy balance closes",
+          "[laws][linear][energy]") {
   ThreadCount one_thread(1);
   for (double friction : {0.0, 0.5}) {
     Simulation sim;
@@ -204,7 +203,8 @@ TEST_CASE("Linear law in a box of 512 spheres: the energy balance closes", "[law
   }
 }
 
-TEST_CASE("Linear law: one and two threads give the identical trajectory", "[laws][linear][threads]") {
+TEST_CASE("Linear law: one and two threads give the identical trajectory",
+          "[laws][linear][threads]") {
   auto run = [](int threads) {
     ThreadCount tc(threads);
     Simulation sim;
