@@ -37,6 +37,9 @@ const Case corpus[] = {
     {"probe_density_scaling.prm", "probe_density_scaling.prm", "Integration/density scaling"},
     {"probe_snapshot_time.prm", "probe_snapshot_time.prm", "Shear wave probe/snapshot times"},
     {"probe_strains_order.prm", "probe_strains_order.prm", "probe at axial strains"},
+    {"unknown_contact_law.prm", "unknown_contact_law.prm", "hooke"},
+    {"linear_law_bonds.prm", "linear_law_bonds.prm", "Contact/law"},
+    {"linear_law_restitution.prm", "linear_law_restitution.prm", "restitution coefficient"},
 };
 } // namespace
 

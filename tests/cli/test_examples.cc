@@ -5,7 +5,9 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
+#include <numbers>
 
 using cemdem::testing::run_cemdem;
 using cemdem::testing::scratch_dir;
@@ -33,6 +35,25 @@ TEST_CASE("two-sphere head-on impact, undamped: the spheres part at their approa
   CHECK(v0 == Approx(-0.5).epsilon(1e-3));
   CHECK(v1 == Approx(0.5).epsilon(1e-3));
   CHECK(std::abs(s["energy"]["energy_error"].get<double>()) < 1e-4 * 2.775);
+}
+
+TEST_CASE("two-sphere head-on impact, linear spring-dashpot that never pulls: Schwager and "
+          "Poeschel's rebound",
+          "[cli][examples]") {
+  const auto s = run_example("two_sphere_impact_linear");
+  // The case's constants: k_n = 1e6 N/m, e = 0.5, two spheres of R = 0.1 m, 2650 kg/m^3.
+  const double m_eff = 0.5 * 2650 * 4.0 / 3.0 * std::numbers::pi * 1e-3, e = 0.5;
+  const double zeta = -std::log(e) / std::sqrt(std::numbers::pi * std::numbers::pi +
+                                               std::log(e) * std::log(e));
+  const double s1 = std::sqrt(1 - zeta * zeta);
+  // The force k δ + c δ' vanishes at the phase θ* of ω_d t; the speed there
+  // is v0 exp(-ζ θ* / sqrt(1 - ζ²)).
+  const double theta = std::atan2(2 * zeta * s1, 2 * zeta * zeta - 1);
+  const double v_rel = std::exp(-zeta * theta / s1);
+  INFO("m* = " << m_eff << " kg, rebound " << v_rel << " (e = " << e << ")");
+  CHECK(s["tracked"]["1"]["velocity"][0].get<double>() == Approx(0.5 * v_rel).epsilon(1e-3));
+  CHECK(s["tracked"]["0"]["velocity"][0].get<double>() == Approx(-0.5 * v_rel).epsilon(1e-3));
+  CHECK(s["energy"]["dissipated_damping"].get<double>() > 0);
 }
 
 TEST_CASE("oblique impact on a wall in gross sliding: Walton's impulse relations",
