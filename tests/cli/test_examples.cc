@@ -43,8 +43,8 @@ TEST_CASE("two-sphere head-on impact, linear spring-dashpot that never pulls: Sc
   const auto s = run_example("two_sphere_impact_linear");
   // The case's constants: k_n = 1e6 N/m, e = 0.5, two spheres of R = 0.1 m, 2650 kg/m^3.
   const double m_eff = 0.5 * 2650 * 4.0 / 3.0 * std::numbers::pi * 1e-3, e = 0.5;
-  const double zeta = -std::log(e) / std::sqrt(std::numbers::pi * std::numbers::pi +
-                                               std::log(e) * std::log(e));
+  const double zeta =
+      -std::log(e) / std::sqrt(std::numbers::pi * std::numbers::pi + std::log(e) * std::log(e));
   const double s1 = std::sqrt(1 - zeta * zeta);
   // The force k δ + c δ' vanishes at the phase θ* of ω_d t; the speed there
   // is v0 exp(-ζ θ* / sqrt(1 - ζ²)).
