@@ -14,8 +14,8 @@ using cemdem::testing::scratch_dir;
 namespace {
 struct Case {
   const char* prm;
-  const char* names; // the file the message must name
-  const char* says;  // what the message must say
+  const char* names;  // the file the message must name
+  const char* says;   // what the message must say
 };
 
 const Case corpus[] = {
@@ -66,7 +66,8 @@ TEST_CASE("a missing parameter file and a bad override are refused", "[cli]") {
 
   const std::string good =
       (std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/examples/two_sphere_impact.prm").string();
-  r = run_cemdem("run " + good + " -q -o " + out.string() + " --set 'Grain material/friction=-2'");
+  r = run_cemdem("run " + good + " -q -o " + out.string() +
+                 " --set 'Grain material/friction=-2'");
   INFO(r.output);
   CHECK(r.status != 0);
   CHECK(r.output.find("friction") != std::string::npos);
