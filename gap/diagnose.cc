@@ -62,7 +62,8 @@ std::vector<ModelValue> measure(const Campaign& c, const std::vector<ReferenceRo
     all.insert(all.end(), req.begin(), req.end());
   }
   begin.push_back(all.size());
-  const std::vector<std::filesystem::path> dirs = pool.run(all, variant.label, log);
+  const std::vector<std::filesystem::path> dirs =
+      pool.run(all, variant.label.empty() ? std::string("baseline") : variant.label, log);
   std::vector<ModelValue> out;
   for (std::size_t k = 0; k < which.size(); ++k) {
     const std::vector<std::filesystem::path> d(dirs.begin() + static_cast<std::ptrdiff_t>(begin[k]),
