@@ -2,6 +2,7 @@
 
 #include "apps/deal_parameters.h"
 #include "dem/error.h"
+#include "dem/text.h"
 #include "gap/campaign.h"
 #include "gap/candidates.h"
 #include "gap/diagnose.h"
@@ -29,13 +30,9 @@ gap::Campaign read_campaign(const std::string& file) {
 
 std::vector<std::string> names(const std::string& list) {
   std::vector<std::string> out;
-  std::istringstream in(list);
-  std::string n;
-  while (std::getline(in, n, ',')) {
-    const auto b = n.find_first_not_of(' ');
-    if (b != std::string::npos)
-      out.push_back(n.substr(b, n.find_last_not_of(' ') - b + 1));
-  }
+  for (std::string& n : split(list, ','))
+    if (!n.empty())
+      out.push_back(std::move(n));
   return out;
 }
 

@@ -267,19 +267,11 @@ void boundary_lane_forces(const BoundaryLaneArgs& args, KernelIsa isa) {
 
 double HertzMindlinLaw::strain_energy(const Particles& p, const Domain& domain,
                                       const MaterialTable& materials, const PairList& pairs) const {
-  double e = 0;
-  for (std::size_t q = 0; q < pairs.size(); ++q) {
-    PairGeometry g{pairs.i[q], pairs.j[q], {}, 0};
-    g.d = domain.minimum_image(p.x[g.j] - p.x[g.i]);
-    g.dist2 = norm2(g.d);
-    PairContact c;
-    if (!touching_pair(p, g, c))
-      continue;
-    const PairMaterial& m = materials.pair(p.material[g.i], p.material[g.j]);
-    e += hertz::normal_energy(m, c.kin.r_eff, c.kin.overlap) +
-         hertz::shear_energy(m, c.kin.r_eff, c.kin.overlap, pairs.state[q].shear.fs);
-  }
-  return e;
+  return sum_over_touching(p, domain, pairs, [&](const PairContact& c, std::size_t q) {
+    const PairMaterial& m = materials.pair(p.material[pairs.i[q]], p.material[pairs.j[q]]);
+    return hertz::normal_energy(m, c.kin.r_eff, c.kin.overlap) +
+           hertz::shear_energy(m, c.kin.r_eff, c.kin.overlap, pairs.state[q].shear.fs);
+  });
 }
 
 } // namespace cemdem

@@ -34,6 +34,22 @@ inline bool touching_pair(const Particles& p, const PairGeometry& g, PairContact
   return true;
 }
 
+// Σ f(contact, q) over the touching pairs q of the list, in list order: the
+// strain energy of a law that stores its elastic state per contact.
+template <typename F>
+double sum_over_touching(const Particles& p, const Domain& domain, const PairList& pairs, F&& f) {
+  double e = 0;
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    PairGeometry g{pairs.i[q], pairs.j[q], {}, 0};
+    g.d = domain.minimum_image(p.x[g.j] - p.x[g.i]);
+    g.dist2 = norm2(g.d);
+    PairContact c;
+    if (touching_pair(p, g, c))
+      e += f(c, q);
+  }
+  return e;
+}
+
 // The instruction sets the vectorised kernel is compiled for. Each lane does
 // the IEEE operations of the scalar hertz::force() in its order, without FMA,
 // so every one gives the same bits; `widest` takes the widest the CPU has.

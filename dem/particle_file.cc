@@ -1,4 +1,5 @@
 #include "dem/particle_file.h"
+#include "dem/text.h"
 
 #include "dem/atomic_file.h"
 #include "dem/domain.h"
@@ -15,23 +16,6 @@ namespace cemdem {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string field;
-  while (std::getline(ss, field, ','))
-    out.push_back(trim(field));
-  return out;
-}
-
 bool parse_double(const std::string& s, double& v) {
   if (s.empty())
     return false;
@@ -43,8 +27,8 @@ bool parse_double(const std::string& s, double& v) {
   return r.ec == std::errc() && r.ptr == e;
 }
 
-constexpr const char* kColumns[] = {"x", "y", "z", "radius", "vx", "vy", "vz", "wx", "wy", "wz",
-                                    "material"};
+constexpr const char* kColumns[] = {"x",  "y",  "z",  "radius", "vx",      "vy",
+                                    "vz", "wx", "wy", "wz",     "material"};
 
 } // namespace
 
@@ -62,7 +46,7 @@ std::vector<ParticleRecord> read_particle_file(const std::filesystem::path& file
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#')
       continue;
-    const std::vector<std::string> f = split(t);
+    const std::vector<std::string> f = split(t, ',');
     const std::string where = file.string() + ":" + std::to_string(lineno) + ": ";
     if (first) {
       first = false;
@@ -71,8 +55,9 @@ std::vector<ParticleRecord> read_particle_file(const std::filesystem::path& file
         continue; // header
     }
     if (f.size() != 10 && f.size() != 11)
-      throw Error(where + "expected 10 or 11 comma-separated columns "
-                          "(x,y,z,radius,vx,vy,vz,wx,wy,wz[,material]), found " +
+      throw Error(where +
+                  "expected 10 or 11 comma-separated columns "
+                  "(x,y,z,radius,vx,vy,vz,wx,wy,wz[,material]), found " +
                   std::to_string(f.size()));
     double v[11] = {};
     for (std::size_t c = 0; c < f.size(); ++c) {
@@ -91,8 +76,8 @@ std::vector<ParticleRecord> read_particle_file(const std::filesystem::path& file
       throw Error(where + "radius must be positive, got " + f[3]);
     if (f.size() == 11) {
       if (v[10] < 0 || v[10] != std::floor(v[10]) || v[10] >= static_cast<double>(materials))
-        throw Error(where + "material must be an integer in [0, " +
-                    std::to_string(materials - 1) + "], got " + f[10]);
+        throw Error(where + "material must be an integer in [0, " + std::to_string(materials - 1) +
+                    "], got " + f[10]);
       r.material = static_cast<std::uint16_t>(v[10]);
     }
     out.push_back(r);
@@ -113,8 +98,8 @@ std::vector<ParticleRecord> read_particle_file(const std::filesystem::path& file
     if (overlap > 0.5 * std::min(out[a].radius, out[b].radius)) {
       std::ostringstream s;
       s << file.string() << ":" << std::max(out[a].line, out[b].line)
-        << ": this sphere overlaps the one on line " << std::min(out[a].line, out[b].line)
-        << " by " << overlap << " m, more than half the smaller radius (a duplicate?)";
+        << ": this sphere overlaps the one on line " << std::min(out[a].line, out[b].line) << " by "
+        << overlap << " m, more than half the smaller radius (a duplicate?)";
       throw Error(s.str());
     }
   }
@@ -125,9 +110,9 @@ void write_particle_file(const std::filesystem::path& file, const Particles& p) 
   write_atomically(file, [&](std::ostream& o) {
     o << "x,y,z,radius,vx,vy,vz,wx,wy,wz,material\n" << std::setprecision(17);
     for (std::size_t k = 0; k < p.size(); ++k)
-      o << p.x[k].x << ',' << p.x[k].y << ',' << p.x[k].z << ',' << p.radius[k] << ','
-        << p.v[k].x << ',' << p.v[k].y << ',' << p.v[k].z << ',' << p.w[k].x << ','
-        << p.w[k].y << ',' << p.w[k].z << ',' << p.material[k] << '\n';
+      o << p.x[k].x << ',' << p.x[k].y << ',' << p.x[k].z << ',' << p.radius[k] << ',' << p.v[k].x
+        << ',' << p.v[k].y << ',' << p.v[k].z << ',' << p.w[k].x << ',' << p.w[k].y << ','
+        << p.w[k].z << ',' << p.material[k] << '\n';
   });
 }
 

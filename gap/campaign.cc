@@ -1,6 +1,7 @@
 #include "gap/campaign.h"
 
 #include "dem/error.h"
+#include "dem/text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,20 +18,12 @@ const std::vector<std::pair<std::string, std::string>>& campaign_tests() {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos)
-    return "";
-  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
+// The non-empty fields of a list.
+std::vector<std::string> items(const std::string& s, char sep) {
   std::vector<std::string> out;
-  std::istringstream in(s);
-  std::string part;
-  while (std::getline(in, part, sep))
-    if (!trim(part).empty())
-      out.push_back(trim(part));
+  for (std::string& f : split(s, sep))
+    if (!f.empty())
+      out.push_back(std::move(f));
   return out;
 }
 
@@ -91,20 +84,20 @@ Campaign parse_campaign(ParameterSet& prm, const std::filesystem::path& file) {
   Subsection s(prm, "Campaign");
   c.replicates = static_cast<int>(prm.get_integer("replicates"));
   c.seed = prm.get_integer("seed");
-  c.seed_parameters = split(prm.get("seed parameters"), ',');
+  c.seed_parameters = items(prm.get("seed parameters"), ',');
   c.threads_per_run = static_cast<int>(prm.get_integer("threads per run"));
   c.response_magnitudes = static_cast<int>(prm.get_integer("response magnitudes"));
   c.specimen_diameter_over_d50 = prm.get_double("specimen diameter over D50");
-  c.settings = split(prm.get("settings"), ';');
+  c.settings = items(prm.get("settings"), ';');
   const std::filesystem::path base = file.parent_path();
   for (const auto& [test, section] : campaign_tests()) {
     Subsection t(prm, section);
     TestTemplates tt;
-    for (const std::string& entry : split(prm.get("templates"), ';')) {
+    for (const std::string& entry : items(prm.get("templates"), ';')) {
       const auto colon = entry.find(':');
       if (colon == std::string::npos)
         prm.fail("templates", "entry '" + entry + "' is not 'CC[ HISTORY]: FILE'");
-      const std::vector<std::string> key = split(entry.substr(0, colon), ' ');
+      const std::vector<std::string> key = items(entry.substr(0, colon), ' ');
       double cc = 0;
       try {
         cc = key.empty() ? -1 : std::stod(key[0]);
@@ -122,8 +115,8 @@ Campaign parse_campaign(ParameterSet& prm, const std::filesystem::path& file) {
       tt.templates[template_key(cc, key.size() == 2 ? key[1] : "")] =
           std::filesystem::weakly_canonical(f);
     }
-    tt.pressure_parameters = split(prm.get("confining pressure parameters"), ',');
-    tt.settings = split(prm.get("settings"), ';');
+    tt.pressure_parameters = items(prm.get("confining pressure parameters"), ',');
+    tt.settings = items(prm.get("settings"), ';');
     c.tests[test] = std::move(tt);
   }
   return c;

@@ -2,6 +2,7 @@
 
 #include "dem/atomic_file.h"
 #include "dem/error.h"
+#include "dem/text.h"
 #include "gap/observables.h"
 
 #include <algorithm>
@@ -32,14 +33,6 @@ std::string number(double v) {
   std::ostringstream s;
   s << std::setprecision(6) << v;
   return s.str();
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
 }
 
 const std::vector<std::string>& columns() {

@@ -1,6 +1,7 @@
 #include "gap/selection.h"
 
 #include "dem/error.h"
+#include "dem/text.h"
 #include "gap/observables.h"
 
 #include <algorithm>
@@ -10,22 +11,6 @@
 namespace cemdem::gap {
 
 namespace {
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos)
-    return "";
-  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::istringstream in(s);
-  std::string part;
-  while (std::getline(in, part, sep))
-    out.push_back(trim(part));
-  return out;
-}
 
 bool same_number(const std::string& text, double v) {
   try {

@@ -73,18 +73,10 @@ public:
 
   double strain_energy(const Particles& p, const Domain& domain, const MaterialTable&,
                        const PairList& pairs) const override {
-    double e = 0;
-    for (std::size_t q = 0; q < pairs.size(); ++q) {
-      PairGeometry g{pairs.i[q], pairs.j[q], {}, 0};
-      g.d = domain.minimum_image(p.x[g.j] - p.x[g.i]);
-      g.dist2 = norm2(g.d);
-      PairContact c;
-      if (!touching_pair(p, g, c))
-        continue;
+    return sum_over_touching(p, domain, pairs, [&](const PairContact& c, std::size_t q) {
       const double u = c.kin.overlap;
-      e += 0.5 * c_.kn * u * u + (kt_ > 0 ? 0.5 * norm2(pairs.state[q].shear.fs) / kt_ : 0.0);
-    }
-    return e;
+      return 0.5 * c_.kn * u * u + (kt_ > 0 ? 0.5 * norm2(pairs.state[q].shear.fs) / kt_ : 0.0);
+    });
   }
 
   // The stiffest single contact any particle can make, whatever the list

@@ -7,6 +7,8 @@
 #include "dem/packing.h"
 #include "dem/parameters.h"
 
+#include "../dem/map_parameters.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -18,69 +20,11 @@
 
 using namespace cemdem;
 
-namespace {
-
-// A ParameterSet on a map, standing in for deal.II's ParameterHandler.
-class MapParameters : public ParameterSet {
-public:
-  struct Entry {
-    std::string value, doc;
-    double min = 0, max = 0;
-    bool numeric = false;
-  };
-  std::map<std::string, Entry> entries;
-
-  void enter_subsection(const std::string& name) override { stack_.push_back(name); }
-  void leave_subsection() override { stack_.pop_back(); }
-  void declare_double(const std::string& name, double value, double min, double max,
-                      const std::string& doc) override {
-    std::ostringstream s;
-    s.precision(17);
-    s << value;
-    entries[path(name)] = {s.str(), doc, min, max, true};
-  }
-  void declare_integer(const std::string& name, long value, long min, long max,
-                       const std::string& doc) override {
-    entries[path(name)] = {std::to_string(value), doc, double(min), double(max), true};
-  }
-  void declare_bool(const std::string& name, bool value, const std::string& doc) override {
-    entries[path(name)] = {value ? "true" : "false", doc};
-  }
-  void declare_selection(const std::string& name, const std::string& value, const std::string&,
-                         const std::string& doc) override {
-    entries[path(name)] = {value, doc};
-  }
-  void declare_string(const std::string& name, const std::string& value,
-                      const std::string& doc) override {
-    entries[path(name)] = {value, doc};
-  }
-  void declare_doubles(const std::string& name, const std::string& value, double, double,
-                       const std::string& doc) override {
-    entries[path(name)] = {value, doc};
-  }
-  double get_double(const std::string& name) const override { return std::stod(get(name)); }
-  long get_integer(const std::string& name) const override { return std::stol(get(name)); }
-  bool get_bool(const std::string& name) const override { return get(name) == "true"; }
-  std::string get(const std::string& name) const override { return entries.at(path(name)).value; }
-  std::vector<double> get_doubles(const std::string&) const override { return {}; }
-  std::string source() const override { return "test.prm"; }
-  std::string path(const std::string& name) const override {
-    std::string p;
-    for (const auto& s : stack_)
-      p += s + "/";
-    return p + name;
-  }
-  void set(const std::string& full, const std::string& v) { entries.at(full).value = v; }
-
-private:
-  std::vector<std::string> stack_;
-};
-
-} // namespace
+using cemdem::test::MapParameters;
 
 TEST_CASE("Bond parameters: declared with units, Table 1 defaults, bad values named",
           "[bonds][parameters]") {
-  MapParameters prm;
+  MapParameters prm("test.prm");
   declare_bond_parameters(prm);
   for (const char* name :
        {"install bonds", "bond radius from", "cement content", "cement calibration",

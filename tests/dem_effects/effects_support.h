@@ -5,6 +5,7 @@
 // test prescribes. Expected numbers are computed in the tests from the
 // closed forms, never through the code under test.
 
+#include "../dem/map_parameters.h"
 #include "../dem/support.h"
 
 #include "dem/bond_installation.h"
@@ -22,72 +23,7 @@
 
 namespace cemdem::test {
 
-class MapParameters : public ParameterSet {
-public:
-  struct Entry {
-    std::string value, doc;
-  };
-  std::map<std::string, Entry> entries;
-
-  void enter_subsection(const std::string& name) override { stack_.push_back(name); }
-  void leave_subsection() override { stack_.pop_back(); }
-  void declare_double(const std::string& name, double value, double, double,
-                      const std::string& doc) override {
-    std::ostringstream s;
-    s.precision(17);
-    s << value;
-    entries[path(name)] = {s.str(), doc};
-  }
-  void declare_integer(const std::string& name, long value, long, long,
-                       const std::string& doc) override {
-    entries[path(name)] = {std::to_string(value), doc};
-  }
-  void declare_bool(const std::string& name, bool value, const std::string& doc) override {
-    entries[path(name)] = {value ? "true" : "false", doc};
-  }
-  void declare_selection(const std::string& name, const std::string& value, const std::string&,
-                         const std::string& doc) override {
-    entries[path(name)] = {value, doc};
-  }
-  void declare_string(const std::string& name, const std::string& value,
-                      const std::string& doc) override {
-    entries[path(name)] = {value, doc};
-  }
-  void declare_doubles(const std::string& name, const std::string& value, double, double,
-                       const std::string& doc) override {
-    entries[path(name)] = {value, doc};
-  }
-  double get_double(const std::string& name) const override { return std::stod(get(name)); }
-  long get_integer(const std::string& name) const override { return std::stol(get(name)); }
-  bool get_bool(const std::string& name) const override { return get(name) == "true"; }
-  std::string get(const std::string& name) const override {
-    const auto it = entries.find(path(name));
-    if (it == entries.end())
-      throw Error("undeclared parameter " + path(name));
-    return it->second.value;
-  }
-  std::vector<double> get_doubles(const std::string&) const override { return {}; }
-  std::string source() const override { return "case.prm"; }
-  std::string path(const std::string& name) const override {
-    std::string p;
-    for (const std::string& s : stack_)
-      p += s + "/";
-    return p + name;
-  }
-
-  // Applies "a/b/name=value" as `cemdem run --set` does; false if undeclared.
-  bool set(const std::string& o) {
-    const auto eq = o.find('=');
-    const auto it = entries.find(o.substr(0, eq));
-    if (eq == std::string::npos || it == entries.end())
-      return false;
-    it->second.value = o.substr(eq + 1);
-    return true;
-  }
-
-private:
-  std::vector<std::string> stack_;
-};
+using MapParameters = cemdem::test::MapParameters;
 
 // The active effects of a case that sets `overrides` (Effects/... only).
 inline std::shared_ptr<const ActiveEffects>
