@@ -30,6 +30,10 @@ void declare_fe_shell_parameters(ParameterSet& prm) {
   prm.declare_double("node stability", 0.5, 1e-3, 1.0,
                      "Largest allowed fraction of the critical step of a shell node on its "
                      "particle contacts, 2 sqrt(m / sum k w^2) [-]; beyond it the run stops.");
+  prm.declare_double("thickness over radius", 0.0, 0.0, 1.0,
+                     "The sleeve's thickness as a fraction of the specimen's radius [-], so "
+                     "that a membrane keeps its laboratory proportion (latex: 0.3 mm on 30 mm, "
+                     "0.01) on a specimen of any size; 0 takes Membrane/thickness as it is.");
   prm.declare_integer("max shell steps per step", 50, 1, 100000,
                       "Largest number of shell sub-steps in one DEM step [-]. The shell's "
                       "stable step shrinks with its largest stretch; a cell stretched far "
@@ -44,6 +48,7 @@ FeShellSettings parse_fe_shell_parameters(ParameterSet& prm) {
   f.pressure_ramp_time = prm.get_double("pressure ramp time");
   f.node_stability = prm.get_double("node stability");
   f.max_substeps = static_cast<int>(prm.get_integer("max shell steps per step"));
+  f.thickness_over_radius = prm.get_double("thickness over radius");
   return f;
 }
 

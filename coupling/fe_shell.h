@@ -60,6 +60,7 @@ struct FeShellSettings {
   double pressure_ramp_time = 0; // time to raise the cell pressure to a new value [s]
   double node_stability = 0.5;   // allowed fraction of the nodes' contact critical step [-]
   int max_substeps = 50;         // shell steps per DEM step before the run stops [-]
+  double thickness_over_radius = 0; // sleeve thickness / specimen radius [-]; 0: Membrane/thickness
 };
 void declare_fe_shell_parameters(ParameterSet& prm);
 FeShellSettings parse_fe_shell_parameters(ParameterSet& prm);

@@ -92,9 +92,12 @@ struct CaseSettings {
 // The sleeve on the specimen: its radius and height, cells of about the
 // chosen size (a multiple of 4 around, as the mesh requires).
 membrane::MembraneParameters sleeve_on_specimen(membrane::MembraneParameters m,
-                                                const SpecimenOptions& sp, double element_size) {
+                                                const SpecimenOptions& sp, double element_size,
+                                                double thickness_over_radius) {
   m.radius = 0.5 * sp.diameter();
   m.height = sp.height();
+  if (thickness_over_radius > 0)
+    m.thickness = thickness_over_radius * m.radius;
   const double h = element_size * sp.d50;
   m.element_size = 0;
   m.cells_around =
@@ -198,8 +201,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
 
   std::unique_ptr<LateralBoundary> lateral;
   if (cs.fe_shell) {
-    const membrane::MembraneParameters mp =
-        sleeve_on_specimen(sleeve, cs.specimen, cs.shell.element_size);
+    const membrane::MembraneParameters mp = sleeve_on_specimen(
+        sleeve, cs.specimen, cs.shell.element_size, cs.shell.thickness_over_radius);
     try {
       mp.validate();
     } catch (const std::invalid_argument& e) {

@@ -120,6 +120,23 @@ bool claimed_by_a_live_process(const fs::path& lock) {
   return (in >> pid) && pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
 }
 
+// The environment of a run: this one's without the MPI launcher's variables,
+// so that a run started by a rank is a process of its own, not a second
+// member of the rank's MPI job (a run with the implicit FE solver initialises
+// MPI).
+std::vector<std::string> run_environment() {
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string v = *e;
+    bool launcher = false;
+    for (const char* prefix : {"OMPI_", "PMI_", "PMIX_", "HYDRA_", "MPI_LOCALRANKID"})
+      launcher = launcher || v.rfind(prefix, 0) == 0;
+    if (!launcher)
+      env.push_back(v);
+  }
+  return env;
+}
+
 struct Child {
   pid_t pid;
   std::size_t index;
@@ -173,6 +190,7 @@ void RunPool::make(const std::vector<std::size_t>& todo, const std::vector<RunRe
                    const std::string& what, std::ostream& log) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<Child> running;
+  std::vector<std::string> env = run_environment();
   std::size_t next = 0, done = 0;
   double busy = 0; // summed wall time of the finished runs [s]
   auto progress = [&] {
@@ -225,8 +243,12 @@ void RunPool::make(const std::vector<std::size_t>& todo, const std::vector<RunRe
     for (std::string& a : args)
       argv.push_back(a.data());
     argv.push_back(nullptr);
+    std::vector<char*> envp;
+    for (std::string& e : env)
+      envp.push_back(e.data());
+    envp.push_back(nullptr);
     pid_t pid = 0;
-    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0)
       throw Error("gap: cannot start " + options_.program.string());

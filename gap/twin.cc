@@ -94,6 +94,8 @@ std::vector<ReferenceRow> make_twin(const Campaign& campaign,
                std::to_string(options.seed);
     out.push_back(std::move(r));
   }
+  if (rank_from_environment().rank != 0)
+    return out; // every rank has the same rows; rank 0 writes them
   write_reference(options.output, out,
                   "cemdem gap twin: model values with hidden effects and noise; the truth is in " +
                       options.output.filename().string() + ".truth.json");

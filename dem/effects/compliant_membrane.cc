@@ -35,7 +35,21 @@ public:
   std::vector<std::string> settings(double magnitude) const override {
     if (magnitude == 0)
       return {};
-    return {"Triaxial/lateral boundary=fe shell"};
+    // A laboratory latex membrane kept in proportion on the specimen, as the
+    // FE cases of cases/triaxial_fe/ have it: E = 1.4 MPa, t/R = 0.01 (0.3 mm
+    // on 30 mm), so E t / (p R) = 0.14 at 100 kPa; 2 % prestretch, so that it
+    // stays in hoop tension through consolidation; bending, damped.
+    return {"Triaxial/lateral boundary=fe shell",
+            "Triaxial/FE shell/thickness over radius=0.01",
+            "Triaxial/FE shell/element size over D50=1",
+            "Triaxial/FE shell/pressure ramp time=0.05",
+            "Membrane/material model=neo-Hookean",
+            "Membrane/youngs modulus=1.4e6",
+            "Membrane/poisson ratio=0.49",
+            "Membrane/density=1000",
+            "Membrane/prestretch=1.02",
+            "Membrane/bending=true",
+            "Membrane/damping=100"};
   }
 };
 

@@ -81,8 +81,13 @@ TEST_CASE("Effects are declared under Effects/<name> with units, and are off by 
 TEST_CASE("settings(m) switches an effect on at m through the parameters", "[effects][registry]") {
   CHECK(effect_settings("cement friction", 0.25) ==
         std::vector<std::string>{"Effects/cement friction/friction increase=0.25"});
-  CHECK(effect_settings("compliant membrane", 1) ==
-        std::vector<std::string>{"Triaxial/lateral boundary=fe shell"});
+  const auto membrane = effect_settings("compliant membrane", 1);
+  REQUIRE(!membrane.empty());
+  CHECK(membrane.front() == "Triaxial/lateral boundary=fe shell");
+  // The laboratory latex membrane in proportion: t/R = 0.01, E = 1.4 MPa.
+  CHECK(std::count(membrane.begin(), membrane.end(),
+                   "Triaxial/FE shell/thickness over radius=0.01") == 1);
+  CHECK(std::count(membrane.begin(), membrane.end(), "Membrane/youngs modulus=1.4e6") == 1);
   CHECK(effect_settings("compliant membrane", 0).empty());
   CHECK_THROWS_AS(effect_settings("compliant membrane", 0.5), Error);
   CHECK_THROWS_AS(effect_settings("rolling resistance", -0.1), Error);

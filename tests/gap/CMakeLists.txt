@@ -24,3 +24,9 @@ cemdem_add_test(NAME test_gap_twin_slow SOURCES test_twin_slow.cc LIBS nlohmann_
                 LABEL slow)
 target_compile_definitions(test_gap_twin_slow PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 add_dependencies(test_gap_twin_slow cemdem)
+
+# The run pool under `mpirun -np 2` (oversubscribed): the ranks share the runs.
+cemdem_add_test(NAME test_gap_ranks SOURCES test_ranks.cc LIBS nlohmann_json::nlohmann_json
+                LABEL regression)
+target_compile_definitions(test_gap_ranks PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
+add_dependencies(test_gap_ranks cemdem)
