@@ -3,7 +3,7 @@
 # with every registered effect on the quick campaign, from an empty run cache,
 # and prints where the time went (runs per variant, from the run logs).
 #
-#   bench/gap_sharma.sh [--jobs N] [--output DIR] [--cache DIR]
+#   bench/gap_sharma.sh [--jobs N] [--output DIR] [--cache DIR] [--effects LIST]
 #
 # With --cache the runs found there are reused (not timed, then).
 set -euo pipefail
@@ -11,12 +11,14 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 jobs=2
 out=$top/out/gap_sharma_bench
 cache=
+effects=
 while [ $# -gt 0 ]; do
   case $1 in
     --jobs) jobs=$2; shift 2 ;;
     --output) out=$2; shift 2 ;;
     --cache) cache=$2; shift 2 ;;
-    *) echo "usage: $0 [--jobs N] [--output DIR] [--cache DIR]" >&2; exit 2 ;;
+    --effects) effects=$2; shift 2 ;;
+    *) echo "usage: $0 [--jobs N] [--output DIR] [--cache DIR] [--effects LIST]" >&2; exit 2 ;;
   esac
 done
 cemdem=${CEMDEM:-$top/build/apps/cemdem}
@@ -24,7 +26,7 @@ rm -rf "$out"
 start=$(date +%s)
 "$cemdem" gap diagnose --reference "$top/cases/gap/sharma_lab.csv" \
   --campaign "$top/cases/gap/campaign_quick.prm" --hold-out observable=vs_beta \
-  --jobs "$jobs" --output "$out" ${cache:+--cache "$cache"}
+  --jobs "$jobs" --output "$out" ${cache:+--cache "$cache"} ${effects:+--effects "$effects"}
 end=$(date +%s)
 echo "gap_sharma: wall $((end - start)) s with --jobs $jobs on $(nproc) cores"
 # Wall time of each run, by template and lateral boundary, from summary.json.
