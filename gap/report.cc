@@ -163,10 +163,13 @@ void write_how_far(std::ostream& o, const DiagnosisReport& r) {
 void write_figures(const DiagnosisReport& r, const fs::path& dir) {
   const fs::path data = dir / "data";
   fs::create_directories(data);
+  // One bar pair per reference row, labelled by observable and cement content.
   write_atomically(data / "gaps.csv", [&](std::ostream& o) {
-    o << "row,gap_before,gap_after\n";
+    o << "row,gap_before,gap_after,label\n";
     for (std::size_t k = 0; k < r.rows.size(); ++k)
-      o << k + 1 << ',' << r.rows[k].gap_before << ',' << r.rows[k].gap_after << '\n';
+      o << k + 1 << ',' << r.rows[k].gap_before << ',' << r.rows[k].gap_after << ",\""
+        << r.rows[k].row.observable << " " << num(100 * r.rows[k].row.condition.cement_content, 3)
+        << "%" << (r.rows[k].calibrate ? "" : " (held out)") << "\"\n";
   });
   // Fingerprint matrix: effect rows, calibration-row columns (gnuplot matrix).
   write_atomically(data / "fingerprints.dat", [&](std::ostream& o) {
@@ -253,9 +256,10 @@ void write_figures(const DiagnosisReport& r, const fs::path& dir) {
   const bool drawn = run_gnuplot(dir / "report.gp", pngs, [&](std::ostream& o) {
     o << "set datafile separator ','\nset terminal pngcairo size 1000,600\nset grid\n"
       << png_output(pngs[0]) << "set style data histograms\nset style fill solid 0.6\n"
-      << "set ylabel 'gap [sigma]'\nset xlabel 'row of report.md (Where, in file order)'\n"
-      << "plot " << quoted(data / "gaps.csv")
-      << " every ::1 using 2:xtic(1) title 'baseline', '' every ::1 using 3 title 'fitted'\n"
+      << "set ylabel 'gap [sigma]'\nset xtics rotate by -35 left noenhanced\n"
+      << "set bmargin 12\nplot " << quoted(data / "gaps.csv")
+      << " every ::1 using 2:xtic(4) title 'baseline', '' every ::1 using 3 title 'fitted'\n"
+      << "set xtics norotate\nset bmargin\n"
       << "unset style\nset style data lines\nset datafile separator whitespace\n"
       << png_output(pngs[1]) << "set xlabel 'reference row'\nset ylabel 'effect'\n"
       << "set ytics (";
