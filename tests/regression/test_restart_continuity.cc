@@ -170,7 +170,9 @@ int terminate_in_the_loop(const Spawned& s, const fs::path& dir) {
 }
 
 void check_terminate_and_restart(const std::string& name, const std::vector<std::string>& extra) {
-  const fs::path ref = reference_run("sigterm");
+  // A reference of its own: ctest runs the SIGTERM cases at once (-j), and a
+  // shared directory would be remade under the other's reading.
+  const fs::path ref = reference_run("sigterm-" + name);
   const fs::path d = scratch_dir("continuity-" + name);
   fs::create_directories(d);
   const Spawned s = spawn_run(d, extra);
