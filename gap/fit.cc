@@ -1,5 +1,6 @@
 #include "gap/fit.h"
 
+#include "gap/fit_model.h"
 #include "gap/fit_numerics.h"
 
 #include "dem/error.h"
@@ -11,77 +12,8 @@
 #include <tuple>
 
 namespace cemdem::gap {
+using namespace model;
 namespace {
-
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-[[noreturn]] void fail(const std::string& what) {
-  throw Error("gap fit: " + what);
-}
-
-std::string num(double x, int precision = 6) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << x;
-  return s.str();
-}
-
-std::string effect_name(const Response& r) {
-  return "effect '" + r.effect + "'";
-}
-
-double sq(double x) {
-  return x * x;
-}
-
-// Baseline runs are shared; a round trip through a file may move them by an ulp.
-bool same(double a, double b) {
-  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
-}
-
-std::size_t baseline_index(const Response& r) {
-  const auto it = std::find(r.magnitudes.begin(), r.magnitudes.end(), 0.0);
-  if (it == r.magnitudes.end())
-    fail(effect_name(r) + ": its magnitudes do not include 0, the baseline without the effect");
-  return static_cast<std::size_t>(it - r.magnitudes.begin());
-}
-
-double range_low(const Response& r) {
-  return r.binary ? 0.0 : std::max(r.prior_low, r.magnitudes.front());
-}
-double range_high(const Response& r) {
-  return r.binary ? 1.0 : std::min(r.prior_high, r.magnitudes.back());
-}
-
-// Piecewise-linear interpolation: magnitudes[k] ≤ m ≤ magnitudes[k + 1].
-struct Weights {
-  std::size_t k = 0;
-  double u = 0;
-};
-
-Weights locate(const std::vector<double>& x, double m) {
-  const auto above = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), m) - x.begin());
-  const std::size_t k = std::min(above == 0 ? 0 : above - 1, x.size() - 2);
-  return {k, std::clamp((m - x[k]) / (x[k + 1] - x[k]), 0.0, 1.0)};
-}
-
-// An effect's change from the baseline on target t (differences first, so
-// that an effect that moves nothing is exactly 0).
-double delta_at(const Response& r, std::size_t b, double m, std::size_t t) {
-  const Weights w = locate(r.magnitudes, m);
-  const double base = r.mean[b][t];
-  return (1 - w.u) * (r.mean[w.k][t] - base) + w.u * (r.mean[w.k + 1][t] - base);
-}
-
-// The part of y − ref on the wrong side of the target.
-double miss(TargetKind kind, double y, double ref) {
-  const double d = y - ref;
-  if (kind == TargetKind::lower_bound)
-    return std::min(0.0, d);
-  if (kind == TargetKind::upper_bound)
-    return std::max(0.0, d);
-  return d;
-}
 
 // --- validation -------------------------------------------------------------
 
@@ -584,91 +516,6 @@ void validate(const std::vector<Target>& targets, const std::vector<Response>& c
     validate_response(candidates[i], targets);
   }
   validate_baselines(targets, candidates);
-}
-
-Prediction predict(const Response& r, std::size_t t, double m) {
-  if (r.magnitudes.size() < 2 || !(m >= r.magnitudes.front() && m <= r.magnitudes.back()))
-    fail(effect_name(r) + ": magnitude " + num(m) +
-         " is outside its measured magnitudes (no extrapolation)");
-  const Weights w = locate(r.magnitudes, m);
-  for (const auto* rows : {&r.mean, &r.sem})
-    if (rows->size() != r.magnitudes.size() || t >= (*rows)[w.k].size() ||
-        t >= (*rows)[w.k + 1].size())
-      fail(effect_name(r) + ": no target " + std::to_string(t) + " in its runs");
-  const double mean = (1 - w.u) * r.mean[w.k][t] + w.u * r.mean[w.k + 1][t];
-  const double var = (1 - w.u) * sq(r.sem[w.k][t]) + w.u * sq(r.sem[w.k + 1][t]);
-  return {mean, std::sqrt(var)};
-}
-
-Prediction predict(const std::vector<Response>& candidates, const Fit& f, std::size_t t) {
-  if (f.magnitudes.empty() || candidates.empty()) {
-    if (candidates.empty())
-      fail("no candidates to predict the null model from");
-    const Response& r = candidates.front();
-    const std::size_t b = baseline_index(r);
-    return {r.mean[b][t], r.sem[b][t]};
-  }
-  // The changes add (the pair model of the header); the baseline runs' variance
-  // enters with the weight |Σ w_base − (E − 1)| as in Model::chi2.
-  double mean = 0, var = 0, w_base = 1.0 - static_cast<double>(f.magnitudes.size());
-  const Response* base = nullptr;
-  for (const Magnitude& m : f.magnitudes) {
-    const Response* r = nullptr;
-    for (const Response& c : candidates)
-      if (c.effect == m.effect)
-        r = &c;
-    if (!r)
-      fail("the fit names '" + m.effect + "', which is not a candidate");
-    const std::size_t b = baseline_index(*r);
-    const Prediction y = predict(*r, t, m.value);
-    const Weights w = locate(r->magnitudes, m.value);
-    mean += y.mean - r->mean[b][t];
-    var += sq(y.sem) - ((w.k == b ? 1 - w.u : 0.0) + (w.k + 1 == b ? w.u : 0.0)) * sq(r->sem[b][t]);
-    w_base += (w.k == b ? 1 - w.u : 0.0) + (w.k + 1 == b ? w.u : 0.0);
-    base = r;
-  }
-  const std::size_t b = baseline_index(*base);
-  mean += base->mean[b][t];
-  var += std::abs(w_base) * sq(base->sem[b][t]);
-  return {mean, std::sqrt(std::max(0.0, var))};
-}
-
-double residual(const Target& target, double y, double sem) {
-  return miss(target.kind, y, target.reference) / std::sqrt(sq(target.reference_sigma) + sq(sem));
-}
-
-std::vector<double> fingerprint(const std::vector<Target>& targets, const Response& response,
-                                double m) {
-  const std::size_t b = baseline_index(response);
-  std::vector<double> out;
-  for (std::size_t t = 0; t < targets.size(); ++t) {
-    if (!targets[t].calibrate)
-      continue;
-    const Prediction y = predict(response, t, m);
-    out.push_back((y.mean - response.mean[b][t]) /
-                  std::sqrt(sq(targets[t].reference_sigma) + sq(y.sem)));
-  }
-  return out;
-}
-
-double cosine(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() != b.size())
-    fail("cosine of fingerprints of different lengths");
-  double ab = 0, aa = 0, bb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ab += a[i] * b[i];
-    aa += a[i] * a[i];
-    bb += b[i] * b[i];
-  }
-  return aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : 0.0;
-}
-
-std::vector<std::vector<double>> cosine_matrix(const std::vector<std::vector<double>>& fps) {
-  std::vector<std::vector<double>> c(fps.size(), std::vector<double>(fps.size()));
-  for (std::size_t i = 0; i < fps.size(); ++i)
-    for (std::size_t j = 0; j < fps.size(); ++j)
-      c[i][j] = cosine(fps[i], fps[j]);
-  return c;
 }
 
 double chi_square_quantile(double p, double dof) {
