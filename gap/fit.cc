@@ -179,8 +179,10 @@ public:
       Rows rows;
       for (std::size_t k = 0; k < r.magnitudes.size(); ++k)
         for (const std::size_t t : cal) {
+          const bool reused = reuses_baseline(r, b, k, t);
           rows.delta.push_back(r.mean[k][t] - r.mean[b][t]);
-          rows.var_runs.push_back(k != b ? sq(r.sem[k][t]) : 0.0);
+          rows.var_runs.push_back(reused ? 0.0 : sq(r.sem[k][t]));
+          rows.is_base.push_back(reused ? 1.0 : 0.0);
         }
       dims_.push_back(d);
       rows_.push_back(std::move(rows));
@@ -192,26 +194,26 @@ public:
 
   double chi2(const Point& m) const {
     const std::size_t nt = base_.size(), e = dims_.size();
-    std::array<const double*, 2> d0{}, d1{}, v0{}, v1{};
+    std::array<const double*, 2> d0{}, d1{}, v0{}, v1{}, b0{}, b1{};
     std::array<double, 2> u{};
-    // The baseline runs enter with weight |Σ w_base − (E − 1)| (see the header).
-    double w_base = 1.0 - static_cast<double>(e);
     for (std::size_t d = 0; d < e; ++d) {
       const Weights w = locate(dims_[d].r->magnitudes, m[d]);
-      const std::size_t k = w.k, b = dims_[d].b;
+      const std::size_t k = w.k;
       d0[d] = &rows_[d].delta[k * nt], d1[d] = &rows_[d].delta[(k + 1) * nt];
       v0[d] = &rows_[d].var_runs[k * nt], v1[d] = &rows_[d].var_runs[(k + 1) * nt];
+      b0[d] = &rows_[d].is_base[k * nt], b1[d] = &rows_[d].is_base[(k + 1) * nt];
       u[d] = w.u;
-      w_base += (k == b ? 1 - w.u : 0.0) + (k + 1 == b ? w.u : 0.0);
     }
-    w_base = std::abs(w_base);
     double sum = 0;
     for (std::size_t j = 0; j < nt; ++j) {
-      double y = base_[j], var = ref_var_[j] + w_base * base_var_[j];
+      // The baseline runs enter with weight |Σ w_base − (E − 1)| (see the header).
+      double y = base_[j], var = ref_var_[j], w_base = 1.0 - static_cast<double>(e);
       for (std::size_t d = 0; d < e; ++d) {
         y += (1 - u[d]) * d0[d][j] + u[d] * d1[d][j];
         var += (1 - u[d]) * v0[d][j] + u[d] * v1[d][j];
+        w_base += (1 - u[d]) * b0[d][j] + u[d] * b1[d][j];
       }
+      var += std::abs(w_base) * base_var_[j];
       sum += sq(miss(kind_[j], y, ref_[j])) / var;
     }
     return sum;
@@ -220,6 +222,7 @@ public:
 private:
   struct Rows {
     std::vector<double> delta, var_runs; // [magnitude][calibration target]
+    std::vector<double> is_base;         // 1: those runs are the baseline's there
   };
   std::vector<double> base_, base_var_, ref_, ref_var_;
   std::vector<TargetKind> kind_;

@@ -21,7 +21,10 @@
 // magnitude 0): y = base + ΔA(mA) + ΔB(mB). The variance of that sum weights
 // each run set as the single-effect interpolation does, counting the baseline
 // runs with |wA0 + wB0 − 1| (wX0: the weight on the baseline runs), so that it
-// is exact at every measured point, pair included, and never negative.
+// is exact at every measured point, pair included, and never negative. Runs
+// an effect shares with the baseline on a target (where it cannot act, e.g.
+// a cement-only effect on an uncemented condition; recognised by identical
+// mean and sem) count as baseline runs there, not as an independent set.
 //
 // Likelihood. Targets are independent Gaussians with σ² = reference_sigma² +
 // sem(m)². A value target's residual is (y − ref)/σ; a bound's is the part on

@@ -67,6 +67,22 @@ inline Weights locate(const std::vector<double>& x, double m) {
   return {k, std::clamp((m - x[k]) / (x[k + 1] - x[k]), 0.0, 1.0)};
 }
 
+// Whether the runs at magnitudes[k] are, on target t, the baseline runs
+// themselves: the baseline, or an effect that cannot act there (a cement-only
+// effect on an uncemented condition), whose runs the diagnosis reuses. Their
+// scatter is then the baseline's, not an independent set's. Recognised by
+// identical mean and standard error; two distinct replicate sets do not agree
+// to 1e-9 in both.
+inline bool reuses_baseline(const Response& r, std::size_t b, std::size_t k, std::size_t t) {
+  return k == b || (same(r.mean[k][t], r.mean[b][t]) && same(r.sem[k][t], r.sem[b][t]));
+}
+
+// The interpolation weight that falls on baseline runs on target t.
+inline double baseline_weight(const Response& r, std::size_t b, const Weights& w, std::size_t t) {
+  return (reuses_baseline(r, b, w.k, t) ? 1 - w.u : 0.0) +
+         (reuses_baseline(r, b, w.k + 1, t) ? w.u : 0.0);
+}
+
 // An effect's change from the baseline on target t (differences first, so
 // that an effect that moves nothing is exactly 0).
 inline double delta_at(const Response& r, std::size_t b, double m, std::size_t t) {

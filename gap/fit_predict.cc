@@ -32,7 +32,8 @@ Prediction predict(const std::vector<Response>& candidates, const Fit& f, std::s
     return {r.mean[b][t], r.sem[b][t]};
   }
   // The changes add (the pair model of the header); the baseline runs' variance
-  // enters with the weight |Σ w_base − (E − 1)| as in Model::chi2.
+  // enters with the weight |Σ w_base − (E − 1)| as in Model::chi2, counting as
+  // baseline weight the runs an effect reuses where it cannot act.
   double mean = 0, var = 0, w_base = 1.0 - static_cast<double>(f.magnitudes.size());
   const Response* base = nullptr;
   for (const Magnitude& m : f.magnitudes) {
@@ -46,8 +47,9 @@ Prediction predict(const std::vector<Response>& candidates, const Fit& f, std::s
     const Prediction y = predict(*r, t, m.value);
     const Weights w = locate(r->magnitudes, m.value);
     mean += y.mean - r->mean[b][t];
-    var += sq(y.sem) - ((w.k == b ? 1 - w.u : 0.0) + (w.k + 1 == b ? w.u : 0.0)) * sq(r->sem[b][t]);
-    w_base += (w.k == b ? 1 - w.u : 0.0) + (w.k + 1 == b ? w.u : 0.0);
+    const double wb = baseline_weight(*r, b, w, t);
+    var += sq(y.sem) - wb * sq(r->sem[b][t]);
+    w_base += wb;
     base = r;
   }
   const std::size_t b = baseline_index(*base);

@@ -529,6 +529,24 @@ TEST_CASE("a fit's prediction of a target: baseline, one effect, a pair", "[gap]
   CHECK(predict(c, pair, 0).mean == Approx(base_of(0) + 20));
   CHECK(predict(c, pair, 2).mean == Approx(base_of(2) + 10));
   CHECK(predict(c, pair, 2).sem == Approx(std::sqrt(0.09 + 0.04 + 0.01)));
+  // Where e0 cannot act, the diagnosis reuses the baseline runs for it (same
+  // mean, same sem): y = B there, and only e1's runs scatter, 0.2².
+  for (std::size_t k = 0; k < c[0].sem.size(); ++k)
+    c[0].sem[k][2] = 0.1;
+  CHECK(predict(c, pair, 2).mean == Approx(base_of(2) + 10));
+  CHECK(predict(c, pair, 2).sem == Approx(0.2));
+  // The fit's χ² weighs every target by the same variance as the prediction.
+  std::vector<double> delta(8, 0.0);
+  delta[0] = 20 * 0.6, delta[1] = 10 * 0.6, delta[2] = 20 * 0.3, delta[3] = 10 * 0.3;
+  const std::vector<Target> ts = targets_at(delta);
+  for (const Fit& f : diagnose(ts, c).ranked) {
+    double chi2 = 0;
+    for (std::size_t t = 0; t < ts.size(); ++t) {
+      const Prediction y = predict(c, f, t);
+      chi2 += std::pow(residual(ts[t], y.mean, y.sem), 2);
+    }
+    CHECK(f.chi2 == Approx(chi2).epsilon(1e-9));
+  }
   Fit unknown;
   unknown.magnitudes.push_back({"nope", false, 0.5});
   CHECK_THROWS_WITH(predict(c, unknown, 0), Contains("'nope', which is not a candidate"));
