@@ -149,3 +149,19 @@ TEST_CASE("selections pick rows by condition and observable", "[gap][selection]"
                     "--calibrate-on: 'q_peak' is not KEY=VALUE or KEY!=VALUE");
   CHECK_THROWS_WITH(Selection("test=", "--hold-out"), "--hold-out: 'test=' has an empty value");
 }
+
+TEST_CASE("the shipped reference files read, every row cited", "[gap][reference]") {
+  // A row count pins each file, so that a row the reader skips would show.
+  const std::vector<std::pair<std::string, std::size_t>> files{{"sharma_lab.csv", 9},
+                                                               {"reference_study_dem.csv", 14}};
+  for (const auto& [name, count] : files) {
+    INFO(name);
+    const auto rows =
+        read_reference(std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases" / "gap" / name);
+    CHECK(rows.size() == count);
+    for (const auto& r : rows) {
+      CHECK(r.uncertainty > 0);
+      CHECK(r.source.find("section") != std::string::npos);
+    }
+  }
+}
