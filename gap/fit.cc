@@ -445,7 +445,15 @@ void decide(Diagnosis& dg, const std::vector<Fit>& singles, const std::vector<Fi
                      std::to_string(null.n) + " targets.";
     return;
   }
-  if (top == pr && (pr->ln_z - s1->ln_z > o.pair_threshold || s1->ln_z - null.ln_z <= thr)) {
+  // A pair is called for only where the best single effect leaves a gap:
+  // its χ² above the no_gap quantile of χ²(n − 1), the test that gives the
+  // null its no_gap. Otherwise the second magnitude fits the specimens'
+  // scatter, whatever evidence it gains.
+  const double single_quantile =
+      s1->n > 1 ? chi_square_quantile(o.no_gap_level, static_cast<double>(s1->n - 1)) : 0.0;
+  const bool single_fits = s1->chi2 < single_quantile;
+  if (top == pr &&
+      ((pr->ln_z - s1->ln_z > o.pair_threshold && !single_fits) || s1->ln_z - null.ln_z <= thr)) {
     dg.verdict = Verdict::pair;
     dg.winners = {pr->magnitudes[0].effect, pr->magnitudes[1].effect};
     dg.explanation = pr->name() + " together explain the gap: ln Z " +
@@ -476,8 +484,13 @@ void decide(Diagnosis& dg, const std::vector<Fit>& singles, const std::vector<Fi
       over_null +
       (s2 != nullptr ? ", " + num(s1->ln_z - s2->ln_z, 3) + " over " + s2->name() : "") +
       (pr != nullptr && pr->ln_z > s1->ln_z
-           ? " (the pair " + pr->name() + " gains " + num(pr->ln_z - s1->ln_z, 3) + ", below the " +
-                 num(o.pair_threshold, 3) + " a second effect must earn)"
+           ? " (the pair " + pr->name() + " gains " + num(pr->ln_z - s1->ln_z, 3) +
+                 (single_fits
+                      ? ", but " + s1->name() + " alone already fits: chi2 = " + num(s1->chi2, 4) +
+                            ", below the " + num(100 * o.no_gap_level, 3) + " % quantile " +
+                            num(single_quantile, 4) + " of chi2(" + std::to_string(s1->n - 1) + ")"
+                      : ", below the " + num(o.pair_threshold, 3) + " a second effect must earn") +
+                 ")"
            : std::string()) +
       ", explaining " + num(100 * s1->explained, 3) + " % of chi2.";
 }

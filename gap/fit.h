@@ -71,8 +71,10 @@
 //   none      no effect or pair raises ln Z over the null by more than
 //             evidence_threshold (ln 3): none of these effects explains it;
 //   pair      the best pair beats every single effect by pair_threshold (ln 20,
-//             "strong": see FitOptions) (or it alone beats the null by the
-//             threshold while no single does);
+//             "strong": see FitOptions) and the best single effect leaves a
+//             gap (its χ² above the no_gap_level quantile of χ²(n − 1), the
+//             test no_gap applies to the null) (or the pair alone beats the
+//             null by the threshold while no single does);
 //   ambiguous the best and runner-up single effects are within the threshold
 //             in ln Z and their fingerprints are collinear (|cosine| >
 //             collinear_cosine, 0.9): the calibration targets cannot tell them

@@ -19,7 +19,7 @@ cemdem_add_test(NAME test_gap_twin SOURCES test_twin.cc LIBS nlohmann_json::nloh
 target_compile_definitions(test_gap_twin PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 add_dependencies(test_gap_twin cemdem)
 
-# The slow blind twins (label slow): cement friction on a 6 % shear.
+# The slow blind twin (label slow): the compliant membrane on the quick specimen.
 cemdem_add_test(NAME test_gap_twin_slow SOURCES test_twin_slow.cc LIBS nlohmann_json::nlohmann_json
                 LABEL slow)
 target_compile_definitions(test_gap_twin_slow PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")

@@ -237,10 +237,23 @@ TEST_CASE("A second effect must earn strong evidence to make a pair", "[gap][fit
   CHECK(gain == Approx(0.5 * 8.45 + ln_gauss_mass(0.13, sigma_m, 0, 1)).margin(1e-5));
   CHECK(d.verdict == Verdict::effect);
   CHECK(d.winners == std::vector<std::string>{"e0"});
-  CHECK_THAT(d.explanation, Contains("below the 3 a second effect must earn"));
+  CHECK_THAT(d.explanation, Contains("e0 alone already fits: chi2 = 8.5"));
+  // e0 alone fits (8.5 below 14.07, the 95 % quantile of χ²(7)): no pair,
+  // whatever the threshold.
   FitOptions weak;
   weak.pair_threshold = weak.evidence_threshold;
-  CHECK(diagnose(targets_at(delta), four(), weak).verdict == Verdict::pair);
+  CHECK(diagnose(targets_at(delta), four(), weak).verdict == Verdict::effect);
+  // Scatter no effect can explain, (1, −2) more on every pair of targets (⟂
+  // every fingerprint), raises the unexplained χ² from 0.05 to 4·(1.05² +
+  // 2.1²) = 22.05: e0 alone leaves a gap (30.5), and now the threshold decides.
+  std::vector<Target> scattered = targets_at(delta);
+  for (std::size_t t = 0; t < scattered.size(); ++t)
+    scattered[t].reference += t % 2 == 0 ? 1.0 : -2.0;
+  const Diagnosis s = diagnose(scattered, four());
+  CHECK(find(s, "e0").chi2 == Approx(30.5).epsilon(1e-9));
+  CHECK(s.verdict == Verdict::effect);
+  CHECK_THAT(s.explanation, Contains("below the 3 a second effect must earn"));
+  CHECK(diagnose(scattered, four(), weak).verdict == Verdict::pair);
 }
 
 TEST_CASE("Correlated pairs: marginal widths and the Gaussian evidence, however narrow",

@@ -1,7 +1,7 @@
 // The blind twins of CI, on the ~640-grain specimen of tiny_campaign.prm
 // sheared to 3 % (~50 runs for the shared baseline and responses, four per
-// twin). Cement friction, which acts after the bonds break, needs the longer
-// shear of test_twin_slow.cc. See twin_support.h.
+// twin). Cement friction has no twin (test_twin_slow.cc says why); the
+// compliant membrane's is slow. See twin_support.h.
 
 #include "twin_support.h"
 

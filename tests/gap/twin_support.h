@@ -22,6 +22,8 @@ namespace cemdem::testing::twin {
 
 inline const std::string kCandidates =
     "cement contact stiffness,cement friction,rolling resistance,bond strength scatter";
+// With the compliant membrane, whose FE sleeve needs the quick specimen.
+inline const std::string kAllCandidates = kCandidates + ",compliant membrane";
 
 // "cement friction" -> "cement-friction", for directory names.
 inline std::string dashed(std::string s) {
@@ -39,7 +41,8 @@ inline std::filesystem::path source(const std::string& rel) {
 // `conditions`, then its diagnosis; returns the diagnosis' gap.json.
 inline nlohmann::json diagnose_twin(const std::string& name, const std::string& effects,
                                     const std::string& campaign_file = "tiny_campaign.prm",
-                                    const std::string& conditions = "twin_conditions.csv") {
+                                    const std::string& conditions = "twin_conditions.csv",
+                                    const std::string& candidates = kCandidates) {
   namespace fs = std::filesystem;
   const fs::path cache = fs::temp_directory_path() / ("cemdem-test-gap-cache-" + campaign_file);
   const fs::path dir = scratch_dir("gap-twin-" + name);
@@ -53,7 +56,7 @@ inline nlohmann::json diagnose_twin(const std::string& name, const std::string& 
   REQUIRE(twin.status == 0);
   const Outcome d =
       run_cemdem("gap diagnose --quiet --reference " + (dir / "twin.csv").string() +
-                 " --campaign " + campaign + " --effects '" + kCandidates + "' --jobs 2 --cache " +
+                 " --campaign " + campaign + " --effects '" + candidates + "' --jobs 2 --cache " +
                  cache.string() + " --output " + (dir / "diagnosis").string());
   INFO(d.output);
   REQUIRE(d.status == 0);
