@@ -1,9 +1,14 @@
 #include "apps/deal_parameters.h"
 
 #include "dem/error.h"
+#include "dem/text.h"
 
 #include <deal.II/base/parameter_handler.h>
+#include <nlohmann/json.hpp>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -28,6 +33,43 @@ std::string one_line(const dealii::ExceptionBase& e) {
     out += c;
   }
   return out;
+}
+
+// deal.II's patterns accept a denormal or an underflowing double ("1e-320")
+// that its get_double() then refuses with a stack trace, and no physical
+// parameter is one: every number in every value (lists too, used or not) must
+// be 0 or a normal double. Returns the offending token, or "".
+std::string abnormal_number(const std::string& value) {
+  for (const std::string& item : split(value, ',')) {
+    std::istringstream words(item);
+    for (std::string w; words >> w;) {
+      errno = 0;
+      char* end = nullptr;
+      const double v = std::strtod(w.c_str(), &end);
+      if (end != w.c_str() + w.size() || w.find_first_of("0123456789") == std::string::npos)
+        continue; // not a number: the patterns judge it
+      if (errno == ERANGE || (v != 0 && !std::isnormal(v) && !std::isnan(v)))
+        return w;
+    }
+  }
+  return "";
+}
+
+void check_numbers(const nlohmann::json& tree, const std::string& prefix, const std::string& file) {
+  for (const auto& [key, value] : tree.items()) {
+    const std::string path = prefix.empty() ? key : prefix + "/" + key;
+    if (value.is_object()) {
+      check_numbers(value, path, file);
+      continue;
+    }
+    if (!value.is_string())
+      continue;
+    const std::string bad = abnormal_number(value.get<std::string>());
+    if (!bad.empty())
+      throw Error(file + ": parameter '" + path + "' = '" + value.get<std::string>() + "': " + bad +
+                  " is not a physical value (a denormal or out of the double range: use 0 or a "
+                  "number between 2.2e-308 and 1.8e308 in magnitude)");
+  }
 }
 
 } // namespace
@@ -68,6 +110,7 @@ void DealParameterSet::parse(const std::string& file, const std::vector<std::str
       throw Error("--set " + o + ": " + one_line(e));
     }
   }
+  check_numbers(nlohmann::json::parse(json()), "", file);
 }
 
 void DealParameterSet::print(std::ostream& out) const {
@@ -89,8 +132,8 @@ void DealParameterSet::leave_subsection() {
   sections_.pop_back();
 }
 
-void DealParameterSet::declare_double(const std::string& name, double value, double min,
-                                      double max, const std::string& doc) {
+void DealParameterSet::declare_double(const std::string& name, double value, double min, double max,
+                                      const std::string& doc) {
   std::ostringstream s;
   s.precision(17);
   s << value;
@@ -114,14 +157,32 @@ void DealParameterSet::declare_string(const std::string& name, const std::string
 }
 void DealParameterSet::declare_doubles(const std::string& name, const std::string& value,
                                        double min, double max, const std::string& doc) {
-  prm_->declare_entry(name, value, dealii::Patterns::List(dealii::Patterns::Double(min, max)),
-                      doc);
+  prm_->declare_entry(name, value, dealii::Patterns::List(dealii::Patterns::Double(min, max)), doc);
 }
 
-double DealParameterSet::get_double(const std::string& name) const { return prm_->get_double(name); }
-long DealParameterSet::get_integer(const std::string& name) const { return prm_->get_integer(name); }
-bool DealParameterSet::get_bool(const std::string& name) const { return prm_->get_bool(name); }
-std::string DealParameterSet::get(const std::string& name) const { return prm_->get(name); }
+// The getters translate deal.II's exceptions (multi-line, with a stack trace)
+// into the one-line Error naming the file and the parameter.
+template <typename F>
+auto DealParameterSet::translated(const std::string& name, F&& get) const {
+  try {
+    return get();
+  } catch (const dealii::ExceptionBase& e) {
+    throw Error(file_ + ": parameter '" + path(name) + "': " + one_line(e));
+  }
+}
+
+double DealParameterSet::get_double(const std::string& name) const {
+  return translated(name, [&] { return prm_->get_double(name); });
+}
+long DealParameterSet::get_integer(const std::string& name) const {
+  return translated(name, [&] { return prm_->get_integer(name); });
+}
+bool DealParameterSet::get_bool(const std::string& name) const {
+  return translated(name, [&] { return prm_->get_bool(name); });
+}
+std::string DealParameterSet::get(const std::string& name) const {
+  return translated(name, [&] { return prm_->get(name); });
+}
 
 std::vector<double> DealParameterSet::get_doubles(const std::string& name) const {
   std::vector<double> out;

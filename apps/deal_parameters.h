@@ -39,8 +39,8 @@ public:
                          const std::string& choices, const std::string& doc) override;
   void declare_string(const std::string& name, const std::string& value,
                       const std::string& doc) override;
-  void declare_doubles(const std::string& name, const std::string& value, double min,
-                       double max, const std::string& doc) override;
+  void declare_doubles(const std::string& name, const std::string& value, double min, double max,
+                       const std::string& doc) override;
   double get_double(const std::string& name) const override;
   long get_integer(const std::string& name) const override;
   bool get_bool(const std::string& name) const override;
@@ -50,6 +50,9 @@ public:
   std::string path(const std::string& name) const override;
 
 private:
+  template <typename F>
+  auto translated(const std::string& name, F&& get) const;
+
   std::unique_ptr<dealii::ParameterHandler> prm_;
   std::vector<std::string> sections_;
   std::string file_;

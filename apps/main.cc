@@ -138,7 +138,15 @@ int main(int argc, char** argv) {
   twin->add_option("--output,-o", gap_options.output, "Reference CSV to write")->required();
   CLI::App* effects = gap->add_subcommand("effects", "List the registered effects");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) // --help
+      return app.exit(e);
+    // CLI11's own report takes two lines; a bad command line is one, like bad input.
+    std::cerr << "cemdem: error: " << e.what() << " (see cemdem --help)\n";
+    return 1;
+  }
 
   try {
     if (threads > 0)

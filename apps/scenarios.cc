@@ -3,15 +3,17 @@
 #include "coupling/triaxial_case.h"
 #include "dem/bond_installation.h"
 #include "dem/effects/registry.h"
-#include "dem/laws/registry.h"
 #include "dem/error.h"
+#include "dem/laws/registry.h"
 
 #include "dem/material.h"
 #include "dem/particle_file_case.h"
 #include "dem/plane_wall.h"
+#include "dem/progress.h"
 #include "dem/simulation.h"
 #include "fem_membrane/membrane_case.h"
 #include <filesystem>
+#include <stdexcept>
 
 namespace cemdem {
 
@@ -35,8 +37,9 @@ void declare_all_parameters(DealParameterSet& prm) {
 void run_scenario(DealParameterSet& prm, const RunOptions& options) {
   const std::string scenario = prm.get("scenario");
   if (scenario != "triaxial" && (!options.restart.empty() || options.stop_after_steps > 0))
-    throw Error(prm.source() + ": --restart and --stop-after-steps are for the triaxial "
-                               "scenario (the only one that writes checkpoints), not '" +
+    throw Error(prm.source() +
+                ": --restart and --stop-after-steps are for the triaxial "
+                "scenario (the only one that writes checkpoints), not '" +
                 scenario + "'");
   if (scenario == "particles from file")
     return run_particle_file_case(prm, options);
@@ -50,8 +53,17 @@ void run_scenario(DealParameterSet& prm, const RunOptions& options) {
     return run_triaxial_case(prm, options, sleeve);
   }
   if (scenario == "membrane") {
-    std::filesystem::create_directories(options.output_dir);
-    return membrane::run_membrane_case(prm.handler(), options.output_dir.string());
+    Progress progress("membrane", options.progress);
+    try {
+      membrane::run_membrane_case(
+          prm.handler(), options.output_dir.string(),
+          [&](double fraction, const std::string& detail) { progress.update(fraction, detail); });
+    } catch (const std::invalid_argument& e) {
+      // The membrane's parameter checks name the parameter; the file is ours.
+      throw Error(prm.source() + ": " + e.what());
+    }
+    progress.finish();
+    return;
   }
   throw Error(prm.source() + ": unknown scenario '" + scenario + "'");
 }

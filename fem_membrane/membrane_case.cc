@@ -22,6 +22,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -101,10 +102,29 @@ void declare_membrane_case_parameters(dealii::ParameterHandler& prm) {
                     "the stable one is refused.");
   prm.declare_entry("output count", "10", Integer(),
                     "Number of VTU snapshots written by an explicit run [-], >= 1.");
+  prm.declare_entry(
+      "stretch limit", "3", Double(),
+      "Largest radial stretch r/R of a node that an explicit run accepts [-], > 1. Beyond the "
+      "limit pressure of the sleeve no equilibrium exists and it inflates without bound (while "
+      "the stable time step shrinks): the run stops with an error when a node's distance from "
+      "the axis exceeds this multiple of its reference distance.");
   prm.leave_subsection();
 }
 
-void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& output_dir) {
+namespace {
+// The largest r/R of a node: how far the sleeve has inflated.
+double largest_radial_stretch(const Membrane& m) {
+  double worst = 0;
+  const auto& x = m.positions();
+  const auto& X = m.reference_positions();
+  for (std::size_t n = 0; n < x.size(); ++n)
+    worst = std::max(worst, std::hypot(x[n][0], x[n][1]) / std::hypot(X[n][0], X[n][1]));
+  return worst;
+}
+} // namespace
+
+void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& output_dir,
+                       const ProgressReport& progress) {
   const std::vector<std::string> sec{"Membrane case"};
   MembraneParameters mp;
   mp.parse(prm);
@@ -117,6 +137,7 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
   const double end_time = prm.get_double(sec, "end time");
   const double time_step = prm.get_double(sec, "time step");
   const long output_count = prm.get_integer(sec, "output count");
+  const double stretch_limit = prm.get_double(sec, "stretch limit");
   if (load_steps < 1)
     bad("load steps", std::to_string(load_steps), "must be >= 1");
   if (!(point_load > 0))
@@ -129,6 +150,8 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
     bad("output count", std::to_string(output_count), "must be >= 1");
   if (!std::isfinite(pressure))
     bad("pressure", std::to_string(pressure), "must be finite");
+  if (!(stretch_limit > 1) || !std::isfinite(stretch_limit))
+    bad("stretch limit", std::to_string(stretch_limit), "must be finite and > 1");
   if (problem == "pinched cylinder" && solver != "implicit")
     bad("solver", solver, "the pinched cylinder runs with the implicit solver only");
 
@@ -147,7 +170,6 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
     throw std::invalid_argument(
         "invalid parameter 'Membrane/cells along' = " + std::to_string(m.cells_along()) +
         ": must be even (load and summary at mid-height)");
-  std::filesystem::create_directories(output_dir);
   std::ostringstream summary;
   summary << "problem: " << problem << ", solver: " << solver << ", cells: " << m.n_cells() << " ("
           << m.cells_around() << " around x " << m.cells_along() << " along)\n";
@@ -165,6 +187,7 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
     StaticOptions opt;
     opt.load_steps = 1;
     const StaticResult res = m.solve_static(opt);
+    std::filesystem::create_directories(output_dir);
     const double w = m.reference_positions()[m.node(0, jm)][0] - m.positions()[m.node(0, jm)][0];
     const double reference = 1.8248e-5 * point_load;
     summary << "Newton iterations: " << res.total_iterations << "\n"
@@ -183,6 +206,7 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
       opt.load_steps = static_cast<unsigned int>(load_steps);
       const StaticResult res = m.solve_static(opt);
       summary << "Newton iterations: " << res.total_iterations << "\n";
+      std::filesystem::create_directories(output_dir);
       m.write_output(output_dir);
     } else {
       if (time_step > m.stable_time_step())
@@ -197,15 +221,30 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
       const double output_every = end_time / output_count;
       double next_output = output_every;
       long n_steps = 0;
+      std::filesystem::create_directories(output_dir);
       m.write_output(output_dir);
       while (m.time() < end_time * (1 - 1e-12)) {
         const double dt =
             std::min(time_step > 0 ? time_step : m.stable_time_step(), end_time - m.time());
         m.step(dt);
         ++n_steps;
+        const double stretch = largest_radial_stretch(m);
+        if (stretch > stretch_limit) {
+          std::ostringstream s;
+          s << "no equilibrium: the sleeve inflates without bound (radial stretch " << stretch
+            << " > 'Membrane case/stretch limit' = " << stretch_limit << " at t = " << m.time()
+            << " s, pressure " << m.pressure()
+            << " Pa): the pressure is beyond the limit pressure of this sleeve";
+          throw std::runtime_error(s.str());
+        }
         if (m.time() >= next_output * (1 - 1e-12)) {
           m.write_output(output_dir);
           next_output += output_every;
+        }
+        if (progress && n_steps % 100 == 0) {
+          std::ostringstream d;
+          d << "t = " << std::setprecision(4) << m.time() << " s, stretch " << stretch;
+          progress(m.time() / end_time, d.str());
         }
       }
       summary << "explicit steps: " << n_steps << ", final stable time step "

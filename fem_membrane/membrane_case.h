@@ -14,6 +14,7 @@
 // (run_membrane_case creates one itself if MPI is not initialised yet).
 #pragma once
 
+#include <functional>
 #include <string>
 
 namespace dealii {
@@ -27,6 +28,13 @@ void declare_membrane_case_parameters(dealii::ParameterHandler& prm);
 
 // Runs the case, writes <output_dir>/membrane.pvd + VTU files and
 // <output_dir>/membrane_summary.txt, prints a short report on stdout.
-void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& output_dir);
+// An explicit run reports its progress through `progress` (fraction of the end
+// time done, in [0, 1], and a short detail) when one is given. Nothing is
+// written before the parameters are checked and the mesh is built; an
+// explicit run whose sleeve stretches beyond 'Membrane case/stretch limit'
+// stops with std::runtime_error.
+using ProgressReport = std::function<void(double fraction, const std::string& detail)>;
+void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& output_dir,
+                       const ProgressReport& progress = {});
 
 } // namespace cemdem::membrane

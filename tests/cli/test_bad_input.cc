@@ -14,8 +14,8 @@ using cemdem::testing::scratch_dir;
 namespace {
 struct Case {
   const char* prm;
-  const char* names;  // the file the message must name
-  const char* says;   // what the message must say
+  const char* names; // the file the message must name
+  const char* says;  // what the message must say
 };
 
 const Case corpus[] = {
@@ -40,6 +40,12 @@ const Case corpus[] = {
     {"unknown_contact_law.prm", "unknown_contact_law.prm", "hooke"},
     {"linear_law_bonds.prm", "linear_law_bonds.prm", "Contact/law"},
     {"linear_law_restitution.prm", "linear_law_restitution.prm", "restitution coefficient"},
+    {"denormal_poisson.prm", "denormal_poisson.prm", "'Grain material/poisson ratio'"},
+    {"denormal_bond_stiffness.prm", "denormal_bond_stiffness.prm", "'Bonds/normal stiffness'"},
+    {"denormal_bond_radius.prm", "denormal_bond_radius.prm", "'Bonds/radius'"},
+    {"membrane_thickness.prm", "membrane_thickness.prm", "'Membrane/thickness'"},
+    {"membrane_time_step.prm", "membrane_time_step.prm", "'Membrane case/time step'"},
+    {"membrane_stretch_limit.prm", "membrane_stretch_limit.prm", "'Membrane case/stretch limit'"},
 };
 } // namespace
 
@@ -66,8 +72,7 @@ TEST_CASE("a missing parameter file and a bad override are refused", "[cli]") {
 
   const std::string good =
       (std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/examples/two_sphere_impact.prm").string();
-  r = run_cemdem("run " + good + " -q -o " + out.string() +
-                 " --set 'Grain material/friction=-2'");
+  r = run_cemdem("run " + good + " -q -o " + out.string() + " --set 'Grain material/friction=-2'");
   INFO(r.output);
   CHECK(r.status != 0);
   CHECK(r.output.find("friction") != std::string::npos);
@@ -76,5 +81,34 @@ TEST_CASE("a missing parameter file and a bad override are refused", "[cli]") {
   r = run_cemdem("run " + good + " -q -o " + out.string() + " --set 'Grain material/colour=red'");
   CHECK(r.status != 0);
   CHECK(r.output.find("colour") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("a bad command line is refused in one line before anything is written", "[cli]") {
+  const std::string good =
+      (std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/examples/two_sphere_impact.prm").string();
+  const auto out = scratch_dir("bad-command-line");
+  const std::pair<std::string, std::string> cases[] = {
+      {"run " + good + " -q -o " + out.string() + " --threads abc", "--threads"},
+      {"run -q -o " + out.string(), "case"},
+      {"run " + good + " -q -o " + out.string() + " --frobnicate", "--frobnicate"},
+      {"", "subcommand"},
+  };
+  for (const auto& [args, says] : cases) {
+    const auto r = run_cemdem(args);
+    INFO(args << " -> " << r.output);
+    CHECK(r.status == 1);
+    CHECK(r.output.find(says) != std::string::npos);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  // A value --set on the command line is checked like one in the file.
+  const auto r = run_cemdem("run " + good + " -q -o " + out.string() +
+                            " --set 'Grain material/poisson ratio=1e-320'");
+  INFO(r.output);
+  CHECK(r.status == 1);
+  CHECK(r.output.find("two_sphere_impact.prm") != std::string::npos);
+  CHECK(r.output.find("'Grain material/poisson ratio'") != std::string::npos);
+  CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
   CHECK_FALSE(std::filesystem::exists(out));
 }

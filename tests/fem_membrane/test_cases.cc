@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 using namespace cemdem::membrane;
@@ -54,4 +55,41 @@ TEST_CASE("cases/membrane/pinched_cylinder.prm runs and writes output", "[membra
   testing::ensure_mpi();
   const std::string summary = run_case("pinched_cylinder");
   CHECK(summary.find("displacement under the load") != std::string::npos);
+}
+
+// Beyond the limit pressure (about 6.5 kPa for this sleeve: the implicit
+// solver's Newton iterations fail between 6 and 7 kPa) no equilibrium exists;
+// the explicit run must stop, not inflate for ever under a shrinking time step.
+TEST_CASE("an explicit inflation beyond the limit pressure stops with a diagnostic",
+          "[membrane][case]") {
+  testing::ensure_mpi();
+  dealii::ParameterHandler prm;
+  prm.declare_entry("scenario", "membrane", dealii::Patterns::Anything(), "set by the CLI");
+  declare_membrane_case_parameters(prm);
+  prm.parse_input(std::string(CEMDEM_SOURCE_DIR) + "/cases/membrane/inflation_explicit.prm");
+  prm.enter_subsection("Membrane case");
+  prm.set("pressure", "10000");
+  prm.leave_subsection();
+  const std::string dir =
+      std::filesystem::temp_directory_path().string() + "/cemdem_membrane_beyond_limit";
+  std::filesystem::remove_all(dir);
+  double last_fraction = -1;
+  std::string what;
+  try {
+    run_membrane_case(prm, dir, [&](double f, const std::string&) { last_fraction = f; });
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  INFO(what);
+  CHECK(what.find("no equilibrium") != std::string::npos);
+  CHECK(what.find("stretch limit") != std::string::npos);
+  CHECK(what.find('\n') == std::string::npos);
+  // It stops on the ramp, after the pressure passed the limit (6 kPa, where
+  // Newton still converges) and before it reached 10 kPa.
+  std::smatch m;
+  REQUIRE(std::regex_search(what, m, std::regex("pressure ([0-9.e+]+) Pa")));
+  const double p = std::stod(m[1]);
+  CHECK(p > 6000);
+  CHECK(p < 10000);
+  CHECK(last_fraction > 0);
 }
