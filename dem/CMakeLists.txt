@@ -16,6 +16,7 @@ add_library(cemdem_dem STATIC
   interrupt.cc
   gnuplot.cc
   particle_file.cc
+  deep_overlap.cc
   vtk_output.cc
   progress.cc
   particle_file_case.cc

@@ -1,5 +1,6 @@
 #include "dem/lammps_data.h"
 
+#include "dem/deep_overlap.h"
 #include "dem/error.h"
 
 #include <array>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
@@ -62,6 +64,14 @@ public:
     return true;
   }
   long number() const { return number_; }
+  // The size of a plain file [bytes]; nothing for xz (the stream has none).
+  std::optional<std::uintmax_t> bytes() const {
+    std::error_code ec;
+    const auto b = std::filesystem::file_size(path_, ec);
+    if (xz_ || ec)
+      return std::nullopt;
+    return b;
+  }
 
   // Closes the stream; for xz, a failed decompression is an error.
   void finish() {
@@ -82,6 +92,11 @@ private:
   bool xz_ = false;
   long number_ = 0;
 };
+
+// "1 1 1 1 1 1 1\n": no Atoms line of atom_style granular is shorter [bytes].
+constexpr unsigned long long kShortestAtomLine = 14;
+// What a header count may reserve before the lines are read [atoms].
+constexpr long long kReserveAtMost = 1 << 16;
 
 std::string_view strip_comment(std::string_view s) {
   const auto hash = s.find('#');
@@ -220,6 +235,7 @@ LammpsData read_lammps_data(const std::string& path) {
   data.domain.periodic = {true, true, true};
 
   std::unordered_map<GlobalId, std::size_t> index;
+  std::vector<long> atom_line; // for messages
   bool have_atoms = false;
   const Vec3 len = data.domain.length();
   while (!section_store.empty()) {
@@ -230,8 +246,17 @@ LammpsData read_lammps_data(const std::string& path) {
       if (have_atoms)
         P.fail("second Atoms section");
       have_atoms = true;
-      data.atoms.reserve(static_cast<std::size_t>(natoms));
-      index.reserve(static_cast<std::size_t>(natoms));
+      // The count is the header's word: memory for it only as far as the
+      // file can hold that many lines (an xz stream grows as it is read).
+      const auto bytes = src.bytes();
+      if (bytes && static_cast<unsigned long long>(natoms) > *bytes / kShortestAtomLine)
+        throw Error(path + ": header says " + std::to_string(natoms) + " atoms, but a file of " +
+                    std::to_string(*bytes) + " bytes holds at most " +
+                    std::to_string(*bytes / kShortestAtomLine) + " Atoms lines");
+      const auto expected = static_cast<std::size_t>(std::min<long long>(natoms, kReserveAtMost));
+      data.atoms.reserve(expected);
+      index.reserve(expected);
+      atom_line.reserve(expected);
       while (static_cast<long long>(data.atoms.size()) < natoms) {
         if (!src.next(line))
           throw Error(path + ":" + std::to_string(src.number()) + ": Atoms section (line " +
@@ -277,6 +302,7 @@ LammpsData read_lammps_data(const std::string& path) {
         if (!index.emplace(a.id, data.atoms.size()).second)
           P.fail("duplicate atom id " + std::to_string(a.id));
         data.atoms.push_back(a);
+        atom_line.push_back(src.number());
       }
     } else if (section == "Velocities") {
       if (!have_atoms)
@@ -325,6 +351,19 @@ LammpsData read_lammps_data(const std::string& path) {
   if (!have_atoms && natoms > 0)
     throw Error(path + ":" + std::to_string(src.number()) + ": no Atoms section");
   src.finish();
+  std::vector<Vec3> x(data.atoms.size());
+  std::vector<double> r(data.atoms.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    x[k] = data.atoms[k].x;
+    r[k] = 0.5 * data.atoms[k].diameter;
+  }
+  if (const auto o = find_deep_overlap(x, r, data.domain)) {
+    std::ostringstream s;
+    s << path << ":" << atom_line[o->second] << ": atom " << data.atoms[o->second].id
+      << " overlaps atom " << data.atoms[o->first].id << " (line " << atom_line[o->first] << ") by "
+      << o->overlap << " m, more than half the smaller radius (a duplicate?)";
+    throw Error(s.str());
+  }
   return data;
 }
 

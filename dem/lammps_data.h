@@ -9,8 +9,11 @@
 // Files ending in `.xz` are decompressed on the fly (`xz -dc`).
 //
 // Any problem (missing file, unknown header keyword or section, bad number,
-// wrong count, non-positive diameter or density, duplicate id, a triclinic box)
-// throws cemdem::Error with one line `FILE:LINE: what is wrong`.
+// wrong count, non-positive diameter or density, duplicate id, a triclinic box,
+// two atoms overlapping by more than half the smaller radius (dem/deep_overlap.h),
+// an `N atoms` count that a plain file is too short to hold, checked before
+// any memory is reserved for it) throws cemdem::Error with one line
+// `FILE:LINE: what is wrong`.
 
 #include "dem/domain.h"
 #include "dem/particles.h"

@@ -2,9 +2,9 @@
 #include "dem/text.h"
 
 #include "dem/atomic_file.h"
+#include "dem/deep_overlap.h"
 #include "dem/domain.h"
 #include "dem/error.h"
-#include "dem/neighbor_search.h"
 
 #include <charconv>
 #include <cmath>
@@ -26,6 +26,12 @@ bool parse_double(const std::string& s, double& v) {
   const auto r = std::from_chars(b, e, v);
   return r.ec == std::errc() && r.ptr == e;
 }
+
+// The relative rounding of a double, and the largest rounding of a coordinate
+// accepted, as a fraction of the radius: contact overlaps are 1e-3 to 1e-5 of
+// a radius, and a coordinate must resolve them.
+constexpr double kRounding = 0x1p-52;
+constexpr double kResolution = 1e-6;
 
 constexpr const char* kColumns[] = {"x",  "y",  "z",  "radius", "vx",      "vy",
                                     "vz", "wx", "wy", "wz",     "material"};
@@ -74,6 +80,14 @@ std::vector<ParticleRecord> read_particle_file(const std::filesystem::path& file
     r.line = lineno;
     if (!(r.radius > 0))
       throw Error(where + "radius must be positive, got " + f[3]);
+    if (!std::isnormal(r.radius))
+      throw Error(where + "radius " + f[3] + " is not a physical value (a denormal)");
+    for (int c = 0; c < 3; ++c)
+      if (std::fabs(r.x[c]) * kRounding > kResolution * r.radius)
+        throw Error(where + "column '" + kColumns[c] + "' = " + f[c] +
+                    " m is too far from the origin for radius " + f[3] +
+                    " m: a position there is rounded by more than 1e-6 of the radius, too "
+                    "coarse for contact overlaps (move the origin near the spheres)");
     if (f.size() == 11) {
       if (v[10] < 0 || v[10] != std::floor(v[10]) || v[10] >= static_cast<double>(materials))
         throw Error(where + "material must be an integer in [0, " + std::to_string(materials - 1) +
@@ -85,23 +99,18 @@ std::vector<ParticleRecord> read_particle_file(const std::filesystem::path& file
   if (out.empty())
     throw Error(file.string() + ": no particles in the file");
 
-  // Overlaps: through the neighbour grid, so a large file is checked fast.
-  Particles p;
-  for (std::size_t k = 0; k < out.size(); ++k)
-    p.add(k, out[k].x, out[k].radius, 1.0, 0);
-  NeighborSearch search(0.0, 0);
-  PairList pairs;
-  search.build(p, Domain{}, pairs);
-  for (std::size_t q = 0; q < pairs.size(); ++q) {
-    const std::size_t a = p.id[pairs.i[q]], b = p.id[pairs.j[q]];
-    const double overlap = out[a].radius + out[b].radius - norm(out[b].x - out[a].x);
-    if (overlap > 0.5 * std::min(out[a].radius, out[b].radius)) {
-      std::ostringstream s;
-      s << file.string() << ":" << std::max(out[a].line, out[b].line)
-        << ": this sphere overlaps the one on line " << std::min(out[a].line, out[b].line) << " by "
-        << overlap << " m, more than half the smaller radius (a duplicate?)";
-      throw Error(s.str());
-    }
+  std::vector<Vec3> x(out.size());
+  std::vector<double> r(out.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    x[k] = out[k].x;
+    r[k] = out[k].radius;
+  }
+  if (const auto o = find_deep_overlap(x, r, Domain{})) {
+    std::ostringstream s;
+    s << file.string() << ":" << out[o->second].line << ": this sphere overlaps the one on line "
+      << out[o->first].line << " by " << o->overlap
+      << " m, more than half the smaller radius (a duplicate?)";
+    throw Error(s.str());
   }
   return out;
 }

@@ -20,7 +20,9 @@ struct ParticleRecord {
   std::size_t line = 0; // line in the file, for messages
 };
 
-// Reads and checks the file: every number finite, radius > 0, material below
+// Reads and checks the file: every number finite, radius > 0 and normal (no
+// denormal), every coordinate within 4.5e9 radii of the origin (rounded by
+// less than 1e-6 of the radius), material below
 // `materials`, and no two spheres overlapping by more than half the smaller
 // radius (a duplicated line, or a file that would explode on the first step).
 // Throws Error "FILE:LINE: what is wrong" at the first problem.

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <fstream>
 
 using cemdem::testing::run_cemdem;
 using cemdem::testing::scratch_dir;
@@ -43,6 +44,9 @@ const Case corpus[] = {
     {"denormal_poisson.prm", "denormal_poisson.prm", "'Grain material/poisson ratio'"},
     {"denormal_bond_stiffness.prm", "denormal_bond_stiffness.prm", "'Bonds/normal stiffness'"},
     {"denormal_bond_radius.prm", "denormal_bond_radius.prm", "'Bonds/radius'"},
+    {"far_coordinate.prm", "far_coordinate.csv:3",
+     "column 'x' = 1e12 m is too far from the origin"},
+    {"denormal_radius.prm", "denormal_radius.csv:3", "radius 1e-320 is not a physical value"},
     {"membrane_thickness.prm", "membrane_thickness.prm", "'Membrane/thickness'"},
     {"membrane_time_step.prm", "membrane_time_step.prm", "'Membrane case/time step'"},
     {"membrane_stretch_limit.prm", "membrane_stretch_limit.prm", "'Membrane case/stretch limit'"},
@@ -109,6 +113,32 @@ TEST_CASE("a bad command line is refused in one line before anything is written"
   CHECK(r.status == 1);
   CHECK(r.output.find("two_sphere_impact.prm") != std::string::npos);
   CHECK(r.output.find("'Grain material/poisson ratio'") != std::string::npos);
+  CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+  CHECK_FALSE(std::filesystem::exists(out));
+}
+
+// 30,000 copies of one sphere: the neighbour grid would list 4.5e8 pairs
+// (std::bad_alloc); the check stops at the first pair, within 1 GB of address
+// space (the libraries alone take about half of it).
+TEST_CASE("a file of 30,000 coincident spheres is refused in bounded memory", "[cli]") {
+  const auto dir = scratch_dir("coincident");
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream csv(dir / "coincident.csv");
+    csv << "x,y,z,radius,vx,vy,vz,wx,wy,wz\n";
+    for (int k = 0; k < 30000; ++k)
+      csv << "0,0,0,0.1,0,0,0,0,0,0\n";
+    std::ofstream(dir / "coincident.prm")
+        << "set scenario = particles from file\nsubsection Particles from file\n"
+           "  set particle file = coincident.csv\nend\n";
+  }
+  const auto out = dir / "out";
+  const auto r = run_cemdem("run " + (dir / "coincident.prm").string() + " -q -o " + out.string(),
+                            "ulimit -v 1000000;");
+  INFO(r.output);
+  CHECK(r.status == 1);
+  CHECK(r.output.find("coincident.csv:3: this sphere overlaps the one on line 2") !=
+        std::string::npos);
   CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
   CHECK_FALSE(std::filesystem::exists(out));
 }

@@ -14,6 +14,7 @@ cemdem_add_test(NAME test_dem
     test_threads.cc
     test_settling.cc
     test_boundary_lists.cc
+    test_particle_input.cc
   LIBS cemdem_dem
   LABEL unit)
 
