@@ -54,11 +54,50 @@ std::vector<GlobalId> parse_ids(ParameterSet& prm, const std::string& name, std:
       prm.fail(name, "'" + item + "' is not a particle id");
     }
     if (v < 0 || static_cast<std::size_t>(v) >= n)
-      prm.fail(name, "particle id " + item.substr(b) + " is not in [0, " + std::to_string(n - 1) + "]");
+      prm.fail(name,
+               "particle id " + item.substr(b) + " is not in [0, " + std::to_string(n - 1) + "]");
     ids.push_back(static_cast<GlobalId>(v));
   }
   return ids;
 }
+
+// A wall must start on the particles' side of every sphere: one that cuts a
+// sphere by more than half its radius (or has it behind) pushes it out with
+// forces no contact law was written for.
+void check_walls_clear(const ParameterSet& prm, const std::vector<PlaneWall*>& walls,
+                       const std::vector<ParticleRecord>& records,
+                       const std::filesystem::path& file) {
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    for (const ParticleRecord& r : records) {
+      const double overlap = r.radius - dot(r.x - walls[w]->point(), walls[w]->normal());
+      if (overlap > 0.5 * r.radius) {
+        const bool behind = overlap > r.radius;
+        std::ostringstream s;
+        s << prm.source() << ": Walls/Wall " << w + 1 << " (point, normal): the sphere on line "
+          << r.line << " of " << file.string() << " is "
+          << (behind ? "behind the wall by " : "cut by the wall by ")
+          << (behind ? overlap - r.radius : overlap)
+          << " m (the normal points towards the particles; a wall may start cutting a sphere by "
+             "at most half its radius)";
+        throw Error(s.str());
+      }
+    }
+}
+
+// Every term of the energy balance is finite, or the run is not to be trusted.
+bool energy_finite(const EnergyBalance& e) {
+  for (double v : {e.kinetic_translational, e.kinetic_rotational, e.strain_pairs,
+                   e.strain_boundaries, e.dissipated_damping, e.dissipated_friction,
+                   e.released_bonds, e.work_boundaries, e.work_gravity})
+    if (!std::isfinite(v))
+      return false;
+  return true;
+}
+
+// The most steps a run may take: beyond it the time step is not physical for
+// the end time (a denormal density or a nanometre sphere), and a count of
+// size_t would overflow long before.
+constexpr double kMostSteps = 1e12;
 
 } // namespace
 
@@ -76,27 +115,35 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   }
   std::vector<GlobalId> tracked;
   double end_time, output_interval, vtk_interval;
+  std::vector<ParticleRecord> records;
+  std::filesystem::path path;
   {
     Subsection s(prm, "Particles from file");
     const std::string file = prm.get("particle file");
     if (file.empty())
       prm.fail("particle file", "no particle file given");
-    std::filesystem::path path = file;
+    path = file;
     if (path.is_relative())
       path = options.case_file.parent_path() / path;
-    const auto records = read_particle_file(path, sim.materials.size());
+    records = read_particle_file(path, sim.materials.size());
     for (std::size_t k = 0; k < records.size(); ++k) {
       const ParticleRecord& r = records[k];
-      sim.particles.add(k, r.x, r.radius, sim.materials[r.material].density, r.material, r.v,
-                        r.w);
+      sim.particles.add(k, r.x, r.radius, sim.materials[r.material].density, r.material, r.v, r.w);
     }
     end_time = prm.get_double("end time");
     output_interval = prm.get_double("output interval");
     vtk_interval = prm.get_double("vtk interval");
     tracked = parse_ids(prm, "tracked particles", records.size());
   }
-  for (auto& w : parse_plane_wall_parameters(prm, wall_material))
-    sim.add_boundary(std::move(w));
+  {
+    auto walls = parse_plane_wall_parameters(prm, wall_material);
+    std::vector<PlaneWall*> seen;
+    for (const auto& w : walls)
+      seen.push_back(w.get());
+    check_walls_clear(prm, seen, records, path);
+    for (auto& w : walls)
+      sim.add_boundary(std::move(w));
+  }
   const SimulationSettings settings = parse_simulation_parameters(prm);
   // The pair law before the time step: a law's own stiffness may bound it.
   const BondParameters bp = parse_bond_parameters(prm);
@@ -115,21 +162,38 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
     const BondInstallationReport r = install_bonds(sim, bo, bp.cement);
     if (sim.time_step() > 0.5 * r.stable_time_step)
       sim.set_time_step(0.5 * r.stable_time_step);
-    bond_report = {{"candidates", r.candidates},         {"installed", r.installed},
-                   {"fraction", r.fraction},             {"cement_content", r.cement_content},
+    bond_report = {{"candidates", r.candidates},
+                   {"installed", r.installed},
+                   {"fraction", r.fraction},
+                   {"cement_content", r.cement_content},
                    {"stable_time_step", r.stable_time_step}};
   }
 
   const double dt = sim.time_step();
   // (Bonds may have lowered the step.)
-  const auto total_steps = static_cast<std::size_t>(std::ceil(end_time / dt - 1e-9));
-  const std::size_t out_every =
-      output_interval > 0 ? std::max<std::size_t>(1, std::llround(output_interval / dt))
-                          : std::max<std::size_t>(1, total_steps / 200);
+  const double steps = std::ceil(end_time / dt - 1e-9);
+  if (!(steps >= 1) || !(steps <= kMostSteps)) {
+    Subsection s(prm, "Particles from file");
+    std::ostringstream why;
+    if (steps >= 1)
+      why << "with the time step " << dt << " s the run takes " << steps
+          << " steps, more than 1e12 (is the time step physical?)";
+    else
+      why << "a run of no step (the time step is " << dt << " s)";
+    prm.fail("end time", why.str());
+  }
+  const auto total_steps = static_cast<std::size_t>(steps);
+  const std::size_t out_every = output_interval > 0
+                                    ? std::max<std::size_t>(1, std::llround(output_interval / dt))
+                                    : std::max<std::size_t>(1, total_steps / 200);
   const std::size_t vtk_every =
       vtk_interval > 0 ? std::max<std::size_t>(1, std::llround(vtk_interval / dt)) : 0;
 
   sim.initialise();
+  if (!energy_finite(sim.energy()))
+    throw Error(path.string() +
+                ": the energy of the initial state is not finite (velocities, spins or "
+                "overlaps too large for a double)");
 
   std::filesystem::create_directories(options.output_dir);
   VtkSeries vtk(options.output_dir / "vtk", "particles");
@@ -193,6 +257,14 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
       sim.step();
       if (s % out_every == 0 || s == total_steps) {
         sim.check_finite();
+        if (!energy_finite(sim.energy())) {
+          std::ostringstream m;
+          m << "unstable at step " << s << " (t = " << sim.time()
+            << " s): the energy balance is not finite (a velocity, force or work beyond the "
+               "double range; dt = "
+            << dt << " s)";
+          throw Error(m.str());
+        }
         record();
         last_good = sim.particles;
         std::ostringstream d;
@@ -241,8 +313,8 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   }
   for (const auto& b : sim.boundaries()) {
     const Vec3 f = b->force();
-    summary["boundaries"][b->name()] = {{"force", {f.x, f.y, f.z}}, {"work", b->work()},
-                                        {"contacts", b->contacts()}};
+    summary["boundaries"][b->name()] = {
+        {"force", {f.x, f.y, f.z}}, {"work", b->work()}, {"contacts", b->contacts()}};
   }
   for (GlobalId id : tracked) {
     const std::size_t k = sim.particles.find(id);

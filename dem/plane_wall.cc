@@ -11,10 +11,16 @@ namespace cemdem {
 PlaneWall::PlaneWall(std::string name, const Vec3& point, const Vec3& normal,
                      std::uint16_t material, const Vec3& velocity)
     : name_(std::move(name)), point_(point), velocity_(velocity), material_(material) {
-  const double len = norm(normal);
-  if (!(len > 0))
-    throw Error("wall '" + name_ + "': the normal must be a non-zero vector");
-  normal_ = normal / len;
+  // Scaled first when its square would overflow or underflow (1e300 or 1e-300
+  // components are a direction too); the plain quotient otherwise, as always.
+  Vec3 n = normal;
+  if (const double len = norm(n); !(len > 1e-150 && len < 1e150)) {
+    const double big = std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)});
+    if (!(big > 0) || !std::isfinite(big))
+      throw Error("wall '" + name_ + "': the normal must be a non-zero, finite vector");
+    n = n / big;
+  }
+  normal_ = n / norm(n);
 }
 
 bool PlaneWall::near_list_holds(const Particles& p) const {
@@ -144,7 +150,7 @@ std::vector<std::unique_ptr<PlaneWall>> parse_plane_wall_parameters(ParameterSet
   for (long w = 1; w <= n; ++w) {
     Subsection sw(prm, "Wall " + std::to_string(w));
     const Vec3 normal = prm.get_vec3("normal");
-    if (!(norm(normal) > 0))
+    if (normal.x == 0 && normal.y == 0 && normal.z == 0)
       prm.fail("normal", "the normal must be a non-zero vector");
     walls.push_back(std::make_unique<PlaneWall>("wall" + std::to_string(w), prm.get_vec3("point"),
                                                 normal, material, prm.get_vec3("velocity")));

@@ -7,6 +7,7 @@
 #include "dem/deep_overlap.h"
 #include "dem/error.h"
 #include "dem/lammps_data.h"
+#include "dem/plane_wall.h"
 #include "dem/random.h"
 
 #include <catch2/catch.hpp>
@@ -148,4 +149,16 @@ TEST_CASE("coincident LAMMPS atoms are refused, also across the periodic box", "
   const std::string seam = error_of(
       write("lammps-seam.data", head + "1 1 0.1 2650 0.01 0.5 0.5\n2 1 0.1 2650 0.99 0.5 0.5\n"));
   CHECK(seam.find("atom 2 overlaps atom 1") != std::string::npos);
+}
+
+TEST_CASE("a wall normal of huge or tiny components is a direction", "[input]") {
+  // Its square overflowed to infinity (the normal became 0) or underflowed to
+  // 0 (refused as a zero vector).
+  const PlaneWall big("w", {0, 0, 0}, {1e300, 0, 0}, 0);
+  CHECK(big.normal().x == 1.0);
+  CHECK(big.normal().y == 0.0);
+  const PlaneWall tiny("w", {0, 0, 0}, {0, 3e-300, 4e-300}, 0);
+  CHECK(tiny.normal().y == Approx(0.6).epsilon(1e-15));
+  CHECK(tiny.normal().z == Approx(0.8).epsilon(1e-15));
+  CHECK_THROWS_AS(PlaneWall("w", {0, 0, 0}, {0, 0, 0}, 0), Error);
 }
