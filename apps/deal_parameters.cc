@@ -74,6 +74,15 @@ void check_numbers(const nlohmann::json& tree, const std::string& prefix, const 
 
 } // namespace
 
+std::string one_line_message(const std::exception& e) {
+  if (const auto* d = dynamic_cast<const dealii::ExceptionBase*>(&e))
+    return one_line(*d);
+  std::string s = e.what();
+  for (std::size_t k; (k = s.find('\n')) != std::string::npos;)
+    s.replace(k, 1, k + 1 == s.size() ? "" : "; ");
+  return s;
+}
+
 DealParameterSet::DealParameterSet() : prm_(std::make_unique<dealii::ParameterHandler>()) {}
 DealParameterSet::~DealParameterSet() = default;
 

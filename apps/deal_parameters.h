@@ -4,6 +4,7 @@
 
 #include "dem/parameters.h"
 
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +14,11 @@ class ParameterHandler;
 }
 
 namespace cemdem {
+
+// The message of any exception on one line: deal.II's own (several indented
+// lines and a stack trace) reduced to its "Additional information", any other
+// with its line breaks joined.
+std::string one_line_message(const std::exception& e);
 
 class DealParameterSet : public ParameterSet {
 public:

@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
     std::cerr << "cemdem: " << e.what() << '\n';
     return e.exit_status();
   } catch (const std::exception& e) {
-    std::cerr << "cemdem: error: " << e.what() << '\n';
+    std::cerr << "cemdem: error: " << cemdem::one_line_message(e) << '\n';
     return 1;
   }
   return 0;
