@@ -4,6 +4,7 @@
 
 #include "dem/parameters.h"
 
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +14,11 @@ class ParameterHandler;
 }
 
 namespace cemdem {
+
+// The message of any exception on one line: deal.II's own (several indented
+// lines and a stack trace) reduced to its "Additional information", any other
+// with its line breaks joined.
+std::string one_line_message(const std::exception& e);
 
 class DealParameterSet : public ParameterSet {
 public:
@@ -39,8 +45,8 @@ public:
                          const std::string& choices, const std::string& doc) override;
   void declare_string(const std::string& name, const std::string& value,
                       const std::string& doc) override;
-  void declare_doubles(const std::string& name, const std::string& value, double min,
-                       double max, const std::string& doc) override;
+  void declare_doubles(const std::string& name, const std::string& value, double min, double max,
+                       const std::string& doc) override;
   double get_double(const std::string& name) const override;
   long get_integer(const std::string& name) const override;
   bool get_bool(const std::string& name) const override;
@@ -50,6 +56,9 @@ public:
   std::string path(const std::string& name) const override;
 
 private:
+  template <typename F>
+  auto translated(const std::string& name, F&& get) const;
+
   std::unique_ptr<dealii::ParameterHandler> prm_;
   std::vector<std::string> sections_;
   std::string file_;

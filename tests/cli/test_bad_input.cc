@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <fstream>
 
 using cemdem::testing::run_cemdem;
 using cemdem::testing::scratch_dir;
@@ -14,8 +15,8 @@ using cemdem::testing::scratch_dir;
 namespace {
 struct Case {
   const char* prm;
-  const char* names;  // the file the message must name
-  const char* says;   // what the message must say
+  const char* names; // the file the message must name
+  const char* says;  // what the message must say
 };
 
 const Case corpus[] = {
@@ -40,6 +41,20 @@ const Case corpus[] = {
     {"unknown_contact_law.prm", "unknown_contact_law.prm", "hooke"},
     {"linear_law_bonds.prm", "linear_law_bonds.prm", "Contact/law"},
     {"linear_law_restitution.prm", "linear_law_restitution.prm", "restitution coefficient"},
+    {"denormal_poisson.prm", "denormal_poisson.prm", "'Grain material/poisson ratio'"},
+    {"denormal_bond_stiffness.prm", "denormal_bond_stiffness.prm", "'Bonds/normal stiffness'"},
+    {"denormal_bond_radius.prm", "denormal_bond_radius.prm", "'Bonds/radius'"},
+    {"far_coordinate.prm", "far_coordinate.csv:3",
+     "column 'x' = 1e12 m is too far from the origin"},
+    {"denormal_radius.prm", "denormal_radius.csv:3", "radius 1e-320 is not a physical value"},
+    {"wall_inside.prm", "wall_inside.prm", "Walls/Wall 1 (point, normal): the sphere on line 2 of"},
+    {"wall_cuts.prm", "on_floor.csv", "is cut by the wall by 0.0595 m"},
+    {"zero_steps.prm", "zero_steps.prm", "'Particles from file/end time' = '0': a run of no step"},
+    {"too_many_steps.prm", "too_many_steps.prm", "more than 1e12"},
+    {"huge_velocity.prm", "huge_velocity.csv", "energy of the initial state is not finite"},
+    {"membrane_thickness.prm", "membrane_thickness.prm", "'Membrane/thickness'"},
+    {"membrane_time_step.prm", "membrane_time_step.prm", "'Membrane case/time step'"},
+    {"membrane_stretch_limit.prm", "membrane_stretch_limit.prm", "'Membrane case/stretch limit'"},
 };
 } // namespace
 
@@ -66,8 +81,7 @@ TEST_CASE("a missing parameter file and a bad override are refused", "[cli]") {
 
   const std::string good =
       (std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/examples/two_sphere_impact.prm").string();
-  r = run_cemdem("run " + good + " -q -o " + out.string() +
-                 " --set 'Grain material/friction=-2'");
+  r = run_cemdem("run " + good + " -q -o " + out.string() + " --set 'Grain material/friction=-2'");
   INFO(r.output);
   CHECK(r.status != 0);
   CHECK(r.output.find("friction") != std::string::npos);
@@ -76,5 +90,60 @@ TEST_CASE("a missing parameter file and a bad override are refused", "[cli]") {
   r = run_cemdem("run " + good + " -q -o " + out.string() + " --set 'Grain material/colour=red'");
   CHECK(r.status != 0);
   CHECK(r.output.find("colour") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("a bad command line is refused in one line before anything is written", "[cli]") {
+  const std::string good =
+      (std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/examples/two_sphere_impact.prm").string();
+  const auto out = scratch_dir("bad-command-line");
+  const std::pair<std::string, std::string> cases[] = {
+      {"run " + good + " -q -o " + out.string() + " --threads abc", "--threads"},
+      {"run -q -o " + out.string(), "case"},
+      {"run " + good + " -q -o " + out.string() + " --frobnicate", "--frobnicate"},
+      {"", "subcommand"},
+  };
+  for (const auto& [args, says] : cases) {
+    const auto r = run_cemdem(args);
+    INFO(args << " -> " << r.output);
+    CHECK(r.status == 1);
+    CHECK(r.output.find(says) != std::string::npos);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  // A value --set on the command line is checked like one in the file.
+  const auto r = run_cemdem("run " + good + " -q -o " + out.string() +
+                            " --set 'Grain material/poisson ratio=1e-320'");
+  INFO(r.output);
+  CHECK(r.status == 1);
+  CHECK(r.output.find("two_sphere_impact.prm") != std::string::npos);
+  CHECK(r.output.find("'Grain material/poisson ratio'") != std::string::npos);
+  CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+  CHECK_FALSE(std::filesystem::exists(out));
+}
+
+// 30,000 copies of one sphere: the neighbour grid would list 4.5e8 pairs
+// (std::bad_alloc); the check stops at the first pair, within 1 GB of address
+// space (the libraries alone take about half of it).
+TEST_CASE("a file of 30,000 coincident spheres is refused in bounded memory", "[cli]") {
+  const auto dir = scratch_dir("coincident");
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream csv(dir / "coincident.csv");
+    csv << "x,y,z,radius,vx,vy,vz,wx,wy,wz\n";
+    for (int k = 0; k < 30000; ++k)
+      csv << "0,0,0,0.1,0,0,0,0,0,0\n";
+    std::ofstream(dir / "coincident.prm")
+        << "set scenario = particles from file\nsubsection Particles from file\n"
+           "  set particle file = coincident.csv\nend\n";
+  }
+  const auto out = dir / "out";
+  const auto r = run_cemdem("run " + (dir / "coincident.prm").string() + " -q -o " + out.string(),
+                            "ulimit -v 1000000;");
+  INFO(r.output);
+  CHECK(r.status == 1);
+  CHECK(r.output.find("coincident.csv:3: this sphere overlaps the one on line 2") !=
+        std::string::npos);
+  CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
   CHECK_FALSE(std::filesystem::exists(out));
 }
