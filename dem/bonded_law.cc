@@ -5,6 +5,8 @@
 #include "dem/bonded_law_kernel.inc"
 #include "dem/error.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -296,9 +298,10 @@ bool BondedHertzMindlinLaw::pair_effects() const {
   return effects_ && effects_->any_pair_effect();
 }
 
-// The kernel without the effects' hooks is compiled here, the one with them in
-// bonded_law_effects.cc: in one file, the second call site of hertz::force
-// made the compiler stop inlining it into this kernel.
+// The scalar kernel without the effects' hooks (the lanes' reference) is
+// compiled here, the one with them in bonded_law_effects.cc: in one file, the
+// second call site of hertz::force made the compiler stop inlining it into
+// this kernel.
 extern template void BondedHertzMindlinLaw::compute_scalar<true>(const Particles&, const Domain&,
                                                                  const MaterialTable&, PairList&,
                                                                  double, std::span<PairOutput>,
@@ -312,8 +315,85 @@ void BondedHertzMindlinLaw::compute_split(const Particles& p, const Domain& doma
     contact_.compute_subset(p, domain, materials, pairs, free_, dt, out, dissipated);
   if (pair_effects())
     compute_scalar<true>(p, domain, materials, pairs, dt, out, dissipated);
-  else
+  else if (scalar_reference_)
     compute_scalar<false>(p, domain, materials, pairs, dt, out, dissipated);
+  else
+    compute_lanes(p, domain, materials, pairs, dt, out, dissipated);
+}
+
+void BondedHertzMindlinLaw::compute_lanes(const Particles& p, const Domain& domain,
+                                          const MaterialTable& materials, PairList& pairs,
+                                          double dt, std::span<PairOutput> out,
+                                          EnergyTally& dissipated) {
+  const std::size_t nm = materials.size();
+  constants_.resize(nm * nm);
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b)
+      constants_[a * nm + b] = hertz::Constants(
+          materials.pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b)));
+  // The chunks of the scalar pair loop (for_each_pair_of), so the same energy sums.
+  const std::size_t nchunks = (bonded_.size() + kPairChunk - 1) / kPairChunk;
+  partial_.assign(nchunks, EnergyTally{});
+  failures_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  const BondLaneArgs args{p.x.data(),
+                          p.v.data(),
+                          p.w.data(),
+                          p.radius.data(),
+                          p.mass.data(),
+                          p.material.data(),
+                          p.id.data(),
+                          pairs.i.data(),
+                          pairs.j.data(),
+                          pairs.state.data(),
+                          out.data(),
+                          pairs.touching.data(),
+                          bonds_.data(),
+                          constants_.data(),
+                          nm,
+                          bonded_.data(),
+                          bonded_.size(),
+                          nchunks,
+                          dt,
+                          &domain,
+                          partial_.data(),
+                          &failures_};
+  bond_lane_forces(args, contact_.kernel_isa());
+  for (const EnergyTally& e : partial_)
+    dissipated += e;
+  take_failures(domain, dt);
+}
+
+void BondedHertzMindlinLaw::take_failures(const Domain& domain, double dt) {
+  // Events in pair order, whatever thread found them.
+  std::vector<BondFailure> found;
+  for (auto& f : failures_) {
+    found.insert(found.end(), f.begin(), f.end());
+    f.clear();
+  }
+  std::sort(found.begin(), found.end(),
+            [](const BondFailure& a, const BondFailure& b) { return a.pair < b.pair; });
+  for (const BondFailure& f : found) {
+    BondFailureEvent ev;
+    ev.step = step_;
+    ev.time = time_;
+    ev.position = domain.any_periodic() ? domain.wrap(f.position) : f.position;
+    ev.mode = f.mode;
+    ev.sigma = f.stresses.sigma;
+    ev.tau = f.stresses.tau;
+    ev.loading = loading_;
+    // What leaves with the bond: its energy at the step's start plus the half
+    // of the step's work the grains did against it (velocity Verlet's half
+    // kick with the force it last applied), F_start F_end / (2k) for a spring.
+    ev.energy = parallel_bond::strain_energy(f.start) -
+                0.5 * dt *
+                    (dot(parallel_bond::force_on_b(f.start), f.v_rel) +
+                     dot(parallel_bond::moment_on_b(f.start), f.spin_rel));
+    ev.bond = f.bond;
+    ev.gid_a = f.start.gid_a;
+    ev.gid_b = f.start.gid_b;
+    released_ += ev.energy;
+    events_.push_back(ev);
+  }
 }
 
 double BondedHertzMindlinLaw::strain_energy(const Particles& p, const Domain& domain,

@@ -30,8 +30,11 @@
 // compares p.id[i] with gid_a to apply the bond's force with the right sign.
 //
 // Speed: the pairs without a bond are computed by the unbonded law's
-// vectorised kernel (HertzMindlinLaw::compute_subset); only the bonded pairs
-// run the scalar kernel of this law. Both work in place on index lists.
+// vectorised kernel (HertzMindlinLaw::compute_subset), the bonded pairs by this
+// law's (bond_lanes.h), on the same instruction set and threads; both work in
+// place on index lists. Each lane of the bond kernel does the operations of the
+// scalar kernel (bonded_law_kernel.inc, which serves the pairs the optional
+// effects claim) in its order, so the two give the same bits.
 //
 // Failure events are collected per thread with the index of their pair and
 // sorted by it after the loop (the order of the pair list, i.e. of the chunks),
@@ -69,6 +72,7 @@
 // Not modelled: damping in the bond itself (PC2004 has none; the contact
 // dashpots act only where the spheres overlap).
 
+#include "dem/bond_lanes.h"
 #include "dem/effects/effect.h"
 #include "dem/hertz_mindlin_law.h"
 #include "dem/pair_interaction.h"
@@ -164,6 +168,14 @@ public:
   // Cumulative elastic energy of bonds at the moment they broke [J].
   double energy_released() const override { return released_; }
 
+  // Pins the instruction set of both kernels (for tests and benchmarks);
+  // refused if the CPU lacks it.
+  void set_kernel_isa(KernelIsa isa) { contact_.set_kernel_isa(isa); }
+  KernelIsa kernel_isa() const { return contact_.kernel_isa(); }
+  // The bonded pairs through the scalar kernel instead of the lanes: the
+  // reference the lanes must match bit for bit (tests).
+  void set_scalar_reference(bool on) { scalar_reference_ = on; }
+
   // The active optional effects (dem/effects/registry.h), shared with the
   // bond installation; null: none.
   void set_effects(std::shared_ptr<const ActiveEffects> effects) { effects_ = std::move(effects); }
@@ -179,11 +191,18 @@ private:
   void compute_split(const Particles& p, const Domain& domain, const MaterialTable& materials,
                      PairList& pairs, double dt, std::span<PairOutput> out,
                      EnergyTally& dissipated);
-  // The scalar kernel over bonded_, with the effects' hooks or without.
+  // The vectorised kernel over bonded_ (no effects).
+  void compute_lanes(const Particles& p, const Domain& domain, const MaterialTable& materials,
+                     PairList& pairs, double dt, std::span<PairOutput> out,
+                     EnergyTally& dissipated);
+  // The scalar kernel over bonded_, with the effects' hooks or without (the
+  // lanes' reference).
   template <bool kEffects>
   void compute_scalar(const Particles& p, const Domain& domain, const MaterialTable& materials,
                       PairList& pairs, double dt, std::span<PairOutput> out,
                       EnergyTally& dissipated);
+  // The kernels' failures as events, in pair order, and their energy released.
+  void take_failures(const Domain& domain, double dt);
   bool pair_effects() const;
   // Drops the records no pair refers to any more (see above).
   void compact_records(PairList& pairs);
@@ -196,7 +215,9 @@ private:
 
   std::vector<Bond> bonds_;
   std::vector<BondFailureEvent> events_;
-  std::vector<std::vector<std::pair<std::size_t, BondFailureEvent>>> scratch_;
+  std::vector<std::vector<BondFailure>> failures_; // per thread, for take_failures()
+  std::vector<hertz::Constants> constants_;        // per material pair, for the lanes
+  std::vector<EnergyTally> partial_;               // per chunk of the lanes
   std::shared_ptr<const ActiveEffects> effects_;
   std::vector<PairEffectRecord> records_;
   // Records made in the kernel, per thread with their pair, added after it.
@@ -210,6 +231,7 @@ private:
   double time_ = 0;
   bool started_ = false;
   bool clock_set_ = false;
+  bool scalar_reference_ = false;
 };
 
 // Bond failure events as CSV (DIR/bond_events.csv): one header line, then one

@@ -16,9 +16,15 @@ inline vd splat(double a) {
   return r;
 }
 
+// A lane mask: all bits set where a comparison holds.
+using vm = decltype(vd{} < vd{});
+
 struct V3 {
   vd x, y, z;
 };
+inline V3 operator-(const V3& a) {
+  return {-a.x, -a.y, -a.z};
+}
 inline V3 operator+(const V3& a, const V3& b) {
   return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
@@ -31,13 +37,15 @@ inline V3 operator*(vd s, const V3& a) {
 inline V3 operator*(const V3& a, vd s) {
   return {a.x * s, a.y * s, a.z * s};
 }
+inline V3 operator/(const V3& a, vd s) {
+  return {a.x / s, a.y / s, a.z / s};
+}
 inline vd dot(const V3& a, const V3& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 inline V3 cross(const V3& a, const V3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-template <class vm>
 inline V3 select(vm m, const V3& a, const V3& b) {
   return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
 }
@@ -83,10 +91,30 @@ struct LaneResult {
   vd ks, damping, friction_loss;
 };
 
+// hertz::rotate_with_contact_plane() on the lanes, operation for operation.
+__attribute__((always_inline)) inline V3 lane_rotate(const V3& v, const V3& n_old, const V3& n_new,
+                                                     vd twist) {
+  const vd cc = dot(n_old, n_new);
+  const V3 kk = cross(n_old, n_new);
+  const V3 kv = cross(kk, v);
+  const V3 tilted = v + kv + cross(kk, kv) * (splat(1.0) / (splat(1.0) + cc));
+  V3 r = select(cc > splat(-0.5), tilted, v);
+  const V3 t = cross(n_new, r);
+  const vd mag0 = dot(r, r);
+  const V3 r2 = r + twist * t;
+  const vd mag1 = dot(r2, r2);
+  const auto pos = mag1 > splat(0.0);
+  const V3 r3 = r2 * vsqrt((pos ? mag0 : splat(1.0)) / (pos ? mag1 : splat(1.0)));
+  r = select(twist != splat(0.0), select(pos, r3, r2), r);
+  return r - dot(r, n_new) * n_new;
+}
+
 // `valid`: the lanes that hold a contact (the others repeat one and are not
-// stored); only they decide whether the slip branch runs.
-__attribute__((always_inline)) inline LaneResult lane_force(const LaneContact& c, vd vdt,
-                                                            int valid) {
+// stored); only they decide whether the slip branch runs. `may_slip`: the
+// lanes whose contact may slip (hertz::force()'s slip_allowed); a lane held in
+// stick takes the stick branch whatever its force.
+__attribute__((always_inline)) inline LaneResult
+lane_force(const LaneContact& c, vd vdt, int valid, vm may_slip = splat(0.0) == splat(0.0)) {
   const V3& n = c.n;
   const vd overlap = c.overlap, r_eff = c.r_eff, m_eff = c.m_eff, twist = c.twist;
   const V3& v_rel = c.v_rel;
@@ -106,30 +134,14 @@ __attribute__((always_inline)) inline LaneResult lane_force(const LaneContact& c
   fn = fn < splat(0.0) ? splat(0.0) : fn;
   vd damping = -(fn - fn_el) * vn * vdt;
 
-  // rotate_with_contact_plane(fs_old, n_old, n, twist), where fs_old != 0
-  V3 fs_rotated;
-  {
-    const vd cc = dot(n_old, n);
-    const V3 kk = cross(n_old, n);
-    const V3 kv = cross(kk, fs_old);
-    const V3 tilted = fs_old + kv + cross(kk, kv) * (splat(1.0) / (splat(1.0) + cc));
-    V3 r = select(cc > splat(-0.5), tilted, fs_old);
-    const V3 t = cross(n, r);
-    const vd mag0 = dot(r, r);
-    const V3 r2 = r + twist * t;
-    const vd mag1 = dot(r2, r2);
-    const auto pos = mag1 > splat(0.0);
-    const V3 r3 = r2 * vsqrt((pos ? mag0 : splat(1.0)) / (pos ? mag1 : splat(1.0)));
-    r = select(twist != splat(0.0), select(pos, r3, r2), r);
-    r = r - dot(r, n) * n;
-    fs_rotated = select(dot(fs_old, fs_old) > splat(0.0), r, fs_old);
-  }
+  const V3 fs_rotated =
+      select(dot(fs_old, fs_old) > splat(0.0), lane_rotate(fs_old, n_old, n, twist), fs_old);
   V3 fs = fs_rotated - (ks * vdt) * vt;
   const vd cs = cs_coef * sqrt_ma;
   V3 ft = fs - cs * vt;
   const vd limit = friction * fn;
   const vd ft2 = dot(ft, ft);
-  const auto slip = ft2 > limit * limit;
+  const vm slip = (ft2 > limit * limit) & may_slip;
   // As hertz::force(): the stored force's energy with the stiffness it was
   // stored with, booked in stick and in slip.
   const auto stiff_old = ks_old > splat(0.0);

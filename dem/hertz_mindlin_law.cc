@@ -1,4 +1,5 @@
 #include "dem/hertz_mindlin_law.h"
+#include "dem/bond_lanes.h"
 #include "dem/boundary_contacts.h"
 #include "dem/error.h"
 #include "dem/parallel.h"
@@ -92,6 +93,8 @@ inline vd vsqrt(vd a) {
 
 #include "dem/boundary_kernel.inc" // after the kernel: it uses its lanes
 
+#include "dem/bonded_law_lanes.inc" // the same
+
 } // namespace sse2
 
 #pragma GCC push_options
@@ -104,6 +107,8 @@ inline vd vsqrt(vd a) {
 #include "dem/hertz_mindlin_kernel.inc"
 
 #include "dem/boundary_kernel.inc" // after the kernel: it uses its lanes
+
+#include "dem/bonded_law_lanes.inc" // the same
 
 } // namespace avx2
 #pragma GCC pop_options
@@ -122,6 +127,8 @@ inline vd vsqrt(vd a) {
 #include "dem/hertz_mindlin_kernel.inc"
 
 #include "dem/boundary_kernel.inc" // after the kernel: it uses its lanes
+
+#include "dem/bonded_law_lanes.inc" // the same
 
 } // namespace avx512
 #pragma GCC pop_options
@@ -262,6 +269,19 @@ void boundary_lane_forces(const BoundaryLaneArgs& args, KernelIsa isa) {
     break;
   default:
     sse2::boundary_run(args);
+  }
+}
+
+void bond_lane_forces(const BondLaneArgs& args, KernelIsa isa) {
+  switch (resolved(isa)) {
+  case KernelIsa::avx512:
+    avx512::bond_run(args);
+    break;
+  case KernelIsa::avx2:
+    avx2::bond_run(args);
+    break;
+  default:
+    sse2::bond_run(args);
   }
 }
 

@@ -8,6 +8,7 @@ cemdem_add_test(NAME test_bonds
     test_bond_installation.cc
     test_bond_cantilever.cc
     test_bond_packing.cc
+    test_bond_lanes.cc
     test_bond_parameters.cc
   LIBS cemdem_dem
   LABEL unit)
