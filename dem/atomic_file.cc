@@ -2,84 +2,164 @@
 
 #include "dem/error.h"
 
+#include <cerrno>
+#include <cstring>
+#include <system_error>
+
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace cemdem {
 
-void write_atomically(const std::filesystem::path& path,
-                      const std::function<void(std::ostream&)>& fill) {
-  std::filesystem::path tmp = path;
+namespace fs = std::filesystem;
+
+void throw_write_error(const std::string& file, int error_number) {
+  throw WriteError("cannot write " + file + ": " + std::strerror(error_number), error_number);
+}
+
+bool is_write_failure(const std::error_code& code) {
+  if (code.category() != std::generic_category() && code.category() != std::system_category())
+    return false;
+  const int e = code.value();
+  return e == ENOSPC || e == EDQUOT || e == EFBIG || e == EIO || e == EROFS;
+}
+
+void write_all(int fd, const void* data, std::size_t n, const fs::path& file) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR)
+      continue;
+    if (w < 0)
+      throw_write_error(file.string(), errno);
+    if (w == 0) // a write that makes no progress: the device is full
+      throw_write_error(file.string(), ENOSPC);
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+
+void sync_directory(const fs::path& dir) {
+  const fs::path d = dir.empty() ? fs::path(".") : dir;
+  const int fd = ::open(d.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0)
+    throw_write_error(d.string(), errno);
+  const int r = ::fsync(fd);
+  const int e = errno;
+  ::close(fd);
+  // Some file systems cannot sync a directory; that is no write failure.
+  if (r != 0 && e != EINVAL && e != EROFS)
+    throw_write_error(d.string(), e);
+}
+
+void write_atomically(const fs::path& path, const std::function<void(std::ostream&)>& fill,
+                      bool durable) {
+  // Failures name the file, not its temporary, which is removed.
+  std::ostringstream content;
+  fill(content);
+  const std::string s = std::move(content).str();
+  fs::path tmp = path;
   tmp += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw Error("cannot write " + tmp.string());
-    fill(out);
-    out.flush();
-    if (!out)
-      throw Error("error while writing " + tmp.string());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw_write_error(path.string(), errno);
+  try {
+    write_all(fd, s.data(), s.size(), path);
+    if (durable && ::fsync(fd) != 0)
+      throw_write_error(path.string(), errno);
+    if (::close(fd) != 0) {
+      const int e = errno;
+      throw_write_error(path.string(), e);
+    }
+  } catch (...) {
+    ::close(fd); // (EBADF when already closed)
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw Error("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw WriteError(
+        "cannot rename " + tmp.string() + " to " + path.string() + ": " + std::strerror(e), e);
   }
+  if (durable)
+    sync_directory(path.parent_path());
 }
 
-GrowingFile::GrowingFile(std::filesystem::path path) : path_(std::move(path)) {
+GrowingFile::GrowingFile(fs::path path) : path_(std::move(path)) {
   part_ = path_;
   part_ += ".part";
-  out_.open(part_, std::ios::binary | std::ios::trunc);
-  if (!out_)
-    throw Error("cannot write " + part_.string());
+  open(O_TRUNC);
 }
 
-GrowingFile::GrowingFile(std::filesystem::path path, std::uintmax_t keep)
-    : path_(std::move(path)) {
+GrowingFile::GrowingFile(fs::path path, std::uintmax_t keep) : path_(std::move(path)) {
   part_ = path_;
   part_ += ".part";
   std::error_code ec;
-  if (!std::filesystem::exists(part_) && std::filesystem::exists(path_))
-    std::filesystem::rename(path_, part_, ec);
-  if (ec || !std::filesystem::exists(part_))
+  if (!fs::exists(part_) && fs::exists(path_))
+    fs::rename(path_, part_, ec);
+  if (ec || !fs::exists(part_))
     throw Error("cannot continue " + path_.string() + ": neither it nor its .part exists");
-  if (std::filesystem::file_size(part_) < keep)
+  if (fs::file_size(part_) < keep)
     throw Error("cannot continue " + part_.string() + ": it is shorter (" +
-                std::to_string(std::filesystem::file_size(part_)) +
+                std::to_string(fs::file_size(part_)) +
                 " bytes) than when the checkpoint was written (" + std::to_string(keep) +
                 " bytes)");
-  std::filesystem::resize_file(part_, keep, ec);
+  fs::resize_file(part_, keep, ec);
   if (ec)
     throw Error("cannot cut " + part_.string() + ": " + ec.message());
-  out_.open(part_, std::ios::binary | std::ios::app);
-  if (!out_)
-    throw Error("cannot write " + part_.string());
+  open(O_APPEND);
+  size_ = keep;
+}
+
+void GrowingFile::open(int flags) {
+  fd_ = ::open(part_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | flags, 0644);
+  if (fd_ < 0)
+    throw_write_error(part_.string(), errno);
+}
+
+void GrowingFile::flush() {
+  if (committed_)
+    return;
+  const std::string s = buffer_.str();
+  if (s.empty())
+    return;
+  // What failed is dropped: the file then ends where the error struck, and
+  // a restart cuts it back to its checkpoint's length anyway.
+  buffer_.str(std::string());
+  write_all(fd_, s.data(), s.size(), part_);
+  size_ += s.size();
 }
 
 std::uintmax_t GrowingFile::bytes() {
-  if (committed_)
-    return std::filesystem::file_size(path_);
-  out_.flush();
-  if (!out_)
-    throw Error("error while writing " + part_.string());
-  return std::filesystem::file_size(part_);
+  flush();
+  return size_;
 }
 
 GrowingFile::~GrowingFile() {
-  // An uncommitted file keeps its .part name: visibly incomplete.
-  if (out_.is_open())
-    out_.close();
+  // An uncommitted file keeps its .part name: visibly incomplete, and what a
+  // restart continues. What the stream still holds is not written: a
+  // destructor must not fail.
+  if (fd_ >= 0)
+    ::close(fd_);
 }
 
 void GrowingFile::commit() {
   if (committed_)
     return;
-  out_.flush();
-  if (!out_)
-    throw Error("error while writing " + part_.string());
-  out_.close();
-  std::filesystem::rename(part_, path_);
+  flush();
+  const int r = ::close(fd_);
+  const int e = errno;
+  fd_ = -1;
+  if (r != 0)
+    throw_write_error(part_.string(), e);
+  if (::rename(part_.c_str(), path_.c_str()) != 0) {
+    const int e2 = errno;
+    throw WriteError(
+        "cannot rename " + part_.string() + " to " + path_.string() + ": " + std::strerror(e2), e2);
+  }
   committed_ = true;
 }
 

@@ -5,6 +5,8 @@
 
 #include <stdexcept>
 #include <string>
+#include <system_error>
+#include <utility>
 
 namespace cemdem {
 
@@ -25,5 +27,28 @@ public:
 private:
   int exit_status_;
 };
+
+// An output that could not be written: a full disk (ENOSPC), a file-size
+// limit (EFBIG), an I/O error (EIO). The program exits with status 5; what
+// was complete before (the last checkpoint, finished files) is left intact.
+class WriteError : public Error {
+public:
+  WriteError(const std::string& what, int error_number) : Error(what), errno_(error_number) {}
+  int error_number() const { return errno_; }
+  // The same failure with `note` appended to its message.
+  WriteError with_note(const std::string& note) const {
+    return WriteError(std::string(what()) + note, errno_);
+  }
+
+private:
+  int errno_;
+};
+
+// Whether an error code is a device's refusal to store more (ENOSPC, EDQUOT,
+// EFBIG, EIO, EROFS): what makes a WriteError.
+bool is_write_failure(const std::error_code& code);
+
+// "cannot write FILE: <strerror(error_number)>".
+[[noreturn]] void throw_write_error(const std::string& file, int error_number);
 
 } // namespace cemdem

@@ -181,6 +181,9 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
         h << ',' << v.x << ',' << v.y << ',' << v.z;
     }
     h << '\n';
+    history.flush();
+    if (events)
+      events->flush();
   };
 
   Particles last_good = sim.particles;
@@ -202,8 +205,10 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
       if (vtk_every && s % vtk_every == 0 && s != total_steps)
         snapshot();
     }
+  } catch (const WriteError&) {
+    throw; // nothing more is written
   } catch (const Error& e) {
-    h.flush();
+    history.flush();
     write_particle_file(options.output_dir / "last_good_state.csv", last_good);
     throw Error(std::string(e.what()) + "; the last good state is in " +
                 (options.output_dir / "last_good_state.csv").string());
