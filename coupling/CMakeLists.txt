@@ -12,6 +12,7 @@ add_library(cemdem_coupling STATIC
   triaxial_case.cc
   snapshots.cc
   hdf5_archive.cc
+  hdf5_driver.cc
   run_checkpoint.cc
   travel_time.cc
   power_law_fit.cc

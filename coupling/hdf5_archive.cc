@@ -1,6 +1,8 @@
 #include "coupling/hdf5_archive.h"
 
 #include "coupling/hdf5_detail.h"
+#include "coupling/hdf5_driver.h"
+#include "dem/atomic_file.h"
 
 #include <system_error>
 
@@ -118,14 +120,13 @@ std::unique_ptr<Hdf5Archive> Hdf5Archive::create(const fs::path& path) {
   impl->part = path;
   impl->part += ".part";
   impl->writing = true;
-  impl->file =
-      checked(H5Fcreate(impl->part.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-              H5Fclose, impl->part, "cannot create the checkpoint file");
+  impl->file = create_checked(impl->part);
   impl->lcpl = checked(H5Pcreate(H5P_LINK_CREATE), H5Pclose, impl->part, "H5Pcreate");
   check(H5Pset_create_intermediate_group(impl->lcpl.get(), 1), impl->part,
         "H5Pset_create_intermediate_group");
   write_attribute(impl->file.get(), "format", std::string(kFormat), impl->part);
   write_attribute(impl->file.get(), "version", kVersion, impl->part);
+  check_io(impl->file.get(), impl->part);
   return std::unique_ptr<Hdf5Archive>(new Hdf5Archive(std::move(impl)));
 }
 
@@ -157,15 +158,19 @@ void Hdf5Archive::commit() {
   if (!impl_->writing || impl_->committed)
     return;
   QuietHdf5 quiet;
+  // On disk and synced before it takes the name: a process killed at any
+  // moment leaves the previous checkpoint or this one, whole.
   check(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), impl_->part, "cannot flush");
-  if (impl_->file.close() < 0)
-    fail(impl_->part, "cannot close");
+  commit_io(impl_->file.get(), impl_->part, true);
+  close_checked(impl_->file, impl_->part);
   std::error_code ec;
   fs::rename(impl_->part, impl_->path, ec);
   if (ec)
-    throw Error("cannot rename " + impl_->part.string() + " to " + impl_->path.string() + ": " +
-                ec.message());
+    throw WriteError("cannot rename " + impl_->part.string() + " to " + impl_->path.string() +
+                         ": " + ec.message(),
+                     ec.value());
   impl_->committed = true;
+  sync_directory(impl_->path.parent_path());
 }
 
 std::string Hdf5Archive::description() const {
@@ -189,10 +194,12 @@ void Hdf5Archive::write(const std::string& name, ArchiveKind kind, const void* d
     else
       write_dataset_raw(impl_->file.get(), name.c_str(), t.file, t.mem, 8, data, 2, n, 3, u.c_str(),
                         impl_->part, impl_->lcpl.get());
+    check_io(impl_->file.get(), impl_->part);
     return;
   }
   write_dataset_raw(impl_->file.get(), name.c_str(), t.file, t.mem, archive_element_size(kind),
                     data, scalar ? 0 : 1, n, 1, u.c_str(), impl_->part, impl_->lcpl.get());
+  check_io(impl_->file.get(), impl_->part);
 }
 
 std::size_t Hdf5Archive::count(const std::string& name, ArchiveKind kind, bool scalar) const {
@@ -237,6 +244,7 @@ void Hdf5Archive::write_string(const std::string& name, const std::string& s) {
   const char* p = s.c_str();
   check(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), file,
         "cannot write dataset " + name);
+  check_io(impl_->file.get(), file);
 }
 
 std::string Hdf5Archive::read_string(const std::string& name) const {

@@ -6,6 +6,7 @@
 #include "coupling/snapshots.h"
 
 #include "coupling/hdf5_detail.h"
+#include "coupling/hdf5_driver.h"
 
 #include "dem/bonded_law.h"
 #include "dem/error.h"
@@ -240,13 +241,13 @@ struct SnapshotFile::Impl {
 namespace {
 // A new snapshot file at `file` with its root attributes and /snapshots.
 Handle create_snapshot_file(const fs::path& file) {
-  Handle f = checked(H5Fcreate(file.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                     H5Fclose, file, "cannot create");
+  Handle f = create_checked(file);
   write_attribute(f.get(), "format", std::string(kFormat), file);
   write_attribute(f.get(), "version", kVersion, file);
   write_attribute(f.get(), "units", std::string("SI"), file);
   checked(H5Gcreate2(f.get(), "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, file,
           "cannot create group /snapshots");
+  check_io(f.get(), file);
   return f;
 }
 } // namespace
@@ -261,6 +262,7 @@ SnapshotFile::SnapshotFile(std::filesystem::path path) : impl_(std::make_unique<
   m.snapshots = checked(H5Gopen2(m.file.get(), "snapshots", H5P_DEFAULT), H5Gclose, m.part,
                         "cannot open group /snapshots");
   check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.part, "cannot flush");
+  commit_io(m.file.get(), m.part, false);
 }
 
 SnapshotFile::SnapshotFile(std::filesystem::path path, std::size_t keep)
@@ -275,30 +277,39 @@ SnapshotFile::SnapshotFile(std::filesystem::path path, std::size_t keep)
     throw Error("cannot continue " + m.path.string() + ": neither it nor its .part exists");
   fs::path fresh = m.part;
   fresh += ".resume";
-  {
+  try {
     Handle src = open_for_reading(source);
     Handle dst = create_snapshot_file(fresh);
-    Handle from = checked(H5Gopen2(src.get(), "snapshots", H5P_DEFAULT), H5Gclose, source,
+    {
+      Handle from = checked(H5Gopen2(src.get(), "snapshots", H5P_DEFAULT), H5Gclose, source,
+                            "cannot open group /snapshots");
+      Handle to = checked(H5Gopen2(dst.get(), "snapshots", H5P_DEFAULT), H5Gclose, fresh,
                           "cannot open group /snapshots");
-    Handle to = checked(H5Gopen2(dst.get(), "snapshots", H5P_DEFAULT), H5Gclose, fresh,
-                        "cannot open group /snapshots");
-    for (std::size_t k = 0; k < keep; ++k) {
-      const std::string name = group_name(k);
-      if (!has_link(from.get(), name.c_str()))
-        throw Error(source.string() + ": has no snapshot " + name + " to continue from");
-      check(H5Ocopy(from.get(), name.c_str(), to.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-            fresh, "cannot copy snapshot " + name);
+      for (std::size_t k = 0; k < keep; ++k) {
+        const std::string name = group_name(k);
+        if (!has_link(from.get(), name.c_str()))
+          throw Error(source.string() + ": has no snapshot " + name + " to continue from");
+        check(H5Ocopy(from.get(), name.c_str(), to.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+              fresh, "cannot copy snapshot " + name);
+        check_io(dst.get(), fresh);
+      }
     }
+    close_checked(dst, fresh);
+  } catch (...) {
+    // The copy is as large as the snapshots it keeps: never left behind.
+    std::error_code ec;
+    fs::remove(fresh, ec);
+    throw;
   }
   fs::rename(fresh, m.part);
   if (source == m.path)
     fs::remove(m.path); // the run goes on: only the growing .part is current
-  m.file = checked(H5Fopen(m.part.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, m.part,
-                   "cannot open");
+  m.file = open_checked(m.part);
   m.snapshots = checked(H5Gopen2(m.file.get(), "snapshots", H5P_DEFAULT), H5Gclose, m.part,
                         "cannot open group /snapshots");
   m.count = keep;
   check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.part, "cannot flush");
+  commit_io(m.file.get(), m.part, false);
 }
 
 SnapshotFile::~SnapshotFile() {
@@ -343,6 +354,7 @@ std::size_t SnapshotFile::write(const std::string& label, const Simulation& sim,
     write_contacts(g.get(), label, sim, m.part);
     if (const auto* law = dynamic_cast<const BondedHertzMindlinLaw*>(&sim.pair_interaction()))
       write_bonds(g.get(), sim, *law, order, m.part);
+    check_io(m.file.get(), m.part);
   } catch (...) {
     // Leave no half-written snapshot behind.
     g.close();
@@ -352,6 +364,8 @@ std::size_t SnapshotFile::write(const std::string& label, const Simulation& sim,
   }
   g.close();
   check(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.part, "cannot flush");
+  // The file with this snapshot is the one a later failure falls back to.
+  commit_io(m.file.get(), m.part, false);
   ++m.count;
   return index;
 }
@@ -364,7 +378,7 @@ void SnapshotFile::close() {
   {
     QuietHdf5 quiet;
     m.snapshots.close();
-    check(m.file.close(), m.part, "cannot close");
+    close_checked(m.file, m.part);
   }
   std::error_code ec;
   fs::rename(m.part, m.path, ec);
