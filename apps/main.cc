@@ -13,7 +13,9 @@
 // Every problem with the input is reported as one line naming the file and the
 // parameter, before any output is written, and the exit status is non-zero.
 // Exit status: 0 done, 1 error, 3 stopped by --stop-after-steps, 4 stopped by
-// SIGINT or SIGTERM with a checkpoint (a second signal: 128 + signal at once).
+// SIGINT or SIGTERM with a checkpoint (a second signal: 128 + signal at once),
+// 5 an output could not be written (a full disk, a file-size limit, an I/O
+// error; the last checkpoint is intact).
 
 #include "analysis/analyze.h"
 #include "apps/bench.h"
@@ -28,6 +30,11 @@
 
 #include <filesystem>
 #include <iostream>
+#include <system_error>
+
+namespace {
+constexpr int kWriteFailed = 5;
+}
 
 int main(int argc, char** argv) {
   CLI::App app{"cemdem: discrete-element triaxial and shear-wave tests on cemented sand"};
@@ -200,6 +207,14 @@ int main(int argc, char** argv) {
   } catch (const cemdem::Interrupted& e) {
     std::cerr << "cemdem: " << e.what() << '\n';
     return e.exit_status();
+  } catch (const cemdem::WriteError& e) {
+    std::cerr << "cemdem: error: " << e.what() << '\n';
+    return kWriteFailed;
+  } catch (const std::system_error& e) {
+    // A directory that cannot be made, a file that cannot be renamed
+    // (std::filesystem): the same failure as a write's when the device says so.
+    std::cerr << "cemdem: error: " << e.what() << '\n';
+    return cemdem::is_write_failure(e.code()) ? kWriteFailed : 1;
   } catch (const std::exception& e) {
     std::cerr << "cemdem: error: " << e.what() << '\n';
     return 1;

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 namespace cemdem {
 
@@ -520,7 +521,13 @@ void FeShell::write_paraview(const std::filesystem::path& dir, double) {
     pressure[c] = area > 0 ? f / area : 0.0;
   }
   m.set_contact_pressure(pressure);
-  m.write_output(dir.string(), "membrane");
+  try {
+    m.write_output(dir.string(), "membrane");
+  } catch (const std::system_error& e) {
+    if (is_write_failure(e.code()))
+      throw WriteError(e.what(), e.code().value());
+    throw;
+  }
 }
 
 LateralBoundary::ParaviewFrames FeShell::paraview_frames() const {

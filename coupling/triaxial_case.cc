@@ -107,6 +107,16 @@ membrane::MembraneParameters sleeve_on_specimen(membrane::MembraneParameters m,
   return m;
 }
 
+// What a run killed while writing (kill -9, a power loss) may leave: the
+// checkpoint being written and the copy of the snapshots a restart makes.
+void remove_temporaries(const std::filesystem::path& checkpoint_file) {
+  std::error_code ec;
+  std::filesystem::path part = checkpoint_file;
+  part += ".part";
+  std::filesystem::remove(part, ec);
+  std::filesystem::remove(checkpoint_file.parent_path() / "snapshots.h5.part.resume", ec);
+}
+
 } // namespace
 
 void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
@@ -247,6 +257,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
 
   std::filesystem::create_directories(options.output_dir);
   const std::filesystem::path checkpoint_file = options.output_dir / "checkpoint.h5";
+  remove_temporaries(checkpoint_file);
   StageLoop loop;
   if (resume) {
     sim.load(*resume);
@@ -335,6 +346,15 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       throw Interrupted(
           at + "; no checkpoint: this case cannot be restarted (" + no_checkpoint_reason + ")", 4);
     throw Interrupted(at + "; checkpoint written; continue with: " + restart_command, 4);
+  };
+  // A full disk or a file-size limit: nothing more is written but the
+  // summary, if it fits; the last checkpoint is intact.
+  auto write_failed = [&](const WriteError& e) {
+    return out.write_failed(e,
+                            file_step == kNone ? ""
+                                               : checkpoint_file.string() + " (step " +
+                                                     std::to_string(file_step) + ")",
+                            checkpoints ? restart_command : "");
   };
   auto top_of_iteration = [&] {
     if (skip_top) {
@@ -519,6 +539,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       write_checkpoint(save_state, sim.steps_done());
   } catch (const Interrupted&) {
     throw;
+  } catch (const WriteError& e) {
+    throw write_failed(e);
   } catch (const Error& e) {
     std::string kept;
     if (checkpoints) {
@@ -534,13 +556,17 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     }
     out.fail(e.what(), kept);
   }
-  if (!swave.empty()) {
-    out.add_summary("swave", swave.summary());
-    swave.write_plots();
+  try {
+    if (!swave.empty()) {
+      out.add_summary("swave", swave.summary());
+      swave.write_plots();
+    }
+    const double wall_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    out.finish(options, wall_time);
+  } catch (const WriteError& e) {
+    throw write_failed(e);
   }
-  const double wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  out.finish(options, wall_time);
 }
 
 } // namespace cemdem

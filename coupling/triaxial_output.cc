@@ -267,7 +267,7 @@ void TriaxialOutput::record(std::size_t stage) {
     << inertial << ',' << unbalanced_force_ratio(sim_) << ',' << s.height << ',' << s.volume << ',';
   write_energy_row(h, sim_.energy());
   h << '\n';
-  h.flush(); // so that a long run can be watched
+  history_.flush(); // so that a long run can be watched
   if (shearing_ && stage_ && stage_->type == Stage::Type::shear)
     shear_.push_back({ea, ev, s.q()});
   sim_.check_finite();
@@ -289,7 +289,7 @@ void TriaxialOutput::write_bond_events() {
   std::ostream& o = events_->stream();
   for (const BondFailureEvent& e : law->take_events())
     write_bond_event_row(o, e);
-  o.flush();
+  events_->flush();
 }
 
 void TriaxialOutput::snapshot() {
@@ -360,13 +360,13 @@ void TriaxialOutput::write_profile(std::size_t snapshot, double axial_strain) {
   for (const auto& [z, r] : cell_.lateral().radius_profile())
     o << snapshot << ',' << stage_number_ << ',' << axial_strain << ',' << z - z0 << ',' << r
       << '\n';
-  o.flush();
+  profiles_->flush();
 }
 
 void TriaxialOutput::fail(const std::string& why, const std::string& checkpoint) {
-  history_.stream().flush();
+  history_.flush();
   if (events_)
-    events_->stream().flush();
+    events_->flush();
   write_particle_file(dir_ / "last_good_state.csv", last_good_);
   summary_["status"] = "failed";
   summary_["error"] = why;
@@ -380,11 +380,11 @@ void TriaxialOutput::fail(const std::string& why, const std::string& checkpoint)
 
 void TriaxialOutput::interrupted(const std::string& signal, const std::string& restart,
                                  const std::string& why_not) {
-  history_.stream().flush();
+  history_.flush();
   if (events_)
-    events_->stream().flush();
+    events_->flush();
   if (profiles_)
-    profiles_->stream().flush();
+    profiles_->flush();
   summary_["status"] = "interrupted";
   summary_["scenario"] = "triaxial";
   summary_["steps"] = sim_.steps_done();
@@ -396,6 +396,26 @@ void TriaxialOutput::interrupted(const std::string& signal, const std::string& r
   else
     summary_["not_restartable_because"] = why_not;
   write_atomically(dir_ / "summary.json", [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
+}
+
+WriteError TriaxialOutput::write_failed(const WriteError& e, const std::string& checkpoint,
+                                        const std::string& restart) {
+  summary_["status"] = "failed";
+  summary_["error"] = e.what();
+  summary_["failed_at_step"] = sim_.steps_done();
+  if (!checkpoint.empty())
+    summary_["last_checkpoint"] = checkpoint;
+  try {
+    write_atomically(dir_ / "summary.json",
+                     [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
+  } catch (const Error&) {
+    // The disk that refused the output refuses the summary too: the error says it all.
+  }
+  if (checkpoint.empty())
+    return e.with_note("; no checkpoint was written");
+  return e.with_note(
+      "; the last checkpoint " + checkpoint + " is intact" +
+      (restart.empty() ? std::string() : ": make room and continue with: " + restart));
 }
 
 namespace {

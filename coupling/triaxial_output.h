@@ -12,6 +12,7 @@
 #include "coupling/stages.h"
 #include "coupling/triaxial_cell.h"
 #include "dem/atomic_file.h"
+#include "dem/error.h"
 #include "dem/run_options.h"
 #include "dem/state_archive.h"
 #include "dem/vtk_output.h"
@@ -73,6 +74,12 @@ public:
   // case cannot save its state, `why_not`.
   void interrupted(const std::string& signal, const std::string& restart,
                    const std::string& why_not);
+  // A write that failed (a full disk): records it in summary.json when that
+  // still can be written, and returns the error to throw, its message
+  // completed with what is kept: `checkpoint` ("" when none) and the command
+  // `restart` that continues from it.
+  WriteError write_failed(const WriteError& e, const std::string& checkpoint,
+                          const std::string& restart);
   void finish(const RunOptions& options, double wall_time);
 
 private:

@@ -8,8 +8,16 @@
 #include "membrane.h"
 
 #include <cmath>
+#include <functional>
+#include <ostream>
+#include <string>
 
 namespace cemdem::membrane {
+
+// Writes `path` as what `body` puts into the stream, under a temporary name
+// renamed into place (output.cc). A failure (a full disk) throws
+// std::system_error with errno, naming the file; the temporary is removed.
+void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& body);
 
 struct DealiiSide; // mesh.cc / output.cc / implicit.cc
 

@@ -14,6 +14,7 @@
 // under the load with the reference 1.8248e-5 (R = 300, L = 600, t = 3, E = 3e6,
 // nu = 0.3, P = 1).
 #include "membrane_case.h"
+#include "internal.h"
 #include "membrane.h"
 
 #include <deal.II/base/mpi.h>
@@ -218,12 +219,8 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
             << theory_line(mp, ends, pressure, lambda) << "\n";
   }
   std::cout << summary.str();
-  const std::string path = output_dir + "/membrane_summary.txt";
-  {
-    std::ofstream out(path + ".tmp");
-    out << summary.str();
-  }
-  std::filesystem::rename(path + ".tmp", path);
+  write_atomically(output_dir + "/membrane_summary.txt",
+                   [&](std::ostream& out) { out << summary.str(); });
 }
 
 } // namespace cemdem::membrane

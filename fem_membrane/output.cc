@@ -17,27 +17,50 @@
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
-#include <stdexcept>
+#include <sstream>
+#include <system_error>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace cemdem::membrane {
 
-namespace {
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& body) {
+  std::ostringstream content;
+  body(content);
+  const std::string bytes = std::move(content).str();
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out)
-      throw std::runtime_error("cannot write output file " + path);
-    body(out);
-    if (!out)
-      throw std::runtime_error("error while writing output file " + path);
+  // Through write(2), so that a full disk is reported with its errno.
+  auto failed = [&](int e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw std::system_error(e, std::generic_category(), "cannot write " + tmp);
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0)
+    failed(errno);
+  for (std::size_t at = 0; at < bytes.size();) {
+    const ssize_t w = ::write(fd, bytes.data() + at, bytes.size() - at);
+    if (w < 0 && errno == EINTR)
+      continue;
+    if (w <= 0) {
+      const int e = w < 0 ? errno : ENOSPC;
+      ::close(fd);
+      failed(e);
+    }
+    at += static_cast<std::size_t>(w);
   }
-  std::filesystem::rename(tmp, path);
+  if (::close(fd) != 0)
+    failed(errno);
+  if (::rename(tmp.c_str(), path.c_str()) != 0)
+    failed(errno);
 }
+
+namespace {
 std::string output_file_name(const std::string& basename, unsigned int k) {
   return basename + "_" + dealii::Utilities::int_to_string(k, 5) + ".vtu";
 }
