@@ -279,7 +279,11 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     out.set_specimen(rep);
     apply_time_step(settings, sim, prm);
     out.reference_state();
-    out.snapshot();
+    try {
+      out.snapshot();
+    } catch (const WriteError& e) {
+      throw out.write_failed(e, "", "");
+    }
   } else {
     std::cerr << "cemdem: restarting from " << options.restart.string() << " at step "
               << sim.steps_done() << " (stage " << loop.stage + 1 << ")\n";
