@@ -12,12 +12,17 @@
 #include <catch2/catch.hpp>
 #include <omp.h>
 
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <numbers>
 #include <random>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace cemdem;
 namespace fs = std::filesystem;
@@ -129,6 +134,52 @@ TEST_CASE("HDF5 archive: an unfinished write keeps the previous checkpoint",
     auto a = Hdf5Archive::create(file);
     a->put_scalar("step", std::uint64_t{200});
   }
+  CHECK_FALSE(fs::exists(d / "checkpoint.h5.part"));
+  CHECK(Hdf5Archive::open(file)->get_scalar<std::uint64_t>("step") == 100);
+}
+
+TEST_CASE("HDF5 archive: a write beyond the file-size limit keeps the previous checkpoint",
+          "[checkpoint][archive]") {
+  const fs::path d = scratch("efbig");
+  const fs::path file = d / "checkpoint.h5";
+  {
+    auto a = Hdf5Archive::create(file);
+    a->put_scalar("step", std::uint64_t{100});
+    a->commit();
+  }
+  // In a child under RLIMIT_FSIZE = 1 MiB (SIGXFSZ ignored): 8 MB of noise cannot be
+  // written; the failure is a WriteError naming the .part, which goes.
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit r{1 << 20, 1 << 20};
+    ::setrlimit(RLIMIT_FSIZE, &r);
+    int code = 1;
+    try {
+      std::mt19937_64 rng(7);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      std::vector<double> noise(1 << 20); // does not deflate
+      for (double& x : noise)
+        x = u(rng);
+      auto a = Hdf5Archive::create(file);
+      a->put("big", noise, "1");
+      a->commit();
+    } catch (const WriteError& e) {
+      const std::string w = e.what();
+      code = w.rfind("cannot write " + (d / "checkpoint.h5.part").string() + ": File too large",
+                     0) == 0
+                 ? 0
+                 : 2;
+    } catch (...) {
+      code = 3;
+    }
+    ::_exit(code);
+  }
+  int raw = 0;
+  ::waitpid(pid, &raw, 0);
+  REQUIRE(WIFEXITED(raw)); // no crash in HDF5
+  CHECK(WEXITSTATUS(raw) == 0);
   CHECK_FALSE(fs::exists(d / "checkpoint.h5.part"));
   CHECK(Hdf5Archive::open(file)->get_scalar<std::uint64_t>("step") == 100);
 }

@@ -12,9 +12,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -288,5 +292,69 @@ TEST_CASE("bonds are written with their state, force, moment and centre", "[snap
   CHECK(s1.bonds.moment[0] == parallel_bond::moment_on_b(bp.bond()));
   for (std::int32_t k : s1.contacts.bond)
     CHECK(k == -1);
+  fs::remove_all(dir);
+}
+
+namespace {
+// Runs `body` in a child process under RLIMIT_FSIZE = `limit` bytes with
+// SIGXFSZ ignored (a write beyond the limit fails with EFBIG); returns its
+// exit status, -1 when it did not exit (a crash).
+int with_file_size_limit(rlim_t limit, const std::function<int()>& body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit r{limit, limit};
+    ::setrlimit(RLIMIT_FSIZE, &r);
+    int code = 99;
+    try {
+      code = body();
+    } catch (...) {
+      code = 98;
+    }
+    ::_exit(code);
+  }
+  int raw = 0;
+  ::waitpid(pid, &raw, 0);
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+} // namespace
+
+TEST_CASE("a snapshot file at a file-size limit: WriteError, the complete snapshots kept",
+          "[snapshots]") {
+  const fs::path dir = scratch_dir("snapshots-efbig");
+  const fs::path file = dir / "snapshots.h5";
+  const fs::path part = dir / "snapshots.h5.part";
+  SmallSystem s;
+  // Snapshots of the small system until the limit, 3 snapshots' worth
+  // beyond the first, is hit; then the .part must hold exactly the
+  // snapshots that were written whole.
+  {
+    SnapshotFile probe(dir / "probe.h5");
+    probe.write("a", s.sim);
+    probe.write("b", s.sim);
+    probe.close();
+  }
+  const auto one = fs::file_size(dir / "probe.h5");
+  const int status = with_file_size_limit(one * 2, [&] {
+    std::size_t written = 0;
+    {
+      SnapshotFile out(file);
+      try {
+        for (; written < 1000; ++written)
+          out.write("s", s.sim);
+        return 1; // never failed
+      } catch (const WriteError& e) {
+        const std::string w = e.what();
+        if (w.find("cannot write " + part.string() + ": File too large") != 0)
+          return 2;
+        if (out.size() != written)
+          return 3;
+      }
+    } // destroyed after the failure: no crash, no HDF5 message
+    if (written < 2 || list_snapshots(part).size() != written)
+      return 4;
+    return read_snapshot(part, written - 1).particles.size() == 5 ? 0 : 5;
+  });
+  CHECK(status == 0);
   fs::remove_all(dir);
 }

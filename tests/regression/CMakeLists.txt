@@ -30,3 +30,11 @@ cemdem_add_test(NAME test_restart_continuity SOURCES test_restart_continuity.cc
 target_compile_definitions(test_restart_continuity PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 target_include_directories(test_restart_continuity PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(test_restart_continuity cemdem)
+
+# Write errors (a file-size limit, a full tmpfs) and kill -9: exit status 5 in
+# one line, no crash, no temporaries, and the last checkpoint restarts.
+cemdem_add_test(NAME test_write_errors SOURCES test_write_errors.cc
+                LIBS cemdem_coupling nlohmann_json::nlohmann_json LABEL regression)
+target_compile_definitions(test_write_errors PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
+target_include_directories(test_write_errors PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+add_dependencies(test_write_errors cemdem)
