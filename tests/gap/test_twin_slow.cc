@@ -10,7 +10,6 @@
 
 #include "twin_support.h"
 
-#include <cmath>
 
 using namespace cemdem::testing::twin;
 
