@@ -10,7 +10,6 @@
 
 #include "twin_support.h"
 
-
 using namespace cemdem::testing::twin;
 
 TEST_CASE("blind twin: compliant membrane", "[gap][twin][slow]") {
