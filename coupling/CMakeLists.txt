@@ -18,6 +18,7 @@ add_library(cemdem_coupling STATIC
   power_law_fit.cc
   swave_probe.cc
   swave_stage.cc
+  swave_static.cc
   swave_output.cc
   restore_point.cc
 )

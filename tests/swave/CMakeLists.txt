@@ -6,6 +6,7 @@ cemdem_add_test(NAME test_swave
     test_lattice.cc
     test_travel_time.cc
     test_probe_lattice.cc
+    test_pick_lattice.cc
   LIBS cemdem_coupling
   LABEL unit)
 

@@ -1,0 +1,191 @@
+#include "coupling/swave_static.h"
+
+#include "dem/error.h"
+#include "dem/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace cemdem {
+
+void damped_steps(Simulation& sim, std::size_t steps, double keep,
+                  const std::function<void()>& step,
+                  const std::function<Vec3(std::size_t)>& reference) {
+  Particles& p = sim.particles;
+  for (std::size_t s = 0; s < steps; ++s) {
+    step();
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      const Vec3 ref = reference ? reference(q) : Vec3{};
+      p.v[q] = ref + keep * (p.v[q] - ref);
+      p.w[q] *= keep;
+    }
+  }
+}
+
+namespace {
+
+struct RunResult {
+  std::unordered_map<GlobalId, Vec3> moved; // displacement of each region grain [m]
+  Tensor3 sum{};                            // Σ w f ⊗ l over the region's pairs [N m]
+};
+
+// The region's grains, by global id.
+std::unordered_set<GlobalId> region_ids(const Particles& p, double z0, double z1, double radius) {
+  std::unordered_set<GlobalId> ids;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (p.x[k].z >= z0 && p.x[k].z <= z1 && std::hypot(p.x[k].x, p.x[k].y) <= radius)
+      ids.insert(p.id[k]);
+  return ids;
+}
+
+Tensor3 region_pair_sum(const Simulation& sim, const std::unordered_set<GlobalId>& ids) {
+  Tensor3 s{};
+  const Particles& p = sim.particles;
+  const PairList& pl = sim.pairs();
+  const auto out = sim.pair_output();
+  for (std::size_t q = 0; q < pl.size() && q < out.size(); ++q) {
+    const double w =
+        0.5 * (static_cast<double>(ids.count(p.id[pl.i[q]])) + static_cast<double>(ids.count(p.id[pl.j[q]])));
+    if (w == 0)
+      continue;
+    const Vec3& f = out[q].force;
+    const Vec3 l = sim.domain.minimum_image(p.x[pl.j[q]] - p.x[pl.i[q]]);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        s[a][b] += w * f[a] * l[b];
+  }
+  return s;
+}
+
+// Solves A x = b for a symmetric positive definite 3 x 3 A (Cramer).
+Vec3 solve3(const Tensor3& A, const Vec3& b) {
+  auto det = [](const Tensor3& m) {
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  };
+  const double d = det(A);
+  Vec3 x{};
+  for (int c = 0; c < 3; ++c) {
+    Tensor3 m = A;
+    for (int r = 0; r < 3; ++r)
+      m[r][c] = b[r];
+    x[c] = det(m) / d;
+  }
+  return x;
+}
+
+} // namespace
+
+StaticShear run_static_shear(Simulation& sim, double z_bottom, double z_top, double cell_radius,
+                             const StaticShearSettings& s, const std::function<void()>& step,
+                             const std::function<void()>& restore) {
+  Particles& p = sim.particles;
+  const double z_mid = 0.5 * (z_bottom + z_top);
+  const double lo = z_bottom + s.grip, hi = z_top - s.grip;
+  const std::unordered_set<GlobalId> ids =
+      region_ids(p, lo + s.clearance, hi - s.clearance, s.region * cell_radius);
+  if (ids.size() < 10)
+    throw Error("static shear: " + std::to_string(ids.size()) +
+                " grains in the measuring region; at least 10 are needed");
+  const double dt = sim.time_step();
+  const auto half = static_cast<std::size_t>(std::ceil(0.5 * s.time / dt));
+  const double keep = std::exp(-10.0 * dt / s.time);
+
+  auto run = [&](double gamma) {
+    std::unordered_map<GlobalId, Vec3> x0;
+    std::unordered_map<GlobalId, std::uint8_t> fixed0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      x0[p.id[k]] = p.x[k];
+      fixed0[p.id[k]] = p.fixed[k];
+    }
+    const double rate = gamma / (static_cast<double>(half) * dt); // [1/s]
+    // By the start height: a neighbour-list rebuild may re-sort the particles.
+    auto gripped = [&](std::size_t k) {
+      const double z = x0.at(p.id[k]).z;
+      return z < lo || z > hi;
+    };
+    auto set_grips = [&](double r) {
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        const double z = x0.at(p.id[k]).z;
+        if (gripped(k)) {
+          p.fixed[k] = 1;
+          p.v[k] = {r * (z - z_mid), 0, 0};
+          p.w[k] = {};
+        }
+      }
+    };
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (!gripped(k))
+        p.v[k] += Vec3{rate * (p.x[k].z - z_mid), 0, 0};
+    auto held = [&](double r) {
+      return [&, r] {
+        set_grips(r);
+        step();
+      };
+    };
+    damped_steps(sim, half, keep, held(rate), [&](std::size_t k) {
+      return gripped(k) ? p.v[k] : Vec3{rate * (p.x[k].z - z_mid), 0, 0};
+    });
+    damped_steps(sim, half, keep, held(0.0),
+                 [&](std::size_t k) { return gripped(k) ? p.v[k] : Vec3{}; });
+    RunResult r;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      if (ids.count(p.id[k]))
+        r.moved[p.id[k]] = p.x[k] - x0.at(p.id[k]);
+      p.fixed[k] = fixed0.at(p.id[k]);
+    }
+    r.sum = region_pair_sum(sim, ids);
+    return r;
+  };
+
+  const RunResult sheared = run(s.strain);
+  restore();
+  const RunResult still = run(0.0);
+  restore();
+
+  // Least-squares gradient of the displacement difference about the mean
+  // position: u(x) = ū + ∇u (x - x̄).
+  StaticShear o;
+  Vec3 xm{};
+  double mass = 0;
+  std::vector<std::pair<Vec3, Vec3>> pts; // (position, displacement)
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (ids.count(p.id[k])) {
+      pts.emplace_back(p.x[k], sheared.moved.at(p.id[k]) - still.moved.at(p.id[k]));
+      xm += p.x[k];
+      mass += p.mass[k];
+    }
+  xm *= 1.0 / static_cast<double>(pts.size());
+  Vec3 um{};
+  for (const auto& [x, u] : pts)
+    um += u;
+  um *= 1.0 / static_cast<double>(pts.size());
+  Tensor3 xx{};
+  Vec3 xux{}, xuz{};
+  for (const auto& [x, u] : pts) {
+    const Vec3 d = x - xm;
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b)
+        xx[a][b] += d[a] * d[b];
+      xux[a] += d[a] * (u.x - um.x);
+      xuz[a] += d[a] * (u.z - um.z);
+    }
+  }
+  const Vec3 grad_ux = solve3(xx, xux), grad_uz = solve3(xx, xuz);
+  o.strain = grad_ux.z + grad_uz.x;
+  o.grains = pts.size();
+  const double radius = s.region * cell_radius;
+  const double volume = std::numbers::pi * radius * radius * (hi - lo - 2 * s.clearance);
+  const double ds = -0.5 * ((sheared.sum[0][2] + sheared.sum[2][0]) -
+                            (still.sum[0][2] + still.sum[2][0]));
+  o.modulus = o.strain != 0 ? ds / (volume * o.strain) : 0.0;
+  o.density = mass / volume;
+  o.vs = o.modulus > 0 ? std::sqrt(o.modulus / o.density) : 0.0;
+  return o;
+}
+
+} // namespace cemdem
