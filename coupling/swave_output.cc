@@ -39,7 +39,7 @@ SwaveOutput::SwaveOutput(std::filesystem::path dir) : dir_(std::move(dir)) {}
 int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
   const int id = static_cast<int>(rows_.size()) + 1;
   rows_.push_back({id, info, o.frequency, o.analysis, o.sweep, o.snapshots, o.rest_speed,
-                   o.ambient_peak, o.bonds_broken});
+                   o.ambient_peak, o.bonds_broken, o.static_shear});
   const auto sw = dir_ / "swave";
   std::filesystem::create_directories(sw);
   const std::string name = probe_name(id);
@@ -66,7 +66,7 @@ int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
       << "set output '" << (sw / (name + ".png")).string() << "'\n"
       << "set xlabel 'time [ms]'\nset ylabel 'normalised x displacement (offset)'\n"
       << "set title 'probe " << id << ": " << o.frequency << " Hz, Vs = " << std::setprecision(4)
-      << o.analysis.vs_sts_ls << " m/s (start-to-start)'\nset key outside right\n"
+      << o.analysis.vs << " m/s (cross-correlation)'\nset key outside right\n"
       << "plot '" << (sw / (name + ".csv")).string() << "' every ::1 using (1000*$1):($2/"
       << (peak > 0 ? peak : 1.0) << ") with lines lw 2 title 'source'";
     for (std::size_t r = 0; r < n; ++r) {
@@ -84,6 +84,14 @@ int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
   if (o.bonds_broken > 0)
     std::cerr << "cemdem: warning: probe " << id << " broke " << o.bonds_broken
               << " bonds: lower its amplitude to keep it elastic\n";
+  const ProbeAnalysis& a = o.analysis;
+  if (a.picks_disagree)
+    std::cerr << "cemdem: warning: probe " << id << " (" << o.frequency
+              << " Hz): the picks disagree, start-to-start " << std::setprecision(4) << a.vs_sts_ls
+              << " +- " << a.vs_sts_std << " m/s against cross-correlation " << a.vs_cc_ls << " +- "
+              << a.vs_cc_std
+              << " m/s; the pulse's wavelength (Vs/f) should be a few D50 and well under the "
+                 "specimen's height (README, Shear-wave probes)\n";
   return id;
 }
 
@@ -92,8 +100,10 @@ void SwaveOutput::write_vs_csv() const {
   write_atomically(dir_ / "vs.csv", [&](std::ostream& o) {
     o << std::setprecision(10)
       << "probe,stage,during_shear,history,cement_content,time,p,sigma_axial,sigma_radial,"
-         "axial_strain,frequency,vs_start_to_start,vs_cross_correlation,vs_start_to_start_pairs,"
-         "vs_cross_correlation_pairs,response";
+         "axial_strain,frequency,vs,vs_start_to_start,vs_start_to_start_std,"
+         "vs_cross_correlation,vs_cross_correlation_std,picks_disagree,vs_start_to_start_pairs,"
+         "vs_cross_correlation_pairs,response,vs_static,static_shear_modulus,static_density,"
+         "static_strain";
     for (std::size_t r = 0; r < n; ++r)
       o << ",arrival_" << r + 1;
     for (std::size_t r = 0; r + 1 < n; ++r)
@@ -108,8 +118,11 @@ void SwaveOutput::write_vs_csv() const {
       o << w.id << ',' << w.info.stage << ',' << (w.info.during_shear ? 1 : 0) << ','
         << w.info.history << ',' << w.info.cement_content << ',' << w.info.time << ','
         << w.info.state.p() << ',' << w.info.state.sigma_axial << ',' << w.info.state.sigma_radial
-        << ',' << w.info.axial_strain << ',' << w.frequency << ',' << a.vs_sts_ls << ','
-        << a.vs_cc_ls << ',' << a.vs_sts.mean << ',' << a.vs_cc.mean << ',' << a.response;
+        << ',' << w.info.axial_strain << ',' << w.frequency << ',' << a.vs << ',' << a.vs_sts_ls
+        << ',' << a.vs_sts_std << ',' << a.vs_cc_ls << ',' << a.vs_cc_std << ','
+        << (a.picks_disagree ? 1 : 0) << ',' << a.vs_sts.mean << ',' << a.vs_cc.mean << ','
+        << a.response << ',' << w.static_shear.vs << ',' << w.static_shear.modulus << ','
+        << w.static_shear.density << ',' << w.static_shear.strain;
       for (double t : a.arrival)
         o << ',' << t;
       for (double d : a.distance)
@@ -136,8 +149,16 @@ nlohmann::json SwaveOutput::summary() const {
                            {"p", w.info.state.p()},
                            {"axial_strain", w.info.axial_strain},
                            {"frequency", w.frequency},
+                           {"vs", w.analysis.vs},
+                           {"vs_pick", "cross-correlation"},
                            {"vs_start_to_start", w.analysis.vs_sts_ls},
+                           {"vs_start_to_start_std", w.analysis.vs_sts_std},
                            {"vs_cross_correlation", w.analysis.vs_cc_ls},
+                           {"vs_cross_correlation_std", w.analysis.vs_cc_std},
+                           {"picks_disagree", w.analysis.picks_disagree},
+                           {"vs_static", w.static_shear.vs},
+                           {"static_shear_modulus", w.static_shear.modulus},
+                           {"static_strain", w.static_shear.strain},
                            {"vs_start_to_start_pairs", w.analysis.vs_sts.mean},
                            {"vs_cross_correlation_pairs", w.analysis.vs_cc.mean},
                            {"pairs_start_to_start", w.analysis.vs_sts.velocity},
@@ -151,13 +172,19 @@ nlohmann::json SwaveOutput::summary() const {
     if (!w.info.during_shear)
       groups[{w.info.history, w.info.cement_content}].push_back(&w);
   }
+  std::size_t disagree = 0;
+  for (const Row& w : rows_)
+    disagree += w.analysis.picks_disagree ? 1 : 0;
+  j["vs_pick"] = "cross-correlation";
+  j["picks_disagree"] = disagree;
   j["fits"] = nlohmann::json::array();
   for (const auto& [key, rows] : groups) {
-    for (const char* method : {"start-to-start", "cross-correlation"}) {
+    for (const std::string method : {"start-to-start", "cross-correlation", "static"}) {
       std::vector<double> p, v;
       for (const Row* w : rows) {
-        const double vs =
-            std::string(method) == "start-to-start" ? w->analysis.vs_sts_ls : w->analysis.vs_cc_ls;
+        const double vs = method == "start-to-start"      ? w->analysis.vs_sts_ls
+                          : method == "cross-correlation" ? w->analysis.vs_cc_ls
+                                                          : w->static_shear.vs;
         if (vs > 0 && w->info.state.p() > 0) {
           p.push_back(w->info.state.p());
           v.push_back(vs);
@@ -202,7 +229,7 @@ void SwaveOutput::write_plots() const {
         << "set key left top\nset output '" << (plots / "vs_sigma.png").string() << "'\nplot ";
       bool first = true;
       for (const auto& f : s["fits"]) {
-        if (f["method"] != "start-to-start")
+        if (f["method"] != "cross-correlation")
           continue;
         const std::string h = f["history"];
         const double cc = f["cement_content"];
@@ -219,7 +246,7 @@ void SwaveOutput::write_plots() const {
       }
       if (first)
         g << "'" << vs << "' every ::1 using ($3 == 0 ? $7/1000 : 1/0):12 with points pt 7 "
-          << "title 'start-to-start'";
+          << "title 'Vs (cross-correlation)'";
       g << '\n';
     });
     run_gnuplot(script);
@@ -231,8 +258,8 @@ void SwaveOutput::write_plots() const {
         << "set xlabel 'axial strain [%]'\nset ylabel 'Vs [m/s]'\nset output '"
         << (plots / "vs_axial_strain.png").string() << "'\nplot '" << vs
         << "' every ::1 using ($3 == 1 ? 100*$10 : 1/0):12 with linespoints lw 2 pt 7 title "
-           "'start-to-start', '' every ::1 using ($3 == 1 ? 100*$10 : 1/0):13 with "
-           "linespoints lw 2 pt 5 title 'cross-correlation'\n";
+           "'Vs (cross-correlation)', '' every ::1 using ($3 == 1 ? 100*$10 : 1/0):13 with "
+           "linespoints lw 1 dt 2 pt 5 title 'start-to-start'\n";
     });
     run_gnuplot(script);
   }

@@ -13,13 +13,25 @@
 //   DIR/plots/vs_axial_strain.png  Vs during shear
 //   summary.json "swave"      the probes and the fits Vs = α (σ/1 kPa)^β
 //
+// Vs of a probe (column vs) is the cross-correlation least-squares velocity
+// (the pick that agrees with the static shear's long-wave speed; swave_probe.h,
+// bench/RESULTS.md "One trustworthy Vs"); the start-to-start one (the paper's
+// method) is reported beside it,
+// each with its standard error from the receivers' scatter (*_std).
+// picks_disagree = 1 where the two differ by more than their combined
+// standard error, with a warning on stderr: then the pulse is too long for
+// the specimen or too short for the grains (README, Shear-wave probes).
+// vs_static: the long-wave Vs of the static shear, where asked for.
+//
 // Fits: one per group of isotropic probes (not during shear) of one load–cement
 // history ("uncemented", "LBC", "CBL") and cement content, over the mean
 // stress p of the probes, with the start-to-start and with the
 // cross-correlation velocities, each the least-squares velocity over all
 // receivers (vs_start_to_start, vs_cross_correlation in vs.csv; the paper's
-// mean of the neighbouring pairs is in the *_pairs columns). A group needs two
-// stresses.
+// mean of the neighbouring pairs is in the *_pairs columns), and with the
+// static shear's Vs ("static") over the probes that have one. A group needs
+// two stresses. summary.json "swave" also holds vs_pick (the default pick)
+// and picks_disagree (how many probes were flagged).
 // Plots go through gnuplot and fail soft (a note, the script is kept).
 
 #include "coupling/swave_stage.h"
@@ -65,6 +77,7 @@ private:
     std::vector<std::size_t> snapshots;
     double rest_speed, ambient_peak;
     std::size_t bonds_broken;
+    StaticShear static_shear;
   };
   void write_vs_csv() const;
   std::filesystem::path dir_;

@@ -252,8 +252,16 @@ ProbeAnalysis analyse_probe(const ProbeTraces& tr, const ProbeGeometry& g, const
     x[r] = x[r - 1] + a.distance[r - 1];
     t_cc[r] = t_cc[r - 1] >= 0 && a.delay_cc[r - 1] >= 0 ? t_cc[r - 1] + a.delay_cc[r - 1] : -1.0;
   }
-  a.vs_sts_ls = least_squares_velocity(x, a.arrival);
-  a.vs_cc_ls = least_squares_velocity(x, t_cc);
+  const VelocityFit sts = least_squares_velocity_fit(x, a.arrival);
+  const VelocityFit cc = least_squares_velocity_fit(x, t_cc);
+  a.vs_sts_ls = sts.velocity;
+  a.vs_cc_ls = cc.velocity;
+  a.vs_sts_std = sts.std;
+  a.vs_cc_std = cc.std;
+  a.vs = a.vs_cc_ls;
+  a.picks_disagree = sts.points >= 3 && cc.points >= 3 &&
+                     (!(sts.velocity > 0 && cc.velocity > 0) ||
+                      std::abs(sts.velocity - cc.velocity) > std::hypot(sts.std, cc.std));
   double src_peak = 0, last_peak = 0;
   for (double u : tr.source_ux)
     src_peak = std::max(src_peak, std::abs(u));

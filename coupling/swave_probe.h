@@ -95,14 +95,26 @@ struct ProbeAnalysis {
   std::vector<double> delay_cc;  // cross-correlation travel time per pair [s]
   PairVelocities vs_sts, vs_cc;  // per pair and their mean (the paper's average) [m/s]
   // Least squares over all receivers (travel_time.h): arrivals, and the
-  // cumulated cross-correlation delays, against the distance from the first [m/s].
+  // cumulated cross-correlation delays, against the distance from the first
+  // [m/s], with their standard errors from the receivers' scatter [m/s].
   double vs_sts_ls = 0, vs_cc_ls = 0;
+  double vs_sts_std = 0, vs_cc_std = 0;
+  // The probe's Vs: the cross-correlation least-squares velocity, the pick
+  // that finds the long-wave speed of the static shear (swave_static.h) on
+  // the quick specimen within its uncertainty; the start-to-start pick runs
+  // ahead of it (its threshold catches the onset, which the contact dashpots
+  // and the grain scale carry faster than the waveform; bench/RESULTS.md,
+  // "One trustworthy Vs") [m/s].
+  double vs = 0;
+  // The two picks differ by more than their combined standard error
+  // sqrt(σ_sts² + σ_cc²); not judged with fewer than three receivers.
+  bool picks_disagree = false;
   double response = 0; // peak |ux| of the last receiver over the peak source |ux| [-]
 };
 
 // Travel times of the traces. The cross-correlation uses each trace within
-// `window` [s] either side of the peak of its first lobe (0: the whole trace),
-// the direct wave without the reflections.
+// `window` [s] either side of the peak of its first lobe (0: the whole trace):
+// the direct wave, before a reflection from the far platen overlaps it.
 ProbeAnalysis analyse_probe(const ProbeTraces& tr, const ProbeGeometry& g, const PickOptions& pick,
                             double window);
 

@@ -46,10 +46,11 @@ void declare_swave_parameters(ParameterSet& prm) {
   prm.declare_double("pick threshold", 0.05, 1e-6, 1.0,
                      "Start-to-start: a receiver's wave arrives when its x displacement first "
                      "exceeds this fraction of its own peak [-].");
-  prm.declare_double("correlation window", 1.0, 0.0, 1e3,
-                     "Cross-correlation: each trace from a quarter of the window before its "
-                     "arrival to the window after it, in periods 1/f of the pulse [-] "
-                     "(0: the whole record).");
+  prm.declare_double("correlation window", 0.25, 0.0, 1e3,
+                     "Cross-correlation (the probe's Vs): each trace within this many periods "
+                     "1/f of the pulse either side of the peak of its first lobe [-] (0: the "
+                     "whole record). Wider windows take in the reflection from the far platen "
+                     "and read Vs fast.");
   prm.declare_double("rest time", 0.02, 0.0, 1e3,
                      "Before the probe, the specimen rests this long with the boundaries held "
                      "and the particle velocities damped (time constant rest time/5) [s]; the "
@@ -58,6 +59,14 @@ void declare_swave_parameters(ParameterSet& prm) {
                      "When > 0: after a first probe at 'frequency', the probe is repeated at "
                      "f = Vs / (this x D50), the same wavelength at every stress [-] (0: the "
                      "frequency as given).");
+  prm.declare_double("static shear strain", 0.0, 0.0, 1e-2,
+                     "When > 0: after the probe, a quasi-static simple shear of this "
+                     "engineering strain between grips at both ends, from the same rested "
+                     "state; its G gives the long-wavelength Vs = sqrt(G/rho) the picks are "
+                     "checked against (vs_static in vs.csv) [-] (0: none).");
+  prm.declare_double("static shear time", 0.05, 1e-6, 1e3,
+                     "Duration of the static shear: ramp, then hold, half each, the velocities "
+                     "damped with time constant a tenth of it [s].");
   prm.declare_bool("subtract ambient motion", true,
                    "Also record the specimen without pulse from the same state and subtract "
                    "its receiver traces (removes the settling of a paused shear).");
@@ -80,6 +89,8 @@ SwaveSettings parse_swave_parameters(ParameterSet& prm) {
   s.subtract_ambient = prm.get_bool("subtract ambient motion");
   s.rest_time = prm.get_double("rest time");
   s.wavelength_d50 = prm.get_double("wavelength over D50");
+  s.static_strain = prm.get_double("static shear strain");
+  s.static_time = prm.get_double("static shear time");
   if (s.record_time * s.frequency < 1.0)
     prm.fail("record time", "shorter than the pulse (1/frequency)");
   for (double f : s.sweep)
@@ -100,14 +111,10 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
     const auto steps = static_cast<std::size_t>(std::ceil(s.rest_time / sim.time_step()));
     const double keep = std::exp(-5.0 * sim.time_step() / std::max(s.rest_time, 1e-300));
     Particles& p = sim.particles;
-    for (std::size_t k = 0; k < steps; ++k) {
+    damped_steps(sim, steps, keep, [&] {
       cell.hold();
       hooks.step();
-      for (std::size_t q = 0; q < p.size(); ++q) {
-        p.v[q] *= keep;
-        p.w[q] *= keep;
-      }
-    }
+    });
     double speed = 0;
     for (std::size_t q = 0; q < p.size(); ++q)
       speed += norm(p.v[q]);
@@ -177,12 +184,21 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
   };
   const bool retune = s.wavelength_d50 > 0 && s.sweep.empty();
   measure(o.frequency, !retune);
-  if (retune && o.analysis.vs_sts_ls > 0) {
-    const double f = o.analysis.vs_sts_ls / (s.wavelength_d50 * d50);
+  if (retune && o.analysis.vs > 0) {
+    const double f = o.analysis.vs / (s.wavelength_d50 * d50);
     if (s.record_time * f < 1.0)
       throw Error("shear-wave probe: the pulse at " + std::to_string(f) +
                   " Hz for the chosen wavelength is longer than the record time");
     measure(f, true);
+  }
+  if (s.static_strain > 0) {
+    StaticShearSettings st;
+    st.strain = s.static_strain;
+    st.time = s.static_time;
+    st.grip = s.zone_thickness_d50 * d50;
+    st.clearance = d50;
+    o.static_shear = run_static_shear(sim, z_bottom, z_top, cell.lateral().mean_radius(), st,
+                                      held_step, hooks.restore);
   }
   return o;
 }

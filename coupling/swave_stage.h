@@ -21,7 +21,11 @@
 //     specimen has anyway (a shear paused mid-way is still settling); it is
 //     subtracted from the receivers' traces of the next run, so that only the
 //     wave is left (superposition holds for the elastic amplitudes a probe uses);
-//  3. the pulse at the chosen frequency, with snapshots at the chosen times.
+//  3. the pulse at the chosen frequency, with snapshots at the chosen times;
+//  4. with `static shear strain` > 0, the quasi-static simple shear of
+//     swave_static.h from the same rested state: the long-wave Vs the picks
+//     are checked against (grips as thick as the source zone, region half the
+//     cell radius, one D50 clear of the grips).
 // With `wavelength over D50` > 0 (and no sweep) steps 2-3 run twice: first at
 // `frequency`, then at f = Vs/(λ D50) from the Vs just measured, so that every
 // probe has the same wavelength in grain diameters whatever the stress (the
@@ -35,6 +39,7 @@
 // viscous damping (paper §2.2); the code has no local (non-viscous) damping.
 
 #include "coupling/swave_probe.h"
+#include "coupling/swave_static.h"
 
 #include <functional>
 #include <string>
@@ -56,10 +61,12 @@ struct SwaveSettings {
   std::vector<double> sweep;            // [Hz]
   std::vector<double> snapshot_times;   // [s] since the start of the probe
   PickOptions pick;
-  double window_periods = 1.0; // cross-correlation window, in periods of the pulse [-]
+  double window_periods = 0.25; // cross-correlation half-window, in periods of the pulse [-]
   bool subtract_ambient = true;
   double rest_time = 0.02;   // [s]; 0: probe the state as it is
   double wavelength_d50 = 0; // [-]; 0: the frequency as given
+  double static_strain = 0;  // engineering shear strain of the static shear [-]; 0: none
+  double static_time = 0.05; // its ramp and hold [s]
 };
 
 void declare_swave_parameters(ParameterSet& prm);
@@ -86,6 +93,7 @@ struct ProbeOutcome {
   double ambient_peak = 0;                  // largest |ux| of a receiver without pulse [m]
   // Bonds the pulse broke (an elastic probe breaks none; undone by the restore).
   std::size_t bonds_broken = 0;
+  StaticShear static_shear; // when asked for (strain 0 otherwise)
 };
 
 // Runs the probe from the current state of `sim` in `cell` with the boundaries

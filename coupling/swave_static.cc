@@ -47,8 +47,8 @@ Tensor3 region_pair_sum(const Simulation& sim, const std::unordered_set<GlobalId
   const PairList& pl = sim.pairs();
   const auto out = sim.pair_output();
   for (std::size_t q = 0; q < pl.size() && q < out.size(); ++q) {
-    const double w =
-        0.5 * (static_cast<double>(ids.count(p.id[pl.i[q]])) + static_cast<double>(ids.count(p.id[pl.j[q]])));
+    const double w = 0.5 * (static_cast<double>(ids.count(p.id[pl.i[q]])) +
+                            static_cast<double>(ids.count(p.id[pl.j[q]])));
     if (w == 0)
       continue;
     const Vec3& f = out[q].force;
@@ -180,8 +180,8 @@ StaticShear run_static_shear(Simulation& sim, double z_bottom, double z_top, dou
   o.grains = pts.size();
   const double radius = s.region * cell_radius;
   const double volume = std::numbers::pi * radius * radius * (hi - lo - 2 * s.clearance);
-  const double ds = -0.5 * ((sheared.sum[0][2] + sheared.sum[2][0]) -
-                            (still.sum[0][2] + still.sum[2][0]));
+  const double ds =
+      -0.5 * ((sheared.sum[0][2] + sheared.sum[2][0]) - (still.sum[0][2] + still.sum[2][0]));
   o.modulus = o.strain != 0 ? ds / (volume * o.strain) : 0.0;
   o.density = mass / volume;
   o.vs = o.modulus > 0 ? std::sqrt(o.modulus / o.density) : 0.0;

@@ -41,11 +41,11 @@ namespace cemdem {
 class Simulation;
 
 struct StaticShearSettings {
-  double strain = 0;      // engineering shear strain γ imposed by the grips [-]; 0: none
-  double time = 0.05;     // T, ramp then hold [s]
-  double grip = 0;        // thickness of each grip [m]
-  double region = 0.5;    // radius of the measuring region over the cell radius [-]
-  double clearance = 0;   // the region's distance from the grips [m]
+  double strain = 0;    // engineering shear strain γ imposed by the grips [-]; 0: none
+  double time = 0.05;   // T, ramp then hold [s]
+  double grip = 0;      // thickness of each grip [m]
+  double region = 0.5;  // radius of the measuring region over the cell radius [-]
+  double clearance = 0; // the region's distance from the grips [m]
 };
 
 struct StaticShear {

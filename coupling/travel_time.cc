@@ -134,6 +134,12 @@ PairVelocities pair_velocities(std::span<const double> distances, std::span<cons
 namespace cemdem {
 
 double least_squares_velocity(std::span<const double> positions, std::span<const double> times) {
+  return least_squares_velocity_fit(positions, times).velocity;
+}
+
+VelocityFit least_squares_velocity_fit(std::span<const double> positions,
+                                       std::span<const double> times) {
+  VelocityFit fit;
   double n = 0, xm = 0, tm = 0;
   for (std::size_t k = 0; k < positions.size() && k < times.size(); ++k)
     if (times[k] >= 0) {
@@ -141,8 +147,9 @@ double least_squares_velocity(std::span<const double> positions, std::span<const
       xm += positions[k];
       tm += times[k];
     }
+  fit.points = static_cast<std::size_t>(n);
   if (n < 2)
-    return 0;
+    return fit;
   xm /= n;
   tm /= n;
   double sxx = 0, sxt = 0;
@@ -151,7 +158,20 @@ double least_squares_velocity(std::span<const double> positions, std::span<const
       sxx += (positions[k] - xm) * (positions[k] - xm);
       sxt += (positions[k] - xm) * (times[k] - tm);
     }
-  return sxx > 0 && sxt > 0 ? sxx / sxt : 0.0;
+  if (!(sxx > 0 && sxt > 0))
+    return fit;
+  const double slope = sxt / sxx;
+  fit.velocity = 1.0 / slope;
+  if (n > 2) {
+    double rss = 0;
+    for (std::size_t k = 0; k < positions.size() && k < times.size(); ++k)
+      if (times[k] >= 0) {
+        const double r = times[k] - tm - slope * (positions[k] - xm);
+        rss += r * r;
+      }
+    fit.std = fit.velocity * fit.velocity * std::sqrt(rss / (n - 2) / sxx);
+  }
+  return fit;
 }
 
 } // namespace cemdem

@@ -72,4 +72,17 @@ PairVelocities pair_velocities(std::span<const double> distances, std::span<cons
 // make single velocities noisy.
 double least_squares_velocity(std::span<const double> positions, std::span<const double> times);
 
+// The same line with its uncertainty: the standard error of the slope from the
+// scatter of the points about the line (n - 2 degrees of freedom), carried to
+// V = 1/slope as σ_V = V² σ_slope. This is the scatter of the neighbouring
+// pairs' delays seen by the fit; with two points (no scatter to see) or none
+// it is 0.
+struct VelocityFit {
+  double velocity = 0; // [m/s]
+  double std = 0;      // [m/s]
+  std::size_t points = 0;
+};
+VelocityFit least_squares_velocity_fit(std::span<const double> positions,
+                                       std::span<const double> times);
+
 } // namespace cemdem

@@ -449,8 +449,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     if (options.progress)
       std::cerr << "cemdem: probe " << id << " (" << info.history
                 << ", p = " << info.state.p() / 1e3 << " kPa, axial strain "
-                << 100 * info.axial_strain << " %): Vs = " << o.analysis.vs_sts_ls
-                << " m/s start-to-start, " << o.analysis.vs_cc_ls << " m/s cross-correlation at "
+                << 100 * info.axial_strain << " %): Vs = " << o.analysis.vs
+                << " m/s cross-correlation, " << o.analysis.vs_sts_ls << " m/s start-to-start at "
                 << o.frequency << " Hz\n";
   };
   try {
