@@ -166,3 +166,30 @@ TEST_CASE("Power-law fit: exact data and its uncertainty", "[swave][fit]") {
   CHECK_THROWS(fit_power_law(std::vector<double>{1e5}, std::vector<double>{100}));
   CHECK_THROWS(fit_power_law(std::vector<double>{1e5, 1e5}, std::vector<double>{100, 101}));
 }
+
+// Residuals (+d, -d, -d, +d) about t = x/V are orthogonal to x: the slope is
+// exactly 1/V, the residual variance 4d²/(n - 2) = 2d² over Sxx = 5 m², so
+// σ_slope = d sqrt(2/5) and σ_V = V² σ_slope.
+TEST_CASE("Least-squares velocity: standard error from the receivers' scatter",
+          "[swave][travel_time]") {
+  const double v = 200, d = 1e-4;
+  const std::vector<double> x{0, 1, 2, 3};
+  std::vector<double> t;
+  const double e[] = {d, -d, -d, d};
+  for (std::size_t k = 0; k < x.size(); ++k)
+    t.push_back(1e-3 + x[k] / v + e[k]);
+  const VelocityFit f = least_squares_velocity_fit(x, t);
+  CHECK(f.points == 4);
+  CHECK(f.velocity == Approx(v).epsilon(1e-12));
+  CHECK(f.std == Approx(v * v * d * std::sqrt(0.4)).epsilon(1e-9));
+  CHECK(least_squares_velocity(x, t) == f.velocity);
+  // On the line: no scatter; two points: none to see.
+  std::vector<double> line;
+  for (double xk : x)
+    line.push_back(1e-3 + xk / v);
+  CHECK(least_squares_velocity_fit(x, line).std == Approx(0).margin(1e-9));
+  const VelocityFit two =
+      least_squares_velocity_fit(std::vector<double>{0, 1}, std::vector<double>{0, 1 / v + d});
+  CHECK(two.points == 2);
+  CHECK(two.std == 0);
+}
