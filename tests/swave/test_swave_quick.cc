@@ -1,22 +1,24 @@
 // Regression (label `regression`): the quick isotropic shear-wave series
-// through the program (issue 7, paper §5, Fig. 7, Table 2).
+// through the program (issue 7, paper §5, Fig. 7, Table 2; issue 25 §3).
 //
-//  - uncemented, 100-1200 kPa: Vs = α (σ/1 kPa)^β (start-to-start). Hertzian
-//    contacts give β = 1/6 at constant fabric (the paper's fits are "around
-//    1/6"); this packing gains contacts as it is compressed, and the
-//    effective-medium theory of Hertz–Mindlin packings (Walton 1987; Digby
-//    1981: G ∝ [(CN (1-φ))² p]^(1/3), so Vs = sqrt(G/ρ(1-φ)) ∝ CN^(1/3)
-//    (1-φ)^(-1/6) p^(1/6)) gives, with the run's own coordination numbers and
-//    porosities at the lowest and highest stress,
-//      β_EMT = 1/6 + [ln(CN_n/CN_1)/3 - ln((1-φ_n)/(1-φ_1))/6] / ln(p_n/p_1).
-//    β must lie within 0.03 of β_EMT (and above 0.14). The issue's band
-//    0.14-0.20 assumed a constant fabric: on this specimen β_EMT is ~0.19 and
-//    the measured β ~0.21;
+//  - uncemented, 100-1200 kPa: the probe's Vs (the cross-correlation pick,
+//    column vs) against the long-wave Vs of the static shear of the same
+//    rested state (vs_static, coupling/swave_static.h), the known answer:
+//    within 2 standard errors (the receivers' scatter) at every stress, and
+//    the fitted β within 2 combined standard errors of the static β. The
+//    start-to-start pick departs: at 100 kPa it runs ahead of the static Vs by
+//    more than 2 of its standard errors (measured +13 %) and its β is below
+//    the static one by more than 2 combined standard errors (0.213 against
+//    0.250), and the run flags it (picks_disagree). The Hertz–Mindlin
+//    effective-medium β (Walton 1987; Digby 1981: G ∝ [(CN (1-φ))² p]^(1/3))
+//    with the run's own coordination numbers and porosities is reported,
+//      β_EMT = 1/6 + [ln(CN_n/CN_1)/3 - ln((1-φ_n)/(1-φ_1))/6] / ln(p_n/p_1),
+//    and β must exceed 1/6 (contacts are gained under compression);
 //  - LBC at 100 and 200 kPa: Vs rises with cement content, 0 < 1 < 2.5 < 5 %
 //    (LBC cements the very specimen that was probed uncemented, so the bonds
 //    are the only difference);
 //  - the probe is elastic: doubling the source amplitude changes Vs by < 1 %.
-// Each run on one thread; about two minutes in all.
+// Each run on one thread; a few minutes in all.
 
 #include "run_cemdem.h"
 
@@ -41,7 +43,11 @@ std::filesystem::path out_dir(const std::string& name) {
 }
 
 struct Probe {
-  double p, vs;
+  double p, vs;        // the probe's Vs (cross-correlation) [m/s]
+  double vs_std;       // its standard error [m/s]
+  double sts, sts_std; // start-to-start [m/s]
+  double vs_static;    // static shear (0: not run) [m/s]
+  bool disagree;
 };
 
 // Runs a case (cached by name) and returns its isotropic probes from vs.csv.
@@ -72,7 +78,9 @@ const std::vector<Probe>& probes(const std::string& name, const std::string& fil
     std::string x;
     while (std::getline(ss, x, ','))
       f.push_back(x);
-    out.push_back({std::stod(f[col.at("p")]), std::stod(f[col.at("vs_start_to_start")])});
+    auto num = [&](const char* c) { return std::stod(f[col.at(c)]); };
+    out.push_back({num("p"), num("vs"), num("vs_cross_correlation_std"), num("vs_start_to_start"),
+                   num("vs_start_to_start_std"), num("vs_static"), num("picks_disagree") != 0});
   }
   return cache[name] = out;
 }
@@ -121,7 +129,7 @@ std::vector<Consolidated> consolidated(const std::filesystem::path& dir) {
 // One ctest test: the sections share the runs of the cases (each is run once
 // per process), and two processes must not write one run directory at once.
 TEST_CASE("Quick shear-wave series", "[swave][regression]") {
-  SECTION("Quick uncemented series: Vs ~ sigma^beta, beta from Hertz and the fabric") {
+  SECTION("Quick uncemented series: Vs is the static shear's long-wave Vs") {
     const auto& pr = probes("lbc_cc0", "isotropic_lbc_cc0.prm");
     REQUIRE(pr.size() == 5);
     const auto dir = out_dir("lbc_cc0");
@@ -131,20 +139,41 @@ TEST_CASE("Quick shear-wave series", "[swave][regression]") {
         1.0 / 6.0 + (std::log(c.back().cn / c.front().cn) / 3.0 -
                      std::log((1 - c.back().porosity) / (1 - c.front().porosity)) / 6.0) /
                         std::log(c.back().p / c.front().p);
+    for (const Probe& q : pr) {
+      INFO("p = " << q.p << " Pa: Vs " << q.vs << " +- " << q.vs_std << " m/s, start-to-start "
+                  << q.sts << " +- " << q.sts_std << ", static " << q.vs_static);
+      REQUIRE(q.vs_static > 0);
+      CHECK(std::abs(q.vs - q.vs_static) < 2 * q.vs_std);
+    }
+    INFO("100 kPa: start-to-start " << pr[0].sts << " +- " << pr[0].sts_std << ", static "
+                                    << pr[0].vs_static);
+    CHECK(pr[0].sts - pr[0].vs_static > 2 * pr[0].sts_std);
+    CHECK(pr[0].disagree);
     std::ifstream in(dir / "summary.json");
     const auto s = nlohmann::json::parse(in);
-    bool found = false;
+    CHECK(s["swave"]["vs_pick"] == "cross-correlation");
+    CHECK(s["swave"]["picks_disagree"].get<int>() >= 1);
+    std::map<std::string, nlohmann::json> fit;
     for (const auto& f : s["swave"]["fits"])
-      if (f["history"] == "uncemented" && f["method"] == "start-to-start") {
-        found = true;
-        INFO("alpha = " << f["alpha"] << " m/s, beta = " << f["beta"] << " +- " << f["beta_std"]
-                        << "; effective-medium beta " << beta_emt << " (CN " << c.front().cn
-                        << " -> " << c.back().cn << ")");
-        CHECK(f["beta"].get<double>() >= 0.14);
-        CHECK(std::abs(f["beta"].get<double>() - beta_emt) < 0.03);
-        CHECK(f["points"] == 5);
-      }
-    CHECK(found);
+      if (f["history"] == "uncemented")
+        fit[f["method"].get<std::string>()] = f;
+    REQUIRE(fit.count("cross-correlation"));
+    REQUIRE(fit.count("start-to-start"));
+    REQUIRE(fit.count("static"));
+    const auto beta = [&](const char* m) { return fit[m]["beta"].get<double>(); };
+    const auto err = [&](const char* m, const char* n) {
+      return std::hypot(fit[m]["beta_std"].get<double>(), fit[n]["beta_std"].get<double>());
+    };
+    INFO("beta: cross-correlation "
+         << beta("cross-correlation") << ", start-to-start " << beta("start-to-start")
+         << ", static " << beta("static") << " +- " << fit["static"]["beta_std"]
+         << "; effective-medium beta " << beta_emt << " (CN " << c.front().cn << " -> "
+         << c.back().cn << ")");
+    CHECK(std::abs(beta("cross-correlation") - beta("static")) <
+          2 * err("cross-correlation", "static"));
+    CHECK(beta("static") - beta("start-to-start") > 2 * err("start-to-start", "static"));
+    CHECK(beta("cross-correlation") > 1.0 / 6.0);
+    CHECK(fit["cross-correlation"]["points"] == 5);
     for (std::size_t k = 1; k < pr.size(); ++k)
       CHECK(pr[k].vs > pr[k - 1].vs);
   }
