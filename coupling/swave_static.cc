@@ -78,6 +78,34 @@ Vec3 solve3(const Tensor3& A, const Vec3& b) {
   return x;
 }
 
+// Least-squares gradient ∇u[a][b] = ∂u_a/∂x_b of displacements u at positions
+// x, about their means: u(x) = ū + ∇u (x - x̄).
+Tensor3 displacement_gradient(const std::vector<std::pair<Vec3, Vec3>>& pts) {
+  Vec3 xm{}, um{};
+  for (const auto& [x, u] : pts) {
+    xm += x;
+    um += u;
+  }
+  xm *= 1.0 / static_cast<double>(pts.size());
+  um *= 1.0 / static_cast<double>(pts.size());
+  Tensor3 xx{}, xu{}; // xu[a][b] = Σ d_b (u_a - ū_a)
+  for (const auto& [x, u] : pts) {
+    const Vec3 d = x - xm, du = u - um;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        xx[a][b] += d[a] * d[b];
+        xu[a][b] += du[a] * d[b];
+      }
+  }
+  Tensor3 g{};
+  for (int a = 0; a < 3; ++a) {
+    const Vec3 row = solve3(xx, {xu[a][0], xu[a][1], xu[a][2]});
+    for (int b = 0; b < 3; ++b)
+      g[a][b] = row[b];
+  }
+  return g;
+}
+
 } // namespace
 
 StaticShear run_static_shear(Simulation& sim, double z_bottom, double z_top, double cell_radius,
@@ -147,36 +175,16 @@ StaticShear run_static_shear(Simulation& sim, double z_bottom, double z_top, dou
   const RunResult still = run(0.0);
   restore();
 
-  // Least-squares gradient of the displacement difference about the mean
-  // position: u(x) = ū + ∇u (x - x̄).
   StaticShear o;
-  Vec3 xm{};
   double mass = 0;
   std::vector<std::pair<Vec3, Vec3>> pts; // (position, displacement)
   for (std::size_t k = 0; k < p.size(); ++k)
     if (ids.count(p.id[k])) {
       pts.emplace_back(p.x[k], sheared.moved.at(p.id[k]) - still.moved.at(p.id[k]));
-      xm += p.x[k];
       mass += p.mass[k];
     }
-  xm *= 1.0 / static_cast<double>(pts.size());
-  Vec3 um{};
-  for (const auto& [x, u] : pts)
-    um += u;
-  um *= 1.0 / static_cast<double>(pts.size());
-  Tensor3 xx{};
-  Vec3 xux{}, xuz{};
-  for (const auto& [x, u] : pts) {
-    const Vec3 d = x - xm;
-    for (int a = 0; a < 3; ++a) {
-      for (int b = 0; b < 3; ++b)
-        xx[a][b] += d[a] * d[b];
-      xux[a] += d[a] * (u.x - um.x);
-      xuz[a] += d[a] * (u.z - um.z);
-    }
-  }
-  const Vec3 grad_ux = solve3(xx, xux), grad_uz = solve3(xx, xuz);
-  o.strain = grad_ux.z + grad_uz.x;
+  const Tensor3 grad = displacement_gradient(pts);
+  o.strain = grad[0][2] + grad[2][0];
   o.grains = pts.size();
   const double radius = s.region * cell_radius;
   const double volume = std::numbers::pi * radius * radius * (hi - lo - 2 * s.clearance);
