@@ -387,8 +387,8 @@ std::vector<VsProbe> read_vs_csv(const fs::path& path) {
                     shear = t.column("during_shear"), history = t.column("history"),
                     cement = t.column("cement_content"), p = t.column("p"),
                     sa = t.column("sigma_axial"), sr = t.column("sigma_radial"),
-                    ea = t.column("axial_strain"), sts = t.column("vs_start_to_start"),
-                    cc = t.column("vs_cross_correlation");
+                    ea = t.column("axial_strain"), vs = t.column("vs"),
+                    sts = t.column("vs_start_to_start");
   std::vector<VsProbe> out;
   for (std::size_t k = 0; k < t.rows.size(); ++k) {
     const std::vector<double>& r = t.rows[k];
@@ -402,8 +402,8 @@ std::vector<VsProbe> read_vs_csv(const fs::path& path) {
     v.sigma_axial = r[sa];
     v.sigma_radial = r[sr];
     v.axial_strain = r[ea];
-    v.vs = r[sts];
-    v.vs_cross_correlation = r[cc];
+    v.vs = r[vs];
+    v.vs_start_to_start = r[sts];
     out.push_back(std::move(v));
   }
   return out;

@@ -65,10 +65,10 @@ struct VsProbe {
   double p = 0;                             // mean stress (σa + 2σr)/3 at the probe's start [Pa]
   double sigma_axial = 0, sigma_radial = 0; // [Pa]
   double axial_strain = 0;                  // [-]
-  // Start-to-start pick, least squares over the receivers: the Vs of
-  // summary.json's fits and plots [m/s]; <= 0 when no arrival was picked.
+  // The run's Vs (vs.csv's `vs`: the windowed cross-correlation, the pick of
+  // summary.json's fits and plots) [m/s]; <= 0 when nothing was picked.
   double vs = 0;
-  double vs_cross_correlation = 0; // the other pick [m/s]
+  double vs_start_to_start = 0; // the other pick [m/s]
 };
 
 struct RunObservables {

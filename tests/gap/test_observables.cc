@@ -106,7 +106,7 @@ std::vector<VsProbe> hand_probes() {
     w.cement_content = 0.05;
     w.p = w.sigma_axial = w.sigma_radial = p;
     w.vs = vs_law(p);
-    w.vs_cross_correlation = 1.1 * w.vs;
+    w.vs_start_to_start = 1.1 * w.vs;
     v.push_back(w);
   }
   for (std::size_t k = 0; k < shear_ea.size(); ++k) {
@@ -179,7 +179,7 @@ fs::path write_run(const std::string& name, bool cemented, bool probes) {
     std::ofstream o(d / "vs.csv");
     o.precision(10);
     o << "probe,stage,during_shear,history,cement_content,time,p,sigma_axial,sigma_radial,"
-         "axial_strain,frequency,vs_start_to_start,vs_cross_correlation,vs_start_to_start_pairs,"
+         "axial_strain,frequency,vs,vs_start_to_start,vs_start_to_start_pairs,"
          "vs_cross_correlation_pairs,response,arrival_1,arrival_2,arrival_3,distance_12,"
          "distance_23,travel_time_sts_12,travel_time_sts_23,travel_time_cc_12,"
          "travel_time_cc_23\n";
@@ -187,7 +187,7 @@ fs::path write_run(const std::string& name, bool cemented, bool probes) {
       o << v.id << ',' << (v.during_shear ? 4 : 3) << ',' << (v.during_shear ? 1 : 0) << ','
         << v.history << ',' << v.cement_content << ",0.1," << v.p << ',' << v.sigma_axial << ','
         << v.sigma_radial << ',' << v.axial_strain << ",2000," << v.vs << ','
-        << v.vs_cross_correlation << ',' << v.vs << ',' << v.vs_cross_correlation
+        << v.vs_start_to_start << ',' << v.vs_start_to_start << ',' << v.vs
         << ",0.01,1e-4,2e-4,3e-4,0.1,0.1,1e-4,1e-4,1e-4,1e-4\n";
   }
   return d;
