@@ -55,6 +55,31 @@ const Case corpus[] = {
     {"membrane_thickness.prm", "membrane_thickness.prm", "'Membrane/thickness'"},
     {"membrane_time_step.prm", "membrane_time_step.prm", "'Membrane case/time step'"},
     {"membrane_stretch_limit.prm", "membrane_stretch_limit.prm", "'Membrane case/stretch limit'"},
+    // Particle files: every column, every kind of bad value.
+    {"material_index.prm", "material_index.csv:3", "material must be an integer in [0, 1], got 7"},
+    {"negative_material.prm", "negative_material.csv:3", "in [0, 1], got -1"},
+    {"empty_particle_file.prm", "empty_particle_file.csv", "no particles in the file"},
+    {"infinite_velocity.prm", "infinite_velocity.csv:3", "column 'vx' is not finite: 'inf'"},
+    {"hex_number.prm", "hex_number.csv:3", "column 'x' is not a number: '0x1p-3'"},
+    {"zero_radius.prm", "zero_radius.csv:3", "radius must be positive, got 0"},
+    {"binary_junk.prm", "binary_junk.csv:3", "column 'x' is not a number"},
+    // The parameter file's syntax.
+    {"unterminated_subsection.prm", "unterminated_subsection.prm",
+     "unequal numbers of 'subsection' and 'end'"},
+    {"stray_end.prm", "Line <2> of file <", "no subsection to leave"},
+    {"no_set_keyword.prm", "no_set_keyword.prm", "<scenario = membrane> could not be parsed"},
+    {"fractional_count.prm", "fractional_count.prm",
+     "value 1.5 for the entry named number of walls"},
+    // Values out of their documented range, per scenario.
+    {"negative_end_time.prm", "negative_end_time.prm", "value -1e-4 for the entry named end time"},
+    {"negative_time_step.prm", "negative_time_step.prm", "entry named time step"},
+    {"zero_density.prm", "zero_density.prm", "value 0 for the entry named density"},
+    {"nan_parameter.prm", "nan_parameter.prm", "value nan for the entry named shear modulus"},
+    {"triaxial_porosity.prm", "triaxial_porosity.prm", "'Triaxial/Specimen/porosity' = '0.9'"},
+    {"triaxial_rings.prm", "triaxial_rings.prm", "value 0 for the entry named number of rings"},
+    {"stage_type.prm", "stage_type.prm", "value squash for the entry named type"},
+    {"negative_confining.prm", "negative_confining.prm", "entry named confining stress"},
+    {"checkpoint_interval.prm", "checkpoint_interval.prm", "value -5 for the entry named interval"},
 };
 } // namespace
 
