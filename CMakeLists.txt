@@ -23,6 +23,30 @@ if(LLD_PROGRAM)
   add_link_options(-fuse-ld=lld)
 endif()
 
+# Sanitizer builds, each in its own build directory: CEMDEM_SANITIZE for the
+# unit tests under ASan+UBSan (.ci/run, build-asan/), CEMDEM_FUZZ for the
+# libFuzzer targets of tests/fuzz (clang; scripts/fuzz, build-fuzz/). -O1:
+# the sanitized code is compiled for finding bugs, not for timing.
+option(CEMDEM_SANITIZE "Compile everything with -fsanitize=address,undefined" OFF)
+option(CEMDEM_FUZZ "Build the libFuzzer targets (clang); implies CEMDEM_SANITIZE" OFF)
+if(CEMDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CEMDEM_FUZZ needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz does)")
+  endif()
+  # clang ignores `#pragma GCC target`, so the AVX2 and AVX-512 kernels of
+  # dem/ and fem_membrane/ are compiled for them throughout: the fuzz
+  # programs run only where the CPU has both (scripts/fuzz checks).
+  add_compile_options(-fsanitize=fuzzer-no-link -mavx2 -mfma -mavx512f -mavx512vl
+                      -ffp-contract=off)
+  set(CEMDEM_SANITIZE ON)
+endif()
+if(CEMDEM_SANITIZE)
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
