@@ -22,6 +22,7 @@
 #include "apps/compare.h"
 #include "apps/deal_parameters.h"
 #include "apps/gap_command.h"
+#include "apps/openmp_wait.h"
 #include "apps/scenarios.h"
 #include "dem/error.h"
 
@@ -37,6 +38,7 @@ constexpr int kWriteFailed = 5;
 }
 
 int main(int argc, char** argv) {
+  cemdem::settle_openmp_wait_policy(argv);
   CLI::App app{"cemdem: discrete-element triaxial and shear-wave tests on cemented sand"};
   app.require_subcommand(1);
 
