@@ -39,16 +39,12 @@ if(CEMDEM_FUZZ)
   # programs run only where the CPU has both (scripts/fuzz checks).
   add_compile_options(-fsanitize=fuzzer-no-link -mavx2 -mfma -mavx512f -mavx512vl
                       -ffp-contract=off)
-  # The shared runtime: fem_membrane/ links as a shared library with
-  # --no-undefined, which clang's static ASan runtime (executables only) fails.
-  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-runtime-dir
-                  OUTPUT_VARIABLE CEMDEM_CLANG_RUNTIME_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
-  add_link_options(-shared-libsan -Wl,-rpath,${CEMDEM_CLANG_RUNTIME_DIR})
-  # One template of deal.II's Trilinos wrappers (SparseMatrix::reinit, used by
-  # the implicit membrane solver only) mangles differently under clang than in
-  # the GCC-built library: left undefined (after fem_membrane's
-  # --no-undefined, hence link_libraries), resolved lazily, never called by a
-  # fuzz target.
+  # Undefined symbols allowed in shared libraries (after fem_membrane's
+  # --no-undefined, hence link_libraries): clang's ASan runtime is linked into
+  # executables only, and one template of deal.II's Trilinos wrappers
+  # (SparseMatrix::reinit<DynamicSparsityPattern>, called by the implicit
+  # membrane solver only, never by a fuzz target) mangles differently under
+  # clang than in the GCC-built library.
   link_libraries(-Wl,-z,undefs -Wl,--allow-shlib-undefined)
   set(CEMDEM_SANITIZE ON)
 endif()
