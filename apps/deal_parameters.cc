@@ -6,6 +6,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -72,6 +73,27 @@ void check_numbers(const nlohmann::json& tree, const std::string& prefix, const 
   }
 }
 
+// The parameter tree as JSON. deal.II takes a value's bytes as they are; JSON
+// (and so summary.json and the checkpoint's case identity) takes UTF-8 only:
+// a value that is not (a file name in Latin-1) is refused naming its entry,
+// the key on the line of the ShortJSON text where the parser stopped.
+nlohmann::json parameter_tree(const std::string& text, const std::string& file) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    const std::size_t line = text.rfind('\n', at);
+    const std::size_t begin = line == std::string::npos ? 0 : line;
+    const std::size_t open = text.find('"', begin);
+    const std::size_t close = open == std::string::npos ? open : text.find('"', open + 1);
+    const std::string key = close == std::string::npos || close > at
+                                ? std::string("?")
+                                : text.substr(open + 1, close - open - 1);
+    throw Error(file + ": the value of parameter '" + key +
+                "' is not UTF-8 text (write it in UTF-8 or ASCII)");
+  }
+}
+
 } // namespace
 
 std::string one_line_message(const std::exception& e) {
@@ -119,7 +141,7 @@ void DealParameterSet::parse(const std::string& file, const std::vector<std::str
       throw Error("--set " + o + ": " + one_line(e));
     }
   }
-  check_numbers(nlohmann::json::parse(json()), "", file);
+  check_numbers(parameter_tree(json(), file), "", file);
 }
 
 void DealParameterSet::print(std::ostream& out) const {

@@ -80,6 +80,9 @@ const Case corpus[] = {
     {"stage_type.prm", "stage_type.prm", "value squash for the entry named type"},
     {"negative_confining.prm", "negative_confining.prm", "entry named confining stress"},
     {"checkpoint_interval.prm", "checkpoint_interval.prm", "value -5 for the entry named interval"},
+    // Found by fuzz_parameters: deal.II keeps any bytes, JSON needs UTF-8.
+    {"latin1_file_name.prm", "latin1_file_name.prm",
+     "the value of parameter 'particle file' is not UTF-8 text"},
 };
 } // namespace
 
