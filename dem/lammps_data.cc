@@ -164,55 +164,84 @@ bool is_section(std::string_view s) {
   return false;
 }
 
-} // namespace
+// Reads one data file in order: title, header, then each section. It keeps
+// what a later section and the messages need: the header's atom count, the
+// id -> index map and the line of every atom.
+class Reader {
+public:
+  explicit Reader(const std::string& path) : path_(path), src_(path), P_(path, src_) {}
 
-LammpsData read_lammps_data(const std::string& path) {
-  LineSource src(path);
-  Parser P(path, src);
-  LammpsData data;
-  std::string line;
-  if (!src.next(line)) {
-    src.finish(); // a failed decompression is the better message
-    throw Error(path + ":1: empty file, not a LAMMPS data file");
-  }
-  data.title = line;
-
-  long long natoms = -1;
-  std::array<bool, 3> have_box{false, false, false};
-  std::string section_store;
-
-  // Header: until the first section keyword.
-  while (src.next(line)) {
-    const std::string_view s = strip_comment(line);
-    if (s.empty())
-      continue;
-    if (is_section(s)) {
-      section_store = std::string(s);
-      break;
+  LammpsData read() {
+    read_title();
+    std::string section = read_header();
+    while (!section.empty()) {
+      read_section(section);
+      section = next_section();
     }
+    if (!have_atoms_ && natoms_ > 0)
+      P_.fail("no Atoms section");
+    src_.finish();
+    check_deep_overlaps();
+    return std::move(data_);
+  }
+
+private:
+  void read_title() {
+    if (!src_.next(line_)) {
+      src_.finish(); // a failed decompression is the better message
+      throw Error(path_ + ":1: empty file, not a LAMMPS data file");
+    }
+    data_.title = line_;
+  }
+
+  // Reads until the first section keyword and returns it ("" at the end of the file).
+  std::string read_header() {
+    std::array<bool, 3> have_box{false, false, false};
+    std::string first_section;
+    while (src_.next(line_)) {
+      const std::string_view s = strip_comment(line_);
+      if (s.empty())
+        continue;
+      if (is_section(s)) {
+        first_section = std::string(s);
+        break;
+      }
+      read_header_line(s, have_box);
+    }
+    if (natoms_ < 0)
+      P_.fail("header has no 'N atoms' line");
+    for (int k = 0; k < 3; ++k)
+      if (!have_box[k])
+        P_.fail("header has no '" + std::string(1, "xyz"[k]) + "lo " + std::string(1, "xyz"[k]) +
+                "hi' line");
+    data_.domain.periodic = {true, true, true};
+    return first_section;
+  }
+
+  void read_header_line(std::string_view s, std::array<bool, 3>& have_box) {
     const auto tok = split(s);
     if (tok.size() == 2 && tok[1] == "atoms") {
-      natoms = P.integer(tok[0], "the number of atoms");
-      if (natoms < 0)
-        P.fail("negative number of atoms");
+      natoms_ = P_.integer(tok[0], "the number of atoms");
+      if (natoms_ < 0)
+        P_.fail("negative number of atoms");
     } else if (tok.size() == 3 && tok[1] == "atom" && tok[2] == "types") {
-      data.atom_types = static_cast<int>(P.integer(tok[0], "the number of atom types"));
-      if (data.atom_types < 1)
-        P.fail("the number of atom types must be at least 1");
+      data_.atom_types = static_cast<int>(P_.integer(tok[0], "the number of atom types"));
+      if (data_.atom_types < 1)
+        P_.fail("the number of atom types must be at least 1");
     } else if (tok.size() == 4 && (tok[2] == "xlo" || tok[2] == "ylo" || tok[2] == "zlo")) {
       const int k = tok[2][0] - 'x';
       const std::string hi = std::string(1, "xyz"[k]) + "hi";
       if (tok[3] != hi)
-        P.fail("expected '" + std::string(tok[2]) + " " + hi + "'");
-      data.domain.lo[k] = P.number(tok[0], "the box");
-      data.domain.hi[k] = P.number(tok[1], "the box");
-      if (!(data.domain.hi[k] > data.domain.lo[k]))
-        P.fail(std::string("empty box: ") + std::string(tok[2]) + " >= " + hi);
+        P_.fail("expected '" + std::string(tok[2]) + " " + hi + "'");
+      data_.domain.lo[k] = P_.number(tok[0], "the box");
+      data_.domain.hi[k] = P_.number(tok[1], "the box");
+      if (!(data_.domain.hi[k] > data_.domain.lo[k]))
+        P_.fail(std::string("empty box: ") + std::string(tok[2]) + " >= " + hi);
       have_box[k] = true;
     } else if (tok.size() == 6 && tok[3] == "xy" && tok[4] == "xz" && tok[5] == "yz") {
       for (int k = 0; k < 3; ++k)
-        if (P.number(tok[k], "the tilt factors") != 0)
-          P.fail("triclinic boxes are not supported (non-zero tilt factors)");
+        if (P_.number(tok[k], "the tilt factors") != 0)
+          P_.fail("triclinic boxes are not supported (non-zero tilt factors)");
     } else if (tok.size() >= 2 && tok[1] == "extra") {
       // "N extra bond per atom" and the like: irrelevant to spheres.
     } else if (tok.size() >= 2 &&
@@ -220,151 +249,169 @@ LammpsData read_lammps_data(const std::string& path) {
                 tok[1] == "impropers" || tok[1] == "ellipsoids" || tok[1] == "lines" ||
                 tok[1] == "triangles" || tok[1] == "bodies" ||
                 (tok.size() == 3 && tok[2] == "types"))) {
-      if (P.integer(tok[0], "a header count") != 0 && tok.size() == 2)
-        P.fail("'" + std::string(s) + "': only spheres (atom_style granular) are supported");
+      if (P_.integer(tok[0], "a header count") != 0 && tok.size() == 2)
+        P_.fail("'" + std::string(s) + "': only spheres (atom_style granular) are supported");
     } else {
-      P.fail("unknown header line '" + std::string(s) + "'");
+      P_.fail("unknown header line '" + std::string(s) + "'");
     }
   }
-  if (natoms < 0)
-    throw Error(path + ":" + std::to_string(src.number()) + ": header has no 'N atoms' line");
-  for (int k = 0; k < 3; ++k)
-    if (!have_box[k])
-      throw Error(path + ":" + std::to_string(src.number()) + ": header has no '" +
-                  std::string(1, "xyz"[k]) + "lo " + std::string(1, "xyz"[k]) + "hi' line");
-  data.domain.periodic = {true, true, true};
 
-  std::unordered_map<GlobalId, std::size_t> index;
-  std::vector<long> atom_line; // for messages
-  bool have_atoms = false;
-  const Vec3 len = data.domain.length();
-  while (!section_store.empty()) {
-    const std::string_view section = section_store;
-    const long section_line = src.number();
-    std::string next_section;
-    if (section == "Atoms") {
-      if (have_atoms)
-        P.fail("second Atoms section");
-      have_atoms = true;
-      // The count is the header's word: memory for it only as far as the
-      // file can hold that many lines (an xz stream grows as it is read).
-      const auto bytes = src.bytes();
-      if (bytes && static_cast<unsigned long long>(natoms) > *bytes / kShortestAtomLine)
-        throw Error(path + ": header says " + std::to_string(natoms) + " atoms, but a file of " +
-                    std::to_string(*bytes) + " bytes holds at most " +
-                    std::to_string(*bytes / kShortestAtomLine) + " Atoms lines");
-      const auto expected = static_cast<std::size_t>(std::min<long long>(natoms, kReserveAtMost));
-      data.atoms.reserve(expected);
-      index.reserve(expected);
-      atom_line.reserve(expected);
-      while (static_cast<long long>(data.atoms.size()) < natoms) {
-        if (!src.next(line))
-          throw Error(path + ":" + std::to_string(src.number()) + ": Atoms section (line " +
-                      std::to_string(section_line) + ") ends after " +
-                      std::to_string(data.atoms.size()) + " of " + std::to_string(natoms) +
-                      " atoms");
-        const std::string_view s = strip_comment(line);
-        if (s.empty())
-          continue;
-        if (is_section(s))
-          P.fail("Atoms section ends after " + std::to_string(data.atoms.size()) + " of " +
-                 std::to_string(natoms) + " atoms");
-        const auto tok = split(s);
-        if (tok.size() != 7 && tok.size() != 10)
-          P.fail("an Atoms line of atom_style granular has 7 values (id type diameter density x y "
-                 "z) or 10 (with image flags), this one has " +
-                 std::to_string(tok.size()));
-        LammpsAtom a;
-        const long long id = P.integer(tok[0], "the atom id");
-        if (id < 1)
-          P.fail("atom id must be positive, got " + std::string(tok[0]));
-        a.id = static_cast<GlobalId>(id);
-        a.type = static_cast<int>(P.integer(tok[1], "the atom type"));
-        if (a.type < 1 || a.type > data.atom_types)
-          P.fail("atom type " + std::string(tok[1]) + " outside 1.." +
-                 std::to_string(data.atom_types));
-        a.diameter = P.number(tok[2], "the diameter");
-        if (!(a.diameter > 0))
-          P.fail("diameter must be positive, got " + std::string(tok[2]));
-        a.density = P.number(tok[3], "the density");
-        if (!(a.density > 0))
-          P.fail("density must be positive, got " + std::string(tok[3]));
-        for (int k = 0; k < 3; ++k) {
-          a.x[k] = P.number(tok[4 + k], "a coordinate");
-          if (std::fabs(a.x[k] - data.domain.lo[k]) > 1e3 * len[k] &&
-              std::fabs(a.x[k] - data.domain.hi[k]) > 1e3 * len[k])
-            P.fail("atom lies far outside the box");
-        }
-        if (tok.size() == 10)
-          for (int k = 0; k < 3; ++k)
-            P.integer(tok[7 + k], "an image flag");
-        a.x = data.domain.wrap(a.x);
-        if (!index.emplace(a.id, data.atoms.size()).second)
-          P.fail("duplicate atom id " + std::to_string(a.id));
-        data.atoms.push_back(a);
-        atom_line.push_back(src.number());
-      }
-    } else if (section == "Velocities") {
-      if (!have_atoms)
-        P.fail("Velocities section before the Atoms section");
-      long long seen = 0;
-      while (seen < natoms) {
-        if (!src.next(line))
-          throw Error(path + ":" + std::to_string(src.number()) +
-                      ": Velocities section ends after " + std::to_string(seen) + " of " +
-                      std::to_string(natoms) + " atoms");
-        const std::string_view s = strip_comment(line);
-        if (s.empty())
-          continue;
-        const auto tok = split(s);
-        if (tok.size() != 7)
-          P.fail("a Velocities line of atom_style granular has 7 values (id vx vy vz wx wy wz), "
-                 "this one has " +
-                 std::to_string(tok.size()));
-        const long long id = P.integer(tok[0], "the atom id");
-        const auto it = index.find(static_cast<GlobalId>(id));
-        if (id < 1 || it == index.end())
-          P.fail("velocity of unknown atom id " + std::string(tok[0]));
-        LammpsAtom& a = data.atoms[it->second];
-        for (int k = 0; k < 3; ++k) {
-          a.v[k] = P.number(tok[1 + k], "a velocity");
-          a.w[k] = P.number(tok[4 + k], "an angular velocity");
-        }
-        ++seen;
-      }
-    } else {
-      P.fail("section '" + std::string(section) +
-             "' is not supported (atom_style granular: Atoms, Velocities)");
+  void read_section(std::string_view section) {
+    if (section == "Atoms")
+      read_atoms();
+    else if (section == "Velocities")
+      read_velocities();
+    else
+      P_.fail("section '" + std::string(section) +
+              "' is not supported (atom_style granular: Atoms, Velocities)");
+  }
+
+  void read_atoms() {
+    if (have_atoms_)
+      P_.fail("second Atoms section");
+    have_atoms_ = true;
+    const long section_line = src_.number();
+    reserve_atoms();
+    while (static_cast<long long>(data_.atoms.size()) < natoms_) {
+      if (!src_.next(line_))
+        P_.fail("Atoms section (line " + std::to_string(section_line) + ") ends after " +
+                std::to_string(data_.atoms.size()) + " of " + std::to_string(natoms_) + " atoms");
+      const std::string_view s = strip_comment(line_);
+      if (s.empty())
+        continue;
+      if (is_section(s))
+        P_.fail("Atoms section ends after " + std::to_string(data_.atoms.size()) + " of " +
+                std::to_string(natoms_) + " atoms");
+      const LammpsAtom a = parse_atom(s);
+      if (!index_.emplace(a.id, data_.atoms.size()).second)
+        P_.fail("duplicate atom id " + std::to_string(a.id));
+      data_.atoms.push_back(a);
+      atom_line_.push_back(src_.number());
     }
-    // The next section keyword, or the end of the file.
-    section_store.clear();
-    while (src.next(line)) {
-      const std::string_view s = strip_comment(line);
+  }
+
+  // The count is the header's word: memory for it only as far as the file
+  // can hold that many lines (an xz stream grows as it is read).
+  void reserve_atoms() {
+    const auto bytes = src_.bytes();
+    if (bytes && static_cast<unsigned long long>(natoms_) > *bytes / kShortestAtomLine)
+      throw Error(path_ + ": header says " + std::to_string(natoms_) + " atoms, but a file of " +
+                  std::to_string(*bytes) + " bytes holds at most " +
+                  std::to_string(*bytes / kShortestAtomLine) + " Atoms lines");
+    const auto expected = static_cast<std::size_t>(std::min<long long>(natoms_, kReserveAtMost));
+    data_.atoms.reserve(expected);
+    index_.reserve(expected);
+    atom_line_.reserve(expected);
+  }
+
+  LammpsAtom parse_atom(std::string_view s) const {
+    const auto tok = split(s);
+    if (tok.size() != 7 && tok.size() != 10)
+      P_.fail("an Atoms line of atom_style granular has 7 values (id type diameter density x y "
+              "z) or 10 (with image flags), this one has " +
+              std::to_string(tok.size()));
+    LammpsAtom a;
+    const long long id = P_.integer(tok[0], "the atom id");
+    if (id < 1)
+      P_.fail("atom id must be positive, got " + std::string(tok[0]));
+    a.id = static_cast<GlobalId>(id);
+    a.type = static_cast<int>(P_.integer(tok[1], "the atom type"));
+    if (a.type < 1 || a.type > data_.atom_types)
+      P_.fail("atom type " + std::string(tok[1]) + " outside 1.." +
+              std::to_string(data_.atom_types));
+    a.diameter = P_.number(tok[2], "the diameter");
+    if (!(a.diameter > 0))
+      P_.fail("diameter must be positive, got " + std::string(tok[2]));
+    a.density = P_.number(tok[3], "the density");
+    if (!(a.density > 0))
+      P_.fail("density must be positive, got " + std::string(tok[3]));
+    const Vec3 len = data_.domain.length();
+    for (int k = 0; k < 3; ++k) {
+      a.x[k] = P_.number(tok[4 + k], "a coordinate");
+      if (std::fabs(a.x[k] - data_.domain.lo[k]) > 1e3 * len[k] &&
+          std::fabs(a.x[k] - data_.domain.hi[k]) > 1e3 * len[k])
+        P_.fail("atom lies far outside the box");
+    }
+    if (tok.size() == 10)
+      for (int k = 0; k < 3; ++k)
+        P_.integer(tok[7 + k], "an image flag");
+    a.x = data_.domain.wrap(a.x);
+    return a;
+  }
+
+  void read_velocities() {
+    if (!have_atoms_)
+      P_.fail("Velocities section before the Atoms section");
+    long long seen = 0;
+    while (seen < natoms_) {
+      if (!src_.next(line_))
+        P_.fail("Velocities section ends after " + std::to_string(seen) + " of " +
+                std::to_string(natoms_) + " atoms");
+      const std::string_view s = strip_comment(line_);
+      if (s.empty())
+        continue;
+      const auto tok = split(s);
+      if (tok.size() != 7)
+        P_.fail("a Velocities line of atom_style granular has 7 values (id vx vy vz wx wy wz), "
+                "this one has " +
+                std::to_string(tok.size()));
+      const long long id = P_.integer(tok[0], "the atom id");
+      const auto it = index_.find(static_cast<GlobalId>(id));
+      if (id < 1 || it == index_.end())
+        P_.fail("velocity of unknown atom id " + std::string(tok[0]));
+      LammpsAtom& a = data_.atoms[it->second];
+      for (int k = 0; k < 3; ++k) {
+        a.v[k] = P_.number(tok[1 + k], "a velocity");
+        a.w[k] = P_.number(tok[4 + k], "an angular velocity");
+      }
+      ++seen;
+    }
+  }
+
+  // The next section keyword, or "" at the end of the file.
+  std::string next_section() {
+    while (src_.next(line_)) {
+      const std::string_view s = strip_comment(line_);
       if (s.empty())
         continue;
       if (!is_section(s))
-        P.fail("expected a section keyword (Atoms, Velocities), found '" + std::string(s) + "'");
-      section_store = std::string(s);
-      break;
+        P_.fail("expected a section keyword (Atoms, Velocities), found '" + std::string(s) + "'");
+      return std::string(s);
+    }
+    return {};
+  }
+
+  void check_deep_overlaps() const {
+    std::vector<Vec3> x(data_.atoms.size());
+    std::vector<double> r(data_.atoms.size());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      x[k] = data_.atoms[k].x;
+      r[k] = 0.5 * data_.atoms[k].diameter;
+    }
+    if (const auto o = find_deep_overlap(x, r, data_.domain)) {
+      std::ostringstream s;
+      s << path_ << ":" << atom_line_[o->second] << ": atom " << data_.atoms[o->second].id
+        << " overlaps atom " << data_.atoms[o->first].id << " (line " << atom_line_[o->first]
+        << ") by " << o->overlap << " m, more than half the smaller radius (a duplicate?)";
+      throw Error(s.str());
     }
   }
-  if (!have_atoms && natoms > 0)
-    throw Error(path + ":" + std::to_string(src.number()) + ": no Atoms section");
-  src.finish();
-  std::vector<Vec3> x(data.atoms.size());
-  std::vector<double> r(data.atoms.size());
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    x[k] = data.atoms[k].x;
-    r[k] = 0.5 * data.atoms[k].diameter;
-  }
-  if (const auto o = find_deep_overlap(x, r, data.domain)) {
-    std::ostringstream s;
-    s << path << ":" << atom_line[o->second] << ": atom " << data.atoms[o->second].id
-      << " overlaps atom " << data.atoms[o->first].id << " (line " << atom_line[o->first] << ") by "
-      << o->overlap << " m, more than half the smaller radius (a duplicate?)";
-    throw Error(s.str());
-  }
-  return data;
+
+  const std::string& path_;
+  LineSource src_;
+  Parser P_;
+  LammpsData data_;
+  std::string line_;
+  long long natoms_ = -1;
+  bool have_atoms_ = false;
+  std::unordered_map<GlobalId, std::size_t> index_;
+  std::vector<long> atom_line_; // for messages
+};
+
+} // namespace
+
+LammpsData read_lammps_data(const std::string& path) {
+  return Reader(path).read();
 }
 
 void add_to_particles(const LammpsData& data, Particles& p, std::uint16_t material) {
