@@ -114,6 +114,186 @@ struct OldPair {
   PairState state;
 };
 
+// Pair history by global ids: what survives a reorder of the particles.
+using KeptHistory = std::vector<std::pair<std::array<GlobalId, 2>, PairState>>;
+
+KeptHistory history_by_ids(const Particles& p, const PairList& pairs) {
+  KeptHistory kept;
+  kept.reserve(pairs.size());
+  for (std::size_t q = 0; q < pairs.size(); ++q)
+    if (pairs.state[q].carries_history())
+      kept.push_back({{p.id[pairs.i[q]], p.id[pairs.j[q]]}, pairs.state[q]});
+  return kept;
+}
+
+std::vector<std::size_t> cell_of_particles(const Grid& grid, const Particles& p) {
+  std::vector<std::size_t> cell_of(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const auto c = grid.coords(p.x[k]);
+    cell_of[k] = grid.index(c[0], c[1], c[2]);
+  }
+  return cell_of;
+}
+
+// The particles of cell c are members[start[c]] .. members[start[c + 1] - 1],
+// in index order.
+struct CellLists {
+  std::vector<std::uint32_t> start, members;
+};
+
+CellLists cell_lists(const Grid& grid, const std::vector<std::size_t>& cell_of) {
+  const std::size_t n = cell_of.size();
+  CellLists cl{std::vector<std::uint32_t>(grid.cells() + 1, 0), std::vector<std::uint32_t>(n)};
+  for (std::size_t k = 0; k < n; ++k)
+    ++cl.start[cell_of[k] + 1];
+  std::partial_sum(cl.start.begin(), cl.start.end(), cl.start.begin());
+  std::vector<std::uint32_t> fill(cl.start.begin(), cl.start.end() - 1);
+  for (std::size_t k = 0; k < n; ++k)
+    cl.members[fill[cell_of[k]]++] = static_cast<std::uint32_t>(k);
+  return cl;
+}
+
+// The old history in the new local indices, oriented a < b and sorted; the
+// pairs of particle a are pairs[begin[a]] .. pairs[begin[a + 1] - 1].
+struct LocalHistory {
+  std::vector<OldPair> pairs;
+  std::vector<std::uint32_t> begin;
+};
+
+LocalHistory history_in_local_indices(const Particles& p, KeptHistory kept) {
+  const std::size_t n = p.size();
+  GlobalId max_gid = 0;
+  for (GlobalId g : p.id)
+    max_gid = std::max(max_gid, g);
+  std::vector<std::uint32_t> index_of(n ? max_gid + 1 : 0, kNone);
+  for (std::size_t k = 0; k < n; ++k)
+    index_of[p.id[k]] = static_cast<std::uint32_t>(k);
+  LocalHistory h;
+  std::vector<OldPair>& old = h.pairs;
+  old.reserve(kept.size());
+  for (auto& [g, s] : kept) {
+    if (g[0] > max_gid || g[1] > max_gid)
+      continue;
+    std::uint32_t a = index_of[g[0]], b = index_of[g[1]];
+    if (a == kNone || b == kNone)
+      continue;
+    if (a > b) {
+      std::swap(a, b);
+      s.shear.fs = -s.shear.fs;
+      s.shear.n = -s.shear.n;
+    }
+    old.push_back({a, b, s});
+  }
+  std::sort(old.begin(), old.end(),
+            [](const OldPair& u, const OldPair& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
+  h.begin.assign(n + 1, 0);
+  for (const OldPair& o : old)
+    ++h.begin[o.a + 1];
+  std::partial_sum(h.begin.begin(), h.begin.end(), h.begin.begin());
+  return h;
+}
+
+// The new pairs, chunk by chunk of particles i: partners j > i and their
+// history; the chunks concatenated in order are the pair list.
+struct Candidates {
+  std::vector<std::vector<std::uint32_t>> j;
+  std::vector<std::vector<PairState>> state;
+  std::vector<std::uint32_t> count; // pairs of each particle i
+};
+
+// Appends the partners of particle i (sorted) and their history to js and st;
+// returns how many.
+std::uint32_t add_partners(std::size_t i, const Particles& p, const Domain& domain,
+                           const Grid& grid, const CellLists& cl, const LocalHistory& h,
+                           double skin, std::vector<std::uint32_t>& mine,
+                           std::vector<std::uint32_t>& js, std::vector<PairState>& st) {
+  std::array<std::size_t, 27> cells{};
+  mine.clear();
+  const Vec3 xi = p.x[i];
+  const double ri = p.radius[i];
+  const int m = grid.stencil(grid.coords(xi), cells);
+  for (int s = 0; s < m; ++s) {
+    for (std::uint32_t q = cl.start[cells[s]]; q < cl.start[cells[s] + 1]; ++q) {
+      const std::uint32_t jj = cl.members[q];
+      if (jj <= i)
+        continue;
+      const Vec3 d = domain.minimum_image(p.x[jj] - xi);
+      const double rc = ri + p.radius[jj] + skin;
+      if (norm2(d) < rc * rc)
+        mine.push_back(jj);
+    }
+  }
+  const std::vector<OldPair>& old = h.pairs;
+  // Bonded pairs stay whatever their separation.
+  for (std::uint32_t q = h.begin[i]; q < h.begin[i + 1]; ++q)
+    if (old[q].state.bond >= 0)
+      mine.push_back(old[q].b);
+  std::sort(mine.begin(), mine.end());
+  mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+  // Merge with the old history of this particle (both sorted by partner).
+  std::uint32_t q = h.begin[i];
+  for (std::uint32_t jj : mine) {
+    while (q < h.begin[i + 1] && old[q].b < jj)
+      ++q;
+    st.push_back(q < h.begin[i + 1] && old[q].b == jj ? old[q].state : PairState{});
+    js.push_back(jj);
+  }
+  return static_cast<std::uint32_t>(mine.size());
+}
+
+Candidates find_candidates(const Particles& p, const Domain& domain, const Grid& grid,
+                           const CellLists& cl, const LocalHistory& h, double skin) {
+  const std::size_t n = p.size();
+  const std::size_t nchunks = (n + kChunk - 1) / kChunk;
+  Candidates out{std::vector<std::vector<std::uint32_t>>(nchunks),
+                 std::vector<std::vector<PairState>>(nchunks), std::vector<std::uint32_t>(n, 0)};
+#pragma omp parallel for schedule(dynamic, 1) if (nchunks >= parallel_min_chunks)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    std::vector<std::uint32_t> mine;
+    const std::size_t end = std::min(n, (c + 1) * kChunk);
+    for (std::size_t i = c * kChunk; i < end; ++i)
+      out.count[i] = add_partners(i, p, domain, grid, cl, h, skin, mine, out.j[c], out.state[c]);
+  }
+  return out;
+}
+
+// Lays the chunks out as the flat list i, j, state with begin[].
+void fill_pair_list(const Candidates& cand, PairList& pairs) {
+  const std::size_t n = cand.count.size();
+  const std::size_t nchunks = cand.j.size();
+  pairs.begin.assign(n + 1, 0);
+  for (std::size_t k = 0; k < n; ++k)
+    pairs.begin[k + 1] = pairs.begin[k] + cand.count[k];
+  const std::size_t np = pairs.begin[n];
+  pairs.i.resize(np);
+  pairs.j.resize(np);
+  pairs.state.resize(np);
+  std::vector<std::size_t> chunk_offset(nchunks + 1, 0);
+  for (std::size_t c = 0; c < nchunks; ++c)
+    chunk_offset[c + 1] = chunk_offset[c] + cand.j[c].size();
+#pragma omp parallel for schedule(static) if (nchunks >= parallel_min_chunks)
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    std::copy(cand.j[c].begin(), cand.j[c].end(), pairs.j.begin() + chunk_offset[c]);
+    std::copy(cand.state[c].begin(), cand.state[c].end(), pairs.state.begin() + chunk_offset[c]);
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    std::fill(pairs.i.begin() + pairs.begin[k], pairs.i.begin() + pairs.begin[k + 1],
+              static_cast<std::uint32_t>(k));
+}
+
+// The pairs of each particle as j, in pair order.
+void transpose_pairs(std::size_t n, PairList& pairs) {
+  const std::size_t np = pairs.j.size();
+  pairs.tbegin.assign(n + 1, 0);
+  for (std::size_t q = 0; q < np; ++q)
+    ++pairs.tbegin[pairs.j[q] + 1];
+  std::partial_sum(pairs.tbegin.begin(), pairs.tbegin.end(), pairs.tbegin.begin());
+  pairs.tpair.resize(np);
+  std::vector<std::uint32_t> fill(pairs.tbegin.begin(), pairs.tbegin.end() - 1);
+  for (std::size_t q = 0; q < np; ++q)
+    pairs.tpair[fill[pairs.j[q]]++] = static_cast<std::uint32_t>(q);
+}
+
 } // namespace
 
 namespace {
@@ -164,13 +344,7 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
   // measured here, not taken from needs_rebuild(): set-up code builds
   // without asking it first (once per build, against a build's cost).
   const double came = largest_displacement(p, x_at_build_);
-
-  // Keep the history of the old list by global ids before anything moves.
-  std::vector<std::pair<std::array<GlobalId, 2>, PairState>> kept;
-  kept.reserve(pairs.size());
-  for (std::size_t q = 0; q < pairs.size(); ++q)
-    if (pairs.state[q].carries_history())
-      kept.push_back({{p.id[pairs.i[q]], p.id[pairs.j[q]]}, pairs.state[q]});
+  KeptHistory kept = history_by_ids(p, pairs);
 
   if (domain.any_periodic())
     for (Vec3& x : p.x)
@@ -182,141 +356,19 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
   const double cutoff = 2.0 * rmax + skin_;
   const Grid grid = make_grid(p, domain, cutoff);
 
-  std::vector<std::size_t> cell_of(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto c = grid.coords(p.x[k]);
-    cell_of[k] = grid.index(c[0], c[1], c[2]);
-  }
-
+  std::vector<std::size_t> cell_of = cell_of_particles(grid, p);
   bool reordered = false;
   if (sort_every_ > 0 && builds_ % static_cast<std::size_t>(sort_every_) == 0 && n > 1) {
     sort_particles(p, cell_of);
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto c = grid.coords(p.x[k]);
-      cell_of[k] = grid.index(c[0], c[1], c[2]);
-    }
+    cell_of = cell_of_particles(grid, p);
     reordered = true;
   }
   ++builds_;
 
-  // Particles of each cell, in index order.
-  std::vector<std::uint32_t> cell_start(grid.cells() + 1, 0), cell_members(n);
-  for (std::size_t k = 0; k < n; ++k)
-    ++cell_start[cell_of[k] + 1];
-  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t k = 0; k < n; ++k)
-      cell_members[fill[cell_of[k]]++] = static_cast<std::uint32_t>(k);
-  }
-
-  // Old history, now in the new local indices, oriented a < b, sorted.
-  GlobalId max_gid = 0;
-  for (GlobalId g : p.id)
-    max_gid = std::max(max_gid, g);
-  std::vector<std::uint32_t> index_of(n ? max_gid + 1 : 0, kNone);
-  for (std::size_t k = 0; k < n; ++k)
-    index_of[p.id[k]] = static_cast<std::uint32_t>(k);
-  std::vector<OldPair> old;
-  old.reserve(kept.size());
-  for (auto& [g, s] : kept) {
-    if (g[0] > max_gid || g[1] > max_gid)
-      continue;
-    std::uint32_t a = index_of[g[0]], b = index_of[g[1]];
-    if (a == kNone || b == kNone)
-      continue;
-    if (a > b) {
-      std::swap(a, b);
-      s.shear.fs = -s.shear.fs;
-      s.shear.n = -s.shear.n;
-    }
-    old.push_back({a, b, s});
-  }
-  std::sort(old.begin(), old.end(),
-            [](const OldPair& u, const OldPair& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
-  std::vector<std::uint32_t> old_begin(n + 1, 0);
-  for (const OldPair& o : old)
-    ++old_begin[o.a + 1];
-  std::partial_sum(old_begin.begin(), old_begin.end(), old_begin.begin());
-
-  // Candidate pairs, chunk by chunk; chunks are concatenated in order.
-  const std::size_t nchunks = (n + kChunk - 1) / kChunk;
-  std::vector<std::vector<std::uint32_t>> chunk_j(nchunks);
-  std::vector<std::vector<PairState>> chunk_state(nchunks);
-  std::vector<std::uint32_t> count(n, 0);
-  const double skin = skin_;
-
-#pragma omp parallel for schedule(dynamic, 1) if (nchunks >= parallel_min_chunks)
-  for (std::size_t c = 0; c < nchunks; ++c) {
-    std::vector<std::uint32_t>& js = chunk_j[c];
-    std::vector<PairState>& st = chunk_state[c];
-    std::array<std::size_t, 27> cells{};
-    std::vector<std::uint32_t> mine;
-    const std::size_t end = std::min(n, (c + 1) * kChunk);
-    for (std::size_t i = c * kChunk; i < end; ++i) {
-      mine.clear();
-      const Vec3 xi = p.x[i];
-      const double ri = p.radius[i];
-      const int m = grid.stencil(grid.coords(xi), cells);
-      for (int s = 0; s < m; ++s) {
-        for (std::uint32_t q = cell_start[cells[s]]; q < cell_start[cells[s] + 1]; ++q) {
-          const std::uint32_t jj = cell_members[q];
-          if (jj <= i)
-            continue;
-          const Vec3 d = domain.minimum_image(p.x[jj] - xi);
-          const double rc = ri + p.radius[jj] + skin;
-          if (norm2(d) < rc * rc)
-            mine.push_back(jj);
-        }
-      }
-      // Bonded pairs stay whatever their separation.
-      for (std::uint32_t q = old_begin[i]; q < old_begin[i + 1]; ++q)
-        if (old[q].state.bond >= 0)
-          mine.push_back(old[q].b);
-      std::sort(mine.begin(), mine.end());
-      mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-      // Merge with the old history of this particle (both sorted by partner).
-      std::uint32_t q = old_begin[i];
-      for (std::uint32_t jj : mine) {
-        while (q < old_begin[i + 1] && old[q].b < jj)
-          ++q;
-        st.push_back(q < old_begin[i + 1] && old[q].b == jj ? old[q].state : PairState{});
-        js.push_back(jj);
-      }
-      count[i] = static_cast<std::uint32_t>(mine.size());
-    }
-  }
-
-  pairs.begin.assign(n + 1, 0);
-  for (std::size_t k = 0; k < n; ++k)
-    pairs.begin[k + 1] = pairs.begin[k] + count[k];
-  const std::size_t np = pairs.begin[n];
-  pairs.i.resize(np);
-  pairs.j.resize(np);
-  pairs.state.resize(np);
-  std::vector<std::size_t> chunk_offset(nchunks + 1, 0);
-  for (std::size_t c = 0; c < nchunks; ++c)
-    chunk_offset[c + 1] = chunk_offset[c] + chunk_j[c].size();
-#pragma omp parallel for schedule(static) if (nchunks >= parallel_min_chunks)
-  for (std::size_t c = 0; c < nchunks; ++c) {
-    std::copy(chunk_j[c].begin(), chunk_j[c].end(), pairs.j.begin() + chunk_offset[c]);
-    std::copy(chunk_state[c].begin(), chunk_state[c].end(), pairs.state.begin() + chunk_offset[c]);
-  }
-  for (std::size_t k = 0; k < n; ++k)
-    std::fill(pairs.i.begin() + pairs.begin[k], pairs.i.begin() + pairs.begin[k + 1],
-              static_cast<std::uint32_t>(k));
-
-  // Transpose: the pairs of each particle as j, in pair order.
-  pairs.tbegin.assign(n + 1, 0);
-  for (std::size_t q = 0; q < np; ++q)
-    ++pairs.tbegin[pairs.j[q] + 1];
-  std::partial_sum(pairs.tbegin.begin(), pairs.tbegin.end(), pairs.tbegin.begin());
-  pairs.tpair.resize(np);
-  {
-    std::vector<std::uint32_t> fill(pairs.tbegin.begin(), pairs.tbegin.end() - 1);
-    for (std::size_t q = 0; q < np; ++q)
-      pairs.tpair[fill[pairs.j[q]]++] = static_cast<std::uint32_t>(q);
-  }
+  const CellLists cells = cell_lists(grid, cell_of);
+  const LocalHistory history = history_in_local_indices(p, std::move(kept));
+  fill_pair_list(find_candidates(p, domain, grid, cells, history, skin_), pairs);
+  transpose_pairs(n, pairs);
 
   pairs.set_touching_unknown();
   x_at_build_ = p.x;
