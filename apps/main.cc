@@ -33,117 +33,217 @@
 #include <system_error>
 
 namespace {
+
 constexpr int kWriteFailed = 5;
-}
 
-int main(int argc, char** argv) {
-  CLI::App app{"cemdem: discrete-element triaxial and shear-wave tests on cemented sand"};
-  app.require_subcommand(1);
-
-  std::string case_file, output_dir;
+// Each subcommand's options live in one struct that CLI11 binds to by
+// reference: the struct is made in main() and must not move after binding.
+struct RunCommand {
+  CLI::App* app = nullptr;
+  std::string case_file, output_dir, restart;
   std::vector<std::string> overrides;
   int threads = 0;
   bool quiet = false;
-  CLI::App* run = app.add_subcommand("run", "Run a case from a parameter file");
-  run->add_option("case", case_file, "Parameter file (.prm)")->required();
-  run->add_option("--output,-o", output_dir, "Output directory (default: out/<case name>)");
-  run->add_option("--set", overrides, "Override a parameter: section/sub/name=value")->take_all();
-  run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
-  run->add_flag("--quiet,-q", quiet, "No progress line");
-  std::string restart;
   std::uint64_t stop_after = 0;
-  run->add_option("--restart", restart,
+};
+
+struct AnalyzeCommand {
+  CLI::App* app = nullptr;
+  std::string dir, output, at_strain;
+};
+
+struct CompareCommand {
+  CLI::App* app = nullptr;
+  cemdem::CompareOptions options;
+  std::string dir_a, dir_b, report_dir;
+};
+
+struct GapCommand {
+  CLI::App* app = nullptr;
+  CLI::App* diagnose = nullptr;
+  CLI::App* twin = nullptr;
+  CLI::App* effects = nullptr;
+  cemdem::GapCommandOptions options;
+};
+
+void add_run_command(CLI::App& app, RunCommand& c) {
+  CLI::App* run = c.app = app.add_subcommand("run", "Run a case from a parameter file");
+  run->add_option("case", c.case_file, "Parameter file (.prm)")->required();
+  run->add_option("--output,-o", c.output_dir, "Output directory (default: out/<case name>)");
+  run->add_option("--set", c.overrides, "Override a parameter: section/sub/name=value")->take_all();
+  run->add_option("--threads", c.threads, "OpenMP threads (default: all cores)");
+  run->add_flag("--quiet,-q", c.quiet, "No progress line");
+  run->add_option("--restart", c.restart,
                   "Continue the run of CASE.prm from DIR/checkpoint.h5 (written every "
                   "'Checkpoint/interval' steps and at the end); give the file or DIR. The "
                   "output continues in DIR");
-  run->add_option("--stop-after-steps", stop_after,
+  run->add_option("--stop-after-steps", c.stop_after,
                   "Write a checkpoint at the first loop iteration at or after this simulation "
                   "step and exit with status 3 (for testing restarts; SIGINT or SIGTERM "
                   "write a checkpoint at the next step and exit with status 4)");
+}
 
-  std::string analyze_dir, analyze_output, at_strain;
-  CLI::App* analyze = app.add_subcommand(
+void add_analyze_command(CLI::App& app, AnalyzeCommand& c) {
+  c.app = app.add_subcommand(
       "analyze", "Microscale analysis of a run's snapshots: fabric and force tensors, "
                  "spherical histograms, force statistics, local maps, breakage maps, wave field");
-  analyze->add_option("dir", analyze_dir, "Output directory of a run (holds snapshots.h5)")
-      ->required();
-  analyze->add_option("--at-strain", at_strain,
-                      "Comma-separated axial strains from the start of shear, as fractions "
-                      "(0.01) or percent (1%): the nearest snapshots (default: every snapshot)");
-  analyze->add_option("--output,-o", analyze_output, "Where to write (default: DIR/analysis)");
+  c.app->add_option("dir", c.dir, "Output directory of a run (holds snapshots.h5)")->required();
+  c.app->add_option("--at-strain", c.at_strain,
+                    "Comma-separated axial strains from the start of shear, as fractions "
+                    "(0.01) or percent (1%): the nearest snapshots (default: every snapshot)");
+  c.app->add_option("--output,-o", c.output, "Where to write (default: DIR/analysis)");
+}
 
-  CLI::App* print = app.add_subcommand("print-parameters",
-                                       "Print every parameter with its default, unit and meaning");
-
-  cemdem::BenchOptions bench_options;
+CLI::App* add_bench_command(CLI::App& app, cemdem::BenchOptions& o) {
   CLI::App* bench = app.add_subcommand(
       "bench", "Time the step loop on a dense packing at rest (particle-steps per second)");
-  bench->add_option("--packing", bench_options.packing,
+  bench->add_option("--packing", o.packing,
                     "LAMMPS/LIGGGHTS data file (atom_style granular, .xz allowed); "
                     "default: build a packing");
-  bench->add_option("--particles", bench_options.particles, "Size of a built packing");
-  bench->add_option("--steps", bench_options.steps, "Timed steps");
-  bench->add_option("--threads", bench_options.threads, "OpenMP threads (default: all cores)");
-  bench->add_flag("--bonds", bench_options.bonds,
+  bench->add_option("--particles", o.particles, "Size of a built packing");
+  bench->add_option("--steps", o.steps, "Timed steps");
+  bench->add_option("--threads", o.threads, "OpenMP threads (default: all cores)");
+  bench->add_flag("--bonds", o.bonds,
                   "Bond every touching pair (the cemented kernel of the 5 % cases)");
+  return bench;
+}
 
-  cemdem::CompareOptions compare_options;
-  std::string dir_a, dir_b, report_dir;
-  CLI::App* compare = app.add_subcommand(
+void add_compare_command(CLI::App& app, CompareCommand& c) {
+  CLI::App* compare = c.app = app.add_subcommand(
       "compare", "Report two finished triaxial runs side by side (report.md and PNGs)");
-  compare->add_option("dir_a", dir_a, "Output directory of run A")->required();
-  compare->add_option("dir_b", dir_b, "Output directory of run B")->required();
-  compare->add_option("--output,-o", report_dir,
+  compare->add_option("dir_a", c.dir_a, "Output directory of run A")->required();
+  compare->add_option("dir_b", c.dir_b, "Output directory of run B")->required();
+  compare->add_option("--output,-o", c.report_dir,
                       "Report directory (default: compare_<name A>_vs_<name B>)");
   compare
-      ->add_option("--at-strain", compare_options.at_strain,
+      ->add_option("--at-strain", c.options.at_strain,
                    "Axial strains of the radius profiles and breakage maps, comma-separated: "
                    "numbers (0.05 or 5%), peak, end")
       ->delimiter(',')
       ->capture_default_str();
   compare
-      ->add_option("--dilation-window", compare_options.metrics.dilation_window,
+      ->add_option("--dilation-window", c.options.metrics.dilation_window,
                    "Axial-strain window of the dilation-rate fit [-] (0: row to row)")
       ->capture_default_str();
+}
 
-  cemdem::GapCommandOptions gap_options;
-  CLI::App* gap = app.add_subcommand(
-      "gap", "Sim-to-real gap: where a model misses reference data, which unmodelled effect "
-             "causes it, how far adding it closes the gap on held-out data");
-  gap->require_subcommand(1);
-  CLI::App* diagnose = gap->add_subcommand("diagnose", "Diagnose a reference file's gap");
-  diagnose->add_option("--reference", gap_options.reference, "Reference CSV (gap/README.md)")
-      ->required();
-  diagnose->add_option("--campaign", gap_options.campaign, "Campaign .prm: templates per test")
-      ->required();
-  diagnose->add_option("--effects", gap_options.effects,
+void add_gap_diagnose_command(GapCommand& c) {
+  cemdem::GapCommandOptions& o = c.options;
+  CLI::App* diagnose = c.diagnose =
+      c.app->add_subcommand("diagnose", "Diagnose a reference file's gap");
+  diagnose->add_option("--reference", o.reference, "Reference CSV (gap/README.md)")->required();
+  diagnose->add_option("--campaign", o.campaign, "Campaign .prm: templates per test")->required();
+  diagnose->add_option("--effects", o.effects,
                        "Comma-separated candidate effects (default: all; `cemdem gap effects`)");
-  diagnose->add_option("--calibrate-on", gap_options.calibrate_on,
+  diagnose->add_option("--calibrate-on", o.calibrate_on,
                        "Selection of rows to fit on, e.g. 'test=triaxial' (default: all rows "
                        "not held out)");
-  diagnose->add_option("--hold-out", gap_options.hold_out,
+  diagnose->add_option("--hold-out", o.hold_out,
                        "Selection of rows never used in the fit, e.g. 'cement_content=0.025'");
-  diagnose->add_option("--jobs", gap_options.jobs, "Runs at once")->capture_default_str();
-  diagnose->add_option("--cache", gap_options.cache, "Run cache (default: OUTPUT/runs)");
-  diagnose->add_flag("--quiet,-q", gap_options.quiet, "No progress line");
-  diagnose->add_option("--output,-o", gap_options.output, "Report directory")->required();
-  CLI::App* twin = gap->add_subcommand(
+  diagnose->add_option("--jobs", o.jobs, "Runs at once")->capture_default_str();
+  diagnose->add_option("--cache", o.cache, "Run cache (default: OUTPUT/runs)");
+  diagnose->add_flag("--quiet,-q", o.quiet, "No progress line");
+  diagnose->add_option("--output,-o", o.output, "Report directory")->required();
+}
+
+void add_gap_twin_command(GapCommand& c) {
+  cemdem::GapCommandOptions& o = c.options;
+  CLI::App* twin = c.twin = c.app->add_subcommand(
       "twin", "Write a reference file from the model with hidden effects and noise");
-  twin->add_option("--campaign", gap_options.campaign, "Campaign .prm")->required();
-  twin->add_option("--conditions", gap_options.conditions,
+  twin->add_option("--campaign", o.campaign, "Campaign .prm")->required();
+  twin->add_option("--conditions", o.conditions,
                    "Reference CSV whose rows give the conditions and observables")
       ->required();
-  twin->add_option("--effect", gap_options.twin_effects, "Hidden effect NAME=MAGNITUDE")
-      ->take_all();
-  twin->add_option("--noise", gap_options.noise, "Relative 1-sigma noise")->capture_default_str();
-  twin->add_option("--seed", gap_options.seed, "Seed of the noise")->capture_default_str();
-  twin->add_option("--replicates", gap_options.twin_replicates, "Twin specimens per value")
+  twin->add_option("--effect", o.twin_effects, "Hidden effect NAME=MAGNITUDE")->take_all();
+  twin->add_option("--noise", o.noise, "Relative 1-sigma noise")->capture_default_str();
+  twin->add_option("--seed", o.seed, "Seed of the noise")->capture_default_str();
+  twin->add_option("--replicates", o.twin_replicates, "Twin specimens per value")
       ->capture_default_str();
-  twin->add_option("--jobs", gap_options.jobs, "Runs at once")->capture_default_str();
-  twin->add_option("--cache", gap_options.cache, "Run cache (default: beside OUTPUT, runs/)");
-  twin->add_flag("--quiet,-q", gap_options.quiet, "No progress line");
-  twin->add_option("--output,-o", gap_options.output, "Reference CSV to write")->required();
-  CLI::App* effects = gap->add_subcommand("effects", "List the registered effects");
+  twin->add_option("--jobs", o.jobs, "Runs at once")->capture_default_str();
+  twin->add_option("--cache", o.cache, "Run cache (default: beside OUTPUT, runs/)");
+  twin->add_flag("--quiet,-q", o.quiet, "No progress line");
+  twin->add_option("--output,-o", o.output, "Reference CSV to write")->required();
+}
+
+void add_gap_command(CLI::App& app, GapCommand& c) {
+  c.app = app.add_subcommand(
+      "gap", "Sim-to-real gap: where a model misses reference data, which unmodelled effect "
+             "causes it, how far adding it closes the gap on held-out data");
+  c.app->require_subcommand(1);
+  add_gap_diagnose_command(c);
+  add_gap_twin_command(c);
+  c.effects = c.app->add_subcommand("effects", "List the registered effects");
+}
+
+int run_compare(CompareCommand& c) {
+  c.options.dir_a = c.dir_a;
+  c.options.dir_b = c.dir_b;
+  c.options.output = c.report_dir;
+  const cemdem::Comparison comparison = cemdem::prepare_comparison(c.options);
+  std::cout << "cemdem: report in " << cemdem::write_comparison(comparison).string()
+            << "/report.md\n";
+  return 0;
+}
+
+int run_gap(const GapCommand& c) {
+  if (*c.diagnose)
+    return cemdem::run_gap_diagnose(c.options, std::cout);
+  if (*c.twin)
+    return cemdem::run_gap_twin(c.options, std::cout);
+  return cemdem::run_gap_effects(std::cout);
+}
+
+int run_analyze(const AnalyzeCommand& c) {
+  cemdem::analysis::AnalyzeOptions o;
+  o.dir = c.dir;
+  o.output = c.output;
+  if (c.app->count("--at-strain") > 0)
+    o.at_strain = cemdem::analysis::parse_strain_list(c.at_strain);
+  cemdem::analysis::analyze(o, std::cout);
+  return 0;
+}
+
+int run_case(const RunCommand& c, cemdem::DealParameterSet& prm) {
+  prm.parse(c.case_file, c.overrides);
+  cemdem::RunOptions options;
+  options.case_file = c.case_file;
+  // A run directory stands for the checkpoint it holds.
+  std::string restart = c.restart;
+  if (!restart.empty() && std::filesystem::is_directory(restart))
+    restart = (std::filesystem::path(restart) / "checkpoint.h5").string();
+  options.restart = restart;
+  options.stop_after_steps = c.stop_after;
+  options.overrides = c.overrides;
+  options.output_dir =
+      !c.output_dir.empty() ? std::filesystem::path(c.output_dir)
+      : !restart.empty()    ? std::filesystem::path(restart).parent_path()
+                         : std::filesystem::path("out") / std::filesystem::path(c.case_file).stem();
+  if (options.output_dir.empty())
+    options.output_dir = ".";
+  options.parameters = nlohmann::json::parse(prm.json());
+  options.progress = !c.quiet;
+  cemdem::run_scenario(prm, options);
+  std::cout << "cemdem: results in " << options.output_dir.string() << '\n';
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cemdem: discrete-element triaxial and shear-wave tests on cemented sand"};
+  app.require_subcommand(1);
+  RunCommand run;
+  add_run_command(app, run);
+  AnalyzeCommand analyze;
+  add_analyze_command(app, analyze);
+  CLI::App* print = app.add_subcommand("print-parameters",
+                                       "Print every parameter with its default, unit and meaning");
+  cemdem::BenchOptions bench_options;
+  CLI::App* bench = add_bench_command(app, bench_options);
+  CompareCommand compare;
+  add_compare_command(app, compare);
+  GapCommand gap;
+  add_gap_command(app, gap);
 
   try {
     app.parse(argc, argv);
@@ -156,24 +256,12 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (threads > 0)
-      omp_set_num_threads(threads);
-    if (*compare) {
-      compare_options.dir_a = dir_a;
-      compare_options.dir_b = dir_b;
-      compare_options.output = report_dir;
-      const cemdem::Comparison c = cemdem::prepare_comparison(compare_options);
-      std::cout << "cemdem: report in " << cemdem::write_comparison(c).string() << "/report.md\n";
-      return 0;
-    }
-    if (*gap) {
-      if (*diagnose)
-        return cemdem::run_gap_diagnose(gap_options, std::cout);
-      if (*twin)
-        return cemdem::run_gap_twin(gap_options, std::cout);
-      if (*effects)
-        return cemdem::run_gap_effects(std::cout);
-    }
+    if (run.threads > 0)
+      omp_set_num_threads(run.threads);
+    if (*compare.app)
+      return run_compare(compare);
+    if (*gap.app)
+      return run_gap(gap);
     cemdem::DealParameterSet prm;
     cemdem::declare_all_parameters(prm);
     if (*print) {
@@ -182,36 +270,10 @@ int main(int argc, char** argv) {
     }
     if (*bench)
       return cemdem::run_bench(bench_options);
-    if (*analyze) {
-      cemdem::analysis::AnalyzeOptions o;
-      o.dir = analyze_dir;
-      o.output = analyze_output;
-      if (analyze->count("--at-strain") > 0)
-        o.at_strain = cemdem::analysis::parse_strain_list(at_strain);
-      cemdem::analysis::analyze(o, std::cout);
-      return 0;
-    }
-    if (*run) {
-      prm.parse(case_file, overrides);
-      cemdem::RunOptions options;
-      options.case_file = case_file;
-      // A run directory stands for the checkpoint it holds.
-      if (!restart.empty() && std::filesystem::is_directory(restart))
-        restart = (std::filesystem::path(restart) / "checkpoint.h5").string();
-      options.restart = restart;
-      options.stop_after_steps = stop_after;
-      options.overrides = overrides;
-      options.output_dir = !output_dir.empty() ? std::filesystem::path(output_dir)
-                           : !restart.empty()  ? std::filesystem::path(restart).parent_path()
-                                               : std::filesystem::path("out") /
-                                                    std::filesystem::path(case_file).stem();
-      if (options.output_dir.empty())
-        options.output_dir = ".";
-      options.parameters = nlohmann::json::parse(prm.json());
-      options.progress = !quiet;
-      cemdem::run_scenario(prm, options);
-      std::cout << "cemdem: results in " << options.output_dir.string() << '\n';
-    }
+    if (*analyze.app)
+      return run_analyze(analyze);
+    if (*run.app)
+      return run_case(run, prm);
   } catch (const cemdem::Interrupted& e) {
     std::cerr << "cemdem: " << e.what() << '\n';
     return e.exit_status();
