@@ -99,79 +99,82 @@ bool energy_finite(const EnergyBalance& e) {
 // size_t would overflow long before.
 constexpr double kMostSteps = 1e12;
 
-} // namespace
-
-void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
-  // Everything is read and checked before the output directory exists.
-  Simulation sim;
+// Grain material first (index 0), then the walls'; returns the walls' index.
+std::uint16_t add_materials(ParameterSet& prm, Simulation& sim) {
   {
     Subsection s(prm, "Grain material");
     sim.materials.add(parse_material_parameters(prm, "grain"));
   }
-  std::uint16_t wall_material;
-  {
-    Subsection s(prm, "Wall material");
-    wall_material = sim.materials.add(parse_material_parameters(prm, "wall"));
-  }
-  std::vector<GlobalId> tracked;
-  double end_time, output_interval, vtk_interval;
+  Subsection s(prm, "Wall material");
+  return sim.materials.add(parse_material_parameters(prm, "wall"));
+}
+
+// What the subsection "Particles from file" asks for.
+struct FileCase {
+  std::filesystem::path path; // the particle file
   std::vector<ParticleRecord> records;
-  std::filesystem::path path;
-  {
-    Subsection s(prm, "Particles from file");
-    const std::string file = prm.get("particle file");
-    if (file.empty())
-      prm.fail("particle file", "no particle file given");
-    path = file;
-    if (path.is_relative())
-      path = options.case_file.parent_path() / path;
-    records = read_particle_file(path, sim.materials.size());
-    for (std::size_t k = 0; k < records.size(); ++k) {
-      const ParticleRecord& r = records[k];
-      sim.particles.add(k, r.x, r.radius, sim.materials[r.material].density, r.material, r.v, r.w);
-    }
-    end_time = prm.get_double("end time");
-    output_interval = prm.get_double("output interval");
-    vtk_interval = prm.get_double("vtk interval");
-    tracked = parse_ids(prm, "tracked particles", records.size());
-  }
-  {
-    auto walls = parse_plane_wall_parameters(prm, wall_material);
-    std::vector<PlaneWall*> seen;
-    for (const auto& w : walls)
-      seen.push_back(w.get());
-    check_walls_clear(prm, seen, records, path);
-    for (auto& w : walls)
-      sim.add_boundary(std::move(w));
-  }
-  const SimulationSettings settings = parse_simulation_parameters(prm);
-  // The pair law before the time step: a law's own stiffness may bound it.
-  const BondParameters bp = parse_bond_parameters(prm);
-  const auto effects = std::make_shared<const ActiveEffects>(parse_effects(prm));
-  sim.set_pair_interaction(make_pair_law(parse_laws(prm), bp.install, effects));
-  apply_simulation_settings(settings, sim, prm);
+  double end_time = 0;        // [s]
+  double output_interval = 0; // [s], 0: 200 rows
+  double vtk_interval = 0;    // [s], 0: first and last state
+  std::vector<GlobalId> tracked;
+};
 
-  // Cement the packing as read, at t = 0, when asked (subsection Bonds).
-  // (The bonded law also serves an uncemented run whose effects act on the
-  // contacts; bond outputs are for cemented runs.)
-  BondedHertzMindlinLaw* bonded =
-      bp.install ? dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction()) : nullptr;
-  nlohmann::json bond_report;
-  if (bp.install) {
-    const BondInstallationOptions bo = resolve_bond_options(bp, sim);
-    const BondInstallationReport r = install_bonds(sim, bo, bp.cement);
-    if (sim.time_step() > 0.5 * r.stable_time_step)
-      sim.set_time_step(0.5 * r.stable_time_step);
-    bond_report = {{"candidates", r.candidates},
-                   {"installed", r.installed},
-                   {"fraction", r.fraction},
-                   {"cement_content", r.cement_content},
-                   {"stable_time_step", r.stable_time_step}};
+// Reads the subsection and adds the file's spheres to sim.
+FileCase read_particles_section(ParameterSet& prm, const RunOptions& options, Simulation& sim) {
+  Subsection s(prm, "Particles from file");
+  FileCase fc;
+  const std::string file = prm.get("particle file");
+  if (file.empty())
+    prm.fail("particle file", "no particle file given");
+  fc.path = file;
+  if (fc.path.is_relative())
+    fc.path = options.case_file.parent_path() / fc.path;
+  fc.records = read_particle_file(fc.path, sim.materials.size());
+  for (std::size_t k = 0; k < fc.records.size(); ++k) {
+    const ParticleRecord& r = fc.records[k];
+    sim.particles.add(k, r.x, r.radius, sim.materials[r.material].density, r.material, r.v, r.w);
   }
+  fc.end_time = prm.get_double("end time");
+  fc.output_interval = prm.get_double("output interval");
+  fc.vtk_interval = prm.get_double("vtk interval");
+  fc.tracked = parse_ids(prm, "tracked particles", fc.records.size());
+  return fc;
+}
 
-  const double dt = sim.time_step();
-  // (Bonds may have lowered the step.)
-  const double steps = std::ceil(end_time / dt - 1e-9);
+void add_walls(ParameterSet& prm, Simulation& sim, std::uint16_t wall_material,
+               const FileCase& fc) {
+  auto walls = parse_plane_wall_parameters(prm, wall_material);
+  std::vector<PlaneWall*> seen;
+  for (const auto& w : walls)
+    seen.push_back(w.get());
+  check_walls_clear(prm, seen, fc.records, fc.path);
+  for (auto& w : walls)
+    sim.add_boundary(std::move(w));
+}
+
+// Cements the packing as read, at t = 0, and halves the time step below the
+// bonds' stable one when it is above; returns the installation report.
+nlohmann::json install_case_bonds(Simulation& sim, const BondParameters& bp) {
+  const BondInstallationOptions bo = resolve_bond_options(bp, sim);
+  const BondInstallationReport r = install_bonds(sim, bo, bp.cement);
+  if (sim.time_step() > 0.5 * r.stable_time_step)
+    sim.set_time_step(0.5 * r.stable_time_step);
+  return {{"candidates", r.candidates},
+          {"installed", r.installed},
+          {"fraction", r.fraction},
+          {"cement_content", r.cement_content},
+          {"stable_time_step", r.stable_time_step}};
+}
+
+// How many steps, and every how many a history row and a snapshot (0: none
+// between the first and the last).
+struct StepPlan {
+  double dt = 0; // [s]
+  std::size_t total = 0, out_every = 1, vtk_every = 0;
+};
+
+StepPlan plan_steps(ParameterSet& prm, const FileCase& fc, double dt) {
+  const double steps = std::ceil(fc.end_time / dt - 1e-9);
   if (!(steps >= 1) || !(steps <= kMostSteps)) {
     Subsection s(prm, "Particles from file");
     std::ostringstream why;
@@ -182,83 +185,114 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
       why << "a run of no step (the time step is " << dt << " s)";
     prm.fail("end time", why.str());
   }
-  const auto total_steps = static_cast<std::size_t>(steps);
-  const std::size_t out_every = output_interval > 0
-                                    ? std::max<std::size_t>(1, std::llround(output_interval / dt))
-                                    : std::max<std::size_t>(1, total_steps / 200);
-  const std::size_t vtk_every =
-      vtk_interval > 0 ? std::max<std::size_t>(1, std::llround(vtk_interval / dt)) : 0;
+  StepPlan plan;
+  plan.dt = dt;
+  plan.total = static_cast<std::size_t>(steps);
+  plan.out_every = fc.output_interval > 0
+                       ? std::max<std::size_t>(1, std::llround(fc.output_interval / dt))
+                       : std::max<std::size_t>(1, plan.total / 200);
+  plan.vtk_every =
+      fc.vtk_interval > 0 ? std::max<std::size_t>(1, std::llround(fc.vtk_interval / dt)) : 0;
+  return plan;
+}
 
-  sim.initialise();
-  if (!energy_finite(sim.energy()))
-    throw Error(path.string() +
-                ": the energy of the initial state is not finite (velocities, spins or "
-                "overlaps too large for a double)");
-
-  std::filesystem::create_directories(options.output_dir);
-  VtkSeries vtk(options.output_dir / "vtk", "particles");
-  VtkSeries vtk_bonds(options.output_dir / "vtk", "bonds");
-  std::unique_ptr<GrowingFile> events;
-  if (bonded) {
-    events = std::make_unique<GrowingFile>(options.output_dir / "bond_events.csv");
-    write_bond_events_header(events->stream());
+// The files that grow with the run: history.csv, ParaView series of the
+// particles (and bonds), bond_events.csv for a cemented run.
+class RunOutput {
+public:
+  RunOutput(const std::filesystem::path& dir, Simulation& sim, BondedHertzMindlinLaw* bonded,
+            const std::vector<GlobalId>& tracked)
+      : sim_(sim), bonded_(bonded), tracked_(tracked), vtk_(dir / "vtk", "particles"),
+        vtk_bonds_(dir / "vtk", "bonds"),
+        events_(bonded ? std::make_unique<GrowingFile>(dir / "bond_events.csv") : nullptr),
+        history_(dir / "history.csv") {
+    if (events_)
+      write_bond_events_header(events_->stream());
+    write_history_header();
   }
-  auto snapshot = [&] {
-    vtk.write_particles(sim.particles, sim.time());
-    if (bonded) {
-      write_bonds_vtu(vtk_bonds.next_file(), sim.particles, sim.domain, *bonded);
-      vtk_bonds.add(sim.time());
-    }
-  };
-  GrowingFile history(options.output_dir / "history.csv");
-  std::ostream& h = history.stream();
-  h << std::setprecision(12) << "step,time,contacts,";
-  write_energy_header(h);
-  for (const auto& b : sim.boundaries())
-    h << ',' << b->name() << "_fx," << b->name() << "_fy," << b->name() << "_fz";
-  if (bonded)
-    h << ",bonds_intact,bonds_broken_normal,bonds_broken_shear";
-  for (GlobalId id : tracked)
-    for (const char* c : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz"})
-      h << ",p" << id << '_' << c;
-  h << '\n';
 
-  auto record = [&] {
-    h << sim.steps_done() << ',' << sim.time() << ',' << sim.contacts() << ',';
-    write_energy_row(h, sim.energy());
-    for (const auto& b : sim.boundaries()) {
+  void snapshot() {
+    vtk_.write_particles(sim_.particles, sim_.time());
+    if (bonded_) {
+      write_bonds_vtu(vtk_bonds_.next_file(), sim_.particles, sim_.domain, *bonded_);
+      vtk_bonds_.add(sim_.time());
+    }
+  }
+
+  // One row of history.csv (and the bond failures since the last row).
+  void record() {
+    std::ostream& h = history_.stream();
+    h << sim_.steps_done() << ',' << sim_.time() << ',' << sim_.contacts() << ',';
+    write_energy_row(h, sim_.energy());
+    for (const auto& b : sim_.boundaries()) {
       const Vec3 f = b->force();
       h << ',' << f.x << ',' << f.y << ',' << f.z;
     }
-    if (bonded) {
-      const BondCounts c = bonded->counts();
+    if (bonded_) {
+      const BondCounts c = bonded_->counts();
       h << ',' << c.intact << ',' << c.broken_normal << ',' << c.broken_shear;
-      for (const BondFailureEvent& e : bonded->take_events())
-        write_bond_event_row(events->stream(), e);
+      for (const BondFailureEvent& e : bonded_->take_events())
+        write_bond_event_row(events_->stream(), e);
     }
-    for (GlobalId id : tracked) {
-      const std::size_t k = sim.particles.find(id);
-      const Particles& p = sim.particles;
+    for (GlobalId id : tracked_) {
+      const std::size_t k = sim_.particles.find(id);
+      const Particles& p = sim_.particles;
       // Contact force: the total less the body force.
-      const Vec3 fc = p.f[k] - p.mass[k] * sim.gravity;
+      const Vec3 fc = p.f[k] - p.mass[k] * sim_.gravity;
       for (const Vec3& v : {p.x[k], p.v[k], p.w[k], fc})
         h << ',' << v.x << ',' << v.y << ',' << v.z;
     }
     h << '\n';
-    history.flush();
-    if (events)
-      events->flush();
-  };
+    history_.flush();
+    if (events_)
+      events_->flush();
+  }
 
+  void flush_history() { history_.flush(); }
+
+  void commit() {
+    history_.commit();
+    if (events_)
+      events_->commit();
+  }
+
+private:
+  void write_history_header() {
+    std::ostream& h = history_.stream();
+    h << std::setprecision(12) << "step,time,contacts,";
+    write_energy_header(h);
+    for (const auto& b : sim_.boundaries())
+      h << ',' << b->name() << "_fx," << b->name() << "_fy," << b->name() << "_fz";
+    if (bonded_)
+      h << ",bonds_intact,bonds_broken_normal,bonds_broken_shear";
+    for (GlobalId id : tracked_)
+      for (const char* c : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz"})
+        h << ",p" << id << '_' << c;
+    h << '\n';
+  }
+
+  Simulation& sim_;
+  BondedHertzMindlinLaw* bonded_;
+  const std::vector<GlobalId>& tracked_;
+  VtkSeries vtk_, vtk_bonds_;
+  std::unique_ptr<GrowingFile> events_;
+  GrowingFile history_;
+};
+
+// Runs the planned steps, recording and checking the state every out_every
+// steps; an unstable state stops the run with the last good one written.
+// Returns the wall time of the loop and its output [s].
+double run_steps(Simulation& sim, const StepPlan& plan, RunOutput& out, const RunOptions& options) {
+  const double dt = plan.dt;
   Particles last_good = sim.particles;
   const auto wall_start = std::chrono::steady_clock::now();
   Progress progress("run", options.progress);
-  record();
-  snapshot();
+  out.record();
+  out.snapshot();
   try {
-    for (std::size_t s = 1; s <= total_steps; ++s) {
+    for (std::size_t s = 1; s <= plan.total; ++s) {
       sim.step();
-      if (s % out_every == 0 || s == total_steps) {
+      if (s % plan.out_every == 0 || s == plan.total) {
         sim.check_finite();
         if (!energy_finite(sim.energy())) {
           std::ostringstream m;
@@ -268,38 +302,39 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
             << dt << " s)";
           throw Error(m.str());
         }
-        record();
+        out.record();
         last_good = sim.particles;
         std::ostringstream d;
         d << "t = " << std::setprecision(4) << sim.time() << " s";
-        progress.update(static_cast<double>(s) / static_cast<double>(total_steps), d.str());
+        progress.update(static_cast<double>(s) / static_cast<double>(plan.total), d.str());
       }
-      if (vtk_every && s % vtk_every == 0 && s != total_steps)
-        snapshot();
+      if (plan.vtk_every && s % plan.vtk_every == 0 && s != plan.total)
+        out.snapshot();
     }
   } catch (const WriteError&) {
     throw; // nothing more is written
   } catch (const Error& e) {
-    history.flush();
+    out.flush_history();
     write_particle_file(options.output_dir / "last_good_state.csv", last_good);
     throw Error(std::string(e.what()) + "; the last good state is in " +
                 (options.output_dir / "last_good_state.csv").string());
   }
   progress.finish();
-  snapshot();
-  history.commit();
-  if (events)
-    events->commit();
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  out.snapshot();
+  out.commit();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
 
+void write_summary(const Simulation& sim, const StepPlan& plan, const RunOptions& options,
+                   const BondedHertzMindlinLaw* bonded, const nlohmann::json& bond_report,
+                   const std::vector<GlobalId>& tracked, double wall) {
   nlohmann::json summary;
   summary["scenario"] = "particles from file";
   summary["case"] = options.case_file.string();
   summary["parameters"] = options.parameters;
   summary["particles"] = sim.particles.size();
   summary["steps"] = sim.steps_done();
-  summary["time_step"] = dt;
+  summary["time_step"] = plan.dt;
   summary["rayleigh_time_step"] = sim.rayleigh_time_step();
   summary["density_scaling"] = sim.density_scaling();
   summary["end_time"] = sim.time();
@@ -330,6 +365,44 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   }
   write_atomically(options.output_dir / "summary.json",
                    [&](std::ostream& o) { o << summary.dump(2) << '\n'; });
+}
+
+} // namespace
+
+void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
+  // Everything is read and checked before the output directory exists.
+  Simulation sim;
+  const std::uint16_t wall_material = add_materials(prm, sim);
+  const FileCase fc = read_particles_section(prm, options, sim);
+  add_walls(prm, sim, wall_material, fc);
+  const SimulationSettings settings = parse_simulation_parameters(prm);
+  // The pair law before the time step: a law's own stiffness may bound it.
+  const BondParameters bp = parse_bond_parameters(prm);
+  const auto effects = std::make_shared<const ActiveEffects>(parse_effects(prm));
+  sim.set_pair_interaction(make_pair_law(parse_laws(prm), bp.install, effects));
+  apply_simulation_settings(settings, sim, prm);
+
+  // Cement the packing as read, at t = 0, when asked (subsection Bonds).
+  // (The bonded law also serves an uncemented run whose effects act on the
+  // contacts; bond outputs are for cemented runs.)
+  BondedHertzMindlinLaw* bonded =
+      bp.install ? dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction()) : nullptr;
+  nlohmann::json bond_report;
+  if (bp.install)
+    bond_report = install_case_bonds(sim, bp);
+  // After the bonds: they may have lowered the step.
+  const StepPlan plan = plan_steps(prm, fc, sim.time_step());
+
+  sim.initialise();
+  if (!energy_finite(sim.energy()))
+    throw Error(fc.path.string() +
+                ": the energy of the initial state is not finite (velocities, spins or "
+                "overlaps too large for a double)");
+
+  std::filesystem::create_directories(options.output_dir);
+  RunOutput out(options.output_dir, sim, bonded, fc.tracked);
+  const double wall = run_steps(sim, plan, out, options);
+  write_summary(sim, plan, options, bonded, bond_report, fc.tracked, wall);
 }
 
 } // namespace cemdem
