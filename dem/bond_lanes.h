@@ -13,6 +13,7 @@
 #include "dem/domain.h"
 #include "dem/hertz_mindlin.h"
 #include "dem/hertz_mindlin_law.h"
+#include "dem/pair_kernel_args.h"
 #include "dem/pair_list.h"
 #include "dem/parallel_bond.h"
 
@@ -35,28 +36,12 @@ struct BondFailure {
   BondState mode = BondState::broken_normal;
 };
 
-struct BondLaneArgs {
-  const Vec3* x;
-  const Vec3* v;
-  const Vec3* w;
-  const double* rad;
-  const double* mass;
-  const std::uint16_t* mat;
+// The pair kernel's arguments over the bonded pairs (idx: their pair indices,
+// increasing), and what the bonds need beside them.
+struct BondLaneArgs : PairKernelArgs {
   const GlobalId* id;
-  const std::uint32_t* pi;
-  const std::uint32_t* pj;
-  PairState* st;
-  PairOutput* o;
-  std::uint8_t* touching;
   Bond* bonds;
-  const hertz::Constants* cst; // per material pair, nm x nm
-  std::size_t nm;
-  const std::uint32_t* idx; // the bonded pairs, increasing
-  std::size_t np;           // how many
-  std::size_t nchunks;      // chunks of kPairChunk entries of idx
-  double dt;                // [s]
   const Domain* domain;
-  EnergyTally* partial;                            // per chunk
   std::vector<std::vector<BondFailure>>* failures; // per thread, in pair order within one
 };
 

@@ -325,38 +325,11 @@ void BondedHertzMindlinLaw::compute_lanes(const Particles& p, const Domain& doma
                                           const MaterialTable& materials, PairList& pairs,
                                           double dt, std::span<PairOutput> out,
                                           EnergyTally& dissipated) {
-  const std::size_t nm = materials.size();
-  constants_.resize(nm * nm);
-  for (std::size_t a = 0; a < nm; ++a)
-    for (std::size_t b = 0; b < nm; ++b)
-      constants_[a * nm + b] = hertz::Constants(
-          materials.pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b)));
-  // The chunks of the scalar pair loop (for_each_pair_of), so the same energy sums.
-  const std::size_t nchunks = (bonded_.size() + kPairChunk - 1) / kPairChunk;
-  partial_.assign(nchunks, EnergyTally{});
   failures_.resize(static_cast<std::size_t>(omp_get_max_threads()));
-  const BondLaneArgs args{p.x.data(),
-                          p.v.data(),
-                          p.w.data(),
-                          p.radius.data(),
-                          p.mass.data(),
-                          p.material.data(),
-                          p.id.data(),
-                          pairs.i.data(),
-                          pairs.j.data(),
-                          pairs.state.data(),
-                          out.data(),
-                          pairs.touching.data(),
-                          bonds_.data(),
-                          constants_.data(),
-                          nm,
-                          bonded_.data(),
-                          bonded_.size(),
-                          nchunks,
-                          dt,
-                          &domain,
-                          partial_.data(),
-                          &failures_};
+  // The chunks of the scalar pair loop (for_each_pair_of), so the same energy sums.
+  const BondLaneArgs args{pair_kernel_args(p, materials, pairs, bonded_.data(), bonded_.size(), dt,
+                                           out, constants_, partial_),
+                          p.id.data(), bonds_.data(), &domain, &failures_};
   bond_lane_forces(args, contact_.kernel_isa());
   for (const EnergyTally& e : partial_)
     dissipated += e;

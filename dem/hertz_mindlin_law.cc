@@ -2,6 +2,7 @@
 #include "dem/bond_lanes.h"
 #include "dem/boundary_contacts.h"
 #include "dem/error.h"
+#include "dem/pair_kernel_args.h"
 #include "dem/parallel.h"
 
 #include <immintrin.h>
@@ -41,27 +42,9 @@ struct Image {
   }
 };
 
-struct KernelArgs {
-  const Vec3* x;
-  const Vec3* v;
-  const Vec3* w;
-  const double* rad;
-  const double* mass;
-  const std::uint16_t* mat;
-  const std::uint32_t* pi;
-  const std::uint32_t* pj;
-  PairState* st;
-  PairOutput* o;
+struct KernelArgs : PairKernelArgs {
   Vec3* f; // where the kernel adds the pairs' forces and torques itself (nullptr: it doesn't)
   Vec3* t;
-  std::uint8_t* touching;
-  const hertz::Constants* cst;
-  std::size_t nm;
-  const std::uint32_t* idx; // the pairs to compute (nullptr: all, 0 .. np-1)
-  std::size_t np;           // how many
-  std::size_t nchunks;
-  double dt;
-  EnergyTally* partial;
   Image image;
 };
 
@@ -143,6 +126,38 @@ KernelIsa resolved(KernelIsa isa) {
 
 } // namespace
 
+PairKernelArgs pair_kernel_args(const Particles& p, const MaterialTable& materials, PairList& pairs,
+                                const std::uint32_t* idx, std::size_t np, double dt,
+                                std::span<PairOutput> out, std::vector<hertz::Constants>& constants,
+                                std::vector<EnergyTally>& partial) {
+  const std::size_t nm = materials.size();
+  constants.resize(nm * nm);
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b)
+      constants[a * nm + b] = hertz::Constants(
+          materials.pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b)));
+  const std::size_t nchunks = (np + kPairChunk - 1) / kPairChunk;
+  partial.assign(nchunks, EnergyTally{});
+  return {p.x.data(),
+          p.v.data(),
+          p.w.data(),
+          p.radius.data(),
+          p.mass.data(),
+          p.material.data(),
+          pairs.i.data(),
+          pairs.j.data(),
+          pairs.state.data(),
+          out.data(),
+          pairs.touching.data(),
+          constants.data(),
+          nm,
+          idx,
+          np,
+          nchunks,
+          dt,
+          partial.data()};
+}
+
 void HertzMindlinLaw::compute(const Particles& p, const Domain& domain,
                               const MaterialTable& materials, PairList& pairs, double dt,
                               std::span<PairOutput> out, EnergyTally& dissipated) {
@@ -180,36 +195,10 @@ void HertzMindlinLaw::run(const Particles& p, const Domain& domain, const Materi
   // law every run uses, with the same chunks (so the same energy sums) and the
   // kinematics of touching_pair(). Term by term this is hertz::force(); a
   // change of the law goes there and here.
-  const std::size_t nm = materials.size();
-  std::vector<hertz::Constants> constants(nm * nm);
-  for (std::size_t a = 0; a < nm; ++a)
-    for (std::size_t b = 0; b < nm; ++b)
-      constants[a * nm + b] = hertz::Constants(
-          materials.pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b)));
-
-  const std::size_t nchunks = (np + kPairChunk - 1) / kPairChunk;
-  partial_.assign(nchunks, EnergyTally{});
-  const KernelArgs args{p.x.data(),
-                        p.v.data(),
-                        p.w.data(),
-                        p.radius.data(),
-                        p.mass.data(),
-                        p.material.data(),
-                        pairs.i.data(),
-                        pairs.j.data(),
-                        pairs.state.data(),
-                        out.data(),
-                        assign ? assign->f.data() : nullptr,
-                        assign ? assign->t.data() : nullptr,
-                        pairs.touching.data(),
-                        constants.data(),
-                        nm,
-                        idx,
-                        np,
-                        nchunks,
-                        dt,
-                        partial_.data(),
-                        Image(domain)};
+  std::vector<hertz::Constants> constants;
+  const KernelArgs args{
+      pair_kernel_args(p, materials, pairs, idx, np, dt, out, constants, partial_),
+      assign ? assign->f.data() : nullptr, assign ? assign->t.data() : nullptr, Image(domain)};
   const KernelIsa isa = resolved(isa_);
   switch (isa) {
   case KernelIsa::avx512:
@@ -221,8 +210,8 @@ void HertzMindlinLaw::run(const Particles& p, const Domain& domain, const Materi
   default:
     sse2::run(args);
   }
-  for (std::size_t c = 0; c < nchunks; ++c)
-    dissipated += partial_[c];
+  for (const EnergyTally& e : partial_)
+    dissipated += e;
 }
 
 bool cpu_supports(KernelIsa isa) {
