@@ -66,6 +66,124 @@ std::vector<double> shear_strains(const std::vector<SnapshotInfo>& list,
   return e;
 }
 
+namespace fs = std::filesystem;
+
+// snapshots.h5 of the run, or the .part of one that did not finish.
+fs::path snapshot_file(const fs::path& dir, std::ostream& log) {
+  if (!fs::is_directory(dir))
+    throw Error(dir.string() + ": no such run directory");
+  fs::path file = dir / "snapshots.h5";
+  if (fs::exists(file))
+    return file;
+  if (!fs::exists(file.string() + ".part"))
+    throw Error(file.string() + ": not found (cemdem analyze needs the output directory of a "
+                                "run that wrote snapshots)");
+  file = file.string() + ".part";
+  log << "cemdem: note: the run did not finish; analysing the snapshots it wrote in "
+      << file.string() << '\n';
+  return file;
+}
+
+// The snapshots of a file, which of them are probes (and of what), and the
+// axial strain from the start of shear of each.
+struct SnapshotIndex {
+  std::vector<SnapshotInfo> list;
+  std::vector<bool> is_probe;
+  std::vector<std::optional<ProbeInfo>> probes;
+  std::vector<double> strain;
+};
+
+SnapshotIndex index_snapshots(const fs::path& file) {
+  SnapshotIndex x;
+  x.list = list_snapshots(file);
+  const std::vector<SnapshotInfo>& list = x.list;
+  if (list.empty())
+    throw Error(file.string() + ": holds no snapshot");
+  x.is_probe.resize(list.size());
+  x.probes.resize(list.size());
+  std::map<std::size_t, std::size_t> row_of_index;
+  for (std::size_t k = 0; k < list.size(); ++k)
+    row_of_index[list[k].index] = k;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    x.probes[k] = probe_info(list[k]);
+    x.is_probe[k] = x.probes[k].has_value();
+    if (x.probes[k] && !row_of_index.contains(x.probes[k]->reference))
+      throw Error(file.string() + ": probe snapshot " + list[k].name + " refers to snapshot " +
+                  std::to_string(x.probes[k]->reference) + ", which is not in the file");
+  }
+  x.strain = shear_strains(list, x.is_probe);
+  return x;
+}
+
+// The rows of the snapshots to analyse: every one that is not a probe, or
+// the nearest to each strain asked for (with a line saying which, in `choices`).
+std::set<std::size_t> choose_snapshots(const SnapshotIndex& x, const std::vector<double>& at_strain,
+                                       const fs::path& file, std::vector<std::string>& choices) {
+  std::set<std::size_t> chosen;
+  const std::vector<SnapshotInfo>& list = x.list;
+  if (at_strain.empty()) {
+    for (std::size_t k = 0; k < list.size(); ++k)
+      if (!x.is_probe[k])
+        chosen.insert(k);
+    return chosen;
+  }
+  for (double want : at_strain) {
+    std::size_t best = list.size();
+    for (std::size_t k = 0; k < list.size(); ++k)
+      if (std::isfinite(x.strain[k]) &&
+          (best == list.size() || std::abs(x.strain[k] - want) < std::abs(x.strain[best] - want)))
+        best = k;
+    if (best == list.size())
+      throw Error(file.string() + ": no snapshot has an axial strain, so --at-strain cannot "
+                                  "choose; leave it out to analyse every snapshot");
+    chosen.insert(best);
+    choices.push_back("cemdem: axial strain " + percent(want) + ": snapshot " + list[best].name +
+                      " (\"" + list[best].label + "\", axial strain " + percent(x.strain[best]) +
+                      ")");
+  }
+  return chosen;
+}
+
+// The breakage history over the run's bond events; false when a plot was not drawn.
+bool write_breakage(const fs::path& out, const fs::path& file, const SnapshotIndex& x,
+                    const std::vector<SnapshotSummary>& rows,
+                    const std::vector<BondEvent>& events) {
+  // Every bond is in the bonds/ group of every snapshot after installation.
+  std::size_t bonds = 0;
+  for (const SnapshotSummary& r : rows)
+    bonds = std::max(bonds, r.bonds);
+  if (bonds == 0)
+    for (std::size_t k = x.list.size(); k-- > 0;)
+      if (!x.is_probe[k]) {
+        bonds = read_snapshot(file, x.list[k].index).bonds.size();
+        break;
+      }
+  return write_breakage_history(out, events, bonds);
+}
+
+// The wave field of every probe snapshot against its reference; `plots`
+// becomes false when a plot was not drawn.
+std::vector<WaveFieldRow> analyse_probes(const fs::path& out, const fs::path& file,
+                                         const SnapshotIndex& x, const AnalysisSettings& settings,
+                                         bool& plots) {
+  std::vector<WaveFieldRow> waves;
+  for (std::size_t k = 0; k < x.list.size(); ++k) {
+    if (!x.probes[k])
+      continue;
+    const ProbeInfo& p = *x.probes[k];
+    const Snapshot ref = read_snapshot(file, p.reference);
+    const Snapshot now = read_snapshot(file, x.list[k].index);
+    const double d50 = specimen_geometry(ref.particles).d50;
+    const fs::path dir =
+        out / "wave_field" / ("probe_" + std::to_string(p.id)) / ("snapshot_" + x.list[k].name);
+    const WaveFieldSummary w = write_wave_field(ref, now, settings.gradient_radius * d50,
+                                                settings.slab_thickness * d50, dir);
+    plots = plots && w.plots_drawn;
+    waves.push_back({p, x.list[k].name, x.list[k].label, w});
+  }
+  return waves;
+}
+
 } // namespace
 
 std::vector<double> parse_strain_list(const std::string& text) {
@@ -89,64 +207,17 @@ std::vector<double> parse_strain_list(const std::string& text) {
 }
 
 void analyze(const AnalyzeOptions& options, std::ostream& log) {
-  namespace fs = std::filesystem;
   // Everything is checked before the first file is written.
-  if (!fs::is_directory(options.dir))
-    throw Error(options.dir.string() + ": no such run directory");
-  fs::path file = options.dir / "snapshots.h5";
-  if (!fs::exists(file)) {
-    if (!fs::exists(file.string() + ".part"))
-      throw Error(file.string() + ": not found (cemdem analyze needs the output directory of a "
-                                  "run that wrote snapshots)");
-    file = file.string() + ".part";
-    log << "cemdem: note: the run did not finish; analysing the snapshots it wrote in "
-        << file.string() << '\n';
-  }
-  const std::vector<SnapshotInfo> list = list_snapshots(file);
-  if (list.empty())
-    throw Error(file.string() + ": holds no snapshot");
-  std::vector<bool> is_probe(list.size());
-  std::vector<std::optional<ProbeInfo>> probes(list.size());
-  std::map<std::size_t, std::size_t> row_of_index;
-  for (std::size_t k = 0; k < list.size(); ++k)
-    row_of_index[list[k].index] = k;
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    probes[k] = probe_info(list[k]);
-    is_probe[k] = probes[k].has_value();
-    if (probes[k] && !row_of_index.contains(probes[k]->reference))
-      throw Error(file.string() + ": probe snapshot " + list[k].name + " refers to snapshot " +
-                  std::to_string(probes[k]->reference) + ", which is not in the file");
-  }
-  const std::vector<double> strain = shear_strains(list, is_probe);
+  const fs::path file = snapshot_file(options.dir, log);
+  const SnapshotIndex x = index_snapshots(file);
   fs::path events_file = options.dir / "bond_events.csv";
   if (!fs::exists(events_file))
     events_file = events_file.string() + ".part";
   const bool have_events = fs::exists(events_file);
   const std::vector<BondEvent> events =
       have_events ? read_bond_events(events_file) : std::vector<BondEvent>{};
-
-  std::set<std::size_t> chosen; // rows of list
   std::vector<std::string> choices;
-  if (options.at_strain.empty()) {
-    for (std::size_t k = 0; k < list.size(); ++k)
-      if (!is_probe[k])
-        chosen.insert(k);
-  } else {
-    for (double want : options.at_strain) {
-      std::size_t best = list.size();
-      for (std::size_t k = 0; k < list.size(); ++k)
-        if (std::isfinite(strain[k]) &&
-            (best == list.size() || std::abs(strain[k] - want) < std::abs(strain[best] - want)))
-          best = k;
-      if (best == list.size())
-        throw Error(file.string() + ": no snapshot has an axial strain, so --at-strain cannot "
-                                    "choose; leave it out to analyse every snapshot");
-      chosen.insert(best);
-      choices.push_back("cemdem: axial strain " + percent(want) + ": snapshot " + list[best].name +
-                        " (\"" + list[best].label + "\", axial strain " + percent(strain[best]) +
-                        ")");
-    }
-  }
+  const std::set<std::size_t> chosen = choose_snapshots(x, options.at_strain, file, choices);
 
   const fs::path out = options.output.empty() ? options.dir / "analysis" : options.output;
   fs::create_directories(out);
@@ -155,43 +226,17 @@ void analyze(const AnalyzeOptions& options, std::ostream& log) {
   bool plots = true;
   std::vector<SnapshotSummary> rows;
   for (std::size_t k : chosen) {
-    const Snapshot s = read_snapshot(file, list[k].index);
-    log << "cemdem: snapshot " << list[k].name << " (" << list[k].label << ")\n";
+    const Snapshot s = read_snapshot(file, x.list[k].index);
+    log << "cemdem: snapshot " << x.list[k].name << " (" << x.list[k].label << ")\n";
     const SnapshotOutput r =
-        analyse_snapshot(s, strain[k], options.settings, out / ("snapshot_" + list[k].name));
+        analyse_snapshot(s, x.strain[k], options.settings, out / ("snapshot_" + x.list[k].name));
     plots = plots && r.plots_drawn;
     rows.push_back(r.summary);
   }
   plots = write_evolution(out, rows) && plots;
-  if (have_events) {
-    // Every bond is in the bonds/ group of every snapshot after installation.
-    std::size_t bonds = 0;
-    for (const SnapshotSummary& r : rows)
-      bonds = std::max(bonds, r.bonds);
-    if (bonds == 0)
-      for (std::size_t k = list.size(); k-- > 0;)
-        if (!is_probe[k]) {
-          bonds = read_snapshot(file, list[k].index).bonds.size();
-          break;
-        }
-    plots = write_breakage_history(out, events, bonds) && plots;
-  }
-
-  std::vector<WaveFieldRow> waves;
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    if (!probes[k])
-      continue;
-    const ProbeInfo& p = *probes[k];
-    const Snapshot ref = read_snapshot(file, p.reference);
-    const Snapshot now = read_snapshot(file, list[k].index);
-    const double d50 = specimen_geometry(ref.particles).d50;
-    const fs::path dir =
-        out / "wave_field" / ("probe_" + std::to_string(p.id)) / ("snapshot_" + list[k].name);
-    const WaveFieldSummary w = write_wave_field(ref, now, options.settings.gradient_radius * d50,
-                                                options.settings.slab_thickness * d50, dir);
-    plots = plots && w.plots_drawn;
-    waves.push_back({p, list[k].name, list[k].label, w});
-  }
+  if (have_events)
+    plots = write_breakage(out, file, x, rows, events) && plots;
+  const std::vector<WaveFieldRow> waves = analyse_probes(out, file, x, options.settings, plots);
   if (waves.empty())
     log << "cemdem: the run recorded no shear-wave probe: no wave field\n";
   else

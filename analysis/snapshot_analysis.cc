@@ -61,30 +61,18 @@ PolyData rose(const SphericalBins& bins, const std::vector<double>& value, const
   return d;
 }
 
-} // namespace
+// The central slab |y - centre y| <= half [m], where chains and breakage are drawn.
+struct Slab {
+  double centre_y, half;
+  bool contains(const Vec3& x) const { return std::abs(x.y - centre_y) <= half; }
+};
 
-SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
-                                const AnalysisSettings& settings,
-                                const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
-  SnapshotOutput out;
-  SnapshotSummary& sum = out.summary;
-  sum.info = s.info;
-  sum.axial_strain = axial_strain;
-  const SnapshotParticles& p = s.particles;
-  const ContactSet c = contact_set(s);
-  const std::vector<double>& shear = c.shear_force;
-  const SpecimenGeometry g = specimen_geometry(p);
-  sum.particles = p.size();
-  sum.contacts = c.size();
-  sum.bonded_gaps = c.bonded_gaps();
-  sum.d50 = g.d50;
-  sum.coordination = 2.0 * static_cast<double>(c.size()) / static_cast<double>(p.size());
-
-  // 1. Fabric tensors.
+// 1. Fabric tensors of the contact orientations and forces.
+void write_fabric(const Snapshot& s, const ContactSet& c, SnapshotSummary& sum,
+                  const std::filesystem::path& dir) {
   sum.orientation = fabric(c.normal);
   sum.normal_force = fabric(c.normal, c.normal_force);
-  sum.shear_force = fabric(c.normal, shear);
+  sum.shear_force = fabric(c.normal, c.shear_force);
   write_atomically(dir / "fabric.json", [&](std::ostream& o) {
     o << std::setprecision(digits)
       << nlohmann::json{{"snapshot", s.info.index},
@@ -97,9 +85,13 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
              .dump(2)
       << '\n';
   });
+}
 
-  // 2. Spherical histograms.
-  const SphericalHistogram h = spherical_histogram(c.normal, c.normal_force, shear, settings.bins);
+// 2. Spherical histograms: a table and three roses.
+SphericalHistogram write_spherical_histogram(const ContactSet& c, const AnalysisSettings& settings,
+                                             const std::filesystem::path& dir) {
+  const SphericalHistogram h =
+      spherical_histogram(c.normal, c.normal_force, c.shear_force, settings.bins);
   write_atomically(dir / "spherical_histogram.csv", [&](std::ostream& o) {
     o << std::setprecision(digits)
       << "bin,cos_theta_lo,cos_theta_hi,phi_lo,phi_hi,nx,ny,nz,orientation,normal_force,"
@@ -116,8 +108,12 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
   write_vtp(dir / "rose_orientation.vtp", rose(h.bins, h.orientation, "orientation"));
   write_vtp(dir / "rose_normal_force.vtp", rose(h.bins, h.normal_force, "normal_force"));
   write_vtp(dir / "rose_shear_force.vtp", rose(h.bins, h.shear_force, "shear_force"));
+  return h;
+}
 
-  // 3. Normal-force statistics, histogram, force chains on the central slab.
+// 3. Normal-force statistics and their histogram.
+ForceHistogram write_force_histogram(const ContactSet& c, const AnalysisSettings& settings,
+                                     SnapshotSummary& sum, const std::filesystem::path& dir) {
   sum.force = force_statistics(c.normal_force);
   const ForceHistogram fh = force_histogram(c.normal_force, sum.force, settings.force_bins);
   write_atomically(dir / "force_histogram.csv", [&](std::ostream& o) {
@@ -126,35 +122,41 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
       o << fh.lower[b] << ',' << fh.upper[b] << ',' << fh.count[b] << ',' << fh.normal_fit[b]
         << '\n';
   });
-  const double slab = 0.5 * settings.slab_thickness * g.d50;
-  auto in_slab = [&](const Vec3& x) { return std::abs(x.y - g.centre.y) <= slab; };
-  std::vector<ChainSegment> chains;
-  {
-    PolyData d;
-    DataArray fn{"normal_force", 1, {}}, fs{"shear_force", 1, {}};
-    for (std::size_t q = 0; q < c.size(); ++q) {
-      const Vec3 &a = p.position[c.i[q]], &b = p.position[c.j[q]];
-      if (!in_slab(a) || !in_slab(b))
-        continue;
-      d.lines.push_back({d.points.size(), d.points.size() + 1});
-      d.points.push_back(a);
-      d.points.push_back(b);
-      fn.values.push_back(c.normal_force[q]);
-      fs.values.push_back(shear[q]);
-      chains.push_back({a, b, c.normal_force[q]});
-    }
-    d.cell_data = {fn, fs};
-    write_vtp(dir / "force_chains.vtp", d);
-  }
+  return fh;
+}
 
-  // 4. Local maps on the central xz-plane and mesoscale averages.
-  const std::vector<int> counts = contact_counts(c, p.size());
-  const double diameter = settings.sphere_diameter * g.d50;
+// 3. Force chains: the contacts with both centres on the central slab.
+std::vector<ChainSegment> write_force_chains(const SnapshotParticles& p, const ContactSet& c,
+                                             const Slab& slab, const std::filesystem::path& dir) {
+  std::vector<ChainSegment> chains;
+  PolyData d;
+  DataArray fn{"normal_force", 1, {}}, fs{"shear_force", 1, {}};
+  for (std::size_t q = 0; q < c.size(); ++q) {
+    const Vec3 &a = p.position[c.i[q]], &b = p.position[c.j[q]];
+    if (!slab.contains(a) || !slab.contains(b))
+      continue;
+    d.lines.push_back({d.points.size(), d.points.size() + 1});
+    d.points.push_back(a);
+    d.points.push_back(b);
+    fn.values.push_back(c.normal_force[q]);
+    fs.values.push_back(c.shear_force[q]);
+    chains.push_back({a, b, c.normal_force[q]});
+  }
+  d.cell_data = {fn, fs};
+  write_vtp(dir / "force_chains.vtp", d);
+  return chains;
+}
+
+// 4. Local maps on the central xz-plane; returns their measurement spheres.
+std::vector<MeasurementSphere> write_local_maps(const SnapshotParticles& p,
+                                                const std::vector<int>& counts,
+                                                const SpecimenGeometry& g, double diameter,
+                                                const AnalysisSettings& settings,
+                                                const std::filesystem::path& dir) {
   const auto spheres = xz_plane_spheres(g, diameter, settings.map_spheres);
   std::vector<LocalState> local(spheres.size());
   for (std::size_t k = 0; k < spheres.size(); ++k)
     local[k] = measure(p, counts, spheres[k]);
-  sum.map_spheres = spheres.size();
   // Rows of constant z end with a blank line: gnuplot's grid format, which
   // CSV readers skip.
   write_atomically(dir / "local_map.csv", [&](std::ostream& o) {
@@ -166,18 +168,23 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
         << local[k].void_ratio() << ',' << local[k].coordination << ',' << local[k].grains << '\n';
     }
   });
-  {
-    PolyData d;
-    DataArray por{"porosity", 1, {}}, cn{"coordination", 1, {}};
-    for (std::size_t k = 0; k < spheres.size(); ++k) {
-      d.verts.push_back({d.points.size()});
-      d.points.push_back(spheres[k].centre);
-      por.values.push_back(local[k].porosity);
-      cn.values.push_back(local[k].coordination);
-    }
-    d.point_data = {por, cn};
-    write_vtp(dir / "local_map.vtp", d);
+  PolyData d;
+  DataArray por{"porosity", 1, {}}, cn{"coordination", 1, {}};
+  for (std::size_t k = 0; k < spheres.size(); ++k) {
+    d.verts.push_back({d.points.size()});
+    d.points.push_back(spheres[k].centre);
+    por.values.push_back(local[k].porosity);
+    cn.values.push_back(local[k].coordination);
   }
+  d.point_data = {por, cn};
+  write_vtp(dir / "local_map.vtp", d);
+  return spheres;
+}
+
+// 4. Mean void ratio and coordination of random spheres inside the specimen.
+void mesoscale_averages(const SnapshotParticles& p, const std::vector<int>& counts,
+                        const SpecimenGeometry& g, double diameter,
+                        const AnalysisSettings& settings, SnapshotSummary& sum) {
   const auto meso = random_interior_spheres(g, diameter, settings.mesoscale_spheres, settings.seed);
   for (const MeasurementSphere& m : meso) {
     const LocalState l = measure(p, counts, m);
@@ -189,51 +196,83 @@ SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
     sum.mesoscale_void_ratio /= static_cast<double>(meso.size());
     sum.mesoscale_coordination /= static_cast<double>(meso.size());
   }
+}
 
-  // 5. Breakage map on the central slab.
+// 5. Breakage map: the broken bonds on the central slab.
+std::vector<BreakagePoint> write_breakage_map(const SnapshotBonds& b, const Slab& slab,
+                                              SnapshotSummary& sum,
+                                              const std::filesystem::path& dir) {
   std::vector<BreakagePoint> broken;
-  if (s.has_bonds) {
-    sum.has_bonds = true;
-    const SnapshotBonds& b = s.bonds;
-    sum.bonds = b.size();
-    PolyData d;
-    DataArray mode{"mode", 1, {}};
-    for (std::size_t k = 0; k < b.size(); ++k) {
-      const auto st = static_cast<BondState>(b.state[k]);
-      if (st == BondState::broken_normal)
-        ++sum.broken_normal;
-      else if (st == BondState::broken_shear)
-        ++sum.broken_shear;
-      if (st == BondState::intact || !in_slab(b.position[k]))
-        continue;
-      broken.push_back({b.position[k], st == BondState::broken_shear});
-      d.verts.push_back({d.points.size()});
-      d.points.push_back(b.position[k]);
-      mode.values.push_back(static_cast<double>(b.state[k]));
-    }
-    d.point_data = {mode};
-    write_vtp(dir / "breakage_map.vtp", d);
-    write_atomically(dir / "breakage_map.csv", [&](std::ostream& o) {
-      o << std::setprecision(digits) << "x,y,z,mode\n";
-      for (const BreakagePoint& e : broken)
-        o << e.position.x << ',' << e.position.y << ',' << e.position.z << ','
-          << (e.shear ? "shear" : "normal") << '\n';
-    });
+  sum.has_bonds = true;
+  sum.bonds = b.size();
+  PolyData d;
+  DataArray mode{"mode", 1, {}};
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const auto st = static_cast<BondState>(b.state[k]);
+    if (st == BondState::broken_normal)
+      ++sum.broken_normal;
+    else if (st == BondState::broken_shear)
+      ++sum.broken_shear;
+    if (st == BondState::intact || !slab.contains(b.position[k]))
+      continue;
+    broken.push_back({b.position[k], st == BondState::broken_shear});
+    d.verts.push_back({d.points.size()});
+    d.points.push_back(b.position[k]);
+    mode.values.push_back(static_cast<double>(b.state[k]));
   }
+  d.point_data = {mode};
+  write_vtp(dir / "breakage_map.vtp", d);
+  write_atomically(dir / "breakage_map.csv", [&](std::ostream& o) {
+    o << std::setprecision(digits) << "x,y,z,mode\n";
+    for (const BreakagePoint& e : broken)
+      o << e.position.x << ',' << e.position.y << ',' << e.position.z << ','
+        << (e.shear ? "shear" : "normal") << '\n';
+  });
+  return broken;
+}
 
+} // namespace
+
+SnapshotOutput analyse_snapshot(const Snapshot& s, double axial_strain,
+                                const AnalysisSettings& settings,
+                                const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  SnapshotOutput out;
+  SnapshotSummary& sum = out.summary;
+  sum.info = s.info;
+  sum.axial_strain = axial_strain;
+  const SnapshotParticles& p = s.particles;
+  const ContactSet c = contact_set(s);
+  const SpecimenGeometry g = specimen_geometry(p);
+  sum.particles = p.size();
+  sum.contacts = c.size();
+  sum.bonded_gaps = c.bonded_gaps();
+  sum.d50 = g.d50;
+  sum.coordination = 2.0 * static_cast<double>(c.size()) / static_cast<double>(p.size());
+
+  write_fabric(s, c, sum, dir);
   SnapshotPlotData plot;
+  plot.histogram = write_spherical_histogram(c, settings, dir);
+  plot.force_histogram = write_force_histogram(c, settings, sum, dir);
+  const Slab slab{g.centre.y, 0.5 * settings.slab_thickness * g.d50};
+  plot.chains = write_force_chains(p, c, slab, dir);
+
+  const std::vector<int> counts = contact_counts(c, p.size());
+  const double diameter = settings.sphere_diameter * g.d50;
+  const auto spheres = write_local_maps(p, counts, g, diameter, settings, dir);
+  sum.map_spheres = spheres.size();
+  mesoscale_averages(p, counts, g, diameter, settings, sum);
+  if (s.has_bonds)
+    plot.broken = write_breakage_map(s.bonds, slab, sum, dir);
+
   plot.label = s.info.label;
   plot.geometry = g;
-  plot.histogram = h;
-  plot.force_histogram = fh;
   plot.force = sum.force;
-  plot.chains = std::move(chains);
   plot.map_spheres = spheres.size();
   // Grid rows run along x: a grid has two different x in a row and two rows.
   plot.map_is_grid = spheres.size() >= 4 && spheres[0].centre.x != spheres[1].centre.x &&
                      spheres.front().centre.z != spheres.back().centre.z;
   plot.has_bonds = s.has_bonds;
-  plot.broken = std::move(broken);
   out.plots_drawn = draw_snapshot_plots(dir, plot);
   return out;
 }
