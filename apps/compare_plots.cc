@@ -6,6 +6,7 @@
 #include "dem/atomic_file.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
@@ -102,18 +103,11 @@ bool has_bond_map(const StrainChoice& ch) {
   return (ch.slab_a && any(ch.bonds_a)) || (ch.slab_b && any(ch.bonds_b));
 }
 
-PlotOutcome draw_plots(const Comparison& c, const fs::path& out) {
-  PlotOutcome r;
-  const fs::path data = out / "data";
-  fs::create_directories(data);
-  write_curve(data / "a_shear.dat", c.a.shear);
-  write_curve(data / "b_shear.dat", c.b.shear);
-  const std::string la = "A: " + c.a.name, lb = "B: " + c.b.name;
+namespace {
 
-  std::ostringstream gp;
-  gp << "# Draws the comparison's figures: gnuplot compare.gp (in this directory)\n"
-     << "set terminal pngcairo size 900,600 noenhanced\nset grid\nset key top left\n"
-     << "set xlabel 'axial strain [%]'\n";
+// Stress, volume and breakage against axial strain, A and B on one figure each.
+void plot_shear_curves(const Comparison& c, std::ostream& gp, PlotOutcome& r) {
+  const std::string la = "A: " + c.a.name, lb = "B: " + c.b.name;
   gp << "set output 'q_axial_strain.png'\nset ylabel 'deviator stress q [kPa]'\n"
      << "plot 'data/a_shear.dat' using 1:3 with lines lw 2 title " << quoted(la)
      << ", 'data/b_shear.dat' using 1:3 with lines lw 2 title " << quoted(lb) << '\n';
@@ -136,8 +130,11 @@ PlotOutcome draw_plots(const Comparison& c, const fs::path& out) {
     gp << '\n';
     r.figures.push_back("bonds_axial_strain.png");
   }
+}
 
-  // Radius profiles: one colour per requested strain, A solid, B dashed.
+// Radius profiles: one colour per requested strain, A solid, B dashed.
+void plot_radius_profiles(const Comparison& c, const fs::path& out, std::ostream& gp,
+                          PlotOutcome& r) {
   const double r0a = initial_radius(c.a), r0b = initial_radius(c.b);
   std::vector<std::string> curves;
   for (std::size_t k = 0; k < c.choices.size(); ++k) {
@@ -159,81 +156,85 @@ PlotOutcome draw_plots(const Comparison& c, const fs::path& out) {
       curves.push_back(s.str());
     }
   }
-  if (!curves.empty()) {
-    gp << "set output 'radius_profiles.png'\nset xlabel 'radius / radius at the start of shear'\n"
-       << "set ylabel 'height above the bottom platen [m]'\nset key outside right\n"
-       << "set yrange [0:*]\nplot ";
-    for (std::size_t k = 0; k < curves.size(); ++k)
-      gp << (k ? ", " : "") << curves[k];
-    gp << "\nset key top left\nset autoscale y\n";
-    r.figures.push_back("radius_profiles.png");
-  }
+  if (curves.empty())
+    return;
+  gp << "set output 'radius_profiles.png'\nset xlabel 'radius / radius at the start of shear'\n"
+     << "set ylabel 'height above the bottom platen [m]'\nset key outside right\n"
+     << "set yrange [0:*]\nplot ";
+  for (std::size_t k = 0; k < curves.size(); ++k)
+    gp << (k ? ", " : "") << curves[k];
+  gp << "\nset key top left\nset autoscale y\n";
+  r.figures.push_back("radius_profiles.png");
+}
 
-  // Breakage maps: A | B for each requested strain, on the same axes.
-  for (std::size_t k = 0; k < c.choices.size(); ++k) {
-    const StrainChoice& ch = c.choices[k];
-    if (!has_bond_map(ch))
+// The largest |x| and z [m] of the bonds and boundaries of both maps: their common axes.
+std::array<double, 2> bond_map_extent(const Comparison& c, const StrainChoice& ch) {
+  double x_max = 0, z_max = 0;
+  for (const auto& [has, run, snap, slab] : {std::tuple{ch.slab_a, &c.a, ch.snap_a, &ch.bonds_a},
+                                             std::tuple{ch.slab_b, &c.b, ch.snap_b, &ch.bonds_b}}) {
+    if (!has)
       continue;
-    double x_max = 0, z_max = 0;
-    for (const auto& [has, run, snap, slab] :
-         {std::tuple{ch.slab_a, &c.a, ch.snap_a, &ch.bonds_a},
-          std::tuple{ch.slab_b, &c.b, ch.snap_b, &ch.bonds_b}}) {
-      if (!has)
-        continue;
-      for (const auto* v : {&slab->intact, &slab->normal, &slab->shear})
-        for (const auto& p : *v) {
-          x_max = std::max(x_max, std::abs(p[0]));
-          z_max = std::max(z_max, p[1]);
-        }
-      if (const RadiusProfile* p = run->profile(snap.index))
-        for (std::size_t i = 0; i < p->z.size(); ++i) {
-          x_max = std::max(x_max, p->r[i]);
-          z_max = std::max(z_max, p->z[i]);
-        }
-    }
-    gp << "set output " << quoted(bond_map_file(k)) << "\nset terminal pngcairo size 1200,560 "
-       << "noenhanced\nset multiplot layout 1,2\nset size ratio -1\n"
-       << "set key at screen 0.5,0.03 center horizontal\n"
-       << "set xrange [" << -1.05 * x_max << ":" << 1.05 * x_max
-       << "]\nset yrange [0:" << 1.05 * z_max << "]\n"
-       << "set xlabel 'x [m]'\nset ylabel 'height above the bottom platen [m]'\n";
-    for (const auto& [has, run, snap, slab, name] :
-         {std::tuple{ch.slab_a, &c.a, ch.snap_a, &ch.bonds_a, std::string("a")},
-          std::tuple{ch.slab_b, &c.b, ch.snap_b, &ch.bonds_b, std::string("b")}}) {
-      const std::string stem = "data/bonds_" + name + "_" + std::to_string(k + 1);
-      std::ostringstream title;
-      title << (name == "a" ? "A: " : "B: ") << run->name << ", axial strain " << std::fixed
-            << std::setprecision(2) << 100 * snap.axial_strain << " %";
-      if (!has || slab->intact.size() + slab->normal.size() + slab->shear.size() == 0) {
-        gp << "set title " << quoted(title.str() + " (no bonds)") << "\n"
-           << "plot -1e30 notitle\n";
-        continue;
+    for (const auto* v : {&slab->intact, &slab->normal, &slab->shear})
+      for (const auto& p : *v) {
+        x_max = std::max(x_max, std::abs(p[0]));
+        z_max = std::max(z_max, p[1]);
       }
-      write_points(out / (stem + "_intact.dat"), slab->intact);
-      write_points(out / (stem + "_normal.dat"), slab->normal);
-      write_points(out / (stem + "_shear.dat"), slab->shear);
-      write_outline(out / (stem + "_outline.dat"), run->profile(snap.index));
-      gp << "set title " << quoted(title.str()) << "\nplot " << quoted(stem + "_outline.dat")
-         << " using 1:2 with lines lc 'black' title 'boundary', " << quoted(stem + "_intact.dat")
-         << " using 1:2 with points pt 7 ps 0.3 lc 'gray70' title 'intact', "
-         << quoted(stem + "_normal.dat")
-         << " using 1:2 with points pt 7 ps 0.8 lc 'red' title 'broken in tension', "
-         << quoted(stem + "_shear.dat")
-         << " using 1:2 with points pt 5 ps 0.8 lc 'blue' title 'broken in shear'\n";
-    }
-    gp << "unset multiplot\nunset title\nset size noratio\nset autoscale\n"
-       << "set terminal pngcairo size 900,600 noenhanced\nset key default\nset key top left\n"
-       << "set xlabel 'axial strain [%]'\n";
-    r.figures.push_back(bond_map_file(k));
+    if (const RadiusProfile* p = run->profile(snap.index))
+      for (std::size_t i = 0; i < p->z.size(); ++i) {
+        x_max = std::max(x_max, p->r[i]);
+        z_max = std::max(z_max, p->z[i]);
+      }
   }
+  return {x_max, z_max};
+}
 
-  write_atomically(out / "compare.gp", [&](std::ostream& o) { o << gp.str(); });
+// Breakage maps of requested strain k: A | B on the same axes.
+void plot_bond_map(const Comparison& c, std::size_t k, const fs::path& out, std::ostream& gp) {
+  const StrainChoice& ch = c.choices[k];
+  const auto [x_max, z_max] = bond_map_extent(c, ch);
+  gp << "set output " << quoted(bond_map_file(k)) << "\nset terminal pngcairo size 1200,560 "
+     << "noenhanced\nset multiplot layout 1,2\nset size ratio -1\n"
+     << "set key at screen 0.5,0.03 center horizontal\n"
+     << "set xrange [" << -1.05 * x_max << ":" << 1.05 * x_max
+     << "]\nset yrange [0:" << 1.05 * z_max << "]\n"
+     << "set xlabel 'x [m]'\nset ylabel 'height above the bottom platen [m]'\n";
+  for (const auto& [has, run, snap, slab, name] :
+       {std::tuple{ch.slab_a, &c.a, ch.snap_a, &ch.bonds_a, std::string("a")},
+        std::tuple{ch.slab_b, &c.b, ch.snap_b, &ch.bonds_b, std::string("b")}}) {
+    const std::string stem = "data/bonds_" + name + "_" + std::to_string(k + 1);
+    std::ostringstream title;
+    title << (name == "a" ? "A: " : "B: ") << run->name << ", axial strain " << std::fixed
+          << std::setprecision(2) << 100 * snap.axial_strain << " %";
+    if (!has || slab->intact.size() + slab->normal.size() + slab->shear.size() == 0) {
+      gp << "set title " << quoted(title.str() + " (no bonds)") << "\n"
+         << "plot -1e30 notitle\n";
+      continue;
+    }
+    write_points(out / (stem + "_intact.dat"), slab->intact);
+    write_points(out / (stem + "_normal.dat"), slab->normal);
+    write_points(out / (stem + "_shear.dat"), slab->shear);
+    write_outline(out / (stem + "_outline.dat"), run->profile(snap.index));
+    gp << "set title " << quoted(title.str()) << "\nplot " << quoted(stem + "_outline.dat")
+       << " using 1:2 with lines lc 'black' title 'boundary', " << quoted(stem + "_intact.dat")
+       << " using 1:2 with points pt 7 ps 0.3 lc 'gray70' title 'intact', "
+       << quoted(stem + "_normal.dat")
+       << " using 1:2 with points pt 7 ps 0.8 lc 'red' title 'broken in tension', "
+       << quoted(stem + "_shear.dat")
+       << " using 1:2 with points pt 5 ps 0.8 lc 'blue' title 'broken in shear'\n";
+  }
+  gp << "unset multiplot\nunset title\nset size noratio\nset autoscale\n"
+     << "set terminal pngcairo size 900,600 noenhanced\nset key default\nset key top left\n"
+     << "set xlabel 'axial strain [%]'\n";
+}
+
+// Runs compare.gp in `out` when gnuplot is there; notes in r what is missing.
+void run_gnuplot(const fs::path& out, PlotOutcome& r) {
   for (const std::string& f : r.figures)
     fs::remove(out / f); // a figure left by an earlier report must not pass for this one
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     r.note = "gnuplot not found: the figures are not drawn; `gnuplot compare.gp` in this "
              "directory draws them.";
-    return r;
+    return;
   }
   const std::string cmd =
       "cd " + shell_quoted(out.string()) + " && gnuplot compare.gp > " + "gnuplot.log 2>&1";
@@ -242,6 +243,30 @@ PlotOutcome draw_plots(const Comparison& c, const fs::path& out) {
              "compare.gp` in this directory draws them.";
   for (const std::string& f : r.figures)
     r.drawn[f] = fs::exists(out / f);
+}
+
+} // namespace
+
+PlotOutcome draw_plots(const Comparison& c, const fs::path& out) {
+  PlotOutcome r;
+  const fs::path data = out / "data";
+  fs::create_directories(data);
+  write_curve(data / "a_shear.dat", c.a.shear);
+  write_curve(data / "b_shear.dat", c.b.shear);
+
+  std::ostringstream gp;
+  gp << "# Draws the comparison's figures: gnuplot compare.gp (in this directory)\n"
+     << "set terminal pngcairo size 900,600 noenhanced\nset grid\nset key top left\n"
+     << "set xlabel 'axial strain [%]'\n";
+  plot_shear_curves(c, gp, r);
+  plot_radius_profiles(c, out, gp, r);
+  for (std::size_t k = 0; k < c.choices.size(); ++k)
+    if (has_bond_map(c.choices[k])) {
+      plot_bond_map(c, k, out, gp);
+      r.figures.push_back(bond_map_file(k));
+    }
+  write_atomically(out / "compare.gp", [&](std::ostream& o) { o << gp.str(); });
+  run_gnuplot(out, r);
   return r;
 }
 

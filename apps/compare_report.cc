@@ -112,38 +112,35 @@ std::string percent(double strain) {
   return s.str();
 }
 
-void write_markdown(std::ostream& o, const Comparison& c, const PlotOutcome& plots) {
-  const RunData &a = c.a, &b = c.b;
-  const MetricOptions& mo = c.options.metrics;
-  const auto figure = [&](const std::string& f, const std::string& alt) {
-    if (plots.has(f))
-      o << "![" << alt << "](" << f << ")\n\n";
-  };
-  o << "# Comparison of two triaxial runs\n\n"
-    << "- **A**: `" << a.dir.string() << "` — " << a.label() << "\n"
-    << "- **B**: `" << b.dir.string() << "` — " << b.label() << "\n\n";
-  if (!plots.note.empty())
-    o << "> Note: " << plots.note << "\n\n";
+void figure(std::ostream& o, const PlotOutcome& plots, const std::string& f,
+            const std::string& alt) {
+  if (plots.has(f))
+    o << "![" << alt << "](" << f << ")\n\n";
+}
 
+void write_differing_parameters(std::ostream& o, const Comparison& c) {
   o << "## Parameters that differ\n\n";
-  const auto diff = differing_parameters(a, b);
+  const auto diff = differing_parameters(c.a, c.b);
   if (diff.empty()) {
     o << "None: the two runs read the same parameters.\n\n";
-  } else {
-    o << "| parameter | A | B |\n|---|---|---|\n";
-    for (const auto& [name, va, vb] : diff)
-      o << "| " << name << " | " << va << " | " << vb << " |\n";
-    o << '\n';
+    return;
   }
+  o << "| parameter | A | B |\n|---|---|---|\n";
+  for (const auto& [name, va, vb] : diff)
+    o << "| " << name << " | " << va << " | " << vb << " |\n";
+  o << '\n';
+}
 
+void write_numbers(std::ostream& o, const Comparison& c) {
   o << "## Numbers\n\nComputed from each run's history.csv with the definitions below "
        "(the same for both runs).\n\n"
     << "| quantity | A | B | B − A | (B − A)/\\|A\\| |\n|---|---|---|---|---|\n";
   for (const Row& r : number_rows(c))
     o << "| " << r.quantity << " | " << number(r.a, r.integer) << " | " << number(r.b, r.integer)
       << " | " << number(r.b - r.a, r.integer) << " | " << relative(r.a, r.b) << " |\n";
+}
 
-  const CurveAgreement& g = c.agreement;
+void write_agreement(std::ostream& o, const CurveAgreement& g) {
   o << "\n## Agreement of the q–εa curves\n\n"
     << "Differences |q_A − q_B| relative to the larger peak (" << number(g.reference_q / 1e3)
     << " kPa), at every history row of either run (the other run interpolated):\n\n"
@@ -156,12 +153,9 @@ void write_markdown(std::ostream& o, const Comparison& c, const PlotOutcome& plo
     << number(g.post_peak_mean) << " |\n\n"
     << "Largest |εv_A − εv_B| over " << percent(g.start) << " – " << percent(g.post_peak_end)
     << ": " << number(100 * g.volumetric_max) << " %. The numbers are reported, not judged.\n\n";
+}
 
-  o << "## Curves\n\n";
-  figure("q_axial_strain.png", "q against axial strain");
-  figure("volumetric_strain_axial_strain.png", "volumetric strain against axial strain");
-  figure("bonds_axial_strain.png", "broken bonds against axial strain");
-
+void write_radius_profiles(std::ostream& o, const Comparison& c, const PlotOutcome& plots) {
   o << "## Radius of the lateral boundary along the height\n\n"
     << "At each requested axial strain, the snapshot of each run nearest to it "
        "(`peak`, `end`: the run's own peak and end); radius over the mean radius of the "
@@ -176,42 +170,46 @@ void write_markdown(std::ostream& o, const Comparison& c, const PlotOutcome& plo
       return std::to_string(s.index) + " (" + percent(s.axial_strain) + ")" +
              (r.profile(s.index) ? "" : ", no profile");
     };
-    o << "| " << k.request << " | " << cell(k.has_a, k.snap_a, a) << " | "
-      << cell(k.has_b, k.snap_b, b) << " |\n";
+    o << "| " << k.request << " | " << cell(k.has_a, k.snap_a, c.a) << " | "
+      << cell(k.has_b, k.snap_b, c.b) << " |\n";
   }
   o << '\n';
   if (!any_profile)
     o << "Neither run has profiles.csv (written by runs since the boundary's profile was "
          "added to the triaxial output): no profile figure.\n\n";
-  figure("radius_profiles.png", "radius profiles");
+  figure(o, plots, "radius_profiles.png", "radius profiles");
+}
 
+void write_bond_breakage(std::ostream& o, const Comparison& c, const PlotOutcome& plots) {
   o << "## Bond breakage\n\n";
-  if (!a.cemented && !b.cemented) {
+  if (!c.a.cemented && !c.b.cemented) {
     o << "Neither run is cemented: no breakage maps.\n\n";
-  } else {
-    o << "Bonds in the central xz slab |y| ≤ 1.25 D50 (thickness 2.5 D50, D50 the mass-median "
-         "grain diameter of the snapshot) through the cell axis, by state, at the snapshots "
-         "of the table above; heights above the lowest grain bottom (the bottom platen).\n\n"
-      << "| requested | run | snapshot | axial strain | D50 [m] | intact | broken in tension | "
-         "broken in shear |\n|---|---|---|---|---|---|---|---|\n";
-    for (const StrainChoice& k : c.choices)
-      for (const auto& [has, name, snap, s] : {std::tuple{k.slab_a, "A", k.snap_a, &k.bonds_a},
-                                               std::tuple{k.slab_b, "B", k.snap_b, &k.bonds_b}})
-        if (has) {
-          const RunData& r = name == std::string("A") ? a : b;
-          o << "| " << k.request << " | " << name << " | " << snap.index
-            << (snap.stage < r.bond_stage ? " (before the bonds were installed)" : "") << " | "
-            << percent(snap.axial_strain) << " | " << number(s->d50) << " | " << s->intact.size()
-            << " | " << s->normal.size() << " | " << s->shear.size() << " |\n";
-        }
-    o << '\n';
-    for (std::size_t k = 0; k < c.choices.size(); ++k)
-      if (has_bond_map(c.choices[k]))
-        figure(bond_map_file(k), "bond breakage at " + c.choices[k].request);
-      else
-        o << "No bonds in the slab at `" << c.choices[k].request << "` in either run: no map.\n\n";
+    return;
   }
+  o << "Bonds in the central xz slab |y| ≤ 1.25 D50 (thickness 2.5 D50, D50 the mass-median "
+       "grain diameter of the snapshot) through the cell axis, by state, at the snapshots "
+       "of the table above; heights above the lowest grain bottom (the bottom platen).\n\n"
+    << "| requested | run | snapshot | axial strain | D50 [m] | intact | broken in tension | "
+       "broken in shear |\n|---|---|---|---|---|---|---|---|\n";
+  for (const StrainChoice& k : c.choices)
+    for (const auto& [has, name, snap, s] : {std::tuple{k.slab_a, "A", k.snap_a, &k.bonds_a},
+                                             std::tuple{k.slab_b, "B", k.snap_b, &k.bonds_b}})
+      if (has) {
+        const RunData& r = name == std::string("A") ? c.a : c.b;
+        o << "| " << k.request << " | " << name << " | " << snap.index
+          << (snap.stage < r.bond_stage ? " (before the bonds were installed)" : "") << " | "
+          << percent(snap.axial_strain) << " | " << number(s->d50) << " | " << s->intact.size()
+          << " | " << s->normal.size() << " | " << s->shear.size() << " |\n";
+      }
+  o << '\n';
+  for (std::size_t k = 0; k < c.choices.size(); ++k)
+    if (has_bond_map(c.choices[k]))
+      figure(o, plots, bond_map_file(k), "bond breakage at " + c.choices[k].request);
+    else
+      o << "No bonds in the slab at `" << c.choices[k].request << "` in either run: no map.\n\n";
+}
 
+void write_definitions(std::ostream& o, const MetricOptions& mo) {
   o << "## Definitions\n\n"
     << "- Shear rows: the history.csv rows of the stages of type `shear` (summary.json "
        "`stages`). Strains are zeroed at the start of the first shear, compression positive; "
@@ -241,6 +239,24 @@ void write_markdown(std::ostream& o, const Comparison& c, const PlotOutcome& plo
     << "- Bonds: counts of the last shear row (all bonds of the run, not only the slab).\n"
     << "- Differences: B − A; relative: (B − A) / |A|.\n"
     << "- Particles, steps, wall time: summary.json.\n";
+}
+
+void write_markdown(std::ostream& o, const Comparison& c, const PlotOutcome& plots) {
+  o << "# Comparison of two triaxial runs\n\n"
+    << "- **A**: `" << c.a.dir.string() << "` — " << c.a.label() << "\n"
+    << "- **B**: `" << c.b.dir.string() << "` — " << c.b.label() << "\n\n";
+  if (!plots.note.empty())
+    o << "> Note: " << plots.note << "\n\n";
+  write_differing_parameters(o, c);
+  write_numbers(o, c);
+  write_agreement(o, c.agreement);
+  o << "## Curves\n\n";
+  figure(o, plots, "q_axial_strain.png", "q against axial strain");
+  figure(o, plots, "volumetric_strain_axial_strain.png", "volumetric strain against axial strain");
+  figure(o, plots, "bonds_axial_strain.png", "broken bonds against axial strain");
+  write_radius_profiles(o, c, plots);
+  write_bond_breakage(o, c, plots);
+  write_definitions(o, c.options.metrics);
 }
 
 } // namespace
