@@ -153,44 +153,37 @@ Response respond(const Campaign& campaign, const std::vector<ReferenceRow>& refe
   return resp;
 }
 
-} // namespace
+// The rows of the report, split into the rows to calibrate on and those held out.
+struct RowSplit {
+  std::vector<std::size_t> all, cal, held;
+};
 
-DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<ReferenceRow>& reference,
-                              const std::vector<CandidateEffect>& effects,
-                              const DiagnoseOptions& options, std::ostream& log) {
-  const auto start = std::chrono::steady_clock::now();
+RowSplit split_rows(const std::vector<ReferenceRow>& reference, const DiagnoseOptions& options,
+                    DiagnosisReport& rep) {
   const Selection calibrate(options.calibrate_on, "--calibrate-on");
   const Selection hold_out(options.hold_out, "--hold-out");
-  DiagnosisReport rep;
-  rep.calibrate_on = options.calibrate_on;
-  rep.hold_out = options.hold_out;
-  std::vector<std::size_t> all, cal, held;
+  RowSplit split;
   for (std::size_t k = 0; k < reference.size(); ++k) {
     RowResult r;
     r.row = reference[k];
     r.calibrate = calibrate.matches(r.row) && !(!hold_out.empty() && hold_out.matches(r.row));
-    (r.calibrate ? cal : held).push_back(k);
-    all.push_back(k);
+    (r.calibrate ? split.cal : split.held).push_back(k);
+    split.all.push_back(k);
     rep.rows.push_back(std::move(r));
   }
-  if (cal.empty())
+  if (split.cal.empty())
     throw Error("gap: no reference row is left to calibrate on (--calibrate-on '" +
                 options.calibrate_on + "', --hold-out '" + options.hold_out + "')");
-  // Every template and observable is checked before the first run.
-  for (const ReferenceRow& r : reference)
-    row_requests(campaign, r, Variant{});
+  return split;
+}
 
-  RunPool pool(campaign, options.pool);
-  std::vector<ModelValue> base =
-      measure(campaign, reference, all, Variant{}, pool, log, &rep.baseline_dirs);
-  // replicates[variant][row]: every replicate set measured, for the pooled scatter.
-  std::vector<std::vector<std::vector<double>>> replicates(1);
-  for (const ModelValue& b : base)
-    replicates[0].push_back(b.replicates);
-
-  // Responses on the calibration rows; the held-out rows keep the baseline.
-  // An effect whose runs fail (a model that goes unstable at some magnitude)
-  // leaves the candidates with the reason in the report; the others go on.
+// Responses on the calibration rows; the held-out rows keep the baseline.
+// An effect whose runs fail (a model that goes unstable at some magnitude)
+// leaves the candidates with the reason in the report; the others go on.
+void respond_all(const Campaign& campaign, const std::vector<ReferenceRow>& reference,
+                 const std::vector<std::size_t>& cal, const std::vector<ModelValue>& base,
+                 const std::vector<CandidateEffect>& effects, RunPool& pool, std::ostream& log,
+                 std::vector<std::vector<std::vector<double>>>& replicates, DiagnosisReport& rep) {
   for (const CandidateEffect& e : effects) {
     try {
       rep.responses.push_back(respond(campaign, reference, cal, base, e, pool, log, replicates));
@@ -202,6 +195,87 @@ DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<Refere
   }
   if (rep.responses.empty())
     throw Error("gap: no candidate effect could be run (" + rep.dropped.front().second + ")");
+}
+
+// The fit of the verdict, to carry to the held-out rows: the winner, or the
+// best of an ambiguous pair; none when nothing explains the gap.
+const Fit* verdict_fit(const Diagnosis& d) {
+  if (d.verdict != Verdict::effect && d.verdict != Verdict::pair && d.verdict != Verdict::ambiguous)
+    return nullptr;
+  // The pair it names, or its (first) single effect.
+  std::string name;
+  for (std::size_t k = 0; k < d.winners.size(); ++k)
+    if (d.verdict == Verdict::pair || k == 0)
+      name += (k ? " + " : "") + d.winners[k];
+  const Fit* best = nullptr;
+  for (const Fit& f : d.ranked)
+    if (f.name() == name)
+      best = &f;
+  return best;
+}
+
+// The effects of the fit that are still candidates, with their magnitudes
+// noted in the report.
+std::vector<const CandidateEffect*>
+chosen_effects(const Fit& best, const std::vector<CandidateEffect>& effects, DiagnosisReport& rep) {
+  std::vector<const CandidateEffect*> chosen;
+  for (const Magnitude& m : best.magnitudes)
+    for (const CandidateEffect& e : effects)
+      if (e.name == m.effect &&
+          std::find_if(rep.candidates.begin(), rep.candidates.end(), [&](const CandidateEffect& c) {
+            return c.name == e.name;
+          }) != rep.candidates.end()) {
+        chosen.push_back(&e);
+        rep.chosen.push_back(e.name);
+        rep.chosen_magnitudes.push_back(m.value);
+      }
+  return chosen;
+}
+
+// Runs the held-out rows with the chosen effects and measures the gap that is left.
+void measure_held_out(const Campaign& campaign, const std::vector<ReferenceRow>& reference,
+                      const std::vector<std::size_t>& held,
+                      const std::vector<const CandidateEffect*>& chosen,
+                      const std::vector<Target>& targets, RunPool& pool, std::ostream& log,
+                      DiagnosisReport& rep) {
+  const Variant v = variant_of(chosen, rep.chosen_magnitudes);
+  std::vector<std::filesystem::path> dirs;
+  const std::vector<ModelValue> after = measure(campaign, reference, held, v, pool, log, &dirs);
+  for (std::size_t k = 0; k < held.size(); ++k) {
+    RowResult& r = rep.rows[held[k]];
+    r.fitted = after[k];
+    r.fitted.sem = r.baseline.sem * std::sqrt(static_cast<double>(r.baseline.replicates.size()) /
+                                              static_cast<double>(r.fitted.replicates.size()));
+    r.fitted_measured = true;
+    r.gap_after = residual(targets[held[k]], r.fitted.mean, r.fitted.sem);
+  }
+  rep.fitted_dirs.assign(rep.rows.size(), {});
+  for (std::size_t k = 0; k < held.size(); ++k)
+    rep.fitted_dirs[held[k]] = dirs[k];
+}
+
+} // namespace
+
+DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<ReferenceRow>& reference,
+                              const std::vector<CandidateEffect>& effects,
+                              const DiagnoseOptions& options, std::ostream& log) {
+  const auto start = std::chrono::steady_clock::now();
+  DiagnosisReport rep;
+  rep.calibrate_on = options.calibrate_on;
+  rep.hold_out = options.hold_out;
+  const RowSplit rows = split_rows(reference, options, rep);
+  // Every template and observable is checked before the first run.
+  for (const ReferenceRow& r : reference)
+    row_requests(campaign, r, Variant{});
+
+  RunPool pool(campaign, options.pool);
+  std::vector<ModelValue> base =
+      measure(campaign, reference, rows.all, Variant{}, pool, log, &rep.baseline_dirs);
+  // replicates[variant][row]: every replicate set measured, for the pooled scatter.
+  std::vector<std::vector<std::vector<double>>> replicates(1);
+  for (const ModelValue& b : base)
+    replicates[0].push_back(b.replicates);
+  respond_all(campaign, reference, rows.cal, base, effects, pool, log, replicates, rep);
 
   pool_scatter(base, rep.responses, replicates);
   std::vector<Target> targets;
@@ -214,32 +288,9 @@ DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<Refere
   }
   rep.diagnosis = diagnose(targets, rep.responses);
 
-  // The effect(s) to carry to the held-out rows: the winner, or the best of
-  // an ambiguous pair; none when nothing explains the gap.
-  const Fit* best = nullptr;
-  if (rep.diagnosis.verdict == Verdict::effect || rep.diagnosis.verdict == Verdict::pair ||
-      rep.diagnosis.verdict == Verdict::ambiguous) {
-    // The verdict's fit: the pair it names, or its (first) single effect.
-    std::string name;
-    for (std::size_t k = 0; k < rep.diagnosis.winners.size(); ++k)
-      if (rep.diagnosis.verdict == Verdict::pair || k == 0)
-        name += (k ? " + " : "") + rep.diagnosis.winners[k];
-    for (const Fit& f : rep.diagnosis.ranked)
-      if (f.name() == name)
-        best = &f;
-  }
-  std::vector<const CandidateEffect*> chosen;
-  if (best)
-    for (const Magnitude& m : best->magnitudes)
-      for (const CandidateEffect& e : effects)
-        if (e.name == m.effect && std::find_if(rep.candidates.begin(), rep.candidates.end(),
-                                               [&](const CandidateEffect& c) {
-                                                 return c.name == e.name;
-                                               }) != rep.candidates.end()) {
-          chosen.push_back(&e);
-          rep.chosen.push_back(e.name);
-          rep.chosen_magnitudes.push_back(m.value);
-        }
+  const Fit* best = verdict_fit(rep.diagnosis);
+  const std::vector<const CandidateEffect*> chosen =
+      best ? chosen_effects(*best, effects, rep) : std::vector<const CandidateEffect*>{};
   for (std::size_t k = 0; k < rep.rows.size(); ++k) {
     RowResult& r = rep.rows[k];
     const Prediction y =
@@ -247,22 +298,8 @@ DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<Refere
     r.predicted = y.mean;
     r.gap_after = residual(targets[k], y.mean, y.sem);
   }
-  if (!chosen.empty() && !held.empty()) {
-    const Variant v = variant_of(chosen, rep.chosen_magnitudes);
-    std::vector<std::filesystem::path> dirs;
-    const std::vector<ModelValue> after = measure(campaign, reference, held, v, pool, log, &dirs);
-    for (std::size_t k = 0; k < held.size(); ++k) {
-      RowResult& r = rep.rows[held[k]];
-      r.fitted = after[k];
-      r.fitted.sem = r.baseline.sem * std::sqrt(static_cast<double>(r.baseline.replicates.size()) /
-                                                static_cast<double>(r.fitted.replicates.size()));
-      r.fitted_measured = true;
-      r.gap_after = residual(targets[held[k]], r.fitted.mean, r.fitted.sem);
-    }
-    rep.fitted_dirs.assign(rep.rows.size(), {});
-    for (std::size_t k = 0; k < held.size(); ++k)
-      rep.fitted_dirs[held[k]] = dirs[k];
-  }
+  if (!chosen.empty() && !rows.held.empty())
+    measure_held_out(campaign, reference, rows.held, chosen, targets, pool, log, rep);
   rep.runs_made = pool.runs_made();
   rep.runs_reused = pool.runs_reused();
   rep.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -105,83 +105,48 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return out;
 }
 
-std::vector<ReferenceRow> parse_reference(const std::string& text, const std::string& name) {
-  std::istringstream in(text);
-  std::string line;
-  int lineno = 0;
-  std::map<std::string, std::size_t> col; // column name -> index in the row
-  std::vector<ReferenceRow> rows;
-  auto fail = [&](const std::string& column, const std::string& why) -> void {
-    throw Error(name + ":" + std::to_string(lineno) +
+namespace {
+
+// The reading of one reference file: the header's columns and the current
+// line, for messages "NAME:LINE: column C: why".
+class ReferenceParser {
+public:
+  explicit ReferenceParser(const std::string& name) : name_(name) {}
+
+  void next_line() { ++lineno_; }
+  bool has_header() const { return !col_.empty(); }
+
+  [[noreturn]] void fail(const std::string& column, const std::string& why) const {
+    throw Error(name_ + ":" + std::to_string(lineno_) +
                 (column.empty() ? std::string() : ": column " + column) + ": " + why);
-  };
-  while (std::getline(in, line)) {
-    ++lineno;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#')
-      continue;
-    std::vector<std::string> f;
-    try {
-      f = split_csv_line(t);
-    } catch (const Error& e) {
-      fail("", e.what());
+  }
+
+  void read_header(const std::vector<std::string>& f) {
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      if (std::find(columns().begin(), columns().end(), f[k]) == columns().end())
+        fail(f[k], "unknown column (the columns are test, cement_content, confining_pressure, "
+                   "history, observable, value, uncertainty, kind, source)");
+      if (!col_.emplace(f[k], k).second)
+        fail(f[k], "named twice in the header");
     }
-    for (std::string& s : f)
-      s = trim(s);
-    if (col.empty()) {
-      for (std::size_t k = 0; k < f.size(); ++k) {
-        if (std::find(columns().begin(), columns().end(), f[k]) == columns().end())
-          fail(f[k], "unknown column (the columns are test, cement_content, confining_pressure, "
-                     "history, observable, value, uncertainty, kind, source)");
-        if (!col.emplace(f[k], k).second)
-          fail(f[k], "named twice in the header");
-      }
-      for (const std::string& c : columns())
-        if (!col.count(c))
-          fail(c, "missing from the header");
-      continue;
-    }
-    if (f.size() != col.size())
-      fail("", std::to_string(f.size()) + " fields, the header has " + std::to_string(col.size()));
-    auto get = [&](const std::string& c) -> const std::string& { return f[col.at(c)]; };
-    auto num = [&](const std::string& c, const std::string& s) {
-      std::size_t used = 0;
-      double v = std::numeric_limits<double>::quiet_NaN();
-      try {
-        v = std::stod(s, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != s.size() || !std::isfinite(v))
-        fail(c, "'" + s + "' is not a finite number");
-      return v;
-    };
+    for (const std::string& c : columns())
+      if (!col_.count(c))
+        fail(c, "missing from the header");
+  }
+
+  ReferenceRow read_row(const std::vector<std::string>& f) const {
+    if (f.size() != col_.size())
+      fail("", std::to_string(f.size()) + " fields, the header has " + std::to_string(col_.size()));
+    auto get = [&](const std::string& c) -> const std::string& { return f[col_.at(c)]; };
     ReferenceRow r;
-    r.line = lineno;
+    r.line = lineno_;
     r.condition.test = get("test");
     if (r.condition.test.empty())
       fail("test", "empty");
-    r.condition.cement_content = num("cement_content", get("cement_content"));
+    r.condition.cement_content = number("cement_content", get("cement_content"));
     if (r.condition.cement_content < 0 || r.condition.cement_content >= 1)
       fail("cement_content", "must be in [0, 1) (a fraction: 0.05 is 5 %)");
-    {
-      std::istringstream ps(get("confining_pressure"));
-      std::string part;
-      while (std::getline(ps, part, ';')) {
-        const double p = num("confining_pressure", trim(part));
-        if (!(p > 0))
-          fail("confining_pressure", "must be positive [Pa]");
-        r.condition.confining_pressure.push_back(p);
-      }
-      if (r.condition.confining_pressure.empty())
-        fail("confining_pressure", "empty");
-      if (!std::is_sorted(r.condition.confining_pressure.begin(),
-                          r.condition.confining_pressure.end()) ||
-          std::adjacent_find(r.condition.confining_pressure.begin(),
-                             r.condition.confining_pressure.end()) !=
-              r.condition.confining_pressure.end())
-        fail("confining_pressure", "several pressures must be increasing");
-    }
+    r.condition.confining_pressure = pressures(get("confining_pressure"));
     r.condition.history = get("history");
     if (!r.condition.history.empty() && r.condition.history != "LBC" &&
         r.condition.history != "CBL")
@@ -189,23 +154,89 @@ std::vector<ReferenceRow> parse_reference(const std::string& text, const std::st
     r.observable = get("observable");
     if (!known_observable(r.observable))
       fail("observable", "'" + r.observable + "' is not an observable of gap/README.md");
-    r.value = num("value", get("value"));
-    r.uncertainty = num("uncertainty", get("uncertainty"));
+    r.value = number("value", get("value"));
+    r.uncertainty = number("uncertainty", get("uncertainty"));
     if (!(r.uncertainty > 0))
       fail("uncertainty", "must be positive (1 sigma, in the observable's unit)");
-    const std::string& kind = get("kind");
-    if (kind == "value")
-      r.kind = ReferenceKind::value;
-    else if (kind == "lower bound")
-      r.kind = ReferenceKind::lower_bound;
-    else if (kind == "upper bound")
-      r.kind = ReferenceKind::upper_bound;
-    else
-      fail("kind", "'" + kind + "' is not value, lower bound or upper bound");
+    r.kind = kind(get("kind"));
     r.source = get("source");
-    rows.push_back(std::move(r));
+    return r;
   }
-  if (col.empty())
+
+private:
+  double number(const std::string& c, const std::string& s) const {
+    std::size_t used = 0;
+    double v = std::numeric_limits<double>::quiet_NaN();
+    try {
+      v = std::stod(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != s.size() || !std::isfinite(v))
+      fail(c, "'" + s + "' is not a finite number");
+    return v;
+  }
+
+  // One pressure or several, increasing, separated by ';' [Pa].
+  std::vector<double> pressures(const std::string& text) const {
+    std::vector<double> out;
+    std::istringstream ps(text);
+    std::string part;
+    while (std::getline(ps, part, ';')) {
+      const double p = number("confining_pressure", trim(part));
+      if (!(p > 0))
+        fail("confining_pressure", "must be positive [Pa]");
+      out.push_back(p);
+    }
+    if (out.empty())
+      fail("confining_pressure", "empty");
+    if (!std::is_sorted(out.begin(), out.end()) ||
+        std::adjacent_find(out.begin(), out.end()) != out.end())
+      fail("confining_pressure", "several pressures must be increasing");
+    return out;
+  }
+
+  ReferenceKind kind(const std::string& k) const {
+    if (k == "value")
+      return ReferenceKind::value;
+    if (k == "lower bound")
+      return ReferenceKind::lower_bound;
+    if (k == "upper bound")
+      return ReferenceKind::upper_bound;
+    fail("kind", "'" + k + "' is not value, lower bound or upper bound");
+  }
+
+  const std::string& name_;
+  int lineno_ = 0;
+  std::map<std::string, std::size_t> col_; // column name -> index in the row
+};
+
+} // namespace
+
+std::vector<ReferenceRow> parse_reference(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  std::string line;
+  ReferenceParser parser(name);
+  std::vector<ReferenceRow> rows;
+  while (std::getline(in, line)) {
+    parser.next_line();
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#')
+      continue;
+    std::vector<std::string> f;
+    try {
+      f = split_csv_line(t);
+    } catch (const Error& e) {
+      parser.fail("", e.what());
+    }
+    for (std::string& s : f)
+      s = trim(s);
+    if (!parser.has_header())
+      parser.read_header(f);
+    else
+      rows.push_back(parser.read_row(f));
+  }
+  if (!parser.has_header())
     throw Error(name + ": no header line");
   if (rows.empty())
     throw Error(name + ": no reference rows");

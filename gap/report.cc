@@ -160,19 +160,20 @@ void write_how_far(std::ostream& o, const DiagnosisReport& r) {
   o << "\n![q](q_axial_strain.png) ![Vs](vs_sigma.png)\n\n";
 }
 
-void write_figures(const DiagnosisReport& r, const fs::path& dir) {
-  const fs::path data = dir / "data";
-  fs::create_directories(data);
-  // One bar pair per reference row, labelled by observable and cement content.
-  write_atomically(data / "gaps.csv", [&](std::ostream& o) {
+// One bar pair per reference row, labelled by observable and cement content.
+void write_gap_bars_data(const DiagnosisReport& r, const fs::path& file) {
+  write_atomically(file, [&](std::ostream& o) {
     o << "row,gap_before,gap_after,label\n";
     for (std::size_t k = 0; k < r.rows.size(); ++k)
       o << k + 1 << ',' << r.rows[k].gap_before << ',' << r.rows[k].gap_after << ",\""
         << r.rows[k].row.observable << " " << num(100 * r.rows[k].row.condition.cement_content, 3)
         << "%" << (r.rows[k].calibrate ? "" : " (held out)") << "\"\n";
   });
-  // Fingerprint matrix: effect rows, calibration-row columns (gnuplot matrix).
-  write_atomically(data / "fingerprints.dat", [&](std::ostream& o) {
+}
+
+// Fingerprint matrix: effect rows, calibration-row columns (gnuplot matrix).
+void write_fingerprints_data(const DiagnosisReport& r, const fs::path& file) {
+  write_atomically(file, [&](std::ostream& o) {
     for (const Response& e : r.responses) {
       const std::size_t top = e.magnitudes.size() - 1;
       for (std::size_t t = 0; t < r.rows.size(); ++t) {
@@ -182,17 +183,24 @@ void write_figures(const DiagnosisReport& r, const fs::path& dir) {
       o << '\n';
     }
   });
-  // Curves of the triaxial rows (replicate 0): baseline, and fitted where run.
+}
+
+// The run of row k: variant 0 the baseline, 1 the fitted one (empty when not run).
+fs::path run_dir(const DiagnosisReport& r, std::size_t k, int variant) {
+  return variant == 0               ? r.baseline_dirs[k]
+         : k < r.fitted_dirs.size() ? r.fitted_dirs[k]
+                                    : fs::path();
+}
+
+// Curves of the triaxial rows (replicate 0): baseline, and fitted where run.
+std::vector<std::string> q_curves(const DiagnosisReport& r, std::map<fs::path, bool>& seen) {
   std::vector<std::string> curves;
-  std::map<fs::path, bool> seen;
   for (std::size_t k = 0; k < r.rows.size(); ++k) {
     const RowResult& x = r.rows[k];
     if (x.row.condition.test == "isotropic vs")
       continue;
     for (int variant = 0; variant < 2; ++variant) {
-      const fs::path d = variant == 0               ? r.baseline_dirs[k]
-                         : k < r.fitted_dirs.size() ? r.fitted_dirs[k]
-                                                    : fs::path();
+      const fs::path d = run_dir(r, k, variant);
       if (d.empty() || seen[d] || !fs::exists(d / "history.csv"))
         continue;
       seen[d] = true;
@@ -207,29 +215,37 @@ void write_figures(const DiagnosisReport& r, const fs::path& dir) {
       curves.push_back(c.str());
     }
   }
-  // Vs against stress: reference points, baseline and fitted probes.
-  std::vector<std::string> vs;
-  std::size_t vs_points = 0;
+  return curves;
+}
+
+// Vs against stress: reference points (the first curve, when there are
+// any), baseline and fitted probes.
+struct VsCurves {
+  std::vector<std::string> curves;
+  std::size_t reference_points = 0;
+  bool has_runs() const { return curves.size() > (reference_points > 0 ? 1u : 0u); }
+};
+
+VsCurves vs_curves(const DiagnosisReport& r, const fs::path& data, std::map<fs::path, bool>& seen) {
+  VsCurves vs;
   write_atomically(data / "vs_reference.csv", [&](std::ostream& o) {
     o << "p,vs,uncertainty\n";
     for (const RowResult& x : r.rows)
       if (x.row.observable == "vs" && x.row.kind == ReferenceKind::value) {
         o << x.row.condition.confining_pressure.front() << ',' << x.row.value << ','
           << x.row.uncertainty << '\n';
-        ++vs_points;
+        ++vs.reference_points;
       }
   });
-  if (vs_points > 0)
-    vs.push_back(quoted(data / "vs_reference.csv") +
-                 " every ::1 using ($1/1000):2:3 with yerrorbars pt 7 title 'reference'");
+  if (vs.reference_points > 0)
+    vs.curves.push_back(quoted(data / "vs_reference.csv") +
+                        " every ::1 using ($1/1000):2:3 with yerrorbars pt 7 title 'reference'");
   for (std::size_t k = 0; k < r.rows.size(); ++k) {
     const RowResult& x = r.rows[k];
     if (x.row.condition.test != "isotropic vs")
       continue;
     for (int variant = 0; variant < 2; ++variant) {
-      const fs::path d = variant == 0               ? r.baseline_dirs[k]
-                         : k < r.fitted_dirs.size() ? r.fitted_dirs[k]
-                                                    : fs::path();
+      const fs::path d = run_dir(r, k, variant);
       if (d.empty() || seen[d])
         continue;
       seen[d] = true;
@@ -242,12 +258,31 @@ void write_figures(const DiagnosisReport& r, const fs::path& dir) {
           if (!p.during_shear)
             o << p.p << ',' << p.vs << '\n';
       });
-      vs.push_back(quoted(f) + " every ::1 using ($1/1000):2 with linespoints lw 2 " +
-                   (variant ? "dt 2 " : "") + "title '" + x.row.condition.label() +
-                   (variant ? " (fitted)'" : " (baseline)'"));
+      vs.curves.push_back(quoted(f) + " every ::1 using ($1/1000):2 with linespoints lw 2 " +
+                          (variant ? "dt 2 " : "") + "title '" + x.row.condition.label() +
+                          (variant ? " (fitted)'" : " (baseline)'"));
     }
   }
-  const bool has_vs = vs.size() > (vs_points > 0 ? 1u : 0u);
+  return vs;
+}
+
+// `plot` of every curve, one per continued line.
+void plot_all(std::ostream& o, const std::vector<std::string>& curves) {
+  o << "plot " << curves.front();
+  for (std::size_t k = 1; k < curves.size(); ++k)
+    o << ", \\\n  " << curves[k];
+  o << '\n';
+}
+
+void write_figures(const DiagnosisReport& r, const fs::path& dir) {
+  const fs::path data = dir / "data";
+  fs::create_directories(data);
+  write_gap_bars_data(r, data / "gaps.csv");
+  write_fingerprints_data(r, data / "fingerprints.dat");
+  std::map<fs::path, bool> seen;
+  const std::vector<std::string> curves = q_curves(r, seen);
+  const VsCurves vs = vs_curves(r, data, seen);
+  const bool has_vs = vs.has_runs();
   std::vector<fs::path> pngs = {dir / "gap_bars.png", dir / "fingerprints.png"};
   if (!curves.empty())
     pngs.push_back(dir / "q_axial_strain.png");
@@ -271,18 +306,13 @@ void write_figures(const DiagnosisReport& r, const fs::path& dir) {
       << "set ytics auto\nunset cblabel\nset datafile separator ','\n";
     if (!curves.empty()) {
       o << png_output(dir / "q_axial_strain.png")
-        << "set xlabel 'axial strain [%]'\nset ylabel 'q [kPa]'\nplot " << curves.front();
-      for (std::size_t k = 1; k < curves.size(); ++k)
-        o << ", \\\n  " << curves[k];
-      o << '\n';
+        << "set xlabel 'axial strain [%]'\nset ylabel 'q [kPa]'\n";
+      plot_all(o, curves);
     }
     if (has_vs) {
       o << png_output(dir / "vs_sigma.png")
-        << "set logscale xy\nset xlabel 'confining stress [kPa]'\nset ylabel 'Vs [m/s]'\nplot "
-        << vs.front();
-      for (std::size_t k = 1; k < vs.size(); ++k)
-        o << ", \\\n  " << vs[k];
-      o << '\n';
+        << "set logscale xy\nset xlabel 'confining stress [kPa]'\nset ylabel 'Vs [m/s]'\n";
+      plot_all(o, vs.curves);
     }
   });
   if (!drawn)

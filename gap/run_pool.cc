@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -143,6 +144,94 @@ struct Child {
   std::chrono::steady_clock::time_point start;
 };
 
+// Starts `args` (args[0] the program) with stdout and stderr to `logfile`
+// and no stdin; returns its pid.
+pid_t spawn(std::vector<std::string> args, std::vector<std::string>& env,
+            const std::string& logfile) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, logfile.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> argv;
+  for (std::string& a : args)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<char*> envp;
+  for (std::string& e : env)
+    envp.push_back(e.data());
+  envp.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0)
+    throw Error("gap: cannot start " + args[0]);
+  return pid;
+}
+
+// The progress line of a batch: runs done, time, and the time left at the
+// mean duration of the finished runs.
+class BatchProgress {
+public:
+  BatchProgress(std::ostream& log, const std::string& what, std::size_t runs, int jobs, bool on)
+      : log_(log), what_(what), runs_(runs), jobs_(jobs), on_(on) {}
+
+  void finished(double run_seconds) {
+    busy_ += run_seconds;
+    ++done_;
+  }
+
+  void show() const {
+    if (!on_)
+      return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    log_ << "\rcemdem gap: " << what_ << ": " << done_ << "/" << runs_ << " runs, "
+         << duration(elapsed);
+    if (done_ > 0) {
+      const double per_run = busy_ / static_cast<double>(done_);
+      const double left =
+          per_run * static_cast<double>(runs_ - done_) / static_cast<double>(std::max(1, jobs_));
+      log_ << ", ETA " << duration(left);
+    }
+    log_ << "    " << std::flush;
+  }
+
+private:
+  std::ostream& log_;
+  const std::string& what_;
+  const std::size_t runs_;
+  const int jobs_;
+  const bool on_;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::size_t done_ = 0;
+  double busy_ = 0; // summed wall time of the finished runs [s]
+};
+
+// Moves the finished run of r into the cache; a failed run fails the batch:
+// the others stop and release their claims.
+void collect(const RunPool& pool, const RunRequest& r, int status,
+             const std::vector<Child>& running, const std::vector<RunRequest>& requests) {
+  const fs::path dir = pool.directory(r);
+  const fs::path part = dir.string() + ".part";
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !finished(part)) {
+    for (const Child& c : running)
+      kill(c.pid, SIGTERM);
+    for (const Child& c : running) {
+      waitpid(c.pid, nullptr, 0);
+      fs::remove(pool.directory(requests[c.index]).string() + ".lock");
+    }
+    fs::remove(dir.string() + ".lock");
+    throw Error("gap: the run of " + r.spec.case_file.string() + " (replicate " +
+                std::to_string(r.replicate) + ") failed: " + last_line(part / "run.log") +
+                " (log: " + (part / "run.log").string() + ")");
+  }
+  fs::remove_all(dir);
+  fs::rename(part, dir);
+  fs::remove(dir.string() + ".lock");
+}
+
 } // namespace
 
 RunPool::RunPool(const Campaign& campaign, PoolOptions options)
@@ -191,23 +280,8 @@ void RunPool::make(const std::vector<std::size_t>& todo, const std::vector<RunRe
   const auto start = std::chrono::steady_clock::now();
   std::vector<Child> running;
   std::vector<std::string> env = run_environment();
-  std::size_t next = 0, done = 0;
-  double busy = 0; // summed wall time of the finished runs [s]
-  auto progress = [&] {
-    if (!options_.progress)
-      return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    log << "\rcemdem gap: " << what << ": " << done << "/" << todo.size() << " runs, "
-        << duration(elapsed);
-    if (done > 0) {
-      const double per_run = busy / static_cast<double>(done);
-      const double left = per_run * static_cast<double>(todo.size() - done) /
-                          static_cast<double>(std::max(1, options_.jobs));
-      log << ", ETA " << duration(left);
-    }
-    log << "    " << std::flush;
-  };
+  std::size_t next = 0;
+  BatchProgress progress(log, what, todo.size(), options_.jobs, options_.progress);
   auto launch = [&](std::size_t k) {
     const RunRequest& r = requests[k];
     const fs::path dir = directory(r);
@@ -232,29 +306,10 @@ void RunPool::make(const std::vector<std::size_t>& todo, const std::vector<RunRe
       args.push_back(s);
     }
     fs::create_directories(part);
-    const std::string logfile = (part / "run.log").string();
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, logfile.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    std::vector<char*> argv;
-    for (std::string& a : args)
-      argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::vector<char*> envp;
-    for (std::string& e : env)
-      envp.push_back(e.data());
-    envp.push_back(nullptr);
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0)
-      throw Error("gap: cannot start " + options_.program.string());
+    const pid_t pid = spawn(std::move(args), env, (part / "run.log").string());
     running.push_back({pid, k, std::chrono::steady_clock::now()});
   };
-  progress();
+  progress.show();
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && running.size() < static_cast<std::size_t>(options_.jobs))
       launch(todo[next++]);
@@ -264,34 +319,17 @@ void RunPool::make(const std::vector<std::size_t>& todo, const std::vector<RunRe
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0)
       throw Error("gap: lost track of the runs (waitpid failed)");
-    for (auto it = running.begin(); it != running.end(); ++it) {
-      if (it->pid != pid)
-        continue;
-      const RunRequest& r = requests[it->index];
-      const fs::path dir = directory(r);
-      const fs::path part = dir.string() + ".part";
-      busy += std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
+    const auto it =
+        std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
+    if (it != running.end()) {
+      const Child child = *it;
       running.erase(it);
-      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !finished(part)) {
-        for (const Child& c : running)
-          kill(c.pid, SIGTERM);
-        for (const Child& c : running) {
-          waitpid(c.pid, nullptr, 0);
-          fs::remove(directory(requests[c.index]).string() + ".lock");
-        }
-        fs::remove(dir.string() + ".lock");
-        throw Error("gap: the run of " + r.spec.case_file.string() + " (replicate " +
-                    std::to_string(r.replicate) + ") failed: " + last_line(part / "run.log") +
-                    " (log: " + (part / "run.log").string() + ")");
-      }
-      fs::remove_all(dir);
-      fs::rename(part, dir);
-      fs::remove(dir.string() + ".lock");
-      ++done;
+      progress.finished(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - child.start).count());
+      collect(*this, requests[child.index], status, running, requests);
       ++made_;
-      break;
     }
-    progress();
+    progress.show();
   }
   seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options_.progress)
