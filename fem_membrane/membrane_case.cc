@@ -122,41 +122,53 @@ double largest_radial_stretch(const Membrane& m) {
     worst = std::max(worst, std::hypot(x[n][0], x[n][1]) / std::hypot(X[n][0], X[n][1]));
   return worst;
 }
-} // namespace
 
-void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& output_dir,
-                       const ProgressReport& progress) {
+// The subsection "Membrane case", checked.
+struct CaseSettings {
+  std::string problem, solver, ends;
+  double pressure = 0;   // [Pa]
+  long load_steps = 1;   // implicit
+  double point_load = 0; // [N]
+  double end_time = 0;   // explicit [s]
+  double time_step = 0;  // explicit [s], 0: the stable one
+  long output_count = 1; // explicit snapshots
+  double stretch_limit = 3;
+};
+
+CaseSettings parse_case_settings(const dealii::ParameterHandler& prm) {
   const std::vector<std::string> sec{"Membrane case"};
-  MembraneParameters mp;
-  mp.parse(prm);
-  const std::string problem = prm.get(sec, "problem");
-  const std::string solver = prm.get(sec, "solver");
-  const std::string ends = prm.get(sec, "ends");
-  const double pressure = prm.get_double(sec, "pressure");
-  const long load_steps = prm.get_integer(sec, "load steps");
-  const double point_load = prm.get_double(sec, "point load");
-  const double end_time = prm.get_double(sec, "end time");
-  const double time_step = prm.get_double(sec, "time step");
-  const long output_count = prm.get_integer(sec, "output count");
-  const double stretch_limit = prm.get_double(sec, "stretch limit");
-  if (load_steps < 1)
-    bad("load steps", std::to_string(load_steps), "must be >= 1");
-  if (!(point_load > 0))
-    bad("point load", std::to_string(point_load), "must be > 0 N");
-  if (!(end_time > 0))
-    bad("end time", std::to_string(end_time), "must be > 0 s");
-  if (!(time_step >= 0))
-    bad("time step", std::to_string(time_step), "must be >= 0 s");
-  if (output_count < 1)
-    bad("output count", std::to_string(output_count), "must be >= 1");
-  if (!std::isfinite(pressure))
-    bad("pressure", std::to_string(pressure), "must be finite");
-  if (!(stretch_limit > 1) || !std::isfinite(stretch_limit))
-    bad("stretch limit", std::to_string(stretch_limit), "must be finite and > 1");
-  if (problem == "pinched cylinder" && solver != "implicit")
-    bad("solver", solver, "the pinched cylinder runs with the implicit solver only");
+  CaseSettings c;
+  c.problem = prm.get(sec, "problem");
+  c.solver = prm.get(sec, "solver");
+  c.ends = prm.get(sec, "ends");
+  c.pressure = prm.get_double(sec, "pressure");
+  c.load_steps = prm.get_integer(sec, "load steps");
+  c.point_load = prm.get_double(sec, "point load");
+  c.end_time = prm.get_double(sec, "end time");
+  c.time_step = prm.get_double(sec, "time step");
+  c.output_count = prm.get_integer(sec, "output count");
+  c.stretch_limit = prm.get_double(sec, "stretch limit");
+  if (c.load_steps < 1)
+    bad("load steps", std::to_string(c.load_steps), "must be >= 1");
+  if (!(c.point_load > 0))
+    bad("point load", std::to_string(c.point_load), "must be > 0 N");
+  if (!(c.end_time > 0))
+    bad("end time", std::to_string(c.end_time), "must be > 0 s");
+  if (!(c.time_step >= 0))
+    bad("time step", std::to_string(c.time_step), "must be >= 0 s");
+  if (c.output_count < 1)
+    bad("output count", std::to_string(c.output_count), "must be >= 1");
+  if (!std::isfinite(c.pressure))
+    bad("pressure", std::to_string(c.pressure), "must be finite");
+  if (!(c.stretch_limit > 1) || !std::isfinite(c.stretch_limit))
+    bad("stretch limit", std::to_string(c.stretch_limit), "must be finite and > 1");
+  if (c.problem == "pinched cylinder" && c.solver != "implicit")
+    bad("solver", c.solver, "the pinched cylinder runs with the implicit solver only");
+  return c;
+}
 
-  // The implicit solver uses Trilinos, which needs MPI.
+// The implicit solver uses Trilinos, which needs MPI.
+void ensure_mpi() {
   static std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
   if (!dealii::Utilities::MPI::job_supports_mpi()) {
     static int argc = 1;
@@ -165,98 +177,120 @@ void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& o
     static char** argv = argv_storage;
     mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc, argv, 1);
   }
+}
 
+void run_pinched_cylinder(Membrane& m, const CaseSettings& c, const std::string& output_dir,
+                          std::ostream& summary) {
+  // Rigid diaphragms: x, y held on both rings, z free; one z support at
+  // mid-length on the symmetry plane removes the axial rigid motion.
+  const auto zero = [](double) { return Vec3{0, 0, 0}; };
+  m.prescribe_end_ring(EndRing::bottom, zero, {true, true, false});
+  m.prescribe_end_ring(EndRing::top, zero, {true, true, false});
+  const unsigned int jm = m.cells_along() / 2, q = m.cells_around() / 4;
+  m.fix_node_component(m.node(q, jm), 2);
+  m.add_nodal_force(m.node(0, jm), {-c.point_load, 0, 0});
+  m.add_nodal_force(m.node(2 * q, jm), {c.point_load, 0, 0});
+  StaticOptions opt;
+  opt.load_steps = 1;
+  const StaticResult res = m.solve_static(opt);
+  std::filesystem::create_directories(output_dir);
+  const double w = m.reference_positions()[m.node(0, jm)][0] - m.positions()[m.node(0, jm)][0];
+  const double reference = 1.8248e-5 * c.point_load;
+  summary << "Newton iterations: " << res.total_iterations << "\n"
+          << "displacement under the load: " << w << " (reference " << reference << ", ratio "
+          << w / reference << ")\n";
+  m.write_output(output_dir);
+}
+
+// The pressure ramps over the first half of the run; a snapshot every
+// end_time / output_count; stops when the sleeve passes the stretch limit.
+void run_explicit_inflation(Membrane& m, const CaseSettings& c, const std::string& output_dir,
+                            const ProgressReport& progress, std::ostream& summary) {
+  if (c.time_step > m.stable_time_step())
+    bad("time step", std::to_string(c.time_step),
+        "exceeds the stable time step " + std::to_string(m.stable_time_step()) +
+            " s of this mesh and material");
+  // With 'time step = 0' every step takes the stable step of the current
+  // state (it shrinks as the sleeve inflates and stiffens).
+  const double ramp = 0.5 * c.end_time, pressure = c.pressure;
+  m.set_pressure([=](double t) { return pressure * std::min(1.0, t / ramp); }, c.ends == "closed");
+  const double output_every = c.end_time / c.output_count;
+  double next_output = output_every;
+  long n_steps = 0;
+  std::filesystem::create_directories(output_dir);
+  m.write_output(output_dir);
+  while (m.time() < c.end_time * (1 - 1e-12)) {
+    const double dt =
+        std::min(c.time_step > 0 ? c.time_step : m.stable_time_step(), c.end_time - m.time());
+    m.step(dt);
+    ++n_steps;
+    const double stretch = largest_radial_stretch(m);
+    if (stretch > c.stretch_limit) {
+      std::ostringstream s;
+      s << "no equilibrium: the sleeve inflates without bound (radial stretch " << stretch
+        << " > 'Membrane case/stretch limit' = " << c.stretch_limit << " at t = " << m.time()
+        << " s, pressure " << m.pressure()
+        << " Pa): the pressure is beyond the limit pressure of this sleeve";
+      throw std::runtime_error(s.str());
+    }
+    if (m.time() >= next_output * (1 - 1e-12)) {
+      m.write_output(output_dir);
+      next_output += output_every;
+    }
+    if (progress && n_steps % 100 == 0) {
+      std::ostringstream d;
+      d << "t = " << std::setprecision(4) << m.time() << " s, stretch " << stretch;
+      progress(m.time() / c.end_time, d.str());
+    }
+  }
+  summary << "explicit steps: " << n_steps << ", final stable time step " << m.stable_time_step()
+          << " s, final kinetic energy " << m.energies().kinetic << " J\n";
+}
+
+void run_inflation(Membrane& m, const MembraneParameters& mp, const CaseSettings& c,
+                   const std::string& output_dir, const ProgressReport& progress,
+                   std::ostream& summary) {
+  const auto zero = [](double) { return Vec3{0, 0, 0}; };
+  m.prescribe_end_ring(EndRing::bottom, zero, {false, false, true});
+  if (c.ends == "axial")
+    m.prescribe_end_ring(EndRing::top, zero, {false, false, true});
+  m.fix_in_plane_rigid_modes();
+  if (c.solver == "implicit") {
+    m.set_pressure(c.pressure, c.ends == "closed");
+    StaticOptions opt;
+    opt.load_steps = static_cast<unsigned int>(c.load_steps);
+    const StaticResult res = m.solve_static(opt);
+    summary << "Newton iterations: " << res.total_iterations << "\n";
+    std::filesystem::create_directories(output_dir);
+    m.write_output(output_dir);
+  } else {
+    run_explicit_inflation(m, c, output_dir, progress, summary);
+  }
+  const double lambda = mean_radial_stretch(m);
+  summary << "mid-height hoop stretch: " << lambda << ", enclosed volume " << m.enclosed_volume()
+          << " m^3\n"
+          << theory_line(mp, c.ends, c.pressure, lambda) << "\n";
+}
+} // namespace
+
+void run_membrane_case(const dealii::ParameterHandler& prm, const std::string& output_dir,
+                       const ProgressReport& progress) {
+  MembraneParameters mp;
+  mp.parse(prm);
+  const CaseSettings c = parse_case_settings(prm);
+  ensure_mpi();
   Membrane m(mp);
   if (m.cells_along() % 2 != 0)
     throw std::invalid_argument(
         "invalid parameter 'Membrane/cells along' = " + std::to_string(m.cells_along()) +
         ": must be even (load and summary at mid-height)");
   std::ostringstream summary;
-  summary << "problem: " << problem << ", solver: " << solver << ", cells: " << m.n_cells() << " ("
-          << m.cells_around() << " around x " << m.cells_along() << " along)\n";
-
-  if (problem == "pinched cylinder") {
-    // Rigid diaphragms: x, y held on both rings, z free; one z support at
-    // mid-length on the symmetry plane removes the axial rigid motion.
-    const auto zero = [](double) { return Vec3{0, 0, 0}; };
-    m.prescribe_end_ring(EndRing::bottom, zero, {true, true, false});
-    m.prescribe_end_ring(EndRing::top, zero, {true, true, false});
-    const unsigned int jm = m.cells_along() / 2, q = m.cells_around() / 4;
-    m.fix_node_component(m.node(q, jm), 2);
-    m.add_nodal_force(m.node(0, jm), {-point_load, 0, 0});
-    m.add_nodal_force(m.node(2 * q, jm), {point_load, 0, 0});
-    StaticOptions opt;
-    opt.load_steps = 1;
-    const StaticResult res = m.solve_static(opt);
-    std::filesystem::create_directories(output_dir);
-    const double w = m.reference_positions()[m.node(0, jm)][0] - m.positions()[m.node(0, jm)][0];
-    const double reference = 1.8248e-5 * point_load;
-    summary << "Newton iterations: " << res.total_iterations << "\n"
-            << "displacement under the load: " << w << " (reference " << reference << ", ratio "
-            << w / reference << ")\n";
-    m.write_output(output_dir);
-  } else {
-    const auto zero = [](double) { return Vec3{0, 0, 0}; };
-    m.prescribe_end_ring(EndRing::bottom, zero, {false, false, true});
-    if (ends == "axial")
-      m.prescribe_end_ring(EndRing::top, zero, {false, false, true});
-    m.fix_in_plane_rigid_modes();
-    if (solver == "implicit") {
-      m.set_pressure(pressure, ends == "closed");
-      StaticOptions opt;
-      opt.load_steps = static_cast<unsigned int>(load_steps);
-      const StaticResult res = m.solve_static(opt);
-      summary << "Newton iterations: " << res.total_iterations << "\n";
-      std::filesystem::create_directories(output_dir);
-      m.write_output(output_dir);
-    } else {
-      if (time_step > m.stable_time_step())
-        bad("time step", std::to_string(time_step),
-            "exceeds the stable time step " + std::to_string(m.stable_time_step()) +
-                " s of this mesh and material");
-      // With 'time step = 0' every step takes the stable step of the current
-      // state (it shrinks as the sleeve inflates and stiffens).
-      const double ramp = 0.5 * end_time;
-      m.set_pressure([=](double t) { return pressure * std::min(1.0, t / ramp); },
-                     ends == "closed");
-      const double output_every = end_time / output_count;
-      double next_output = output_every;
-      long n_steps = 0;
-      std::filesystem::create_directories(output_dir);
-      m.write_output(output_dir);
-      while (m.time() < end_time * (1 - 1e-12)) {
-        const double dt =
-            std::min(time_step > 0 ? time_step : m.stable_time_step(), end_time - m.time());
-        m.step(dt);
-        ++n_steps;
-        const double stretch = largest_radial_stretch(m);
-        if (stretch > stretch_limit) {
-          std::ostringstream s;
-          s << "no equilibrium: the sleeve inflates without bound (radial stretch " << stretch
-            << " > 'Membrane case/stretch limit' = " << stretch_limit << " at t = " << m.time()
-            << " s, pressure " << m.pressure()
-            << " Pa): the pressure is beyond the limit pressure of this sleeve";
-          throw std::runtime_error(s.str());
-        }
-        if (m.time() >= next_output * (1 - 1e-12)) {
-          m.write_output(output_dir);
-          next_output += output_every;
-        }
-        if (progress && n_steps % 100 == 0) {
-          std::ostringstream d;
-          d << "t = " << std::setprecision(4) << m.time() << " s, stretch " << stretch;
-          progress(m.time() / end_time, d.str());
-        }
-      }
-      summary << "explicit steps: " << n_steps << ", final stable time step "
-              << m.stable_time_step() << " s, final kinetic energy " << m.energies().kinetic
-              << " J\n";
-    }
-    const double lambda = mean_radial_stretch(m);
-    summary << "mid-height hoop stretch: " << lambda << ", enclosed volume " << m.enclosed_volume()
-            << " m^3\n"
-            << theory_line(mp, ends, pressure, lambda) << "\n";
-  }
+  summary << "problem: " << c.problem << ", solver: " << c.solver << ", cells: " << m.n_cells()
+          << " (" << m.cells_around() << " around x " << m.cells_along() << " along)\n";
+  if (c.problem == "pinched cylinder")
+    run_pinched_cylinder(m, c, output_dir, summary);
+  else
+    run_inflation(m, mp, c, output_dir, progress, summary);
   std::cout << summary.str();
   write_atomically(output_dir + "/membrane_summary.txt",
                    [&](std::ostream& out) { out << summary.str(); });
