@@ -20,6 +20,9 @@ add_library(cemdem_coupling STATIC
   swave_stage.cc
   swave_output.cc
   restore_point.cc
+  strain_gauge.cc
+  triaxial_run.cc
+  stage_runner.cc
 )
 target_include_directories(cemdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 # summary.json's curve numbers come from gap/curve_metrics (the one definition

@@ -1,23 +1,23 @@
 #include "coupling/restore_point.h"
 
-#include "coupling/triaxial_cell.h"
+#include "coupling/triaxial_run.h"
 #include "dem/error.h"
 #include "dem/simulation.h"
 
 namespace cemdem {
 
-void RestorePoint::save(const Simulation& sim, const TriaxialCell& cell) {
+void RestorePoint::save(const TriaxialRun& run) {
   archive_.clear();
-  sim.save(archive_);
-  cell.save(archive_);
+  run.sim().save(archive_);
+  run.save(archive_);
   saved_ = true;
 }
 
-void RestorePoint::restore(Simulation& sim, TriaxialCell& cell) const {
+void RestorePoint::restore(TriaxialRun& run) const {
   if (!saved_)
     throw Error("restore: no state saved");
-  sim.load(archive_);
-  cell.load(archive_);
+  run.sim().load(archive_);
+  run.load(archive_);
 }
 
 } // namespace cemdem

@@ -5,22 +5,21 @@
 //
 // The state is the one a checkpoint holds (Simulation::save: particles, clock,
 // pair list and history, neighbour search, the pair law's bond store, every
-// boundary; TriaxialCell::save: the control law), kept in a MemoryArchive.
-// Restoring loads it into the same objects, so references to the boundaries
-// stay valid.
+// boundary; TriaxialRun::save: the cell's control law and the strain gauges), kept in a
+// MemoryArchive. Restoring loads it into the same objects, so references to the boundaries stay
+// valid.
 
 #include "dem/state_archive.h"
 
 namespace cemdem {
 
-class Simulation;
-class TriaxialCell;
+class TriaxialRun;
 
 class RestorePoint {
 public:
-  void save(const Simulation& sim, const TriaxialCell& cell);
+  void save(const TriaxialRun& run);
   // Throws Error when nothing was saved.
-  void restore(Simulation& sim, TriaxialCell& cell) const;
+  void restore(TriaxialRun& run) const;
 
 private:
   MemoryArchive archive_;

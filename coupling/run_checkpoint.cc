@@ -2,11 +2,15 @@
 
 #include "coupling/hdf5_archive.h"
 #include "coupling/triaxial_cell.h"
+#include "coupling/triaxial_output.h"
 #include "dem/error.h"
+#include "dem/interrupt.h"
 #include "dem/parameters.h"
 #include "dem/simulation.h"
 
+#include <chrono>
 #include <cmath>
+#include <iostream>
 #include <sstream>
 
 namespace cemdem {
@@ -79,30 +83,6 @@ std::unique_ptr<Hdf5Archive> open_checkpoint(const std::filesystem::path& path,
   return a;
 }
 
-void StageLoop::save(StateArchive& a) const {
-  ArchiveScope s(a, "loop");
-  a.put_scalar("stage", stage);
-  a.put_scalar("started", started);
-  a.put_scalar("stage_steps", stage_steps);
-  a.put_scalar("steps", steps);
-  a.put_scalar("confining_stress", confining_stress, "Pa");
-  a.put_scalar("next_vtk_strain", next_vtk_strain, "1");
-  a.put_scalar("sigma_bonded", sigma_bonded, "Pa");
-  a.put_scalar("next_probe", next_probe);
-}
-
-void StageLoop::load(const StateArchive& a) {
-  ArchiveScope s(a, "loop");
-  stage = a.get_scalar<std::size_t>("stage");
-  started = a.get_scalar<bool>("started");
-  stage_steps = a.get_scalar<std::size_t>("stage_steps");
-  steps = a.get_scalar<std::size_t>("steps");
-  confining_stress = a.get_scalar<double>("confining_stress");
-  next_vtk_strain = a.get_scalar<double>("next_vtk_strain");
-  sigma_bonded = a.get_scalar<double>("sigma_bonded");
-  next_probe = a.get_scalar<std::size_t>("next_probe");
-}
-
 void check_stable(const Simulation& sim, const TriaxialCell& cell) {
   const Particles& p = sim.particles;
   const double z0 = cell.bottom().point().z;
@@ -143,6 +123,114 @@ void check_stable(const Simulation& sim, const TriaxialCell& cell) {
       << p.id[k] << " " << w.str() << cause();
     throw Error(m.str());
   }
+}
+
+std::string checkpoint_obstacle(const Simulation& sim) {
+  try {
+    MemoryArchive probe;
+    for (std::size_t k = 0; k < sim.boundaries().size(); ++k) {
+      ArchiveScope sb(probe, std::to_string(k));
+      sim.boundaries()[k]->save(probe);
+    }
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+RunCheckpoints::RunCheckpoints(Setup setup, const Simulation& sim, const TriaxialCell& cell,
+                               TriaxialOutput& out, std::function<void(StateArchive&)> fill)
+    : setup_(std::move(setup)), sim_(sim), cell_(cell), out_(out), fill_(std::move(fill)) {
+  // The state the loop starts from is checked and kept; a resumed one is the file's.
+  recorded_ = !setup_.resumed;
+  skip_top_ = setup_.resumed;
+  if (setup_.resumed)
+    file_step_ = sim_.steps_done();
+}
+
+void RunCheckpoints::write(const std::function<void(StateArchive&)>& fill, std::uint64_t at) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto a = Hdf5Archive::create(setup_.file);
+  fill(*a);
+  a->commit();
+  file_step_ = at;
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++writes_;
+  write_seconds_ += dt;
+  out_.set_checkpoint_report({{"file", setup_.file.string()},
+                              {"writes", writes_},
+                              {"write_time_s_total", write_seconds_},
+                              {"write_time_s_last", dt},
+                              {"bytes", std::filesystem::file_size(setup_.file)},
+                              {"step", at}});
+}
+
+void RunCheckpoints::stop_on_signal(int sig, std::uint64_t now) {
+  const std::string name = signal_name(sig);
+  out_.interrupted(name, enabled() ? setup_.restart_command : "", setup_.obstacle);
+  const std::string at = "interrupted by " + name + " at step " + std::to_string(now);
+  if (!enabled())
+    throw Interrupted(
+        at + "; no checkpoint: this case cannot be restarted (" + setup_.obstacle + ")", 4);
+  throw Interrupted(at + "; checkpoint written; continue with: " + setup_.restart_command, 4);
+}
+
+void RunCheckpoints::top_of_iteration() {
+  if (skip_top_) {
+    skip_top_ = false;
+    return;
+  }
+  const std::uint64_t now = sim_.steps_done();
+  const int sig = interrupt_signal();
+  const bool due = enabled() && setup_.interval > 0 && now % setup_.interval == 0;
+  const bool stop = sig != 0 || (setup_.stop_after_steps > 0 && now >= setup_.stop_after_steps);
+  if (!recorded_ && !due && !stop)
+    return;
+  check_stable(sim_, cell_);
+  recorded_ = false;
+  if (enabled() && (due || stop)) {
+    write(fill_, now);
+  } else if (enabled()) {
+    good_.clear();
+    fill_(good_);
+    good_step_ = now;
+  }
+  if (sig != 0)
+    stop_on_signal(sig, now);
+  if (stop)
+    throw Interrupted("stopped after step " + std::to_string(now) +
+                      " as asked (--stop-after-steps); continue with --restart " +
+                      setup_.file.string());
+}
+
+void RunCheckpoints::finish() {
+  check_stable(sim_, cell_);
+  if (enabled())
+    write(fill_, sim_.steps_done());
+}
+
+WriteError RunCheckpoints::write_failed(const WriteError& e) {
+  return out_.write_failed(e,
+                           file_step_ == kNone ? ""
+                                               : setup_.file.string() + " (step " +
+                                                     std::to_string(file_step_) + ")",
+                           enabled() ? setup_.restart_command : "");
+}
+
+std::string RunCheckpoints::keep_last_good() {
+  if (!enabled())
+    return "";
+  std::string kept;
+  try {
+    if (good_step_ != kNone && (file_step_ == kNone || good_step_ > file_step_))
+      write([&](StateArchive& a) { good_.copy_to(a); }, good_step_);
+    if (file_step_ != kNone)
+      kept = setup_.file.string() + " (step " + std::to_string(file_step_) + ")";
+  } catch (const Error& w) {
+    std::cerr << "cemdem: warning: the last good checkpoint could not be written: " << w.what()
+              << '\n';
+  }
+  return kept;
 }
 
 } // namespace cemdem

@@ -8,7 +8,8 @@
 //                Checkpoint section), parameters (their JSON), case_file
 //   simulation/  Simulation::save (particles, pairs, bonds, boundaries, ...)
 //   cell/        TriaxialCell::save (control law and targets)
-//   loop/        StageLoop (stage, steps done in it, shear targets)
+//   gauge/       StrainGauge (the reference height and volume)
+//   loop/        StageLoop (coupling/stages.h: stage, steps done in it, shear targets)
 //   output/      TriaxialOutput::save (how far each output file had got)
 // and is replaced atomically every `interval` steps, at the end of the run,
 // at the step after a SIGINT or SIGTERM (dem/interrupt.h), and, when a run
@@ -20,14 +21,18 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <string>
 
 namespace cemdem {
 
 class ParameterSet;
 class Simulation;
 class TriaxialCell;
+class TriaxialOutput;
 class Hdf5Archive;
+class WriteError;
 
 struct CheckpointSettings {
   std::uint64_t interval = 0; // steps between checkpoints; 0: at the end and on failure only
@@ -47,26 +52,66 @@ void put_case_identity(StateArchive& a, const nlohmann::json& parameters,
 std::unique_ptr<Hdf5Archive> open_checkpoint(const std::filesystem::path& path,
                                              const nlohmann::json& parameters);
 
-// Where the stage loop of a triaxial run is: saved at the top of a loop
-// iteration, so that the restarted loop re-enters at the same iteration.
-struct StageLoop {
-  std::size_t stage = 0;       // index of the current stage
-  bool started = false;        // its control law is set (resume without setting it again)
-  std::size_t stage_steps = 0; // steps done in the current stage
-  std::size_t steps = 0;       // steps since the specimen was generated
-  double confining_stress = 0; // of the last consolidation [Pa]
-  double next_vtk_strain = 0;  // axial strain of the next ParaView snapshot in a shear [-]
-  double sigma_bonded = -1;    // confining stress when the bonds went in (< 0: none) [Pa]
-  std::size_t next_probe = 0;  // next of the shear stage's probe strains
-
-  void save(StateArchive& a) const;
-  void load(const StateArchive& a);
-};
-
 // Throws Error naming the first particle whose position or velocity is not
 // finite, or that has left the cell (its centre beyond a platen face, or
 // outside the lateral boundary's largest radius by more than its diameter),
 // with the step, where it is, and the likely cause.
 void check_stable(const Simulation& sim, const TriaxialCell& cell);
+
+// Why the boundaries of `sim` cannot save their state ("" when they can),
+// found by saving them into memory before any output is written.
+std::string checkpoint_obstacle(const Simulation& sim);
+
+// The checkpoints of a running triaxial case: when one is due, the last good
+// state kept in memory between them, and what a run that stops or fails
+// leaves behind.
+class RunCheckpoints {
+public:
+  struct Setup {
+    std::filesystem::path file;         // DIR/checkpoint.h5
+    std::uint64_t interval = 0;         // CheckpointSettings::interval [steps]
+    std::uint64_t stop_after_steps = 0; // --stop-after-steps (0: none)
+    std::string obstacle;               // checkpoint_obstacle(); "" when checkpoints work
+    std::string restart_command;        // what continues the run from `file`
+    bool resumed = false;               // the loop starts from the checkpoint in `file`
+  };
+  // `fill` writes the whole state of the run into an archive.
+  RunCheckpoints(Setup setup, const Simulation& sim, const TriaxialCell& cell, TriaxialOutput& out,
+                 std::function<void(StateArchive&)> fill);
+
+  bool enabled() const { return setup_.obstacle.empty(); }
+  // A row of history.csv was written: the next top of iteration checks the state.
+  void recorded() { recorded_ = true; }
+  // At the top of a stage-loop iteration, where the loop state is complete:
+  // checks a state just recorded and keeps it (in memory, or in the file when
+  // a checkpoint is due); stops the run (Interrupted) on SIGINT or SIGTERM or
+  // at --stop-after-steps, with a checkpoint.
+  void top_of_iteration();
+  // The end of the stages: the state is checked and written.
+  void finish();
+  // A failed write (a full disk): the error to throw, with what is kept.
+  WriteError write_failed(const WriteError& e);
+  // After an Error: writes the last good state when it is newer than the
+  // file's, and returns where the last good checkpoint is ("" when none).
+  std::string keep_last_good();
+
+private:
+  void write(const std::function<void(StateArchive&)>& fill, std::uint64_t at);
+  [[noreturn]] void stop_on_signal(int sig, std::uint64_t now);
+
+  static constexpr std::uint64_t kNone = ~std::uint64_t{0};
+  Setup setup_;
+  const Simulation& sim_;
+  const TriaxialCell& cell_;
+  TriaxialOutput& out_;
+  std::function<void(StateArchive&)> fill_;
+  MemoryArchive good_;
+  std::uint64_t good_step_ = kNone;
+  std::uint64_t file_step_ = kNone;
+  bool recorded_ = false;
+  bool skip_top_ = false;
+  std::size_t writes_ = 0;
+  double write_seconds_ = 0;
+};
 
 } // namespace cemdem

@@ -1,6 +1,7 @@
 #include "coupling/specimen.h"
 
 #include "coupling/measurements.h"
+#include "coupling/triaxial_run.h"
 #include "dem/error.h"
 #include "dem/parameters.h"
 #include "dem/random.h"
@@ -116,8 +117,9 @@ std::vector<Vec3> place_without_overlap(const std::vector<double>& r, double R, 
 
 } // namespace
 
-SpecimenReport generate_specimen(Simulation& sim, TriaxialCell& cell, std::uint16_t grain,
-                                 const SpecimenOptions& o) {
+SpecimenReport generate_specimen(TriaxialRun& run, std::uint16_t grain, const SpecimenOptions& o) {
+  Simulation& sim = run.sim();
+  TriaxialCell& cell = run.cell();
   const double R = 0.5 * o.diameter(), H = o.height();
   const std::size_t n = o.particle_count();
   if (n < 10)
@@ -164,15 +166,10 @@ SpecimenReport generate_specimen(Simulation& sim, TriaxialCell& cell, std::uint1
     }
     // The neighbour list counts the growth against its skin like motion.
     sim.neighbor_search().note_growth((1.0 - c) * rmax_full / static_cast<double>(o.growth_steps));
-    cell.before_step();
-    sim.step();
-    cell.after_step();
+    run.step();
   }
-  for (std::size_t s = 0; s < o.relax_steps; ++s) {
-    cell.before_step();
-    sim.step();
-    cell.after_step();
-  }
+  for (std::size_t s = 0; s < o.relax_steps; ++s)
+    run.step();
   sim.materials.set(grain, real);
   for (Vec3& v : sim.particles.v)
     v = {};

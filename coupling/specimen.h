@@ -17,6 +17,7 @@
 namespace cemdem {
 
 class ParameterSet;
+class TriaxialRun;
 
 struct SpecimenOptions {
   double d50 = 0.205;              // [m]
@@ -48,10 +49,9 @@ struct SpecimenReport {
 void declare_specimen_parameters(ParameterSet& prm);
 SpecimenOptions parse_specimen_parameters(ParameterSet& prm);
 
-// Fills `sim` (which must hold the cell, frozen) with the grains of material
-// `grain`. Throws Error when the geometry holds no grain or the porosity is out
-// of reach.
-SpecimenReport generate_specimen(Simulation& sim, TriaxialCell& cell, std::uint16_t grain,
-                                 const SpecimenOptions& o);
+// Fills the run's simulation (which must hold the cell) with the grains of
+// material `grain`, the cell held still. Throws Error when the geometry holds
+// no grain or the porosity is out of reach.
+SpecimenReport generate_specimen(TriaxialRun& run, std::uint16_t grain, const SpecimenOptions& o);
 
 } // namespace cemdem

@@ -98,4 +98,28 @@ std::vector<Stage> parse_stage_parameters(ParameterSet& prm) {
   return stages;
 }
 
+void StageLoop::save(StateArchive& a) const {
+  ArchiveScope s(a, "loop");
+  a.put_scalar("stage", stage);
+  a.put_scalar("started", started);
+  a.put_scalar("stage_steps", stage_steps);
+  a.put_scalar("steps", steps);
+  a.put_scalar("confining_stress", confining_stress, "Pa");
+  a.put_scalar("next_vtk_strain", next_vtk_strain, "1");
+  a.put_scalar("sigma_bonded", sigma_bonded, "Pa");
+  a.put_scalar("next_probe", next_probe);
+}
+
+void StageLoop::load(const StateArchive& a) {
+  ArchiveScope s(a, "loop");
+  stage = a.get_scalar<std::size_t>("stage");
+  started = a.get_scalar<bool>("started");
+  stage_steps = a.get_scalar<std::size_t>("stage_steps");
+  steps = a.get_scalar<std::size_t>("steps");
+  confining_stress = a.get_scalar<double>("confining_stress");
+  next_vtk_strain = a.get_scalar<double>("next_vtk_strain");
+  sigma_bonded = a.get_scalar<double>("sigma_bonded");
+  next_probe = a.get_scalar<std::size_t>("next_probe");
+}
+
 } // namespace cemdem

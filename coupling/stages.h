@@ -18,6 +18,8 @@
 // The specimen is always generated first; a sequence must consolidate before it
 // shears or cements.
 
+#include "dem/state_archive.h"
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -48,5 +50,21 @@ struct Stage {
 void declare_stage_parameters(ParameterSet& prm, int max_stages = 24);
 // Reads and checks the sequence (order, stresses, strains).
 std::vector<Stage> parse_stage_parameters(ParameterSet& prm);
+
+// Where the stage loop of a triaxial run is: saved at the top of a loop
+// iteration, so that the restarted loop re-enters at the same iteration.
+struct StageLoop {
+  std::size_t stage = 0;       // index of the current stage
+  bool started = false;        // its control law is set (resume without setting it again)
+  std::size_t stage_steps = 0; // steps done in the current stage
+  std::size_t steps = 0;       // steps since the specimen was generated
+  double confining_stress = 0; // of the last consolidation [Pa]
+  double next_vtk_strain = 0;  // axial strain of the next ParaView snapshot in a shear [-]
+  double sigma_bonded = -1;    // confining stress when the bonds went in (< 0: none) [Pa]
+  std::size_t next_probe = 0;  // next of the shear stage's probe strains
+
+  void save(StateArchive& a) const;
+  void load(const StateArchive& a);
+};
 
 } // namespace cemdem

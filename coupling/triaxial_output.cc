@@ -60,10 +60,11 @@ int column(std::string_view name) {
 } // namespace
 
 TriaxialOutput::TriaxialOutput(const std::filesystem::path& dir, Simulation& sim,
-                               TriaxialCell& cell, const StateArchive* resume)
+                               TriaxialCell& cell, const StrainGauge& gauge,
+                               const StateArchive* resume)
     : dir_(dir), sim_(sim), cell_(cell), history_(open_history(dir, resume)),
       vtk_(dir / "vtk", "particles"), vtk_bonds_(dir / "vtk", "bonds"),
-      snapshots_(open_snapshots(dir, resume)) {
+      snapshots_(open_snapshots(dir, resume)), gauge_(gauge) {
   std::ostream& h = history_.stream();
   h << std::setprecision(10);
   if (resume) {
@@ -115,9 +116,6 @@ void TriaxialOutput::save(StateArchive& a) {
   put_series(a, "vtk_particles", vtk_.entries());
   put_series(a, "vtk_bonds", vtk_bonds_.entries());
   put_series(a, "vtk_lateral", cell_.lateral().paraview_frames());
-  a.put_scalar("reference_height", h_ref_, "m");
-  a.put_scalar("reference_volume", v_ref_, "m^3");
-  a.put_scalar("shearing", shearing_);
   a.put_scalar("stage_number", stage_number_);
   a.put_scalar("stage_ended", stage_ended_);
   a.put_scalar("strain_rate", strain_rate_, "1/s");
@@ -146,9 +144,6 @@ void TriaxialOutput::load(const StateArchive& a) {
   vtk_bonds_.restore(get_series(a, "vtk_bonds"));
   if (a.contains("vtk_lateral_times"))
     cell_.lateral().continue_paraview(dir_ / "vtk", get_series(a, "vtk_lateral"));
-  h_ref_ = a.get_scalar<double>("reference_height");
-  v_ref_ = a.get_scalar<double>("reference_volume");
-  shearing_ = a.get_scalar<bool>("shearing");
   stage_number_ = a.get_scalar<std::size_t>("stage_number");
   stage_ended_ = a.get_scalar<bool>("stage_ended");
   strain_rate_ = a.get_scalar<double>("strain_rate");
@@ -172,12 +167,6 @@ void TriaxialOutput::set_specimen(const SpecimenReport& r) {
   if (r.floaters > 0)
     std::cerr << "cemdem: specimen: " << r.floaters << " of " << r.particles
               << " grains have fewer than 3 contacts (floaters)\n";
-}
-
-void TriaxialOutput::reference_state() {
-  const CellState s = cell_.state();
-  h_ref_ = s.height;
-  v_ref_ = s.volume;
   last_good_ = sim_.particles;
 }
 
@@ -204,8 +193,8 @@ void TriaxialOutput::end_stage(std::size_t number) {
   j["stress_error"] = cell_.stress_error();
   j["unbalanced_force_ratio"] = unbalanced_force_ratio(sim_);
   j["porosity"] = 1.0 - solid_volume(sim_.particles) / s.volume;
-  j["axial_strain"] = axial_strain();
-  j["volumetric_strain"] = volumetric_strain();
+  j["axial_strain"] = gauge_.axial_strain();
+  j["volumetric_strain"] = gauge_.volumetric_strain();
   j["lateral_boundary"] = cell_.lateral().report();
   // The stage's own cost and the boundary's share of it (over the part of
   // the stage this process ran, when it was restarted within the stage).
@@ -222,19 +211,8 @@ void TriaxialOutput::end_stage(std::size_t number) {
 }
 
 void TriaxialOutput::begin_shear() {
-  if (shearing_)
-    return;
-  shearing_ = true;
-  reference_state();
+  last_good_ = sim_.particles;
   shear_.clear();
-}
-
-double TriaxialOutput::axial_strain() const {
-  return (h_ref_ - cell_.state().height) / h_ref_;
-}
-
-double TriaxialOutput::volumetric_strain() const {
-  return (v_ref_ - cell_.lateral().enclosed_volume()) / v_ref_;
 }
 
 void TriaxialOutput::record(std::size_t stage) {
@@ -251,7 +229,7 @@ void TriaxialOutput::record(std::size_t stage) {
   const double density =
       sim_.particles.empty() ? 0.0 : sim_.materials[sim_.particles.material[0]].density;
   const double inertial = p > 0 ? inertial_number(strain_rate_, d50, density, p) : 0.0;
-  const double ea = axial_strain(), ev = volumetric_strain();
+  const double ea = gauge_.axial_strain(), ev = gauge_.volumetric_strain();
   BondCounts bonds;
   if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
     bonds = law->counts();
@@ -268,7 +246,7 @@ void TriaxialOutput::record(std::size_t stage) {
   write_energy_row(h, sim_.energy());
   h << '\n';
   history_.flush(); // so that a long run can be watched
-  if (shearing_ && stage_ && stage_->type == Stage::Type::shear)
+  if (gauge_.shearing() && stage_ && stage_->type == Stage::Type::shear)
     shear_.push_back({ea, ev, s.q()});
   sim_.check_finite();
   last_good_ = sim_.particles;
@@ -299,7 +277,7 @@ void TriaxialOutput::snapshot() {
   }
   vtk_.write_particles(sim_.particles, sim_.time());
   cell_.lateral().write_paraview(dir_ / "vtk", sim_.time());
-  const double ea = axial_strain();
+  const double ea = gauge_.axial_strain();
   std::ostringstream label;
   if (!stage_)
     label << "specimen";
@@ -309,7 +287,7 @@ void TriaxialOutput::snapshot() {
     label << "stage " << stage_number_ << " (" << stage_->name() << "), axial strain " << std::fixed
           << std::setprecision(2) << 100.0 * ea << " %";
   snapshots_.write(label.str(), sim_, state_attributes());
-  write_profile(snapshots_.size() - 1, axial_strain());
+  write_profile(snapshots_.size() - 1, ea);
 }
 
 nlohmann::json TriaxialOutput::state_attributes() const {
@@ -317,8 +295,8 @@ nlohmann::json TriaxialOutput::state_attributes() const {
   return {{"stage", stage_number_},
           {"stage_type", stage_ ? stage_->name() : std::string("specimen")},
           {"end_of_stage", stage_ended_},
-          {"axial_strain", axial_strain()},
-          {"volumetric_strain", volumetric_strain()},
+          {"axial_strain", gauge_.axial_strain()},
+          {"volumetric_strain", gauge_.volumetric_strain()},
           {"q", s.q()},
           {"p", s.p()},
           {"sigma_axial", s.sigma_axial},

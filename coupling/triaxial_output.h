@@ -3,13 +3,13 @@
 // the same moments in snapshots.h5 (coupling/snapshots.h),
 // summary.json and the plots, and the last good state when a run fails.
 //
-// Strains are measured from a reference state: the specimen after generation,
-// then reset at the start of the first shear, as a laboratory zeroes its
-// gauges before shearing. Compression is positive for stresses and strains.
+// Strains are the run's strain gauges' (coupling/strain_gauge.h), read here.
+// Compression is positive for stresses and strains.
 
 #include "coupling/snapshots.h"
 #include "coupling/specimen.h"
 #include "coupling/stages.h"
+#include "coupling/strain_gauge.h"
 #include "coupling/triaxial_cell.h"
 #include "dem/atomic_file.h"
 #include "dem/error.h"
@@ -33,18 +33,18 @@ public:
   // ParaView series, the lateral boundary's included, to its snapshots)
   // instead of starting anew.
   TriaxialOutput(const std::filesystem::path& dir, Simulation& sim, TriaxialCell& cell,
-                 const StateArchive* resume = nullptr);
+                 const StrainGauge& gauge, const StateArchive* resume = nullptr);
 
-  // Strain gauges, stage, summary so far, shear curve, and how far each file
-  // had been written, for a checkpoint (call after the Simulation's state).
+  // Stage, summary so far, shear curve, and how far each file had been
+  // written, for a checkpoint (call after the Simulation's state).
   void save(StateArchive& a);
 
+  // The generated specimen, which is also the first good state.
   void set_specimen(const SpecimenReport& r);
-  // Zero of the strain gauges: the current height and volume.
-  void reference_state();
   void begin_stage(std::size_t number, const Stage& stage);
   void end_stage(std::size_t number);
-  // Resets the strains (once, at the first shear).
+  // A new shear curve for summary.json: call when the gauges were zeroed for
+  // the first shear.
   void begin_shear();
   void record(std::size_t stage);
   // ParaView files and an HDF5 snapshot (labelled by stage; attributes stage,
@@ -62,9 +62,6 @@ public:
   void set_bond_installation(const nlohmann::json& report);
   // Checkpoint writes (count, time, size) go to summary.json.
   void set_checkpoint_report(const nlohmann::json& report) { summary_["checkpoints"] = report; }
-
-  double axial_strain() const;
-  double volumetric_strain() const;
 
   // Writes the last good state and what is known so far, then throws Error.
   // `checkpoint`: where the last good checkpoint is ("" when none).
@@ -100,8 +97,7 @@ private:
   VtkSeries vtk_;
   VtkSeries vtk_bonds_;
   SnapshotFile snapshots_;
-  double h_ref_ = 0, v_ref_ = 0;
-  bool shearing_ = false;
+  const StrainGauge& gauge_;
   const Stage* stage_ = nullptr;
   std::size_t stage_number_ = 0;
   std::chrono::steady_clock::time_point stage_clock_; // the stage's start, for its cost
