@@ -44,15 +44,19 @@ double half_volume(double rbar, double r, double h) {
   return std::max(cyl - inside, 0.0);
 }
 
-BondedHertzMindlinLaw& bonded_law(Simulation& sim) {
-  auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction());
+BondCarrier& bond_carrier(Simulation& sim) {
+  BondCarrier* law = sim.pair_interaction().bond_carrier();
   if (!law)
-    throw Error("bond installation: the pair law is '" + sim.pair_interaction().name() +
-                "', not the bonded Hertz-Mindlin law");
+    throw Error("bond installation: the pair law '" + sim.pair_interaction().name() +
+                "' carries no bonds");
   return *law;
 }
-const BondedHertzMindlinLaw& bonded_law(const Simulation& sim) {
-  return bonded_law(const_cast<Simulation&>(sim));
+const BondCarrier& bond_carrier(const Simulation& sim) {
+  const BondCarrier* law = sim.pair_interaction().bond_carrier();
+  if (!law)
+    throw Error("cement content: the pair law '" + sim.pair_interaction().name() +
+                "' carries no bonds");
+  return *law;
 }
 
 void require_packing(const Simulation& sim, const char* what) {
@@ -172,7 +176,7 @@ BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOpti
                                      const CementProperties& cem) {
   validate(o);
   require_packing(sim, "bond installation");
-  BondedHertzMindlinLaw& law = bonded_law(sim);
+  BondCarrier& law = bond_carrier(sim);
   if (o.gap_tolerance > sim.neighbor_search().skin())
     throw Error("bond installation: gap tolerance " + num(o.gap_tolerance) +
                 " m exceeds the Verlet skin " + num(sim.neighbor_search().skin()) +
@@ -264,7 +268,7 @@ BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOpti
 
 double realised_cement_content(const Simulation& sim, const CementProperties& c) {
   require_packing(sim, "cement content");
-  const BondedHertzMindlinLaw& law = bonded_law(sim);
+  const BondCarrier& law = bond_carrier(sim);
   const Particles& p = sim.particles;
   std::unordered_map<GlobalId, std::size_t> index;
   index.reserve(p.size());

@@ -57,7 +57,7 @@
 // or pairs beyond the list would be missed. Bonds change the stable time step:
 // the report gives the new one; the driver must lower its step if needed.
 
-#include "dem/bonded_law.h"
+#include "dem/bond_carrier.h"
 #include "dem/simulation.h"
 
 #include <cstdint>
@@ -121,8 +121,8 @@ struct BondCandidate {
 };
 std::vector<BondCandidate> bond_candidates(const Simulation& sim, double gap_tolerance);
 
-// Installs bonds on the simulation, whose pair law must be a
-// BondedHertzMindlinLaw. Throws Error (changing nothing) on bad options, an
+// Installs bonds on the simulation, whose pair law must carry bonds
+// (PairInteraction::bond_carrier()). Throws Error (changing nothing) on bad options, an
 // empty packing, a gap tolerance above the skin, or a bond wider than its spheres.
 BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOptions& o,
                                      const CementProperties& c = {});

@@ -472,7 +472,7 @@ void write_bond_events_csv(const std::filesystem::path& path,
 }
 
 void write_bonds_vtu(const std::filesystem::path& path, const Particles& p, const Domain& domain,
-                     const BondedHertzMindlinLaw& law) {
+                     const BondCarrier& law) {
   std::unordered_map<GlobalId, std::size_t> index;
   index.reserve(p.size());
   for (std::size_t k = 0; k < p.size(); ++k)

@@ -72,6 +72,7 @@
 // Not modelled: damping in the bond itself (PC2004 has none; the contact
 // dashpots act only where the spheres overlap).
 
+#include "dem/bond_carrier.h"
 #include "dem/bond_lanes.h"
 #include "dem/effects/effect.h"
 #include "dem/hertz_mindlin_law.h"
@@ -87,19 +88,6 @@
 
 namespace cemdem {
 
-struct BondFailureEvent {
-  std::size_t step = 0; // step of the force evaluation in which it failed
-  double time = 0;      // [s]
-  Vec3 position;        // contact point (wrapped into a periodic box) [m]
-  BondState mode = BondState::broken_normal;
-  double sigma = 0;       // σ at failure, tension positive [Pa]
-  double tau = 0;         // τ at failure [Pa]
-  double loading = 0;     // the loading state set by the driver (e.g. axial strain)
-  double energy = 0;      // elastic energy that left with the bond (BondedHertzMindlinLaw) [J]
-  std::uint32_t bond = 0; // index in the bond store
-  GlobalId gid_a = 0, gid_b = 0;
-};
-
 class ActiveEffects;
 
 // History of the optional effects of one pair (see above).
@@ -110,16 +98,11 @@ struct PairEffectRecord {
   bool initial() const { return !cemented && norm2(moment.m) == 0; }
 };
 
-struct BondCounts {
-  std::size_t intact = 0;
-  std::size_t broken_normal = 0;
-  std::size_t broken_shear = 0;
-  std::size_t total() const { return intact + broken_normal + broken_shear; }
-};
-
-class BondedHertzMindlinLaw : public PairInteraction {
+class BondedHertzMindlinLaw final : public PairInteraction, public BondCarrier {
 public:
   std::string name() const override { return "hertz-mindlin+parallel-bond"; }
+  BondCarrier* bond_carrier() override { return this; }
+  const BondCarrier* bond_carrier() const override { return this; }
 
   void compute(const Particles& p, const Domain& domain, const MaterialTable& materials,
                PairList& pairs, double dt, std::span<PairOutput> out,
@@ -139,18 +122,18 @@ public:
   void load(const StateArchive& a) override;
 
   // The bond store. Use add_bond() and bond_installation.h to create bonds.
-  const std::vector<Bond>& bonds() const { return bonds_; }
+  const std::vector<Bond>& bonds() const override { return bonds_; }
   std::vector<Bond>& bonds() { return bonds_; }
   // Appends an intact, stress-free bond aligned with `n` (a -> b) and returns its
   // index; the caller sets PairState.bond of the pair to it. Throws Error on a
   // non-positive radius, stiffness or strength.
-  std::int32_t add_bond(Bond b);
+  std::int32_t add_bond(Bond b) override;
   // Index of the bond between these two particles (either order), or -1.
-  std::int32_t find_bond(GlobalId a, GlobalId b) const;
+  std::int32_t find_bond(GlobalId a, GlobalId b) const override;
 
   // The loading state stored with each failure event (e.g. axial strain).
-  void set_loading_state(double s) { loading_ = s; }
-  double loading_state() const { return loading_; }
+  void set_loading_state(double s) override { loading_ = s; }
+  double loading_state() const override { return loading_; }
 
   // Step and time of the next force evaluation.
   void set_clock(std::size_t step, double time) {
@@ -160,11 +143,11 @@ public:
   }
 
   // Failure events since the last take_events(), in a thread-independent order.
-  const std::vector<BondFailureEvent>& events() const { return events_; }
-  std::vector<BondFailureEvent> take_events();
+  const std::vector<BondFailureEvent>& events() const override { return events_; }
+  std::vector<BondFailureEvent> take_events() override;
 
   // Intact / broken-normal / broken-shear bonds of the store now (O(bonds)).
-  BondCounts counts() const;
+  BondCounts counts() const override;
   // Cumulative elastic energy of bonds at the moment they broke [J].
   double energy_released() const override { return released_; }
 
@@ -179,7 +162,7 @@ public:
   // The active optional effects (dem/effects/registry.h), shared with the
   // bond installation; null: none.
   void set_effects(std::shared_ptr<const ActiveEffects> effects) { effects_ = std::move(effects); }
-  const ActiveEffects* effects() const { return effects_.get(); }
+  const ActiveEffects* effects() const override { return effects_.get(); }
   // The effects' per-pair records; PairState.effect indexes them.
   const std::vector<PairEffectRecord>& effect_records() const { return records_; }
 
@@ -233,23 +216,5 @@ private:
   bool clock_set_ = false;
   bool scalar_reference_ = false;
 };
-
-// Bond failure events as CSV (DIR/bond_events.csv): one header line, then one
-// row per event: step,time,x,y,z,mode,sigma,tau,loading,energy,bond,gid_a,gid_b
-// (SI units; mode "normal" or "shear"; full precision).
-void write_bond_events_header(std::ostream& out);
-void write_bond_event_row(std::ostream& out, const BondFailureEvent& e);
-// ParaView: every bond of the store as a line cell from centre a to centre b
-// (minimum image in a periodic box), with cell data state (0 intact, 1 broken
-// in tension/normal, 2 broken in shear), bond radius [m], Fn [N] (> 0
-// compression), |Fs| [N], σ and τ [Pa] (their values at failure for broken
-// bonds), and gid_a, gid_b. A VTK XML UnstructuredGrid (.vtu), ASCII, written
-// atomically. Bonds whose particles are absent are skipped.
-void write_bonds_vtu(const std::filesystem::path& path, const Particles& p, const Domain& domain,
-                     const BondedHertzMindlinLaw& law);
-
-// Writes all `events` to `path` atomically (write, then rename).
-void write_bond_events_csv(const std::filesystem::path& path,
-                           std::span<const BondFailureEvent> events);
 
 } // namespace cemdem

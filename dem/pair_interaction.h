@@ -20,6 +20,8 @@
 
 namespace cemdem {
 
+class BondCarrier;
+
 // Geometry of one pair in the step, computed by the loop for the kernel.
 struct PairGeometry {
   std::uint32_t i, j;
@@ -62,6 +64,10 @@ public:
   // Stiffest translational spring per unit mass over all pairs, for the time
   // step (bonds add their own) [1/s^2]; 0 when the law adds nothing beyond Hertz.
   virtual double max_stiffness_per_mass(const Particles&, const PairList&) const { return 0; }
+
+  // The law's bonds, for a law that carries them (null: it carries none).
+  virtual BondCarrier* bond_carrier() { return nullptr; }
+  virtual const BondCarrier* bond_carrier() const { return nullptr; }
 
   // State the law carries beyond the pair list (e.g. the bond store), for a
   // checkpoint; the default is a law without any.

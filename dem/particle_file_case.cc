@@ -154,8 +154,7 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   // Cement the packing as read, at t = 0, when asked (subsection Bonds).
   // (The bonded law also serves an uncemented run whose effects act on the
   // contacts; bond outputs are for cemented runs.)
-  BondedHertzMindlinLaw* bonded =
-      bp.install ? dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction()) : nullptr;
+  BondCarrier* bonded = bp.install ? sim.pair_interaction().bond_carrier() : nullptr;
   nlohmann::json bond_report;
   if (bp.install) {
     const BondInstallationOptions bo = resolve_bond_options(bp, sim);

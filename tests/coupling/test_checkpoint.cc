@@ -6,6 +6,7 @@
 
 #include "coupling/hdf5_archive.h"
 #include "dem/bond_installation.h"
+#include "dem/bonded_law.h"
 #include "dem/error.h"
 #include "dem/packing.h"
 

@@ -26,6 +26,7 @@
 // within 1e-5.
 
 #include "dem/bond_installation.h"
+#include "dem/bonded_law.h"
 
 #include <catch2/catch.hpp>
 

@@ -4,6 +4,7 @@
 // bad input.
 
 #include "dem/bond_installation.h"
+#include "dem/bonded_law.h"
 #include "dem/error.h"
 #include "dem/packing.h"
 
@@ -288,7 +289,7 @@ void installation_bad_input(const Packing& pk) {
   {
     auto sim = make_sim(pk);
     sim->set_pair_interaction(std::make_unique<HertzMindlinLaw>());
-    CHECK_THROWS_WITH(install_bonds(*sim, base_options()), Catch::Contains("not the bonded"));
+    CHECK_THROWS_WITH(install_bonds(*sim, base_options()), Catch::Contains("carries no bonds"));
   }
 }
 

@@ -4,6 +4,7 @@
 // pairs; energy is conserved with unbreakable bonds; events go to CSV.
 
 #include "dem/bond_installation.h"
+#include "dem/bonded_law.h"
 #include "dem/packing.h"
 
 #include <catch2/catch.hpp>

@@ -3,6 +3,7 @@
 // options (Table 1 stiffness in N/m -> per unit area with the bond area).
 
 #include "dem/bond_installation.h"
+#include "dem/bonded_law.h"
 #include "dem/error.h"
 #include "dem/packing.h"
 #include "dem/parameters.h"
