@@ -8,7 +8,7 @@
 #include "coupling/hdf5_detail.h"
 #include "coupling/hdf5_driver.h"
 
-#include "dem/bonded_law.h"
+#include "dem/bond_carrier.h"
 #include "dem/error.h"
 #include "dem/simulation.h"
 
@@ -128,7 +128,7 @@ void write_contacts(hid_t snap, const std::string& label, const Simulation& sim,
   write_dataset(g.get(), "bond", c.bond, nullptr, file);
 }
 
-void write_bonds(hid_t snap, const Simulation& sim, const BondedHertzMindlinLaw& law,
+void write_bonds(hid_t snap, const Simulation& sim, const BondCarrier& law,
                  const std::vector<std::size_t>& order, const fs::path& file) {
   const Particles& p = sim.particles;
   // Local index of a global id through the id-sorted order; size() when absent.
@@ -352,7 +352,7 @@ std::size_t SnapshotFile::write(const std::string& label, const Simulation& sim,
     const std::vector<std::size_t> order = by_global_id(sim.particles);
     write_particles(g.get(), sim, order, m.part);
     write_contacts(g.get(), label, sim, m.part);
-    if (const auto* law = dynamic_cast<const BondedHertzMindlinLaw*>(&sim.pair_interaction()))
+    if (const BondCarrier* law = sim.pair_interaction().bond_carrier())
       write_bonds(g.get(), sim, *law, order, m.part);
     check_io(m.file.get(), m.part);
   } catch (...) {

@@ -36,7 +36,7 @@
 //       normal_force       (M)   f64     force . normal, > 0 compression [N]
 //       shear_force        (M,3) f64     force - normal_force normal [N]
 //       bond               (M)   int32   row of the pair's intact bond in bonds/, -1: none
-//     bonds/               only when the pair law is BondedHertzMindlinLaw; B rows,
+//     bonds/               only when the pair law carries bonds; B rows,
 //                          every bond of the store (intact and broken), in store order
 //       gid_a, gid_b       (B)   uint64  the bond's frame: n from a to b, quantities act on b
 //       state              (B)   uint8   0 intact, 1 broken in tension (normal), 2 broken in shear

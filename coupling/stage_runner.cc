@@ -4,7 +4,7 @@
 #include "coupling/run_checkpoint.h"
 #include "coupling/triaxial_output.h"
 #include "coupling/triaxial_run.h"
-#include "dem/bonded_law.h"
+#include "dem/bond_carrier.h"
 #include "dem/error.h"
 #include "dem/progress.h"
 #include "dem/simulation.h"
@@ -167,8 +167,8 @@ void StageRunner::probe(std::size_t number, bool during_shear, bool cement) {
   before_probe_.save(run_);
   if (cement)
     install_bonds(number);
-  const auto* bonded = dynamic_cast<const BondedHertzMindlinLaw*>(&sim.pair_interaction());
-  const bool bonds = bonded && bonded->counts().total() > 0;
+  const BondCarrier* carrier = sim.pair_interaction().bond_carrier();
+  const bool bonds = carrier && carrier->counts().total() > 0;
   info.history =
       !bonds ? "uncemented" : (loop_.sigma_bonded == loop_.confining_stress ? "LBC" : "CBL");
   info.cement_content = bonds ? s_.bonds.cement_content : 0.0;

@@ -2,7 +2,7 @@
 
 #include "coupling/measurements.h"
 #include "coupling/triaxial_cell.h"
-#include "dem/bonded_law.h"
+#include "dem/bond_carrier.h"
 #include "dem/error.h"
 #include "dem/parameters.h"
 #include "dem/simulation.h"
@@ -162,7 +162,7 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
         ++next;
       }
     };
-    const auto* law = dynamic_cast<const BondedHertzMindlinLaw*>(&sim.pair_interaction());
+    const BondCarrier* law = sim.pair_interaction().bond_carrier();
     const std::size_t intact = law ? law->counts().intact : 0;
     o.traces = run_probe(sim, o.geometry, {f, s.amplitude}, s.record_time, held_step,
                          with_snapshots ? std::function<void(double)>(at_step)

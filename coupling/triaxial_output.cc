@@ -1,7 +1,7 @@
 #include "coupling/triaxial_output.h"
 
 #include "coupling/measurements.h"
-#include "dem/bonded_law.h"
+#include "dem/bond_carrier.h"
 #include "dem/energy_output.h"
 #include "dem/error.h"
 #include "dem/particle_file.h"
@@ -18,12 +18,6 @@
 #include <string_view>
 
 namespace cemdem {
-
-namespace {
-const BondedHertzMindlinLaw* bonded_law(Simulation& sim) {
-  return dynamic_cast<const BondedHertzMindlinLaw*>(&sim.pair_interaction());
-}
-} // namespace
 
 namespace {
 GrowingFile open_history(const std::filesystem::path& dir, const StateArchive* resume) {
@@ -231,7 +225,7 @@ void TriaxialOutput::record(std::size_t stage) {
   const double inertial = p > 0 ? inertial_number(strain_rate_, d50, density, p) : 0.0;
   const double ea = gauge_.axial_strain(), ev = gauge_.volumetric_strain();
   BondCounts bonds;
-  if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
+  if (const BondCarrier* law = sim_.pair_interaction().bond_carrier()) {
     bonds = law->counts();
     write_bond_events();
   }
@@ -257,7 +251,7 @@ void TriaxialOutput::set_bond_installation(const nlohmann::json& report) {
 }
 
 void TriaxialOutput::write_bond_events() {
-  auto* law = const_cast<BondedHertzMindlinLaw*>(bonded_law(sim_));
+  BondCarrier* law = sim_.pair_interaction().bond_carrier();
   if (!law)
     return;
   if (!events_) {
@@ -271,7 +265,7 @@ void TriaxialOutput::write_bond_events() {
 }
 
 void TriaxialOutput::snapshot() {
-  if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
+  if (const BondCarrier* law = sim_.pair_interaction().bond_carrier()) {
     write_bonds_vtu(vtk_bonds_.next_file(), sim_.particles, sim_.domain, *law);
     vtk_bonds_.add(sim_.time());
   }
@@ -450,7 +444,7 @@ void TriaxialOutput::finish(const RunOptions& options, double wall_time) {
     }
     put_curve_numbers(c, summary_);
   }
-  if (const BondedHertzMindlinLaw* law = bonded_law(sim_)) {
+  if (const BondCarrier* law = sim_.pair_interaction().bond_carrier()) {
     write_bond_events();
     const BondCounts b = law->counts();
     summary_["bonds"] = {

@@ -1,7 +1,7 @@
 #include "coupling/triaxial_run.h"
 
 #include "coupling/triaxial_cell.h"
-#include "dem/bonded_law.h"
+#include "dem/bond_carrier.h"
 #include "dem/simulation.h"
 
 namespace cemdem {
@@ -11,8 +11,8 @@ TriaxialRun::TriaxialRun(Simulation& sim, TriaxialCell& cell)
 
 void TriaxialRun::step() {
   if (gauge_.zeroed())
-    if (auto* bonded = dynamic_cast<BondedHertzMindlinLaw*>(&sim_.pair_interaction()))
-      bonded->set_loading_state(gauge_.axial_strain());
+    if (BondCarrier* bonds = sim_.pair_interaction().bond_carrier())
+      bonds->set_loading_state(gauge_.axial_strain());
   cell_.before_step();
   sim_.step();
   cell_.after_step();
