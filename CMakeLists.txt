@@ -53,6 +53,8 @@ target_compile_options(cemdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 add_subdirectory(dem)
 add_subdirectory(fem_membrane)
 add_subdirectory(coupling)
+add_subdirectory(snapshot)
+add_subdirectory(triaxial)
 add_subdirectory(analysis)
 add_subdirectory(gap)
 add_subdirectory(bench)

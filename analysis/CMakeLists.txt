@@ -1,6 +1,6 @@
 # The microscale analysis of a run's snapshots (`cemdem analyze`): fabric
 # tensors, spherical histograms, force statistics, local maps, breakage maps,
-# wave-field strains. Reads snapshots.h5 through coupling/snapshots.h; no deal.II.
+# wave-field strains. Reads snapshots.h5 through snapshot/snapshots.h; no deal.II.
 add_library(cemdem_analysis STATIC
   fabric.cc
   sphere_overlap.cc
@@ -19,5 +19,5 @@ add_library(cemdem_analysis STATIC
   analyze.cc
 )
 target_include_directories(cemdem_analysis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cemdem_analysis PUBLIC cemdem_coupling cemdem_dem Eigen3::Eigen
+target_link_libraries(cemdem_analysis PUBLIC cemdem_snapshot cemdem_dem Eigen3::Eigen
                                       PRIVATE cemdem_warnings)

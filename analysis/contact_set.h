@@ -5,7 +5,7 @@
 // but it carries the bond's force, often tension). Their normal runs from
 // centre to centre; their force is the bond's (bonds/force, on gid_b).
 
-#include "coupling/snapshots.h"
+#include "snapshot/snapshots.h"
 
 #include <vector>
 

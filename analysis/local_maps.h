@@ -8,7 +8,7 @@
 // on the porosity.
 
 #include "analysis/specimen_geometry.h"
-#include "coupling/snapshots.h"
+#include "snapshot/snapshots.h"
 
 #include <cstdint>
 #include <vector>

@@ -10,7 +10,7 @@
 #include "analysis/force_statistics.h"
 #include "analysis/local_maps.h"
 #include "analysis/spherical_histogram.h"
-#include "coupling/snapshots.h"
+#include "snapshot/snapshots.h"
 
 #include <cmath>
 #include <filesystem>

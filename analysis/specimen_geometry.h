@@ -3,8 +3,8 @@
 // read as a cylinder about z, and its median grain size. The central xz-plane
 // of the paper's maps is y = centre.y.
 
-#include "coupling/snapshots.h"
 #include "dem/vec3.h"
+#include "snapshot/snapshots.h"
 
 #include <vector>
 

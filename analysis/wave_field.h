@@ -8,7 +8,7 @@
 // probe.time [s since the probe started] and probe.reference (index of the
 // snapshot the probe started from).
 
-#include "coupling/snapshots.h"
+#include "snapshot/snapshots.h"
 
 #include <filesystem>
 #include <optional>

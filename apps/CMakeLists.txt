@@ -1,8 +1,8 @@
 # The `cemdem` program. Only deal_parameters.cc includes deal.II (its
-# ParameterHandler); the rest builds against the DEM core and coupling.
+# ParameterHandler); the rest builds against the DEM core and triaxial/
 add_library(cemdem_app STATIC deal_parameters.cc scenarios.cc gap_command.cc)
 target_include_directories(cemdem_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cemdem_app PUBLIC cemdem_dem cemdem_coupling cemdem_fem_membrane cemdem_gap
+target_link_libraries(cemdem_app PUBLIC cemdem_dem cemdem_triaxial cemdem_fem_membrane cemdem_gap
                                         nlohmann_json::nlohmann_json
                                  PRIVATE cemdem_dealii cemdem_warnings)
 
@@ -10,7 +10,7 @@ target_link_libraries(cemdem_app PUBLIC cemdem_dem cemdem_coupling cemdem_fem_me
 # Its numbers and run files come from gap/ (curve_metrics, observables).
 add_library(cemdem_compare STATIC compare.cc compare_run.cc compare_plots.cc compare_report.cc)
 target_include_directories(cemdem_compare PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cemdem_compare PUBLIC cemdem_dem cemdem_coupling cemdem_gap
+target_link_libraries(cemdem_compare PUBLIC cemdem_dem cemdem_triaxial cemdem_gap
                                             nlohmann_json::nlohmann_json
                                      PRIVATE cemdem_warnings)
 

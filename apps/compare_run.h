@@ -1,13 +1,13 @@
 #pragma once
 // One finished triaxial run as `cemdem compare` reads it from its output
-// directory (coupling/triaxial_output.h): summary.json and history.csv are
+// directory (triaxial/triaxial_output.h): summary.json and history.csv are
 // required, profiles.csv and snapshots.h5 are used when present. Every problem
 // is an Error naming the file. The files are read by gap/observables.h's
 // readers, the shear rows selected as the gap tool selects them.
 
-#include "coupling/snapshots.h"
 #include "gap/curve_metrics.h"
 #include "gap/observables.h" // CsvTable, read_csv and the run files
+#include "snapshot/snapshots.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,10 +1,10 @@
 #include "apps/scenarios.h"
 
-#include "coupling/triaxial_case.h"
 #include "dem/bond_installation.h"
 #include "dem/effects/registry.h"
 #include "dem/error.h"
 #include "dem/laws/registry.h"
+#include "triaxial/triaxial_case.h"
 
 #include "dem/material.h"
 #include "dem/particle_file_case.h"

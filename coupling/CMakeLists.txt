@@ -1,56 +1,11 @@
-# The triaxial cell: the lateral boundary interface and its implementations,
-# the platens and servo, the stages and measurements, the triaxial scenario.
+# What couples the DEM to the finite-element sleeve: the lateral-boundary
+# interface the triaxial cell steps (lateral_boundary.h; the stacked walls in
+# triaxial/ implement it too, and the FE shell here cannot depend on
+# triaxial/), the FE shell and the facets through which the grains touch it.
 add_library(cemdem_coupling STATIC
-  stacked_walls.cc
   shell_facets.cc
   fe_shell.cc
-  triaxial_cell.cc
-  specimen.cc
-  measurements.cc
-  stages.cc
-  triaxial_output.cc
-  triaxial_case.cc
-  snapshots.cc
-  hdf5_archive.cc
-  hdf5_driver.cc
-  run_checkpoint.cc
-  travel_time.cc
-  power_law_fit.cc
-  swave_probe.cc
-  swave_stage.cc
-  swave_output.cc
-  restore_point.cc
-  strain_gauge.cc
-  triaxial_run.cc
-  stage_runner.cc
 )
 target_include_directories(cemdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
-# summary.json's curve numbers come from gap/curve_metrics (the one definition
-# `cemdem compare` and the gap tool use too); a library of its own, defined in
-# gap/, depending on dem only.
 target_link_libraries(cemdem_coupling PUBLIC cemdem_dem cemdem_fem_membrane
-                                      PRIVATE cemdem_curve_metrics cemdem_warnings)
-
-# snapshots.h5 through the HDF5 C API, in the openmpi flavour that deal.II
-# links (never the serial one: both flavours can load into one process, but
-# their headers and hid_t must not mix; find_package(HDF5) would find the serial
-# one, hence the explicit paths). The parallel flavour's H5public.h includes
-# mpi.h, so the MPI headers are needed too; we call no MPI function (the HDF5
-# library brings libmpi as its own dependency). Both stay PRIVATE: the header
-# snapshots.h includes neither HDF5 nor MPI.
-set(CEMDEM_HDF5_INCLUDE_DIR /usr/include/hdf5/openmpi CACHE PATH
-    "HDF5 headers, openmpi flavour (the one deal.II links)")
-set(CEMDEM_HDF5_LIBRARY /usr/lib/x86_64-linux-gnu/hdf5/openmpi/libhdf5.so CACHE FILEPATH
-    "HDF5 library, openmpi flavour (the one deal.II links)")
-find_path(CEMDEM_MPI_INCLUDE_DIR mpi.h
-          HINTS /usr/lib/x86_64-linux-gnu/openmpi/include /usr/include/x86_64-linux-gnu/openmpi
-          DOC "MPI headers (mpi.h), included by the parallel HDF5 headers")
-if(NOT EXISTS ${CEMDEM_HDF5_INCLUDE_DIR}/hdf5.h OR NOT EXISTS ${CEMDEM_HDF5_LIBRARY}
-   OR NOT CEMDEM_MPI_INCLUDE_DIR)
-  message(FATAL_ERROR "HDF5 (openmpi flavour) or mpi.h not found: install libhdf5-openmpi-dev "
-                      "(brought by libdeal.ii-dev) or set CEMDEM_HDF5_INCLUDE_DIR, "
-                      "CEMDEM_HDF5_LIBRARY and CEMDEM_MPI_INCLUDE_DIR")
-endif()
-target_include_directories(cemdem_coupling SYSTEM PRIVATE ${CEMDEM_HDF5_INCLUDE_DIR}
-                                                          ${CEMDEM_MPI_INCLUDE_DIR})
-target_link_libraries(cemdem_coupling PRIVATE ${CEMDEM_HDF5_LIBRARY})
+                                      PRIVATE cemdem_warnings)

@@ -27,7 +27,7 @@ public:
   // Whether the specimen is being sheared: the boundary then holds the cell
   // pressure on a specimen that keeps moving under it (dilating), not one that
   // comes to rest (consolidation). A stress servo needs integral action for
-  // that (coupling/servo.h); a boundary under the pressure itself does not.
+  // that (triaxial/servo.h); a boundary under the pressure itself does not.
   virtual void set_tracking(bool) {}
   // Radial stress the particles feel from the boundary now [Pa].
   virtual double radial_stress() const = 0;

@@ -93,7 +93,7 @@ public:
   // Takes the present state as the energy balance's reference: error() is 0
   // now and from here on counts what the numerics create or lose. For changes
   // made by hand that no force did, such as grains grown into place and
-  // stopped (coupling/specimen.cc); the tallies go on accumulating.
+  // stopped (triaxial/specimen.cc); the tallies go on accumulating.
   void rebase_energy();
 
   // Throws Error naming the first particle whose state is not finite.

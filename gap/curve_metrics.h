@@ -1,11 +1,11 @@
 #pragma once
 // The numbers of a triaxial shear curve, defined once: summary.json
-// (coupling/triaxial_output.cc), `cemdem compare` (apps/compare_*.cc) and the
+// (triaxial/triaxial_output.cc), `cemdem compare` (apps/compare_*.cc) and the
 // observables of the sim-to-real gap tool (gap/observables.h) all call
 // curve_metrics, so that no two of them can disagree.
 //
 // Strains are zeroed at the start of the first shear stage, compression
-// positive (coupling/triaxial_output.h); stresses in Pa.
+// positive (triaxial/triaxial_output.h); stresses in Pa.
 //
 // Its own small library (cemdem_curve_metrics, dem only): the triaxial output
 // below gap/ needs it, and gap/ sits above the triaxial cell.

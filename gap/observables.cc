@@ -1,7 +1,7 @@
 #include "gap/observables.h"
 
-#include "coupling/power_law_fit.h"
 #include "dem/error.h"
+#include "triaxial/power_law_fit.h"
 
 #include <algorithm>
 #include <charconv>

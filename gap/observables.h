@@ -3,9 +3,9 @@
 // compares with laboratory data (issue 23 §1). observable_definitions() is
 // their documentation (gap/README.md shows the same table; a unit test keeps
 // the two equal). The curve numbers come from gap/curve_metrics.h, the Vs
-// power law from coupling/power_law_fit.h: nothing here defines a number twice.
+// power law from triaxial/power_law_fit.h: nothing here defines a number twice.
 //
-// Conventions of the run files (README.md, coupling/triaxial_output.h):
+// Conventions of the run files (README.md, triaxial/triaxial_output.h):
 // strains zeroed at the start of the first shear, compression positive;
 // stresses in Pa, compression positive; velocities in m/s; angles in rad.
 //

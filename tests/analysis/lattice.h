@@ -2,7 +2,7 @@
 // Regular sphere packings built in the test, with their contacts found by
 // distance, as snapshot data: what the closed-form checks run on.
 
-#include "coupling/snapshots.h"
+#include "snapshot/snapshots.h"
 
 #include <cmath>
 #include <vector>

@@ -6,10 +6,10 @@
 // fractions set, the imposed shear strain) and bad input must be refused
 // before anything is written.
 
-#include "coupling/snapshots.h"
 #include "dem/bond_installation.h"
 #include "dem/bonded_law.h"
 #include "dem/simulation.h"
+#include "snapshot/snapshots.h"
 #include "tests/analysis/lattice.h"
 #include "tests/cli/run_cemdem.h"
 #include "tests/dem/support.h"

@@ -4,11 +4,11 @@
 // very same trajectory as the run that was never interrupted, bonds breaking
 // included, on 1 and 2 threads.
 
-#include "coupling/hdf5_archive.h"
 #include "dem/bond_installation.h"
 #include "dem/bonded_law.h"
 #include "dem/error.h"
 #include "dem/packing.h"
+#include "snapshot/hdf5_archive.h"
 
 #include <catch2/catch.hpp>
 #include <omp.h>

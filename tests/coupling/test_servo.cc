@@ -1,4 +1,4 @@
-// The stress servo of coupling/servo.h on the boundary it was derived for: a
+// The stress servo of triaxial/servo.h on the boundary it was derived for: a
 // wall of area A against contacts of stiffness K, pushed by a specimen that
 // drifts at a steady speed v_d (a ring over a dilating specimen in shear),
 //   sigma_{n+1} = sigma_n + (K / A) (v_d - v_n) dt.
@@ -7,7 +7,7 @@
 //   lambda^2 - (2 - alpha (1 + beta)) lambda + 1 - alpha = 0
 // per step.
 
-#include "coupling/servo.h"
+#include "triaxial/servo.h"
 
 #include <catch2/catch.hpp>
 

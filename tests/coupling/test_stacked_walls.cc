@@ -1,4 +1,4 @@
-// The paper's stacked-wall membrane (coupling/stacked_walls.h): a grain pressed
+// The paper's stacked-wall membrane (triaxial/stacked_walls.h): a grain pressed
 // into a ring feels the Hertz force of its overlap, on the ring's face or on
 // the rim of a narrower neighbour; a grain passing from a wide ring to a
 // narrow one bounces off the rim as off a fixed edge, keeping its energy;
@@ -9,10 +9,10 @@
 
 #include "../dem/support.h"
 #include "../dem/without_drift.h"
-#include "coupling/stacked_walls.h"
 #include "dem/hertz_mindlin.h"
 #include "dem/simulation.h"
 #include "shell_support.h"
+#include "triaxial/stacked_walls.h"
 
 #include <catch2/catch.hpp>
 #include <omp.h>
@@ -200,7 +200,7 @@ TEST_CASE("stacked walls give the same contacts on one and two threads, and the 
   CHECK(norm(sum + a.wall_force) < 1e-12 * scale);
 }
 
-// The rings' list of the grains near them (coupling/stacked_walls.h) holds on
+// The rings' list of the grains near them (triaxial/stacked_walls.h) holds on
 // the particles' drift from the step loop and on the narrowest ring's radius,
 // instead of looking at every grain every step. In simulations of grains
 // thrown about inside rings that the servo drives inwards it must find the

@@ -125,7 +125,7 @@ std::vector<VsProbe> hand_probes() {
   return v;
 }
 
-// The history.csv columns of coupling/triaxial_output.cc (the energy terms
+// The history.csv columns of triaxial/triaxial_output.cc (the energy terms
 // from dem/energy_output.h), in their order.
 const char* history_lead = "step,time,stage,axial_strain,volumetric_strain,q,p,sigma_axial,"
                            "sigma_radial,love_weber_axial,love_weber_radial,porosity,"
@@ -134,7 +134,7 @@ const char* history_lead = "step,time,stage,axial_strain,volumetric_strain,q,p,s
                            "volume,";
 
 // A cemented run: consolidation (stage 1), bonds (2), consolidation (3),
-// shear (4) with the hand curve; vs.csv as coupling/swave_output.cc writes it
+// shear (4) with the hand curve; vs.csv as triaxial/swave_output.cc writes it
 // (three receivers).
 fs::path write_run(const std::string& name, bool cemented, bool probes) {
   const fs::path d = scratch(name);

@@ -18,7 +18,7 @@ add_dependencies(test_regression_fe cemdem)
 # Checkpoint and restart through the program on a small cemented case: an
 # interrupted and restarted run ends bit-identical to an uninterrupted one.
 cemdem_add_test(NAME test_restart SOURCES test_restart.cc
-                LIBS cemdem_coupling nlohmann_json::nlohmann_json LABEL regression)
+                LIBS cemdem_triaxial nlohmann_json::nlohmann_json LABEL regression)
 target_compile_definitions(test_restart PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 target_include_directories(test_restart PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(test_restart cemdem)
@@ -26,7 +26,7 @@ add_dependencies(test_restart cemdem)
 # Nothing lost across a restart (every output file and ParaView series), and
 # SIGINT/SIGTERM stopping a run with a checkpoint (exit status 4).
 cemdem_add_test(NAME test_restart_continuity SOURCES test_restart_continuity.cc
-                LIBS cemdem_coupling nlohmann_json::nlohmann_json LABEL regression)
+                LIBS cemdem_triaxial nlohmann_json::nlohmann_json LABEL regression)
 target_compile_definitions(test_restart_continuity PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 target_include_directories(test_restart_continuity PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(test_restart_continuity cemdem)
@@ -34,7 +34,7 @@ add_dependencies(test_restart_continuity cemdem)
 # Write errors (a file-size limit, a full tmpfs) and kill -9: exit status 5 in
 # one line, no crash, no temporaries, and the last checkpoint restarts.
 cemdem_add_test(NAME test_write_errors SOURCES test_write_errors.cc
-                LIBS cemdem_coupling nlohmann_json::nlohmann_json LABEL regression)
+                LIBS cemdem_triaxial nlohmann_json::nlohmann_json LABEL regression)
 target_compile_definitions(test_write_errors PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 target_include_directories(test_write_errors PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(test_write_errors cemdem)

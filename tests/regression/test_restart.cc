@@ -12,9 +12,9 @@
 // Rayleigh step of the grains) stops with the diagnostic and keeps a
 // checkpoint that restarts. Bad restarts fail with one clear error.
 
-#include "coupling/hdf5_archive.h"
-#include "coupling/snapshots.h"
 #include "run_cemdem.h"
+#include "snapshot/hdf5_archive.h"
+#include "snapshot/snapshots.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>

@@ -12,9 +12,9 @@
 // with periodic checkpoints; the restart ends with the history of the run
 // never stopped. A second signal while the first is handled exits at once.
 
-#include "coupling/hdf5_archive.h"
 #include "dem/interrupt.h"
 #include "run_cemdem.h"
+#include "snapshot/hdf5_archive.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>

@@ -17,8 +17,8 @@
 //     history.csv's): the last checkpoint always opens and restarts to the
 //     history of a run never stopped.
 
-#include "coupling/hdf5_archive.h"
 #include "run_cemdem.h"
+#include "snapshot/hdf5_archive.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>

@@ -6,12 +6,12 @@ cemdem_add_test(NAME test_swave
     test_lattice.cc
     test_travel_time.cc
     test_probe_lattice.cc
-  LIBS cemdem_coupling
+  LIBS cemdem_triaxial
   LABEL unit)
 
 # Exact resumption of a shear after probes, through the program on a tiny case.
 cemdem_add_test(NAME test_swave_resume SOURCES test_resume.cc
-                LIBS cemdem_coupling LABEL unit)
+                LIBS cemdem_triaxial LABEL unit)
 target_compile_definitions(test_swave_resume PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 target_include_directories(test_swave_resume PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(test_swave_resume cemdem)

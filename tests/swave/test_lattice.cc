@@ -33,7 +33,7 @@
 
 #include "lattice.h"
 
-#include "coupling/power_law_fit.h"
+#include "triaxial/power_law_fit.h"
 
 #include <catch2/catch.hpp>
 

@@ -7,7 +7,7 @@
 
 #include "lattice.h"
 
-#include "coupling/swave_probe.h"
+#include "triaxial/swave_probe.h"
 
 #include <catch2/catch.hpp>
 

@@ -6,7 +6,7 @@
 
 #include "run_cemdem.h"
 
-#include "coupling/snapshots.h"
+#include "snapshot/snapshots.h"
 
 #include <catch2/catch.hpp>
 

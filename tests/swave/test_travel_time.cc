@@ -1,8 +1,8 @@
 // Travel-time pickers and the power-law fit on synthetic signals whose delays
 // and exponents are known by construction (issue 7).
 
-#include "coupling/power_law_fit.h"
-#include "coupling/travel_time.h"
+#include "triaxial/power_law_fit.h"
+#include "triaxial/travel_time.h"
 
 #include <catch2/catch.hpp>
 

@@ -1,0 +1,115 @@
+#include "triaxial/measurements.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace cemdem {
+
+namespace {
+// Calls f(q, d) for every touching pair q with branch vector d (i to j).
+template <typename F>
+void for_touching_pairs(const Simulation& sim, F&& f) {
+  const Particles& p = sim.particles;
+  const PairList& pl = sim.pairs();
+  for (std::size_t q = 0; q < pl.size(); ++q) {
+    const Vec3 d = sim.domain.minimum_image(p.x[pl.j[q]] - p.x[pl.i[q]]);
+    const double rs = p.radius[pl.i[q]] + p.radius[pl.j[q]];
+    if (norm2(d) < rs * rs)
+      f(q, d);
+  }
+}
+} // namespace
+
+std::vector<int> contact_counts(const Simulation& sim) {
+  std::vector<int> c(sim.particles.size(), 0);
+  const PairList& pl = sim.pairs();
+  for_touching_pairs(sim, [&](std::size_t q, const Vec3&) {
+    ++c[pl.i[q]];
+    ++c[pl.j[q]];
+  });
+  return c;
+}
+
+std::vector<int> force_carrying_counts(const Simulation& sim) {
+  std::vector<int> c(sim.particles.size(), 0);
+  const PairList& pl = sim.pairs();
+  const auto out = sim.pair_output();
+  for (std::size_t q = 0; q < pl.size() && q < out.size(); ++q)
+    if (norm2(out[q].force) > 0) {
+      ++c[pl.i[q]];
+      ++c[pl.j[q]];
+    }
+  return c;
+}
+
+ContactStatistics contact_statistics(const Simulation& sim) {
+  ContactStatistics s;
+  const Particles& p = sim.particles;
+  const PairList& pl = sim.pairs();
+  const auto out = sim.pair_output();
+  std::size_t n = 0;
+  double overlap = 0, force = 0;
+  for_touching_pairs(sim, [&](std::size_t q, const Vec3& d) {
+    const double ri = p.radius[pl.i[q]], rj = p.radius[pl.j[q]];
+    const double dist = norm(d);
+    overlap += (ri + rj - dist) / (ri + rj);
+    if (q < out.size())
+      force += std::abs(dot(out[q].force, d)) / dist;
+    ++n;
+  });
+  const auto counts = contact_counts(sim);
+  for (int c : counts)
+    s.floaters += c < 3;
+  s.coordination = p.empty() ? 0.0 : 2.0 * static_cast<double>(n) / static_cast<double>(p.size());
+  s.mean_overlap = n ? overlap / static_cast<double>(n) : 0.0;
+  s.mean_normal_force = n ? force / static_cast<double>(n) : 0.0;
+  return s;
+}
+
+Tensor3 love_weber_stress(const Simulation& sim, double volume) {
+  Tensor3 s{};
+  const auto out = sim.pair_output();
+  const Particles& p = sim.particles;
+  const PairList& pl = sim.pairs();
+  // Bonds act also across small gaps: every pair with a force counts.
+  for (std::size_t q = 0; q < pl.size() && q < out.size(); ++q) {
+    const Vec3& f = out[q].force;
+    if (norm2(f) == 0)
+      continue;
+    add_outer(s, f, sim.domain.minimum_image(p.x[pl.j[q]] - p.x[pl.i[q]]));
+  }
+  for (const auto& b : sim.boundaries())
+    b->add_contact_stress(s);
+  for (auto& row : s)
+    for (double& v : row)
+      v /= volume;
+  return s;
+}
+
+double unbalanced_force_ratio(const Simulation& sim) {
+  const Particles& p = sim.particles;
+  const auto out = sim.pair_output();
+  double net = 0, contact = 0;
+  std::size_t nc = 0;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    net += norm(p.f[k] - p.mass[k] * sim.gravity);
+  for (const PairOutput& o : out) {
+    const double f = norm(o.force);
+    if (f > 0) {
+      contact += f;
+      ++nc;
+    }
+  }
+  if (nc == 0 || p.empty())
+    return 1.0;
+  return (net / static_cast<double>(p.size())) / (contact / static_cast<double>(nc));
+}
+
+double solid_volume(const Particles& p) {
+  double v = 0;
+  for (double r : p.radius)
+    v += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return v;
+}
+
+} // namespace cemdem

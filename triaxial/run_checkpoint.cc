@@ -1,0 +1,236 @@
+#include "triaxial/run_checkpoint.h"
+
+#include "dem/error.h"
+#include "dem/interrupt.h"
+#include "dem/parameters.h"
+#include "dem/simulation.h"
+#include "snapshot/hdf5_archive.h"
+#include "triaxial/triaxial_cell.h"
+#include "triaxial/triaxial_output.h"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace cemdem {
+
+void declare_checkpoint_parameters(ParameterSet& prm) {
+  Subsection s(prm, "Checkpoint");
+  prm.declare_integer("interval", 0, 0, 2000000000,
+                      "Simulation steps between checkpoints DIR/checkpoint.h5 [-] (each one "
+                      "replaces the previous atomically); 0: only at the end of the run, on "
+                      "SIGINT or SIGTERM and, when the run goes unstable, its last good state. "
+                      "Restart with 'cemdem run CASE.prm --restart DIR/checkpoint.h5'. This "
+                      "section is not part of the case identity: it may change between a run "
+                      "and its restart.");
+}
+
+CheckpointSettings parse_checkpoint_parameters(ParameterSet& prm) {
+  Subsection s(prm, "Checkpoint");
+  CheckpointSettings c;
+  c.interval = static_cast<std::uint64_t>(prm.get_integer("interval"));
+  return c;
+}
+
+namespace {
+nlohmann::json identity_parameters(const nlohmann::json& parameters) {
+  nlohmann::json p = parameters;
+  if (p.is_object())
+    p.erase("Checkpoint");
+  return p;
+}
+} // namespace
+
+std::uint64_t parameter_hash(const nlohmann::json& parameters) {
+  const std::string text = identity_parameters(parameters).dump();
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+void put_case_identity(StateArchive& a, const nlohmann::json& parameters,
+                       const std::filesystem::path& case_file) {
+  ArchiveScope s(a, "case");
+  a.put_scalar("parameter_hash", parameter_hash(parameters));
+  a.put_string("parameters", identity_parameters(parameters).dump());
+  a.put_string("case_file", case_file.string());
+}
+
+std::unique_ptr<Hdf5Archive> open_checkpoint(const std::filesystem::path& path,
+                                             const nlohmann::json& parameters) {
+  auto a = Hdf5Archive::open(path);
+  if (!a->contains("case/parameter_hash"))
+    throw Error(path.string() + ": not a checkpoint of a triaxial run (no case/parameter_hash)");
+  const std::uint64_t saved = a->get_scalar<std::uint64_t>("case/parameter_hash");
+  if (saved != parameter_hash(parameters)) {
+    std::string first;
+    try {
+      const auto diff = nlohmann::json::diff(
+          nlohmann::json::parse(a->get_string("case/parameters")), identity_parameters(parameters));
+      if (!diff.empty())
+        first = diff[0].value("path", "");
+    } catch (const std::exception&) {
+    }
+    throw Error(path.string() + ": written for another case (" + a->get_string("case/case_file") +
+                ") or other parameters" +
+                (first.empty() ? std::string() : ": parameter " + first + " differs") +
+                "; restart with the case file and --set options the checkpoint was written with");
+  }
+  return a;
+}
+
+void check_stable(const Simulation& sim, const TriaxialCell& cell) {
+  const Particles& p = sim.particles;
+  const double z0 = cell.bottom().point().z;
+  const double z1 = cell.top().point().z;
+  const double r_cell = cell.lateral().max_radius();
+  auto cause = [&] {
+    std::ostringstream c;
+    c << "; likely cause: a time step too large for the contact or bond stiffness (dt = "
+      << sim.time_step()
+      << " s; lower 'Integration/time step' or its safety factor, or the "
+         "bond stiffness), or servo gains too high";
+    return c.str();
+  };
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const Vec3& x = p.x[k];
+    const Vec3& v = p.v[k];
+    const bool finite = std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z) &&
+                        std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) &&
+                        std::isfinite(p.w[k].x) && std::isfinite(p.w[k].y) &&
+                        std::isfinite(p.w[k].z);
+    std::string where;
+    std::ostringstream w;
+    w.precision(6);
+    if (!finite) {
+      w << "has a non-finite position or velocity (x = (" << x.x << ", " << x.y << ", " << x.z
+        << ") m, v = (" << v.x << ", " << v.y << ", " << v.z << ") m/s)";
+    } else if (x.z < z0 || x.z > z1) {
+      w << "has left the cell through the " << (x.z < z0 ? "bottom" : "top")
+        << " platen (z = " << x.z << " m, platens at " << z0 << " and " << z1 << " m)";
+    } else if (const double rho = std::hypot(x.x, x.y); rho > r_cell + 2.0 * p.radius[k]) {
+      w << "has left the cell through the lateral boundary (r = " << rho
+        << " m, largest boundary radius " << r_cell << " m)";
+    } else {
+      continue;
+    }
+    std::ostringstream m;
+    m << "unstable at step " << sim.steps_done() << " (t = " << sim.time() << " s): particle "
+      << p.id[k] << " " << w.str() << cause();
+    throw Error(m.str());
+  }
+}
+
+std::string checkpoint_obstacle(const Simulation& sim) {
+  try {
+    MemoryArchive probe;
+    for (std::size_t k = 0; k < sim.boundaries().size(); ++k) {
+      ArchiveScope sb(probe, std::to_string(k));
+      sim.boundaries()[k]->save(probe);
+    }
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+RunCheckpoints::RunCheckpoints(Setup setup, const Simulation& sim, const TriaxialCell& cell,
+                               TriaxialOutput& out, std::function<void(StateArchive&)> fill)
+    : setup_(std::move(setup)), sim_(sim), cell_(cell), out_(out), fill_(std::move(fill)) {
+  // The state the loop starts from is checked and kept; a resumed one is the file's.
+  recorded_ = !setup_.resumed;
+  skip_top_ = setup_.resumed;
+  if (setup_.resumed)
+    file_step_ = sim_.steps_done();
+}
+
+void RunCheckpoints::write(const std::function<void(StateArchive&)>& fill, std::uint64_t at) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto a = Hdf5Archive::create(setup_.file);
+  fill(*a);
+  a->commit();
+  file_step_ = at;
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++writes_;
+  write_seconds_ += dt;
+  out_.set_checkpoint_report({{"file", setup_.file.string()},
+                              {"writes", writes_},
+                              {"write_time_s_total", write_seconds_},
+                              {"write_time_s_last", dt},
+                              {"bytes", std::filesystem::file_size(setup_.file)},
+                              {"step", at}});
+}
+
+void RunCheckpoints::stop_on_signal(int sig, std::uint64_t now) {
+  const std::string name = signal_name(sig);
+  out_.interrupted(name, enabled() ? setup_.restart_command : "", setup_.obstacle);
+  const std::string at = "interrupted by " + name + " at step " + std::to_string(now);
+  if (!enabled())
+    throw Interrupted(
+        at + "; no checkpoint: this case cannot be restarted (" + setup_.obstacle + ")", 4);
+  throw Interrupted(at + "; checkpoint written; continue with: " + setup_.restart_command, 4);
+}
+
+void RunCheckpoints::top_of_iteration() {
+  if (skip_top_) {
+    skip_top_ = false;
+    return;
+  }
+  const std::uint64_t now = sim_.steps_done();
+  const int sig = interrupt_signal();
+  const bool due = enabled() && setup_.interval > 0 && now % setup_.interval == 0;
+  const bool stop = sig != 0 || (setup_.stop_after_steps > 0 && now >= setup_.stop_after_steps);
+  if (!recorded_ && !due && !stop)
+    return;
+  check_stable(sim_, cell_);
+  recorded_ = false;
+  if (enabled() && (due || stop)) {
+    write(fill_, now);
+  } else if (enabled()) {
+    good_.clear();
+    fill_(good_);
+    good_step_ = now;
+  }
+  if (sig != 0)
+    stop_on_signal(sig, now);
+  if (stop)
+    throw Interrupted("stopped after step " + std::to_string(now) +
+                      " as asked (--stop-after-steps); continue with --restart " +
+                      setup_.file.string());
+}
+
+void RunCheckpoints::finish() {
+  check_stable(sim_, cell_);
+  if (enabled())
+    write(fill_, sim_.steps_done());
+}
+
+WriteError RunCheckpoints::write_failed(const WriteError& e) {
+  return out_.write_failed(e,
+                           file_step_ == kNone ? ""
+                                               : setup_.file.string() + " (step " +
+                                                     std::to_string(file_step_) + ")",
+                           enabled() ? setup_.restart_command : "");
+}
+
+std::string RunCheckpoints::keep_last_good() {
+  if (!enabled())
+    return "";
+  std::string kept;
+  try {
+    if (good_step_ != kNone && (file_step_ == kNone || good_step_ > file_step_))
+      write([&](StateArchive& a) { good_.copy_to(a); }, good_step_);
+    if (file_step_ != kNone)
+      kept = setup_.file.string() + " (step " + std::to_string(file_step_) + ")";
+  } catch (const Error& w) {
+    std::cerr << "cemdem: warning: the last good checkpoint could not be written: " << w.what()
+              << '\n';
+  }
+  return kept;
+}
+
+} // namespace cemdem

@@ -1,0 +1,241 @@
+#include "triaxial/swave_output.h"
+
+#include "dem/atomic_file.h"
+#include "triaxial/power_law_fit.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace cemdem {
+
+namespace {
+
+std::string probe_name(int id) {
+  std::ostringstream s;
+  s << "probe_" << std::setw(3) << std::setfill('0') << id;
+  return s.str();
+}
+
+// Runs a gnuplot script; a missing or failing gnuplot leaves a note.
+void run_gnuplot(const std::filesystem::path& script) {
+  const std::string cmd = "gnuplot " + script.string() + " > /dev/null 2>&1";
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0 || std::system(cmd.c_str()) != 0)
+    std::cerr << "cemdem: note: plot not drawn (gnuplot missing or failed); the script is "
+              << script.string() << '\n';
+}
+
+double json_number(double x) {
+  return std::isfinite(x) ? x : 0.0;
+}
+
+} // namespace
+
+SwaveOutput::SwaveOutput(std::filesystem::path dir) : dir_(std::move(dir)) {}
+
+int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
+  const int id = static_cast<int>(rows_.size()) + 1;
+  rows_.push_back({id, info, o.frequency, o.analysis, o.sweep, o.snapshots, o.rest_speed,
+                   o.ambient_peak, o.bonds_broken});
+  const auto sw = dir_ / "swave";
+  std::filesystem::create_directories(sw);
+  const std::string name = probe_name(id);
+  const ProbeTraces& tr = o.traces;
+  const std::size_t n = tr.ux.size();
+  write_atomically(sw / (name + ".csv"), [&](std::ostream& out) {
+    out << std::setprecision(10) << "t,source_ux,source_vx";
+    for (std::size_t r = 0; r < n; ++r)
+      out << ",r" << r + 1 << "_ux,r" << r + 1 << "_vx";
+    out << '\n';
+    for (std::size_t k = 0; k < tr.size(); ++k) {
+      out << tr.t[k] << ',' << tr.source_ux[k] << ',' << tr.source_vx[k];
+      for (std::size_t r = 0; r < n; ++r)
+        out << ',' << tr.ux[r][k] << ',' << tr.vx[r][k];
+      out << '\n';
+    }
+  });
+  double peak = 0;
+  for (double u : tr.source_ux)
+    peak = std::max(peak, std::abs(u));
+  const auto script = sw / (name + ".gp");
+  write_atomically(script, [&](std::ostream& g) {
+    g << "set datafile separator ','\nset terminal pngcairo size 800,900\nset grid\n"
+      << "set output '" << (sw / (name + ".png")).string() << "'\n"
+      << "set xlabel 'time [ms]'\nset ylabel 'normalised x displacement (offset)'\n"
+      << "set title 'probe " << id << ": " << o.frequency << " Hz, Vs = " << std::setprecision(4)
+      << o.analysis.vs_sts_ls << " m/s (start-to-start)'\nset key outside right\n"
+      << "plot '" << (sw / (name + ".csv")).string() << "' every ::1 using (1000*$1):($2/"
+      << (peak > 0 ? peak : 1.0) << ") with lines lw 2 title 'source'";
+    for (std::size_t r = 0; r < n; ++r) {
+      g << ", '" << (sw / (name + ".csv")).string() << "' every ::1 using (1000*$1):($" << 4 + 2 * r
+        << '/' << (peak > 0 ? peak : 1.0) << " - " << r + 1 << ") with lines lw 2 title 'R" << r + 1
+        << "'";
+      if (o.analysis.arrival[r] >= 0)
+        g << ", '+' using (" << 1000 * o.analysis.arrival[r] << "):(-" << r + 1
+          << ") every ::0::0 with points pt 7 lc rgb 'black' notitle";
+    }
+    g << '\n';
+  });
+  run_gnuplot(script);
+  write_vs_csv();
+  if (o.bonds_broken > 0)
+    std::cerr << "cemdem: warning: probe " << id << " broke " << o.bonds_broken
+              << " bonds: lower its amplitude to keep it elastic\n";
+  return id;
+}
+
+void SwaveOutput::write_vs_csv() const {
+  const std::size_t n = rows_.empty() ? 0 : rows_.front().analysis.arrival.size();
+  write_atomically(dir_ / "vs.csv", [&](std::ostream& o) {
+    o << std::setprecision(10)
+      << "probe,stage,during_shear,history,cement_content,time,p,sigma_axial,sigma_radial,"
+         "axial_strain,frequency,vs_start_to_start,vs_cross_correlation,vs_start_to_start_pairs,"
+         "vs_cross_correlation_pairs,response";
+    for (std::size_t r = 0; r < n; ++r)
+      o << ",arrival_" << r + 1;
+    for (std::size_t r = 0; r + 1 < n; ++r)
+      o << ",distance_" << r + 1 << r + 2;
+    for (std::size_t r = 0; r + 1 < n; ++r)
+      o << ",travel_time_sts_" << r + 1 << r + 2;
+    for (std::size_t r = 0; r + 1 < n; ++r)
+      o << ",travel_time_cc_" << r + 1 << r + 2;
+    o << '\n';
+    for (const Row& w : rows_) {
+      const ProbeAnalysis& a = w.analysis;
+      o << w.id << ',' << w.info.stage << ',' << (w.info.during_shear ? 1 : 0) << ','
+        << w.info.history << ',' << w.info.cement_content << ',' << w.info.time << ','
+        << w.info.state.p() << ',' << w.info.state.sigma_axial << ',' << w.info.state.sigma_radial
+        << ',' << w.info.axial_strain << ',' << w.frequency << ',' << a.vs_sts_ls << ','
+        << a.vs_cc_ls << ',' << a.vs_sts.mean << ',' << a.vs_cc.mean << ',' << a.response;
+      for (double t : a.arrival)
+        o << ',' << t;
+      for (double d : a.distance)
+        o << ',' << d;
+      for (double t : a.delay_sts)
+        o << ',' << t;
+      for (double t : a.delay_cc)
+        o << ',' << t;
+      o << '\n';
+    }
+  });
+}
+
+nlohmann::json SwaveOutput::summary() const {
+  nlohmann::json j;
+  j["probes"] = nlohmann::json::array();
+  std::map<std::pair<std::string, double>, std::vector<const Row*>> groups;
+  for (const Row& w : rows_) {
+    j["probes"].push_back({{"id", w.id},
+                           {"stage", w.info.stage},
+                           {"during_shear", w.info.during_shear},
+                           {"history", w.info.history},
+                           {"cement_content", w.info.cement_content},
+                           {"p", w.info.state.p()},
+                           {"axial_strain", w.info.axial_strain},
+                           {"frequency", w.frequency},
+                           {"vs_start_to_start", w.analysis.vs_sts_ls},
+                           {"vs_cross_correlation", w.analysis.vs_cc_ls},
+                           {"vs_start_to_start_pairs", w.analysis.vs_sts.mean},
+                           {"vs_cross_correlation_pairs", w.analysis.vs_cc.mean},
+                           {"pairs_start_to_start", w.analysis.vs_sts.velocity},
+                           {"pairs_cross_correlation", w.analysis.vs_cc.velocity},
+                           {"response", w.analysis.response},
+                           {"rest_speed", w.rest_speed},
+                           {"ambient_peak", w.ambient_peak},
+                           {"bonds_broken", w.bonds_broken},
+                           {"sweep", w.sweep},
+                           {"snapshots", w.snapshots}});
+    if (!w.info.during_shear)
+      groups[{w.info.history, w.info.cement_content}].push_back(&w);
+  }
+  j["fits"] = nlohmann::json::array();
+  for (const auto& [key, rows] : groups) {
+    for (const char* method : {"start-to-start", "cross-correlation"}) {
+      std::vector<double> p, v;
+      for (const Row* w : rows) {
+        const double vs =
+            std::string(method) == "start-to-start" ? w->analysis.vs_sts_ls : w->analysis.vs_cc_ls;
+        if (vs > 0 && w->info.state.p() > 0) {
+          p.push_back(w->info.state.p());
+          v.push_back(vs);
+        }
+      }
+      bool distinct = false;
+      for (double x : p)
+        distinct = distinct || std::abs(x - p.front()) > 1e-3 * p.front();
+      if (p.size() < 2 || !distinct)
+        continue;
+      const PowerLawFit f = fit_power_law(p, v);
+      j["fits"].push_back({{"history", key.first},
+                           {"cement_content", key.second},
+                           {"method", method},
+                           {"alpha", f.alpha},
+                           {"beta", f.beta},
+                           {"alpha_std", json_number(f.alpha_std)},
+                           {"beta_std", json_number(f.beta_std)},
+                           {"r2", f.r2},
+                           {"points", f.points},
+                           {"sigma_ref", 1e3}});
+    }
+  }
+  return j;
+}
+
+void SwaveOutput::write_plots() const {
+  if (rows_.empty())
+    return;
+  const auto plots = dir_ / "plots";
+  std::filesystem::create_directories(plots);
+  const std::string vs = (dir_ / "vs.csv").string();
+  const nlohmann::json s = summary();
+  bool isotropic = false, shear = false;
+  for (const Row& w : rows_)
+    (w.info.during_shear ? shear : isotropic) = true;
+  if (isotropic) {
+    const auto script = plots / "vs_sigma.gp";
+    write_atomically(script, [&](std::ostream& g) {
+      g << "set datafile separator ','\nset terminal pngcairo size 900,600\nset grid\n"
+        << "set logscale xy\nset xlabel 'mean stress p [kPa]'\nset ylabel 'Vs [m/s]'\n"
+        << "set key left top\nset output '" << (plots / "vs_sigma.png").string() << "'\nplot ";
+      bool first = true;
+      for (const auto& f : s["fits"]) {
+        if (f["method"] != "start-to-start")
+          continue;
+        const std::string h = f["history"];
+        const double cc = f["cement_content"];
+        std::ostringstream sel;
+        // Rows of this group: isotropic (column 3 = 0), same history and cement content.
+        sel << "(strcol(4) eq '" << h << "' && $3 == 0 && abs($5 - " << cc
+            << ") < 1e-9 ? $12 : 1/0)";
+        g << (first ? "" : ", ") << "'" << vs << "' every ::1 using ($7/1000):" << sel.str()
+          << " with points pt 7 ps 1.3 title '" << h << " " << 100 * cc << " %', "
+          << f["alpha"].get<double>() << "*x**" << f["beta"].get<double>()
+          << " with lines dt 2 title sprintf('%.1f (p/1 kPa)^{%.3f}', " << f["alpha"].get<double>()
+          << ", " << f["beta"].get<double>() << ")";
+        first = false;
+      }
+      if (first)
+        g << "'" << vs << "' every ::1 using ($3 == 0 ? $7/1000 : 1/0):12 with points pt 7 "
+          << "title 'start-to-start'";
+      g << '\n';
+    });
+    run_gnuplot(script);
+  }
+  if (shear) {
+    const auto script = plots / "vs_axial_strain.gp";
+    write_atomically(script, [&](std::ostream& g) {
+      g << "set datafile separator ','\nset terminal pngcairo size 900,600\nset grid\n"
+        << "set xlabel 'axial strain [%]'\nset ylabel 'Vs [m/s]'\nset output '"
+        << (plots / "vs_axial_strain.png").string() << "'\nplot '" << vs
+        << "' every ::1 using ($3 == 1 ? 100*$10 : 1/0):12 with linespoints lw 2 pt 7 title "
+           "'start-to-start', '' every ::1 using ($3 == 1 ? 100*$10 : 1/0):13 with "
+           "linespoints lw 2 pt 5 title 'cross-correlation'\n";
+    });
+    run_gnuplot(script);
+  }
+}
+
+} // namespace cemdem
