@@ -1,8 +1,8 @@
 #include "dem/particle_file_case.h"
 
 #include "dem/atomic_file.h"
+#include "dem/bond_carrier.h"
 #include "dem/bond_installation.h"
-#include "dem/bonded_law.h"
 #include "dem/effects/registry.h"
 #include "dem/energy_output.h"
 #include "dem/error.h"
@@ -200,7 +200,7 @@ StepPlan plan_steps(ParameterSet& prm, const FileCase& fc, double dt) {
 // particles (and bonds), bond_events.csv for a cemented run.
 class RunOutput {
 public:
-  RunOutput(const std::filesystem::path& dir, Simulation& sim, BondedHertzMindlinLaw* bonded,
+  RunOutput(const std::filesystem::path& dir, Simulation& sim, BondCarrier* bonded,
             const std::vector<GlobalId>& tracked)
       : sim_(sim), bonded_(bonded), tracked_(tracked), vtk_(dir / "vtk", "particles"),
         vtk_bonds_(dir / "vtk", "bonds"),
@@ -272,7 +272,7 @@ private:
   }
 
   Simulation& sim_;
-  BondedHertzMindlinLaw* bonded_;
+  BondCarrier* bonded_;
   const std::vector<GlobalId>& tracked_;
   VtkSeries vtk_, vtk_bonds_;
   std::unique_ptr<GrowingFile> events_;
@@ -326,7 +326,7 @@ double run_steps(Simulation& sim, const StepPlan& plan, RunOutput& out, const Ru
 }
 
 void write_summary(const Simulation& sim, const StepPlan& plan, const RunOptions& options,
-                   const BondedHertzMindlinLaw* bonded, const nlohmann::json& bond_report,
+                   const BondCarrier* bonded, const nlohmann::json& bond_report,
                    const std::vector<GlobalId>& tracked, double wall) {
   nlohmann::json summary;
   summary["scenario"] = "particles from file";
@@ -385,8 +385,7 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   // Cement the packing as read, at t = 0, when asked (subsection Bonds).
   // (The bonded law also serves an uncemented run whose effects act on the
   // contacts; bond outputs are for cemented runs.)
-  BondedHertzMindlinLaw* bonded =
-      bp.install ? dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction()) : nullptr;
+  BondCarrier* bonded = bp.install ? sim.pair_interaction().bond_carrier() : nullptr;
   nlohmann::json bond_report;
   if (bp.install)
     bond_report = install_case_bonds(sim, bp);

@@ -1,12 +1,13 @@
 // libFuzzer target: checkpoint files (--restart). Opens the archive as a
-// restart does (coupling/run_checkpoint.h, with the parameters the file says
+// restart does (triaxial/run_checkpoint.h, with the parameters the file says
 // it was written with, so that the identity check passes), reads the stage
 // loop, then every dataset of the file as every archive kind, scalar and
 // array: a reader must refuse each mismatch with cemdem::Error.
 
-#include "coupling/hdf5_archive.h"
-#include "coupling/run_checkpoint.h"
 #include "fuzz_input.h"
+#include "snapshot/hdf5_archive.h"
+#include "triaxial/run_checkpoint.h"
+#include "triaxial/stages.h"
 
 #include <hdf5.h>
 

@@ -1,8 +1,8 @@
 // libFuzzer target: snapshot files (snapshots.h5, `cemdem analyze`): the
 // listing, then every snapshot it lists (at most 8).
 
-#include "coupling/snapshots.h"
 #include "fuzz_input.h"
+#include "snapshot/snapshots.h"
 
 #include <hdf5.h>
 

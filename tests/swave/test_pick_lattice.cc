@@ -19,9 +19,9 @@
 
 #include "lattice.h"
 
-#include "coupling/swave_probe.h"
-#include "coupling/swave_static.h"
 #include "dem/state_archive.h"
+#include "triaxial/swave_probe.h"
+#include "triaxial/swave_static.h"
 
 #include <catch2/catch.hpp>
 

@@ -3,7 +3,7 @@
 //
 //  - uncemented, 100-1200 kPa: the probe's Vs (the cross-correlation pick,
 //    column vs) against the long-wave Vs of the static shear of the same
-//    rested state (vs_static, coupling/swave_static.h), the known answer:
+//    rested state (vs_static, triaxial/swave_static.h), the known answer:
 //    within 2 standard errors (the receivers' scatter) at every stress, and
 //    the fitted β within 2 combined standard errors of the static β. The
 //    start-to-start pick departs: at 100 kPa it runs ahead of the static Vs by

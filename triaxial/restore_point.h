@@ -1,0 +1,29 @@
+#pragma once
+// A saved state of the triaxial system in memory, to return to it exactly:
+// after a shear-wave probe the shear resumes from the state before the probe,
+// bit for bit, as if the probe had not run.
+//
+// The state is the one a checkpoint holds (Simulation::save: particles, clock,
+// pair list and history, neighbour search, the pair law's bond store, every
+// boundary; TriaxialRun::save: the cell's control law and the strain gauges), kept in a
+// MemoryArchive. Restoring loads it into the same objects, so references to the boundaries stay
+// valid.
+
+#include "dem/state_archive.h"
+
+namespace cemdem {
+
+class TriaxialRun;
+
+class RestorePoint {
+public:
+  void save(const TriaxialRun& run);
+  // Throws Error when nothing was saved.
+  void restore(TriaxialRun& run) const;
+
+private:
+  MemoryArchive archive_;
+  bool saved_ = false;
+};
+
+} // namespace cemdem
