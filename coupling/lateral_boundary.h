@@ -28,7 +28,7 @@ public:
   // pressure on a specimen that keeps moving under it (dilating), not one that
   // comes to rest (consolidation). A stress servo needs integral action for
   // that (triaxial/servo.h); a boundary under the pressure itself does not.
-  virtual void set_tracking(bool) {}
+  virtual void set_shearing(bool) {}
   // Radial stress the particles feel from the boundary now [Pa].
   virtual double radial_stress() const = 0;
   // Largest relative deviation of any part of the boundary from the confining

@@ -165,9 +165,9 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   work_ += power * dt;
 }
 
-void StackedWalls::set_tracking(bool on) {
-  tracking_ = on;
-  if (!on)
+void StackedWalls::set_shearing(bool shearing) {
+  shearing_ = shearing;
+  if (!shearing)
     for (Ring& r : rings_)
       r.integral = 0;
 }
@@ -179,7 +179,7 @@ void StackedWalls::advance(double, double dt) {
     if (servo_on_ && dt_ > 0) {
       const double area = 2.0 * std::numbers::pi * r.radius * h;
       const double sigma = r.radial_force / area;
-      r.speed = tracking_ ? servo_speed(gain_, area, r.stiffness, dt_, sigma, target_, r.integral)
+      r.speed = shearing_ ? servo_speed(gain_, area, r.stiffness, dt_, sigma, target_, r.integral)
                           : servo_speed(gain_, area, r.stiffness, dt_, sigma, target_);
     } else {
       r.speed = 0;
@@ -233,7 +233,7 @@ void StackedWalls::save(StateArchive& a) const {
   a.put_scalar("material", material_);
   a.put_scalar("target_stress", target_, "Pa");
   a.put_scalar("servo_on", servo_on_);
-  a.put_scalar("servo_tracking", tracking_);
+  a.put_scalar("servo_tracking", shearing_);
   a.put_scalar("last_time_step", dt_, "s");
   a.put_scalar("force", force_, "N");
   a.put_scalar("work", work_, "J");
@@ -271,7 +271,7 @@ void StackedWalls::load(const StateArchive& a) {
   vz_top_ = a.get_scalar<double>("vz_top");
   target_ = a.get_scalar<double>("target_stress");
   servo_on_ = a.get_scalar<bool>("servo_on");
-  tracking_ = a.contains("servo_tracking") && a.get_scalar<bool>("servo_tracking");
+  shearing_ = a.contains("servo_tracking") && a.get_scalar<bool>("servo_tracking");
   dt_ = a.get_scalar<double>("last_time_step");
   force_ = a.get_scalar<Vec3>("force");
   work_ = a.get_scalar<double>("work");

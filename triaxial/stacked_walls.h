@@ -58,7 +58,7 @@ public:
   void set_confining_stress(double sigma) override { target_ = sigma; }
   // In shear the rings' servos gain integral action (the gain's beta), in
   // consolidation they are proportional, like the platens'.
-  void set_tracking(bool on) override;
+  void set_shearing(bool shearing) override;
   double radial_stress() const override;
   double stress_error() const override;
   double enclosed_volume() const override;
@@ -101,7 +101,7 @@ private:
   ServoGain gain_;
   double target_ = 0;
   bool servo_on_ = true;
-  bool tracking_ = false;
+  bool shearing_ = false;
   double dt_ = 0;
   double vz_bottom_ = 0, vz_top_ = 0; // the platens' last axial speeds [m/s]
   Vec3 force_;

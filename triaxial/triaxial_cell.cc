@@ -22,7 +22,7 @@ void TriaxialCell::hold() {
   control_ = Control::hold;
   bottom_->set_velocity({});
   top_->set_velocity({});
-  lateral_->set_frozen(true); // tracking kept: a probe's rest within a shear
+  lateral_->set_frozen(true); // shearing kept: a probe's rest within a shear
 }
 
 void TriaxialCell::isotropic(double sigma) {
@@ -30,7 +30,7 @@ void TriaxialCell::isotropic(double sigma) {
   sigma_ = sigma;
   lateral_->set_frozen(false);
   lateral_->set_confining_stress(sigma);
-  lateral_->set_tracking(false);
+  lateral_->set_shearing(false);
 }
 
 void TriaxialCell::shear(double strain_rate, double sigma3) {
@@ -38,7 +38,7 @@ void TriaxialCell::shear(double strain_rate, double sigma3) {
   sigma_ = sigma3;
   lateral_->set_frozen(false);
   lateral_->set_confining_stress(sigma3);
-  lateral_->set_tracking(true);
+  lateral_->set_shearing(true);
   platen_speed_ = 0.5 * strain_rate * (top_->point().z - bottom_->point().z);
 }
 
