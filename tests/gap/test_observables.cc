@@ -186,8 +186,8 @@ fs::path write_run(const std::string& name, bool cemented, bool probes) {
     for (const VsProbe& v : hand_probes())
       o << v.id << ',' << (v.during_shear ? 4 : 3) << ',' << (v.during_shear ? 1 : 0) << ','
         << v.history << ',' << v.cement_content << ",0.1," << v.p << ',' << v.sigma_axial << ','
-        << v.sigma_radial << ',' << v.axial_strain << ",2000," << v.vs << ','
-        << v.vs_start_to_start << ',' << v.vs_start_to_start << ',' << v.vs
+        << v.sigma_radial << ',' << v.axial_strain << ",2000," << v.vs << ',' << v.vs_start_to_start
+        << ',' << v.vs_start_to_start << ',' << v.vs
         << ",0.01,1e-4,2e-4,3e-4,0.1,0.1,1e-4,1e-4,1e-4,1e-4\n";
   }
   return d;
