@@ -273,8 +273,8 @@ inline void flatten(const nlohmann::json& j, const std::string& prefix,
   }
 }
 
-// Every attribute of `obj` as flat JSON.
-inline nlohmann::json read_attributes(hid_t obj, const fs::path& file) {
+// The names of every attribute of `obj`.
+inline std::vector<std::string> attribute_names(hid_t obj, const fs::path& file) {
   std::vector<std::string> names;
   hsize_t idx = 0;
   check(H5Aiterate2(
@@ -285,101 +285,109 @@ inline nlohmann::json read_attributes(hid_t obj, const fs::path& file) {
             },
             &names),
         file, "cannot list attributes");
-  nlohmann::json out = nlohmann::json::object();
-  for (const std::string& name : names) {
-    Handle a = checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, file,
-                       "cannot open attribute '" + name + "'");
-    Handle type = checked(H5Aget_type(a.get()), H5Tclose, file, "H5Aget_type");
-    Handle space = checked(H5Aget_space(a.get()), H5Sclose, file, "H5Aget_space");
-    const H5S_class_t sclass = H5Sget_simple_extent_type(space.get());
-    if (sclass == H5S_NULL) {
-      out[name] = nullptr;
-      continue;
-    }
-    const bool scalar = sclass == H5S_SCALAR;
-    const hssize_t npoints = H5Sget_simple_extent_npoints(space.get());
-    if (npoints < 0)
-      fail(file, "attribute '" + name + "': bad dataspace");
-    const auto n = static_cast<std::size_t>(npoints);
-    auto pack = [&](const auto& values) {
-      using V = typename std::decay_t<decltype(values)>::value_type;
-      if (scalar && values.size() == 1)
-        out[name] = static_cast<V>(values[0]);
-      else
-        out[name] = values;
-    };
-    const std::string what = "cannot read attribute '" + name + "'";
-    switch (H5Tget_class(type.get())) {
-    case H5T_STRING: {
-      if (!scalar) {
-        out[name] = nullptr; // arrays of strings: never written by us
-        break;
-      }
-      if (H5Tis_variable_str(type.get()) > 0) {
-        Handle mt = utf8_string_type(file);
-        char* s = nullptr;
-        check(H5Aread(a.get(), mt.get(), &s), file, what);
-        out[name] = std::string(s ? s : "");
-        H5free_memory(s);
-      } else {
-        const std::size_t size = H5Tget_size(type.get());
-        Handle mt = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "H5Tcopy");
-        check(H5Tset_size(mt.get(), size), file, "H5Tset_size");
-        std::string s(size, '\0');
-        check(H5Aread(a.get(), mt.get(), s.data()), file, what);
-        s.resize(std::min(s.size(), s.find('\0')));
-        out[name] = s;
-      }
-      break;
-    }
-    case H5T_INTEGER: {
-      if (H5Tget_sign(type.get()) == H5T_SGN_NONE) {
-        std::vector<std::uint64_t> v(n);
-        check(H5Aread(a.get(), H5T_NATIVE_UINT64, v.data()), file, what);
-        pack(v);
-      } else {
-        std::vector<std::int64_t> v(n);
-        check(H5Aread(a.get(), H5T_NATIVE_INT64, v.data()), file, what);
-        pack(v);
-      }
-      break;
-    }
-    case H5T_FLOAT: {
-      std::vector<double> v(n);
-      check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()), file, what);
-      pack(v);
-      break;
-    }
-    case H5T_ENUM: {
-      // h5py's bool (int8 FALSE/TRUE), or any other 1-byte enum as its integer value.
-      if (H5Tget_size(type.get()) != 1 || n == 0) {
-        out[name] = nullptr;
-        break;
-      }
-      Handle mt = checked(H5Tget_native_type(type.get(), H5T_DIR_ASCEND), H5Tclose, file,
-                          "H5Tget_native_type");
-      std::vector<signed char> raw(n);
-      check(H5Aread(a.get(), mt.get(), raw.data()), file, what);
-      char member[8] = {};
-      const bool is_bool = H5Tget_nmembers(type.get()) == 2 &&
-                           H5Tenum_nameof(type.get(), &raw[0], member, sizeof member) >= 0 &&
-                           (std::string(member) == "TRUE" || std::string(member) == "FALSE");
-      H5Eclear2(H5E_DEFAULT);
-      if (is_bool) {
-        std::vector<bool> v;
-        for (signed char c : raw)
-          v.push_back(c != 0);
-        pack(v);
-      } else {
-        std::vector<int> v(raw.begin(), raw.end());
-        pack(v);
-      }
-      break;
-    }
-    default:
-      out[name] = nullptr;
-    }
+  return names;
+}
+
+// A scalar string attribute, variable or fixed length.
+inline std::string read_string_attribute(hid_t a, hid_t type, const fs::path& file,
+                                         const std::string& what) {
+  if (H5Tis_variable_str(type) > 0) {
+    Handle mt = utf8_string_type(file);
+    char* s = nullptr;
+    check(H5Aread(a, mt.get(), &s), file, what);
+    std::string out(s ? s : "");
+    H5free_memory(s);
+    return out;
   }
+  const std::size_t size = H5Tget_size(type);
+  Handle mt = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "H5Tcopy");
+  check(H5Tset_size(mt.get(), size), file, "H5Tset_size");
+  std::string out(size, '\0');
+  check(H5Aread(a, mt.get(), out.data()), file, what);
+  out.resize(std::min(out.size(), out.find('\0')));
+  return out;
+}
+
+// A numeric attribute of `n` values as JSON: one value when the dataspace is
+// scalar, else an array.
+template <typename V>
+nlohmann::json packed(const std::vector<V>& values, bool scalar) {
+  if (scalar && values.size() == 1)
+    return static_cast<V>(values[0]);
+  return values;
+}
+
+// A 1-byte enum attribute: h5py's bool (int8 FALSE/TRUE), or any other as its
+// integer value; null for other enums.
+inline nlohmann::json read_enum_attribute(hid_t a, hid_t type, std::size_t n, bool scalar,
+                                          const fs::path& file, const std::string& what) {
+  if (H5Tget_size(type) != 1 || n == 0)
+    return nullptr;
+  Handle mt =
+      checked(H5Tget_native_type(type, H5T_DIR_ASCEND), H5Tclose, file, "H5Tget_native_type");
+  std::vector<signed char> raw(n);
+  check(H5Aread(a, mt.get(), raw.data()), file, what);
+  char member[8] = {};
+  const bool is_bool = H5Tget_nmembers(type) == 2 &&
+                       H5Tenum_nameof(type, &raw[0], member, sizeof member) >= 0 &&
+                       (std::string(member) == "TRUE" || std::string(member) == "FALSE");
+  H5Eclear2(H5E_DEFAULT);
+  if (is_bool) {
+    std::vector<bool> v;
+    for (signed char c : raw)
+      v.push_back(c != 0);
+    return packed(v, scalar);
+  }
+  return packed(std::vector<int>(raw.begin(), raw.end()), scalar);
+}
+
+// One attribute of `obj` as JSON (null for a type we never write).
+inline nlohmann::json read_attribute(hid_t obj, const std::string& name, const fs::path& file) {
+  Handle a = checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, file,
+                     "cannot open attribute '" + name + "'");
+  Handle type = checked(H5Aget_type(a.get()), H5Tclose, file, "H5Aget_type");
+  Handle space = checked(H5Aget_space(a.get()), H5Sclose, file, "H5Aget_space");
+  const H5S_class_t sclass = H5Sget_simple_extent_type(space.get());
+  if (sclass == H5S_NULL)
+    return nullptr;
+  const bool scalar = sclass == H5S_SCALAR;
+  const hssize_t npoints = H5Sget_simple_extent_npoints(space.get());
+  if (npoints < 0)
+    fail(file, "attribute '" + name + "': bad dataspace");
+  const auto n = static_cast<std::size_t>(npoints);
+  const std::string what = "cannot read attribute '" + name + "'";
+  switch (H5Tget_class(type.get())) {
+  case H5T_STRING:
+    if (!scalar)
+      return nullptr; // arrays of strings: never written by us
+    return read_string_attribute(a.get(), type.get(), file, what);
+  case H5T_INTEGER:
+    if (H5Tget_sign(type.get()) == H5T_SGN_NONE) {
+      std::vector<std::uint64_t> v(n);
+      check(H5Aread(a.get(), H5T_NATIVE_UINT64, v.data()), file, what);
+      return packed(v, scalar);
+    } else {
+      std::vector<std::int64_t> v(n);
+      check(H5Aread(a.get(), H5T_NATIVE_INT64, v.data()), file, what);
+      return packed(v, scalar);
+    }
+  case H5T_FLOAT: {
+    std::vector<double> v(n);
+    check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()), file, what);
+    return packed(v, scalar);
+  }
+  case H5T_ENUM:
+    return read_enum_attribute(a.get(), type.get(), n, scalar, file, what);
+  default:
+    return nullptr;
+  }
+}
+
+// Every attribute of `obj` as flat JSON.
+inline nlohmann::json read_attributes(hid_t obj, const fs::path& file) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const std::string& name : attribute_names(obj, file))
+    out[name] = read_attribute(obj, name, file);
   return out;
 }
 

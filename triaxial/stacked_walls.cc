@@ -41,14 +41,6 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
                               EnergyTally& dissipated) {
   WallTimer timer{wall_time_};
   dt_ = dt;
-  const double h = ring_height();
-  const long n_rings = static_cast<long>(rings_.size());
-  const auto band = [&](double z) {
-    return std::clamp(static_cast<long>(std::floor((z - z_bottom_) / h)), 0L, n_rings - 1);
-  };
-  const auto axial_speed = [&](double z) {
-    return vz_bottom_ + (z - z_bottom_) / (z_top_ - z_bottom_) * (vz_top_ - vz_bottom_);
-  };
   // The grains that touch a ring, found on all threads in chunks of the
   // particle arrays and joined in index order; then each ring's contacts at
   // once (BoundaryContacts::apply_all), which gives what apply() one contact
@@ -62,75 +54,96 @@ void StackedWalls::add_forces(Particles& p, const MaterialTable& materials, doub
   // drift (in index order, as all of them are, so the same contacts), else all.
   const bool listed = drift_.has_value();
   if (listed) {
-    if (p.size() != particles_at_build_ ||
-        !(mark_.approach(*drift_) + std::max(0.0, narrowest_at_build_ - narrowest) < margin_)) {
-      double r_max = 0;
-      for (double r : p.radius)
-        r_max = std::max(r_max, r);
-      margin_ = 0.5 * r_max; // as the plane walls (dem/plane_wall.cc)
-      near_.clear();
-      for (std::size_t k = 0; k < p.size(); ++k) {
-        const double in = narrowest - p.radius[k] - margin_;
-        if (in <= 0 || p.x[k].x * p.x[k].x + p.x[k].y * p.x[k].y > in * in)
-          near_.push_back(static_cast<std::uint32_t>(k));
-      }
-      mark_ = DriftMark::at(*drift_);
-      narrowest_at_build_ = narrowest;
-      particles_at_build_ = p.size();
-    }
+    refresh_near_list(p, narrowest);
     drift_.reset();
   }
   const std::size_t n = listed ? near_.size() : p.size();
   const std::size_t n_chunks = n >= parallel_min_items ? touching_.size() : 1;
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
-  for (std::size_t c = 0; c < n_chunks; ++c) {
-    std::vector<Touch>& out = touching_[c];
-    out.clear();
-    for (std::size_t i = n * c / n_chunks; i < n * (c + 1) / n_chunks; ++i) {
-      const std::size_t k = listed ? near_[i] : i;
-      const Vec3& x = p.x[k];
-      const double r = p.radius[k];
-      const double rho2 = x.x * x.x + x.y * x.y;
-      // Most grains are clear of the narrowest ring: no band to look up.
-      if (const double clear = narrowest - r; clear > 0 && rho2 <= clear * clear)
+  for (std::size_t c = 0; c < n_chunks; ++c)
+    find_touching(p, c, n_chunks, n, listed, narrowest);
+  apply_contacts(p, materials, dt, dissipated, n_chunks);
+}
+
+void StackedWalls::refresh_near_list(const Particles& p, double narrowest) {
+  if (p.size() == particles_at_build_ &&
+      mark_.approach(*drift_) + std::max(0.0, narrowest_at_build_ - narrowest) < margin_)
+    return;
+  double r_max = 0;
+  for (double r : p.radius)
+    r_max = std::max(r_max, r);
+  margin_ = 0.5 * r_max; // as the plane walls (dem/plane_wall.cc)
+  near_.clear();
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double in = narrowest - p.radius[k] - margin_;
+    if (in <= 0 || p.x[k].x * p.x[k].x + p.x[k].y * p.x[k].y > in * in)
+      near_.push_back(static_cast<std::uint32_t>(k));
+  }
+  mark_ = DriftMark::at(*drift_);
+  narrowest_at_build_ = narrowest;
+  particles_at_build_ = p.size();
+}
+
+void StackedWalls::find_touching(const Particles& p, std::size_t c, std::size_t n_chunks,
+                                 std::size_t n, bool listed, double narrowest) {
+  const double h = ring_height();
+  const long n_rings = static_cast<long>(rings_.size());
+  const auto band = [&](double z) {
+    return std::clamp(static_cast<long>(std::floor((z - z_bottom_) / h)), 0L, n_rings - 1);
+  };
+  const auto axial_speed = [&](double z) {
+    return vz_bottom_ + (z - z_bottom_) / (z_top_ - z_bottom_) * (vz_top_ - vz_bottom_);
+  };
+  std::vector<Touch>& out = touching_[c];
+  out.clear();
+  for (std::size_t i = n * c / n_chunks; i < n * (c + 1) / n_chunks; ++i) {
+    const std::size_t k = listed ? near_[i] : i;
+    const Vec3& x = p.x[k];
+    const double r = p.radius[k];
+    const double rho2 = x.x * x.x + x.y * x.y;
+    // Most grains are clear of the narrowest ring: no band to look up.
+    if (const double clear = narrowest - r; clear > 0 && rho2 <= clear * clear)
+      continue;
+    const long own = band(x.z), lo = band(x.z - r), hi = band(x.z + r);
+    double inner = rings_[static_cast<std::size_t>(lo)].radius;
+    for (long j = lo + 1; j <= hi; ++j)
+      inner = std::min(inner, rings_[static_cast<std::size_t>(j)].radius);
+    // Clear of every ring within its reach: the interior's grains.
+    const double reach = inner - r;
+    if (reach > 0 && rho2 <= reach * reach)
+      continue;
+    const double rho = std::sqrt(rho2);
+    if (rho == 0)
+      continue;
+    const Vec3 radial{x.x / rho, x.y / rho, 0.0};
+    for (long j = lo; j <= hi; ++j) {
+      const Ring& ring = rings_[static_cast<std::size_t>(j)];
+      const auto particle = static_cast<std::uint32_t>(k), index = static_cast<std::uint32_t>(j);
+      if (j == own) {
+        // The face of the grain's own ring: one-sided, so a grain that has
+        // got beyond it is still pushed back in.
+        const double overlap = rho + r - ring.radius;
+        if (overlap > 0)
+          out.push_back({particle, index, overlap, -radial,
+                         ring.speed * radial + Vec3{0, 0, axial_speed(x.z)}, radial});
         continue;
-      const long own = band(x.z), lo = band(x.z - r), hi = band(x.z + r);
-      double inner = rings_[static_cast<std::size_t>(lo)].radius;
-      for (long j = lo + 1; j <= hi; ++j)
-        inner = std::min(inner, rings_[static_cast<std::size_t>(j)].radius);
-      // Clear of every ring within its reach: the interior's grains.
-      const double reach = inner - r;
-      if (reach > 0 && rho2 <= reach * reach)
-        continue;
-      const double rho = std::sqrt(rho2);
-      if (rho == 0)
-        continue;
-      const Vec3 radial{x.x / rho, x.y / rho, 0.0};
-      for (long j = lo; j <= hi; ++j) {
-        const Ring& ring = rings_[static_cast<std::size_t>(j)];
-        const auto particle = static_cast<std::uint32_t>(k), index = static_cast<std::uint32_t>(j);
-        if (j == own) {
-          // The face of the grain's own ring: one-sided, so a grain that has
-          // got beyond it is still pushed back in.
-          const double overlap = rho + r - ring.radius;
-          if (overlap > 0)
-            out.push_back({particle, index, overlap, -radial,
-                           ring.speed * radial + Vec3{0, 0, axial_speed(x.z)}, radial});
-          continue;
-        }
-        // A neighbour's rim, the circle at its end nearest the grain: the
-        // closest point of that ring to the grain's centre.
-        const double z_rim = z_bottom_ + static_cast<double>(j < own ? j + 1 : j) * h;
-        const double d_rho = rho - ring.radius, d_z = x.z - z_rim;
-        const double d2 = d_rho * d_rho + d_z * d_z;
-        if (!(d2 < r * r) || d2 == 0)
-          continue;
-        const double d = std::sqrt(d2);
-        out.push_back({particle, index, r - d, (d_rho / d) * radial + Vec3{0, 0, d_z / d},
-                       ring.speed * radial + Vec3{0, 0, axial_speed(z_rim)}, radial});
       }
+      // A neighbour's rim, the circle at its end nearest the grain: the
+      // closest point of that ring to the grain's centre.
+      const double z_rim = z_bottom_ + static_cast<double>(j < own ? j + 1 : j) * h;
+      const double d_rho = rho - ring.radius, d_z = x.z - z_rim;
+      const double d2 = d_rho * d_rho + d_z * d_z;
+      if (!(d2 < r * r) || d2 == 0)
+        continue;
+      const double d = std::sqrt(d2);
+      out.push_back({particle, index, r - d, (d_rho / d) * radial + Vec3{0, 0, d_z / d},
+                     ring.speed * radial + Vec3{0, 0, axial_speed(z_rim)}, radial});
     }
   }
+}
+
+void StackedWalls::apply_contacts(Particles& p, const MaterialTable& materials, double dt,
+                                  EnergyTally& dissipated, std::size_t n_chunks) {
   for (Ring& r : rings_)
     r.requests.clear();
   for (std::size_t c = 0; c < n_chunks; ++c)

@@ -94,6 +94,14 @@ private:
   };
 
   double ring_height() const { return (z_top_ - z_bottom_) / static_cast<double>(rings_.size()); }
+  // The steps of add_forces: the list of grains near the rings (rebuilt when
+  // they may have moved in), the grains that touch a ring in chunk c of the n
+  // looked at, and the ring's contacts with them.
+  void refresh_near_list(const Particles& p, double narrowest);
+  void find_touching(const Particles& p, std::size_t c, std::size_t n_chunks, std::size_t n,
+                     bool listed, double narrowest);
+  void apply_contacts(Particles& p, const MaterialTable& materials, double dt,
+                      EnergyTally& dissipated, std::size_t n_chunks);
 
   std::vector<Ring> rings_;
   double z_bottom_, z_top_;
