@@ -276,6 +276,27 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
   }
   neighbours_.update(facets_, x, p, skin_, drift_ ? &*drift_ : nullptr);
   drift_.reset();
+  update_facet_planes();
+  // The grains' contacts, found on all threads: each grain's depend on it and
+  // the shell alone. Chunks of the grains near the shell fill their own lists,
+  // joined in grain order, so what follows sees the contacts in the same order
+  // on any number of threads.
+  const std::vector<std::uint32_t>& near = neighbours_.near();
+  const std::size_t n_chunks = near.size() >= parallel_min_items ? chunks_.size() : 1;
+#pragma omp parallel for schedule(dynamic) if (n_chunks > 1)
+  for (std::size_t chunk = 0; chunk < n_chunks; ++chunk)
+    find_contacts(p, materials, near.size() * chunk / n_chunks,
+                  near.size() * (chunk + 1) / n_chunks, chunks_[chunk]);
+  join_chunks(n_chunks);
+  contacts_.begin_step();
+  contacts_.apply_all(p, requests_, dt, dissipated, forces_);
+  scatter_reactions(dt);
+  if (!frozen_)
+    check_node_stability(dt);
+}
+
+void FeShell::update_facet_planes() {
+  const auto& x = membrane_->positions();
   // The facets' planes, once per step: a grain farther than its radius from a
   // candidate's plane cannot touch it, which spares most closest-point
   // searches (a candidate is any facet within the skin). With the offset the
@@ -294,16 +315,9 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
     } else
       planes_[f] = {Vec3{}, -std::numeric_limits<double>::infinity()};
   }
-  // The grains' contacts, found on all threads: each grain's depend on it and
-  // the shell alone. Chunks of the grains near the shell fill their own lists,
-  // joined in grain order, so what follows sees the contacts in the same order
-  // on any number of threads.
-  const std::vector<std::uint32_t>& near = neighbours_.near();
-  const std::size_t n_chunks = near.size() >= parallel_min_items ? chunks_.size() : 1;
-#pragma omp parallel for schedule(dynamic) if (n_chunks > 1)
-  for (std::size_t chunk = 0; chunk < n_chunks; ++chunk)
-    find_contacts(p, materials, near.size() * chunk / n_chunks,
-                  near.size() * (chunk + 1) / n_chunks, chunks_[chunk]);
+}
+
+void FeShell::join_chunks(std::size_t n_chunks) {
   // Joined in chunk order, each chunk copied to its place on all threads.
   std::vector<std::size_t>& offset = chunk_offset_;
   offset.assign(n_chunks + 1, 0);
@@ -318,8 +332,9 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
     std::copy(chunks_[chunk].scatter.begin(), chunks_[chunk].scatter.end(),
               scatter_.begin() + static_cast<long>(offset[chunk]));
   }
-  contacts_.begin_step();
-  contacts_.apply_all(p, requests_, dt, dissipated, forces_);
+}
+
+void FeShell::scatter_reactions(double dt) {
   // The reactions on the nodes, in contact order: the nodal sums do not
   // depend on the number of threads either.
   // Each contact's power and radial push first, on all threads; the sums
@@ -358,8 +373,9 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
   force_ = total;
   radial_force_ = radial;
   work_ += power * dt;
-  if (frozen_)
-    return;
+}
+
+void FeShell::check_node_stability(double dt) const {
   const auto& mass = membrane_->nodal_masses();
   const double limit = 2.0 * settings_.node_stability;
   for (std::size_t k = 0; k < mass.size(); ++k) {

@@ -56,10 +56,10 @@ class ParameterSet;
 // The coupling's own parameters, subsection "FE shell" of "Triaxial". The
 // sleeve's material is the top-level "Membrane" subsection of fem_membrane.
 struct FeShellSettings {
-  double element_size = 1.0;     // shell cell size / D50 [-]
-  double pressure_ramp_time = 0; // time to raise the cell pressure to a new value [s]
-  double node_stability = 0.5;   // allowed fraction of the nodes' contact critical step [-]
-  int max_substeps = 50;         // shell steps per DEM step before the run stops [-]
+  double element_size = 1.0;        // shell cell size / D50 [-]
+  double pressure_ramp_time = 0;    // time to raise the cell pressure to a new value [s]
+  double node_stability = 0.5;      // allowed fraction of the nodes' contact critical step [-]
+  int max_substeps = 50;            // shell steps per DEM step before the run stops [-]
   double thickness_over_radius = 0; // sleeve thickness / specimen radius [-]; 0: Membrane/thickness
 };
 void declare_fe_shell_parameters(ParameterSet& prm);
@@ -173,6 +173,13 @@ private:
     std::vector<BoundaryContacts::Request> requests;
     std::vector<Scatter> scatter;
   };
+  // The steps of add_forces after the neighbour update: each facet's plane,
+  // the chunks' contacts joined in grain order, the reactions summed onto the
+  // nodes, and the nodes' stability against their contact stiffness.
+  void update_facet_planes();
+  void join_chunks(std::size_t n_chunks);
+  void scatter_reactions(double dt);
+  void check_node_stability(double dt) const;
   void find_contacts(const Particles& p, const MaterialTable& materials, std::size_t lo,
                      std::size_t hi, ChunkContacts& out) const;
   std::vector<ChunkContacts> chunks_ = std::vector<ChunkContacts>(64);
