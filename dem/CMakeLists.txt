@@ -33,6 +33,8 @@ add_library(cemdem_dem STATIC
   effects/rolling_resistance.cc
   effects/bond_strength_scatter.cc
   effects/compliant_membrane.cc
+  effects/bond_moment_relief.cc
+  effects/generation_friction.cc
   laws/registry.cc
   laws/hertz_mindlin.cc
   laws/linear_spring_dashpot.cc

@@ -140,6 +140,9 @@ void validate(const BondInstallationOptions& o) {
   positive(o.ks, "shear stiffness per unit area", "Pa/m");
   positive(o.sigma_c, "normal strength", "Pa");
   positive(o.tau_c, "shear strength", "Pa");
+  if (!(o.moment_factor >= 0 && o.moment_factor <= 1))
+    throw Error("bonds: moment contribution factor must lie in [0, 1], got " +
+                num(o.moment_factor));
   if (!(o.fraction >= 0 && o.fraction <= 1))
     throw Error("bonds: bonded fraction must lie in [0, 1], got " + num(o.fraction));
   if (!(o.gap_tolerance >= 0) || !std::isfinite(o.gap_tolerance))
@@ -227,6 +230,7 @@ BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOpti
     b.ks = o.ks;
     b.sigma_c = o.sigma_c;
     b.tau_c = o.tau_c;
+    b.moment_factor = o.moment_factor;
     b.n = d / dist;
     volume += bond_cement_volume(rbar, ra, rb, dist);
     made.push_back(b);
@@ -359,9 +363,15 @@ void declare_bond_parameters(ParameterSet& prm) {
   prm.declare_double("shear stiffness", 1e9, 0.0, 1e300,
                      "Bond shear stiffness [N/m] ('per bond') or [Pa/m] ('per area').");
   prm.declare_double("normal strength", 5e6, 0.0, 1e300,
-                     "Tensile strength sigma_c [Pa]: failure when -Fn/A + |Mb| R̄/I >= sigma_c.");
+                     "Tensile strength sigma_c [Pa]: failure when -Fn/A + beta |Mb| R̄/I >= "
+                     "sigma_c.");
   prm.declare_double("shear strength", 5e6, 0.0, 1e300,
-                     "Shear strength tau_c [Pa]: failure when |Fs|/A + |Mt| R̄/J >= tau_c.");
+                     "Shear strength tau_c [Pa]: failure when |Fs|/A + beta |Mt| R̄/J >= tau_c.");
+  prm.declare_double("moment contribution factor", 1.0, 0.0, 1.0,
+                     "beta in [0, 1] [-]: the share of the bending and twisting moments in the "
+                     "failure stresses (PFC 5's pb_mcf). 1 (default): the full moments, as "
+                     "Potyondy & Cundall (2004) and PFC 4; 0: the bond fails on its forces "
+                     "alone. The moments load the bond in full either way.");
   prm.declare_double("gap tolerance", 0.0, 0.0, 1e300,
                      "Bond the pairs whose surface gap is below this [m] (0: touching only); "
                      "at most the Verlet skin.");
@@ -389,6 +399,7 @@ BondParameters parse_bond_parameters(ParameterSet& prm) {
   b.shear_stiffness = prm.get_double("shear stiffness");
   b.normal_strength = prm.get_double("normal strength");
   b.shear_strength = prm.get_double("shear strength");
+  b.moment_factor = prm.get_double("moment contribution factor");
   b.gap_tolerance = prm.get_double("gap tolerance");
   b.fraction = prm.get_double("bonded fraction");
   b.seed = prm.get_integer("seed");
@@ -428,6 +439,7 @@ BondInstallationOptions resolve_bond_options(const BondParameters& bp, Simulatio
   BondInstallationOptions o;
   o.sigma_c = bp.normal_strength;
   o.tau_c = bp.shear_strength;
+  o.moment_factor = bp.moment_factor;
   o.gap_tolerance = bp.gap_tolerance;
   o.fraction = bp.fraction;
   o.seed = static_cast<std::uint64_t>(bp.seed);

@@ -96,6 +96,7 @@ struct BondInstallationOptions {
   double ks = 0;                  // k̄s, shear stiffness per unit area [Pa/m]
   double sigma_c = 5e6;           // σ̄c, tensile strength [Pa]
   double tau_c = 5e6;             // τ̄c, shear strength [Pa]
+  double moment_factor = 1;       // β̄, the moments' share in σ and τ [-], [0, 1]
   double gap_tolerance = 0;       // bond pairs with surface gap below this [m]
   double fraction = 1;            // f, fraction of the candidates bonded [-]
   std::uint64_t seed = 1;
@@ -158,6 +159,7 @@ struct BondParameters {
   double shear_stiffness = 1e9;            // [N/m] or [Pa/m]
   double normal_strength = 5e6;            // [Pa]
   double shear_strength = 5e6;             // [Pa]
+  double moment_factor = 1;                // β̄ [-]
   double gap_tolerance = 0;                // [m]
   double fraction = 1;                     // [-]
   long seed = 1;

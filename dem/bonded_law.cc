@@ -29,6 +29,11 @@ std::int32_t BondedHertzMindlinLaw::add_bond(Bond b) {
   check(b.ks, "shear stiffness per unit area");
   check(b.sigma_c, "normal (tensile) strength");
   check(b.tau_c, "shear strength");
+  if (!(b.moment_factor >= 0 && b.moment_factor <= 1))
+    throw Error(std::string("parallel bond between particles ") + std::to_string(b.gid_a) +
+                " and " + std::to_string(b.gid_b) +
+                ": moment contribution factor must lie in [0, 1], got " +
+                std::to_string(b.moment_factor));
   if (b.gid_a == b.gid_b)
     throw Error("parallel bond of particle " + std::to_string(b.gid_a) + " with itself");
   if (bonds_.size() >= static_cast<std::size_t>(INT32_MAX))
@@ -63,7 +68,7 @@ void BondedHertzMindlinLaw::save(StateArchive& a) const {
     const std::size_t n = bonds_.size();
     std::vector<GlobalId> ga(n), gb(n);
     std::vector<double> radius(n), area(n), inertia(n), polar(n), kn(n), ks(n), sc(n), tc(n), fn(n),
-        mt(n);
+        mt(n), mf(n);
     std::vector<Vec3> fs(n), mb(n), nn(n);
     std::vector<std::uint8_t> state(n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -78,6 +83,7 @@ void BondedHertzMindlinLaw::save(StateArchive& a) const {
       ks[k] = b.ks;
       sc[k] = b.sigma_c;
       tc[k] = b.tau_c;
+      mf[k] = b.moment_factor;
       fn[k] = b.fn;
       fs[k] = b.fs;
       mt[k] = b.mt;
@@ -95,6 +101,7 @@ void BondedHertzMindlinLaw::save(StateArchive& a) const {
     a.put("ks", ks, "Pa/m");
     a.put("sigma_c", sc, "Pa");
     a.put("tau_c", tc, "Pa");
+    a.put("moment_factor", mf, "1");
     a.put("fn", fn, "N");
     a.put("fs", fs, "N");
     a.put("mt", mt, "N m");
@@ -163,6 +170,9 @@ void BondedHertzMindlinLaw::load(const StateArchive& a) {
     const auto ks = a.get_array<double>("ks");
     const auto sc = a.get_array<double>("sigma_c");
     const auto tc = a.get_array<double>("tau_c");
+    // Checkpoints older than the moment-contribution factor have β̄ = 1.
+    const auto mf = a.contains("moment_factor") ? a.get_array<double>("moment_factor")
+                                                : std::vector<double>(ga.size(), 1.0);
     const auto fn = a.get_array<double>("fn");
     const auto fs = a.get_array<Vec3>("fs");
     const auto mt = a.get_array<double>("mt");
@@ -172,7 +182,7 @@ void BondedHertzMindlinLaw::load(const StateArchive& a) {
     const std::size_t n = ga.size();
     same(n,
          {gb.size(), radius.size(), area.size(), inertia.size(), polar.size(), kn.size(), ks.size(),
-          sc.size(), tc.size(), fn.size(), fs.size(), mt.size(), mb.size(), nn.size(),
+          sc.size(), tc.size(), mf.size(), fn.size(), fs.size(), mt.size(), mb.size(), nn.size(),
           state.size()},
          "bond");
     bonds_.resize(n);
@@ -190,6 +200,7 @@ void BondedHertzMindlinLaw::load(const StateArchive& a) {
       b.ks = ks[k];
       b.sigma_c = sc[k];
       b.tau_c = tc[k];
+      b.moment_factor = mf[k];
       b.fn = fn[k];
       b.fs = fs[k];
       b.mt = mt[k];

@@ -150,8 +150,9 @@ bond_chunk(const BondLaneArgs& A, std::size_t c, double* geo, std::vector<BondFa
     V3 mb = mb_rot - (kn * inertia * vdt) * wt;
     mb = mb - dot(mb, n) * n;
     // parallel_bond::stresses() and the strength check, tension first.
-    const vd sigma = -fn / area + vsqrt(dot(mb, mb)) * radius / inertia;
-    const vd tau = vsqrt(dot(fs, fs)) / area + vabs(mt) * radius / polar;
+    const vd beta = gather([&](int l) { return b[l]->moment_factor; });
+    const vd sigma = -fn / area + beta * vsqrt(dot(mb, mb)) * radius / inertia;
+    const vd tau = vsqrt(dot(fs, fs)) / area + beta * vabs(mt) * radius / polar;
     const vd sigma_c = gather([&](int l) { return b[l]->sigma_c; });
     const vd tau_c = gather([&](int l) { return b[l]->tau_c; });
     const vm tension = sigma >= sigma_c;

@@ -42,8 +42,13 @@
 // gap or overlap at which it is installed (stress-free at creation).
 //
 // Failure (PC2004 eq. 9-10), tension positive in σ:
-//   σ = -F̄n/Ā + |M̄b| R̄/Ī    (F̄n < 0 is tension, so -F̄n/Ā > 0 in tension)
-//   τ = |F̄s|/Ā + |M̄t| R̄/J̄
+//   σ = -F̄n/Ā + β̄ |M̄b| R̄/Ī    (F̄n < 0 is tension, so -F̄n/Ā > 0 in tension)
+//   τ = |F̄s|/Ā + β̄ |M̄t| R̄/J̄
+// with β̄ ∈ [0, 1] the moment-contribution factor of PFC 5's linear parallel
+// bond (pb_mcf; Itasca, PFC 5.0 documentation, "Linear Parallel Bond Model").
+// PC2004 and PFC 4 have no such factor: β̄ = 1, the default. β̄ < 1 lets the
+// moments load the bond's stiffness fully but count only in part towards its
+// failure, a reading of a paper that quotes strengths without saying which.
 // The bond breaks in tension ("normal") when σ >= σ̄c, otherwise in shear when
 // τ >= τ̄c (tension is checked first, as in PFC). The check is made after the
 // increments of the step; a bond that breaks contributes nothing to that step,
@@ -109,6 +114,7 @@ struct Bond {
   double ks = 0;                 // k̄s, shear stiffness per unit area [Pa/m]
   double sigma_c = 0;            // σ̄c, tensile strength [Pa]
   double tau_c = 0;              // τ̄c, shear strength [Pa]
+  double moment_factor = 1;      // β̄, the moments' share in σ and τ [-], in [0, 1]
   double fn = 0;                 // F̄n, > 0 compression [N]
   Vec3 fs;                       // F̄s on b [N]
   double mt = 0;                 // M̄t on b about n [N m]
@@ -137,16 +143,16 @@ struct BondKinematics {
 };
 
 struct BondStresses {
-  double sigma = 0; // -F̄n/Ā + |M̄b|R̄/Ī, tension positive [Pa]
-  double tau = 0;   // |F̄s|/Ā + |M̄t|R̄/J̄ [Pa]
+  double sigma = 0; // -F̄n/Ā + β̄|M̄b|R̄/Ī, tension positive [Pa]
+  double tau = 0;   // |F̄s|/Ā + β̄|M̄t|R̄/J̄ [Pa]
 };
 
 namespace parallel_bond {
 
 // Largest normal and shear stress on the rim of the bond disk (PC2004 eq. 9).
 inline BondStresses stresses(const Bond& b) {
-  return {-b.fn / b.area + std::sqrt(norm2(b.mb)) * b.radius / b.inertia,
-          std::sqrt(norm2(b.fs)) / b.area + std::abs(b.mt) * b.radius / b.polar};
+  return {-b.fn / b.area + b.moment_factor * std::sqrt(norm2(b.mb)) * b.radius / b.inertia,
+          std::sqrt(norm2(b.fs)) / b.area + b.moment_factor * std::abs(b.mt) * b.radius / b.polar};
 }
 
 // Elastic energy stored in the bond [J]:

@@ -16,6 +16,8 @@ std::unique_ptr<Effect> make_cement_friction_effect();
 std::unique_ptr<Effect> make_rolling_resistance_effect();
 std::unique_ptr<Effect> make_bond_strength_scatter_effect();
 std::unique_ptr<Effect> make_compliant_membrane_effect();
+std::unique_ptr<Effect> make_bond_moment_relief_effect();
+std::unique_ptr<Effect> make_generation_friction_effect();
 
 std::vector<std::unique_ptr<Effect>> all_effects() {
   std::vector<std::unique_ptr<Effect>> e;
@@ -24,6 +26,8 @@ std::vector<std::unique_ptr<Effect>> all_effects() {
   e.push_back(make_rolling_resistance_effect());
   e.push_back(make_bond_strength_scatter_effect());
   e.push_back(make_compliant_membrane_effect());
+  e.push_back(make_bond_moment_relief_effect());
+  e.push_back(make_generation_friction_effect());
   return e;
 }
 

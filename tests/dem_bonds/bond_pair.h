@@ -21,6 +21,7 @@ struct BondPairSpec {
   double kn_bond = 5e8;                  // Table 1 normal stiffness [N/m]
   double ks_bond = 1e9;                  // Table 1 shear stiffness [N/m]
   double sigma_c = 5e6, tau_c = 5e6;     // Table 1 strengths [Pa]
+  double moment_factor = 1;              // β̄ [-]
   double dt = 1e-6;                      // [s]
   bool b_first = false; // store b at local index 0, so the pair runs j -> i in bond terms
   Vec3 axis{0, 0, 1};   // direction a -> b
@@ -70,6 +71,7 @@ struct BondPair {
     o.ks = ks();
     o.sigma_c = s.sigma_c;
     o.tau_c = s.tau_c;
+    o.moment_factor = s.moment_factor;
     o.gap_tolerance = std::max(2 * s.gap, 1e-6);
     install_bonds(sim, o);
     a = sim.particles.find(1);

@@ -37,7 +37,7 @@ struct Run {
 
 enum class Kernel { scalar, lanes };
 
-Run shake(Kernel kernel, KernelIsa isa, int threads) {
+Run shake(Kernel kernel, KernelIsa isa, int threads, double moment_factor = 1) {
   ThreadCount tc(threads);
   Simulation sim;
   auto law = std::make_unique<BondedHertzMindlinLaw>();
@@ -76,6 +76,7 @@ Run shake(Kernel kernel, KernelIsa isa, int threads) {
   o.ks = 1e12;
   o.sigma_c = 6e6;
   o.tau_c = 3.5e6;
+  o.moment_factor = moment_factor;
   o.gap_tolerance = 0.1 * spec.r0;
   o.fraction = 0.85;
   o.seed = 3;
@@ -168,4 +169,17 @@ TEST_CASE("The bond kernel's lanes give the scalar kernel's bits on every instru
     INFO("lanes on the widest instruction set, 2 threads");
     check_same(ref, shake(Kernel::lanes, KernelIsa::widest, 2));
   }
+}
+
+TEST_CASE("The lanes give the scalar kernel's bits with a moment contribution factor below 1",
+          "[bonds][lanes]") {
+  const Run full = shake(Kernel::scalar, KernelIsa::widest, 1);
+  const Run ref = shake(Kernel::scalar, KernelIsa::widest, 1, 0.6);
+  INFO(ref.counts.broken_normal << " broken in tension, " << ref.counts.broken_shear
+                                << " in shear at beta = 0.6; " << full.counts.broken_normal
+                                << " and " << full.counts.broken_shear << " at beta = 1");
+  // Relieving the moments spares bonds in both modes: the factor is in the check.
+  REQUIRE(ref.counts.broken_normal < full.counts.broken_normal);
+  REQUIRE(ref.counts.broken_shear > 0);
+  check_same(ref, shake(Kernel::lanes, KernelIsa::widest, 1, 0.6));
 }

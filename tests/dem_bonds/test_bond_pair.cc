@@ -169,6 +169,53 @@ TEST_CASE("Bonded pair: twist fails at tau_c pi R^3/2 in shear mode", "[bonds][p
   }
 }
 
+// PFC 5's moment-contribution factor: the moments count β̄-fold in σ and τ, so
+// pure bending fails at σc πR³/(4β̄) and pure twist at τc πR³/(2β̄); at β̄ = 0
+// they never fail a bond, which still carries them elastically.
+TEST_CASE("Bonded pair: with moment contribution factor beta, bending fails at sigma_c pi R^3/(4 "
+          "beta) and twist at tau_c pi R^3/(2 beta)",
+          "[bonds][pair]") {
+  struct Load {
+    Vec3 axis;      // relative rotation axis
+    bool twist;     // about the normal (z)
+    BondState mode; // expected failure mode
+  };
+  for (const Load& load : {Load{{0, 1, 0}, false, BondState::broken_normal},
+                           Load{{0, 0, 1}, true, BondState::broken_shear}}) {
+    for (double beta : {0.5, 0.0}) {
+      BondPairSpec s;
+      s.moment_factor = beta;
+      BondPair bp(s);
+      const double r = s.bond_radius;
+      // The failure moment at β̄ = 1, and the rotational stiffness it loads.
+      const double m1 = load.twist ? s.tau_c * std::numbers::pi * r * r * r / 2
+                                   : s.sigma_c * std::numbers::pi * r * r * r / 4;
+      const double k = load.twist ? bp.ks() * bp.polar() : bp.kn() * bp.inertia();
+      const double w = m1 / k / (kStepsToFailure * s.dt);
+      const FailureRun fr = run_to_failure(
+          bp,
+          [&](BondPair& q) {
+            q.p().w[q.a] = -0.5 * w * load.axis;
+            q.p().w[q.b] = 0.5 * w * load.axis;
+          },
+          [&](BondPair& q) { return norm(q.torque_on(q.b)); }, 3 * kStepsToFailure);
+      INFO("twist = " << load.twist << ", beta = " << beta << ": last intact " << fr.last_intact
+                      << " N m after " << fr.steps << " steps, beta = 1 fails at " << m1);
+      if (beta == 0) {
+        // Three times the β̄ = 1 failure moment, carried elastically.
+        CHECK(fr.events == 0);
+        CHECK(rel_err(fr.last_intact, 3 * m1) < 0.005);
+        continue;
+      }
+      REQUIRE(fr.events == 1);
+      CHECK(fr.event.mode == load.mode);
+      CHECK(rel_err(fr.last_intact, m1 / beta) < 0.005);
+      CHECK(rel_err(load.twist ? fr.event.tau : fr.event.sigma, load.twist ? s.tau_c : s.sigma_c) <
+            0.005);
+    }
+  }
+}
+
 TEST_CASE("Bonded pair: elastic response Fn = kn A du and Mb = kn I dtheta", "[bonds][pair]") {
   for (bool flip : {false, true}) {
     BondPairSpec s;

@@ -24,10 +24,10 @@ std::string error_of(const std::vector<std::string>& overrides) {
 }
 } // namespace
 
-TEST_CASE("The registry lists the five effects with their magnitude, unit and prior",
+TEST_CASE("The registry lists the seven effects with their magnitude, unit and prior",
           "[effects][registry]") {
   const std::vector<EffectMetadata> m = effect_metadata();
-  REQUIRE(m.size() == 5);
+  REQUIRE(m.size() == 7);
   struct Want {
     const char* name;
     const char* path;
@@ -41,8 +41,10 @@ TEST_CASE("The registry lists the five effects with their magnitude, unit and pr
       {"bond strength scatter", "Effects/bond strength scatter/coefficient of variation", 0, 0.8,
        false},
       {"compliant membrane", "Triaxial/lateral boundary", 0, 1, true},
+      {"bond moment relief", "Bonds/moment contribution factor", 0, 1, false},
+      {"generation friction", "Triaxial/Specimen/generation friction", 0, 0.31, false},
   };
-  for (std::size_t k = 0; k < 5; ++k) {
+  for (std::size_t k = 0; k < 7; ++k) {
     INFO(m[k].name);
     CHECK(m[k].name == want[k].name);
     CHECK(m[k].magnitude_path == want[k].path);
@@ -68,7 +70,7 @@ TEST_CASE("Effects are declared under Effects/<name> with units, and are off by 
     CHECK(e.doc.find('[') != std::string::npos); // the unit in brackets
   }
   for (const EffectMetadata& m : effect_metadata())
-    if (!m.binary)
+    if (m.magnitude_path.rfind("Effects/", 0) == 0)
       CHECK(prm.entries.count(m.magnitude_path) == 1);
   CHECK(prm.entries.at("Effects/rolling resistance/contacts").value == "all");
   const ActiveEffects none = parse_effects(prm);
@@ -89,11 +91,18 @@ TEST_CASE("settings(m) switches an effect on at m through the parameters", "[eff
                    "Triaxial/FE shell/thickness over radius=0.01") == 1);
   CHECK(std::count(membrane.begin(), membrane.end(), "Membrane/youngs modulus=1.4e6") == 1);
   CHECK(effect_settings("compliant membrane", 0).empty());
+  // The readings of the paper: the relief δ sets β̄ = 1 - δ.
+  CHECK(effect_settings("bond moment relief", 0.75) ==
+        std::vector<std::string>{"Bonds/moment contribution factor=0.25"});
+  CHECK(effect_settings("bond moment relief", 0).empty());
+  CHECK(effect_settings("generation friction", 0.31) ==
+        std::vector<std::string>{"Triaxial/Specimen/generation friction=0.31"});
   CHECK_THROWS_AS(effect_settings("compliant membrane", 0.5), Error);
   CHECK_THROWS_AS(effect_settings("rolling resistance", -0.1), Error);
   CHECK_THROWS_AS(effect_settings("no such effect", 1), Error);
+  // The case-level effects switch a parameter of the case (below).
   for (const EffectMetadata& m : effect_metadata()) {
-    if (m.binary)
+    if (m.magnitude_path.rfind("Effects/", 0) != 0)
       continue;
     const double mid = 0.5 * (m.prior_low + m.prior_high);
     const auto fx = effects_from(effect_settings(m.name, mid));
@@ -117,8 +126,9 @@ TEST_CASE("settings(m) switches an effect on at m through the parameters", "[eff
 TEST_CASE("A negative magnitude or an unknown contacts value is one error naming file and "
           "parameter",
           "[effects][registry]") {
+  // The case-level effects switch a parameter of the case (below).
   for (const EffectMetadata& m : effect_metadata()) {
-    if (m.binary)
+    if (m.magnitude_path.rfind("Effects/", 0) != 0)
       continue;
     const std::string e = error_of({m.magnitude_path + "=-0.01"});
     INFO(e);

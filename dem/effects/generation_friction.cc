@@ -1,0 +1,48 @@
+// Generation friction: a reading of the reference paper rather than physics
+// it leaves out. The study does not say how its specimens were made, and the
+// density a packing of grown grains reaches depends on the friction while it
+// grows: frictionless growth gives the densest, most isotropic packing
+// (cemdem's default), friction up to the grains' own a looser one with fewer
+// contacts (Salot, Gotteland & Villard 2009, Granular Matter 11:221, set the
+// density of their triaxial specimens this way). A case-level effect: it switches
+// `Triaxial/Specimen/generation friction`; parse_effects() never lists it.
+
+#include "dem/effects/effect.h"
+
+#include <memory>
+
+namespace cemdem {
+namespace {
+
+class GenerationFriction final : public Effect {
+public:
+  EffectInfo info() const override {
+    return {
+        .name = "generation friction",
+        .summary = "reading: the interparticle friction while the specimen's grains grow "
+                   "(a looser specimen with fewer contacts)",
+        .reference = "Salot, Gotteland & Villard (2009), Granular Matter 11:221",
+        .magnitude_path = "Triaxial/Specimen/generation friction",
+        .unit = "-",
+        .prior_low = 0,
+        .prior_high = 0.31, // the grains' own friction (Table 1)
+        .off = 0,
+    };
+  }
+  void declare(ParameterSet&) const override {}
+  void parse(ParameterSet&) override {}
+  double magnitude() const override { return 0; }
+  std::vector<std::string> settings(double mu) const override {
+    if (mu == 0)
+      return {};
+    return {"Triaxial/Specimen/generation friction=" + effects::format(mu)};
+  }
+};
+
+} // namespace
+
+std::unique_ptr<Effect> make_generation_friction_effect() {
+  return std::make_unique<GenerationFriction>();
+}
+
+} // namespace cemdem
