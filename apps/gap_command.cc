@@ -6,6 +6,7 @@
 #include "gap/campaign.h"
 #include "gap/candidates.h"
 #include "gap/diagnose.h"
+#include "gap/fidelity.h"
 #include "gap/report.h"
 #include "gap/twin.h"
 
@@ -66,6 +67,18 @@ int run_gap_diagnose(const GapCommandOptions& o, std::ostream& out) {
     gap::write_report(r, o.output);
     out << "cemdem gap: " << r.diagnosis.explanation << "\ncemdem gap: report in "
         << (fs::path(o.output) / "report.md").string() << '\n';
+  }
+  return 0;
+}
+
+int run_gap_fidelity(const GapCommandOptions& o, std::ostream& out) {
+  const std::vector<gap::ReferenceRow> reference = gap::read_reference(o.reference);
+  const gap::Campaign campaign = read_campaign(o.campaign);
+  const gap::FidelityReport r =
+      gap::run_fidelity(campaign, reference, o.reference, pool_options(o, o.output), std::cerr);
+  if (gap::rank_from_environment().rank == 0) {
+    gap::write_fidelity(r, o.output);
+    out << "cemdem gap: report in " << (fs::path(o.output) / "fidelity.md").string() << '\n';
   }
   return 0;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// `cemdem gap diagnose`, `cemdem gap twin` and `cemdem gap effects`: the
+// `cemdem gap diagnose`, `cemdem gap twin`, `cemdem gap fidelity` and `cemdem gap effects`: the
 // command-line side of gap/ (the campaign file is read here, through deal.II's
 // ParameterHandler like every case).
 
@@ -25,6 +25,7 @@ struct GapCommandOptions {
 
 int run_gap_diagnose(const GapCommandOptions& o, std::ostream& out);
 int run_gap_twin(const GapCommandOptions& o, std::ostream& out);
+int run_gap_fidelity(const GapCommandOptions& o, std::ostream& out);
 int run_gap_effects(std::ostream& out);
 
 } // namespace cemdem

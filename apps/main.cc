@@ -8,6 +8,7 @@
 //   cemdem compare DIR_A DIR_B [--output REPORT_DIR] [--at-strain LIST]
 //   cemdem gap diagnose --reference R.csv --campaign C.prm --output DIR [...]
 //   cemdem gap twin --campaign C.prm --conditions R.csv --effect NAME=M --output T.csv
+//   cemdem gap fidelity --reference R.csv --campaign C.prm --output DIR [...]
 //   cemdem gap effects
 //
 // Every problem with the input is reported as one line naming the file and the
@@ -63,6 +64,7 @@ struct GapCommand {
   CLI::App* app = nullptr;
   CLI::App* diagnose = nullptr;
   CLI::App* twin = nullptr;
+  CLI::App* fidelity = nullptr;
   CLI::App* effects = nullptr;
   cemdem::GapCommandOptions options;
 };
@@ -147,6 +149,19 @@ void add_gap_diagnose_command(GapCommand& c) {
   diagnose->add_option("--output,-o", o.output, "Report directory")->required();
 }
 
+void add_gap_fidelity_command(GapCommand& c) {
+  cemdem::GapCommandOptions& o = c.options;
+  CLI::App* fidelity = c.fidelity = c.app->add_subcommand(
+      "fidelity", "The model as it stands beside a reference file: a verdict per row and the "
+                  "campaign's curves on one page");
+  fidelity->add_option("--reference", o.reference, "Reference CSV (gap/README.md)")->required();
+  fidelity->add_option("--campaign", o.campaign, "Campaign .prm: templates per test")->required();
+  fidelity->add_option("--jobs", o.jobs, "Runs at once")->capture_default_str();
+  fidelity->add_option("--cache", o.cache, "Run cache (default: OUTPUT/runs)");
+  fidelity->add_flag("--quiet,-q", o.quiet, "No progress line");
+  fidelity->add_option("--output,-o", o.output, "Report directory")->required();
+}
+
 void add_gap_twin_command(GapCommand& c) {
   cemdem::GapCommandOptions& o = c.options;
   CLI::App* twin = c.twin = c.app->add_subcommand(
@@ -173,6 +188,7 @@ void add_gap_command(CLI::App& app, GapCommand& c) {
   c.app->require_subcommand(1);
   add_gap_diagnose_command(c);
   add_gap_twin_command(c);
+  add_gap_fidelity_command(c);
   c.effects = c.app->add_subcommand("effects", "List the registered effects");
 }
 
@@ -191,6 +207,8 @@ int run_gap(const GapCommand& c) {
     return cemdem::run_gap_diagnose(c.options, std::cout);
   if (*c.twin)
     return cemdem::run_gap_twin(c.options, std::cout);
+  if (*c.fidelity)
+    return cemdem::run_gap_fidelity(c.options, std::cout);
   return cemdem::run_gap_effects(std::cout);
 }
 

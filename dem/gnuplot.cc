@@ -3,6 +3,8 @@
 #include "dem/atomic_file.h"
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 namespace cemdem {
@@ -18,6 +20,19 @@ std::string quoted(const std::filesystem::path& p) {
   q += p.string();
   q += '\'';
   return q;
+}
+
+std::map<std::string, int> csv_columns(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, int> col;
+  std::istringstream s(line);
+  std::string name;
+  int k = 1;
+  while (std::getline(s, name, ','))
+    col[name] = k++;
+  return col;
 }
 
 std::string png_output(const std::filesystem::path& png) {

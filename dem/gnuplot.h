@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -24,5 +25,9 @@ bool run_gnuplot(const std::filesystem::path& script,
 
 // A path quoted for a gnuplot string.
 std::string quoted(const std::filesystem::path& p);
+
+// The columns of a CSV file's header line by name, numbered from 1 as
+// gnuplot's `using` takes them (empty when the file cannot be read).
+std::map<std::string, int> csv_columns(const std::filesystem::path& csv);
 
 } // namespace cemdem

@@ -12,7 +12,11 @@
 
 namespace cemdem::gap {
 
-namespace {
+Target target_of(const ReferenceRow& row, bool calibrate) {
+  return {
+      row.id(),        row.observable, regime_of(row.observable), target_kind(row.kind), row.value,
+      row.uncertainty, calibrate};
+}
 
 TargetKind target_kind(ReferenceKind k) {
   switch (k) {
@@ -25,6 +29,8 @@ TargetKind target_kind(ReferenceKind k) {
   }
   return TargetKind::value;
 }
+
+namespace {
 
 std::string magnitude_label(double m) {
   std::ostringstream s;
@@ -282,8 +288,7 @@ DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<Refere
   for (std::size_t k = 0; k < rep.rows.size(); ++k) {
     RowResult& r = rep.rows[k];
     r.baseline = base[k];
-    targets.push_back({r.row.id(), r.row.observable, regime_of(r.row.observable),
-                       target_kind(r.row.kind), r.row.value, r.row.uncertainty, r.calibrate});
+    targets.push_back(target_of(r.row, r.calibrate));
     r.gap_before = residual(targets.back(), r.baseline.mean, r.baseline.sem);
   }
   rep.diagnosis = diagnose(targets, rep.responses);

@@ -75,6 +75,10 @@ struct DiagnosisReport {
   std::string calibrate_on, hold_out;
 };
 
+// The fit's view of a reference row (fit.h): its kind, value and σ.
+TargetKind target_kind(ReferenceKind k);
+Target target_of(const ReferenceRow& row, bool calibrate);
+
 DiagnosisReport run_diagnosis(const Campaign& campaign, const std::vector<ReferenceRow>& reference,
                               const std::vector<CandidateEffect>& effects,
                               const DiagnoseOptions& options, std::ostream& log);

@@ -77,11 +77,11 @@ const std::vector<ObservableDefinition>& observable_definitions() {
       {"axial_strain_at_breakage_onset", "-", R::breakage, curve,
        "first εa at which 0.1 % of the installed bonds are broken, linear between rows"},
       {"vs", "m/s", R::small_strain, S::probes,
-       "Vs of each probe (vs.csv, start-to-start, least squares over the receivers), a series "
-       "with p, σr, σa, εa, during_shear"},
+       "Vs of each probe (vs.csv's vs: the windowed cross-correlation pick, least squares "
+       "over the receivers), a series with p, σr, σa, εa, during_shear"},
       {"vs_alpha", "m/s", R::small_strain, S::probes,
        "α of Vs = α (p / 1 kPa)^β, least squares of ln Vs on ln p over the isotropic probes, as "
-       "summary.json's start-to-start swave.fits"},
+       "summary.json's swave.fits"},
       {"vs_beta", "-", R::small_strain, S::probes, "β of that fit"},
       {"vs_peak_over_initial", "-", R::small_strain, S::probes,
        "largest Vs of the probes during shear / Vs of the probe at εa = 0 of the shear"},

@@ -29,20 +29,6 @@ std::string verdict_sentence(const DiagnosisReport& r) {
   return r.diagnosis.explanation;
 }
 
-// Columns of a history.csv header, by name.
-std::map<std::string, int> header_columns(const fs::path& history) {
-  std::ifstream in(history);
-  std::string line;
-  std::getline(in, line);
-  std::map<std::string, int> col;
-  std::istringstream s(line);
-  std::string name;
-  int k = 1;
-  while (std::getline(s, name, ','))
-    col[name] = k++;
-  return col;
-}
-
 void write_where(std::ostream& o, const DiagnosisReport& r) {
   o << "## Where the model misses\n\n"
     << "Gap = the residual of the baseline (every effect off) over sqrt(u_ref² + sem²), "
@@ -204,7 +190,7 @@ std::vector<std::string> q_curves(const DiagnosisReport& r, std::map<fs::path, b
       if (d.empty() || seen[d] || !fs::exists(d / "history.csv"))
         continue;
       seen[d] = true;
-      const auto col = header_columns(d / "history.csv");
+      const auto col = csv_columns(d / "history.csv");
       if (!col.count("axial_strain") || !col.count("q") || !col.count("inertial_number"))
         continue;
       std::ostringstream c;

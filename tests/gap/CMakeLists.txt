@@ -30,3 +30,6 @@ cemdem_add_test(NAME test_gap_ranks SOURCES test_ranks.cc LIBS nlohmann_json::nl
                 LABEL regression)
 target_compile_definitions(test_gap_ranks PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 add_dependencies(test_gap_ranks cemdem)
+
+# The verdicts of `cemdem gap fidelity` on constructed rows.
+cemdem_add_test(NAME test_gap_fidelity SOURCES test_fidelity.cc LIBS cemdem_gap LABEL unit)

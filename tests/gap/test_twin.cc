@@ -41,3 +41,41 @@ TEST_CASE("blind twin: nothing hidden, nothing found", "[gap][twin]") {
   CHECK((v == "none" || v == "no_gap"));
   CHECK(g["chosen"].empty());
 }
+
+// `gap fidelity` on the same campaign and cache: the baseline's runs, a
+// verdict per row from its gap, and each row's replicate 0 read back from
+// the run it names.
+TEST_CASE("gap fidelity: the baseline beside the conditions, one verdict per row",
+          "[gap][fidelity]") {
+  namespace fs = std::filesystem;
+  const fs::path cache = fs::temp_directory_path() / "cemdem-test-gap-cache-tiny_campaign.prm";
+  const fs::path dir = cemdem::testing::scratch_dir("gap-fidelity");
+  const cemdem::testing::Outcome f = cemdem::testing::run_cemdem(
+      "gap fidelity --quiet --reference " + source("tests/gap/twin_conditions.csv").string() +
+      " --campaign " + source("tests/gap/tiny_campaign.prm").string() + " --jobs 2 --cache " +
+      cache.string() + " --output " + dir.string());
+  INFO(f.output);
+  REQUIRE(f.status == 0);
+  std::ifstream in(dir / "fidelity.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  REQUIRE(j["rows"].size() == 14);
+  for (const auto& r : j["rows"]) {
+    INFO(r["id"].get<std::string>());
+    const double gap = r["gap_sigma"];
+    CHECK(r["verdict"] == (std::abs(gap) <= 2 ? "agrees" : "differs"));
+    CHECK(r["replicates"].size() == 3); // tiny_campaign.prm: replicates = 3
+  }
+  // Two runs (cc 0 and 5 %), replicate 0 of each: the q_peak rows are their
+  // summary.json's peak_q (to history.csv's ten digits, which the gap reads).
+  REQUIRE(j["runs"].size() == 2);
+  for (const auto& run : j["runs"]) {
+    std::ifstream s(fs::path(run["dir"].get<std::string>()) / "summary.json");
+    const double peak = nlohmann::json::parse(s)["peak_q"];
+    const std::string label = run["label"];
+    for (const auto& r : j["rows"])
+      if (r["observable"] == "q_peak" && r["id"].get<std::string>().rfind(label, 0) == 0)
+        CHECK(r["replicates"][0].get<double>() == Approx(peak).epsilon(1e-9));
+  }
+  CHECK(fs::exists(dir / "fidelity.md"));
+  CHECK(fs::exists(dir / "campaign.gp"));
+}
