@@ -42,7 +42,7 @@ TEST_CASE("The registry lists the seven effects with their magnitude, unit and p
        false},
       {"compliant membrane", "Triaxial/lateral boundary", 0, 1, true},
       {"bond moment relief", "Bonds/moment contribution factor", 0, 1, false},
-      {"generation friction", "Triaxial/Specimen/generation friction", 0, 0.31, false},
+      {"generation friction", "Triaxial/Specimen/generation friction", 0, 0.1, false},
   };
   for (std::size_t k = 0; k < 7; ++k) {
     INFO(m[k].name);
@@ -95,8 +95,8 @@ TEST_CASE("settings(m) switches an effect on at m through the parameters", "[eff
   CHECK(effect_settings("bond moment relief", 0.75) ==
         std::vector<std::string>{"Bonds/moment contribution factor=0.25"});
   CHECK(effect_settings("bond moment relief", 0).empty());
-  CHECK(effect_settings("generation friction", 0.31) ==
-        std::vector<std::string>{"Triaxial/Specimen/generation friction=0.31"});
+  CHECK(effect_settings("generation friction", 0.1) ==
+        std::vector<std::string>{"Triaxial/Specimen/generation friction=0.10000000000000001"});
   CHECK_THROWS_AS(effect_settings("compliant membrane", 0.5), Error);
   CHECK_THROWS_AS(effect_settings("rolling resistance", -0.1), Error);
   CHECK_THROWS_AS(effect_settings("no such effect", 1), Error);
