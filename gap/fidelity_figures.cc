@@ -14,6 +14,7 @@
 #include "gap/observables.h"
 
 #include <iostream>
+#include <set>
 #include <sstream>
 
 namespace cemdem::gap {
@@ -24,7 +25,7 @@ namespace {
 
 struct Panel {
   std::string title, xlabel, ylabel;
-  bool logscale = false;
+  std::string logscale; // the axes on a log scale: "", "y" or "xy"
   std::vector<std::string> curves;
 };
 
@@ -110,17 +111,24 @@ std::vector<std::string> write_fidelity_figures(const FidelityReport& r, const f
   const fs::path data = dir / "data";
   fs::create_directories(data);
   std::vector<Panel> p = {
-      {"deviator stress", "axial strain [%]", "q [kPa]", false, {}},
-      {"volume change (compression > 0)", "axial strain [%]", "volumetric strain [%]", false, {}},
-      {"broken bonds", "axial strain [%]", "broken / installed [-]", false, {}},
-      {"failure mode", "axial strain [%]", "broken in shear / in tension [-]", false, {}},
-      {"Vs under isotropic stress", "mean stress p [kPa]", "Vs [m/s]", true, {}},
-      {"Vs during shear", "axial strain [%]", "Vs / Vs(0) [-]", false, {}},
+      {"deviator stress", "axial strain [%]", "q [kPa]", "", {}},
+      {"volume change (compression > 0)", "axial strain [%]", "volumetric strain [%]", "", {}},
+      {"broken bonds", "axial strain [%]", "broken / installed [-]", "", {}},
+      {"failure mode", "axial strain [%]", "broken in shear / in tension [-]", "y", {}},
+      {"Vs under isotropic stress", "mean stress p [kPa]", "Vs [m/s]", "xy", {}},
+      {"Vs during shear", "axial strain [%]", "Vs / Vs(0) [-]", "", {}},
   };
+  // One curve per cement content in the panels of the shear: the triaxial
+  // run's, or the Vs-during-shear run's where the campaign has no triaxial.
+  std::set<double> triaxial;
+  for (const FidelityRun& run : r.runs)
+    if (run.test == "triaxial")
+      triaxial.insert(run.cement_content);
   for (std::size_t k = 0; k < r.runs.size(); ++k) {
-    if (r.runs[k].test != "isotropic vs")
-      history_panels(r.runs[k], p);
-    probe_panels(r.runs[k], data, k, p);
+    const FidelityRun& run = r.runs[k];
+    if (run.test == "triaxial" || (run.test == "shear vs" && !triaxial.count(run.cement_content)))
+      history_panels(run, p);
+    probe_panels(run, data, k, p);
   }
   bool any = false;
   for (const Panel& q : p)
@@ -134,7 +142,8 @@ std::vector<std::string> write_fidelity_figures(const FidelityReport& r, const f
     for (const Panel& q : p) {
       o << "set title '" << q.title << "'\nset xlabel '" << q.xlabel << "'\nset ylabel '"
         << q.ylabel << "'\n"
-        << (q.logscale && !q.curves.empty() ? "set logscale xy\n" : "unset logscale\n");
+        << "unset logscale\n"
+        << (q.logscale.empty() || q.curves.empty() ? "" : "set logscale " + q.logscale + "\n");
       if (q.curves.empty()) {
         // An empty panel keeps the layout: the campaign has no run for it.
         o << "unset key\nset label 1 'no run of the campaign' at graph 0.3, 0.5\n"
