@@ -125,7 +125,10 @@ void write_fidelity(const FidelityReport& r, const fs::path& dir) {
          {"source", f.row.source}});
   j["runs"] = nlohmann::json::array();
   for (const FidelityRun& run : r.runs)
-    j["runs"].push_back({{"label", run.label}, {"test", run.test}, {"dir", run.dir.string()}});
+    j["runs"].push_back({{"label", run.label},
+                         {"test", run.test},
+                         {"cement_content", run.cement_content},
+                         {"dir", run.dir.string()}});
   write_atomically(dir / "fidelity.json", [&](std::ostream& o) { o << j.dump(2) << '\n'; });
 
   std::size_t agree = 0, differ = 0, bounds_held = 0, bounds = 0, none = 0;

@@ -38,3 +38,12 @@ cemdem_add_test(NAME test_write_errors SOURCES test_write_errors.cc
 target_compile_definitions(test_write_errors PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
 target_include_directories(test_write_errors PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(test_write_errors cemdem)
+
+# The reference study's campaign at paper scale (~54,000 grains; label slow,
+# hours of one core: scripts/slow) against cases/reference/paper/.
+cemdem_add_test(NAME test_paper_campaign SOURCES test_paper_campaign.cc
+                LIBS nlohmann_json::nlohmann_json LABEL slow)
+target_compile_definitions(test_paper_campaign PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>"
+                           CEMDEM_BUILD_DIR="${PROJECT_BINARY_DIR}")
+target_include_directories(test_paper_campaign PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+add_dependencies(test_paper_campaign cemdem)
