@@ -72,7 +72,8 @@ struct Probe {
 std::vector<Probe> probes(const fs::path& vs_csv) {
   std::ifstream in(vs_csv);
   std::string line;
-  std::getline(in, line);
+  while (std::getline(in, line) && !line.empty() && line[0] == '#')
+    continue;
   const auto head = split(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t k = 0; k < head.size(); ++k)
@@ -82,7 +83,7 @@ std::vector<Probe> probes(const fs::path& vs_csv) {
     if (line.empty() || line[0] == '#')
       continue;
     const auto f = split(line);
-    if (col.count("vs")) // a run's vs.csv
+    if (col.count("frequency")) // a run's vs.csv
       out.push_back({std::stoi(f[col["during_shear"]]), std::stod(f[col["p"]]),
                      std::stod(f[col["axial_strain"]]), std::stod(f[col["vs"]])});
     else // a reference: during_shear,p,axial_strain,vs
