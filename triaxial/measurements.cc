@@ -1,5 +1,7 @@
 #include "triaxial/measurements.h"
 
+#include "dem/bond_carrier.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -103,6 +105,27 @@ double unbalanced_force_ratio(const Simulation& sim) {
   if (nc == 0 || p.empty())
     return 1.0;
   return (net / static_cast<double>(p.size())) / (contact / static_cast<double>(nc));
+}
+
+double mobilised_contact_fraction(const Simulation& sim, double level) {
+  const Particles& p = sim.particles;
+  const PairList& pl = sim.pairs();
+  const auto out = sim.pair_output();
+  const BondCarrier* carrier = sim.pair_interaction().bond_carrier();
+  std::size_t contacts = 0, mobilised = 0;
+  for_touching_pairs(sim, [&](std::size_t q, const Vec3& d) {
+    const std::int32_t b = pl.state[q].bond;
+    if (q >= out.size() || (carrier && b >= 0 && carrier->bonds()[b].intact()))
+      return;
+    // The force on j points from i to j in compression.
+    const double fn = dot(out[q].force, d) / norm(d);
+    if (fn <= 0)
+      return;
+    ++contacts;
+    const double mu = sim.materials.pair(p.material[pl.i[q]], p.material[pl.j[q]]).friction;
+    mobilised += norm(pl.state[q].shear.fs) >= level * mu * fn;
+  });
+  return contacts ? static_cast<double>(mobilised) / static_cast<double>(contacts) : 0.0;
 }
 
 double solid_volume(const Particles& p) {

@@ -34,6 +34,14 @@ Tensor3 love_weber_stress(const Simulation& sim, double volume);
 // the pair forces [-]: ~0 in static equilibrium.
 double unbalanced_force_ratio(const Simulation& sim);
 
+// Fraction of the touching pairs without an intact bond whose stored elastic
+// shear force is at least `level` [-] of its Coulomb limit mu Fn [-]. Such a
+// contact slides under any further tangential load: its shear spring is lost
+// to a wave for the half cycle that loads it, and to a static shear that
+// pushes it on, so a specimen with many of them is softer than its stresses
+// and contact count alone imply.
+double mobilised_contact_fraction(const Simulation& sim, double level);
+
 // Solid volume of the particles [m^3].
 double solid_volume(const Particles& p);
 

@@ -39,7 +39,8 @@ SwaveOutput::SwaveOutput(std::filesystem::path dir) : dir_(std::move(dir)) {}
 int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
   const int id = static_cast<int>(rows_.size()) + 1;
   rows_.push_back({id, info, o.frequency, o.analysis, o.sweep, o.snapshots, o.rest_speed,
-                   o.ambient_peak, o.bonds_broken, o.static_shear});
+                   o.ambient_peak, o.bonds_broken, o.static_shear, o.rested, o.recorded,
+                   o.mobilised_contacts});
   const auto sw = dir_ / "swave";
   std::filesystem::create_directories(sw);
   const std::string name = probe_name(id);
@@ -112,7 +113,8 @@ void SwaveOutput::write_vs_csv() const {
       o << ",travel_time_sts_" << r + 1 << r + 2;
     for (std::size_t r = 0; r + 1 < n; ++r)
       o << ",travel_time_cc_" << r + 1 << r + 2;
-    o << '\n';
+    o << ",sigma_axial_rested,sigma_radial_rested,sigma_axial_recorded,sigma_radial_recorded,"
+         "mobilised_contacts\n";
     for (const Row& w : rows_) {
       const ProbeAnalysis& a = w.analysis;
       o << w.id << ',' << w.info.stage << ',' << (w.info.during_shear ? 1 : 0) << ','
@@ -131,7 +133,9 @@ void SwaveOutput::write_vs_csv() const {
         o << ',' << t;
       for (double t : a.delay_cc)
         o << ',' << t;
-      o << '\n';
+      o << ',' << w.rested.sigma_axial << ',' << w.rested.sigma_radial << ','
+        << w.recorded.sigma_axial << ',' << w.recorded.sigma_radial << ',' << w.mobilised_contacts
+        << '\n';
     }
   });
 }
@@ -166,6 +170,11 @@ nlohmann::json SwaveOutput::summary() const {
                            {"response", w.analysis.response},
                            {"rest_speed", w.rest_speed},
                            {"ambient_peak", w.ambient_peak},
+                           {"sigma_axial_rested", w.rested.sigma_axial},
+                           {"sigma_radial_rested", w.rested.sigma_radial},
+                           {"sigma_axial_recorded", w.recorded.sigma_axial},
+                           {"sigma_radial_recorded", w.recorded.sigma_radial},
+                           {"mobilised_contacts", w.mobilised_contacts},
                            {"bonds_broken", w.bonds_broken},
                            {"sweep", w.sweep},
                            {"snapshots", w.snapshots}});

@@ -22,6 +22,10 @@
 // standard error, with a warning on stderr: then the pulse is too long for
 // the specimen or too short for the grains (README, Shear-wave probes).
 // vs_static: the long-wave Vs of the static shear, where asked for.
+// sigma_*_rested / sigma_*_recorded: the boundary stresses at the end of the
+// rest and of the record (p, sigma_axial, sigma_radial are those before the
+// rest); mobilised_contacts: the fraction of unbonded contacts at their
+// Coulomb limit after the rest (measurements.h).
 //
 // Fits: one per group of isotropic probes (not during shear) of one load–cement
 // history ("uncemented", "LBC", "CBL") and cement content, over the mean
@@ -78,6 +82,8 @@ private:
     double rest_speed, ambient_peak;
     std::size_t bonds_broken;
     StaticShear static_shear;
+    CellState rested, recorded;
+    double mobilised_contacts;
   };
   void write_vs_csv() const;
   std::filesystem::path dir_;

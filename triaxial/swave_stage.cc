@@ -119,6 +119,8 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
     for (std::size_t q = 0; q < p.size(); ++q)
       speed += norm(p.v[q]);
     o.rest_speed = p.size() ? speed / static_cast<double>(p.size()) : 0.0;
+    o.rested = cell.state();
+    o.mobilised_contacts = mobilised_contact_fraction(sim, 0.99);
   }
   hooks.save();
   const double z_bottom = cell.bottom().point().z, z_top = cell.top().point().z;
@@ -176,6 +178,7 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
                                         : std::function<void(double)>());
     if (law)
       o.bonds_broken = intact - law->counts().intact;
+    o.recorded = cell.state();
     hooks.restore();
     if (s.subtract_ambient)
       o.traces.subtract(ambient);

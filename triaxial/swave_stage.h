@@ -40,6 +40,7 @@
 
 #include "triaxial/swave_probe.h"
 #include "triaxial/swave_static.h"
+#include "triaxial/triaxial_cell.h"
 
 #include <functional>
 #include <string>
@@ -48,7 +49,6 @@
 namespace cemdem {
 
 class ParameterSet;
-class TriaxialCell;
 
 struct SwaveSettings {
   double frequency = 250;    // [Hz]
@@ -91,6 +91,12 @@ struct ProbeOutcome {
   std::vector<std::size_t> snapshots;       // indices written
   double rest_speed = 0;                    // mean particle speed at the end of the rest [m/s]
   double ambient_peak = 0;                  // largest |ux| of a receiver without pulse [m]
+  // The boundary stresses the wave sees: at the end of the rest (a paused
+  // shear relaxes while it rests) and at the end of the chosen run's record.
+  CellState rested, recorded;
+  // Unbonded contacts at 99 % of their Coulomb limit at the end of the rest
+  // (measurements.h) [-].
+  double mobilised_contacts = 0;
   // Bonds the pulse broke (an elastic probe breaks none; undone by the restore).
   std::size_t bonds_broken = 0;
   StaticShear static_shear; // when asked for (strain 0 otherwise)

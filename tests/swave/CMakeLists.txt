@@ -7,6 +7,7 @@ cemdem_add_test(NAME test_swave
     test_travel_time.cc
     test_probe_lattice.cc
     test_pick_lattice.cc
+    test_mobilised.cc
   LIBS cemdem_triaxial
   LABEL unit)
 

@@ -48,9 +48,13 @@ struct Probe {
   double sts, sts_std; // start-to-start [m/s]
   double vs_static;    // static shear (0: not run) [m/s]
   bool disagree;
+  double axial_strain;              // [-]
+  double sigma_axial, sigma_radial; // before the rest [Pa]
+  double sigma_axial_rested, sigma_radial_rested; // after it [Pa]
+  double mobilised;                               // contacts at the Coulomb limit [-]
 };
 
-// Runs a case (cached by name) and returns its isotropic probes from vs.csv.
+// Runs a case (cached by name) and returns its probes from vs.csv.
 const std::vector<Probe>& probes(const std::string& name, const std::string& file,
                                  const std::string& extra = "") {
   static std::map<std::string, std::vector<Probe>> cache;
@@ -80,7 +84,10 @@ const std::vector<Probe>& probes(const std::string& name, const std::string& fil
       f.push_back(x);
     auto num = [&](const char* c) { return std::stod(f[col.at(c)]); };
     out.push_back({num("p"), num("vs"), num("vs_cross_correlation_std"), num("vs_start_to_start"),
-                   num("vs_start_to_start_std"), num("vs_static"), num("picks_disagree") != 0});
+                   num("vs_start_to_start_std"), num("vs_static"), num("picks_disagree") != 0,
+                   num("axial_strain"), num("sigma_axial"), num("sigma_radial"),
+                   num("sigma_axial_rested"), num("sigma_radial_rested"),
+                   num("mobilised_contacts")});
   }
   return cache[name] = out;
 }
