@@ -17,7 +17,16 @@
 //  - LBC at 100 and 200 kPa: Vs rises with cement content, 0 < 1 < 2.5 < 5 %
 //    (LBC cements the very specimen that was probed uncemented, so the bonds
 //    are the only difference);
-//  - the probe is elastic: doubling the source amplitude changes Vs by < 1 %.
+//  - the probe is elastic: doubling the source amplitude changes Vs by < 1 %;
+//  - uncemented triaxial at 100 kPa, probes at axial strain 0 and 0.5 %
+//    (issue 25, Vs during shear): the rest before a probe keeps the stresses
+//    the shear reached (within 2 %), the probe's Vs is the static shear's
+//    within 2 standard errors at the sheared state too (so the fall of the
+//    pick at 0.5 % is not the pick's), the contacts at their Coulomb limit
+//    grow under the deviator, and the static Vs rises by less than the
+//    stresses would give it (Roesler 1979: Vs ∝ (σa σr)^(β/2), β the static
+//    isotropic β 0.250 of bench/RESULTS.md): the sliding contacts' shear
+//    springs are lost to the small-strain stiffness.
 // Each run on one thread; a few minutes in all.
 
 #include "run_cemdem.h"
@@ -48,8 +57,8 @@ struct Probe {
   double sts, sts_std; // start-to-start [m/s]
   double vs_static;    // static shear (0: not run) [m/s]
   bool disagree;
-  double axial_strain;              // [-]
-  double sigma_axial, sigma_radial; // before the rest [Pa]
+  double axial_strain;                            // [-]
+  double sigma_axial, sigma_radial;               // before the rest [Pa]
   double sigma_axial_rested, sigma_radial_rested; // after it [Pa]
   double mobilised;                               // contacts at the Coulomb limit [-]
 };
@@ -200,6 +209,32 @@ TEST_CASE("Quick shear-wave series", "[swave][regression]") {
       CHECK(c25[k].vs > c1[k].vs);
       CHECK(c5[k].vs > c25[k].vs);
     }
+  }
+  SECTION("Quick uncemented triaxial: Vs during shear is the static shear's") {
+    const auto& pr = probes("triaxial_cc0", "triaxial_cc0_100kPa.prm",
+                            "--set 'Triaxial/Stages/Stage 2/axial strain=0.0051' "
+                            "--set 'Triaxial/Stages/Stage 2/probe at axial strains=0, 0.005' "
+                            "--set 'Triaxial/Shear wave probe/static shear strain=1e-5'");
+    REQUIRE(pr.size() == 2);
+    for (const Probe& q : pr) {
+      INFO("axial strain " << q.axial_strain << ": sigma_a " << q.sigma_axial << " -> "
+                           << q.sigma_axial_rested << " Pa, sigma_r " << q.sigma_radial << " -> "
+                           << q.sigma_radial_rested << " Pa; Vs " << q.vs << " +- " << q.vs_std
+                           << " m/s, static " << q.vs_static << ", mobilised " << q.mobilised);
+      CHECK(std::abs(q.sigma_axial_rested - q.sigma_axial) < 0.02 * q.sigma_axial);
+      CHECK(std::abs(q.sigma_radial_rested - q.sigma_radial) < 0.02 * q.sigma_radial);
+      REQUIRE(q.vs_static > 0);
+      CHECK(std::abs(q.vs - q.vs_static) < 2 * q.vs_std);
+    }
+    const Probe &a = pr[0], &b = pr[1];
+    CHECK(b.sigma_axial_rested > 1.5 * a.sigma_axial_rested);
+    CHECK(b.mobilised > 2 * a.mobilised);
+    const double beta = 0.250;
+    const double roesler = std::pow((b.sigma_axial_rested * b.sigma_radial_rested) /
+                                        (a.sigma_axial_rested * a.sigma_radial_rested),
+                                    beta / 2);
+    INFO("static Vs ratio " << b.vs_static / a.vs_static << ", Roesler " << roesler);
+    CHECK(b.vs_static / a.vs_static < roesler - 0.03);
   }
   SECTION("Quick uncemented: doubling the source amplitude changes Vs by < 1 %") {
     const auto& a1 = probes("lbc_cc0", "isotropic_lbc_cc0.prm");
