@@ -20,13 +20,14 @@
 //  - the probe is elastic: doubling the source amplitude changes Vs by < 1 %;
 //  - uncemented triaxial at 100 kPa, probes at axial strain 0 and 0.5 %
 //    (issue 25, Vs during shear): the rest before a probe keeps the stresses
-//    the shear reached (within 2 %), the probe's Vs is the static shear's
-//    within 2 standard errors at the sheared state too (so the fall of the
-//    pick at 0.5 % is not the pick's), the contacts at their Coulomb limit
-//    grow under the deviator, and the static Vs rises by less than the
-//    stresses would give it (Roesler 1979: Vs ∝ (σa σr)^(β/2), β the static
-//    isotropic β 0.250 of bench/RESULTS.md): the sliding contacts' shear
-//    springs are lost to the small-strain stiffness.
+//    the shear reached (within 2 %; measured -1.2 % sigma_a, +0.8 % sigma_r),
+//    the probe's Vs is the static shear's within 2 standard errors, the
+//    contacts at their Coulomb limit at least double under the deviator
+//    (0.8 % -> 3.4 %), and the static Vs rises by at least 3 % less than the
+//    stresses alone would give it (Roesler 1979: Vs ∝ (σa σr)^(β/2), β the
+//    static isotropic β 0.250 of bench/RESULTS.md; measured x1.003 against
+//    x1.084): the sliding contacts' shear springs are lost to the
+//    small-strain stiffness (docs/fidelity.md [D]).
 // Each run on one thread; a few minutes in all.
 
 #include "run_cemdem.h"
