@@ -17,7 +17,17 @@
 //  - LBC at 100 and 200 kPa: Vs rises with cement content, 0 < 1 < 2.5 < 5 %
 //    (LBC cements the very specimen that was probed uncemented, so the bonds
 //    are the only difference);
-//  - the probe is elastic: doubling the source amplitude changes Vs by < 1 %.
+//  - the probe is elastic: doubling the source amplitude changes Vs by < 1 %;
+//  - uncemented triaxial at 100 kPa, probes at axial strain 0 and 0.5 %
+//    (issue 25, Vs during shear): the rest before a probe keeps the stresses
+//    the shear reached (within 2 %; measured -1.2 % sigma_a, +0.8 % sigma_r),
+//    the probe's Vs is the static shear's within 2 standard errors, the
+//    contacts at their Coulomb limit at least double under the deviator
+//    (0.8 % -> 3.4 %), and the static Vs rises by at least 3 % less than the
+//    stresses alone would give it (Roesler 1979: Vs ∝ (σa σr)^(β/2), β the
+//    static isotropic β 0.250 of bench/RESULTS.md; measured x1.003 against
+//    x1.084): the sliding contacts' shear springs are lost to the
+//    small-strain stiffness (docs/fidelity.md [D]).
 // Each run on one thread; a few minutes in all.
 
 #include "run_cemdem.h"
@@ -48,9 +58,13 @@ struct Probe {
   double sts, sts_std; // start-to-start [m/s]
   double vs_static;    // static shear (0: not run) [m/s]
   bool disagree;
+  double axial_strain;                            // [-]
+  double sigma_axial, sigma_radial;               // before the rest [Pa]
+  double sigma_axial_rested, sigma_radial_rested; // after it [Pa]
+  double mobilised;                               // contacts at the Coulomb limit [-]
 };
 
-// Runs a case (cached by name) and returns its isotropic probes from vs.csv.
+// Runs a case (cached by name) and returns its probes from vs.csv.
 const std::vector<Probe>& probes(const std::string& name, const std::string& file,
                                  const std::string& extra = "") {
   static std::map<std::string, std::vector<Probe>> cache;
@@ -80,7 +94,10 @@ const std::vector<Probe>& probes(const std::string& name, const std::string& fil
       f.push_back(x);
     auto num = [&](const char* c) { return std::stod(f[col.at(c)]); };
     out.push_back({num("p"), num("vs"), num("vs_cross_correlation_std"), num("vs_start_to_start"),
-                   num("vs_start_to_start_std"), num("vs_static"), num("picks_disagree") != 0});
+                   num("vs_start_to_start_std"), num("vs_static"), num("picks_disagree") != 0,
+                   num("axial_strain"), num("sigma_axial"), num("sigma_radial"),
+                   num("sigma_axial_rested"), num("sigma_radial_rested"),
+                   num("mobilised_contacts")});
   }
   return cache[name] = out;
 }
@@ -193,6 +210,32 @@ TEST_CASE("Quick shear-wave series", "[swave][regression]") {
       CHECK(c25[k].vs > c1[k].vs);
       CHECK(c5[k].vs > c25[k].vs);
     }
+  }
+  SECTION("Quick uncemented triaxial: Vs during shear is the static shear's") {
+    const auto& pr = probes("triaxial_cc0", "triaxial_cc0_100kPa.prm",
+                            "--set 'Triaxial/Stages/Stage 2/axial strain=0.0051' "
+                            "--set 'Triaxial/Stages/Stage 2/probe at axial strains=0, 0.005' "
+                            "--set 'Triaxial/Shear wave probe/static shear strain=1e-5'");
+    REQUIRE(pr.size() == 2);
+    for (const Probe& q : pr) {
+      INFO("axial strain " << q.axial_strain << ": sigma_a " << q.sigma_axial << " -> "
+                           << q.sigma_axial_rested << " Pa, sigma_r " << q.sigma_radial << " -> "
+                           << q.sigma_radial_rested << " Pa; Vs " << q.vs << " +- " << q.vs_std
+                           << " m/s, static " << q.vs_static << ", mobilised " << q.mobilised);
+      CHECK(std::abs(q.sigma_axial_rested - q.sigma_axial) < 0.02 * q.sigma_axial);
+      CHECK(std::abs(q.sigma_radial_rested - q.sigma_radial) < 0.02 * q.sigma_radial);
+      REQUIRE(q.vs_static > 0);
+      CHECK(std::abs(q.vs - q.vs_static) < 2 * q.vs_std);
+    }
+    const Probe &a = pr[0], &b = pr[1];
+    CHECK(b.sigma_axial_rested > 1.5 * a.sigma_axial_rested);
+    CHECK(b.mobilised > 2 * a.mobilised);
+    const double beta = 0.250;
+    const double roesler = std::pow((b.sigma_axial_rested * b.sigma_radial_rested) /
+                                        (a.sigma_axial_rested * a.sigma_radial_rested),
+                                    beta / 2);
+    INFO("static Vs ratio " << b.vs_static / a.vs_static << ", Roesler " << roesler);
+    CHECK(b.vs_static / a.vs_static < roesler - 0.03);
   }
   SECTION("Quick uncemented: doubling the source amplitude changes Vs by < 1 %") {
     const auto& a1 = probes("lbc_cc0", "isotropic_lbc_cc0.prm");
