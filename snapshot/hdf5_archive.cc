@@ -218,6 +218,9 @@ std::size_t Hdf5Archive::count(const std::string& name, ArchiveKind kind, bool s
     return 1;
   if (k != kind || sc != scalar)
     mismatch(name, k, sc, kind, scalar);
+  // The caller allocates n elements before it reads them.
+  if (k != ArchiveKind::string)
+    check_stored_rows(ds.get(), n, archive_element_size(k), impl_->path, name);
   return n;
 }
 

@@ -430,6 +430,20 @@ void write_dataset(hid_t group, const char* name, const std::vector<T>& data, co
                     data.data(), cols == 1 ? 1 : 2, data.size(), cols, units, file);
 }
 
+// The rows of a dataset are allocated before they are read: a damaged row
+// count must not make that an exabyte (found by fuzz_snapshots:
+// std::bad_alloc). Deflate compresses at most 1032:1 (RFC 1951), so the
+// stored bytes bound the rows; 1 MiB more allows for an uncompressed
+// dataset's fill. Throws naming the file and the dataset `what`.
+inline void check_stored_rows(hid_t ds, hsize_t rows, std::size_t row_bytes, const fs::path& file,
+                              const std::string& what) {
+  const hsize_t stored = H5Dget_storage_size(ds);
+  if (rows > 0 && (rows > (hsize_t(1) << 40) / row_bytes ||
+                   rows * row_bytes > 1032 * stored + (hsize_t(1) << 20)))
+    throw Error(file.string() + ": dataset " + what + " claims " + std::to_string(rows) +
+                " rows in " + std::to_string(stored) + " stored bytes (a damaged file)");
+}
+
 // Reads dataset `name` of `group` (1-D, or (N,3) for Vec3).
 template <typename T>
 std::vector<T> read_dataset(hid_t group, const std::string& where, const char* name,
@@ -444,14 +458,7 @@ std::vector<T> read_dataset(hid_t group, const std::string& where, const char* n
   if (rank != (cols == 1 ? 1 : 2) || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0 ||
       (cols > 1 && dims[1] != cols))
     throw Error(file.string() + ": dataset " + what + " has the wrong shape");
-  // The rows are allocated before they are read: a damaged row count must not
-  // make that an exabyte (found by fuzz_snapshots: std::bad_alloc). Deflate
-  // compresses at most 1032:1 (RFC 1951), so the stored bytes bound the rows.
-  const hsize_t stored = H5Dget_storage_size(ds.get());
-  if (dims[0] > 0 && (dims[0] > (hsize_t(1) << 40) / sizeof(T) ||
-                      dims[0] * sizeof(T) > 1032 * stored + (hsize_t(1) << 20)))
-    throw Error(file.string() + ": dataset " + what + " claims " + std::to_string(dims[0]) +
-                " rows in " + std::to_string(stored) + " stored bytes (a damaged file)");
+  check_stored_rows(ds.get(), dims[0], sizeof(T), file, what);
   std::vector<T> v(dims[0]);
   if (dims[0] > 0)
     check(H5Dread(ds.get(), H5Types<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), file,

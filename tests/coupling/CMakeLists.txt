@@ -11,4 +11,8 @@ cemdem_add_test(NAME test_coupling
   LABEL unit)
 
 # Checkpoints: the HDF5 state archive and exact resumption of a bonded packing.
+# It writes damaged files through the HDF5 C API (the flavour snapshot/ links).
 cemdem_add_test(NAME test_checkpoint SOURCES test_checkpoint.cc LIBS cemdem_triaxial LABEL unit)
+target_include_directories(test_checkpoint SYSTEM PRIVATE ${CEMDEM_HDF5_INCLUDE_DIR}
+                                                          ${CEMDEM_MPI_INCLUDE_DIR})
+target_link_libraries(test_checkpoint PRIVATE ${CEMDEM_HDF5_LIBRARY})

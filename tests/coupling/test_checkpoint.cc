@@ -11,6 +11,7 @@
 #include "snapshot/hdf5_archive.h"
 
 #include <catch2/catch.hpp>
+#include <hdf5.h>
 #include <omp.h>
 
 #include <csignal>
@@ -183,6 +184,43 @@ TEST_CASE("HDF5 archive: a write beyond the file-size limit keeps the previous c
   CHECK(WEXITSTATUS(raw) == 0);
   CHECK_FALSE(fs::exists(d / "checkpoint.h5.part"));
   CHECK(Hdf5Archive::open(file)->get_scalar<std::uint64_t>("step") == 100);
+}
+
+TEST_CASE("HDF5 archive: a damaged row count is refused before allocation",
+          "[checkpoint][archive]") {
+  const fs::path d = scratch("row-count");
+  const fs::path file = d / "checkpoint.h5";
+  {
+    auto a = Hdf5Archive::create(file);
+    a->put_scalar("step", std::uint64_t{100});
+    a->commit();
+  }
+  // A chunked dataset claiming 2^45 doubles (256 TiB) with no chunk stored:
+  // a row count a damaged file can carry. Allocating it first was std::bad_alloc.
+  {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(f >= 0);
+    const hsize_t dims[1] = {hsize_t(1) << 45}, chunk[1] = {1024};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 1, chunk);
+    const hid_t ds = H5Dcreate2(f, "big", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    REQUIRE(ds >= 0);
+    H5Dclose(ds);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  const auto a = Hdf5Archive::open(file);
+  std::string what = "no error";
+  try {
+    a->get_array<double>("big");
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  CHECK(what == file.string() + ": dataset big claims 35184372088832 rows in 0 stored bytes (a "
+                                "damaged file)");
+  CHECK(a->get_scalar<std::uint64_t>("step") == 100);
 }
 
 TEST_CASE("HDF5 archive: missing and foreign files are refused by name", "[checkpoint][archive]") {
