@@ -67,6 +67,8 @@ std::vector<ParticleRecord> read_particle_file(const std::filesystem::path& file
                   std::to_string(f.size()));
     double v[11] = {};
     for (std::size_t c = 0; c < f.size(); ++c) {
+      if (f[c].empty())
+        throw Error(where + "column '" + kColumns[c] + "' is empty");
       if (!parse_double(f[c], v[c]))
         throw Error(where + "column '" + kColumns[c] + "' is not a number: '" + f[c] + "'");
       if (!std::isfinite(v[c]))

@@ -2,7 +2,6 @@
 // The two string chores every reader of text input does: the one place that
 // has them (particle files, reference CSVs, campaign lists, selections).
 
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,14 +16,21 @@ inline std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-// The fields of `s` between `sep`, each trimmed; empty fields are kept.
+// The fields of `s` between `sep`, each trimmed; empty fields are kept, the
+// last one too: "a," is two fields, so that a reader sees a value left out at
+// the end of a row (std::getline drops it); "" is no field.
 inline std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string field;
-  while (std::getline(ss, field, sep))
-    out.push_back(trim(field));
-  return out;
+  if (s.empty())
+    return out;
+  std::string::size_type begin = 0;
+  for (;;) {
+    const auto end = s.find(sep, begin);
+    out.push_back(trim(s.substr(begin, end == std::string::npos ? end : end - begin)));
+    if (end == std::string::npos)
+      return out;
+    begin = end + 1;
+  }
 }
 
 } // namespace cemdem

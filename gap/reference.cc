@@ -180,10 +180,8 @@ private:
   // One pressure or several, increasing, separated by ';' [Pa].
   std::vector<double> pressures(const std::string& text) const {
     std::vector<double> out;
-    std::istringstream ps(text);
-    std::string part;
-    while (std::getline(ps, part, ';')) {
-      const double p = number("confining_pressure", trim(part));
+    for (const std::string& part : split(text, ';')) {
+      const double p = number("confining_pressure", part);
       if (!(p > 0))
         fail("confining_pressure", "must be positive [Pa]");
       out.push_back(p);

@@ -63,6 +63,8 @@ const Case corpus[] = {
     {"hex_number.prm", "hex_number.csv:3", "column 'x' is not a number: '0x1p-3'"},
     {"zero_radius.prm", "zero_radius.csv:3", "radius must be positive, got 0"},
     {"binary_junk.prm", "binary_junk.csv:3", "column 'x' is not a number"},
+    // A row ending in ',' left its material out: refused, not material 0.
+    {"trailing_comma.prm", "trailing_comma.csv:3", "column 'material' is empty"},
     // The parameter file's syntax.
     {"unterminated_subsection.prm", "unterminated_subsection.prm",
      "unequal numbers of 'subsection' and 'end'"},

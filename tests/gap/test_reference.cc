@@ -83,6 +83,9 @@ TEST_CASE("a malformed reference file is refused with file, line and column", "[
         "lab.csv:2: column confining_pressure: must be positive [Pa]");
   CHECK(refusal(header + "triaxial,0.05,2e5;1e5,,q_peak,1e6,1e4,value,s\n") ==
         "lab.csv:2: column confining_pressure: several pressures must be increasing");
+  // A list ending in ';' left a pressure out (it read as the one before it).
+  CHECK(refusal(header + "triaxial,0.05,1e5;,,q_peak,1e6,1e4,value,s\n") ==
+        "lab.csv:2: column confining_pressure: '' is not a finite number");
   CHECK(refusal(header + "triaxial,0.05,100000,XYZ,q_peak,1e6,1e4,value,s\n") ==
         "lab.csv:2: column history: 'XYZ' is neither LBC, CBL nor empty");
   CHECK(refusal(header + "triaxial,0.05,100000,,peak,1e6,1e4,value,s\n") ==
@@ -148,6 +151,8 @@ TEST_CASE("selections pick rows by condition and observable", "[gap][selection]"
   CHECK_THROWS_WITH(Selection("q_peak", "--calibrate-on"),
                     "--calibrate-on: 'q_peak' is not KEY=VALUE or KEY!=VALUE");
   CHECK_THROWS_WITH(Selection("test=", "--hold-out"), "--hold-out: 'test=' has an empty value");
+  CHECK_THROWS_WITH(Selection("test=triaxial|", "--hold-out"),
+                    "--hold-out: 'test=triaxial|' has an empty value");
 }
 
 TEST_CASE("the shipped reference files read, every row cited", "[gap][reference]") {
