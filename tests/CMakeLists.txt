@@ -5,6 +5,9 @@ include(Catch)
 
 add_library(cemdem_catch_main OBJECT catch_main.cc)
 target_link_libraries(cemdem_catch_main PUBLIC Catch2::Catch2)
+# Where each test case's scratch directory goes (catch_main.cc).
+target_compile_definitions(cemdem_catch_main
+                           PRIVATE CEMDEM_TEST_SCRATCH="${CMAKE_BINARY_DIR}/test-scratch")
 
 # cemdem_add_test(NAME <exe> SOURCES <files> LIBS <targets> LABEL <unit|regression|slow>)
 function(cemdem_add_test)

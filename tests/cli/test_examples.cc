@@ -26,6 +26,24 @@ nlohmann::json run_example(const std::string& name) {
 }
 } // namespace
 
+// Two ctest runs at once (two build trees) shared fixed /tmp/cemdem-test-*
+// directories: each test case now writes under its own directory in the build
+// tree (tests/catch_main.cc), and so do the programs it runs.
+TEST_CASE("a test case writes in a scratch directory of its own", "[cli]") {
+  namespace fs = std::filesystem;
+  const fs::path tmp = fs::temp_directory_path();
+  CHECK(tmp.filename() == "a_test_case_writes_in_a_scratch_directory_of_its_own");
+  CHECK(tmp.parent_path().filename() == "test-scratch");
+  CHECK(fs::is_directory(tmp));
+  const fs::path out = scratch_dir("scratch");
+  CHECK(out.parent_path() == tmp);
+  const auto r = run_cemdem(
+      "run " + (fs::path(CEMDEM_SOURCE_DIR) / "cases/examples/two_sphere_impact.prm").string() +
+      " -q -o " + out.string());
+  CHECK(r.status == 0);
+  CHECK(fs::exists(out / "summary.json"));
+}
+
 TEST_CASE("two-sphere head-on impact, undamped: the spheres part at their approach speed",
           "[cli][examples]") {
   const auto s = run_example("two_sphere_impact");

@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <string>
 
 using namespace cemdem::membrane;
@@ -18,7 +19,7 @@ std::string error_of(const std::string& membrane_entries, const std::string& cas
   prm.parse_input_from_string("subsection Membrane\n" + membrane_entries +
                               "end\nsubsection Membrane case\n" + case_entries + "end\n");
   try {
-    run_membrane_case(prm, "/tmp/cemdem_bad_input_never_written");
+    run_membrane_case(prm, (std::filesystem::temp_directory_path() / "never_written").string());
   } catch (const std::exception& e) {
     return e.what();
   }
