@@ -5,6 +5,7 @@
 add_library(cemdem_coupling STATIC
   shell_facets.cc
   fe_shell.cc
+  fe_shell_contacts.cc
 )
 target_include_directories(cemdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cemdem_coupling PUBLIC cemdem_dem cemdem_fem_membrane

@@ -53,17 +53,6 @@ FeShellSettings parse_fe_shell_parameters(ParameterSet& prm) {
   return f;
 }
 
-namespace {
-
-// Contacts of one grain with the sleeve whose normals are closer than this
-// are one contact (45 degrees: far more than the crease between neighbouring
-// cells of a sleeve meshed at the grain size, far less than the turn of a
-// sleeve wrapped round a grain).
-const double cos_merge_angle = std::cos(std::numbers::pi / 4);
-constexpr std::uint64_t max_contacts_per_grain = 4;
-
-} // namespace
-
 FeShell::FeShell(const membrane::MembraneParameters& parameters, std::uint16_t material,
                  const FeShellSettings& settings)
     : material_(material), settings_(settings), h0_(parameters.height) {
@@ -174,96 +163,6 @@ void FeShell::advance(double time, double dt) {
   }
 }
 
-// The contacts of the grains near[lo, hi) with the sleeve, into `out`.
-void FeShell::find_contacts(const Particles& p, const MaterialTable& materials, std::size_t lo,
-                            std::size_t hi, ChunkContacts& out) const {
-  const auto& x = membrane_->positions();
-  const auto& v = membrane_->velocities();
-  const std::vector<std::uint32_t>& near = neighbours_.near();
-  std::vector<Touch>& touches = out.touches;
-  out.requests.clear();
-  out.scatter.clear();
-  for (std::size_t i = lo; i < hi; ++i) {
-    // The grains near the sleeve are a sparse subset of the particle arrays:
-    // ask for their data a few grains ahead (BoundaryContacts::apply_all).
-    if (i + 8 < hi) {
-      const std::size_t k8 = near[i + 8];
-      __builtin_prefetch(&p.x[k8]);
-      __builtin_prefetch(&p.radius[k8]);
-      __builtin_prefetch(&p.id[k8]);
-      __builtin_prefetch(&p.material[k8]);
-      neighbours_.prefetch(k8);
-    }
-    const std::size_t k = near[i];
-    const auto [first, last] = neighbours_.of(k);
-    const double r = p.radius[k], r2 = r * r;
-    touches.clear();
-    for (const std::uint32_t* f = first; f != last; ++f) {
-      // The plane distance never exceeds the closest-point distance. The
-      // margin keeps round-off from dropping a contact the search would keep:
-      // it is 1e-9 r^2, the round-off of dot(x, n) - offset about 1e-16 |x| r.
-      // A collapsed facet is infinitely far; its neighbours carry the contact.
-      const Plane& plane = planes_[*f];
-      const double h = dot(p.x[k], plane.inward) - plane.offset;
-      if (h * h > r2 * (1 + 1e-9))
-        continue;
-      const Vec3& inward = plane.inward;
-      const auto& nd = facets_[*f].node;
-      // The nodes' velocities, wanted if the facet touches: fetched while
-      // the closest point is found.
-      for (const std::uint32_t node : nd)
-        __builtin_prefetch(&v[node]);
-      const Vec3 a = to_vec3(x[nd[0]]), b = to_vec3(x[nd[1]]), c = to_vec3(x[nd[2]]);
-      const ClosestPoint cp = closest_point_on_triangle(p.x[k], a, b, c);
-      if (!(cp.distance2 < r2))
-        continue;
-      const Vec3 d = p.x[k] - cp.point;
-      const double dist = std::sqrt(cp.distance2);
-      // A centre behind the facet's plane means penetration only where the
-      // closest point lies inside the facet. At an edge or a vertex it is the
-      // rim of a pocket: a grain that bulges the sleeve outward sits beyond
-      // the planes of the flat facets around the pocket and touches their
-      // edges from the pocket's side, a contact along d like any other.
-      // Taken as penetration, it claimed an overlap r + dist and threw the
-      // rim's nodes off (the quick cemented FE case at 6.5 % axial strain).
-      const bool on_face = cp.w[0] > 0 && cp.w[1] > 0 && cp.w[2] > 0;
-      if (dot(d, inward) >= 0 || (!on_face && dist > 0))
-        touches.push_back({cp, *f, dist > 0 ? d / dist : inward, r - dist});
-      else
-        touches.push_back({cp, *f, inward, r + dist});
-    }
-    // Deepest first; touches within merge_angle of a deeper one are the same
-    // contact seen from a neighbouring facet (a shared edge, a shallow crease
-    // of the smooth sleeve) and are dropped; the others are the sleeve
-    // wrapping the grain and touching it elsewhere.
-    std::sort(touches.begin(), touches.end(), [](const Touch& a, const Touch& b) {
-      return a.overlap != b.overlap ? a.overlap > b.overlap : a.facet < b.facet;
-    });
-    std::size_t kept = 0;
-    for (std::size_t t = 0; t < touches.size() && kept < max_contacts_per_grain; ++t) {
-      bool same = false;
-      for (std::size_t u = 0; u < kept && !same; ++u)
-        same = dot(touches[t].n, touches[u].n) > cos_merge_angle;
-      if (!same)
-        touches[kept++] = touches[t];
-    }
-    const PairMaterial& pm = materials.pair(material_, p.material[k]);
-    for (std::size_t t = 0; t < kept; ++t) {
-      const Touch& c = touches[t];
-      const auto& nd = facets_[c.facet].node;
-      Vec3 vs;
-      for (int a = 0; a < 3; ++a)
-        vs += c.cp.w[a] * to_vec3(v[nd[a]]);
-      // History by grain and by depth rank among its contacts with the sleeve.
-      const std::uint64_t key = p.id[k] * max_contacts_per_grain + t;
-      out.requests.push_back(
-          {static_cast<std::uint32_t>(k), &pm, c.n, c.overlap, c.cp.point - p.x[k], vs, key});
-      out.scatter.push_back(
-          {c.facet, c.cp.w, hertz::normal_stiffness_tangent(pm, r, c.overlap), c.cp.point});
-    }
-  }
-}
-
 void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt,
                          EnergyTally& dissipated) {
   WallTimer timer{wall_time_};
@@ -288,6 +187,13 @@ void FeShell::add_forces(Particles& p, const MaterialTable& materials, double dt
     find_contacts(p, materials, near.size() * chunk / n_chunks,
                   near.size() * (chunk + 1) / n_chunks, chunks_[chunk]);
   join_chunks(n_chunks);
+  std::size_t through = 0;
+  for (const BoundaryContacts::Request& q : requests_) {
+    const double o = q.overlap / p.radius[q.particle];
+    worst_overlap_ = std::max(worst_overlap_, o);
+    through += o > 1 ? 1 : 0;
+  }
+  most_through_ = std::max(most_through_, through);
   contacts_.begin_step();
   contacts_.apply_all(p, requests_, dt, dissipated, forces_);
   scatter_reactions(dt);
@@ -357,13 +263,16 @@ void FeShell::scatter_reactions(double dt) {
   for (std::size_t q = 0; q < requests_.size(); ++q) {
     const Vec3& f = forces_[q];
     const Scatter& c = scatter_[q];
-    const auto& nd = facets_[c.facet].node;
-    for (int i = 0; i < 3; ++i) {
-      auto& nf = node_force_[nd[i]];
-      nf[0] -= c.w[i] * f.x;
-      nf[1] -= c.w[i] * f.y;
-      nf[2] -= c.w[i] * f.z;
-      node_stiffness_[nd[i]] += c.kn * c.w[i] * c.w[i];
+    for (int part = 0; part < c.parts; ++part) {
+      const auto& nd = facets_[c.facet[part]].node;
+      for (int i = 0; i < 3; ++i) {
+        const double w = c.share[part] * c.w[part][i];
+        auto& nf = node_force_[nd[i]];
+        nf[0] -= w * f.x;
+        nf[1] -= w * f.y;
+        nf[2] -= w * f.z;
+        node_stiffness_[nd[i]] += c.kn * w * w;
+      }
     }
     total -= f;
     power += contact_terms_[q][0];
@@ -508,6 +417,8 @@ nlohmann::json FeShell::report() const {
             {"end_rings", share.end_rings},
             {"pressure_area", share.pressure_area}}},
           {"shell_steps", substeps_},
+          {"worst_overlap_over_radius", worst_overlap_},
+          {"most_grains_through", most_through_},
           {"contact_list_builds", neighbours_.builds()},
           {"stable_time_step", m.stable_time_step()},
           {"energy",
@@ -609,6 +520,8 @@ void FeShell::save(StateArchive& a) const {
   a.put_scalar("volume", volume_, "m^3");
   a.put_scalar("skin", skin_, "m");
   a.put_scalar("shell_steps", static_cast<std::uint64_t>(substeps_));
+  a.put_scalar("worst_overlap", worst_overlap_, "1");
+  a.put_scalar("most_grains_through", static_cast<std::uint64_t>(most_through_));
 }
 
 void FeShell::load(const StateArchive& a) {
@@ -656,6 +569,10 @@ void FeShell::load(const StateArchive& a) {
   volume_ = a.get_scalar<double>("volume");
   skin_ = a.get_scalar<double>("skin");
   substeps_ = a.get_scalar<std::uint64_t>("shell_steps");
+  // Checkpoints written before these were kept restart with them from 0.
+  worst_overlap_ = a.contains("worst_overlap") ? a.get_scalar<double>("worst_overlap") : 0.0;
+  most_through_ =
+      a.contains("most_grains_through") ? a.get_scalar<std::uint64_t>("most_grains_through") : 0;
   neighbours_ = FacetNeighbours{};
 }
 

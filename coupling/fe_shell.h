@@ -10,22 +10,27 @@
 //                   and steps from t to t + dt (sub-cycled when its own stable
 //                   step is shorter than dt) — the same leapfrog the particles
 //                   make, so both sides stay at the same time;
-//   add_forces      contacts at t + dt: each particle near the shell finds its
-//                   closest facet (coupling/shell_facets.h), the Hertz–Mindlin
-//                   force of the wall contact law acts on it, and the opposite
-//                   force goes to the facet's three nodes by the barycentric
-//                   weights of the contact point. Force and moment balance to
-//                   round-off: sum w_i = 1 and sum w_i x_i is the contact point.
+//   add_forces      contacts at t + dt: each particle near the shell finds the
+//                   facets it touches (coupling/shell_facets.h), the
+//                   Hertz–Mindlin force of the wall contact law acts on it,
+//                   and the opposite force goes to the facets' nodes by each
+//                   facet's share and the barycentric weights of its closest
+//                   point. Force and moment balance to round-off: the weights
+//                   sum to 1 and sum w_i x_i is the contact point.
 //
-// Contacts per particle. The facets a grain overlaps are sorted by depth; a
-// facet whose contact normal is within 45 degrees of a deeper one's is the
-// same contact seen from a neighbour (a shared edge or vertex, the shallow
-// crease between cells of the discretised smooth sleeve) and is dropped, so a
-// grain on the sleeve has one contact whose overlap is its depth below the
-// nearest facet. Facets at larger angles are the sleeve wrapped round the
-// grain touching it elsewhere, and each is a contact of its own (up to 4).
-// The shear history is kept by particle id and depth rank
-// (dem/boundary_contacts.h), so a grain sliding from facet to facet keeps it.
+// Contacts per particle (fe_shell_contacts.cc). The facets a grain overlaps
+// are sorted by depth; a facet whose contact normal is within 45 degrees of a
+// deeper one's is the same contact seen from a neighbour (a shared edge or
+// vertex, a crease between cells of the discretised sleeve), so a grain on
+// the sleeve has one contact whose overlap is its depth below the nearest
+// facet. Its normal, point and reaction are blended over those facets by how
+// close each is to the deepest, so that the contact moves continuously when
+// two facets are equally deep (a grain in a fold chattered between them when
+// the deepest alone was kept). Facets beyond 60 degrees are the sleeve
+// wrapped round the grain touching it elsewhere, each a contact of its own
+// (up to 4); between 45 and 60 degrees a facet is partly either. The shear
+// history is kept by particle id and depth rank (dem/boundary_contacts.h), so
+// a grain sliding from facet to facet keeps it.
 //
 // The shell is the specimen's membrane: particles live on the side opposite to
 // x_xi cross x_eta (the inside of the cylinder). A particle whose centre has
@@ -159,17 +164,29 @@ private:
     Vec3 n;
     double overlap;
   };
+  static constexpr std::uint64_t max_contacts_per_grain = 4;
+  static constexpr int max_parts = 4; // facets sharing one contact
+  // Touches of one grain that are one contact (fe_shell_contacts.cc).
+  struct Group {
+    std::array<std::uint32_t, max_parts> member; // touches, the deepest first
+    std::array<double, max_parts> weight;        // [m]
+    int parts = 0;
+    double scale = 1; // of the deepest overlap: less when partly another contact's [-]
+  };
   struct Scatter { // how a contact's reaction reaches the shell
-    std::uint32_t facet;
-    std::array<double, 3> w; // barycentric weights of the contact point
-    double kn;               // tangent normal stiffness [N/m]
-    Vec3 point;              // contact point [m]
+    std::array<std::uint32_t, max_parts> facet;
+    std::array<std::array<double, 3>, max_parts> w; // barycentric weights of each part's point
+    std::array<double, max_parts> share;            // of the reaction per facet [-]
+    int parts = 0;
+    double kn;  // tangent normal stiffness [N/m]
+    Vec3 point; // contact point: the parts' points by their shares [m]
   };
   // One chunk's share of add_forces, kept to not allocate per step; a cache
   // line of its own, or threads filling neighbouring chunks share the
   // vectors' end pointers and the search runs at half speed.
   struct alignas(64) ChunkContacts {
     std::vector<Touch> touches;
+    std::vector<Group> groups;
     std::vector<BoundaryContacts::Request> requests;
     std::vector<Scatter> scatter;
   };
@@ -182,6 +199,11 @@ private:
   void check_node_stability(double dt) const;
   void find_contacts(const Particles& p, const MaterialTable& materials, std::size_t lo,
                      std::size_t hi, ChunkContacts& out) const;
+  // The facets among `candidates` that a sphere at x of radius r overlaps.
+  void find_touches(const Vec3& x, double r,
+                    std::pair<const std::uint32_t*, const std::uint32_t*> candidates,
+                    std::vector<Touch>& touches) const;
+  static void group_touches(const std::vector<Touch>& touches, std::vector<Group>& groups);
   std::vector<ChunkContacts> chunks_ = std::vector<ChunkContacts>(64);
   std::vector<BoundaryContacts::Request> requests_;  // this step's contacts, in grain order
   std::vector<Scatter> scatter_;                     // ... and their reactions' weights
@@ -217,6 +239,11 @@ private:
   double wall_time_ = 0;
   double wall_time_shell_ = 0; // of that, in the shell's own steps
   std::size_t substeps_ = 0;
+  // The sleeve's hold on the grains since the start: the largest contact
+  // overlap over the grain's radius [-], and the most grains at once whose
+  // centre had crossed a facet (overlap beyond the radius) [-].
+  double worst_overlap_ = 0;
+  std::size_t most_through_ = 0;
 };
 
 } // namespace cemdem

@@ -74,6 +74,36 @@ TEST_CASE("isotropic confinement through the FE shell equals the cell pressure",
                        << " J of boundary work");
 }
 
+// The sleeve holds at 400 kPa: the consolidation settles (stress within the
+// tolerance and the unbalanced force ratio below 0.01, in 40,000 steps; it
+// converges in about 8,000), the grains carry the cell pressure plus the
+// sleeve's share, no grain's centre ever crosses a facet, and no grain-facet
+// overlap exceeds a tenth of the grain's radius (0.062 measured, while the
+// ramped pressure first closes the sleeve). Before the touches of a grain on
+// neighbouring facets were blended (coupling/fe_shell_contacts.cc), grains
+// pressed into folds chattered between facets and the unbalanced force ratio
+// stalled at 0.023 for 35,000 steps.
+TEST_CASE("the FE sleeve settles an isotropic consolidation at 400 kPa and holds every grain",
+          "[regression]") {
+  const nlohmann::json s =
+      run_fe("cc0_100kPa", " --set 'Triaxial/Stages/number of stages=1'"
+                           " --set 'Triaxial/Stages/Stage 1/confining stress=400e3'"
+                           " --set 'Triaxial/Stages/Stage 1/max steps=40000'");
+  const nlohmann::json& st = s["stages"][0];
+  const nlohmann::json& lb = st["lateral_boundary"];
+  const double cell = 400e3;
+  const double sleeve = lb["membrane_stress"].get<double>();
+  CHECK(st["stress_error"].get<double>() < 0.01);
+  CHECK(st["unbalanced_force_ratio"].get<double>() < 0.01);
+  CHECK(std::abs(st["love_weber_radial"].get<double>() - sleeve - cell) < 0.02 * cell);
+  CHECK(std::abs(st["love_weber_axial"].get<double>() - cell) < 0.02 * cell);
+  CHECK(lb["most_grains_through"].get<int>() == 0);
+  CHECK(lb["worst_overlap_over_radius"].get<double>() < 0.1);
+  WARN("steps " << st["steps_total"] << ", unbalanced force ratio " << st["unbalanced_force_ratio"]
+                << ", worst grain-facet overlap " << lb["worst_overlap_over_radius"]
+                << " of the radius");
+}
+
 TEST_CASE("the FE shell and the stacked walls agree up to the peak on the quick cemented case",
           "[regression]") {
   const double end = 0.03;
