@@ -10,10 +10,13 @@
 // grains on the sleeve a tenth of a contact force: the unbalanced force ratio
 // stalled at 0.02-0.025 against the tolerance 0.01). The touches of a group
 // are therefore blended: the deepest overlap, the normal and contact point
-// weighted by how close each touch is to the deepest (zero at half its
-// overlap, so that a touch entering or leaving the group, or two swapping
-// places, moves the contact continuously), and the reaction shared among
-// the facets by the same weights. Between the merge angle and the
+// weighted by how close each touch is to the deepest (zero at 0.9 of its
+// overlap, so that two touches swapping places move the contact
+// continuously), and the reaction shared among the facets by the same
+// weights. The blend is not the gradient of a potential, so it is kept to
+// near-ties: blending from half the deepest overlap converged as well but
+// let an undamped grain bouncing in the sleeve gain 5 % of its energy
+// (test_fe_shell.cc), 0.9 keeps it within the test's 1e-3. Between the merge angle and the
 // separation angle a touch is partly its own contact (its overlap scaled
 // down) and partly in the group, so that a contact also appears continuously
 // as the sleeve folds round the grain.
@@ -170,7 +173,7 @@ void FeShell::group_touches(const std::vector<Touch>& touches, std::vector<Group
     if (best >= 0) {
       Group& g = groups[static_cast<std::size_t>(best)];
       const double lead = touches[g.member[0]].overlap;
-      const double w = m_best * (touches[t].overlap - 0.5 * lead);
+      const double w = m_best * (touches[t].overlap - 0.9 * lead);
       if (w > 0 && g.parts < max_parts) {
         g.member[g.parts] = static_cast<std::uint32_t>(t);
         g.weight[g.parts] = w;
@@ -180,7 +183,7 @@ void FeShell::group_touches(const std::vector<Touch>& touches, std::vector<Group
     if (m_best < 1 && groups.size() < max_contacts_per_grain) {
       Group g;
       g.member[0] = static_cast<std::uint32_t>(t);
-      g.weight[0] = 0.5 * touches[t].overlap;
+      g.weight[0] = 0.1 * touches[t].overlap;
       g.parts = 1;
       g.scale = 1 - m_best;
       groups.push_back(g);

@@ -76,9 +76,9 @@ TEST_CASE("isotropic confinement through the FE shell equals the cell pressure",
 
 // The sleeve holds at 400 kPa: the consolidation settles (stress within the
 // tolerance and the unbalanced force ratio below 0.01, in 40,000 steps; it
-// converges in about 8,000), the grains carry the cell pressure plus the
+// converges in about 8,100), the grains carry the cell pressure plus the
 // sleeve's share, no grain's centre ever crosses a facet, and no grain-facet
-// overlap exceeds a tenth of the grain's radius (0.062 measured, while the
+// overlap exceeds a tenth of the grain's radius (0.059 measured, while the
 // ramped pressure first closes the sleeve). Before the touches of a grain on
 // neighbouring facets were blended (coupling/fe_shell_contacts.cc), grains
 // pressed into folds chattered between facets and the unbalanced force ratio
