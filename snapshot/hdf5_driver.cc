@@ -360,14 +360,6 @@ void close_checked(Handle& file, const std::filesystem::path& name) {
 
 Handle create_checked(const std::filesystem::path& name) {
   Handle fapl(checked_fapl(), H5Pclose);
-  // The 1.8 format at least (superblock version 2): its superblock and object
-  // headers carry checksums that libhdf5 checks before it parses them, so
-  // damaged metadata is refused instead of read into a crash
-  // (tests/fuzz/hdf5_crashes). Files opened for appending keep their format.
-  if (H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST) < 0) {
-    H5Eclear2(H5E_DEFAULT);
-    throw Error("HDF5: cannot select the 1.8 file format");
-  }
   const hid_t f = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
   if (f < 0 && last_open_error())
     throw_write_error(name.string(), last_open_error());
