@@ -48,7 +48,7 @@ TEST_CASE("blind twin: nothing hidden, nothing found", "[gap][twin]") {
 TEST_CASE("gap fidelity: the baseline beside the conditions, one verdict per row",
           "[gap][fidelity]") {
   namespace fs = std::filesystem;
-  const fs::path cache = fs::temp_directory_path() / "cemdem-test-gap-cache-tiny_campaign.prm";
+  const fs::path cache = shared_cache("tiny_campaign.prm");
   const fs::path dir = cemdem::testing::scratch_dir("gap-fidelity");
   const cemdem::testing::Outcome f = cemdem::testing::run_cemdem(
       "gap fidelity --quiet --reference " + source("tests/gap/twin_conditions.csv").string() +

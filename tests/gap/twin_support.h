@@ -37,6 +37,13 @@ inline std::filesystem::path source(const std::string& rel) {
   return std::filesystem::path(CEMDEM_SOURCE_DIR) / rel;
 }
 
+// The run cache every test case of a campaign shares: beside the test cases'
+// own scratch directories (tests/catch_main.cc gives each its TMPDIR), so one
+// build tree's cases share it and another build tree's do not.
+inline std::filesystem::path shared_cache(const std::string& campaign_file) {
+  return std::filesystem::temp_directory_path().parent_path() / ("gap-cache-" + campaign_file);
+}
+
 // Twin `name` of the campaign `campaign` (tests/gap/...) on the rows of
 // `conditions`, then its diagnosis; returns the diagnosis' gap.json.
 inline nlohmann::json diagnose_twin(const std::string& name, const std::string& effects,
@@ -44,7 +51,7 @@ inline nlohmann::json diagnose_twin(const std::string& name, const std::string& 
                                     const std::string& conditions = "twin_conditions.csv",
                                     const std::string& candidates = kCandidates) {
   namespace fs = std::filesystem;
-  const fs::path cache = fs::temp_directory_path() / ("cemdem-test-gap-cache-" + campaign_file);
+  const fs::path cache = shared_cache(campaign_file);
   const fs::path dir = scratch_dir("gap-twin-" + name);
   fs::create_directories(dir);
   const std::string campaign = source("tests/gap/" + campaign_file).string();
