@@ -58,6 +58,7 @@ find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(Catch2 2 REQUIRED)
 find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)
 
@@ -82,6 +83,7 @@ target_compile_options(cemdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
                                                  -Wnon-virtual-dtor -Woverloaded-virtual -Wno-psabi)
 
 add_subdirectory(dem)
+add_subdirectory(distributed)
 add_subdirectory(fem_membrane)
 add_subdirectory(coupling)
 add_subdirectory(snapshot)

@@ -2,7 +2,7 @@
 # ParameterHandler); the rest builds against the DEM core and triaxial/
 add_library(cemdem_app STATIC deal_parameters.cc scenarios.cc gap_command.cc)
 target_include_directories(cemdem_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cemdem_app PUBLIC cemdem_dem cemdem_triaxial cemdem_fem_membrane cemdem_gap
+target_link_libraries(cemdem_app PUBLIC cemdem_dem cemdem_distributed cemdem_triaxial cemdem_fem_membrane cemdem_gap
                                         nlohmann_json::nlohmann_json
                                  PRIVATE cemdem_dealii cemdem_warnings)
 
@@ -15,5 +15,6 @@ target_link_libraries(cemdem_compare PUBLIC cemdem_dem cemdem_triaxial cemdem_ga
                                      PRIVATE cemdem_warnings)
 
 add_executable(cemdem main.cc)
-target_link_libraries(cemdem PRIVATE cemdem_app cemdem_bench cemdem_analysis cemdem_compare CLI11::CLI11
+target_link_libraries(cemdem PRIVATE cemdem_app cemdem_bench cemdem_analysis cemdem_compare
+                                     cemdem_distributed CLI11::CLI11
                                      cemdem_warnings)

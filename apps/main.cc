@@ -25,12 +25,14 @@
 #include "apps/openmp_wait.h"
 #include "apps/scenarios.h"
 #include "dem/error.h"
+#include "distributed/communicator.h"
 
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <system_error>
 
 namespace {
@@ -223,6 +225,7 @@ int run_case(const RunCommand& c, cemdem::DealParameterSet& prm) {
     options.output_dir = ".";
   options.parameters = nlohmann::json::parse(prm.json());
   options.progress = !c.quiet;
+  options.distributed = cemdem::distributed::launched_by_mpirun();
   cemdem::run_scenario(prm, options);
   std::cout << "cemdem: results in " << options.output_dir.string() << '\n';
   return 0;
@@ -232,6 +235,18 @@ int run_case(const RunCommand& c, cemdem::DealParameterSet& prm) {
 
 int main(int argc, char** argv) {
   cemdem::settle_openmp_wait_policy(argv);
+  // Under mpirun every rank runs this; rank 0 speaks for them (the ranks
+  // read the same input and meet the same bad input; an error in a run is
+  // printed by the rank that meets it, distributed/file_case.cc).
+  std::optional<cemdem::distributed::MpiSession> mpi;
+  if (cemdem::distributed::launched_by_mpirun()) {
+    mpi.emplace(argc, argv);
+    if (cemdem::distributed::rank() != 0) {
+      // No buffer: what they write is dropped.
+      std::cout.rdbuf(nullptr);
+      std::cerr.rdbuf(nullptr);
+    }
+  }
   CLI::App app{"cemdem: discrete-element triaxial and shear-wave tests on cemented sand"};
   app.require_subcommand(1);
   RunCommand run;

@@ -11,6 +11,7 @@
 #include "dem/plane_wall.h"
 #include "dem/progress.h"
 #include "dem/simulation.h"
+#include "distributed/file_case.h"
 #include "fem_membrane/membrane_case.h"
 #include <filesystem>
 #include <stdexcept>
@@ -41,8 +42,14 @@ void run_scenario(DealParameterSet& prm, const RunOptions& options) {
                 ": --restart and --stop-after-steps are for the triaxial "
                 "scenario (the only one that writes checkpoints), not '" +
                 scenario + "'");
+  if (options.distributed && scenario != "particles from file")
+    throw Error(prm.source() +
+                ": under mpirun only the scenario 'particles from file' runs "
+                "(decomposed over the ranks); run '" +
+                scenario + "' without mpirun");
   if (scenario == "particles from file")
-    return run_particle_file_case(prm, options);
+    return options.distributed ? distributed::run_particle_file_case(prm, options)
+                               : run_particle_file_case(prm, options);
   if (scenario == "triaxial") {
     membrane::MembraneParameters sleeve;
     try {

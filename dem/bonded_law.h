@@ -150,6 +150,12 @@ public:
   BondCounts counts() const override;
   // Cumulative elastic energy of bonds at the moment they broke [J].
   double energy_released() const override { return released_; }
+  // A distributed run (distributed/): each rank's share of the released
+  // energy, or the ranks' sum and their events in a state assembled from them.
+  void set_energy_released(double e) { released_ = e; }
+  void append_events(std::span<const BondFailureEvent> e) {
+    events_.insert(events_.end(), e.begin(), e.end());
+  }
 
   // Pins the instruction set of both kernels (for tests and benchmarks);
   // refused if the CPU lacks it.

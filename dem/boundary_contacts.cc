@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
+#include <numeric>
+#include <type_traits>
 
 namespace cemdem {
 
@@ -314,6 +317,46 @@ void BoundaryContacts::load(const StateArchive& a) {
     index_[k] = static_cast<std::uint32_t>(k);
   }
   now_.clear();
+}
+
+std::vector<std::byte>
+BoundaryContacts::export_selected(const std::function<bool(GlobalId)>& selected) const {
+  static_assert(std::is_trivially_copyable_v<Contact>);
+  std::vector<std::byte> out;
+  for (const Contact& c : old_)
+    if (selected(c.id)) {
+      const auto* b = reinterpret_cast<const std::byte*>(&c);
+      out.insert(out.end(), b, b + sizeof(Contact));
+    }
+  return out;
+}
+
+void BoundaryContacts::import(std::span<const std::byte> bytes) {
+  if (bytes.size() % sizeof(Contact) != 0)
+    throw Error("boundary contacts: a message of " + std::to_string(bytes.size()) +
+                " bytes is not a whole number of contacts");
+  for (std::size_t at = 0; at < bytes.size(); at += sizeof(Contact)) {
+    Contact c;
+    std::memcpy(&c, bytes.data() + at, sizeof(Contact));
+    const auto same =
+        std::find_if(old_.begin(), old_.end(), [&](const Contact& o) { return o.id == c.id; });
+    if (same != old_.end())
+      *same = c;
+    else
+      old_.push_back(c);
+  }
+  index_.resize(old_.size());
+  std::iota(index_.begin(), index_.end(), 0u);
+  std::sort(index_.begin(), index_.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return old_[a].id < old_[b].id; });
+  cursor_ = 0;
+}
+
+void BoundaryContacts::clear() {
+  old_.clear();
+  now_.clear();
+  index_.clear();
+  cursor_ = 0;
 }
 
 } // namespace cemdem

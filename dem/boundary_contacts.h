@@ -19,6 +19,8 @@
 #include "dem/hertz_mindlin.h"
 #include "dem/hertz_mindlin_law.h"
 
+#include <cstddef>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -110,6 +112,13 @@ public:
   // The contact histories, for checkpoints (Boundary::save).
   void save(StateArchive& a) const;
   void load(const StateArchive& a);
+
+  // Distributed runs (distributed/): the histories of the particles
+  // `selected` picks, as bytes to go with them to another rank; their
+  // arrival there (a key already here is replaced); none at all.
+  std::vector<std::byte> export_selected(const std::function<bool(GlobalId)>& selected) const;
+  void import(std::span<const std::byte> bytes);
+  void clear();
 
 private:
   Vec3 apply_branch(Particles& p, std::size_t k, const Vec3& n, double overlap, const Vec3& branch,

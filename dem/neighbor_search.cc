@@ -419,6 +419,15 @@ void NeighborSearch::load(const StateArchive& a) {
   displacement_ = std::numeric_limits<double>::infinity();
 }
 
+void index_pairs(std::size_t n, PairList& pairs) {
+  pairs.begin.assign(n + 1, 0);
+  for (std::uint32_t i : pairs.i)
+    ++pairs.begin[i + 1];
+  std::partial_sum(pairs.begin.begin(), pairs.begin.end(), pairs.begin.begin());
+  transpose_pairs(n, pairs);
+  pairs.set_touching_unknown();
+}
+
 void save_pair_list(StateArchive& a, const PairList& pairs) {
   ArchiveScope s(a, "pairs");
   const std::size_t n = pairs.size();

@@ -52,6 +52,16 @@ public:
 
   std::size_t builds() const { return builds_; }
 
+  // The positions at the last build and the build count, for a state
+  // assembled from a distributed run's ranks (distributed/); a set starts a
+  // new epoch.
+  const std::vector<Vec3>& positions_at_build() const { return x_at_build_; }
+  void set_positions_at_build(std::vector<Vec3> x, std::size_t builds) {
+    x_at_build_ = std::move(x);
+    builds_ = builds;
+    new_epoch();
+  }
+
   // Skin, sort interval, rebuild count (it decides when the next sort is due)
   // and the positions of the last build and a pending invalidation (when the
   // next rebuild is due). A load starts a new epoch of the drift.
@@ -79,6 +89,10 @@ private:
 // The pair list with its history, in its exact order (the force sums depend on it).
 void save_pair_list(StateArchive& a, const PairList& pairs);
 void load_pair_list(const StateArchive& a, PairList& pairs);
+
+// Sets begin, tbegin, tpair and the touching flags of a list whose i and j
+// (i < j) are set and ordered by i, then j, over n particles.
+void index_pairs(std::size_t n, PairList& pairs);
 
 std::vector<std::pair<GlobalId, GlobalId>> brute_force_pairs(const Particles& p,
                                                              const Domain& domain, double skin);

@@ -13,9 +13,11 @@
 #include "dem/simulation.h"
 #include "dem/vtk_output.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <numeric>
 #include <sstream>
 
 namespace cemdem {
@@ -109,16 +111,6 @@ std::uint16_t add_materials(ParameterSet& prm, Simulation& sim) {
   return sim.materials.add(parse_material_parameters(prm, "wall"));
 }
 
-// What the subsection "Particles from file" asks for.
-struct FileCase {
-  std::filesystem::path path; // the particle file
-  std::vector<ParticleRecord> records;
-  double end_time = 0;        // [s]
-  double output_interval = 0; // [s], 0: 200 rows
-  double vtk_interval = 0;    // [s], 0: first and last state
-  std::vector<GlobalId> tracked;
-};
-
 // Reads the subsection and adds the file's spheres to sim.
 FileCase read_particles_section(ParameterSet& prm, const RunOptions& options, Simulation& sim) {
   Subsection s(prm, "Particles from file");
@@ -165,13 +157,6 @@ nlohmann::json install_case_bonds(Simulation& sim, const BondParameters& bp) {
           {"cement_content", r.cement_content},
           {"stable_time_step", r.stable_time_step}};
 }
-
-// How many steps, and every how many a history row and a snapshot (0: none
-// between the first and the last).
-struct StepPlan {
-  double dt = 0; // [s]
-  std::size_t total = 0, out_every = 1, vtk_every = 0;
-};
 
 StepPlan plan_steps(ParameterSet& prm, const FileCase& fc, double dt) {
   const double steps = std::ceil(fc.end_time / dt - 1e-9);
@@ -282,47 +267,72 @@ private:
 // Runs the planned steps, recording and checking the state every out_every
 // steps; an unstable state stops the run with the last good one written.
 // Returns the wall time of the loop and its output [s].
-double run_steps(Simulation& sim, const StepPlan& plan, RunOutput& out, const RunOptions& options) {
+double run_steps(CaseStepper& stepper, const StepPlan& plan, std::unique_ptr<RunOutput>& out,
+                 const RunOptions& options) {
   const double dt = plan.dt;
-  Particles last_good = sim.particles;
+  Simulation* whole = stepper.whole();
+  Particles last_good;
+  if (whole)
+    last_good = whole->particles;
   const auto wall_start = std::chrono::steady_clock::now();
-  Progress progress("run", options.progress);
-  out.record();
-  out.snapshot();
+  Progress progress("run", options.progress && whole);
+  if (out) {
+    out->record();
+    out->snapshot();
+  }
   try {
     for (std::size_t s = 1; s <= plan.total; ++s) {
-      sim.step();
-      if (s % plan.out_every == 0 || s == plan.total) {
-        sim.check_finite();
-        if (!energy_finite(sim.energy())) {
+      stepper.step();
+      const bool snapshot = plan.vtk_every && s % plan.vtk_every == 0 && s != plan.total;
+      if (s % plan.out_every == 0 || s == plan.total || snapshot)
+        whole = stepper.whole();
+      if (whole && (s % plan.out_every == 0 || s == plan.total)) {
+        whole->check_finite();
+        if (!energy_finite(whole->energy())) {
           std::ostringstream m;
-          m << "unstable at step " << s << " (t = " << sim.time()
+          m << "unstable at step " << s << " (t = " << whole->time()
             << " s): the energy balance is not finite (a velocity, force or work beyond the "
                "double range; dt = "
             << dt << " s)";
           throw Error(m.str());
         }
-        out.record();
-        last_good = sim.particles;
+        out->record();
+        last_good = whole->particles;
         std::ostringstream d;
-        d << "t = " << std::setprecision(4) << sim.time() << " s";
+        d << "t = " << std::setprecision(4) << whole->time() << " s";
         progress.update(static_cast<double>(s) / static_cast<double>(plan.total), d.str());
       }
-      if (plan.vtk_every && s % plan.vtk_every == 0 && s != plan.total)
-        out.snapshot();
+      if (whole && snapshot)
+        out->snapshot();
     }
   } catch (const WriteError&) {
     throw; // nothing more is written
   } catch (const Error& e) {
-    out.flush_history();
+    if (!out)
+      throw;
+    out->flush_history();
     write_particle_file(options.output_dir / "last_good_state.csv", last_good);
     throw Error(std::string(e.what()) + "; the last good state is in " +
                 (options.output_dir / "last_good_state.csv").string());
   }
+  if (!out)
+    return 0;
   progress.finish();
-  out.snapshot();
-  out.commit();
+  out->snapshot();
+  out->commit();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+}
+
+// The particles sorted by global id: a final state that does not depend on
+// how the run ordered them.
+Particles in_id_order(const Particles& p) {
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  Particles sorted = p;
+  sorted.reorder(order);
+  return sorted;
 }
 
 void write_summary(const Simulation& sim, const StepPlan& plan, const RunOptions& options,
@@ -369,11 +379,13 @@ void write_summary(const Simulation& sim, const StepPlan& plan, const RunOptions
 
 } // namespace
 
-void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
-  // Everything is read and checked before the output directory exists.
-  Simulation sim;
+ParticleFileSetup set_up_particle_file_case(ParameterSet& prm, const RunOptions& options,
+                                            bool id_order) {
+  ParticleFileSetup setup;
+  Simulation& sim = *setup.sim;
   const std::uint16_t wall_material = add_materials(prm, sim);
-  const FileCase fc = read_particles_section(prm, options, sim);
+  setup.file = read_particles_section(prm, options, sim);
+  const FileCase& fc = setup.file;
   add_walls(prm, sim, wall_material, fc);
   const SimulationSettings settings = parse_simulation_parameters(prm);
   // The pair law before the time step: a law's own stiffness may bound it.
@@ -381,27 +393,60 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   const auto effects = std::make_shared<const ActiveEffects>(parse_effects(prm));
   sim.set_pair_interaction(make_pair_law(parse_laws(prm), bp.install, effects));
   apply_simulation_settings(settings, sim, prm);
+  if (id_order)
+    sim.neighbor_search().set_sort_interval(0);
 
   // Cement the packing as read, at t = 0, when asked (subsection Bonds).
   // (The bonded law also serves an uncemented run whose effects act on the
   // contacts; bond outputs are for cemented runs.)
-  BondCarrier* bonded = bp.install ? sim.pair_interaction().bond_carrier() : nullptr;
-  nlohmann::json bond_report;
+  setup.cemented = bp.install;
   if (bp.install)
-    bond_report = install_case_bonds(sim, bp);
+    setup.bond_report = install_case_bonds(sim, bp);
   // After the bonds: they may have lowered the step.
-  const StepPlan plan = plan_steps(prm, fc, sim.time_step());
+  setup.plan = plan_steps(prm, fc, sim.time_step());
 
   sim.initialise();
   if (!energy_finite(sim.energy()))
     throw Error(fc.path.string() +
                 ": the energy of the initial state is not finite (velocities, spins or "
                 "overlaps too large for a double)");
+  return setup;
+}
 
-  std::filesystem::create_directories(options.output_dir);
-  RunOutput out(options.output_dir, sim, bonded, fc.tracked);
-  const double wall = run_steps(sim, plan, out, options);
-  write_summary(sim, plan, options, bonded, bond_report, fc.tracked, wall);
+void run_particle_file_steps(const ParticleFileSetup& setup, CaseStepper& stepper,
+                             const RunOptions& options) {
+  Simulation* whole = stepper.whole();
+  std::unique_ptr<RunOutput> out;
+  BondCarrier* bonded = nullptr;
+  if (whole) {
+    bonded = setup.cemented ? whole->pair_interaction().bond_carrier() : nullptr;
+    std::filesystem::create_directories(options.output_dir);
+    out = std::make_unique<RunOutput>(options.output_dir, *whole, bonded, setup.file.tracked);
+  }
+  const double wall = run_steps(stepper, setup.plan, out, options);
+  if (!whole)
+    return;
+  write_summary(*whole, setup.plan, options, bonded, setup.bond_report, setup.file.tracked, wall);
+  write_particle_file(options.output_dir / "final_state.csv", in_id_order(whole->particles));
+}
+
+namespace {
+class SerialStepper final : public CaseStepper {
+public:
+  explicit SerialStepper(Simulation& sim) : sim_(sim) {}
+  void step() override { sim_.step(); }
+  Simulation* whole() override { return &sim_; }
+
+private:
+  Simulation& sim_;
+};
+} // namespace
+
+void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
+  // Everything is read and checked before the output directory exists.
+  ParticleFileSetup setup = set_up_particle_file_case(prm, options, false);
+  SerialStepper stepper(*setup.sim);
+  run_particle_file_steps(setup, stepper, options);
 }
 
 } // namespace cemdem

@@ -19,6 +19,8 @@ std::size_t Particles::add(GlobalId gid, const Vec3& pos, double r, double densi
   inertia.push_back(0.4 * m * r * r);
   material.push_back(mat);
   fixed.push_back(0);
+  if (!ghost.empty())
+    ghost.push_back(0);
   return id.size() - 1;
 }
 
@@ -44,6 +46,8 @@ void Particles::reorder(std::span<const std::size_t> new_to_old) {
   permute(inertia, new_to_old);
   permute(material, new_to_old);
   permute(fixed, new_to_old);
+  if (!ghost.empty())
+    permute(ghost, new_to_old);
 }
 
 void Particles::zero_forces() {

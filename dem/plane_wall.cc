@@ -37,7 +37,7 @@ void PlaneWall::build_near_list(const Particles& p) {
   margin_ = 0.5 * r_max;
   near_.clear();
   for (std::size_t k = 0; k < p.size(); ++k)
-    if (dot(p.x[k] - point_, normal_) < p.radius[k] + margin_)
+    if (!p.is_ghost(k) && dot(p.x[k] - point_, normal_) < p.radius[k] + margin_)
       near_.push_back(static_cast<std::uint32_t>(k));
   mark_ = DriftMark::at(*drift_);
   offset_at_build_ = dot(point_, normal_);
@@ -48,7 +48,8 @@ void PlaneWall::add_forces(Particles& p, const MaterialTable& materials, double 
                            EnergyTally& dissipated) {
   const auto touch = [&](std::size_t k, std::vector<BoundaryContacts::Request>& out) {
     const double overlap = p.radius[k] - dot(p.x[k] - point_, normal_);
-    if (overlap > 0)
+    // A ghost's owner applies its contact (dem/particles.h).
+    if (overlap > 0 && !p.is_ghost(k))
       out.push_back({static_cast<std::uint32_t>(k), &materials.pair(material_, p.material[k]),
                      normal_, overlap, -(p.radius[k] - 0.5 * overlap) * normal_, velocity_,
                      p.id[k]});

@@ -40,6 +40,16 @@ public:
   void set_velocity(const Vec3& v) { velocity_ = v; }
   void set_point(const Vec3& x) { point_ = x; }
 
+  // Distributed runs (distributed/): the contact histories that go with
+  // migrating particles (BoundaryContacts), and the reaction and work of a
+  // wall whose contacts are split over the ranks: each rank's share, or
+  // their sum in a state assembled from them [N, J].
+  BoundaryContacts& contact_history() { return contacts_; }
+  void set_reaction(const Vec3& force, double work) {
+    force_ = force;
+    work_ = work;
+  }
+
 private:
   std::string name_;
   Vec3 point_, normal_, velocity_;

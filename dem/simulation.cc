@@ -115,9 +115,13 @@ void Simulation::initialise() {
 }
 
 void Simulation::compute_forces() {
-  out_.resize(pairs_.size());
-  // Sets f and t to the pair sums (no zeroing pass before).
-  law_->compute_and_assign(particles, domain, materials, pairs_, dt_, out_, dissipated_);
+  if (exchange_) {
+    exchange_->pair_forces(*this, out_, dissipated_, dt_);
+  } else {
+    out_.resize(pairs_.size());
+    // Sets f and t to the pair sums (no zeroing pass before).
+    law_->compute_and_assign(particles, domain, materials, pairs_, dt_, out_, dissipated_);
+  }
   const ParticleDrift drift = search_.drift();
   for (auto& b : boundaries_) {
     b->set_drift(drift);
@@ -148,24 +152,35 @@ void Simulation::step() {
     p.x[k] += dt * p.v[k];
   }
   // The drift leaves v as the half kick made it.
+  if (exchange_)
+    exchange_->after_drift(*this);
   if (norm2(gravity) > 0)
-    work_gravity_ += dt * chunked_sum(n, [&](std::size_t k) {
-                       return p.mass[k] / density_scaling_ * dot(gravity, p.v[k]);
-                     });
+    work_gravity_ +=
+        dt * chunked_sum(n, [&](std::size_t k) {
+          return p.is_ghost(k) ? 0.0 : p.mass[k] / density_scaling_ * dot(gravity, p.v[k]);
+        });
 
   for (auto& b : boundaries_)
     b->advance(time_, dt);
   time_ += dt;
   ++step_;
 
-  if (search_.needs_rebuild(p)) {
-    check_finite();
-    search_.build(p, domain, pairs_);
+  bool due = search_.needs_rebuild(p);
+  if (exchange_)
+    due = exchange_->rebuild_due(due);
+  if (due) {
+    if (exchange_) {
+      exchange_->rebuild(*this); // migration: the particles change
+    } else {
+      check_finite();
+      search_.build(p, domain, pairs_);
+    }
   }
   compute_forces();
 
-#pragma omp parallel for schedule(static) if (n >= parallel_min_items)
-  for (std::size_t k = 0; k < n; ++k) {
+  const std::size_t m = p.size();
+#pragma omp parallel for schedule(static) if (m >= parallel_min_items)
+  for (std::size_t k = 0; k < m; ++k) {
     if (p.fixed[k])
       continue;
     p.v[k] += (h / p.mass[k]) * p.f[k];
@@ -190,10 +205,13 @@ void Simulation::rebase_energy() {
 EnergyBalance Simulation::energy() const {
   const Particles& p = particles;
   EnergyBalance e;
-  e.kinetic_translational =
-      chunked_sum(p.size(), [&](std::size_t k) { return 0.5 * p.mass[k] * norm2(p.v[k]); });
-  e.kinetic_rotational =
-      chunked_sum(p.size(), [&](std::size_t k) { return 0.5 * p.inertia[k] * norm2(p.w[k]); });
+  // A ghost's energy is its owner's (dem/particles.h).
+  e.kinetic_translational = chunked_sum(p.size(), [&](std::size_t k) {
+    return p.is_ghost(k) ? 0.0 : 0.5 * p.mass[k] * norm2(p.v[k]);
+  });
+  e.kinetic_rotational = chunked_sum(p.size(), [&](std::size_t k) {
+    return p.is_ghost(k) ? 0.0 : 0.5 * p.inertia[k] * norm2(p.w[k]);
+  });
   e.strain_pairs = law_->strain_energy(p, domain, materials, pairs_);
   for (const auto& b : boundaries_) {
     e.strain_boundaries += b->strain_energy(p, materials);

@@ -38,6 +38,32 @@ struct EnergyBalance {
   double error() const { return total() - initial - work_boundaries - work_gravity; }
 };
 
+class Simulation;
+
+// The part of a step a distributed run (distributed/) does differently: the
+// ghosts refreshed after the drift, the rebuild decided over every rank, the
+// rebuild with the particles' migration, and the pair forces with the pairs
+// other ranks computed. Without one the step is the serial one.
+class StepExchange {
+public:
+  virtual ~StepExchange() = default;
+  virtual void after_drift(Simulation& sim) = 0;
+  // Whether any rank's list is due, given this rank's answer.
+  virtual bool rebuild_due(bool here) = 0;
+  virtual void rebuild(Simulation& sim) = 0;
+  // Sets `out` to this rank's pair outputs, p.f and p.t to the pair sums, and
+  // adds the pairs' dissipation over the step dt [s].
+  virtual void pair_forces(Simulation& sim, std::vector<PairOutput>& out, EnergyTally& dissipated,
+                           double dt) = 0;
+};
+
+// The cumulative tallies the step adds to, which a distributed run splits
+// over its ranks and sums for output and checkpoints.
+struct StepTallies {
+  EnergyTally dissipated;  // [J]
+  double work_gravity = 0; // [J]
+};
+
 class Simulation {
 public:
   Simulation();
@@ -96,6 +122,21 @@ public:
   // stopped (triaxial/specimen.cc); the tallies go on accumulating.
   void rebase_energy();
 
+  // The distributed part of the step (null: serial); not owned.
+  void set_exchange(StepExchange* e) { exchange_ = e; }
+  StepTallies tallies() const { return {dissipated_, work_gravity_}; }
+  void set_tallies(const StepTallies& t) {
+    dissipated_ = t.dissipated;
+    work_gravity_ = t.work_gravity;
+  }
+  // Sets the clock and the pair outputs: a state assembled from a
+  // distributed run's ranks (distributed/).
+  void set_clock(double time, std::size_t steps_done) {
+    time_ = time;
+    step_ = steps_done;
+  }
+  void set_pair_output(std::vector<PairOutput> out) { out_ = std::move(out); }
+
   // Throws Error naming the first particle whose state is not finite.
   void check_finite() const;
 
@@ -117,6 +158,7 @@ private:
 
   std::unique_ptr<PairInteraction> law_;
   std::vector<std::unique_ptr<Boundary>> boundaries_;
+  StepExchange* exchange_ = nullptr;
   NeighborSearch search_;
   PairList pairs_;
   std::vector<PairOutput> out_;

@@ -1,0 +1,13 @@
+# MPI domain decomposition of the particles-from-file scenario. The only
+# folder that calls MPI: the serial core (dem/) knows it through
+# StepExchange (dem/simulation.h) and the ghost flags of its particles.
+add_library(cemdem_distributed STATIC
+  communicator.cc
+  slabs.cc
+  exchange.cc
+  migration.cc
+  assemble.cc
+  file_case.cc)
+target_include_directories(cemdem_distributed PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cemdem_distributed PUBLIC cemdem_dem MPI::MPI_CXX
+                                         PRIVATE cemdem_warnings)

@@ -1,0 +1,151 @@
+#include "distributed/communicator.h"
+
+#include "dem/error.h"
+
+#include <cstdlib>
+#include <limits>
+#include <mpi.h>
+#include <numeric>
+
+namespace cemdem::distributed {
+
+namespace {
+void check(int code, const char* what) {
+  if (code != MPI_SUCCESS)
+    throw Error(std::string("MPI: ") + what + " failed");
+}
+} // namespace
+
+MpiSession::MpiSession(int& argc, char**& argv) {
+  int provided = 0;
+  check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+}
+
+MpiSession::~MpiSession() {
+  MPI_Finalize();
+}
+
+bool launched_by_mpirun() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+    if (std::getenv(v))
+      return true;
+  return false;
+}
+
+int rank() {
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+int ranks() {
+  int n = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  return n;
+}
+
+void abort_all(int code) {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);
+}
+
+std::vector<Bytes> all_to_all(const std::vector<Bytes>& out) {
+  const int n = ranks();
+  std::vector<int> scount(n), sdispl(n), rcount(n), rdispl(n);
+  for (int d = 0; d < n; ++d) {
+    if (out[d].size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw Error("MPI: a message of more than 2 GiB");
+    scount[d] = static_cast<int>(out[d].size());
+  }
+  check(MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, MPI_COMM_WORLD),
+        "MPI_Alltoall");
+  std::exclusive_scan(scount.begin(), scount.end(), sdispl.begin(), 0);
+  std::exclusive_scan(rcount.begin(), rcount.end(), rdispl.begin(), 0);
+  Bytes send(static_cast<std::size_t>(sdispl[n - 1] + scount[n - 1]));
+  for (int d = 0; d < n; ++d)
+    std::copy(out[d].begin(), out[d].end(), send.begin() + sdispl[d]);
+  Bytes recv(static_cast<std::size_t>(rdispl[n - 1] + rcount[n - 1]));
+  check(MPI_Alltoallv(send.data(), scount.data(), sdispl.data(), MPI_BYTE, recv.data(),
+                      rcount.data(), rdispl.data(), MPI_BYTE, MPI_COMM_WORLD),
+        "MPI_Alltoallv");
+  std::vector<Bytes> in(n);
+  for (int s = 0; s < n; ++s)
+    in[s].assign(recv.begin() + rdispl[s], recv.begin() + rdispl[s] + rcount[s]);
+  return in;
+}
+
+void all_to_all_doubles(const std::vector<double>& send, const std::vector<int>& send_counts,
+                        std::vector<double>& recv, const std::vector<int>& recv_counts) {
+  const int n = ranks();
+  std::vector<int> sdispl(n), rdispl(n);
+  std::exclusive_scan(send_counts.begin(), send_counts.end(), sdispl.begin(), 0);
+  std::exclusive_scan(recv_counts.begin(), recv_counts.end(), rdispl.begin(), 0);
+  check(MPI_Alltoallv(send.data(), send_counts.data(), sdispl.data(), MPI_DOUBLE, recv.data(),
+                      recv_counts.data(), rdispl.data(), MPI_DOUBLE, MPI_COMM_WORLD),
+        "MPI_Alltoallv");
+}
+
+bool any(bool here) {
+  int v = here ? 1 : 0, r = 0;
+  check(MPI_Allreduce(&v, &r, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD), "MPI_Allreduce");
+  return r != 0;
+}
+
+double max(double here) {
+  double r = 0;
+  check(MPI_Allreduce(&here, &r, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
+  return r;
+}
+
+std::uint64_t sum(std::uint64_t here) {
+  std::uint64_t r = 0;
+  check(MPI_Allreduce(&here, &r, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD), "MPI_Allreduce");
+  return r;
+}
+
+std::vector<Bytes> gather(const Bytes& mine) {
+  const int n = ranks();
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(n), displ(n);
+  check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
+  std::exclusive_scan(counts.begin(), counts.end(), displ.begin(), 0);
+  Bytes all(rank() == 0 ? static_cast<std::size_t>(displ[n - 1] + counts[n - 1]) : 0);
+  check(MPI_Gatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displ.data(), MPI_BYTE,
+                    0, MPI_COMM_WORLD),
+        "MPI_Gatherv");
+  std::vector<Bytes> out;
+  if (rank() == 0)
+    for (int s = 0; s < n; ++s)
+      out.emplace_back(all.begin() + displ[s], all.begin() + displ[s] + counts[s]);
+  return out;
+}
+
+Bytes broadcast(Bytes from_root) {
+  std::uint64_t n = from_root.size();
+  check(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  from_root.resize(n);
+  check(MPI_Bcast(from_root.data(), static_cast<int>(n), MPI_BYTE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  return from_root;
+}
+
+std::vector<double> sum_in_rank_order(const std::vector<double>& here) {
+  const int n = ranks();
+  const int m = static_cast<int>(here.size());
+  std::vector<double> all(static_cast<std::size_t>(m) * n);
+  check(MPI_Allgather(here.data(), m, MPI_DOUBLE, all.data(), m, MPI_DOUBLE, MPI_COMM_WORLD),
+        "MPI_Allgather");
+  std::vector<double> s(m, 0.0);
+  for (int r = 0; r < n; ++r)
+    for (int k = 0; k < m; ++k)
+      s[k] += all[static_cast<std::size_t>(r) * m + k];
+  return s;
+}
+
+void Reader::take(void* to, std::size_t n) {
+  if (at_ + n > b_.size())
+    throw Error("MPI: a message ended early");
+  std::memcpy(to, b_.data() + at_, n);
+  at_ += n;
+}
+
+} // namespace cemdem::distributed

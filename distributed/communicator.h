@@ -1,0 +1,94 @@
+#pragma once
+// The few collectives a distributed run needs, over MPI_COMM_WORLD, on bytes.
+//
+// Everything a rank sends is packed into one byte buffer per destination;
+// one all-to-all moves them. Reductions that must not depend on the order
+// messages arrive in are done by gathering the values and summing them in
+// rank order (sum_in_rank_order).
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <type_traits>
+#include <vector>
+
+namespace cemdem::distributed {
+
+// MPI_Init_thread (funneled: OpenMP threads never call MPI) for the lifetime
+// of the object; MPI_Finalize at its end.
+class MpiSession {
+public:
+  MpiSession(int& argc, char**& argv);
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+};
+
+// True when the process was started by mpirun (OpenMPI, MPICH or Slurm's
+// PMI): then `cemdem run` decomposes.
+bool launched_by_mpirun();
+
+using Bytes = std::vector<std::byte>;
+
+int rank();
+int ranks();
+[[noreturn]] void abort_all(int code);
+
+// Each rank sends out[d] to rank d and receives what rank s sent it in
+// result[s] (out.size() == ranks()).
+std::vector<Bytes> all_to_all(const std::vector<Bytes>& out);
+// The same for arrays of one trivially copyable type, counts fixed per
+// pair of ranks: `in` must already have the sizes the peers send.
+void all_to_all_doubles(const std::vector<double>& send, const std::vector<int>& send_counts,
+                        std::vector<double>& recv, const std::vector<int>& recv_counts);
+bool any(bool here);
+double max(double here);
+std::uint64_t sum(std::uint64_t here);
+// Every rank's bytes on rank 0, in rank order (empty elsewhere).
+std::vector<Bytes> gather(const Bytes& mine);
+// Rank 0's bytes on every rank.
+Bytes broadcast(Bytes from_root);
+// The ranks' values summed on every rank in rank order: the same bits for
+// a given rank count, whatever the order the messages arrive in.
+std::vector<double> sum_in_rank_order(const std::vector<double>& here);
+
+// Appends / reads trivially copyable values to and from a byte buffer.
+template <typename T>
+void put(Bytes& b, const T& v) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  const auto* p = reinterpret_cast<const std::byte*>(&v);
+  b.insert(b.end(), p, p + sizeof(T));
+}
+template <typename T>
+void put_span(Bytes& b, std::span<const T> v) {
+  put(b, static_cast<std::uint64_t>(v.size()));
+  static_assert(std::is_trivially_copyable_v<T>);
+  const auto* p = reinterpret_cast<const std::byte*>(v.data());
+  b.insert(b.end(), p, p + v.size_bytes());
+}
+
+class Reader {
+public:
+  explicit Reader(std::span<const std::byte> b) : b_(b) {}
+  template <typename T>
+  T get() {
+    T v;
+    take(&v, sizeof(T));
+    return v;
+  }
+  template <typename T>
+  std::vector<T> get_vector() {
+    std::vector<T> v(get<std::uint64_t>());
+    take(v.data(), v.size() * sizeof(T));
+    return v;
+  }
+  bool done() const { return at_ == b_.size(); }
+
+private:
+  void take(void* to, std::size_t n);
+  std::span<const std::byte> b_;
+  std::size_t at_ = 0;
+};
+
+} // namespace cemdem::distributed

@@ -1,0 +1,143 @@
+#include "distributed/exchange.h"
+
+#include "dem/bonded_law.h"
+#include "dem/error.h"
+#include "dem/plane_wall.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cemdem::distributed {
+
+namespace {
+constexpr int kDoublesPerGhost = 9;  // x, v, w
+constexpr int kDoublesPerOutput = 9; // force, torque_i, torque_j
+static_assert(sizeof(PairOutput) == kDoublesPerOutput * sizeof(double));
+} // namespace
+
+void Exchange::after_drift(Simulation& sim) {
+  Particles& p = sim.particles;
+  send_buf_.clear();
+  for (const auto& list : send_ghosts_)
+    for (std::uint32_t k : list)
+      for (const Vec3* a : {&p.x[k], &p.v[k], &p.w[k]})
+        send_buf_.insert(send_buf_.end(), {a->x, a->y, a->z});
+  std::size_t in = 0;
+  for (int c : ghost_recv_counts_)
+    in += static_cast<std::size_t>(c);
+  recv_buf_.resize(in);
+  all_to_all_doubles(send_buf_, ghost_send_counts_, recv_buf_, ghost_recv_counts_);
+  std::size_t at = 0;
+  for (const auto& list : recv_ghosts_)
+    for (std::uint32_t k : list) {
+      for (Vec3* a : {&p.x[k], &p.v[k], &p.w[k]}) {
+        *a = {recv_buf_[at], recv_buf_[at + 1], recv_buf_[at + 2]};
+        at += 3;
+      }
+    }
+}
+
+void Exchange::pair_forces(Simulation& sim, std::vector<PairOutput>& out, EnergyTally& dissipated,
+                           double dt) {
+  Particles& p = sim.particles;
+  PairList& computed = sim.pairs();
+  out.resize(computed.size());
+  sim.pair_interaction().compute(p, sim.domain, sim.materials, computed, dt, out, dissipated);
+
+  send_buf_.clear();
+  for (const auto& list : send_outputs_)
+    for (std::uint32_t q : list) {
+      const PairOutput& o = out[q];
+      for (const Vec3* a : {&o.force, &o.torque_i, &o.torque_j})
+        send_buf_.insert(send_buf_.end(), {a->x, a->y, a->z});
+    }
+  std::size_t in = 0;
+  for (int c : out_recv_counts_)
+    in += static_cast<std::size_t>(c);
+  recv_buf_.resize(in);
+  all_to_all_doubles(send_buf_, out_send_counts_, recv_buf_, out_recv_counts_);
+
+  out_all_.resize(gather_.size());
+  for (std::size_t q = 0; q < gather_.size(); ++q) {
+    const std::uint32_t f = from_[q];
+    if (f & kRemote) {
+      const double* r = recv_buf_.data() + static_cast<std::size_t>(f & ~kRemote) * 9;
+      out_all_[q] = {{r[0], r[1], r[2]}, {r[3], r[4], r[5]}, {r[6], r[7], r[8]}};
+    } else {
+      out_all_[q] = out[f];
+    }
+  }
+  assign_pair_forces(gather_, out_all_, p);
+}
+
+void Exchange::check_finite(const Simulation& sim) const {
+  std::string why;
+  try {
+    sim.check_finite();
+  } catch (const Error& e) {
+    why = e.what();
+  }
+  if (any(!why.empty()))
+    throw Error(why.empty() ? "unstable: a particle of another rank has a non-finite state" : why);
+}
+
+void Exchange::rebuild(Simulation& sim) {
+  check_finite(sim);
+  std::vector<PairRecord> kept;
+  std::vector<Migrant> owned;
+  migrate(sim, kept, owned);
+  make_ghosts(sim, std::move(owned));
+  make_lists(sim, kept);
+}
+
+void Exchange::decompose(Simulation& sim) {
+  if (ranks() != slabs_.ranks())
+    throw Error("distributed: " + std::to_string(slabs_.ranks()) + " slabs for " +
+                std::to_string(ranks()) + " ranks");
+  const int me = rank();
+  Particles& p = sim.particles;
+  std::vector<int> dest(p.size());
+  std::vector<Migrant> owned;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (k > 0 && !(p.id[k - 1] < p.id[k]))
+      throw Error("distributed: the particles are not in increasing id order");
+    if (sim.domain.any_periodic())
+      p.x[k] = sim.domain.wrap(p.x[k]);
+    dest[k] = slabs_.owner(p.x[k]);
+    if (dest[k] == me)
+      owned.push_back({p.id[k], p.x[k], p.v[k], p.w[k], p.f[k], p.t[k], p.radius[k], p.mass[k],
+                       p.inertia[k], p.material[k], p.fixed[k]});
+  }
+  std::vector<PairRecord> kept;
+  const PairList& pairs = sim.pairs();
+  for (std::size_t q = 0; q < pairs.size(); ++q)
+    if (dest[pairs.i[q]] == me && pairs.state[q].carries_history())
+      kept.push_back({p.id[pairs.i[q]], p.id[pairs.j[q]], pairs.state[q]});
+  const auto mine = [&](GlobalId g) {
+    const std::size_t k =
+        static_cast<std::size_t>(std::lower_bound(p.id.begin(), p.id.end(), g) - p.id.begin());
+    return k < p.size() && p.id[k] == g && dest[k] == me;
+  };
+  for (auto& b : sim.boundaries()) {
+    auto* wall = dynamic_cast<PlaneWall*>(b.get());
+    if (!wall)
+      throw Error("distributed: boundary '" + b->name() +
+                  "' cannot be split over ranks (plane walls only)");
+    BoundaryContacts& c = wall->contact_history();
+    const Bytes bytes = c.export_selected(mine);
+    c.clear();
+    c.import(bytes);
+    if (me != 0)
+      wall->set_reaction({}, 0.0);
+  }
+  if (me != 0) {
+    sim.set_tallies({});
+    if (auto* bonded = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction()))
+      bonded->set_energy_released(0);
+  }
+  make_ghosts(sim, std::move(owned));
+  make_lists(sim, kept);
+  sim.set_exchange(this);
+}
+
+} // namespace cemdem::distributed

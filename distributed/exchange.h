@@ -1,0 +1,113 @@
+#pragma once
+// A rank's part of a distributed run: the particles it owns, the ghosts it
+// holds of its neighbours' (dem/particles.h), and what goes between them in
+// a step (StepExchange, dem/simulation.h).
+//
+// Canonical order. Every rank keeps its owned and ghost particles together
+// in increasing global id, and never re-sorts them, so that local index
+// order is global id order. A pair is then oriented and computed exactly as
+// a serial run with the particles in id order ('sort interval' 0) computes
+// it: by the rank that owns its lower id, which keeps its history. The force
+// on a particle is summed over its pairs in the serial order (partners in
+// increasing id), the pairs computed on other ranks taken from their
+// outputs, which come back every step. So a run gives the same bits on any
+// number of ranks, and the same as that serial run.
+//
+// A step: the ghosts' positions, velocities and spins after the drift (one
+// all-to-all), the rebuild decision over all ranks, the pair outputs of the
+// pairs whose higher-id particle another rank owns (one all-to-all). At a
+// rebuild, every owned particle whose slab changed moves to its new owner
+// with the history of the pairs it computes (contact, bond record) and of
+// its wall contacts; then the ghosts and pair lists are made anew.
+
+#include "dem/parallel_bond.h"
+#include "dem/simulation.h"
+#include "distributed/communicator.h"
+#include "distributed/slabs.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace cemdem::distributed {
+
+// One particle as it travels between ranks.
+struct Migrant {
+  GlobalId id;
+  Vec3 x, v, w, f, t;
+  double radius, mass, inertia;
+  std::uint16_t material;
+  std::uint8_t fixed;
+};
+
+// The history of one pair by the global ids of its particles (a < b).
+struct PairRecord {
+  GlobalId a, b;
+  PairState state;
+};
+
+// A bond's record, going with the pair that carries it (PairState::bond
+// indexes the bond store, which every rank holds whole).
+struct BondRecord {
+  std::int32_t index;
+  Bond bond;
+};
+
+class Exchange final : public StepExchange {
+public:
+  // `ghost_width`: how far beyond its slab a rank holds ghosts [m]; at least
+  // the interaction range 2 r_max + skin.
+  Exchange(Slabs slabs, double ghost_width) : slabs_(std::move(slabs)), width_(ghost_width) {}
+
+  // From a state every rank holds whole (set up the same way on every rank,
+  // particles in id order): keeps what this rank owns, with its pair and
+  // wall histories, and makes the ghosts and lists. The cumulative tallies
+  // (dissipation, work, released bond energy) stay with rank 0.
+  void decompose(Simulation& sim);
+
+  void after_drift(Simulation& sim) override;
+  bool rebuild_due(bool here) override { return any(here); }
+  void rebuild(Simulation& sim) override;
+  void pair_forces(Simulation& sim, std::vector<PairOutput>& out, EnergyTally& dissipated,
+                   double dt) override;
+
+  std::size_t owned() const { return owned_; }
+  std::size_t ghosts() const { return owner_.size() - owned_; }
+  const Slabs& slabs() const { return slabs_; }
+
+  // The bond records of the bonds that broke on this rank: the only copy of
+  // their final state (migration.cc keeps it up to date).
+  const std::vector<std::int32_t>& broken_here() const { return broken_here_; }
+  void note_broken(std::int32_t bond) { broken_here_.push_back(bond); }
+
+private:
+  // migration.cc
+  void migrate(Simulation& sim, std::vector<PairRecord>& kept, std::vector<Migrant>& staying);
+  void make_ghosts(Simulation& sim, std::vector<Migrant> owned);
+  void make_lists(Simulation& sim, const std::vector<PairRecord>& kept);
+  void exchange_remote_pairs(Simulation& sim);
+  void check_finite(const Simulation& sim) const;
+
+  Slabs slabs_;
+  double width_; // [m]
+  std::size_t owned_ = 0;
+  std::vector<int> owner_; // rank owning each local particle
+  // Ghost refresh: the owned particles sent to each rank, the ghosts that
+  // each rank's values land in, in message order.
+  std::vector<std::vector<std::uint32_t>> send_ghosts_, recv_ghosts_;
+  std::vector<int> ghost_send_counts_, ghost_recv_counts_; // in doubles
+  // Pair outputs: the computed pairs whose j each rank owns, in list order.
+  std::vector<std::vector<std::uint32_t>> send_outputs_;
+  std::vector<int> out_send_counts_, out_recv_counts_; // in doubles
+  // Every pair of an owned particle, computed here or not, for the gather:
+  // from_[q] is its index in the computed list, or kRemote | its slot in
+  // the received outputs.
+  PairList gather_;
+  std::vector<std::uint32_t> from_;
+  std::vector<PairOutput> out_all_;
+  std::vector<double> send_buf_, recv_buf_;
+  std::vector<std::int32_t> broken_here_;
+};
+
+inline constexpr std::uint32_t kRemote = 0x80000000u;
+
+} // namespace cemdem::distributed

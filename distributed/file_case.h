@@ -1,0 +1,17 @@
+#pragma once
+// `mpirun -np N cemdem run CASE.prm` for the scenario "particles from file"
+// (dem/particle_file_case.h): the same case, files and summary, its
+// particles decomposed over the ranks in slabs (distributed/slabs.h).
+
+#include "dem/parameters.h"
+#include "dem/run_options.h"
+
+namespace cemdem::distributed {
+
+// Collective: every rank calls it with the same parameters. Bad input stops
+// every rank with the one message (printed by rank 0) before anything is
+// written; an error in the run stops every rank (MPI_Abort) after the rank
+// that met it printed it.
+void run_particle_file_case(ParameterSet& prm, const RunOptions& options);
+
+} // namespace cemdem::distributed

@@ -1,0 +1,293 @@
+// The rebuild of a distributed run: migration, ghosts, pair lists.
+#include "distributed/exchange.h"
+
+#include "dem/bonded_law.h"
+#include "dem/error.h"
+#include "dem/neighbor_search.h"
+#include "dem/plane_wall.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace cemdem::distributed {
+
+namespace {
+
+Migrant migrant(const Particles& p, std::size_t k) {
+  return {p.id[k],     p.x[k],    p.v[k],       p.w[k],        p.f[k],    p.t[k],
+          p.radius[k], p.mass[k], p.inertia[k], p.material[k], p.fixed[k]};
+}
+
+void append(Particles& p, const Migrant& m, std::uint8_t ghost) {
+  p.id.push_back(m.id);
+  p.x.push_back(m.x);
+  p.v.push_back(m.v);
+  p.w.push_back(m.w);
+  p.f.push_back(m.f);
+  p.t.push_back(m.t);
+  p.radius.push_back(m.radius);
+  p.mass.push_back(m.mass);
+  p.inertia.push_back(m.inertia);
+  p.material.push_back(m.material);
+  p.fixed.push_back(m.fixed);
+  p.ghost.push_back(ghost);
+}
+
+// Index of global id g among the sorted ids, or ids.size().
+std::size_t index_of(const std::vector<GlobalId>& ids, GlobalId g) {
+  const auto it = std::lower_bound(ids.begin(), ids.end(), g);
+  return it != ids.end() && *it == g ? static_cast<std::size_t>(it - ids.begin()) : ids.size();
+}
+
+BondedHertzMindlinLaw* bonded_law(Simulation& sim) {
+  return dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction());
+}
+
+} // namespace
+
+void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
+                       std::vector<Migrant>& staying) {
+  const int me = rank(), n_ranks = ranks();
+  Particles& p = sim.particles;
+  const std::size_t n = p.size();
+  std::vector<int> dest(n, -1);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (p.is_ghost(k))
+      continue;
+    if (sim.domain.any_periodic())
+      p.x[k] = sim.domain.wrap(p.x[k]);
+    dest[k] = slabs_.owner(p.x[k]);
+  }
+  // Per destination: the particles, the pairs they compute, their bonds,
+  // then each wall's contacts.
+  std::vector<std::vector<Migrant>> go(n_ranks);
+  for (std::size_t k = 0; k < n; ++k)
+    if (dest[k] >= 0) {
+      if (dest[k] == me)
+        staying.push_back(migrant(p, k));
+      else
+        go[dest[k]].push_back(migrant(p, k));
+    }
+  std::vector<std::vector<PairRecord>> pairs_to(n_ranks);
+  std::vector<std::vector<BondRecord>> bonds_to(n_ranks);
+  BondedHertzMindlinLaw* law = bonded_law(sim);
+  const PairList& pairs = sim.pairs();
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    const PairState& s = pairs.state[q];
+    if (!s.carries_history())
+      continue;
+    const PairRecord r{p.id[pairs.i[q]], p.id[pairs.j[q]], s};
+    const int d = dest[pairs.i[q]];
+    if (d == me) {
+      kept.push_back(r);
+      continue;
+    }
+    pairs_to[d].push_back(r);
+    if (s.bond >= 0)
+      bonds_to[d].push_back({s.bond, law->bonds()[static_cast<std::size_t>(s.bond)]});
+  }
+  std::vector<Bytes> out(n_ranks);
+  for (int d = 0; d < n_ranks; ++d) {
+    if (d == me)
+      continue;
+    put_span<Migrant>(out[d], go[d]);
+    put_span<PairRecord>(out[d], pairs_to[d]);
+    put_span<BondRecord>(out[d], bonds_to[d]);
+    const auto to_d = [&](GlobalId g) {
+      const std::size_t k = index_of(p.id, g);
+      return k < n && dest[k] == d;
+    };
+    for (auto& b : sim.boundaries())
+      put_span<std::byte>(out[d],
+                          static_cast<PlaneWall&>(*b).contact_history().export_selected(to_d));
+  }
+  const std::vector<Bytes> in = all_to_all(out);
+  for (int s = 0; s < n_ranks; ++s) {
+    if (s == me)
+      continue;
+    Reader r(in[s]);
+    for (const Migrant& m : r.get_vector<Migrant>())
+      staying.push_back(m);
+    for (const PairRecord& rec : r.get_vector<PairRecord>())
+      kept.push_back(rec);
+    for (const BondRecord& b : r.get_vector<BondRecord>())
+      law->bonds()[static_cast<std::size_t>(b.index)] = b.bond;
+    for (auto& b : sim.boundaries())
+      static_cast<PlaneWall&>(*b).contact_history().import(r.get_vector<std::byte>());
+  }
+}
+
+void Exchange::make_ghosts(Simulation& sim, std::vector<Migrant> owned) {
+  const int me = rank(), n_ranks = ranks();
+  std::sort(owned.begin(), owned.end(),
+            [](const Migrant& a, const Migrant& b) { return a.id < b.id; });
+  // Each owned particle to every rank whose slab is within the ghost width.
+  std::vector<std::vector<Migrant>> to(n_ranks);
+  std::vector<int> near;
+  for (const Migrant& m : owned) {
+    near.clear();
+    slabs_.ghost_ranks(m.x, width_, near);
+    for (int d : near)
+      to[d].push_back(m);
+  }
+  std::vector<Bytes> out(n_ranks);
+  for (int d = 0; d < n_ranks; ++d)
+    if (d != me)
+      put_span<Migrant>(out[d], to[d]);
+  const std::vector<Bytes> in = all_to_all(out);
+
+  // Owned and ghosts together in increasing id.
+  struct Entry {
+    Migrant m;
+    int owner;
+  };
+  std::vector<Entry> all;
+  all.reserve(owned.size());
+  for (const Migrant& m : owned)
+    all.push_back({m, me});
+  for (int s = 0; s < n_ranks; ++s)
+    if (s != me) {
+      Reader r(in[s]);
+      for (const Migrant& m : r.get_vector<Migrant>())
+        all.push_back({m, s});
+    }
+  std::sort(all.begin(), all.end(), [](const Entry& a, const Entry& b) { return a.m.id < b.m.id; });
+  for (std::size_t k = 1; k < all.size(); ++k)
+    if (all[k - 1].m.id == all[k].m.id)
+      throw Error("distributed: particle " + std::to_string(all[k].m.id) +
+                  " is owned by two ranks");
+  Particles p;
+  p.ghost.reserve(all.size());
+  owner_.clear();
+  for (const Entry& e : all) {
+    append(p, e.m, e.owner == me ? 0 : 1);
+    owner_.push_back(e.owner);
+  }
+  owned_ = owned.size();
+  sim.particles = std::move(p);
+
+  // The refresh lists in message order: each sender packed in increasing
+  // id, which the local order keeps.
+  const std::vector<GlobalId>& ids = sim.particles.id;
+  send_ghosts_.assign(n_ranks, {});
+  recv_ghosts_.assign(n_ranks, {});
+  for (int d = 0; d < n_ranks; ++d)
+    for (const Migrant& m : to[d])
+      send_ghosts_[d].push_back(static_cast<std::uint32_t>(index_of(ids, m.id)));
+  for (std::size_t k = 0; k < owner_.size(); ++k)
+    if (owner_[k] != me)
+      recv_ghosts_[owner_[k]].push_back(static_cast<std::uint32_t>(k));
+  ghost_send_counts_.assign(n_ranks, 0);
+  ghost_recv_counts_.assign(n_ranks, 0);
+  for (int d = 0; d < n_ranks; ++d) {
+    ghost_send_counts_[d] = static_cast<int>(send_ghosts_[d].size()) * 9;
+    ghost_recv_counts_[d] = static_cast<int>(recv_ghosts_[d].size()) * 9;
+  }
+}
+
+void Exchange::make_lists(Simulation& sim, const std::vector<PairRecord>& kept) {
+  Particles& p = sim.particles;
+  const std::size_t n = p.size();
+  // The history in local indices, as the search takes it over.
+  PairList history;
+  std::size_t bonded_before = 0;
+  for (const PairRecord& r : kept) {
+    const std::size_t a = index_of(p.id, r.a), b = index_of(p.id, r.b);
+    if (r.state.bond >= 0)
+      ++bonded_before;
+    if (a == n || b == n)
+      continue;
+    history.i.push_back(static_cast<std::uint32_t>(a));
+    history.j.push_back(static_cast<std::uint32_t>(b));
+    history.state.push_back(r.state);
+  }
+  // The particles are not those of the last build: a new epoch for the
+  // boundaries' lists (dem/boundary.h).
+  sim.neighbor_search().set_positions_at_build({}, sim.neighbor_search().builds());
+  PairList all;
+  all.i = std::move(history.i);
+  all.j = std::move(history.j);
+  all.state = std::move(history.state);
+  sim.neighbor_search().build(p, sim.domain, all);
+
+  // This rank computes the pairs whose lower id it owns.
+  PairList& computed = sim.pairs();
+  computed.i.clear();
+  computed.j.clear();
+  computed.state.clear();
+  std::size_t bonded_after = 0;
+  for (std::size_t q = 0; q < all.size(); ++q)
+    if (!p.is_ghost(all.i[q])) {
+      computed.i.push_back(all.i[q]);
+      computed.j.push_back(all.j[q]);
+      computed.state.push_back(all.state[q]);
+      bonded_after += all.state[q].bond >= 0;
+    }
+  if (bonded_after != bonded_before)
+    throw Error("distributed: " + std::to_string(bonded_before - bonded_after) +
+                " bonded pairs are farther apart than the ghost layer (" + std::to_string(width_) +
+                " m); their bonds would be lost");
+  index_pairs(n, computed);
+  exchange_remote_pairs(sim);
+}
+
+void Exchange::exchange_remote_pairs(Simulation& sim) {
+  const int me = rank(), n_ranks = ranks();
+  const Particles& p = sim.particles;
+  const PairList& computed = sim.pairs();
+  send_outputs_.assign(n_ranks, {});
+  std::vector<std::vector<std::array<GlobalId, 2>>> ids_to(n_ranks);
+  for (std::size_t q = 0; q < computed.size(); ++q) {
+    const int d = owner_[computed.j[q]];
+    if (d != me) {
+      send_outputs_[d].push_back(static_cast<std::uint32_t>(q));
+      ids_to[d].push_back({p.id[computed.i[q]], p.id[computed.j[q]]});
+    }
+  }
+  std::vector<Bytes> out(n_ranks);
+  for (int d = 0; d < n_ranks; ++d)
+    if (d != me)
+      put_span<std::array<GlobalId, 2>>(out[d], ids_to[d]);
+  const std::vector<Bytes> in = all_to_all(out);
+
+  // The gather list: the computed pairs and those whose outputs come in,
+  // ordered by (i, j) as one serial list would be.
+  struct Entry {
+    std::uint32_t i, j, from;
+  };
+  std::vector<Entry> e;
+  e.reserve(computed.size());
+  for (std::size_t q = 0; q < computed.size(); ++q)
+    e.push_back({computed.i[q], computed.j[q], static_cast<std::uint32_t>(q)});
+  out_send_counts_.assign(n_ranks, 0);
+  out_recv_counts_.assign(n_ranks, 0);
+  std::uint32_t slot = 0;
+  for (int s = 0; s < n_ranks; ++s) {
+    if (s == me)
+      continue;
+    Reader r(in[s]);
+    const auto ids = r.get_vector<std::array<GlobalId, 2>>();
+    for (const auto& g : ids) {
+      const std::size_t a = index_of(p.id, g[0]), b = index_of(p.id, g[1]);
+      if (a == p.size() || b == p.size() || p.is_ghost(b))
+        throw Error("distributed: rank " + std::to_string(s) + " computes pair (" +
+                    std::to_string(g[0]) + ", " + std::to_string(g[1]) +
+                    ") whose particles this rank does not hold");
+      e.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), kRemote | slot++});
+    }
+    out_recv_counts_[s] = static_cast<int>(ids.size()) * 9;
+    out_send_counts_[s] = static_cast<int>(send_outputs_[s].size()) * 9;
+  }
+  std::sort(e.begin(), e.end(),
+            [](const Entry& a, const Entry& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  gather_ = PairList{};
+  from_.clear();
+  for (const Entry& x : e) {
+    gather_.i.push_back(x.i);
+    gather_.j.push_back(x.j);
+    from_.push_back(x.from);
+  }
+  index_pairs(p.size(), gather_);
+}
+
+} // namespace cemdem::distributed
