@@ -37,10 +37,11 @@ void declare_all_parameters(DealParameterSet& prm) {
 
 void run_scenario(DealParameterSet& prm, const RunOptions& options) {
   const std::string scenario = prm.get("scenario");
-  if (scenario != "triaxial" && (!options.restart.empty() || options.stop_after_steps > 0))
+  if (scenario != "triaxial" && !options.distributed &&
+      (!options.restart.empty() || options.stop_after_steps > 0))
     throw Error(prm.source() +
                 ": --restart and --stop-after-steps are for the triaxial "
-                "scenario (the only one that writes checkpoints), not '" +
+                "scenario and, under mpirun, 'particles from file', not '" +
                 scenario + "'");
   if (options.distributed && scenario != "particles from file")
     throw Error(prm.source() +

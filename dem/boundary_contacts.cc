@@ -325,8 +325,9 @@ BoundaryContacts::export_selected(const std::function<bool(GlobalId)>& selected)
   std::vector<std::byte> out;
   for (const Contact& c : old_)
     if (selected(c.id)) {
-      const auto* b = reinterpret_cast<const std::byte*>(&c);
-      out.insert(out.end(), b, b + sizeof(Contact));
+      const std::size_t at = out.size();
+      out.resize(at + sizeof(Contact));
+      std::memcpy(out.data() + at, &c, sizeof(Contact));
     }
   return out;
 }

@@ -267,8 +267,8 @@ private:
 // Runs the planned steps, recording and checking the state every out_every
 // steps; an unstable state stops the run with the last good one written.
 // Returns the wall time of the loop and its output [s].
-double run_steps(CaseStepper& stepper, const StepPlan& plan, std::unique_ptr<RunOutput>& out,
-                 const RunOptions& options) {
+double run_steps(CaseStepper& stepper, const StepPlan& plan, std::size_t first_step,
+                 std::unique_ptr<RunOutput>& out, const RunOptions& options) {
   const double dt = plan.dt;
   Simulation* whole = stepper.whole();
   Particles last_good;
@@ -281,7 +281,7 @@ double run_steps(CaseStepper& stepper, const StepPlan& plan, std::unique_ptr<Run
     out->snapshot();
   }
   try {
-    for (std::size_t s = 1; s <= plan.total; ++s) {
+    for (std::size_t s = first_step; s <= plan.total; ++s) {
       stepper.step();
       const bool snapshot = plan.vtk_every && s % plan.vtk_every == 0 && s != plan.total;
       if (s % plan.out_every == 0 || s == plan.total || snapshot)
@@ -307,6 +307,9 @@ double run_steps(CaseStepper& stepper, const StepPlan& plan, std::unique_ptr<Run
     }
   } catch (const WriteError&) {
     throw; // nothing more is written
+  } catch (const Interrupted&) {
+    out.reset(); // the files stay as they are (.part), the checkpoint continues them
+    throw;
   } catch (const Error& e) {
     if (!out)
       throw;
@@ -423,7 +426,8 @@ void run_particle_file_steps(const ParticleFileSetup& setup, CaseStepper& steppe
     std::filesystem::create_directories(options.output_dir);
     out = std::make_unique<RunOutput>(options.output_dir, *whole, bonded, setup.file.tracked);
   }
-  const double wall = run_steps(stepper, setup.plan, out, options);
+  // From the step after the state's (a restarted run's is not 0).
+  const double wall = run_steps(stepper, setup.plan, setup.sim->steps_done() + 1, out, options);
   if (!whole)
     return;
   write_summary(*whole, setup.plan, options, bonded, setup.bond_report, setup.file.tracked, wall);

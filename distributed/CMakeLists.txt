@@ -9,5 +9,6 @@ add_library(cemdem_distributed STATIC
   assemble.cc
   file_case.cc)
 target_include_directories(cemdem_distributed PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cemdem_distributed PUBLIC cemdem_dem MPI::MPI_CXX
+# triaxial/ for the checkpoint's case identity (run_checkpoint.h).
+target_link_libraries(cemdem_distributed PUBLIC cemdem_dem cemdem_snapshot cemdem_triaxial MPI::MPI_CXX
                                          PRIVATE cemdem_warnings)

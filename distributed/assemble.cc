@@ -189,6 +189,8 @@ void assemble(Simulation& local, Exchange& exchange, Simulation* whole) {
         [&](const BondFailureEvent& a, const BondFailureEvent& b) { return key(a) < key(b); });
     law->append_events(events);
     law->set_energy_released(released);
+    // The clock of the next force evaluation, as the ranks' laws will count it.
+    law->set_clock(local.steps_done() + 1, local.time() + local.time_step());
   }
 }
 

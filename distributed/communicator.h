@@ -38,8 +38,8 @@ int ranks();
 // Each rank sends out[d] to rank d and receives what rank s sent it in
 // result[s] (out.size() == ranks()).
 std::vector<Bytes> all_to_all(const std::vector<Bytes>& out);
-// The same for arrays of one trivially copyable type, counts fixed per
-// pair of ranks: `in` must already have the sizes the peers send.
+// The same for doubles with the counts known on both sides (the refresh of
+// ghosts, the pair outputs): `recv` must already hold the sum of recv_counts.
 void all_to_all_doubles(const std::vector<double>& send, const std::vector<int>& send_counts,
                         std::vector<double>& recv, const std::vector<int>& recv_counts);
 bool any(bool here);
@@ -54,18 +54,22 @@ Bytes broadcast(Bytes from_root);
 std::vector<double> sum_in_rank_order(const std::vector<double>& here);
 
 // Appends / reads trivially copyable values to and from a byte buffer.
+inline void put_bytes(Bytes& b, const void* p, std::size_t n) {
+  const std::size_t at = b.size();
+  b.resize(at + n);
+  if (n > 0)
+    std::memcpy(b.data() + at, p, n);
+}
 template <typename T>
 void put(Bytes& b, const T& v) {
   static_assert(std::is_trivially_copyable_v<T>);
-  const auto* p = reinterpret_cast<const std::byte*>(&v);
-  b.insert(b.end(), p, p + sizeof(T));
+  put_bytes(b, &v, sizeof(T));
 }
 template <typename T>
 void put_span(Bytes& b, std::span<const T> v) {
-  put(b, static_cast<std::uint64_t>(v.size()));
   static_assert(std::is_trivially_copyable_v<T>);
-  const auto* p = reinterpret_cast<const std::byte*>(v.data());
-  b.insert(b.end(), p, p + v.size_bytes());
+  put(b, static_cast<std::uint64_t>(v.size()));
+  put_bytes(b, v.data(), v.size_bytes());
 }
 
 class Reader {

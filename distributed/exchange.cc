@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace cemdem::distributed {
 
@@ -101,23 +102,49 @@ void Exchange::decompose(Simulation& sim) {
   for (std::size_t k = 0; k < p.size(); ++k) {
     if (k > 0 && !(p.id[k - 1] < p.id[k]))
       throw Error("distributed: the particles are not in increasing id order");
-    if (sim.domain.any_periodic())
-      p.x[k] = sim.domain.wrap(p.x[k]);
-    dest[k] = slabs_.owner(p.x[k]);
+    // Where the last build left it (wrapped): a position in the box.
+    dest[k] = slabs_.owner(sim.domain.any_periodic() ? sim.domain.wrap(p.x[k]) : p.x[k]);
     if (dest[k] == me)
       owned.push_back({p.id[k], p.x[k], p.v[k], p.w[k], p.f[k], p.t[k], p.radius[k], p.mass[k],
                        p.inertia[k], p.material[k], p.fixed[k]});
   }
-  std::vector<PairRecord> kept;
-  const PairList& pairs = sim.pairs();
-  for (std::size_t q = 0; q < pairs.size(); ++q)
-    if (dest[pairs.i[q]] == me && pairs.state[q].carries_history())
-      kept.push_back({p.id[pairs.i[q]], p.id[pairs.j[q]], pairs.state[q]});
-  const auto mine = [&](GlobalId g) {
+  // The whole list as it is, not a new one: its pairs, its positions at the
+  // build and so the steps of the next rebuilds stay those of the serial run.
+  const std::vector<GlobalId> ids = p.id;
+  const std::vector<Vec3> at_build = sim.neighbor_search().positions_at_build();
+  const auto out = sim.pair_output();
+  std::vector<PairRecord> pairs;
+  std::vector<PairOutput> pair_out;
+  const PairList& list = sim.pairs();
+  for (std::size_t q = 0; q < list.size(); ++q)
+    if (dest[list.i[q]] == me) {
+      pairs.push_back({p.id[list.i[q]], p.id[list.j[q]], list.state[q]});
+      pair_out.push_back(q < out.size() ? out[q] : PairOutput{});
+    }
+  split_walls(sim, [&](GlobalId g) {
     const std::size_t k =
-        static_cast<std::size_t>(std::lower_bound(p.id.begin(), p.id.end(), g) - p.id.begin());
-    return k < p.size() && p.id[k] == g && dest[k] == me;
-  };
+        static_cast<std::size_t>(std::lower_bound(ids.begin(), ids.end(), g) - ids.begin());
+    return k < ids.size() && ids[k] == g && dest[k] == me;
+  });
+  if (me != 0) {
+    sim.set_tallies({});
+    if (auto* bonded = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction()))
+      bonded->set_energy_released(0);
+  }
+  make_ghosts(sim, std::move(owned));
+  take_list(sim, pairs);
+  sim.set_pair_output(std::move(pair_out));
+  std::vector<Vec3> local_at_build;
+  if (at_build.size() == ids.size())
+    for (GlobalId g : sim.particles.id)
+      local_at_build.push_back(at_build[static_cast<std::size_t>(
+          std::lower_bound(ids.begin(), ids.end(), g) - ids.begin())]);
+  sim.neighbor_search().set_positions_at_build(std::move(local_at_build),
+                                               sim.neighbor_search().builds());
+  sim.set_exchange(this);
+}
+
+void Exchange::split_walls(Simulation& sim, const std::function<bool(GlobalId)>& mine) {
   for (auto& b : sim.boundaries()) {
     auto* wall = dynamic_cast<PlaneWall*>(b.get());
     if (!wall)
@@ -127,17 +154,9 @@ void Exchange::decompose(Simulation& sim) {
     const Bytes bytes = c.export_selected(mine);
     c.clear();
     c.import(bytes);
-    if (me != 0)
+    if (rank() != 0)
       wall->set_reaction({}, 0.0);
   }
-  if (me != 0) {
-    sim.set_tallies({});
-    if (auto* bonded = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction()))
-      bonded->set_energy_released(0);
-  }
-  make_ghosts(sim, std::move(owned));
-  make_lists(sim, kept);
-  sim.set_exchange(this);
 }
 
 } // namespace cemdem::distributed

@@ -26,6 +26,7 @@
 #include "distributed/slabs.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace cemdem::distributed {
@@ -59,8 +60,10 @@ public:
   Exchange(Slabs slabs, double ghost_width) : slabs_(std::move(slabs)), width_(ghost_width) {}
 
   // From a state every rank holds whole (set up the same way on every rank,
-  // particles in id order): keeps what this rank owns, with its pair and
-  // wall histories, and makes the ghosts and lists. The cumulative tallies
+  // particles in id order; fresh or loaded from a checkpoint): keeps what
+  // this rank owns, with its pairs and wall contacts, and makes the ghosts.
+  // The pair list and the positions of its build are kept, so the next
+  // rebuilds come at the serial run's steps. The cumulative tallies
   // (dissipation, work, released bond energy) stay with rank 0.
   void decompose(Simulation& sim);
 
@@ -83,7 +86,13 @@ private:
   // migration.cc
   void migrate(Simulation& sim, std::vector<PairRecord>& kept, std::vector<Migrant>& staying);
   void make_ghosts(Simulation& sim, std::vector<Migrant> owned);
+  // A new list from the neighbour search, with the history of `kept`.
   void make_lists(Simulation& sim, const std::vector<PairRecord>& kept);
+  // The list of `pairs` as they are (ordered by ids, every partner here).
+  void take_list(Simulation& sim, const std::vector<PairRecord>& pairs);
+  // Keeps the wall contacts of the particles `mine` picks; the reactions
+  // and work stay with rank 0.
+  void split_walls(Simulation& sim, const std::function<bool(GlobalId)>& mine);
   void exchange_remote_pairs(Simulation& sim);
   void check_finite(const Simulation& sim) const;
 

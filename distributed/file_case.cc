@@ -6,19 +6,44 @@
 #include "dem/particle_file_case.h"
 #include "distributed/assemble.h"
 #include "distributed/exchange.h"
+#include "snapshot/hdf5_archive.h"
+#include "triaxial/run_checkpoint.h"
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 namespace cemdem::distributed {
 
 namespace {
 
+// DIR/checkpoint.h5 of the whole state (rank 0), in the serial form: the
+// case's identity (triaxial/run_checkpoint.h) and Simulation::save.
+void write_checkpoint(const Simulation& whole, const RunOptions& options) {
+  const auto a = Hdf5Archive::create(options.output_dir / "checkpoint.h5");
+  put_case_identity(*a, options.parameters, options.case_file);
+  whole.save(*a);
+  a->commit();
+}
+
 class RankStepper final : public CaseStepper {
 public:
-  RankStepper(Simulation& local, Exchange& exchange, Simulation* whole)
-      : local_(local), exchange_(exchange), whole_(whole) {}
-  void step() override { local_.step(); }
+  RankStepper(Simulation& local, Exchange& exchange, Simulation* whole, const RunOptions& options)
+      : local_(local), exchange_(exchange), whole_(whole), options_(options) {}
+  void step() override {
+    local_.step();
+    const std::size_t now = local_.steps_done();
+    if (options_.stop_after_steps == 0 || now < options_.stop_after_steps)
+      return;
+    assemble(local_, exchange_, whole_);
+    if (whole_) {
+      std::filesystem::create_directories(options_.output_dir);
+      write_checkpoint(*whole_, options_);
+    }
+    throw Interrupted("stopped after step " + std::to_string(now) + " with " +
+                      (options_.output_dir / "checkpoint.h5").string() +
+                      "; continue with --restart (on any number of ranks)");
+  }
   Simulation* whole() override {
     assemble(local_, exchange_, whole_);
     return whole_;
@@ -28,6 +53,7 @@ private:
   Simulation& local_;
   Exchange& exchange_;
   Simulation* whole_;
+  const RunOptions& options_;
 };
 
 // The ghost layer: the interaction range 2 r_max + skin, and one more skin
@@ -53,13 +79,23 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   std::unique_ptr<ParticleFileSetup> whole;
   if (rank() == 0)
     whole = std::make_unique<ParticleFileSetup>(set_up_particle_file_case(prm, options, true));
+  // A checkpoint holds the whole state: every rank reads it, whatever the
+  // number of ranks that wrote it.
+  if (!options.restart.empty()) {
+    const auto a = open_checkpoint(options.restart, options.parameters);
+    setup.sim->load(*a);
+    if (whole)
+      whole->sim->load(*a);
+  }
 
   try {
     Simulation& sim = *setup.sim;
     Exchange exchange(Slabs(sim.particles.x, sim.domain, ranks()), ghost_width(sim));
     exchange.decompose(sim);
-    RankStepper stepper(sim, exchange, whole ? whole->sim.get() : nullptr);
+    RankStepper stepper(sim, exchange, whole ? whole->sim.get() : nullptr, options);
     run_particle_file_steps(setup, stepper, options);
+  } catch (const Interrupted&) {
+    throw; // on every rank at the same step
   } catch (const std::exception& e) {
     // std::fprintf: the other ranks' std::cerr is silenced (apps/main.cc).
     std::fprintf(stderr, "cemdem: error (rank %d): %s\n", rank(), e.what());

@@ -231,6 +231,23 @@ void Exchange::make_lists(Simulation& sim, const std::vector<PairRecord>& kept) 
   exchange_remote_pairs(sim);
 }
 
+void Exchange::take_list(Simulation& sim, const std::vector<PairRecord>& pairs) {
+  const Particles& p = sim.particles;
+  PairList& computed = sim.pairs();
+  computed = PairList{};
+  for (const PairRecord& r : pairs) {
+    const std::size_t a = index_of(p.id, r.a), b = index_of(p.id, r.b);
+    if (a == p.size() || b == p.size())
+      throw Error("distributed: pair (" + std::to_string(r.a) + ", " + std::to_string(r.b) +
+                  ") reaches beyond the ghost layer (" + std::to_string(width_) + " m)");
+    computed.i.push_back(static_cast<std::uint32_t>(a));
+    computed.j.push_back(static_cast<std::uint32_t>(b));
+    computed.state.push_back(r.state);
+  }
+  index_pairs(p.size(), computed);
+  exchange_remote_pairs(sim);
+}
+
 void Exchange::exchange_remote_pairs(Simulation& sim) {
   const int me = rank(), n_ranks = ranks();
   const Particles& p = sim.particles;

@@ -1,0 +1,29 @@
+# Distributed runs (ctest label `mpi`): the particles-from-file cases of this
+# folder on 1, 2 and 4 ranks (oversubscribed) against the serial run, and a
+# 2-rank checkpoint continued on 1 and 4 ranks (compare_runs.py says what
+# "the same" means). Each takes a few seconds on an idle machine.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_program(CEMDEM_MPIRUN mpirun REQUIRED)
+
+function(cemdem_mpi_test NAME CASE RANKS)
+  add_test(NAME mpi_${NAME}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py
+                   $<TARGET_FILE:cemdem> ${CMAKE_CURRENT_SOURCE_DIR}/${CASE}.prm ${RANKS} ${ARGN})
+  set_tests_properties(mpi_${NAME} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2)
+endfunction()
+
+foreach(n 1 2 4)
+  cemdem_mpi_test(periodic_${n} periodic_gas ${n})
+endforeach()
+foreach(n 2 4)
+  cemdem_mpi_test(bonded_walls_${n} bonded_walls ${n})
+  # Bonded pairs cross the subdomain cuts with their bond records.
+  cemdem_mpi_test(bonded_migration_${n} bonded_drift ${n})
+endforeach()
+foreach(n 1 4)
+  cemdem_mpi_test(restart_periodic_2_to_${n} periodic_gas ${n} --restart-from 2 --stop 150)
+  cemdem_mpi_test(restart_bonded_2_to_${n} bonded_walls ${n} --restart-from 2 --stop 250)
+endforeach()
+
+# The slabs on their own: no MPI.
+cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)

@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""One distributed run against the serial run of the same case (tests/distributed).
+
+usage: compare_runs.py CEMDEM CASE.prm RANKS [--restart-from RANKS_A --stop STEP]
+
+Runs CASE serially (no mpirun) and under `mpirun -np RANKS`; with
+--restart-from, the distributed run is one of RANKS_A ranks stopped with a
+checkpoint after STEP steps and continued on RANKS ranks. Passes when the
+final states (final_state.csv: positions, velocities and spins at 17 digits)
+and the bond events are the same bytes, and history.csv is the same but for
+the energy tallies, which the ranks sum in their own order: those agree to
+1e-9 of the largest term of the energy balance.
+"""
+import csv, os, shutil, subprocess, sys, tempfile
+
+# Cumulative sums over pairs or particles: summed per rank, then over ranks.
+TALLIES = {"dissipated_damping", "dissipated_friction", "released_bonds", "work_boundaries",
+           "work_gravity", "energy_error"}
+
+
+def mpirun(n, args, ok=(0,)):
+    cmd = ["mpirun", "--oversubscribe", "--allow-run-as-root", "-np", str(n)] + args
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    r = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if r.returncode not in ok:
+        sys.exit("failed (%d): %s\n%s" % (r.returncode, " ".join(cmd), r.stdout))
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def main():
+    cemdem, case, ranks = sys.argv[1], sys.argv[2], int(sys.argv[3])
+    restart_from = stop = None
+    if "--restart-from" in sys.argv:
+        restart_from = int(sys.argv[sys.argv.index("--restart-from") + 1])
+        stop = int(sys.argv[sys.argv.index("--stop") + 1])
+    tmp = tempfile.mkdtemp(prefix="cemdem_mpi_")
+    try:
+        serial, dist = os.path.join(tmp, "serial"), os.path.join(tmp, "dist")
+        r = subprocess.run([cemdem, "run", case, "-o", serial, "--quiet"], stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True)
+        if r.returncode != 0:
+            sys.exit("serial run failed:\n" + r.stdout)
+        if restart_from:
+            mpirun(restart_from, [cemdem, "run", case, "-o", dist, "--quiet",
+                                  "--stop-after-steps", str(stop)], ok=(3,))
+            mpirun(ranks, [cemdem, "run", case, "-o", dist, "--quiet", "--restart",
+                           os.path.join(dist, "checkpoint.h5")])
+        else:
+            mpirun(ranks, [cemdem, "run", case, "-o", dist, "--quiet"])
+        failures = []
+        for name in ["final_state.csv", "bond_events.csv"]:
+            a, b = os.path.join(serial, name), os.path.join(dist, name)
+            if os.path.exists(a) and open(a, "rb").read() != open(b, "rb").read():
+                failures.append(name + " differs")
+        ha, hb = rows(os.path.join(serial, "history.csv")), rows(os.path.join(dist, "history.csv"))
+        # A restarted run's history starts at the checkpoint's step.
+        ha = ha[len(ha) - len(hb):]
+        scale = max(abs(float(r[k])) for r in ha for k in
+                    ("kinetic_translational", "strain_pairs", "dissipated_friction"))
+        for ra, rb in zip(ha, hb):
+            for k in ra:
+                if k in TALLIES:
+                    if abs(float(ra[k]) - float(rb[k])) > 1e-9 * scale:
+                        failures.append("step %s: %s %s vs %s" % (ra["step"], k, ra[k], rb[k]))
+                elif ra[k] != rb[k]:
+                    failures.append("step %s: %s %s vs %s" % (ra["step"], k, ra[k], rb[k]))
+        if len(ha) != len(hb) or not hb:
+            failures.append("history rows: %d serial, %d distributed" % (len(ha), len(hb)))
+        if failures:
+            sys.exit("\n".join(failures[:20]))
+        print("same trajectory: %s on %d ranks%s" % (
+            os.path.basename(case), ranks,
+            " (restarted from %d ranks at step %d)" % (restart_from, stop) if restart_from else ""))
+    finally:
+        shutil.rmtree(tmp)
+
+
+main()
