@@ -128,8 +128,10 @@ void Exchange::decompose(Simulation& sim) {
   });
   if (me != 0) {
     sim.set_tallies({});
-    if (auto* bonded = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction()))
+    if (auto* bonded = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction())) {
       bonded->set_energy_released(0);
+      bonded->take_events(); // a checkpoint's events not yet written: rank 0's
+    }
   }
   make_ghosts(sim, std::move(owned));
   take_list(sim, pairs);

@@ -54,11 +54,22 @@ def main():
         failures = []
         for name in ["final_state.csv", "bond_events.csv"]:
             a, b = os.path.join(serial, name), os.path.join(dist, name)
-            if os.path.exists(a) and open(a, "rb").read() != open(b, "rb").read():
+            if not os.path.exists(a):
+                continue
+            la, lb = open(a, "rb").read().splitlines(), open(b, "rb").read().splitlines()
+            # A restarted run's bond events start after the last history row
+            # before the checkpoint: the serial run's last ones.
+            if restart_from and name == "bond_events.csv":
+                la = la[:1] + la[len(la) - len(lb) + 1:]
+            if la != lb:
                 failures.append(name + " differs")
         ha, hb = rows(os.path.join(serial, "history.csv")), rows(os.path.join(dist, "history.csv"))
-        # A restarted run's history starts at the checkpoint's step.
-        ha = ha[len(ha) - len(hb):]
+        # A restarted run's history starts with a row at the checkpoint's
+        # step, which the serial run may not have written: rows by step.
+        by_step = {r["step"]: r for r in ha}
+        if restart_from:
+            hb = [r for r in hb if r["step"] in by_step]
+            ha = [by_step[r["step"]] for r in hb]
         scale = max(abs(float(r[k])) for r in ha for k in
                     ("kinetic_translational", "strain_pairs", "dissipated_friction"))
         for ra, rb in zip(ha, hb):
