@@ -11,6 +11,7 @@
 #include "dem/plane_wall.h"
 #include "dem/progress.h"
 #include "dem/simulation.h"
+#include "distributed/file_case.h"
 #include "fem_membrane/membrane_case.h"
 #include <filesystem>
 #include <stdexcept>
@@ -36,13 +37,20 @@ void declare_all_parameters(DealParameterSet& prm) {
 
 void run_scenario(DealParameterSet& prm, const RunOptions& options) {
   const std::string scenario = prm.get("scenario");
-  if (scenario != "triaxial" && (!options.restart.empty() || options.stop_after_steps > 0))
+  if (scenario != "triaxial" && !options.distributed &&
+      (!options.restart.empty() || options.stop_after_steps > 0))
     throw Error(prm.source() +
                 ": --restart and --stop-after-steps are for the triaxial "
-                "scenario (the only one that writes checkpoints), not '" +
+                "scenario and, under mpirun, 'particles from file', not '" +
                 scenario + "'");
+  if (options.distributed && scenario != "particles from file")
+    throw Error(prm.source() +
+                ": under mpirun only the scenario 'particles from file' runs "
+                "(decomposed over the ranks); run '" +
+                scenario + "' without mpirun");
   if (scenario == "particles from file")
-    return run_particle_file_case(prm, options);
+    return options.distributed ? distributed::run_particle_file_case(prm, options)
+                               : run_particle_file_case(prm, options);
   if (scenario == "triaxial") {
     membrane::MembraneParameters sleeve;
     try {

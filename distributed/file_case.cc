@@ -1,0 +1,106 @@
+#include "distributed/file_case.h"
+
+#include "dem/bond_carrier.h"
+#include "dem/effects/registry.h"
+#include "dem/error.h"
+#include "dem/particle_file_case.h"
+#include "distributed/assemble.h"
+#include "distributed/exchange.h"
+#include "snapshot/hdf5_archive.h"
+#include "triaxial/run_checkpoint.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+namespace cemdem::distributed {
+
+namespace {
+
+// DIR/checkpoint.h5 of the whole state (rank 0), in the serial form: the
+// case's identity (triaxial/run_checkpoint.h) and Simulation::save.
+void write_checkpoint(const Simulation& whole, const RunOptions& options) {
+  const auto a = Hdf5Archive::create(options.output_dir / "checkpoint.h5");
+  put_case_identity(*a, options.parameters, options.case_file);
+  whole.save(*a);
+  a->commit();
+}
+
+class RankStepper final : public CaseStepper {
+public:
+  RankStepper(Simulation& local, Exchange& exchange, Simulation* whole, const RunOptions& options)
+      : local_(local), exchange_(exchange), whole_(whole), options_(options) {}
+  void step() override {
+    local_.step();
+    const std::size_t now = local_.steps_done();
+    if (options_.stop_after_steps == 0 || now < options_.stop_after_steps)
+      return;
+    assemble(local_, exchange_, whole_);
+    if (whole_) {
+      std::filesystem::create_directories(options_.output_dir);
+      write_checkpoint(*whole_, options_);
+    }
+    throw Interrupted("stopped after step " + std::to_string(now) + " with " +
+                      (options_.output_dir / "checkpoint.h5").string() +
+                      "; continue with --restart (on any number of ranks)");
+  }
+  Simulation* whole() override {
+    assemble(local_, exchange_, whole_);
+    return whole_;
+  }
+
+private:
+  Simulation& local_;
+  Exchange& exchange_;
+  Simulation* whole_;
+  const RunOptions& options_;
+};
+
+// The ghost layer: the interaction range 2 r_max + skin, and one more skin
+// for bonded pairs, which stay in the list beyond it until they break [m].
+double ghost_width(Simulation& sim) {
+  double r_max = 0;
+  for (double r : sim.particles.radius)
+    r_max = std::max(r_max, r);
+  return 2.0 * r_max + 2.0 * sim.neighbor_search().skin();
+}
+
+} // namespace
+
+void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
+  // Every rank sets the whole case up, as a serial run does, with the
+  // particles in id order: the decomposition starts from identical states.
+  ParticleFileSetup setup = set_up_particle_file_case(prm, options, true);
+  if (setup.sim->pair_interaction().bond_carrier() &&
+      setup.sim->pair_interaction().bond_carrier()->effects() &&
+      !setup.sim->pair_interaction().bond_carrier()->effects()->empty())
+    throw Error(prm.source() + ": the optional effects (subsection Effects) do not run under "
+                               "mpirun yet; run this case without it");
+  std::unique_ptr<ParticleFileSetup> whole;
+  if (rank() == 0)
+    whole = std::make_unique<ParticleFileSetup>(set_up_particle_file_case(prm, options, true));
+  // A checkpoint holds the whole state: every rank reads it, whatever the
+  // number of ranks that wrote it.
+  if (!options.restart.empty()) {
+    const auto a = open_checkpoint(options.restart, options.parameters);
+    setup.sim->load(*a);
+    if (whole)
+      whole->sim->load(*a);
+  }
+
+  try {
+    Simulation& sim = *setup.sim;
+    Exchange exchange(Slabs(sim.particles.x, sim.domain, ranks()), ghost_width(sim));
+    exchange.decompose(sim);
+    RankStepper stepper(sim, exchange, whole ? whole->sim.get() : nullptr, options);
+    run_particle_file_steps(setup, stepper, options);
+  } catch (const Interrupted&) {
+    throw; // on every rank at the same step
+  } catch (const std::exception& e) {
+    // std::fprintf: the other ranks' std::cerr is silenced (apps/main.cc).
+    std::fprintf(stderr, "cemdem: error (rank %d): %s\n", rank(), e.what());
+    abort_all(1);
+  }
+}
+
+} // namespace cemdem::distributed
