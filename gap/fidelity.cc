@@ -3,6 +3,7 @@
 #include "dem/atomic_file.h"
 #include "dem/error.h"
 #include "gap/diagnose.h"
+#include "gap/report.h"
 
 #include <nlohmann/json.hpp>
 
@@ -17,12 +18,6 @@ namespace cemdem::gap {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string num(double v, int digits = 4) {
-  std::ostringstream s;
-  s << std::setprecision(digits) << v;
-  return s.str();
-}
 
 std::string signed_percent(double v) {
   std::ostringstream s;
@@ -143,11 +138,11 @@ void write_fidelity(const FidelityReport& r, const fs::path& dir) {
     o << "# Fidelity: the model beside " << r.reference.filename().string() << "\n\n"
       << "Every row of `" << r.reference.string() << "` beside the model as it stands (every "
       << "effect off). Gap = (model − reference)/sqrt(u² + sem²), 0 for a bound that holds; a "
-      << "value agrees within " << num(kAgreementSigma) << " σ. " << agree << " agree, " << differ
-      << " differ, " << bounds_held << " of " << bounds << " bounds hold"
+      << "value agrees within " << significant(kAgreementSigma) << " σ. " << agree << " agree, "
+      << differ << " differ, " << bounds_held << " of " << bounds << " bounds hold"
       << (none ? ", " + std::to_string(none) + " without a value" : std::string()) << ". Runs made "
       << r.runs_made << ", reused from the cache " << r.runs_reused << "; wall time "
-      << num(r.wall_time, 4) << " s.\n\n"
+      << significant(r.wall_time, 4) << " s.\n\n"
       << "| condition | observable | reference | model (mean ± sem) | model − ref | gap [σ] | "
          "verdict | source |\n|---|---|---|---|---|---|---|---|\n";
     for (const FidelityRow& f : r.rows) {
@@ -155,14 +150,14 @@ void write_fidelity(const FidelityReport& r, const fs::path& dir) {
       const std::string ref = (f.row.kind == ReferenceKind::lower_bound   ? "≥ "
                                : f.row.kind == ReferenceKind::upper_bound ? "≤ "
                                                                           : "") +
-                              num(f.row.value) + " ± " + num(f.row.uncertainty, 2);
+                              significant(f.row.value) + " ± " + significant(f.row.uncertainty, 2);
       o << "| " << f.row.condition.label() << " | " << f.row.observable << " | " << ref << " | "
-        << (has ? num(f.model.mean) + " ± " + num(f.model.sem, 2) : "—") << " | "
+        << (has ? significant(f.model.mean) + " ± " + significant(f.model.sem, 2) : "—") << " | "
         << (has && f.row.kind == ReferenceKind::value && f.row.value != 0
                 ? signed_percent(f.relative)
                 : "")
-        << " | " << (has ? num(f.gap, 3) : "") << " | " << f.verdict << " | " << f.row.source
-        << " |\n";
+        << " | " << (has ? significant(f.gap, 3) : "") << " | " << f.verdict << " | "
+        << f.row.source << " |\n";
     }
     o << '\n';
     for (const std::string& png : figures)

@@ -17,13 +17,13 @@ namespace cemdem::gap {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string num(double v, int digits = 4) {
+std::string significant(double v, int digits) {
   std::ostringstream s;
   s << std::setprecision(digits) << v;
   return s.str();
 }
+
+namespace {
 
 std::string verdict_sentence(const DiagnosisReport& r) {
   return r.diagnosis.explanation;
@@ -48,9 +48,9 @@ void write_where(std::ostream& o, const DiagnosisReport& r) {
                             : x.row.kind == ReferenceKind::lower_bound ? "≥ "
                                                                        : "≤ ";
     o << "| " << i + 1 << " | " << x.row.condition.label() << " | " << x.row.observable << " | "
-      << regime_of(x.row.observable) << " | " << rel << num(x.row.value) << " ± "
-      << num(x.row.uncertainty, 2) << " | " << num(x.baseline.mean) << " ± "
-      << num(x.baseline.sem, 2) << " | " << num(x.gap_before, 3) << " | "
+      << regime_of(x.row.observable) << " | " << rel << significant(x.row.value) << " ± "
+      << significant(x.row.uncertainty, 2) << " | " << significant(x.baseline.mean) << " ± "
+      << significant(x.baseline.sem, 2) << " | " << significant(x.gap_before, 3) << " | "
       << (x.calibrate ? "calibrate" : "held out") << " |\n";
   }
   // By regime: the root mean square of the gaps.
@@ -62,7 +62,7 @@ void write_where(std::ostream& o, const DiagnosisReport& r) {
   }
   o << "\n| regime | rows | rms gap [σ] |\n|---|---|---|\n";
   for (const auto& [name, g] : regime)
-    o << "| " << name << " | " << g.second << " | " << num(std::sqrt(g.first / g.second), 3)
+    o << "| " << name << " | " << g.second << " | " << significant(std::sqrt(g.first / g.second), 3)
       << " |\n";
   o << "\n![gaps](gap_bars.png)\n\n";
 }
@@ -79,13 +79,13 @@ void write_which(std::ostream& o, const DiagnosisReport& r) {
     std::string mags;
     for (std::size_t k = 0; k < f.magnitudes.size(); ++k) {
       const Magnitude& m = f.magnitudes[k];
-      mags += (k ? ", " : "") + num(m.value, 3) +
-              (m.binary ? std::string(" (on/off)") : " ± " + num(m.sigma, 2)) +
+      mags += (k ? ", " : "") + significant(m.value, 3) +
+              (m.binary ? std::string(" (on/off)") : " ± " + significant(m.sigma, 2)) +
               (m.at_bound ? " (interval at a bound)" : "");
     }
     o << "| " << rank++ << " | " << (f.magnitudes.empty() ? "(none: baseline)" : f.name()) << " | "
-      << mags << " | " << num(f.chi2, 4) << " | " << f.n << " | " << num(f.bic, 4) << " | "
-      << num(f.ln_z, 4) << " | " << num(100 * f.explained, 3) << " % |\n";
+      << mags << " | " << significant(f.chi2, 4) << " | " << f.n << " | " << significant(f.bic, 4)
+      << " | " << significant(f.ln_z, 4) << " | " << significant(100 * f.explained, 3) << " % |\n";
   }
   o << "\nFingerprints (change of each calibration row at the top of each effect's prior, in "
        "units of its σ) and their cosines:\n\n![fingerprints](fingerprints.png)\n\n";
@@ -100,7 +100,7 @@ void write_which(std::ostream& o, const DiagnosisReport& r) {
     for (std::size_t a = 0; a < r.responses.size(); ++a) {
       o << "| " << r.responses[a].effect << " |";
       for (std::size_t b = 0; b < r.responses.size(); ++b)
-        o << ' ' << num(r.diagnosis.cosine[a][b], 2) << " |";
+        o << ' ' << significant(r.diagnosis.cosine[a][b], 2) << " |";
       o << '\n';
     }
     o << '\n';
@@ -115,7 +115,7 @@ void write_how_far(std::ostream& o, const DiagnosisReport& r) {
   }
   o << "Runs with ";
   for (std::size_t k = 0; k < r.chosen.size(); ++k)
-    o << (k ? " and " : "") << r.chosen[k] << " = " << num(r.chosen_magnitudes[k], 3);
+    o << (k ? " and " : "") << r.chosen[k] << " = " << significant(r.chosen_magnitudes[k], 3);
   o << " on the rows never used in the fit (" << (r.hold_out.empty() ? "none" : r.hold_out)
     << "):\n\n| condition | observable | reference | before | after (measured) | gap before [σ] "
        "| gap after [σ] | shrinkage |\n|---|---|---|---|---|---|---|---|\n";
@@ -124,12 +124,13 @@ void write_how_far(std::ostream& o, const DiagnosisReport& r) {
     if (x.calibrate || !x.fitted_measured)
       continue;
     any = true;
-    o << "| " << x.row.condition.label() << " | " << x.row.observable << " | " << num(x.row.value)
-      << " | " << num(x.baseline.mean) << " ± " << num(x.baseline.sem, 2) << " | "
-      << num(x.fitted.mean) << " ± " << num(x.fitted.sem, 2) << " | " << num(x.gap_before, 3)
-      << " | " << num(x.gap_after, 3) << " | "
+    o << "| " << x.row.condition.label() << " | " << x.row.observable << " | "
+      << significant(x.row.value) << " | " << significant(x.baseline.mean) << " ± "
+      << significant(x.baseline.sem, 2) << " | " << significant(x.fitted.mean) << " ± "
+      << significant(x.fitted.sem, 2) << " | " << significant(x.gap_before, 3) << " | "
+      << significant(x.gap_after, 3) << " | "
       << (x.gap_before != 0
-              ? num(100 * (1 - std::abs(x.gap_after) / std::abs(x.gap_before)), 3) + " %"
+              ? significant(100 * (1 - std::abs(x.gap_after) / std::abs(x.gap_before)), 3) + " %"
               : std::string("(no gap)"))
       << " |\n";
   }
@@ -140,9 +141,10 @@ void write_how_far(std::ostream& o, const DiagnosisReport& r) {
        "predicted | gap before [σ] | gap after [σ] |\n|---|---|---|---|---|---|---|\n";
   for (const RowResult& x : r.rows)
     if (x.calibrate)
-      o << "| " << x.row.condition.label() << " | " << x.row.observable << " | " << num(x.row.value)
-        << " | " << num(x.baseline.mean) << " | " << num(x.predicted) << " | "
-        << num(x.gap_before, 3) << " | " << num(x.gap_after, 3) << " |\n";
+      o << "| " << x.row.condition.label() << " | " << x.row.observable << " | "
+        << significant(x.row.value) << " | " << significant(x.baseline.mean) << " | "
+        << significant(x.predicted) << " | " << significant(x.gap_before, 3) << " | "
+        << significant(x.gap_after, 3) << " |\n";
   o << "\n![q](q_axial_strain.png) ![Vs](vs_sigma.png)\n\n";
 }
 
@@ -152,8 +154,9 @@ void write_gap_bars_data(const DiagnosisReport& r, const fs::path& file) {
     o << "row,gap_before,gap_after,label\n";
     for (std::size_t k = 0; k < r.rows.size(); ++k)
       o << k + 1 << ',' << r.rows[k].gap_before << ',' << r.rows[k].gap_after << ",\""
-        << r.rows[k].row.observable << " " << num(100 * r.rows[k].row.condition.cement_content, 3)
-        << "%" << (r.rows[k].calibrate ? "" : " (held out)") << "\"\n";
+        << r.rows[k].row.observable << " "
+        << significant(100 * r.rows[k].row.condition.cement_content, 3) << "%"
+        << (r.rows[k].calibrate ? "" : " (held out)") << "\"\n";
   });
 }
 
@@ -318,12 +321,12 @@ void write_report(const DiagnosisReport& r, const fs::path& dir) {
       << "`; held out: `" << (r.hold_out.empty() ? "none" : r.hold_out) << "`. Candidate "
       << "effects: ";
     for (std::size_t k = 0; k < r.candidates.size(); ++k)
-      o << (k ? ", " : "") << r.candidates[k].name << " [" << num(r.candidates[k].prior_low) << ", "
-        << num(r.candidates[k].prior_high) << "]";
+      o << (k ? ", " : "") << r.candidates[k].name << " [" << significant(r.candidates[k].prior_low)
+        << ", " << significant(r.candidates[k].prior_high) << "]";
     for (const auto& [name, why] : r.dropped)
       o << "; " << name << " left out: its runs failed (" << why << ")";
     o << ". Runs made " << r.runs_made << ", reused from the cache " << r.runs_reused
-      << "; wall time " << num(r.wall_time, 4) << " s.\n\n";
+      << "; wall time " << significant(r.wall_time, 4) << " s.\n\n";
     write_where(o, r);
     write_which(o, r);
     write_how_far(o, r);

@@ -7,8 +7,12 @@
 #include "gap/diagnose.h"
 
 #include <filesystem>
+#include <string>
 
 namespace cemdem::gap {
+
+// `v` to `digits` significant digits, as the reports print numbers.
+std::string significant(double v, int digits = 4);
 
 void write_report(const DiagnosisReport& r, const std::filesystem::path& dir);
 
