@@ -155,18 +155,7 @@ void assemble(Simulation& local, Exchange& exchange, Simulation* whole) {
   Particles p;
   std::vector<Vec3> xb;
   for (std::size_t k : order) {
-    const Migrant& m = owned[k];
-    p.id.push_back(m.id);
-    p.x.push_back(m.x);
-    p.v.push_back(m.v);
-    p.w.push_back(m.w);
-    p.f.push_back(m.f);
-    p.t.push_back(m.t);
-    p.radius.push_back(m.radius);
-    p.mass.push_back(m.mass);
-    p.inertia.push_back(m.inertia);
-    p.material.push_back(m.material);
-    p.fixed.push_back(m.fixed);
+    append_attributes(p, owned[k]);
     xb.push_back(at_build[k]);
   }
   whole->particles = std::move(p);

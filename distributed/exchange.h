@@ -40,6 +40,10 @@ struct Migrant {
   std::uint8_t fixed;
 };
 
+// Appends a migrant's attributes to `p` (every attribute but the ghost flag,
+// which the serial form of the state leaves empty).
+void append_attributes(Particles& p, const Migrant& m);
+
 // The history of one pair by the global ids of its particles (a < b).
 struct PairRecord {
   GlobalId a, b;

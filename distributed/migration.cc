@@ -11,14 +11,7 @@
 
 namespace cemdem::distributed {
 
-namespace {
-
-Migrant migrant(const Particles& p, std::size_t k) {
-  return {p.id[k],     p.x[k],    p.v[k],       p.w[k],        p.f[k],    p.t[k],
-          p.radius[k], p.mass[k], p.inertia[k], p.material[k], p.fixed[k]};
-}
-
-void append(Particles& p, const Migrant& m, std::uint8_t ghost) {
+void append_attributes(Particles& p, const Migrant& m) {
   p.id.push_back(m.id);
   p.x.push_back(m.x);
   p.v.push_back(m.v);
@@ -30,6 +23,17 @@ void append(Particles& p, const Migrant& m, std::uint8_t ghost) {
   p.inertia.push_back(m.inertia);
   p.material.push_back(m.material);
   p.fixed.push_back(m.fixed);
+}
+
+namespace {
+
+Migrant migrant(const Particles& p, std::size_t k) {
+  return {p.id[k],     p.x[k],    p.v[k],       p.w[k],        p.f[k],    p.t[k],
+          p.radius[k], p.mass[k], p.inertia[k], p.material[k], p.fixed[k]};
+}
+
+void append(Particles& p, const Migrant& m, std::uint8_t ghost) {
+  append_attributes(p, m);
   p.ghost.push_back(ghost);
 }
 

@@ -104,24 +104,34 @@ SwaveSettings parse_swave_parameters(ParameterSet& prm) {
   return s;
 }
 
+namespace {
+
+// The rest before a probe: damped steps with the cell held, then the state the
+// pulse starts from (mean grain speed, boundary stresses, contacts at their
+// Coulomb limit).
+void rest_before_probe(Simulation& sim, TriaxialCell& cell, const SwaveSettings& s,
+                       const ProbeHooks& hooks, ProbeOutcome& o) {
+  const auto steps = static_cast<std::size_t>(std::ceil(s.rest_time / sim.time_step()));
+  const double keep = std::exp(-5.0 * sim.time_step() / std::max(s.rest_time, 1e-300));
+  Particles& p = sim.particles;
+  damped_steps(sim, steps, keep, [&] {
+    cell.hold();
+    hooks.step();
+  });
+  double speed = 0;
+  for (std::size_t q = 0; q < p.size(); ++q)
+    speed += norm(p.v[q]);
+  o.rest_speed = p.size() ? speed / static_cast<double>(p.size()) : 0.0;
+  o.rested = cell.state();
+  o.mobilised_contacts = mobilised_contact_fraction(sim, 0.99);
+}
+
+} // namespace
+
 ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSettings& s,
                              double d50, const ProbeHooks& hooks) {
   ProbeOutcome o;
-  {
-    const auto steps = static_cast<std::size_t>(std::ceil(s.rest_time / sim.time_step()));
-    const double keep = std::exp(-5.0 * sim.time_step() / std::max(s.rest_time, 1e-300));
-    Particles& p = sim.particles;
-    damped_steps(sim, steps, keep, [&] {
-      cell.hold();
-      hooks.step();
-    });
-    double speed = 0;
-    for (std::size_t q = 0; q < p.size(); ++q)
-      speed += norm(p.v[q]);
-    o.rest_speed = p.size() ? speed / static_cast<double>(p.size()) : 0.0;
-    o.rested = cell.state();
-    o.mobilised_contacts = mobilised_contact_fraction(sim, 0.99);
-  }
+  rest_before_probe(sim, cell, s, hooks, o);
   hooks.save();
   const double z_bottom = cell.bottom().point().z, z_top = cell.top().point().z;
   o.geometry = select_probe_geometry(
