@@ -1,7 +1,6 @@
 #include "coupling/fe_shell.h"
 
 #include "dem/error.h"
-#include "dem/hertz_mindlin.h"
 #include "dem/parallel.h"
 #include "dem/parameters.h"
 #include "dem/state_archive.h"

@@ -12,7 +12,7 @@
 //                   make, so both sides stay at the same time;
 //   add_forces      contacts at t + dt: each particle near the shell finds the
 //                   facets it touches (coupling/shell_facets.h), the
-//                   Hertz–Mindlin force of the wall contact law acts on it,
+//                   case's contact law in its boundary form acts on it,
 //                   and the opposite force goes to the facets' nodes by each
 //                   facet's share and the barycentric weights of its closest
 //                   point. Force and moment balance to round-off: the weights
@@ -95,6 +95,9 @@ public:
   void add_forces(Particles& p, const MaterialTable& materials, double dt,
                   EnergyTally& dissipated) override;
   void advance(double time, double dt) override;
+  void set_contact_law(std::shared_ptr<const BoundaryLaw> law) override {
+    contacts_.set_law(std::move(law));
+  }
   void set_drift(const ParticleDrift& d) override { drift_ = d; }
   Vec3 force() const override { return force_; }
   double work() const override { return work_; }

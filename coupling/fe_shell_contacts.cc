@@ -23,8 +23,6 @@
 
 #include "coupling/fe_shell.h"
 
-#include "dem/hertz_mindlin.h"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -101,7 +99,7 @@ void FeShell::find_contacts(const Particles& p, const MaterialTable& materials, 
       }
       n = n / norm(n);
       const double overlap = grp.scale * touches[grp.member[0]].overlap;
-      sc.kn = hertz::normal_stiffness_tangent(pm, p.radius[k], overlap);
+      sc.kn = contacts_.law().normal_stiffness(pm, p.radius[k], overlap);
       sc.point = point;
       // History by grain and by depth rank among its contacts with the sleeve.
       const std::uint64_t key = p.id[k] * max_contacts_per_grain + g;

@@ -101,6 +101,10 @@ struct PairEffectRecord {
 class BondedHertzMindlinLaw final : public PairInteraction, public BondCarrier {
 public:
   std::string name() const override { return "hertz-mindlin+parallel-bond"; }
+  // Bonds join grains only: a surface meets the grains' Hertz–Mindlin contact.
+  std::shared_ptr<const BoundaryLaw> boundary_law() const override {
+    return hertz_mindlin_boundary_law();
+  }
   BondCarrier* bond_carrier() override { return this; }
   const BondCarrier* bond_carrier() const override { return this; }
 

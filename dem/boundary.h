@@ -1,6 +1,6 @@
 #pragma once
-// What the step loop needs of anything that bounds the particles: rigid walls
-// now; cylindrical rings and FE-shell facets behind the same interface later.
+// What the step loop needs of anything that bounds the particles: plane
+// walls, the stacked-wall boundary's rings, the FE sleeve.
 //
 // A boundary adds its contact forces to the particles (and keeps the equal and
 // opposite force on itself), moves when asked, and accounts for the work it
@@ -14,9 +14,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 
 namespace cemdem {
+
+class BoundaryLaw;
 
 struct EnergyTally {
   double damping = 0;  // dissipated by dashpots [J]
@@ -79,6 +82,10 @@ public:
   // records the reaction on the boundary itself.
   virtual void add_forces(Particles& p, const MaterialTable& materials, double dt,
                           EnergyTally& dissipated) = 0;
+  // The contact law of its contacts with the particles: the boundary form of
+  // the case's pair law, which Simulation gives when the boundary is added
+  // and whenever the pair law changes.
+  virtual void set_contact_law(std::shared_ptr<const BoundaryLaw> law) = 0;
   // The particles' drift for the next add_forces only; the step loop gives it
   // just before. Without it a boundary looks at every particle.
   virtual void set_drift(const ParticleDrift&) {}

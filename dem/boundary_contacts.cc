@@ -11,6 +11,37 @@
 
 namespace cemdem {
 
+ContactKinematics boundary_kinematics(const Particles& p, std::size_t k, const Vec3& n,
+                                      double overlap, const Vec3& branch, const Vec3& v_surface) {
+  ContactKinematics kin;
+  kin.n = n;
+  kin.overlap = overlap;
+  kin.r_eff = p.radius[k];
+  kin.m_eff = p.mass[k];
+  kin.v_rel = p.v[k] + cross(p.w[k], branch) - v_surface;
+  kin.twist_rate = 0.5 * dot(p.w[k], n);
+  return kin;
+}
+
+void BoundaryLaw::forces(const BoundaryLaneArgs& a, KernelIsa) const {
+  for (std::size_t q = a.lo; q < a.hi; ++q) {
+    const BoundaryContacts::Request& r = a.requests[q];
+    ShearHistory h = a.history[q] ? *a.history[q] : ShearHistory{};
+    const ContactResult res =
+        force(boundary_kinematics(*a.particles, r.particle, r.n, r.overlap, r.branch, r.v_surface),
+              *a.materials[a.material_index[q]], a.dt, h);
+    a.out[q] = {res.force, h, res.dissipated_damping, res.dissipated_friction};
+  }
+}
+
+BoundaryContacts::BoundaryContacts() : law_(hertz_mindlin_boundary_law()) {}
+
+void BoundaryContacts::set_law(std::shared_ptr<const BoundaryLaw> law) {
+  if (!law)
+    throw Error("BoundaryContacts: a contact law is needed");
+  law_ = std::move(law);
+}
+
 Vec3 BoundaryContacts::apply(Particles& p, std::size_t k, const Vec3& n, double overlap,
                              const Vec3& v_surface, const PairMaterial& m, double dt,
                              EnergyTally& dissipated) {
@@ -24,23 +55,16 @@ Vec3 BoundaryContacts::apply_at(Particles& p, std::size_t k, const Vec3& n, doub
   return apply_branch(p, k, n, overlap, point - p.x[k], v_surface, m, dt, dissipated, key);
 }
 
-BoundaryContacts::Contact
-BoundaryContacts::evaluate(const Particles& p, std::size_t k, const Vec3& n, double overlap,
-                           const Vec3& branch, const Vec3& v_surface, const hertz::Constants& m,
-                           double dt, std::uint64_t key, const Contact* old, ContactResult& res) {
-  const double r = p.radius[k];
-  ContactKinematics kin;
-  kin.n = n;
-  kin.overlap = overlap;
-  kin.r_eff = r;
-  kin.m_eff = p.mass[k];
-  kin.v_rel = p.v[k] + cross(p.w[k], branch) - v_surface;
-  kin.twist_rate = 0.5 * dot(p.w[k], n);
-
-  Contact c{key, {}, overlap, r, p.material[k], {}, branch, p.mass[k]};
+BoundaryContacts::Contact BoundaryContacts::evaluate(const Particles& p, std::size_t k,
+                                                     const Vec3& n, double overlap,
+                                                     const Vec3& branch, const Vec3& v_surface,
+                                                     const PairMaterial& m, double dt,
+                                                     std::uint64_t key, const Contact* old,
+                                                     ContactResult& res) const {
+  Contact c{key, {}, overlap, p.radius[k], p.material[k], {}, branch, p.mass[k]};
   if (old)
     c.shear = old->shear;
-  res = hertz::force(kin, m, dt, c.shear);
+  res = law_->force(boundary_kinematics(p, k, n, overlap, branch, v_surface), m, dt, c.shear);
   c.force = res.force;
   return c;
 }
@@ -50,8 +74,8 @@ Vec3 BoundaryContacts::apply_branch(Particles& p, std::size_t k, const Vec3& n, 
                                     const PairMaterial& m, double dt, EnergyTally& dissipated,
                                     std::uint64_t key) {
   ContactResult res;
-  now_.push_back(evaluate(p, k, n, overlap, branch, v_surface, hertz::Constants(m), dt, key,
-                          previous(key, cursor_), res));
+  now_.push_back(
+      evaluate(p, k, n, overlap, branch, v_surface, m, dt, key, previous(key, cursor_), res));
   p.f[k] += res.force;
   p.t[k] += cross(branch, res.force);
   dissipated.damping += res.dissipated_damping;
@@ -69,22 +93,19 @@ void BoundaryContacts::apply_all(Particles& p, std::span<const Request> requests
   previous_.resize(n);
   material_index_.resize(n);
   results_.resize(n);
-  // The materials' constants, once per material and step (a boundary has
-  // one or a few).
+  // The step's distinct materials (a boundary has one or a few), for a law
+  // that derives its constants once per material.
   materials_.clear();
-  constants_.clear();
   for (std::size_t q = 0; q < n; ++q) {
     const PairMaterial* m = requests[q].material;
     const auto t = std::find(materials_.begin(), materials_.end(), m) - materials_.begin();
-    if (t == static_cast<long>(materials_.size())) {
+    if (t == static_cast<long>(materials_.size()))
       materials_.push_back(m);
-      constants_.emplace_back(*m);
-    }
     material_index_[q] = static_cast<std::uint32_t>(t);
   }
   // Contiguous chunks, each with its own lookup cursor: a boundary hands its
   // contacts in about the order of the last step, so most lookups still hit
-  // at the cursor. Then the law on lanes of contacts (boundary_lane_forces).
+  // at the cursor. Then the law on the chunk (BoundaryLaw::forces).
   // The chunking only decides who computes what.
   constexpr std::size_t chunks = 64;
   constexpr std::size_t kAhead = 8;
@@ -107,9 +128,9 @@ void BoundaryContacts::apply_all(Particles& p, std::span<const Request> requests
       history_[q] = old ? &old->shear : nullptr;
       previous_[q] = old ? old->force : Vec3{};
     }
-    boundary_lane_forces({&p, requests.data(), material_index_.data(), constants_.data(),
-                          history_.data(), lo, hi, dt, results_.data()},
-                         isa_);
+    law_->forces({&p, requests.data(), material_index_.data(), materials_.data(), materials_.size(),
+                  history_.data(), lo, hi, dt, results_.data()},
+                 isa_);
     for (std::size_t q = lo; q < hi; ++q) {
       const Request& r = requests[q];
       const BoundaryLaneResult& res = results_[q];
@@ -217,9 +238,8 @@ double BoundaryContacts::strain_energy(const MaterialTable& materials,
                                        std::uint16_t boundary_material) const {
   double e = 0;
   for_each_sorted([&](const Contact& c) {
-    const PairMaterial& m = materials.pair(boundary_material, c.material);
-    e += hertz::normal_energy(m, c.radius, c.overlap) +
-         hertz::shear_energy(m, c.radius, c.overlap, c.shear.fs);
+    e += law_->strain_energy(materials.pair(boundary_material, c.material), c.radius, c.overlap,
+                             c.shear);
   });
   return e;
 }
@@ -228,23 +248,13 @@ void BoundaryContacts::add_contact_stress(Tensor3& sum) const {
   for_each_sorted([&](const Contact& c) { add_outer(sum, c.force, c.branch, -1.0); });
 }
 
-double BoundaryContacts::normal_stiffness(const MaterialTable& materials,
-                                          std::uint16_t boundary_material) const {
-  double k = 0;
-  for_each_sorted([&](const Contact& c) {
-    k += hertz::normal_stiffness_tangent(materials.pair(boundary_material, c.material), c.radius,
-                                         c.overlap);
-  });
-  return k;
-}
-
 double BoundaryContacts::servo_stiffness(const MaterialTable& materials,
                                          std::uint16_t boundary_material, double dt) const {
   double k = 0;
   for_each_sorted([&](const Contact& c) {
     const PairMaterial& m = materials.pair(boundary_material, c.material);
-    const double kn = hertz::normal_stiffness_tangent(m, c.radius, c.overlap);
-    k += kn + hertz::normal_damping(m, c.mass, kn) / dt;
+    k += law_->normal_stiffness(m, c.radius, c.overlap) +
+         law_->normal_damping(m, c.radius, c.mass, c.overlap) / dt;
   });
   return k;
 }

@@ -1,12 +1,12 @@
 #pragma once
 // The contacts of one rigid boundary with the particles, and their history.
 //
-// Every rigid boundary (plane, ring, later others) finds the particles it
-// touches with its own geometry and hands each contact here: the Hertz–Mindlin
-// force with R* = R and m* = m (the boundary is flat on the grain scale and
-// infinitely massive), applied to the particle with its torque. The shear
-// history is kept by particle global id (or a key derived from it), so it
-// survives re-sorting of the particles.
+// Every boundary (plane, ring, FE sleeve facet) finds the particles it
+// touches with its own geometry and hands each contact here: the force of the
+// case's contact law in its boundary form (dem/boundary_law.h; Hertz–Mindlin
+// until Simulation sets the pair law's), applied to the particle with its
+// torque. The shear history is kept by particle global id (or a key derived
+// from it), so it survives re-sorting of the particles.
 //
 // A boundary visits its particles in the same order every step, so the
 // contacts of a step mostly come in the order of the last step's: each one's
@@ -16,11 +16,12 @@
 // particles' local order.
 
 #include "dem/boundary.h"
-#include "dem/hertz_mindlin.h"
+#include "dem/boundary_law.h"
 #include "dem/hertz_mindlin_law.h"
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -44,6 +45,12 @@ inline double mean_power(const Vec3& force_start, const Vec3& force_end, const V
 
 class BoundaryContacts {
 public:
+  BoundaryContacts();
+
+  // The contact law (Boundary::set_contact_law); never null.
+  void set_law(std::shared_ptr<const BoundaryLaw> law);
+  const BoundaryLaw& law() const { return *law_; }
+
   // Starts a step: contacts not applied again before end_step() are gone.
   void begin_step() {
     now_.clear();
@@ -91,8 +98,8 @@ public:
   // this step), for the work the boundary does (mean_power, below).
   std::span<const Vec3> previous_forces() const { return previous_; }
 
-  // Pins the instruction set of apply_all's law (tests); refused if the CPU
-  // lacks it.
+  // Pins the instruction set of apply_all's law, for a law with lanes
+  // (tests); refused if the CPU lacks it.
   void set_kernel_isa(KernelIsa isa);
 
   std::size_t size() const { return old_.size(); }
@@ -100,8 +107,6 @@ public:
   double strain_energy(const MaterialTable& materials, std::uint16_t boundary_material) const;
   // -f (x) branch summed over the contacts (Boundary::add_contact_stress).
   void add_contact_stress(Tensor3& sum) const;
-  // Sum of the tangent normal stiffnesses of the contacts [N/m].
-  double normal_stiffness(const MaterialTable& materials, std::uint16_t boundary_material) const;
   // What a stress servo must divide by: the force change per unit boundary
   // displacement made in one step of length dt, K + C/dt with C the sum of the
   // normal dashpot coefficients. Without C/dt a servo on damped contacts
@@ -139,9 +144,9 @@ private:
   // at `cursor`, which is left after it.
   const Contact* previous(std::uint64_t key, std::size_t& cursor) const;
   // One evaluation of the contact law, without touching the particle.
-  static Contact evaluate(const Particles& p, std::size_t k, const Vec3& n, double overlap,
-                          const Vec3& branch, const Vec3& v_surface, const hertz::Constants& m,
-                          double dt, std::uint64_t key, const Contact* old, ContactResult& res);
+  Contact evaluate(const Particles& p, std::size_t k, const Vec3& n, double overlap,
+                   const Vec3& branch, const Vec3& v_surface, const PairMaterial& m, double dt,
+                   std::uint64_t key, const Contact* old, ContactResult& res) const;
 
   // Visits the last step's contacts in key order.
   template <typename F>
@@ -156,30 +161,31 @@ private:
   std::vector<std::array<double, 2>> dissipated_; // scratch of apply_all, per request
   std::vector<std::uint32_t> radix_;              // scratch of end_step
   // Scratch of apply_all, per request: the history found, the material's
-  // entry in the constants table, the law's results.
+  // entry in the table of the step's materials, the law's results.
   std::vector<const ShearHistory*> history_;
   std::vector<Vec3> previous_;
   std::vector<std::uint32_t> material_index_;
   std::vector<const PairMaterial*> materials_;
-  std::vector<hertz::Constants> constants_;
   std::vector<BoundaryLaneResult> results_;
   KernelIsa isa_ = KernelIsa::widest;
+  std::shared_ptr<const BoundaryLaw> law_;
 };
 
-// apply_all's contact law, lanes of contacts at a time (hertz_mindlin_law.cc,
-// beside the pair kernel and with its instruction sets): the kinematics of a
-// rigid boundary's contact (R* = R, m* = m, the contact point's velocity
-// against the surface's) and hertz::force(), to the bit.
+// A batch of apply_all's contacts for BoundaryLaw::forces().
 struct BoundaryLaneArgs {
   const Particles* particles;
   const BoundaryContacts::Request* requests;
-  const std::uint32_t* material_index; // per request, into constants
-  const hertz::Constants* constants;
-  const ShearHistory* const* history; // per request; null: a new contact
-  std::size_t lo, hi;                 // the requests to compute
+  const std::uint32_t* material_index;  // per request, into materials
+  const PairMaterial* const* materials; // the step's distinct materials
+  std::size_t n_materials;              // their number
+  const ShearHistory* const* history;   // per request; null: a new contact
+  std::size_t lo, hi;                   // the requests to compute
   double dt;
   BoundaryLaneResult* out; // per request
 };
+// Hertz–Mindlin's forces(), lanes of contacts at a time (hertz_mindlin_law.cc,
+// beside the pair kernel and with its instruction sets): the kinematics of
+// boundary_kinematics() and hertz::force(), to the bit.
 void boundary_lane_forces(const BoundaryLaneArgs& args, KernelIsa isa = KernelIsa::widest);
 
 } // namespace cemdem

@@ -1,7 +1,7 @@
-// BoundaryContacts::apply_all's law on W = lanes contacts at a time, included
-// by hertz_mindlin_law.cc after hertz_mindlin_kernel.inc (whose lanes it
-// uses), once per instruction set. The kinematics are those of
-// BoundaryContacts::evaluate(), term by term; the law is lane_force().
+// Hertz–Mindlin's BoundaryLaw::forces on W = lanes contacts at a time,
+// included by hertz_mindlin_law.cc after hertz_mindlin_kernel.inc (whose lanes
+// it uses), once per instruction set. The kinematics are those of
+// boundary_kinematics(), term by term; the law is lane_force().
 
 void boundary_run(const BoundaryLaneArgs& A) {
   constexpr int W = lanes;
@@ -9,6 +9,11 @@ void boundary_run(const BoundaryLaneArgs& A) {
   const BoundaryContacts::Request* __restrict req = A.requests;
   const ShearHistory none{};
   const vd vdt = splat(A.dt);
+  // The constants once per material of the batch (a boundary has one or a few).
+  std::vector<hertz::Constants> constants;
+  constants.reserve(A.n_materials);
+  for (std::size_t t = 0; t < A.n_materials; ++t)
+    constants.emplace_back(*A.materials[t]);
   for (std::size_t k = A.lo; k < A.hi; k += W) {
     const int valid = static_cast<int>(std::min<std::size_t>(W, A.hi - k));
     // Lanes past the end repeat the last contact; they are not stored.
@@ -20,7 +25,7 @@ void boundary_run(const BoundaryLaneArgs& A) {
       q[l] = k + static_cast<std::size_t>(std::min(l, valid - 1));
       i[l] = req[q[l]].particle;
       h[l] = A.history[q[l]] ? A.history[q[l]] : &none;
-      c[l] = &A.constants[A.material_index[q[l]]];
+      c[l] = &constants[A.material_index[q[l]]];
     }
     const V3 n = gather3([&](int l) -> const Vec3& { return req[q[l]].n; });
     const vd overlap = gather([&](int l) { return req[q[l]].overlap; });

@@ -248,6 +248,38 @@ void HertzMindlinLaw::set_kernel_isa(KernelIsa isa) {
   isa_ = supported_isa(isa);
 }
 
+namespace {
+
+class HertzMindlinBoundaryLaw final : public BoundaryLaw {
+public:
+  std::string name() const override { return "hertz-mindlin"; }
+  ContactResult force(const ContactKinematics& k, const PairMaterial& m, double dt,
+                      ShearHistory& h) const override {
+    return hertz::force(k, hertz::Constants(m), dt, h);
+  }
+  void forces(const BoundaryLaneArgs& args, KernelIsa isa) const override {
+    boundary_lane_forces(args, isa);
+  }
+  double strain_energy(const PairMaterial& m, double radius, double overlap,
+                       const ShearHistory& h) const override {
+    return hertz::normal_energy(m, radius, overlap) + hertz::shear_energy(m, radius, overlap, h.fs);
+  }
+  double normal_stiffness(const PairMaterial& m, double radius, double overlap) const override {
+    return hertz::normal_stiffness_tangent(m, radius, overlap);
+  }
+  double normal_damping(const PairMaterial& m, double radius, double mass,
+                        double overlap) const override {
+    return hertz::normal_damping(m, mass, hertz::normal_stiffness_tangent(m, radius, overlap));
+  }
+};
+
+} // namespace
+
+std::shared_ptr<const BoundaryLaw> hertz_mindlin_boundary_law() {
+  static const auto law = std::make_shared<const HertzMindlinBoundaryLaw>();
+  return law;
+}
+
 void boundary_lane_forces(const BoundaryLaneArgs& args, KernelIsa isa) {
   switch (resolved(isa)) {
   case KernelIsa::avx512:

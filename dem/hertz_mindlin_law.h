@@ -59,9 +59,18 @@ bool cpu_supports(KernelIsa isa);
 KernelIsa supported_isa(KernelIsa isa);
 const char* to_string(KernelIsa isa);
 
+// Hertz–Mindlin against a surface: hertz::force() with R* = R, m* = m and
+// the surface's material against the grain's; its batch on lanes
+// (boundary_lane_forces). The materials' Rayleigh step bounds its time step.
+// One instance serves every boundary.
+std::shared_ptr<const BoundaryLaw> hertz_mindlin_boundary_law();
+
 class HertzMindlinLaw : public PairInteraction {
 public:
   std::string name() const override { return "hertz-mindlin"; }
+  std::shared_ptr<const BoundaryLaw> boundary_law() const override {
+    return hertz_mindlin_boundary_law();
+  }
   void compute(const Particles& p, const Domain& domain, const MaterialTable& materials,
                PairList& pairs, double dt, std::span<PairOutput> out,
                EnergyTally& dissipated) override;

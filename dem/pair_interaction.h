@@ -15,12 +15,14 @@
 #include "dem/particles.h"
 #include "dem/state_archive.h"
 
+#include <memory>
 #include <span>
 #include <vector>
 
 namespace cemdem {
 
 class BondCarrier;
+class BoundaryLaw;
 
 // Geometry of one pair in the step, computed by the loop for the kernel.
 struct PairGeometry {
@@ -64,6 +66,11 @@ public:
   // Stiffest translational spring per unit mass over all pairs, for the time
   // step (bonds add their own) [1/s^2]; 0 when the law adds nothing beyond Hertz.
   virtual double max_stiffness_per_mass(const Particles&, const PairList&) const { return 0; }
+
+  // The same law against a surface (walls, rings, the FE sleeve), which
+  // Simulation gives to every boundary; null: the law has none, and a case
+  // with boundaries is refused.
+  virtual std::shared_ptr<const BoundaryLaw> boundary_law() const = 0;
 
   // The law's bonds, for a law that carries them (null: it carries none).
   virtual BondCarrier* bond_carrier() { return nullptr; }

@@ -394,7 +394,8 @@ ParticleFileSetup set_up_particle_file_case(ParameterSet& prm, const RunOptions&
   // The pair law before the time step: a law's own stiffness may bound it.
   const BondParameters bp = parse_bond_parameters(prm);
   const auto effects = std::make_shared<const ActiveEffects>(parse_effects(prm));
-  sim.set_pair_interaction(make_pair_law(parse_laws(prm), bp.install, effects));
+  sim.set_pair_interaction(
+      make_pair_law(parse_laws(prm), bp.install, effects, !sim.boundaries().empty()));
   apply_simulation_settings(settings, sim, prm);
   if (id_order)
     sim.neighbor_search().set_sort_interval(0);

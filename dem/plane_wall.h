@@ -21,6 +21,9 @@ public:
   void add_forces(Particles& p, const MaterialTable& materials, double dt,
                   EnergyTally& dissipated) override;
   void advance(double time, double dt) override;
+  void set_contact_law(std::shared_ptr<const BoundaryLaw> law) override {
+    contacts_.set_law(std::move(law));
+  }
   void set_drift(const ParticleDrift& d) override { drift_ = d; }
   Vec3 force() const override { return force_; }
   double work() const override { return work_; }

@@ -1,9 +1,11 @@
 #include "dem/simulation.h"
 #include "dem/parallel.h"
 
+#include "dem/boundary_law.h"
 #include "dem/error.h"
 #include "dem/laws/registry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -41,9 +43,24 @@ double rayleigh_time_step(double radius, double density, const Material& m) {
 
 Simulation::Simulation() : law_(make_pair_law(false, nullptr)) {}
 
+void Simulation::set_pair_interaction(std::unique_ptr<PairInteraction> law) {
+  for (auto& b : boundaries_)
+    give_contact_law(*law, *b);
+  law_ = std::move(law);
+}
+
 Boundary& Simulation::add_boundary(std::unique_ptr<Boundary> b) {
+  give_contact_law(*law_, *b);
   boundaries_.push_back(std::move(b));
   return *boundaries_.back();
+}
+
+void Simulation::give_contact_law(const PairInteraction& law, Boundary& b) {
+  auto form = law.boundary_law();
+  if (!form)
+    throw Error("the pair law '" + law.name() + "' (Contact/law) has no boundary form, so it " +
+                "cannot act on the boundary '" + b.name() + "'");
+  b.set_contact_law(std::move(form));
 }
 
 double Simulation::rayleigh_time_step() const {

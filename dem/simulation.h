@@ -73,7 +73,9 @@ public:
   Domain domain;
   Vec3 gravity{0, 0, 0}; // [m/s^2]
 
-  void set_pair_interaction(std::unique_ptr<PairInteraction> law) { law_ = std::move(law); }
+  // The pair law; its boundary form goes to every boundary, now and as they
+  // are added (a law without one is refused once there are boundaries).
+  void set_pair_interaction(std::unique_ptr<PairInteraction> law);
   PairInteraction& pair_interaction() { return *law_; }
   const PairInteraction& pair_interaction() const { return *law_; }
   Boundary& add_boundary(std::unique_ptr<Boundary> b);
@@ -154,6 +156,7 @@ public:
   void load(const StateArchive& a);
 
 private:
+  static void give_contact_law(const PairInteraction& law, Boundary& b);
   void compute_forces();
 
   std::unique_ptr<PairInteraction> law_;

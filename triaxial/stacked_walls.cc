@@ -201,6 +201,11 @@ void StackedWalls::advance(double, double dt) {
   }
 }
 
+void StackedWalls::set_contact_law(std::shared_ptr<const BoundaryLaw> law) {
+  for (Ring& r : rings_)
+    r.contacts.set_law(law);
+}
+
 double StackedWalls::strain_energy(const Particles&, const MaterialTable& materials) const {
   double e = 0;
   for (const Ring& r : rings_)

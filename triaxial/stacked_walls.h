@@ -16,11 +16,11 @@
 // centre crosses over, which at 8 % strain is up to 40 % of a grain radius:
 // a kick of no work, seen as bursts of kinetic energy and as the triaxial
 // energy balance failing.) The end rings' faces continue past the platens, so
-// the stack is closed. Ring–particle contacts, face and rim, are Hertz–
-// Mindlin with R* = R_particle (the ring is flat on the grain's scale, and
-// its rims are treated as PFC treats a wall's edges) and the normal from the
-// closest point to the centre; a ring holds the radial part of its contacts'
-// forces against its servo.
+// the stack is closed. Ring–particle contacts, face and rim, are the case's
+// contact law in its boundary form with R* = R_particle (the ring is flat on
+// the grain's scale, and its rims are treated as PFC treats a wall's edges)
+// and the normal from the closest point to the centre; a ring holds the
+// radial part of its contacts' forces against its servo.
 
 #include "coupling/lateral_boundary.h"
 #include "coupling/wall_timer.h"
@@ -44,6 +44,7 @@ public:
   void add_forces(Particles& p, const MaterialTable& materials, double dt,
                   EnergyTally& dissipated) override;
   void advance(double time, double dt) override;
+  void set_contact_law(std::shared_ptr<const BoundaryLaw> law) override;
   void set_drift(const ParticleDrift& d) override { drift_ = d; }
   Vec3 force() const override { return force_; }
   double work() const override { return work_; }

@@ -283,7 +283,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   const CaseSettings cs = read_case(prm, sim, options);
   check_case(prm, cs, sim.materials[cs.grain]);
   // Also without cement when an effect acts on the contacts.
-  sim.set_pair_interaction(make_pair_law(cs.laws, cs.cemented, cs.effects));
+  sim.set_pair_interaction(make_pair_law(cs.laws, cs.cemented, cs.effects, true));
   apply_simulation_settings(cs.simulation, sim, prm, false);
   TriaxialCell cell(sim, cs.specimen.height(), make_lateral_boundary(prm, cs, sleeve), cs.wall,
                     cs.gain);

@@ -2,8 +2,9 @@
 // the Cundall & Strack (1979) contact PFC's linear model and LIGGGHTS' hooke
 // model are built on, with their usual damping from a restitution
 // coefficient. Parameters in Contact/linear spring-dashpot; the friction is
-// the materials' (Grain material, Wall material). Particle pairs only: walls,
-// rings and the FE sleeve keep Hertz–Mindlin with the wall material.
+// the materials' (Grain material, Wall material). Walls, rings and the FE
+// sleeve meet the grains with the same constants and m* = m (the law's
+// boundary form), their friction from the wall material against the grain's.
 //
 // Per touching pair, with the overlap δ and the normal n of touching_pair():
 //  - normal: F_n = k_n δ + c_n δ̇, c_n = 2 ζ sqrt(m* k_n), from the
@@ -26,6 +27,7 @@
 // Scalar and through for_each_pair: chunks of fixed size keep every sum
 // independent of the thread count, as for the other laws.
 
+#include "dem/boundary_contacts.h"
 #include "dem/effects/registry.h"
 #include "dem/error.h"
 #include "dem/hertz_mindlin_law.h"
@@ -55,38 +57,34 @@ struct LinearConstants {
   }
 };
 
-class LinearSpringDashpotLaw : public PairInteraction {
+// The law's one contact: the force on body b of the kinematics `k` (pair or
+// surface alike) with the friction coefficient `friction`, the history `h`
+// updated, the dissipation booked in `e`.
+class LinearContact {
 public:
-  explicit LinearSpringDashpotLaw(const LinearConstants& c)
+  explicit LinearContact(const LinearConstants& c)
       : c_(c), kt_(c.kn * c.kt_over_kn), zeta_(c.damping_ratio()) {}
 
-  std::string name() const override { return kName; }
-
-  void compute(const Particles& p, const Domain& domain, const MaterialTable& materials,
-               PairList& pairs, double dt, std::span<PairOutput> out,
-               EnergyTally& dissipated) override {
-    for_each_pair(p, domain, pairs, out, dissipated,
-                  [&](const PairGeometry& g, PairState& s, EnergyTally& e) {
-                    return contact(p, materials, g, dt, s.shear, e);
-                  });
+  Vec3 force(const ContactKinematics& k, double friction, double dt, ShearHistory& h,
+             EnergyTally& e) const;
+  // What an open contact's spring lets go of: a slip at the zero limit,
+  // booked with friction so that the balance closes.
+  static void release(ShearHistory& h, EnergyTally& e) {
+    if (h.ks > 0)
+      e.friction += 0.5 * norm2(h.fs) / h.ks;
+    h = {};
   }
-
-  double strain_energy(const Particles& p, const Domain& domain, const MaterialTable&,
-                       const PairList& pairs) const override {
-    return sum_over_touching(p, domain, pairs, [&](const PairContact& c, std::size_t q) {
-      const double u = c.kin.overlap;
-      return 0.5 * c_.kn * u * u + (kt_ > 0 ? 0.5 * norm2(pairs.state[q].shear.fs) / kt_ : 0.0);
-    });
+  double strain_energy(double overlap, const ShearHistory& h) const {
+    return 0.5 * c_.kn * overlap * overlap + (kt_ > 0 ? 0.5 * norm2(h.fs) / kt_ : 0.0);
   }
-
-  // The stiffest single contact any particle can make, whatever the list
-  // holds now (the step is set before the first list is built): two equal
-  // spheres of it, whose normal mode has k_n/m* = 2 k_n/m and whose
-  // tangential one, through both spheres' spin, k_t (2/m + 2 R²/I). The
-  // dashpot lowers the central-difference limit from 2/ω to
-  // 2 (sqrt(1 + ζ²) - ζ)/ω, hence the factor. The safety factor of
-  // `Integration` covers the coordination, as it does for the Rayleigh step.
-  double max_stiffness_per_mass(const Particles& p, const PairList&) const override {
+  double kn() const { return c_.kn; }
+  double normal_damping(double m_eff) const { return 2 * zeta_ * std::sqrt(m_eff * c_.kn); }
+  // The stiffest single contact any particle can make: two equal spheres of
+  // it, whose normal mode has k_n/m* = 2 k_n/m and whose tangential one,
+  // through both spheres' spin, k_t (2/m + 2 R²/I); a surface's contact on it
+  // (m* = m) is half as stiff. The dashpot lowers the central-difference
+  // limit from 2/ω to 2 (sqrt(1 + ζ²) - ζ)/ω, hence the factor.
+  double max_stiffness_per_mass(const Particles& p) const {
     double k = 0;
     for (std::size_t a = 0; a < p.size(); ++a) {
       const double r = p.radius[a];
@@ -97,27 +95,13 @@ public:
   }
 
 private:
-  PairOutput contact(const Particles& p, const MaterialTable& materials, const PairGeometry& g,
-                     double dt, ShearHistory& h, EnergyTally& e) const;
-
   LinearConstants c_;
   double kt_;   // [N/m]
   double zeta_; // [-]
 };
 
-PairOutput LinearSpringDashpotLaw::contact(const Particles& p, const MaterialTable& materials,
-                                           const PairGeometry& g, double dt, ShearHistory& h,
-                                           EnergyTally& e) const {
-  PairContact c;
-  if (!touching_pair(p, g, c)) {
-    // The spring lets go of what it held: a slip at the zero limit of an
-    // open contact, booked with friction so that the balance closes.
-    if (h.ks > 0)
-      e.friction += 0.5 * norm2(h.fs) / h.ks;
-    h = {};
-    return {};
-  }
-  const ContactKinematics& k = c.kin;
+Vec3 LinearContact::force(const ContactKinematics& k, double friction, double dt, ShearHistory& h,
+                          EnergyTally& e) const {
   const Vec3& n = k.n;
   const double vn = dot(k.v_rel, n); // > 0: separating, i.e. δ̇ = -vn
   const Vec3 vt = k.v_rel - vn * n;
@@ -134,8 +118,7 @@ PairOutput LinearSpringDashpotLaw::contact(const Particles& p, const MaterialTab
     fs = hertz::rotate_with_contact_plane(fs, h.n, n, k.twist_rate * dt);
   const Vec3 fs_rotated = fs;
   fs -= (kt_ * dt) * vt;
-  const double limit =
-      materials.pair(p.material[g.i], p.material[g.j]).friction * std::max(fn, 0.0);
+  const double limit = friction * std::max(fn, 0.0);
   const double fs2 = norm2(fs);
   if (fs2 > limit * limit) {
     fs *= fs2 > 0 ? limit / std::sqrt(fs2) : 0.0;
@@ -147,8 +130,87 @@ PairOutput LinearSpringDashpotLaw::contact(const Particles& p, const MaterialTab
   h.fs = fs;
   h.n = n;
   h.ks = kt_;
+  return fn * n + fs;
+}
 
-  const Vec3 f = fn * n + fs;
+// Against a surface: m* = m, and the spring's state per contact as for pairs.
+class LinearBoundaryLaw final : public BoundaryLaw {
+public:
+  explicit LinearBoundaryLaw(const LinearConstants& c) : law_(c) {}
+
+  std::string name() const override { return kName; }
+  ContactResult force(const ContactKinematics& k, const PairMaterial& m, double dt,
+                      ShearHistory& h) const override {
+    EnergyTally e;
+    ContactResult r;
+    r.force = law_.force(k, m.friction, dt, h, e);
+    r.normal_force = dot(r.force, k.n);
+    r.dissipated_damping = e.damping;
+    r.dissipated_friction = e.friction;
+    return r;
+  }
+  double strain_energy(const PairMaterial&, double, double overlap,
+                       const ShearHistory& h) const override {
+    return law_.strain_energy(overlap, h);
+  }
+  double normal_stiffness(const PairMaterial&, double, double) const override { return law_.kn(); }
+  double normal_damping(const PairMaterial&, double, double mass, double) const override {
+    return law_.normal_damping(mass);
+  }
+
+private:
+  LinearContact law_;
+};
+
+class LinearSpringDashpotLaw : public PairInteraction {
+public:
+  explicit LinearSpringDashpotLaw(const LinearConstants& c)
+      : law_(c), boundary_(std::make_shared<const LinearBoundaryLaw>(c)) {}
+
+  std::string name() const override { return kName; }
+  std::shared_ptr<const BoundaryLaw> boundary_law() const override { return boundary_; }
+
+  void compute(const Particles& p, const Domain& domain, const MaterialTable& materials,
+               PairList& pairs, double dt, std::span<PairOutput> out,
+               EnergyTally& dissipated) override {
+    for_each_pair(p, domain, pairs, out, dissipated,
+                  [&](const PairGeometry& g, PairState& s, EnergyTally& e) {
+                    return contact(p, materials, g, dt, s.shear, e);
+                  });
+  }
+
+  double strain_energy(const Particles& p, const Domain& domain, const MaterialTable&,
+                       const PairList& pairs) const override {
+    return sum_over_touching(p, domain, pairs, [&](const PairContact& c, std::size_t q) {
+      return law_.strain_energy(c.kin.overlap, pairs.state[q].shear);
+    });
+  }
+
+  // Whatever the list holds now (the step is set before the first list is
+  // built). The safety factor of `Integration` covers the coordination, as it
+  // does for the Rayleigh step.
+  double max_stiffness_per_mass(const Particles& p, const PairList&) const override {
+    return law_.max_stiffness_per_mass(p);
+  }
+
+private:
+  PairOutput contact(const Particles& p, const MaterialTable& materials, const PairGeometry& g,
+                     double dt, ShearHistory& h, EnergyTally& e) const;
+
+  LinearContact law_;
+  std::shared_ptr<const LinearBoundaryLaw> boundary_;
+};
+
+PairOutput LinearSpringDashpotLaw::contact(const Particles& p, const MaterialTable& materials,
+                                           const PairGeometry& g, double dt, ShearHistory& h,
+                                           EnergyTally& e) const {
+  PairContact c;
+  if (!touching_pair(p, g, c)) {
+    LinearContact::release(h, e);
+    return {};
+  }
+  const Vec3 f =
+      law_.force(c.kin, materials.pair(p.material[g.i], p.material[g.j]).friction, dt, h, e);
   return {f, cross(c.branch_i, -f), cross(c.branch_j, f)};
 }
 

@@ -104,9 +104,9 @@ void declare_law_parameters(ParameterSet& prm) {
     Subsection s(prm, kPairSection);
     const auto laws = all_pair_laws();
     prm.declare_selection("law", laws.front()->info().name, names(laws, false),
-                          selection_doc("The particle-particle contact law", laws) +
-                              " Walls, rings and the FE sleeve keep Hertz-Mindlin with the wall "
-                              "material whatever the choice.");
+                          selection_doc("The contact law", laws) +
+                              " Walls, rings and the FE sleeve meet the grains with the same "
+                              "law, with the wall material against the grain's.");
     for (const auto& l : laws)
       l->declare(prm);
   }
@@ -133,10 +133,15 @@ LawChoice parse_laws(ParameterSet& prm) {
 }
 
 std::unique_ptr<PairInteraction> make_pair_law(const LawChoice& laws, bool bonds,
-                                               std::shared_ptr<const ActiveEffects> effects) {
+                                               std::shared_ptr<const ActiveEffects> effects,
+                                               bool boundaries) {
   const PairLawRequest request{bonds, &laws.bond(), std::move(effects)};
   try {
-    return laws.pair().make(request);
+    auto law = laws.pair().make(request);
+    if (boundaries && !law->boundary_law())
+      throw Error("has no boundary form, so it cannot act on walls, rings or the FE sleeve; "
+                  "use a law with one for a case with boundaries");
+    return law;
   } catch (const Error& e) {
     // In the form of ParameterSet::fail(): the user fixes it at that line.
     const std::string file = laws.source().empty() ? std::string() : laws.source() + ": ";

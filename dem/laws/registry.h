@@ -63,10 +63,13 @@ LawChoice parse_laws(ParameterSet& prm);
 // Hertz–Mindlin with parallel bonds when the case bonds or a pair effect is
 // active (that law runs the effects' hooks, so rolling resistance also acts
 // in an uncemented run); the law keeps `effects` for the bond installation.
+// `boundaries`: the case has walls, rings or the FE sleeve, which meet the
+// grains through the law's boundary form (PairInteraction::boundary_law()).
 // A law that cannot carry what the case asks for is one Error naming the
 // file and `Contact/law`.
 std::unique_ptr<PairInteraction> make_pair_law(const LawChoice& laws, bool bonds,
-                                               std::shared_ptr<const ActiveEffects> effects);
+                                               std::shared_ptr<const ActiveEffects> effects,
+                                               bool boundaries = false);
 // The same with the default laws (Hertz–Mindlin, parallel bond).
 std::unique_ptr<PairInteraction> make_pair_law(bool bonds,
                                                std::shared_ptr<const ActiveEffects> effects);

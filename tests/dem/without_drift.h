@@ -20,6 +20,9 @@ public:
   void add_forces(Particles& p, const MaterialTable& m, double dt, EnergyTally& d) override {
     b_->add_forces(p, m, dt, d);
   }
+  void set_contact_law(std::shared_ptr<const BoundaryLaw> law) override {
+    b_->set_contact_law(std::move(law));
+  }
   void advance(double time, double dt) override { b_->advance(time, dt); }
   Vec3 force() const override { return b_->force(); }
   double work() const override { return b_->work(); }
