@@ -37,6 +37,26 @@ struct ImpactResult {
   EnergyBalance energy;        // the code's balance in free flight after the impact
 };
 
+// A contact's start and end from a surface gap sampled after every step, each
+// interpolated linearly between the two steps on either side of its crossing.
+class ContactClock {
+public:
+  explicit ContactClock(double gap) : g_prev_(gap) {}
+  // The gap `g` after the step from `t_prev` to `t_prev + dt`.
+  void sample(double t_prev, double dt, double g) {
+    if (t_start_ < 0 && g_prev_ > 0 && g <= 0)
+      t_start_ = t_prev + dt * g_prev_ / (g_prev_ - g);
+    if (t_start_ >= 0 && g_prev_ <= 0 && g > 0)
+      t_end_ = t_prev + dt * (-g_prev_) / (g - g_prev_);
+    g_prev_ = g;
+  }
+  bool ended() const { return t_end_ >= 0; }
+  double duration() const { return t_end_ - t_start_; }
+
+private:
+  double g_prev_, t_start_ = -1, t_end_ = -1;
+};
+
 // Hertz closed forms (Johnson 1985, Sect. 11.4) with F = (4/3) E* sqrt(R*) U^(3/2).
 inline double hertz_contact_time(double m_eff, double r_eff, double e_eff, double v0) {
   return 2.868 * std::pow(m_eff * m_eff / (r_eff * e_eff * e_eff * v0), 0.2);
@@ -95,16 +115,13 @@ inline ImpactResult head_on_impact(const ImpactSetup& s) {
   ImpactResult r;
   r.dt = dt;
   r.min_normal_force = 1e300;
-  double g_prev = gap(), t_start = -1, t_end = -1;
+  ContactClock clock(gap());
   const std::size_t max_steps = static_cast<std::size_t>(3 * tc / dt) + 100;
-  for (std::size_t k = 0; k < max_steps && t_end < 0; ++k) {
+  for (std::size_t k = 0; k < max_steps && !clock.ended(); ++k) {
     const double t_prev = sim.time();
     sim.step();
     const double g = gap();
-    if (t_start < 0 && g_prev > 0 && g <= 0)
-      t_start = t_prev + dt * g_prev / (g_prev - g);
-    if (t_start >= 0 && g_prev <= 0 && g > 0)
-      t_end = t_prev + dt * (-g_prev) / (g - g_prev);
+    clock.sample(t_prev, dt, g);
     r.max_overlap = std::max(r.max_overlap, -g);
     if (g < 0) {
       const Particles& p = sim.particles;
@@ -114,9 +131,8 @@ inline ImpactResult head_on_impact(const ImpactSetup& s) {
         d.x -= len * std::round(d.x / len);
       r.min_normal_force = std::min(r.min_normal_force, dot(p.f[j], d / norm(d)));
     }
-    g_prev = g;
   }
-  r.contact_time = t_end - t_start;
+  r.contact_time = clock.duration();
   sim.step(); // one more step in free flight
   r.restitution = rel_speed() / s.v0;
   r.energy = sim.energy();

@@ -61,21 +61,16 @@ WallImpact wall_impact(const Material& grain, const Material& wall,
   const auto gap = [&] { return sim.particles.x[0].z - kR; };
   WallImpact r;
   r.dt = dt;
-  double g_prev = gap(), t_start = -1, t_end = -1;
+  ContactClock clock(gap());
   const auto max_steps = static_cast<std::size_t>(3 * kSteps) + 100;
-  for (std::size_t k = 0; k < max_steps && t_end < 0; ++k) {
+  for (std::size_t k = 0; k < max_steps && !clock.ended(); ++k) {
     const double t_prev = sim.time();
     sim.step();
-    const double gn = gap();
-    if (t_start < 0 && g_prev > 0 && gn <= 0)
-      t_start = t_prev + dt * g_prev / (g_prev - gn);
-    if (t_start >= 0 && g_prev <= 0 && gn > 0)
-      t_end = t_prev + dt * (-g_prev) / (gn - g_prev);
-    r.max_overlap = std::max(r.max_overlap, -gn);
-    g_prev = gn;
+    clock.sample(t_prev, dt, gap());
+    r.max_overlap = std::max(r.max_overlap, -gap());
   }
-  REQUIRE(t_end > 0);
-  r.contact_time = t_end - t_start;
+  REQUIRE(clock.ended());
+  r.contact_time = clock.duration();
   sim.step();
   r.restitution = sim.particles.v[0].z / kV0;
   r.energy = sim.energy();
