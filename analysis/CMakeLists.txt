@@ -17,6 +17,8 @@ add_library(cemdem_analysis STATIC
   evolution.cc
   bond_events.cc
   analyze.cc
+  snapshot_index.cc
+  run_fabric.cc
 )
 target_include_directories(cemdem_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cemdem_analysis PUBLIC cemdem_snapshot cemdem_dem Eigen3::Eigen

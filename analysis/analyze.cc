@@ -2,6 +2,7 @@
 
 #include "analysis/bond_events.h"
 #include "analysis/evolution.h"
+#include "analysis/snapshot_index.h"
 #include "analysis/wave_field.h"
 #include "dem/error.h"
 
@@ -16,103 +17,14 @@
 
 namespace cemdem::analysis {
 
-namespace {
+namespace fs = std::filesystem;
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+namespace {
 
 std::string percent(double e) {
   std::ostringstream o;
   o << std::fixed << std::setprecision(3) << 100.0 * e << " %";
   return o.str();
-}
-
-std::string attribute_string(const SnapshotInfo& s, const char* key) {
-  const auto it = s.attributes.find(key);
-  return it != s.attributes.end() && it->is_string() ? it->get<std::string>() : std::string();
-}
-
-// Axial strain from the start of shear of each snapshot (NaN: none). The
-// triaxial output zeroes its strain gauges when the first shear starts, so
-// the snapshot just before the first shear snapshot (the consolidated,
-// possibly cemented, specimen) is at 0; the shear snapshots carry theirs.
-// Runs without a shear stage: the snapshots' own axial_strain.
-std::vector<double> shear_strains(const std::vector<SnapshotInfo>& list,
-                                  const std::vector<bool>& is_probe) {
-  std::vector<double> e(list.size(), nan);
-  auto strain_of = [&](std::size_t k) {
-    const auto it = list[k].attributes.find("axial_strain");
-    return it != list[k].attributes.end() && it->is_number() ? it->get<double>() : nan;
-  };
-  std::size_t first = list.size();
-  for (std::size_t k = 0; k < list.size(); ++k)
-    if (!is_probe[k] && attribute_string(list[k], "stage_type") == "shear") {
-      first = k;
-      break;
-    }
-  if (first == list.size()) {
-    for (std::size_t k = 0; k < list.size(); ++k)
-      if (!is_probe[k])
-        e[k] = strain_of(k);
-    return e;
-  }
-  for (std::size_t k = first; k-- > 0;)
-    if (!is_probe[k]) {
-      e[k] = 0.0;
-      break;
-    }
-  for (std::size_t k = first; k < list.size(); ++k)
-    if (!is_probe[k] && attribute_string(list[k], "stage_type") == "shear")
-      e[k] = strain_of(k);
-  return e;
-}
-
-namespace fs = std::filesystem;
-
-// snapshots.h5 of the run, or the .part of one that did not finish.
-fs::path snapshot_file(const fs::path& dir, std::ostream& log) {
-  if (!fs::is_directory(dir))
-    throw Error(dir.string() + ": no such run directory");
-  fs::path file = dir / "snapshots.h5";
-  if (fs::exists(file))
-    return file;
-  if (!fs::exists(file.string() + ".part"))
-    throw Error(file.string() + ": not found (cemdem analyze needs the output directory of a "
-                                "run that wrote snapshots)");
-  file = file.string() + ".part";
-  log << "cemdem: note: the run did not finish; analysing the snapshots it wrote in "
-      << file.string() << '\n';
-  return file;
-}
-
-// The snapshots of a file, which of them are probes (and of what), and the
-// axial strain from the start of shear of each.
-struct SnapshotIndex {
-  std::vector<SnapshotInfo> list;
-  std::vector<bool> is_probe;
-  std::vector<std::optional<ProbeInfo>> probes;
-  std::vector<double> strain;
-};
-
-SnapshotIndex index_snapshots(const fs::path& file) {
-  SnapshotIndex x;
-  x.list = list_snapshots(file);
-  const std::vector<SnapshotInfo>& list = x.list;
-  if (list.empty())
-    throw Error(file.string() + ": holds no snapshot");
-  x.is_probe.resize(list.size());
-  x.probes.resize(list.size());
-  std::map<std::size_t, std::size_t> row_of_index;
-  for (std::size_t k = 0; k < list.size(); ++k)
-    row_of_index[list[k].index] = k;
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    x.probes[k] = probe_info(list[k]);
-    x.is_probe[k] = x.probes[k].has_value();
-    if (x.probes[k] && !row_of_index.contains(x.probes[k]->reference))
-      throw Error(file.string() + ": probe snapshot " + list[k].name + " refers to snapshot " +
-                  std::to_string(x.probes[k]->reference) + ", which is not in the file");
-  }
-  x.strain = shear_strains(list, x.is_probe);
-  return x;
 }
 
 // The rows of the snapshots to analyse: every one that is not a probe, or
@@ -128,14 +40,11 @@ std::set<std::size_t> choose_snapshots(const SnapshotIndex& x, const std::vector
     return chosen;
   }
   for (double want : at_strain) {
-    std::size_t best = list.size();
-    for (std::size_t k = 0; k < list.size(); ++k)
-      if (std::isfinite(x.strain[k]) &&
-          (best == list.size() || std::abs(x.strain[k] - want) < std::abs(x.strain[best] - want)))
-        best = k;
-    if (best == list.size())
+    const std::optional<std::size_t> nearest = nearest_snapshot(x, want);
+    if (!nearest)
       throw Error(file.string() + ": no snapshot has an axial strain, so --at-strain cannot "
                                   "choose; leave it out to analyse every snapshot");
+    const std::size_t best = *nearest;
     chosen.insert(best);
     choices.push_back("cemdem: axial strain " + percent(want) + ": snapshot " + list[best].name +
                       " (\"" + list[best].label + "\", axial strain " + percent(x.strain[best]) +

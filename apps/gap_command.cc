@@ -40,6 +40,13 @@ std::vector<std::string> names(const std::string& list) {
 gap::PoolOptions pool_options(const GapCommandOptions& o, const fs::path& output) {
   gap::PoolOptions p;
   p.program = fs::read_symlink("/proc/self/exe");
+  if (!o.runs_by.empty()) {
+    p.program = o.runs_by;
+    std::error_code ec;
+    const fs::perms perms = fs::status(p.program, ec).permissions();
+    if (ec || !fs::is_regular_file(p.program) || (perms & fs::perms::owner_exec) == fs::perms::none)
+      throw Error("--runs-by: " + o.runs_by + " is not an executable file");
+  }
   p.cache = o.cache.empty() ? output / "runs" : fs::path(o.cache);
   p.jobs = o.jobs;
   p.progress = !o.quiet;

@@ -11,6 +11,8 @@ namespace cemdem {
 
 struct GapCommandOptions {
   std::string reference, campaign, output, cache;
+  // The cemdem executable that makes the runs; empty: this one.
+  std::string runs_by;
   std::string effects; // comma-separated names
   std::string calibrate_on, hold_out;
   int jobs = 1;

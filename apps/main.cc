@@ -132,6 +132,14 @@ void add_compare_command(CLI::App& app, CompareCommand& c) {
       ->capture_default_str();
 }
 
+// Lets a newer build read the runs an older one made (the run cache is keyed
+// by the bytes of the program that makes the runs).
+void add_runs_by_option(CLI::App* sub, cemdem::GapCommandOptions& o) {
+  sub->add_option("--runs-by", o.runs_by,
+                  "The cemdem executable that makes the runs (default: this one); cached runs "
+                  "of that executable are reused");
+}
+
 void add_gap_diagnose_command(GapCommand& c) {
   cemdem::GapCommandOptions& o = c.options;
   CLI::App* diagnose = c.diagnose =
@@ -148,6 +156,7 @@ void add_gap_diagnose_command(GapCommand& c) {
   diagnose->add_option("--jobs", o.jobs, "Runs at once")->capture_default_str();
   diagnose->add_option("--cache", o.cache, "Run cache (default: OUTPUT/runs)");
   diagnose->add_flag("--quiet,-q", o.quiet, "No progress line");
+  add_runs_by_option(diagnose, o);
   diagnose->add_option("--output,-o", o.output, "Report directory")->required();
 }
 
@@ -161,6 +170,7 @@ void add_gap_fidelity_command(GapCommand& c) {
   fidelity->add_option("--jobs", o.jobs, "Runs at once")->capture_default_str();
   fidelity->add_option("--cache", o.cache, "Run cache (default: OUTPUT/runs)");
   fidelity->add_flag("--quiet,-q", o.quiet, "No progress line");
+  add_runs_by_option(fidelity, o);
   fidelity->add_option("--output,-o", o.output, "Report directory")->required();
 }
 
@@ -180,6 +190,7 @@ void add_gap_twin_command(GapCommand& c) {
   twin->add_option("--jobs", o.jobs, "Runs at once")->capture_default_str();
   twin->add_option("--cache", o.cache, "Run cache (default: beside OUTPUT, runs/)");
   twin->add_flag("--quiet,-q", o.quiet, "No progress line");
+  add_runs_by_option(twin, o);
   twin->add_option("--output,-o", o.output, "Reference CSV to write")->required();
 }
 

@@ -15,7 +15,7 @@ list(FILTER CEMDEM_GAP_SOURCES EXCLUDE REGEX "/curve_metrics\\.cc$")
 if(CEMDEM_GAP_SOURCES)
   add_library(cemdem_gap STATIC ${CEMDEM_GAP_SOURCES})
   target_include_directories(cemdem_gap PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(cemdem_gap PUBLIC cemdem_curve_metrics cemdem_triaxial cemdem_dem
+  target_link_libraries(cemdem_gap PUBLIC cemdem_curve_metrics cemdem_triaxial cemdem_analysis cemdem_dem
                                           nlohmann_json::nlohmann_json
                                    PRIVATE cemdem_warnings)
 endif()

@@ -42,7 +42,18 @@ double value_of(const std::string& name, const Condition& condition,
     const MohrCoulomb mc = mohr_coulomb(condition.confining_pressure, q);
     return name == "cohesion" ? mc.cohesion : mc.friction_angle;
   }
+  if (observable_definition(name).source == ObservableSource::snapshots) {
+    const auto v = snapshot_observable(name, dirs.front());
+    return v ? *v : missing(dirs.front());
+  }
   const RunObservables o = read_run_observables(dirs.front());
+  if (name == "broken_fraction_consolidated" && condition.confining_pressure.size() == 1 &&
+      o.scalar(name) &&
+      !(std::abs(o.consolidated_p - condition.confining_pressure.front()) <=
+        0.1 * condition.confining_pressure.front()))
+    throw Error("gap: " + row_id + ": the run " + dirs.front().string() +
+                " ends its consolidation at p = " + std::to_string(o.consolidated_p) +
+                " Pa, not at the row's confining pressure");
   if (name == "vs" && condition.test == "isotropic vs") {
     const auto v = o.vs_at(condition.confining_pressure.front(), 0.1);
     return v ? *v : missing(dirs.front());

@@ -1,5 +1,6 @@
 #include "gap/observables.h"
 
+#include "analysis/run_fabric.h"
 #include "dem/error.h"
 #include "triaxial/power_law_fit.h"
 
@@ -38,6 +39,8 @@ std::string_view to_string(ObservableSource s) {
     return "triaxial curve";
   case ObservableSource::probes:
     return "probes";
+  case ObservableSource::snapshots:
+    return "snapshots";
   case ObservableSource::derived:
     return "derived";
   }
@@ -76,6 +79,15 @@ const std::vector<ObservableDefinition>& observable_definitions() {
        "tension"},
       {"axial_strain_at_breakage_onset", "-", R::breakage, curve,
        "first εa at which 0.1 % of the installed bonds are broken, linear between rows"},
+      {"broken_fraction_consolidated", "-", R::breakage, curve,
+       "bonds broken / bonds installed at the last row of history.csv before the first shear "
+       "(an isotropic series: at its highest pressure); cemented runs"},
+      {"normal_force_fabric_z_over_x_at_1pct", "-", R::peak, S::snapshots,
+       "λz/λx of the normal-force fabric (1/N) Σ f_n n n (analysis/fabric.h; contacts and bonded "
+       "gaps as PFC counts them) of the shear snapshot within 0.1 % of εa = 1 %: the run must "
+       "write one there (vtk strain interval 0.01)"},
+      {"normal_force_fabric_z_over_x_at_10pct", "-", R::post_peak, S::snapshots,
+       "the same of the shear snapshot within 0.1 % of εa = 10 %"},
       {"vs", "m/s", R::small_strain, S::probes,
        "Vs of each probe (vs.csv's vs: the windowed cross-correlation pick, least squares "
        "over the receivers), a series with p, σr, σa, εa, during_shear"},
@@ -409,7 +421,45 @@ std::vector<VsProbe> read_vs_csv(const fs::path& path) {
   return out;
 }
 
+// broken_fraction_consolidated and the mean stress of its row.
+void put_consolidated_breakage(const CsvTable& h, const std::vector<std::size_t>& shear,
+                               RunObservables& r) {
+  const std::size_t stage = h.column("stage"), p = h.column("p"), intact = h.column("bonds_intact"),
+                    bn = h.column("bonds_broken_normal"), bs = h.column("bonds_broken_shear");
+  const std::vector<double>* last = nullptr;
+  for (const auto& row : h.rows) {
+    if (std::find(shear.begin(), shear.end(), static_cast<std::size_t>(row[stage])) != shear.end())
+      break;
+    last = &row;
+  }
+  if (!last)
+    return;
+  const std::vector<double>& row = *last;
+  const double installed = row[intact] + row[bn] + row[bs];
+  if (installed > 0) {
+    r.scalars["broken_fraction_consolidated"] = (row[bn] + row[bs]) / installed;
+    r.consolidated_p = row[p];
+  }
+}
+
 } // namespace
+
+std::optional<double> snapshot_observable(std::string_view name, const fs::path& run_dir) {
+  // The strains of the study's Table 4; a snapshot written at the first step
+  // past 1 % lies within 1e-5 of it, one at a stage end on it.
+  constexpr double tolerance = 1e-3;
+  double strain = 0;
+  if (name == "normal_force_fabric_z_over_x_at_1pct")
+    strain = 0.01;
+  else if (name == "normal_force_fabric_z_over_x_at_10pct")
+    strain = 0.10;
+  else
+    throw Error("no snapshot observable named '" + std::string(name) + "'");
+  const auto f = analysis::run_fabric(run_dir, strain, tolerance);
+  if (!f || !(f->normal_force.lambda_x > 0))
+    return std::nullopt;
+  return f->normal_force.z_over_x();
+}
 
 RunObservables read_run_observables(const fs::path& run_dir) {
   RunObservables r;
@@ -438,6 +488,8 @@ RunObservables read_run_observables(const fs::path& run_dir) {
       throw Error(history.path.string() + ": " + e.what());
     }
   }
+  if (bonded)
+    put_consolidated_breakage(history, stages, r);
   if (fs::exists(run_dir / "vs.csv")) {
     r.probes = read_vs_csv(run_dir / "vs.csv");
     r.scalars.merge(probe_observables(r.probes));

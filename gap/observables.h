@@ -30,7 +30,7 @@ namespace cemdem {
 // ---- Definitions ---------------------------------------------------------
 
 enum class ObservableRegime { small_strain, peak, post_peak, volume_change, breakage };
-enum class ObservableSource { triaxial_curve, probes, derived };
+enum class ObservableSource { triaxial_curve, probes, snapshots, derived };
 // "small strain", "peak", "post-peak", "volume change", "breakage".
 std::string_view to_string(ObservableRegime r);
 // "triaxial curve", "probes", "derived".
@@ -76,6 +76,10 @@ struct RunObservables {
   std::map<std::string, double> scalars; // by the names of observable_definitions()
   std::vector<VsProbe> probes;           // vs.csv's rows, in order
 
+  // Mean stress of the row broken_fraction_consolidated is read at [Pa]; 0
+  // when the run has no such row.
+  double consolidated_p = 0;
+
   // The scalar `name`, if the run has it.
   std::optional<double> scalar(std::string_view name) const;
   // Vs of the isotropic probe (not during shear, with a picked Vs) whose mean
@@ -94,6 +98,11 @@ RunObservables read_run_observables(const std::filesystem::path& run_dir);
 // radial_stress_*), from curve_metrics with its default options; `bonded`:
 // whether the breakage observables exist. Throws Error as curve_metrics.
 std::map<std::string, double> curve_observables(const ShearCurve& c, bool bonded);
+// An observable whose source is the run's snapshots (fabric ratios), read
+// from DIR/snapshots.h5 when asked for; none when the run wrote no snapshot at
+// its strain. Throws Error naming the file when there is no snapshots.h5.
+std::optional<double> snapshot_observable(std::string_view name,
+                                          const std::filesystem::path& run_dir);
 // The scalars of a run's probes (vs_alpha, vs_beta, vs_*_over_initial,
 // axial_strain_at_vs_peak), those the probes allow.
 std::map<std::string, double> probe_observables(const std::vector<VsProbe>& probes);

@@ -7,6 +7,9 @@
 
 #include "dem/energy_output.h"
 #include "dem/error.h"
+#include "dem/simulation.h"
+#include "snapshot/snapshots.h"
+#include "tests/dem/support.h"
 
 #include <catch2/catch.hpp>
 
@@ -156,7 +159,9 @@ fs::path write_run(const std::string& name, bool cemented, bool probes) {
     // Before the shear: strains of the generation, q near 0, bonds installed
     // in stage 2; q 900 kPa (above the shear's peak) must not count.
     row(100, 1, -0.01, -0.02, 900e3, 100e3, 0, 0, 0);
-    row(200, 3, -0.011, -0.021, 2e3, 100e3, cemented ? 2000 : 0, 0, 0);
+    // Consolidation breaks 3 bonds in tension and 1 in shear: 0.2 %.
+    row(200, 3, -0.011, -0.021, 2e3, 100e3, cemented ? 1996 : 0, cemented ? 3 : 0,
+        cemented ? 1 : 0);
     for (std::size_t k = 0; k < h.ea.size(); ++k)
       row(300 + 100 * static_cast<int>(k), 4, h.ea[k], h.ev[k], h.q[k], h.sr[k],
           cemented ? h.installed - h.bn[k] - h.bs[k] : 0, cemented ? h.bn[k] : 0,
@@ -370,6 +375,8 @@ TEST_CASE("a run directory in the real layout, read back", "[gap][observables]")
   CHECK(r.scalar("vs_beta").value() == Approx(beta).epsilon(1e-8));
   CHECK(r.scalar("vs_end_over_initial").value() == Approx(0.9).epsilon(1e-12));
   CHECK(r.vs_at(400e3, 0.01).value() == Approx(vs_law(400e3)).epsilon(1e-9));
+  CHECK(r.scalar("broken_fraction_consolidated").value() == Approx(4.0 / 2000).epsilon(1e-12));
+  CHECK(r.consolidated_p == Approx(100e3 + 2e3 / 3).epsilon(1e-9));
   // Every scalar is a named observable of the table.
   for (const auto& [name, v] : r.scalars)
     CHECK_NOTHROW(observable_definition(name));
@@ -378,10 +385,50 @@ TEST_CASE("a run directory in the real layout, read back", "[gap][observables]")
   const RunObservables u = read_run_observables(write_run("plain", false, false));
   CHECK(u.scalar("q_peak").value() == Approx(500e3));
   for (const char* k : {"broken_fraction_end", "axial_strain_at_breakage_onset", "vs_alpha",
-                        "vs_peak_over_initial"})
+                        "vs_peak_over_initial", "broken_fraction_consolidated"})
     CHECK_FALSE(u.scalar(k));
   CHECK(u.probes.empty());
   CHECK_FALSE(u.vs_at(100e3, 0.5));
+}
+
+TEST_CASE("the normal-force fabric ratio from a run's snapshots", "[gap][observables]") {
+  // A cubic block of 4 x 4 x 4 simple-cubic grains, spaced 2r - δ across x
+  // and y and 2r - 4δ along z: every grain touches its six face neighbours
+  // (the diagonals are sqrt(2)(2r - δ) > 2r apart), each axis holds 4²·3
+  // contacts, and at rest the Hertz force goes as δ^3/2, so
+  // λz/λx = (4δ/δ)^3/2 = 8.
+  const fs::path d = scratch("fabric");
+  Simulation sim;
+  const Material m = test::table1(0.5);
+  const auto mat = sim.materials.add(m);
+  const double r = 0.5e-3, delta = 1e-6;
+  std::uint64_t id = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k)
+        sim.particles.add(id++,
+                          Vec3{i * (2 * r - delta), j * (2 * r - delta), k * (2 * r - 4 * delta)},
+                          r, m.density, mat);
+  sim.set_time_step(1e-9);
+  sim.initialise();
+  {
+    SnapshotFile f(d / "snapshots.h5");
+    f.write("end of stage 1 (consolidate)", sim, {{"stage_type", "consolidate"}});
+    f.write("stage 2 (shear), axial strain 1.00 %", sim,
+            {{"stage_type", "shear"}, {"axial_strain", 0.01000003}});
+    f.write("stage 2 (shear), axial strain 2.00 %", sim,
+            {{"stage_type", "shear"}, {"axial_strain", 0.02}});
+    f.close();
+  }
+  CHECK(snapshot_observable("normal_force_fabric_z_over_x_at_1pct", d).value() ==
+        Approx(8).epsilon(1e-9));
+  // No snapshot within 0.1 % of 10 %: the run has no such observable.
+  CHECK_FALSE(snapshot_observable("normal_force_fabric_z_over_x_at_10pct", d));
+  CHECK(observable_definition("normal_force_fabric_z_over_x_at_1pct").source ==
+        ObservableSource::snapshots);
+  fs::remove(d / "snapshots.h5");
+  CHECK_THROWS_WITH(snapshot_observable("normal_force_fabric_z_over_x_at_1pct", d),
+                    Catch::Matchers::Contains((d / "snapshots.h5").string() + ": not found"));
 }
 
 TEST_CASE("missing files and columns are errors naming the file", "[gap][observables]") {

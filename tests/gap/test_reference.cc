@@ -158,7 +158,7 @@ TEST_CASE("selections pick rows by condition and observable", "[gap][selection]"
 TEST_CASE("the shipped reference files read, every row cited", "[gap][reference]") {
   // A row count pins each file, so that a row the reader skips would show.
   const std::vector<std::pair<std::string, std::size_t>> files{{"sharma_lab.csv", 9},
-                                                               {"reference_study_dem.csv", 30}};
+                                                               {"reference_study_dem.csv", 34}};
   for (const auto& [name, count] : files) {
     INFO(name);
     const auto rows =
