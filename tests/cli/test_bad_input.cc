@@ -127,11 +127,16 @@ TEST_CASE("a bad command line is refused in one line before anything is written"
   const std::string good =
       (std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/examples/two_sphere_impact.prm").string();
   const auto out = scratch_dir("bad-command-line");
+  const std::string source = CEMDEM_SOURCE_DIR;
   const std::pair<std::string, std::string> cases[] = {
       {"run " + good + " -q -o " + out.string() + " --threads abc", "--threads"},
       {"run -q -o " + out.string(), "case"},
       {"run " + good + " -q -o " + out.string() + " --frobnicate", "--frobnicate"},
       {"", "subcommand"},
+      {"gap fidelity -q --reference " + source + "/cases/gap/reference_study_dem.csv --campaign " +
+           source + "/cases/gap/campaign_study_quick.prm --runs-by " + source + "/README.md -o " +
+           out.string(),
+       "--runs-by: " + source + "/README.md is not an executable file"},
   };
   for (const auto& [args, says] : cases) {
     const auto r = run_cemdem(args);
