@@ -3,11 +3,20 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <sys/wait.h>
 
 namespace cemdem::testing {
+
+// The program under test: CEMDEM_TEST_BINARY when set (to replay a test
+// against another build, e.g. an old main's, and see that it fails there),
+// else the one of this build tree.
+inline std::string cemdem_binary() {
+  const char* other = std::getenv("CEMDEM_TEST_BINARY");
+  return other && *other ? other : CEMDEM_BINARY;
+}
 
 struct Outcome {
   int status = -1;
@@ -17,7 +26,7 @@ struct Outcome {
 // `env`: variable assignments put before the command (e.g. "OMP_WAIT_POLICY=passive").
 inline Outcome run_cemdem(const std::string& args, const std::string& env = "") {
   const std::string cmd =
-      (env.empty() ? std::string() : env + " ") + std::string(CEMDEM_BINARY) + " " + args + " 2>&1";
+      (env.empty() ? std::string() : env + " ") + cemdem_binary() + " " + args + " 2>&1";
   Outcome o;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe)

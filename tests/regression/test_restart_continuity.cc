@@ -7,10 +7,12 @@
 // directory of a run never stopped: the same files, history.csv,
 // bond_events.csv, profiles.csv and every .pvd byte for byte, with the
 // stacked walls (vtk/rings.pvd) and with the FE shell (vtk/membrane.pvd).
-// Signals: SIGTERM in the stage loop gives exit status 4, checkpoint.h5 and
-// summary.json "interrupted", with Checkpoint/interval = 0 (the default) and
-// with periodic checkpoints; the restart ends with the history of the run
-// never stopped. A second signal while the first is handled exits at once.
+// Signals: SIGINT or SIGTERM in the stage loop gives exit status 4,
+// checkpoint.h5 and summary.json "interrupted", with Checkpoint/interval = 0
+// (the default) and with periodic checkpoints, stacked walls and FE shell;
+// the restart ends with the outputs of the run never stopped. A second signal
+// while the first is handled (a checkpoint being written) exits at once with
+// 128 + signal and keeps the checkpoint before.
 
 #include "dem/interrupt.h"
 #include "run_cemdem.h"
@@ -27,7 +29,9 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <poll.h>
 #include <spawn.h>
+#include <sys/inotify.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -46,11 +50,23 @@ const std::string kCase = "run " + kCaseFile + " -q --threads 1";
 const std::string kEnv = "OMP_WAIT_POLICY=passive";
 // The FE sleeve of cases/triaxial_fe instead of the rings, 10 times heavier:
 // on this coarse mesh its nodes would be too light for the contacts.
-const std::string kFeShell =
-    " --set \"Triaxial/lateral boundary=fe shell\" --set \"Membrane/density=10000\""
-    " --set \"Membrane/material model=neo-Hookean\" --set \"Membrane/youngs modulus=1.4e6\""
-    " --set \"Membrane/poisson ratio=0.49\" --set \"Membrane/thickness=0.045\""
-    " --set \"Membrane/prestretch=1.02\" --set \"Membrane/damping=100\"";
+const std::vector<std::string> kFeShellArgs = {"--set", "Triaxial/lateral boundary=fe shell",
+                                               "--set", "Membrane/density=10000",
+                                               "--set", "Membrane/material model=neo-Hookean",
+                                               "--set", "Membrane/youngs modulus=1.4e6",
+                                               "--set", "Membrane/poisson ratio=0.49",
+                                               "--set", "Membrane/thickness=0.045",
+                                               "--set", "Membrane/prestretch=1.02",
+                                               "--set", "Membrane/damping=100"};
+
+// `args` for the shell, each quoted.
+std::string quoted(const std::vector<std::string>& args) {
+  std::string s;
+  for (const std::string& a : args)
+    s += " \"" + a + "\"";
+  return s;
+}
+const std::string kFeShell = quoted(kFeShellArgs);
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -95,6 +111,24 @@ std::size_t frames(const fs::path& pvd) {
   return n;
 }
 
+std::uint64_t checkpoint_step(const fs::path& dir) {
+  return cemdem::Hdf5Archive::open(dir / "checkpoint.h5")
+      ->get_scalar<std::uint64_t>("simulation/steps_done");
+}
+
+// The restart from DIR/checkpoint.h5 completes and leaves the outputs of the
+// run never stopped, and no checkpoint.h5.part.
+void check_restart(const fs::path& dir, const fs::path& ref, const std::string& extra,
+                   const std::string& lateral_pvd) {
+  const auto resumed =
+      run_cemdem(kCase + extra + " --restart " + (dir / "checkpoint.h5").string(), kEnv);
+  INFO(resumed.output);
+  REQUIRE(resumed.status == 0);
+  CHECK(nlohmann::json::parse(slurp(dir / "summary.json"))["status"] == "completed");
+  CHECK_FALSE(fs::exists(dir / "checkpoint.h5.part"));
+  check_same_outputs(ref, dir, lateral_pvd);
+}
+
 void check_stop_and_restart(const std::string& name, const std::string& extra,
                             const std::string& lateral_pvd, std::uint64_t stop_at) {
   const fs::path ref = reference_run(name, extra);
@@ -109,11 +143,7 @@ void check_stop_and_restart(const std::string& name, const std::string& extra,
   CHECK(before >= 3);
   CHECK(frames(ref / lateral_pvd) > before);
   CHECK(frames(d / "vtk/particles.pvd") == before);
-  const auto resumed =
-      run_cemdem(kCase + extra + " --restart " + (d / "checkpoint.h5").string(), kEnv);
-  INFO(resumed.output);
-  REQUIRE(resumed.status == 0);
-  check_same_outputs(ref, d, lateral_pvd);
+  check_restart(d, ref, extra, lateral_pvd);
 }
 
 struct Spawned {
@@ -123,8 +153,14 @@ struct Spawned {
 
 // The program on the case, without a shell between, so that a signal reaches it.
 Spawned spawn_run(const fs::path& dir, const std::vector<std::string>& extra) {
-  std::vector<std::string> args = {CEMDEM_BINARY, "run", kCaseFile, "-q",
-                                   "--threads",   "1",   "-o",      dir.string()};
+  std::vector<std::string> args = {cemdem::testing::cemdem_binary(),
+                                   "run",
+                                   kCaseFile,
+                                   "-q",
+                                   "--threads",
+                                   "1",
+                                   "-o",
+                                   dir.string()};
   args.insert(args.end(), extra.begin(), extra.end());
   std::vector<char*> argv;
   for (std::string& s : args)
@@ -152,54 +188,132 @@ std::size_t lines(const fs::path& p) {
   return n;
 }
 
-// Waits until history.csv.part has rows of the stage loop, then sends SIGTERM;
-// returns the exit status (-1: ended by a signal or before the rows came).
-int terminate_in_the_loop(const Spawned& s, const fs::path& dir) {
+// Lines of `text` that report an error.
+std::size_t lines_with_error(const std::string& text) {
+  std::istringstream in(text);
+  std::size_t n = 0;
+  for (std::string l; std::getline(in, l);)
+    n += l.find("error") != std::string::npos;
+  return n;
+}
+
+// Waits until history.csv.part has rows of the stage loop; false if the run
+// ended or they did not come within a minute (the run is then killed).
+bool wait_for_the_loop(const Spawned& s, const fs::path& dir) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   int raw = 0;
   while (lines(dir / "history.csv.part") < 4) {
     if (::waitpid(s.pid, &raw, WNOHANG) == s.pid || std::chrono::steady_clock::now() > until) {
       ::kill(s.pid, SIGKILL);
-      return -1;
+      ::waitpid(s.pid, &raw, 0);
+      return false;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  ::kill(s.pid, SIGTERM);
+  return true;
+}
+
+// The exit status of the spawned run (-1: ended by a signal).
+int exit_status(const Spawned& s) {
+  int raw = 0;
   ::waitpid(s.pid, &raw, 0);
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
-void check_terminate_and_restart(const std::string& name, const std::vector<std::string>& extra) {
-  // A reference of its own: ctest runs the SIGTERM cases at once (-j), and a
+// `signal` in the stage loop: status 4, a checkpoint at the step it names,
+// summary.json "interrupted", the restart command printed; the restart ends
+// with the outputs of the run never stopped. `extra`: the case's options (the
+// FE shell's), `more`: options of the interrupted run only.
+void check_signal_and_restart(const std::string& name, int signal,
+                              const std::vector<std::string>& extra,
+                              const std::vector<std::string>& more,
+                              const std::string& lateral_pvd) {
+  // A reference of its own: ctest runs the signal cases at once (-j), and a
   // shared directory would be remade under the other's reading.
-  const fs::path ref = reference_run("sigterm-" + name);
+  const fs::path ref = reference_run("signal-" + name, quoted(extra));
   const fs::path d = scratch_dir("continuity-" + name);
   fs::create_directories(d);
-  const Spawned s = spawn_run(d, extra);
-  const int status = terminate_in_the_loop(s, d);
+  std::vector<std::string> args = extra;
+  args.insert(args.end(), more.begin(), more.end());
+  const Spawned s = spawn_run(d, args);
+  REQUIRE(wait_for_the_loop(s, d));
+  ::kill(s.pid, signal);
+  const int status = exit_status(s);
   const std::string said = slurp(s.log);
   INFO(said);
   REQUIRE(status == 4);
   REQUIRE(fs::exists(d / "checkpoint.h5"));
   CHECK(fs::exists(d / "history.csv.part"));
-  CHECK_THAT(said, Catch::Contains("interrupted by SIGTERM"));
+  CHECK_FALSE(fs::exists(d / "checkpoint.h5.part"));
+  const std::string sig = cemdem::signal_name(signal);
+  CHECK_THAT(said, Catch::Contains("interrupted by " + sig));
   CHECK_THAT(said, Catch::Contains("continue with: cemdem run " + kCaseFile));
   CHECK_THAT(said, Catch::Contains("--restart " + (d / "checkpoint.h5").string()));
   const auto summary = nlohmann::json::parse(slurp(d / "summary.json"));
   CHECK(summary["status"] == "interrupted");
-  CHECK(summary["signal"] == "SIGTERM");
+  CHECK(summary["signal"] == sig);
   CHECK(summary["restartable"] == true);
-  const std::uint64_t at = cemdem::Hdf5Archive::open(d / "checkpoint.h5")
-                               ->get_scalar<std::uint64_t>("simulation/steps_done");
+  const std::uint64_t at = checkpoint_step(d);
   CHECK(summary["interrupted_at_step"] == at);
   const auto finished = nlohmann::json::parse(slurp(ref / "summary.json"));
   CHECK(at < finished["steps"].get<std::uint64_t>());
+  check_restart(d, ref, quoted(extra), lateral_pvd);
+}
 
-  const auto resumed = run_cemdem(kCase + " --restart " + (d / "checkpoint.h5").string(), kEnv);
-  INFO(resumed.output);
-  REQUIRE(resumed.status == 0);
-  CHECK(nlohmann::json::parse(slurp(d / "summary.json"))["status"] == "completed");
-  check_same_outputs(ref, d, "vtk/rings.pvd");
+// SIGTERM as a periodic checkpoint's temporary appears, SIGINT right after
+// it: the second signal ends the run at once with 128 + its number, the
+// checkpoint being written does not take the name, and the one before it
+// (complete, synced) restarts to the outputs of the run never stopped.
+void check_second_signal(const std::string& name, const std::vector<std::string>& extra,
+                         const std::string& lateral_pvd) {
+  const fs::path ref = reference_run("second-" + name, quoted(extra));
+  const fs::path d = scratch_dir("continuity-second-" + name);
+  fs::create_directories(d);
+  const int fd = ::inotify_init1(IN_CLOEXEC);
+  REQUIRE(fd >= 0);
+  REQUIRE(::inotify_add_watch(fd, d.c_str(), IN_CREATE | IN_MOVED_TO) >= 0);
+  std::vector<std::string> args = extra;
+  for (const char* a : {"--set", "Checkpoint/interval=1000"})
+    args.emplace_back(a);
+  const Spawned s = spawn_run(d, args);
+  // After the second checkpoint took its name, at the next one's temporary.
+  int renamed = 0;
+  bool sent = false;
+  alignas(inotify_event) char buf[64 * 1024];
+  while (!sent) {
+    // A run that ends without the event fails the test instead of hanging it.
+    pollfd ready{fd, POLLIN, 0};
+    if (::poll(&ready, 1, 1000) == 0) {
+      int raw = 0;
+      REQUIRE(::waitpid(s.pid, &raw, WNOHANG) == 0);
+      continue;
+    }
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    REQUIRE(n > 0);
+    for (char* p = buf; p < buf + n && !sent;) {
+      const auto* ev = reinterpret_cast<const inotify_event*>(p);
+      const std::string file = ev->len > 0 ? ev->name : "";
+      if ((ev->mask & IN_MOVED_TO) && file == "checkpoint.h5")
+        ++renamed;
+      if (renamed >= 2 && (ev->mask & IN_CREATE) && file == "checkpoint.h5.part") {
+        ::kill(s.pid, SIGTERM);
+        ::kill(s.pid, SIGINT);
+        sent = true;
+      }
+      p += sizeof(inotify_event) + ev->len;
+    }
+  }
+  ::close(fd);
+  const int status = exit_status(s);
+  const std::string said = slurp(s.log);
+  INFO(said);
+  // The kernel may hand the two pending signals over in either order.
+  CHECK((status == 128 + SIGINT || status == 128 + SIGTERM));
+  CHECK_THAT(said, Catch::Contains("second signal: exiting at once"));
+  CHECK(lines_with_error(said) == 0);
+  REQUIRE(fs::exists(d / "checkpoint.h5"));
+  CHECK(checkpoint_step(d) > 0);
+  check_restart(d, ref, quoted(extra), lateral_pvd);
 }
 
 } // namespace
@@ -218,12 +332,39 @@ TEST_CASE("continuity: a stopped and restarted run writes the outputs of one nev
 
 TEST_CASE("signals: SIGTERM stops with a checkpoint and status 4, Checkpoint/interval = 0",
           "[restart]") {
-  check_terminate_and_restart("sigterm-0", {});
+  check_signal_and_restart("sigterm-0", SIGTERM, {}, {}, "vtk/rings.pvd");
 }
 
 TEST_CASE("signals: SIGTERM stops with a checkpoint and status 4, periodic checkpoints",
           "[restart]") {
-  check_terminate_and_restart("sigterm-1000", {"--set", "Checkpoint/interval=1000"});
+  check_signal_and_restart("sigterm-1000", SIGTERM, {}, {"--set", "Checkpoint/interval=1000"},
+                           "vtk/rings.pvd");
+}
+
+TEST_CASE("signals: SIGINT (Ctrl-C) stops with a checkpoint and status 4", "[restart]") {
+  check_signal_and_restart("sigint-0", SIGINT, {}, {}, "vtk/rings.pvd");
+}
+
+TEST_CASE("signals: SIGINT and SIGTERM stop an FE-shell run with a checkpoint and status 4",
+          "[restart]") {
+  SECTION("SIGINT") {
+    check_signal_and_restart("fe-sigint", SIGINT, kFeShellArgs, {}, "vtk/membrane.pvd");
+  }
+  SECTION("SIGTERM, periodic checkpoints") {
+    check_signal_and_restart("fe-sigterm", SIGTERM, kFeShellArgs,
+                             {"--set", "Checkpoint/interval=1000"}, "vtk/membrane.pvd");
+  }
+}
+
+TEST_CASE("signals: a second signal while a checkpoint is written exits at once and keeps the "
+          "one before",
+          "[restart]") {
+  SECTION("stacked walls") {
+    check_second_signal("rings", {}, "vtk/rings.pvd");
+  }
+  SECTION("FE shell") {
+    check_second_signal("shell", kFeShellArgs, "vtk/membrane.pvd");
+  }
 }
 
 TEST_CASE("signals: a second signal while the first is handled exits at once", "[restart]") {

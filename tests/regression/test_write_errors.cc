@@ -9,13 +9,14 @@
 //     .part files stay, the restart continues them), and the restart from the
 //     last checkpoint, without the limit, ends with the history of a run
 //     never stopped.
-// (b) A full tmpfs (ENOSPC), when this process may mount one: the same, the
-//     restart after the file system is grown.
+// (b) A full tmpfs (ENOSPC), when this process may mount one: the same; a
+//     restart onto the still full disk fails the same way and keeps the
+//     checkpoint; the restart after the file system is grown completes.
 // (c) kill -9 at moments chosen by inotify events, after the second
 //     checkpoint (just after a checkpoint's rename, when the next one's
 //     temporary is created, amid its writes, amid a snapshot's, amid
-//     history.csv's): the last checkpoint always opens and restarts to the
-//     history of a run never stopped.
+//     history.csv's), and at moments drawn at random: the last checkpoint
+//     always opens and restarts to the history of a run never stopped.
 
 #include "run_cemdem.h"
 #include "snapshot/hdf5_archive.h"
@@ -27,6 +28,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -79,7 +81,8 @@ struct Child {
 // DIR.log; with `fsize_limit` > 0 under that RLIMIT_FSIZE [bytes] with
 // SIGXFSZ ignored, so that a write beyond it fails with EFBIG.
 Child start_run(const fs::path& dir, rlim_t fsize_limit) {
-  std::vector<std::string> args = {CEMDEM_BINARY, "run", kCaseFile, "-o", dir.string()};
+  std::vector<std::string> args = {cemdem::testing::cemdem_binary(), "run", kCaseFile, "-o",
+                                   dir.string()};
   args.insert(args.end(), kArgs.begin(), kArgs.end());
   Child c;
   c.log = dir.string() + ".log";
@@ -242,6 +245,30 @@ TEST_CASE("write errors: a full tmpfs (ENOSPC), then grown for the restart", "[w
   CHECK(lines_with(said, "HDF5").empty());
   CHECK(temporaries(d).empty());
   REQUIRE(fs::exists(d / "checkpoint.h5"));
+  const std::uint64_t kept = checkpoint_step(d);
+
+  // The restart onto the disk still full (what is free after the failed
+  // run's temporaries went, less a filler that leaves 64 kB): it fails the
+  // same way, and the checkpoint it started from is still the last one.
+  {
+    std::ofstream filler(mnt / "filler", std::ios::binary);
+    const std::string block(4096, '\0');
+    while (fs::space(mnt).available > 64 * 1024 && filler.write(block.data(), block.size()))
+      filler.flush();
+  }
+  const auto full =
+      run_cemdem("run " + kCaseFile + joined(kArgs) + " --restart " + d.string(), kEnv);
+  INFO(full.output);
+  CHECK(full.status == 5);
+  const auto again = lines_with(full.output, "error");
+  REQUIRE(again.size() == 1);
+  CHECK_THAT(again[0], Catch::Contains("No space left on device"));
+  CHECK(lines_with(full.output, "HDF5").empty());
+  CHECK(temporaries(d).empty());
+  REQUIRE(fs::exists(d / "checkpoint.h5"));
+  CHECK(checkpoint_step(d) >= kept);
+  fs::remove(mnt / "filler");
+
   REQUIRE(std::system(("mount -o remount,size=64m " + mnt.string()).c_str()) == 0);
   check_restart(d, ref);
 }
@@ -310,4 +337,39 @@ TEST_CASE("kill -9 while a snapshot is written", "[write-errors]") {
 
 TEST_CASE("kill -9 while history.csv grows", "[write-errors]") {
   check_kill("history", "history.csv.part", IN_MODIFY, 5);
+}
+
+// kill -9 at moments drawn at random over the run's length (the draws are
+// printed): whenever a checkpoint is there, it opens and restarts to the
+// history of a run never stopped.
+TEST_CASE("kill -9 at random moments", "[write-errors]") {
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path ref = reference_run("kill-random");
+  const double length =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const unsigned seed = std::random_device{}();
+  std::mt19937 draw(seed);
+  std::uniform_real_distribution<double> moment(0.1 * length, length);
+  int restarted = 0;
+  for (int k = 0; k < 6; ++k) {
+    const double at = moment(draw);
+    INFO("seed " << seed << ", kill " << k << " at " << at << " s of a " << length << " s run");
+    const fs::path d = scratch_dir("write-errors-kill-random-" + std::to_string(k));
+    const Child c = start_run(d, 0);
+    std::this_thread::sleep_for(std::chrono::duration<double>(at));
+    ::kill(c.pid, SIGKILL);
+    const Ended e = wait_for(c);
+    if (e.exited) {
+      CHECK(e.status == 0); // it finished before the kill
+      continue;
+    }
+    REQUIRE(e.status == SIGKILL);
+    if (!fs::exists(d / "checkpoint.h5"))
+      continue; // killed before the first checkpoint
+    CHECK(checkpoint_step(d) > 0);
+    check_restart(d, ref);
+    ++restarted;
+  }
+  WARN("seed " << seed << ": " << restarted << " of 6 kills restarted from their checkpoint");
+  CHECK(restarted > 0);
 }
