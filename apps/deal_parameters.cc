@@ -129,17 +129,24 @@ void DealParameterSet::parse(const std::string& file, const std::vector<std::str
     for (std::size_t s; (s = key.find('/', b)) != std::string::npos; b = s + 1)
       parts.push_back(key.substr(b, s - b));
     const std::string name = key.substr(b);
+    // Back at the top level also when the override is refused: the handler
+    // stays usable (a fuzz target parses many inputs with one).
+    std::size_t entered = 0;
     try {
-      for (const std::string& p : parts)
+      for (const std::string& p : parts) {
         prm_->enter_subsection(p);
+        ++entered;
+      }
       // get() throws for an undeclared entry: check before setting.
       prm_->get(name);
       prm_->set(name, value);
-      for (std::size_t k = 0; k < parts.size(); ++k)
-        prm_->leave_subsection();
     } catch (const dealii::ExceptionBase& e) {
+      for (; entered > 0; --entered)
+        prm_->leave_subsection();
       throw Error("--set " + o + ": " + one_line(e));
     }
+    for (; entered > 0; --entered)
+      prm_->leave_subsection();
   }
   check_numbers(parameter_tree(json(), file), "", file);
 }
@@ -152,6 +159,20 @@ std::string DealParameterSet::json() const {
   std::ostringstream s;
   prm_->print_parameters(s, dealii::ParameterHandler::ShortJSON);
   return s.str();
+}
+
+std::string DealParameterSet::values() const {
+  std::ostringstream s;
+  prm_->print_parameters(s, dealii::ParameterHandler::ShortPRM);
+  return s.str();
+}
+
+void DealParameterSet::restore(const std::string& values) {
+  try {
+    prm_->parse_input_from_string(values, "restored values", false);
+  } catch (const dealii::ExceptionBase& e) {
+    throw Error(one_line(e));
+  }
 }
 
 void DealParameterSet::enter_subsection(const std::string& name) {

@@ -33,6 +33,10 @@ public:
   // Every parameter with its default, pattern and documentation.
   void print(std::ostream& out) const;
   std::string json() const;
+  // Every value as parameter-file text, and those values back: a set declared
+  // once can be reset between parses (the fuzz target reads many inputs).
+  std::string values() const;
+  void restore(const std::string& values);
 
   void enter_subsection(const std::string& name) override;
   void leave_subsection() override;
