@@ -15,6 +15,14 @@ target_compile_definitions(test_regression_fe PRIVATE CEMDEM_BINARY="$<TARGET_FI
 target_include_directories(test_regression_fe PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 add_dependencies(test_regression_fe cemdem)
 
+# The four quick FE-shell triaxials to 10 %: no grain through the sleeve, the
+# worst grain-facet overlap bounded (label slow: scripts/slow).
+cemdem_add_test(NAME test_fe_sleeve_slow SOURCES test_fe_sleeve_slow.cc
+                LIBS nlohmann_json::nlohmann_json LABEL slow)
+target_compile_definitions(test_fe_sleeve_slow PRIVATE CEMDEM_BINARY="$<TARGET_FILE:cemdem>")
+target_include_directories(test_fe_sleeve_slow PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+add_dependencies(test_fe_sleeve_slow cemdem)
+
 # Checkpoint and restart through the program on a small cemented case: an
 # interrupted and restarted run ends bit-identical to an uninterrupted one.
 cemdem_add_test(NAME test_restart SOURCES test_restart.cc

@@ -16,7 +16,7 @@
 //   (about 1.3 %), to keep CI short.
 
 #include "curves.h"
-#include "run_cemdem.h"
+#include "fe_runs.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -27,24 +27,6 @@
 #include <sstream>
 
 using namespace cemdem::testing;
-
-namespace {
-
-nlohmann::json run_fe(const std::string& name, const std::string& sets) {
-  const auto out = std::filesystem::temp_directory_path() / ("cemdem-regression-fe-" + name);
-  std::filesystem::remove_all(out);
-  const auto prm =
-      std::filesystem::path(CEMDEM_SOURCE_DIR) / "cases/triaxial_fe/quick" / (name + ".prm");
-  const auto r = run_cemdem("run " + prm.string() + " -q --threads 1 -o " + out.string() + sets);
-  INFO(r.output);
-  REQUIRE(r.status == 0);
-  std::ifstream in(out / "summary.json");
-  nlohmann::json s = nlohmann::json::parse(in);
-  s["directory"] = out.string();
-  return s;
-}
-
-} // namespace
 
 TEST_CASE("isotropic confinement through the FE shell equals the cell pressure", "[regression]") {
   const nlohmann::json s = run_fe("cc0_100kPa", " --set 'Triaxial/Stages/number of stages=1'");
