@@ -358,9 +358,37 @@ void close_checked(Handle& file, const std::filesystem::path& name) {
   }
 }
 
+namespace {
+// Compact attribute storage up to HDF5's limit (65,535 attributes); never
+// dense, whatever the count falls back to.
+void set_compact_attributes(hid_t ocpl) {
+  if (H5Pset_attr_phase_change(ocpl, 65535, 0) < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    throw Error("HDF5: cannot keep attributes compact");
+  }
+}
+} // namespace
+
+Handle compact_attributes() {
+  Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+  if (gcpl.get() < 0)
+    throw Error("HDF5: cannot make a group creation property list");
+  set_compact_attributes(gcpl.get());
+  return gcpl;
+}
+
 Handle create_checked(const std::filesystem::path& name) {
   Handle fapl(checked_fapl(), H5Pclose);
-  const hid_t f = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+  if (H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST) < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    throw Error("HDF5: cannot select the 1.8 file format");
+  }
+  // The root group's attributes (a snapshot file's format and version) too.
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  if (fcpl.get() < 0)
+    throw Error("HDF5: cannot make a file creation property list");
+  set_compact_attributes(fcpl.get());
+  const hid_t f = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
   if (f < 0 && last_open_error())
     throw_write_error(name.string(), last_open_error());
   Handle h = checked(f, H5Fclose, name, "cannot create");

@@ -43,8 +43,9 @@ std::vector<std::size_t> by_global_id(const Particles& p) {
 void write_particles(hid_t snap, const Simulation& sim, const std::vector<std::size_t>& order,
                      const fs::path& file) {
   const Particles& p = sim.particles;
-  Handle g = checked(H5Gcreate2(snap, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                     file, "cannot create group particles");
+  Handle g =
+      checked(H5Gcreate2(snap, "particles", H5P_DEFAULT, compact_attributes().get(), H5P_DEFAULT),
+              H5Gclose, file, "cannot create group particles");
   auto gather = [&](const auto& attr) {
     std::vector<std::decay_t<decltype(attr[0])>> v;
     v.reserve(order.size());
@@ -115,8 +116,9 @@ void write_contacts(hid_t snap, const std::string& label, const Simulation& sim,
     c.bond.push_back(pl.state[t.q].bond);
   }
 
-  Handle g = checked(H5Gcreate2(snap, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                     file, "cannot create group contacts");
+  Handle g =
+      checked(H5Gcreate2(snap, "contacts", H5P_DEFAULT, compact_attributes().get(), H5P_DEFAULT),
+              H5Gclose, file, "cannot create group contacts");
   write_dataset(g.get(), "i", c.i, nullptr, file);
   write_dataset(g.get(), "j", c.j, nullptr, file);
   write_dataset(g.get(), "normal", c.normal, "1", file);
@@ -158,8 +160,9 @@ void write_bonds(hid_t snap, const Simulation& sim, const BondCarrier& law,
     }
     b.position.push_back(pos);
   }
-  Handle g = checked(H5Gcreate2(snap, "bonds", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                     file, "cannot create group bonds");
+  Handle g =
+      checked(H5Gcreate2(snap, "bonds", H5P_DEFAULT, compact_attributes().get(), H5P_DEFAULT),
+              H5Gclose, file, "cannot create group bonds");
   write_dataset(g.get(), "gid_a", b.gid_a, nullptr, file);
   write_dataset(g.get(), "gid_b", b.gid_b, nullptr, file);
   write_dataset(g.get(), "state", b.state, nullptr, file);
@@ -245,8 +248,8 @@ Handle create_snapshot_file(const fs::path& file) {
   write_attribute(f.get(), "format", std::string(kFormat), file);
   write_attribute(f.get(), "version", kVersion, file);
   write_attribute(f.get(), "units", std::string("SI"), file);
-  checked(H5Gcreate2(f.get(), "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, file,
-          "cannot create group /snapshots");
+  checked(H5Gcreate2(f.get(), "snapshots", H5P_DEFAULT, compact_attributes().get(), H5P_DEFAULT),
+          H5Gclose, file, "cannot create group /snapshots");
   check_io(f.get(), file);
   return f;
 }
@@ -339,9 +342,9 @@ std::size_t SnapshotFile::write(const std::string& label, const Simulation& sim,
   QuietHdf5 quiet;
   const std::size_t index = m.count;
   const std::string name = group_name(index);
-  Handle g =
-      checked(H5Gcreate2(m.snapshots.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-              H5Gclose, m.part, "cannot create group /snapshots/" + name);
+  Handle g = checked(H5Gcreate2(m.snapshots.get(), name.c_str(), H5P_DEFAULT,
+                                compact_attributes().get(), H5P_DEFAULT),
+                     H5Gclose, m.part, "cannot create group /snapshots/" + name);
   try {
     write_attribute(g.get(), "index", static_cast<std::uint64_t>(index), m.part);
     write_attribute(g.get(), "label", label, m.part);

@@ -186,6 +186,24 @@ TEST_CASE("HDF5 archive: a write beyond the file-size limit keeps the previous c
   CHECK(Hdf5Archive::open(file)->get_scalar<std::uint64_t>("step") == 100);
 }
 
+TEST_CASE("HDF5 archive: written in a format whose metadata has checksums",
+          "[checkpoint][archive]") {
+  const fs::path file = scratch("format") / "checkpoint.h5";
+  {
+    auto a = Hdf5Archive::create(file);
+    a->put_scalar("step", std::uint64_t{100});
+    a->commit();
+  }
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  H5F_info2_t info{};
+  REQUIRE(H5Fget_info2(f, &info) >= 0);
+  H5Fclose(f);
+  // Superblock version 0 (the default, HDF5 1.0) has no checksums; 2 and 3 have.
+  CHECK(info.super.version >= 2);
+  CHECK(Hdf5Archive::open(file)->get_scalar<std::uint64_t>("step") == 100);
+}
+
 TEST_CASE("HDF5 archive: a damaged row count is refused before allocation",
           "[checkpoint][archive]") {
   const fs::path d = scratch("row-count");

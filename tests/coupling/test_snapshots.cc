@@ -206,6 +206,41 @@ TEST_CASE("an unclosed snapshot file stays .part and is readable", "[snapshots]"
   fs::remove_all(dir);
 }
 
+// Files are written in the 1.8 format (checksummed metadata; test_checkpoint
+// checks the superblock) with every group's attributes compact: a restart
+// continues a file whose snapshots carry many string attributes (H5Ocopy of
+// dense attributes segfaults in libhdf5 1.10.8), and the copies read back as
+// written.
+TEST_CASE("a snapshot file in the 1.8 format, many attributes, is continued after a restart",
+          "[snapshots]") {
+  const fs::path dir = scratch_dir("snapshots-v18");
+  const fs::path file = dir / "snapshots.h5";
+  SmallSystem s;
+  nlohmann::json attributes = nlohmann::json::object();
+  for (int k = 0; k < 20; ++k)
+    attributes["note " + std::to_string(k)] = "text " + std::to_string(k);
+  {
+    SnapshotFile out(file);
+    out.write("first", s.sim, attributes);
+    out.write("second", s.sim, attributes);
+    out.close();
+  }
+  {
+    SnapshotFile resumed(file, 1);
+    resumed.write("third", s.sim, attributes);
+    resumed.close();
+  }
+  const auto list = list_snapshots(file);
+  REQUIRE(list.size() == 2);
+  CHECK(list[0].label == "first");
+  CHECK(list[1].label == "third");
+  for (const auto& entry : list)
+    for (int k = 0; k < 20; ++k)
+      CHECK(entry.attributes["note " + std::to_string(k)] == "text " + std::to_string(k));
+  CHECK(read_snapshot(file, 0).particles.size() == 5);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("snapshot errors are clear", "[snapshots]") {
   const fs::path dir = scratch_dir("snapshots-errors");
   const fs::path file = dir / "snapshots.h5";
