@@ -14,7 +14,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
+#include <vector>
 
 namespace cemdem {
 
@@ -69,6 +71,23 @@ struct DriftMark {
   }
 };
 
+// One contact's share of what a rigid boundary sums over its contacts in a
+// step: its reaction, the radial force on a ring, its power on the
+// particles and its servo's stiffness. A distributed run (distributed/)
+// gathers every rank's shares and sums them in the serial run's order, by
+// particle id and then `part`, so that the servos move identically on every
+// rank and as in the serial run.
+struct ContactShare {
+  GlobalId id;
+  std::uint32_t part; // the ring of a stack of rings, 0 for a wall
+  Vec3 force;         // on the particle [N]
+  double radial;      // outward part of the force on the boundary (rings) [N]
+  double power;       // mean_power of the contact (boundary_contacts.h) [W]
+  double kn, cn;      // tangent normal stiffness [N/m] and dashpot coefficient [N s/m]
+};
+
+class BoundaryContacts;
+
 class Boundary {
 public:
   virtual ~Boundary() = default;
@@ -98,6 +117,22 @@ public:
   // over its contacts (f on the particle, x_c the contact point): compression
   // positive, to be divided by the volume [N m].
   virtual void add_contact_stress(Tensor3& sum) const = 0;
+
+  // Distributed runs. The shares of the contacts of the last add_forces,
+  // appended in the order the boundary sums them (none: a boundary that
+  // cannot be split over ranks refuses); the shares of every rank in that
+  // order, to take the sums from instead of this rank's alone; the contact
+  // histories, which go with their particles.
+  virtual void contact_shares(const Particles&, std::vector<ContactShare>&) const {
+    throw Error("boundary '" + name() + "' cannot be split over MPI ranks");
+  }
+  virtual void take_shares(std::span<const ContactShare>) {
+    throw Error("boundary '" + name() + "' cannot be split over MPI ranks");
+  }
+  virtual std::vector<BoundaryContacts*> contact_histories() { return {}; }
+  // Before its contact histories are split over the ranks: keeps what the
+  // boundary will still need of all of them till its next add_forces.
+  virtual void keep_whole_sums(const MaterialTable&) {}
 
   // Its whole state (position, motion, servo, contact histories, work), for a
   // checkpoint or an exact resumption; load() restores it into a boundary

@@ -242,11 +242,23 @@ double BoundaryContacts::servo_stiffness(const MaterialTable& materials,
                                          std::uint16_t boundary_material, double dt) const {
   double k = 0;
   for_each_sorted([&](const Contact& c) {
-    const PairMaterial& m = materials.pair(boundary_material, c.material);
-    const double kn = hertz::normal_stiffness_tangent(m, c.radius, c.overlap);
-    k += kn + hertz::normal_damping(m, c.mass, kn) / dt;
+    const auto [kn, cn] = cemdem::servo_terms(materials.pair(boundary_material, c.material),
+                                              c.radius, c.overlap, c.mass);
+    k += servo_stiffness_term(kn, cn, dt);
   });
   return k;
+}
+
+std::vector<std::array<double, 2>>
+BoundaryContacts::servo_terms(const MaterialTable& materials,
+                              std::uint16_t boundary_material) const {
+  std::vector<std::array<double, 2>> t;
+  t.reserve(old_.size());
+  for_each_sorted([&](const Contact& c) {
+    t.push_back(cemdem::servo_terms(materials.pair(boundary_material, c.material), c.radius,
+                                    c.overlap, c.mass));
+  });
+  return t;
 }
 
 } // namespace cemdem

@@ -19,6 +19,7 @@
 #include "dem/hertz_mindlin.h"
 #include "dem/hertz_mindlin_law.h"
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <span>
@@ -41,6 +42,17 @@ struct BoundaryLaneResult {
 inline double mean_power(const Vec3& force_start, const Vec3& force_end, const Vec3& v_surface) {
   return 0.5 * dot(force_start + force_end, v_surface);
 }
+
+// A contact's part of a stress servo's stiffness (BoundaryContacts::
+// servo_stiffness), a grain of `radius` [m] and `mass` [kg] at `overlap`
+// [m]: the tangent normal stiffness kn and the normal dashpot coefficient
+// cn; the servo divides by the sum of kn + cn/dt over the contacts.
+inline std::array<double, 2> servo_terms(const PairMaterial& m, double radius, double overlap,
+                                         double mass) {
+  const double kn = hertz::normal_stiffness_tangent(m, radius, overlap);
+  return {kn, hertz::normal_damping(m, mass, kn)};
+}
+inline double servo_stiffness_term(double kn, double cn, double dt) { return kn + cn / dt; }
 
 class BoundaryContacts {
 public:
@@ -108,6 +120,9 @@ public:
   // overshoots every step and chatters [N/m].
   double servo_stiffness(const MaterialTable& materials, std::uint16_t boundary_material,
                          double dt) const;
+  // Each contact's servo_terms, in the key order servo_stiffness sums them.
+  std::vector<std::array<double, 2>> servo_terms(const MaterialTable& materials,
+                                                 std::uint16_t boundary_material) const;
 
   // The contact histories, for checkpoints (Boundary::save).
   void save(StateArchive& a) const;

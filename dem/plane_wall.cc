@@ -83,13 +83,52 @@ void PlaneWall::add_forces(Particles& p, const MaterialTable& materials, double 
   contacts_.begin_step();
   contacts_.apply_all(p, requests_, dt, dissipated, forces_);
   contacts_.end_step();
+  force_before_ = force_;
+  work_before_ = work_;
+  dt_ = dt;
+  shared_ = false;
+  finish(forces_);
+}
+
+void PlaneWall::finish(std::span<const Vec3> forces) {
   Vec3 total;
-  for (const Vec3& f : forces_)
+  for (const Vec3& f : forces)
     total -= f;
   // Trapezoidal rule over the step the wall has just moved with velocity_
   // (second order): the force on the particles was -force_ before, -total now.
-  work_ -= 0.5 * dot(force_ + total, velocity_) * dt;
+  work_ = work_before_ - 0.5 * dot(force_before_ + total, velocity_) * dt_;
   force_ = total;
+}
+
+double PlaneWall::servo_stiffness(const MaterialTable& materials, double dt) const {
+  if (!shared_)
+    return contacts_.servo_stiffness(materials, material_, dt);
+  double k = 0;
+  for (const auto& [kn, cn] : shared_servo_)
+    k += servo_stiffness_term(kn, cn, dt);
+  return k;
+}
+
+void PlaneWall::contact_shares(const Particles& p, std::vector<ContactShare>& out) const {
+  for (std::size_t q = 0; q < requests_.size(); ++q) {
+    const BoundaryContacts::Request& r = requests_[q];
+    const auto [kn, cn] = servo_terms(*r.material, p.radius[r.particle], r.overlap, p.mass[r.particle]);
+    out.push_back({r.key, 0, forces_[q], 0.0, 0.0, kn, cn});
+  }
+}
+
+void PlaneWall::take_shares(std::span<const ContactShare> all) {
+  // The serial run's sums run in particle index order, which is id order in
+  // a run whose particles are not re-sorted (the only kind that is split);
+  // its servo stiffness sums in key order, the id again.
+  std::vector<Vec3> forces(all.size());
+  shared_servo_.resize(all.size());
+  for (std::size_t q = 0; q < all.size(); ++q) {
+    forces[q] = all[q].force;
+    shared_servo_[q] = {all[q].kn, all[q].cn};
+  }
+  finish(forces);
+  shared_ = true;
 }
 
 void PlaneWall::advance(double, double dt) {

@@ -30,8 +30,13 @@ public:
   void save(StateArchive& a) const override;
   void load(const StateArchive& a) override;
   // Stiffness a stress servo of this wall divides by (BoundaryContacts) [N/m].
-  double servo_stiffness(const MaterialTable& materials, double dt) const {
-    return contacts_.servo_stiffness(materials, material_, dt);
+  double servo_stiffness(const MaterialTable& materials, double dt) const;
+  void contact_shares(const Particles& p, std::vector<ContactShare>& out) const override;
+  void take_shares(std::span<const ContactShare> all) override;
+  std::vector<BoundaryContacts*> contact_histories() override { return {&contacts_}; }
+  void keep_whole_sums(const MaterialTable& materials) override {
+    shared_servo_ = contacts_.servo_terms(materials, material_);
+    shared_ = true;
   }
 
   const Vec3& point() const { return point_; }
@@ -41,14 +46,8 @@ public:
   void set_point(const Vec3& x) { point_ = x; }
 
   // Distributed runs (distributed/): the contact histories that go with
-  // migrating particles (BoundaryContacts), and the reaction and work of a
-  // wall whose contacts are split over the ranks: each rank's share, or
-  // their sum in a state assembled from them [N, J].
+  // migrating particles (BoundaryContacts).
   BoundaryContacts& contact_history() { return contacts_; }
-  void set_reaction(const Vec3& force, double work) {
-    force_ = force;
-    work_ = work;
-  }
 
 private:
   std::string name_;
@@ -56,7 +55,18 @@ private:
   std::uint16_t material_;
   Vec3 force_;
   double work_ = 0;
+  // The reaction, work and step before the last add_forces, from which the
+  // sums over every rank's contacts (take_shares) are taken again [N, J, s].
+  Vec3 force_before_;
+  double work_before_ = 0, dt_ = 0;
+  // The servo terms of every rank's contacts (take_shares), in id order;
+  // used while `shared_`, till the next add_forces.
+  std::vector<std::array<double, 2>> shared_servo_;
+  bool shared_ = false;
   BoundaryContacts contacts_;
+  // The reaction and work of the last add_forces from the forces on the
+  // particles through its contacts, in their order.
+  void finish(std::span<const Vec3> forces);
   // Scratch of add_forces, kept to not allocate per step: the touching
   // grains per chunk of the particle arrays, all of them, their forces.
   std::vector<std::vector<BoundaryContacts::Request>> touching_ =

@@ -127,6 +127,8 @@ void Simulation::compute_forces() {
     b->set_drift(drift);
     b->add_forces(particles, materials, dt_, dissipated_);
   }
+  if (exchange_)
+    exchange_->boundary_sums(*this);
   if (norm2(gravity) > 0) {
     const std::size_t n = particles.size();
 #pragma omp parallel for schedule(static) if (n >= parallel_min_items)

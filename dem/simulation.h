@@ -55,6 +55,9 @@ public:
   // adds the pairs' dissipation over the step dt [s].
   virtual void pair_forces(Simulation& sim, std::vector<PairOutput>& out, EnergyTally& dissipated,
                            double dt) = 0;
+  // After the boundaries' add_forces: their sums over every rank's contacts
+  // (Boundary::take_shares).
+  virtual void boundary_sums(Simulation& sim) = 0;
 };
 
 // The cumulative tallies the step adds to, which a distributed run splits

@@ -2,7 +2,7 @@
 
 #include "dem/bonded_law.h"
 #include "dem/neighbor_search.h"
-#include "dem/plane_wall.h"
+#include "dem/boundary_contacts.h"
 
 #include <algorithm>
 
@@ -19,11 +19,6 @@ struct PairPart {
 struct Tallies {
   EnergyTally dissipated;
   double work_gravity, released;
-};
-
-struct WallPart {
-  Vec3 force;
-  double work;
 };
 
 // This rank's part: owned particles with their positions at the last build,
@@ -70,11 +65,9 @@ Bytes pack(Simulation& local, Exchange& exchange) {
   put_span<BondRecord>(b, bonds);
   put_span<BondFailureEvent>(b, events);
   put(b, tallies);
-  for (auto& w : local.boundaries()) {
-    auto& wall = static_cast<PlaneWall&>(*w);
-    put(b, WallPart{wall.force(), wall.work()});
-    put_span<std::byte>(b, wall.contact_history().export_selected([](GlobalId) { return true; }));
-  }
+  for (auto& w : local.boundaries())
+    for (BoundaryContacts* c : w->contact_histories())
+      put_span<std::byte>(b, c->export_selected([](GlobalId) { return true; }));
   return b;
 }
 
@@ -105,22 +98,26 @@ void unpack_pairs(std::vector<PairPart> pp, Simulation& whole) {
   whole.set_pair_output(std::move(out));
 }
 
-} // namespace
-
-void assemble(Simulation& local, Exchange& exchange, Simulation* whole) {
-  const std::vector<Bytes> parts = gather(pack(local, exchange));
-  if (!whole)
-    return;
+void unpack(const std::vector<Bytes>& parts, Simulation& local, Simulation& into) {
+  Simulation* whole = &into;
+  // The boundaries' own state is every rank's (their sums are taken over
+  // all ranks' contacts every step): rank 0's, with every rank's contacts.
+  if (whole != &local)
+    for (std::size_t k = 0; k < local.boundaries().size(); ++k) {
+      MemoryArchive a;
+      local.boundaries()[k]->save(a);
+      whole->boundaries()[k]->load(a);
+    }
   std::vector<Migrant> owned;
   std::vector<Vec3> at_build;
   std::vector<PairPart> pairs;
   std::vector<BondFailureEvent> events;
   StepTallies sum;
   double released = 0;
-  std::vector<WallPart> walls(local.boundaries().size(), WallPart{{}, 0.0});
   auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&whole->pair_interaction());
   for (auto& w : whole->boundaries())
-    static_cast<PlaneWall&>(*w).contact_history().clear();
+    for (BoundaryContacts* c : w->contact_histories())
+      c->clear();
   for (const Bytes& part : parts) {
     Reader r(part);
     for (const Migrant& m : r.get_vector<Migrant>())
@@ -137,14 +134,9 @@ void assemble(Simulation& local, Exchange& exchange, Simulation* whole) {
     sum.dissipated += t.dissipated;
     sum.work_gravity += t.work_gravity;
     released += t.released;
-    for (std::size_t k = 0; k < walls.size(); ++k) {
-      const auto w = r.get<WallPart>();
-      walls[k].force += w.force;
-      walls[k].work += w.work;
-      static_cast<PlaneWall&>(*whole->boundaries()[k])
-          .contact_history()
-          .import(r.get_vector<std::byte>());
-    }
+    for (auto& w : whole->boundaries())
+      for (BoundaryContacts* c : w->contact_histories())
+        c->import(r.get_vector<std::byte>());
   }
   // Particles in id order, as the serial run with 'sort interval' 0 has them.
   std::vector<std::size_t> order(owned.size());
@@ -163,11 +155,6 @@ void assemble(Simulation& local, Exchange& exchange, Simulation* whole) {
   whole->neighbor_search().set_positions_at_build(std::move(xb), local.neighbor_search().builds());
   whole->set_tallies(sum);
   whole->set_clock(local.time(), local.steps_done());
-  for (std::size_t k = 0; k < walls.size(); ++k) {
-    auto& wall = static_cast<PlaneWall&>(*whole->boundaries()[k]);
-    wall.set_reaction(walls[k].force, walls[k].work);
-    wall.set_point(static_cast<PlaneWall&>(*local.boundaries()[k]).point());
-  }
   if (law) {
     // The serial order: by step, then by pair (lower id, higher id).
     const auto key = [](const BondFailureEvent& e) {
@@ -181,6 +168,20 @@ void assemble(Simulation& local, Exchange& exchange, Simulation* whole) {
     // The clock of the next force evaluation, as the ranks' laws will count it.
     law->set_clock(local.steps_done() + 1, local.time() + local.time_step());
   }
+}
+
+} // namespace
+
+void assemble(Simulation& local, Exchange& exchange, Simulation* whole) {
+  const std::vector<Bytes> parts = gather(pack(local, exchange));
+  if (whole)
+    unpack(parts, local, *whole);
+}
+
+void assemble_everywhere(Simulation& local, Exchange& exchange) {
+  const std::vector<Bytes> parts = all_gather(pack(local, exchange));
+  unpack(parts, local, local);
+  local.set_exchange(nullptr);
 }
 
 } // namespace cemdem::distributed

@@ -120,6 +120,23 @@ std::vector<Bytes> gather(const Bytes& mine) {
   return out;
 }
 
+std::vector<Bytes> all_gather(const Bytes& mine) {
+  const int n = ranks();
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(n), displ(n);
+  check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
+        "MPI_Allgather");
+  std::exclusive_scan(counts.begin(), counts.end(), displ.begin(), 0);
+  Bytes all(static_cast<std::size_t>(displ[n - 1] + counts[n - 1]));
+  check(MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displ.data(),
+                       MPI_BYTE, MPI_COMM_WORLD),
+        "MPI_Allgatherv");
+  std::vector<Bytes> out;
+  for (int s = 0; s < n; ++s)
+    out.emplace_back(all.begin() + displ[s], all.begin() + displ[s] + counts[s]);
+  return out;
+}
+
 Bytes broadcast(Bytes from_root) {
   std::uint64_t n = from_root.size();
   check(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Bcast");

@@ -47,6 +47,8 @@ double max(double here);
 std::uint64_t sum(std::uint64_t here);
 // Every rank's bytes on rank 0, in rank order (empty elsewhere).
 std::vector<Bytes> gather(const Bytes& mine);
+// Every rank's bytes on every rank, in rank order.
+std::vector<Bytes> all_gather(const Bytes& mine);
 // Rank 0's bytes on every rank.
 Bytes broadcast(Bytes from_root);
 // The ranks' values summed on every rank in rank order: the same bits for

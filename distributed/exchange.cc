@@ -147,17 +147,43 @@ void Exchange::decompose(Simulation& sim) {
 }
 
 void Exchange::split_walls(Simulation& sim, const std::function<bool(GlobalId)>& mine) {
+  std::vector<ContactShare> probe;
   for (auto& b : sim.boundaries()) {
-    auto* wall = dynamic_cast<PlaneWall*>(b.get());
-    if (!wall)
-      throw Error("distributed: boundary '" + b->name() +
-                  "' cannot be split over ranks (plane walls only)");
-    BoundaryContacts& c = wall->contact_history();
-    const Bytes bytes = c.export_selected(mine);
-    c.clear();
-    c.import(bytes);
-    if (rank() != 0)
-      wall->set_reaction({}, 0.0);
+    b->contact_shares(sim.particles, probe); // refuses a boundary that cannot be split
+    b->keep_whole_sums(sim.materials);
+    for (BoundaryContacts* c : b->contact_histories()) {
+      const Bytes bytes = c->export_selected(mine);
+      c->clear();
+      c->import(bytes);
+    }
+  }
+}
+
+void Exchange::boundary_sums(Simulation& sim) {
+  auto& boundaries = sim.boundaries();
+  if (boundaries.empty())
+    return;
+  // Every boundary's shares in one message: one gather for all of them.
+  Bytes out;
+  for (auto& b : boundaries) {
+    shares_.clear();
+    b->contact_shares(sim.particles, shares_);
+    put_span<ContactShare>(out, shares_);
+  }
+  const std::vector<Bytes> in = all_gather(out);
+  std::vector<Reader> readers;
+  for (const Bytes& part : in)
+    readers.emplace_back(part);
+  for (auto& b : boundaries) {
+    shares_.clear();
+    for (Reader& r : readers)
+      for (const ContactShare& c : r.get_vector<ContactShare>())
+        shares_.push_back(c);
+    // The serial order: by particle id, then the part (ring) of the boundary.
+    std::sort(shares_.begin(), shares_.end(), [](const ContactShare& a, const ContactShare& b) {
+      return a.id != b.id ? a.id < b.id : a.part < b.part;
+    });
+    b->take_shares(shares_);
   }
 }
 

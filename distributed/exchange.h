@@ -76,6 +76,7 @@ public:
   void rebuild(Simulation& sim) override;
   void pair_forces(Simulation& sim, std::vector<PairOutput>& out, EnergyTally& dissipated,
                    double dt) override;
+  void boundary_sums(Simulation& sim) override;
 
   std::size_t owned() const { return owned_; }
   std::size_t ghosts() const { return owner_.size() - owned_; }
@@ -119,6 +120,7 @@ private:
   std::vector<PairOutput> out_all_;
   std::vector<double> send_buf_, recv_buf_;
   std::vector<std::int32_t> broken_here_;
+  std::vector<ContactShare> shares_; // scratch of boundary_sums
 };
 
 inline constexpr std::uint32_t kRemote = 0x80000000u;

@@ -102,8 +102,8 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
       return k < n && dest[k] == d;
     };
     for (auto& b : sim.boundaries())
-      put_span<std::byte>(out[d],
-                          static_cast<PlaneWall&>(*b).contact_history().export_selected(to_d));
+      for (BoundaryContacts* c : b->contact_histories())
+        put_span<std::byte>(out[d], c->export_selected(to_d));
   }
   const std::vector<Bytes> in = all_to_all(out);
   for (int s = 0; s < n_ranks; ++s) {
@@ -117,7 +117,8 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
     for (const BondRecord& b : r.get_vector<BondRecord>())
       law->bonds()[static_cast<std::size_t>(b.index)] = b.bond;
     for (auto& b : sim.boundaries())
-      static_cast<PlaneWall&>(*b).contact_history().import(r.get_vector<std::byte>());
+      for (BoundaryContacts* c : b->contact_histories())
+        c->import(r.get_vector<std::byte>());
   }
 }
 

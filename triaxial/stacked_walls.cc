@@ -75,6 +75,8 @@ void StackedWalls::refresh_near_list(const Particles& p, double narrowest) {
   margin_ = 0.5 * r_max; // as the plane walls (dem/plane_wall.cc)
   near_.clear();
   for (std::size_t k = 0; k < p.size(); ++k) {
+    if (p.is_ghost(k)) // its owner applies its contacts (dem/particles.h)
+      continue;
     const double in = narrowest - p.radius[k] - margin_;
     if (in <= 0 || p.x[k].x * p.x[k].x + p.x[k].y * p.x[k].y > in * in)
       near_.push_back(static_cast<std::uint32_t>(k));
@@ -98,6 +100,8 @@ void StackedWalls::find_touching(const Particles& p, std::size_t c, std::size_t 
   out.clear();
   for (std::size_t i = n * c / n_chunks; i < n * (c + 1) / n_chunks; ++i) {
     const std::size_t k = listed ? near_[i] : i;
+    if (p.is_ghost(k))
+      continue;
     const Vec3& x = p.x[k];
     const double r = p.radius[k];
     const double rho2 = x.x * x.x + x.y * x.y;
@@ -158,24 +162,63 @@ void StackedWalls::apply_contacts(Particles& p, const MaterialTable& materials, 
     r.contacts.apply_all(p, r.requests, dt, dissipated, r.forces);
     r.contacts.end_step();
     r.stiffness = r.contacts.servo_stiffness(materials, material_, dt);
-    r.radial_force = 0;
     r.next = 0;
   }
-  // The sums over all rings in grain order, as the contacts came: a ring's
-  // radial force is the outward part of what its grains push it with.
-  Vec3 total;
-  double power = 0;
+  shares_.clear();
   for (std::size_t c = 0; c < n_chunks; ++c)
     for (const Touch& t : touching_[c]) {
       Ring& ring = rings_[t.ring];
       const Vec3& f = ring.forces[ring.next];
-      total -= f;
-      ring.radial_force -= dot(f, t.radial);
-      power += mean_power(ring.contacts.previous_forces()[ring.next], f, t.v_surface);
+      shares_.push_back(
+          {p.id[t.particle], t.ring, f, dot(f, t.radial),
+           mean_power(ring.contacts.previous_forces()[ring.next], f, t.v_surface), 0.0, 0.0});
       ++ring.next;
     }
+  work_before_ = work_;
+  sum_shares(shares_, false);
+}
+
+void StackedWalls::sum_shares(std::span<const ContactShare> shares, bool stiffness) {
+  // The sums over all rings in grain order, as the contacts came: a ring's
+  // radial force is the outward part of what its grains push it with.
+  for (Ring& r : rings_) {
+    r.radial_force = 0;
+    if (stiffness)
+      r.stiffness = 0;
+  }
+  Vec3 total;
+  double power = 0;
+  for (const ContactShare& s : shares) {
+    Ring& ring = rings_[s.part];
+    total -= s.force;
+    ring.radial_force -= s.radial;
+    power += s.power;
+    // In key order within a ring, as BoundaryContacts::servo_stiffness sums:
+    // the id order the shares come in.
+    if (stiffness)
+      ring.stiffness += servo_stiffness_term(s.kn, s.cn, dt_);
+  }
   force_ = total;
-  work_ += power * dt;
+  work_ = work_before_ + power * dt_;
+}
+
+void StackedWalls::contact_shares(const Particles& p, std::vector<ContactShare>& out) const {
+  std::vector<std::size_t> next(rings_.size(), 0);
+  for (ContactShare s : shares_) {
+    const BoundaryContacts::Request& r = rings_[s.part].requests[next[s.part]++];
+    const auto [kn, cn] =
+        servo_terms(*r.material, p.radius[r.particle], r.overlap, p.mass[r.particle]);
+    s.kn = kn;
+    s.cn = cn;
+    out.push_back(s);
+  }
+}
+
+std::vector<BoundaryContacts*> StackedWalls::contact_histories() {
+  std::vector<BoundaryContacts*> h;
+  for (Ring& r : rings_)
+    h.push_back(&r.contacts);
+  return h;
 }
 
 void StackedWalls::set_shearing(bool shearing) {

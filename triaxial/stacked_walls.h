@@ -52,6 +52,9 @@ public:
   void add_contact_stress(Tensor3& sum) const override;
   void save(StateArchive& a) const override;
   void load(const StateArchive& a) override;
+  void contact_shares(const Particles& p, std::vector<ContactShare>& out) const override;
+  void take_shares(std::span<const ContactShare> all) override { sum_shares(all, true); }
+  std::vector<BoundaryContacts*> contact_histories() override;
 
   void follow_platens(double z_bottom, double z_top) override;
   void set_frozen(bool frozen) override { servo_on_ = !frozen; }
@@ -103,7 +106,14 @@ private:
   void apply_contacts(Particles& p, const MaterialTable& materials, double dt,
                       EnergyTally& dissipated, std::size_t n_chunks);
 
+  // The sums over the contacts' shares in grain order (the reaction, each
+  // ring's radial force, the work, and with `stiffness` each ring's servo
+  // stiffness, which a serial run takes from the contacts in key order).
+  void sum_shares(std::span<const ContactShare> shares, bool stiffness);
+
   std::vector<Ring> rings_;
+  std::vector<ContactShare> shares_; // of the last add_forces, in grain order
+  double work_before_ = 0;           // the work before the last add_forces [J]
   double z_bottom_, z_top_;
   std::uint16_t material_;
   ServoGain gain_;

@@ -15,11 +15,41 @@
 
 namespace cemdem {
 
-StageRunner::StageRunner(TriaxialRun& run, TriaxialOutput& out, RunCheckpoints& checkpoints,
-                         StageLoop& loop, const StageRunSettings& settings,
-                         const std::filesystem::path& output_dir)
-    : run_(run), out_(out), checkpoints_(checkpoints), loop_(loop), s_(settings),
-      swave_(output_dir) {}
+void SerialStageSink::begin_stage(std::size_t number, const Stage& g) {
+  out_.begin_stage(number, g);
+}
+void SerialStageSink::end_stage(std::size_t number) {
+  out_.end_stage(number);
+}
+void SerialStageSink::begin_shear() {
+  out_.begin_shear();
+}
+void SerialStageSink::record(std::size_t stage) {
+  out_.record(stage);
+  checkpoints_.recorded();
+}
+void SerialStageSink::snapshot() {
+  out_.snapshot();
+}
+void SerialStageSink::set_bond_installation(const nlohmann::json& report) {
+  out_.set_bond_installation(report);
+}
+void SerialStageSink::add_summary(const std::string& key, const nlohmann::json& value) {
+  out_.add_summary(key, value);
+}
+std::size_t SerialStageSink::probe_snapshot(int id, double time, std::size_t reference) {
+  return out_.probe_snapshot(id, time, reference);
+}
+void SerialStageSink::top_of_iteration() {
+  checkpoints_.top_of_iteration();
+}
+double SerialStageSink::unbalanced_force_ratio() {
+  return cemdem::unbalanced_force_ratio(sim_);
+}
+
+StageRunner::StageRunner(TriaxialRun& run, StageSink& out, StageLoop& loop,
+                         const StageRunSettings& settings, const std::filesystem::path& output_dir)
+    : run_(run), out_(out), loop_(loop), s_(settings), swave_(output_dir) {}
 
 void StageRunner::run() {
   for (; loop_.stage < s_.stages.size(); ++loop_.stage, loop_.started = false) {
@@ -48,7 +78,6 @@ void StageRunner::run() {
       out_.record(number);
       out_.end_stage(number);
       out_.snapshot();
-      checkpoints_.recorded();
     }
   }
 }
@@ -56,10 +85,8 @@ void StageRunner::run() {
 void StageRunner::advance(std::size_t number) {
   run_.step();
   ++loop_.steps;
-  if (loop_.steps % s_.output_every == 0) {
+  if (loop_.steps % s_.output_every == 0)
     out_.record(number);
-    checkpoints_.recorded();
-  }
 }
 
 void StageRunner::consolidate(std::size_t number, const Stage& g, Progress& progress) {
@@ -71,13 +98,12 @@ void StageRunner::consolidate(std::size_t number, const Stage& g, Progress& prog
     loop_.started = true;
   }
   for (;;) {
-    checkpoints_.top_of_iteration();
+    out_.top_of_iteration();
     advance(number);
     const std::size_t n = ++loop_.stage_steps;
     if (n % 100 == 0) {
       const double err = cell.stress_error();
-      if (err < s_.stress_tolerance &&
-          unbalanced_force_ratio(run_.sim()) < s_.unbalanced_force_ratio)
+      if (err < s_.stress_tolerance && out_.unbalanced_force_ratio() < s_.unbalanced_force_ratio)
         return;
       std::ostringstream d;
       d << "stress error " << std::setprecision(3) << err;
@@ -88,7 +114,7 @@ void StageRunner::consolidate(std::size_t number, const Stage& g, Progress& prog
       std::ostringstream m;
       m << "stage " << number << " (consolidate to " << g.confining_stress
         << " Pa) did not converge in " << n << " steps: stress error " << cell.stress_error()
-        << ", unbalanced force ratio " << unbalanced_force_ratio(run_.sim());
+        << ", unbalanced force ratio " << out_.unbalanced_force_ratio();
       throw Error(m.str());
     }
   }
@@ -107,7 +133,7 @@ void StageRunner::shear(std::size_t number, const Stage& g, Progress& progress) 
   // Probes at the start of shear (axial strain 0) come before its first step.
   probes_due(number, g, 1e-12);
   while (run_.axial_strain() < g.axial_strain) {
-    checkpoints_.top_of_iteration();
+    out_.top_of_iteration();
     advance(number);
     ++loop_.stage_steps;
     probes_due(number, g, 0.0);
@@ -133,13 +159,17 @@ void StageRunner::probes_due(std::size_t number, const Stage& g, double slack) {
 
 void StageRunner::install_bonds(std::size_t number) {
   Simulation& sim = run_.sim();
-  const BondInstallationOptions bo = resolve_bond_options(s_.bonds, sim);
-  const BondInstallationReport r = cemdem::install_bonds(sim, bo, s_.bonds.cement);
-  // Stiff bonds may need a shorter step than the contacts alone. Their
-  // limit 2/omega_max is a stability bound (not the Rayleigh wave
-  // criterion the safety factor is for): half of it is margin enough.
-  if (sim.time_step() > 0.5 * r.stable_time_step)
-    sim.set_time_step(0.5 * r.stable_time_step);
+  BondInstallationOptions bo;
+  BondInstallationReport r;
+  out_.change_whole([&] {
+    bo = resolve_bond_options(s_.bonds, sim);
+    r = cemdem::install_bonds(sim, bo, s_.bonds.cement);
+    // Stiff bonds may need a shorter step than the contacts alone. Their
+    // limit 2/omega_max is a stability bound (not the Rayleigh wave
+    // criterion the safety factor is for): half of it is margin enough.
+    if (sim.time_step() > 0.5 * r.stable_time_step)
+      sim.set_time_step(0.5 * r.stable_time_step);
+  });
   out_.set_bond_installation(
       {{"stage", number},
        {"candidates", r.candidates},

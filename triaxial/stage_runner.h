@@ -9,13 +9,18 @@
 #include "triaxial/swave_output.h"
 #include "triaxial/swave_stage.h"
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace cemdem {
 
 class Progress;
 class RunCheckpoints;
+class Simulation;
 class TriaxialOutput;
 class TriaxialRun;
 
@@ -32,11 +37,59 @@ struct StageRunSettings {
   bool progress = true;                 // progress lines on stderr
 };
 
+// Where the stage loop's rows, snapshots, reports and checkpoints go, and
+// what it decides by that needs the whole state: in a serial run the run's
+// TriaxialOutput and RunCheckpoints on its own state (SerialStageSink); in
+// a distributed run rank 0's, on the state assembled from the ranks
+// (distributed/triaxial_case.cc).
+class StageSink {
+public:
+  virtual ~StageSink() = default;
+  virtual void begin_stage(std::size_t number, const Stage& g) = 0;
+  virtual void end_stage(std::size_t number) = 0;
+  virtual void begin_shear() = 0;
+  // A row of history.csv, which the next checkpoint check looks at.
+  virtual void record(std::size_t stage) = 0;
+  virtual void snapshot() = 0;
+  virtual void set_bond_installation(const nlohmann::json& report) = 0;
+  virtual void add_summary(const std::string& key, const nlohmann::json& value) = 0;
+  virtual std::size_t probe_snapshot(int id, double time, std::size_t reference) = 0;
+  // RunCheckpoints::top_of_iteration.
+  virtual void top_of_iteration() = 0;
+  // unbalanced_force_ratio (triaxial/measurements.h) of the whole state.
+  virtual double unbalanced_force_ratio() = 0;
+  // Runs `change` (a bond installation) with the whole state in the run's
+  // simulation.
+  virtual void change_whole(const std::function<void()>& change) = 0;
+};
+
+class SerialStageSink final : public StageSink {
+public:
+  SerialStageSink(const Simulation& sim, TriaxialOutput& out, RunCheckpoints& checkpoints)
+      : sim_(sim), out_(out), checkpoints_(checkpoints) {}
+  void begin_stage(std::size_t number, const Stage& g) override;
+  void end_stage(std::size_t number) override;
+  void begin_shear() override;
+  void record(std::size_t stage) override;
+  void snapshot() override;
+  void set_bond_installation(const nlohmann::json& report) override;
+  void add_summary(const std::string& key, const nlohmann::json& value) override;
+  std::size_t probe_snapshot(int id, double time, std::size_t reference) override;
+  void top_of_iteration() override;
+  double unbalanced_force_ratio() override;
+  void change_whole(const std::function<void()>& change) override { change(); }
+
+private:
+  const Simulation& sim_;
+  TriaxialOutput& out_;
+  RunCheckpoints& checkpoints_;
+};
+
 class StageRunner {
 public:
   // `loop`: where the run is (fresh, or loaded from a checkpoint).
-  StageRunner(TriaxialRun& run, TriaxialOutput& out, RunCheckpoints& checkpoints, StageLoop& loop,
-              const StageRunSettings& settings, const std::filesystem::path& output_dir);
+  StageRunner(TriaxialRun& run, StageSink& out, StageLoop& loop, const StageRunSettings& settings,
+              const std::filesystem::path& output_dir);
 
   // Runs the stages from loop.stage to the last.
   void run();
@@ -56,8 +109,7 @@ private:
   void probe(std::size_t number, bool during_shear, bool cement);
 
   TriaxialRun& run_;
-  TriaxialOutput& out_;
-  RunCheckpoints& checkpoints_;
+  StageSink& out_;
   StageLoop& loop_;
   const StageRunSettings& s_;
   SwaveOutput swave_;

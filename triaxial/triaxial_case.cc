@@ -1,4 +1,5 @@
 #include "triaxial/triaxial_case.h"
+#include "triaxial/triaxial_setup.h"
 
 #include "coupling/fe_shell.h"
 #include "dem/bond_installation.h"
@@ -73,21 +74,6 @@ void declare_triaxial_case(ParameterSet& prm) {
 
 namespace {
 
-struct CaseSettings {
-  std::uint16_t grain = 0, wall = 0; // materials
-  SimulationSettings simulation;
-  LawChoice laws;
-  std::shared_ptr<const ActiveEffects> effects;
-  bool fe_shell = false;
-  FeShellSettings shell;
-  int rings = 20;
-  ServoGain gain;
-  SpecimenOptions specimen;
-  StageRunSettings run;
-  CheckpointSettings checkpoint;
-  bool cemented = false; // a stage installs bonds
-};
-
 // The sleeve on the specimen: its radius and height, cells of about the
 // chosen size (a multiple of 4 around, as the mesh requires).
 membrane::MembraneParameters sleeve_on_specimen(membrane::MembraneParameters m,
@@ -106,6 +92,8 @@ membrane::MembraneParameters sleeve_on_specimen(membrane::MembraneParameters m,
   return m;
 }
 
+} // namespace
+
 // What a run killed while writing (kill -9, a power loss) may leave: the
 // checkpoint being written and the copy of the snapshots a restart makes.
 void remove_temporaries(const std::filesystem::path& checkpoint_file) {
@@ -116,9 +104,11 @@ void remove_temporaries(const std::filesystem::path& checkpoint_file) {
   std::filesystem::remove(checkpoint_file.parent_path() / "snapshots.h5.part.resume", ec);
 }
 
+namespace {
+
 // Reads the case; the materials go into `sim`.
-CaseSettings read_case(ParameterSet& prm, Simulation& sim, const RunOptions& options) {
-  CaseSettings cs;
+TriaxialCaseSettings read_case(ParameterSet& prm, Simulation& sim, const RunOptions& options) {
+  TriaxialCaseSettings cs;
   {
     Subsection s(prm, "Grain material");
     cs.grain = sim.materials.add(parse_material_parameters(prm, "grain"));
@@ -159,7 +149,7 @@ CaseSettings read_case(ParameterSet& prm, Simulation& sim, const RunOptions& opt
 
 // What the case asks of the grains and the integration, checked against
 // each other before anything is built.
-void check_case(ParameterSet& prm, const CaseSettings& cs, const Material& gm) {
+void check_case(ParameterSet& prm, const TriaxialCaseSettings& cs, const Material& gm) {
   bool probes = false;
   for (const Stage& g : cs.run.stages)
     probes = probes || g.type == Stage::Type::probe || !g.probe_strains.empty();
@@ -206,7 +196,9 @@ void check_case(ParameterSet& prm, const CaseSettings& cs, const Material& gm) {
   }
 }
 
-std::unique_ptr<LateralBoundary> make_lateral_boundary(ParameterSet& prm, const CaseSettings& cs,
+} // namespace
+
+std::unique_ptr<LateralBoundary> make_lateral_boundary(ParameterSet& prm, const TriaxialCaseSettings& cs,
                                                        const membrane::MembraneParameters& sleeve) {
   if (!cs.fe_shell)
     return std::make_unique<StackedWalls>(cs.rings, 0.5 * cs.specimen.diameter(), 0.0,
@@ -237,7 +229,7 @@ std::unique_ptr<Hdf5Archive> open_resume(const RunOptions& options) {
 
 // Why this case cannot be checkpointed ("" when it can); refused with one
 // error when the run asks for checkpoints.
-std::string checkpoints_possible(ParameterSet& prm, const Simulation& sim, const CaseSettings& cs,
+std::string checkpoints_possible(ParameterSet& prm, const Simulation& sim, const TriaxialCaseSettings& cs,
                                  const RunOptions& options) {
   const std::string obstacle = checkpoint_obstacle(sim);
   if (obstacle.empty())
@@ -258,15 +250,18 @@ std::string restart_command(const RunOptions& options, const std::filesystem::pa
   return c + " --restart " + file.string();
 }
 
-// The specimen in the cell, the time step for it, and its first snapshot.
-void generate(TriaxialRun& run, TriaxialOutput& out, const CaseSettings& cs, ParameterSet& prm,
-              const RunOptions& options) {
+SpecimenReport generate_in_cell(TriaxialRun& run, const TriaxialCaseSettings& cs,
+                                ParameterSet& prm, const RunOptions& options) {
   if (options.progress)
     std::cerr << "cemdem: generating " << cs.specimen.particle_count() << " grains\n";
   const SpecimenReport rep = generate_specimen(run, cs.grain, cs.specimen);
-  out.set_specimen(rep);
   apply_time_step(cs.simulation, run.sim(), prm);
   run.gauge().zero();
+  return rep;
+}
+
+void first_output(TriaxialOutput& out, const SpecimenReport& rep) {
+  out.set_specimen(rep);
   try {
     out.snapshot();
   } catch (const WriteError& e) {
@@ -274,20 +269,28 @@ void generate(TriaxialRun& run, TriaxialOutput& out, const CaseSettings& cs, Par
   }
 }
 
-} // namespace
-
-void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
-                       const membrane::MembraneParameters& sleeve) {
-  // Read and check everything before the output directory exists.
-  Simulation sim;
-  const CaseSettings cs = read_case(prm, sim, options);
+TriaxialSystem::TriaxialSystem(ParameterSet& prm, const RunOptions& options,
+                               const membrane::MembraneParameters& sleeve) {
+  cs = read_case(prm, sim, options);
   check_case(prm, cs, sim.materials[cs.grain]);
   // Also without cement when an effect acts on the contacts.
   sim.set_pair_interaction(make_pair_law(cs.laws, cs.cemented, cs.effects));
   apply_simulation_settings(cs.simulation, sim, prm, false);
-  TriaxialCell cell(sim, cs.specimen.height(), make_lateral_boundary(prm, cs, sleeve), cs.wall,
-                    cs.gain);
-  TriaxialRun run(sim, cell);
+  cell = std::make_unique<TriaxialCell>(sim, cs.specimen.height(),
+                                        make_lateral_boundary(prm, cs, sleeve), cs.wall, cs.gain);
+  run = std::make_unique<TriaxialRun>(sim, *cell);
+}
+
+TriaxialSystem::~TriaxialSystem() = default;
+
+void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
+                       const membrane::MembraneParameters& sleeve) {
+  // Read and check everything before the output directory exists.
+  TriaxialSystem system(prm, options, sleeve);
+  Simulation& sim = system.sim;
+  const TriaxialCaseSettings& cs = system.cs;
+  TriaxialCell& cell = *system.cell;
+  TriaxialRun& run = *system.run;
   const std::unique_ptr<Hdf5Archive> resume = open_resume(options);
   // A boundary that cannot save its state is found before any output.
   const std::string obstacle = checkpoints_possible(prm, sim, cs, options);
@@ -309,7 +312,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   const InterruptGuard interrupt_guard;
   const auto wall_start = std::chrono::steady_clock::now();
   if (!resume)
-    generate(run, out, cs, prm, options);
+    first_output(out, generate_in_cell(run, cs, prm, options));
   else
     std::cerr << "cemdem: restarting from " << options.restart.string() << " at step "
               << sim.steps_done() << " (stage " << loop.stage + 1 << ")\n";
@@ -324,7 +327,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
                                loop.save(a);
                                out.save(a);
                              });
-  StageRunner stages(run, out, checkpoints, loop, cs.run, options.output_dir);
+  SerialStageSink sink(sim, out, checkpoints);
+  StageRunner stages(run, sink, loop, cs.run, options.output_dir);
   try {
     stages.run();
     checkpoints.finish();
