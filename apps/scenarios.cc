@@ -12,6 +12,7 @@
 #include "dem/progress.h"
 #include "dem/simulation.h"
 #include "distributed/file_case.h"
+#include "distributed/triaxial_case.h"
 #include "fem_membrane/membrane_case.h"
 #include <filesystem>
 #include <stdexcept>
@@ -43,9 +44,9 @@ void run_scenario(DealParameterSet& prm, const RunOptions& options) {
                 ": --restart and --stop-after-steps are for the triaxial "
                 "scenario and, under mpirun, 'particles from file', not '" +
                 scenario + "'");
-  if (options.distributed && scenario != "particles from file")
+  if (options.distributed && scenario != "particles from file" && scenario != "triaxial")
     throw Error(prm.source() +
-                ": under mpirun only the scenario 'particles from file' runs "
+                ": under mpirun only the scenarios 'particles from file' and 'triaxial' run "
                 "(decomposed over the ranks); run '" +
                 scenario + "' without mpirun");
   if (scenario == "particles from file")
@@ -58,7 +59,8 @@ void run_scenario(DealParameterSet& prm, const RunOptions& options) {
     } catch (const std::exception& e) {
       throw Error(prm.source() + ": subsection Membrane: " + e.what());
     }
-    return run_triaxial_case(prm, options, sleeve);
+    return options.distributed ? distributed::run_triaxial_case(prm, options, sleeve)
+                               : run_triaxial_case(prm, options, sleeve);
   }
   if (scenario == "membrane") {
     Progress progress("membrane", options.progress);

@@ -52,7 +52,9 @@ inline std::array<double, 2> servo_terms(const PairMaterial& m, double radius, d
   const double kn = hertz::normal_stiffness_tangent(m, radius, overlap);
   return {kn, hertz::normal_damping(m, mass, kn)};
 }
-inline double servo_stiffness_term(double kn, double cn, double dt) { return kn + cn / dt; }
+inline double servo_stiffness_term(double kn, double cn, double dt) {
+  return kn + cn / dt;
+}
 
 class BoundaryContacts {
 public:

@@ -112,7 +112,8 @@ double PlaneWall::servo_stiffness(const MaterialTable& materials, double dt) con
 void PlaneWall::contact_shares(const Particles& p, std::vector<ContactShare>& out) const {
   for (std::size_t q = 0; q < requests_.size(); ++q) {
     const BoundaryContacts::Request& r = requests_[q];
-    const auto [kn, cn] = servo_terms(*r.material, p.radius[r.particle], r.overlap, p.mass[r.particle]);
+    const auto [kn, cn] =
+        servo_terms(*r.material, p.radius[r.particle], r.overlap, p.mass[r.particle]);
     out.push_back({r.key, 0, forces_[q], 0.0, 0.0, kn, cn});
   }
 }

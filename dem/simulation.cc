@@ -417,6 +417,11 @@ void declare_simulation_parameters(ParameterSet& prm) {
     prm.declare_integer("sort interval", 20, 0, 1000000,
                         "Re-sort the particles along the cell grid every this many list "
                         "rebuilds, for memory locality (0: never) [-].");
+    prm.declare_double("rebalance threshold", 1.2, 1.0, 1e300,
+                       "Under mpirun: at a list rebuild where the largest number of particles "
+                       "a rank owns exceeds this multiple of the mean, the slabs are cut anew "
+                       "with as many particles in each (the trajectory stays the same bits); "
+                       "a large value (1e300) never re-cuts [-].");
   }
   {
     Subsection s(prm, "Domain");
@@ -448,6 +453,7 @@ SimulationSettings parse_simulation_parameters(ParameterSet& prm) {
     Subsection s(prm, "Neighbour search");
     st.skin = prm.get_double("skin");
     st.sort_interval = static_cast<int>(prm.get_integer("sort interval"));
+    st.rebalance_threshold = prm.get_double("rebalance threshold");
   }
   {
     Subsection s(prm, "Integration");

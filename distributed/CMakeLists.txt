@@ -1,4 +1,4 @@
-# MPI domain decomposition of the particles-from-file scenario. The only
+# MPI domain decomposition of the particles-from-file and triaxial scenarios. The only
 # folder that calls MPI: the serial core (dem/) knows it through
 # StepExchange (dem/simulation.h) and the ghost flags of its particles.
 add_library(cemdem_distributed STATIC
@@ -7,7 +7,8 @@ add_library(cemdem_distributed STATIC
   exchange.cc
   migration.cc
   assemble.cc
-  file_case.cc)
+  file_case.cc
+  triaxial_case.cc)
 target_include_directories(cemdem_distributed PUBLIC ${PROJECT_SOURCE_DIR})
 # triaxial/ for the checkpoint's case identity (run_checkpoint.h).
 target_link_libraries(cemdem_distributed PUBLIC cemdem_dem cemdem_snapshot cemdem_triaxial MPI::MPI_CXX

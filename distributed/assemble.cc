@@ -1,8 +1,8 @@
 #include "distributed/assemble.h"
 
 #include "dem/bonded_law.h"
-#include "dem/neighbor_search.h"
 #include "dem/boundary_contacts.h"
+#include "dem/neighbor_search.h"
 
 #include <algorithm>
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iostream>
 
 namespace cemdem::distributed {
 
@@ -15,6 +16,13 @@ constexpr int kDoublesPerGhost = 9;  // x, v, w
 constexpr int kDoublesPerOutput = 9; // force, torque_i, torque_j
 static_assert(sizeof(PairOutput) == kDoublesPerOutput * sizeof(double));
 } // namespace
+
+double ghost_width(Simulation& sim) {
+  double r_max = 0;
+  for (double r : sim.particles.radius)
+    r_max = std::max(r_max, r);
+  return 2.0 * r_max + 2.0 * sim.neighbor_search().skin();
+}
 
 void Exchange::after_drift(Simulation& sim) {
   Particles& p = sim.particles;
@@ -82,8 +90,38 @@ void Exchange::check_finite(const Simulation& sim) const {
     throw Error(why.empty() ? "unstable: a particle of another rank has a non-finite state" : why);
 }
 
+void Exchange::rebalance(Simulation& sim) {
+  if (ranks() == 1)
+    return;
+  const auto here = static_cast<std::uint64_t>(owned_);
+  const double mean = static_cast<double>(sum(here)) / ranks();
+  const double most = max(static_cast<double>(here));
+  if (!(most > rebalance_ * mean))
+    return;
+  const Particles& p = sim.particles;
+  std::vector<double> mine;
+  mine.reserve(owned_);
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (!p.is_ghost(k))
+      mine.push_back((sim.domain.any_periodic() ? sim.domain.wrap(p.x[k]) : p.x[k])[slabs_.axis()]);
+  Bytes b;
+  put_span<double>(b, mine);
+  std::vector<double> all;
+  for (const Bytes& part : all_gather(b)) {
+    const auto c = Reader(part).get_vector<double>();
+    all.insert(all.end(), c.begin(), c.end());
+  }
+  slabs_.recut(std::move(all));
+  ++recuts_;
+  if (rank() == 0)
+    std::cerr << "cemdem: note: slabs cut anew at step " << sim.steps_done() << ": a rank owned "
+              << most / mean << " x the mean number of particles (rebalance threshold "
+              << rebalance_ << ")\n";
+}
+
 void Exchange::rebuild(Simulation& sim) {
   check_finite(sim);
+  rebalance(sim);
   std::vector<PairRecord> kept;
   std::vector<Migrant> owned;
   migrate(sim, kept, owned);
@@ -180,8 +218,8 @@ void Exchange::boundary_sums(Simulation& sim) {
       for (const ContactShare& c : r.get_vector<ContactShare>())
         shares_.push_back(c);
     // The serial order: by particle id, then the part (ring) of the boundary.
-    std::sort(shares_.begin(), shares_.end(), [](const ContactShare& a, const ContactShare& b) {
-      return a.id != b.id ? a.id < b.id : a.part < b.part;
+    std::sort(shares_.begin(), shares_.end(), [](const ContactShare& x, const ContactShare& y) {
+      return x.id != y.id ? x.id < y.id : x.part < y.part;
     });
     b->take_shares(shares_);
   }

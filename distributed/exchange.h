@@ -57,11 +57,18 @@ struct BondRecord {
   Bond bond;
 };
 
+// The ghost layer: the interaction range 2 r_max + skin, and one more skin
+// for bonded pairs, which stay in the list beyond it until they break [m].
+double ghost_width(Simulation& sim);
+
 class Exchange final : public StepExchange {
 public:
   // `ghost_width`: how far beyond its slab a rank holds ghosts [m]; at least
   // the interaction range 2 r_max + skin.
-  Exchange(Slabs slabs, double ghost_width) : slabs_(std::move(slabs)), width_(ghost_width) {}
+  // `rebalance`: the slabs are cut anew at a rebuild where the largest
+  // count of owned particles exceeds this multiple of the mean [-].
+  Exchange(Slabs slabs, double ghost_width, double rebalance)
+      : slabs_(std::move(slabs)), width_(ghost_width), rebalance_(rebalance) {}
 
   // From a state every rank holds whole (set up the same way on every rank,
   // particles in id order; fresh or loaded from a checkpoint): keeps what
@@ -81,6 +88,7 @@ public:
   std::size_t owned() const { return owned_; }
   std::size_t ghosts() const { return owner_.size() - owned_; }
   const Slabs& slabs() const { return slabs_; }
+  std::size_t recuts() const { return recuts_; }
 
   // The bond records of the bonds that broke on this rank: the only copy of
   // their final state (migration.cc keeps it up to date).
@@ -88,6 +96,8 @@ public:
   void note_broken(std::int32_t bond) { broken_here_.push_back(bond); }
 
 private:
+  // New cuts when the owned counts are out of balance (collective).
+  void rebalance(Simulation& sim);
   // migration.cc
   void migrate(Simulation& sim, std::vector<PairRecord>& kept, std::vector<Migrant>& staying);
   void make_ghosts(Simulation& sim, std::vector<Migrant> owned);
@@ -102,7 +112,9 @@ private:
   void check_finite(const Simulation& sim) const;
 
   Slabs slabs_;
-  double width_; // [m]
+  double width_;     // [m]
+  double rebalance_; // [-]
+  std::size_t recuts_ = 0;
   std::size_t owned_ = 0;
   std::vector<int> owner_; // rank owning each local particle
   // Ghost refresh: the owned particles sent to each rank, the ghosts that

@@ -56,15 +56,6 @@ private:
   const RunOptions& options_;
 };
 
-// The ghost layer: the interaction range 2 r_max + skin, and one more skin
-// for bonded pairs, which stay in the list beyond it until they break [m].
-double ghost_width(Simulation& sim) {
-  double r_max = 0;
-  for (double r : sim.particles.radius)
-    r_max = std::max(r_max, r);
-  return 2.0 * r_max + 2.0 * sim.neighbor_search().skin();
-}
-
 } // namespace
 
 void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
@@ -90,7 +81,8 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
 
   try {
     Simulation& sim = *setup.sim;
-    Exchange exchange(Slabs(sim.particles.x, sim.domain, ranks()), ghost_width(sim));
+    Exchange exchange(Slabs(sim.particles.x, sim.domain, ranks()), ghost_width(sim),
+                      parse_simulation_parameters(prm).rebalance_threshold);
     exchange.decompose(sim);
     RankStepper stepper(sim, exchange, whole ? whole->sim.get() : nullptr, options);
     run_particle_file_steps(setup, stepper, options);

@@ -30,7 +30,12 @@ Slabs::Slabs(std::span<const Vec3> x, const Domain& domain, int ranks) {
   std::vector<double> c(x.size());
   for (std::size_t k = 0; k < x.size(); ++k)
     c[k] = periodic_ ? domain.wrap(x[k])[axis_] : x[k][axis_];
+  cut(std::move(c), ranks);
+}
+
+void Slabs::cut(std::vector<double> c, int ranks) {
   std::sort(c.begin(), c.end());
+  cuts_.clear();
   for (int s = 1; s < ranks; ++s) {
     const std::size_t at = c.size() * static_cast<std::size_t>(s) / static_cast<std::size_t>(ranks);
     cuts_.push_back(c.empty() ? 0.0 : c[std::min(at, c.size() - 1)]);

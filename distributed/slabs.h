@@ -11,7 +11,8 @@
 // about 16 ranks; beyond that, bisection in the other two directions.
 //
 // The cuts put the same number of particles in every slab when they are
-// made (at the start, and at a re-cut).
+// made: at the start, and at a rebuild where the largest count of a rank
+// has grown past the mean by the rebalance threshold (Exchange).
 
 #include "dem/domain.h"
 #include "dem/particles.h"
@@ -28,6 +29,10 @@ public:
   // (the box length in a periodic direction), with as many positions in each.
   Slabs(std::span<const Vec3> x, const Domain& domain, int ranks);
 
+  // New cuts along the same axis with as many of the coordinates `c` (every
+  // particle's, wrapped into the box when periodic) in each slab [m].
+  void recut(std::vector<double> c) { cut(std::move(c), ranks()); }
+
   int axis() const { return axis_; }
   const std::vector<double>& cuts() const { return cuts_; }
   int ranks() const { return static_cast<int>(cuts_.size()) + 1; }
@@ -39,6 +44,7 @@ public:
   void ghost_ranks(const Vec3& x, double width, std::vector<int>& out) const;
 
 private:
+  void cut(std::vector<double> c, int ranks);
   // Distance along the axis from coordinate c to slab s [m].
   double distance(double c, int s) const;
 

@@ -175,17 +175,28 @@ void RunCheckpoints::stop_on_signal(int sig, std::uint64_t now) {
   throw Interrupted(at + "; checkpoint written; continue with: " + setup_.restart_command, 4);
 }
 
-void RunCheckpoints::top_of_iteration() {
+bool RunCheckpoints::stops(int sig) const {
+  const std::uint64_t now = sim_.steps_done();
+  return !skip_top_ &&
+         (sig != 0 || (setup_.stop_after_steps > 0 && now >= setup_.stop_after_steps));
+}
+
+bool RunCheckpoints::looks_at_state(int sig) const {
+  const std::uint64_t now = sim_.steps_done();
+  const bool due = enabled() && setup_.interval > 0 && now % setup_.interval == 0;
+  return !skip_top_ && (recorded_ || due || stops(sig));
+}
+
+void RunCheckpoints::top_of_iteration(int sig) {
   if (skip_top_) {
     skip_top_ = false;
     return;
   }
-  const std::uint64_t now = sim_.steps_done();
-  const int sig = interrupt_signal();
-  const bool due = enabled() && setup_.interval > 0 && now % setup_.interval == 0;
-  const bool stop = sig != 0 || (setup_.stop_after_steps > 0 && now >= setup_.stop_after_steps);
-  if (!recorded_ && !due && !stop)
+  if (!looks_at_state(sig))
     return;
+  const std::uint64_t now = sim_.steps_done();
+  const bool due = enabled() && setup_.interval > 0 && now % setup_.interval == 0;
+  const bool stop = stops(sig);
   check_stable(sim_, cell_);
   recorded_ = false;
   if (enabled() && (due || stop)) {

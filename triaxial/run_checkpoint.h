@@ -15,6 +15,7 @@
 // at the step after a SIGINT or SIGTERM (dem/interrupt.h), and, when a run
 // goes unstable, by the last good state if that is newer.
 
+#include "dem/interrupt.h"
 #include "dem/state_archive.h"
 
 #include <nlohmann/json.hpp>
@@ -86,7 +87,13 @@ public:
   // checks a state just recorded and keeps it (in memory, or in the file when
   // a checkpoint is due); stops the run (Interrupted) on SIGINT or SIGTERM or
   // at --stop-after-steps, with a checkpoint.
-  void top_of_iteration();
+  void top_of_iteration() { top_of_iteration(interrupt_signal()); }
+  // The same with the signal `sig` (0: none) read by the caller, and what it
+  // will do then: whether it looks at the state, whether it stops the run (a
+  // distributed run decides both on rank 0 for every rank).
+  void top_of_iteration(int sig);
+  bool looks_at_state(int sig) const;
+  bool stops(int sig) const;
   // The end of the stages: the state is checked and written.
   void finish();
   // A failed write (a full disk): the error to throw, with what is kept.

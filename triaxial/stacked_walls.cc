@@ -169,9 +169,9 @@ void StackedWalls::apply_contacts(Particles& p, const MaterialTable& materials, 
     for (const Touch& t : touching_[c]) {
       Ring& ring = rings_[t.ring];
       const Vec3& f = ring.forces[ring.next];
-      shares_.push_back(
-          {p.id[t.particle], t.ring, f, dot(f, t.radial),
-           mean_power(ring.contacts.previous_forces()[ring.next], f, t.v_surface), 0.0, 0.0});
+      shares_.push_back({p.id[t.particle], t.ring, f, dot(f, t.radial),
+                         mean_power(ring.contacts.previous_forces()[ring.next], f, t.v_surface),
+                         0.0, 0.0});
       ++ring.next;
     }
   work_before_ = work_;

@@ -198,7 +198,8 @@ void check_case(ParameterSet& prm, const TriaxialCaseSettings& cs, const Materia
 
 } // namespace
 
-std::unique_ptr<LateralBoundary> make_lateral_boundary(ParameterSet& prm, const TriaxialCaseSettings& cs,
+std::unique_ptr<LateralBoundary> make_lateral_boundary(ParameterSet& prm,
+                                                       const TriaxialCaseSettings& cs,
                                                        const membrane::MembraneParameters& sleeve) {
   if (!cs.fe_shell)
     return std::make_unique<StackedWalls>(cs.rings, 0.5 * cs.specimen.diameter(), 0.0,
@@ -229,8 +230,8 @@ std::unique_ptr<Hdf5Archive> open_resume(const RunOptions& options) {
 
 // Why this case cannot be checkpointed ("" when it can); refused with one
 // error when the run asks for checkpoints.
-std::string checkpoints_possible(ParameterSet& prm, const Simulation& sim, const TriaxialCaseSettings& cs,
-                                 const RunOptions& options) {
+std::string checkpoints_possible(ParameterSet& prm, const Simulation& sim,
+                                 const TriaxialCaseSettings& cs, const RunOptions& options) {
   const std::string obstacle = checkpoint_obstacle(sim);
   if (obstacle.empty())
     return obstacle;
@@ -250,8 +251,8 @@ std::string restart_command(const RunOptions& options, const std::filesystem::pa
   return c + " --restart " + file.string();
 }
 
-SpecimenReport generate_in_cell(TriaxialRun& run, const TriaxialCaseSettings& cs,
-                                ParameterSet& prm, const RunOptions& options) {
+SpecimenReport generate_in_cell(TriaxialRun& run, const TriaxialCaseSettings& cs, ParameterSet& prm,
+                                const RunOptions& options) {
   if (options.progress)
     std::cerr << "cemdem: generating " << cs.specimen.particle_count() << " grains\n";
   const SpecimenReport rep = generate_specimen(run, cs.grain, cs.specimen);

@@ -74,8 +74,8 @@ std::string restart_command(const RunOptions& options, const std::filesystem::pa
 // and the copy of the snapshots a restart makes.
 void remove_temporaries(const std::filesystem::path& checkpoint_file);
 // The specimen in the cell, the time step for it, the gauges zeroed.
-SpecimenReport generate_in_cell(TriaxialRun& run, const TriaxialCaseSettings& cs,
-                                ParameterSet& prm, const RunOptions& options);
+SpecimenReport generate_in_cell(TriaxialRun& run, const TriaxialCaseSettings& cs, ParameterSet& prm,
+                                const RunOptions& options);
 // The generated specimen's report and first snapshot.
 void first_output(TriaxialOutput& out, const SpecimenReport& rep);
 

@@ -1,5 +1,5 @@
-# Distributed runs (ctest label `mpi`): the particles-from-file cases of this
-# folder on 1, 2 and 4 ranks (oversubscribed) against the serial run, and a
+# Distributed runs (ctest label `mpi`): the particles-from-file and triaxial
+# cases of this folder on 1, 2 and 4 ranks (oversubscribed) against the serial run, and a
 # 2-rank checkpoint continued on 1 and 4 ranks (compare_runs.py says what
 # "the same" means). Each takes a few seconds on an idle machine.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -24,6 +24,20 @@ foreach(n 1 4)
   cemdem_mpi_test(restart_periodic_2_to_${n} periodic_gas ${n} --restart-from 2 --stop 150)
   cemdem_mpi_test(restart_bonded_2_to_${n} bonded_walls ${n} --restart-from 2 --stop 250)
 endforeach()
+
+# The stacked-wall triaxial cell: generation, consolidation, bonds and
+# shear with bonds breaking; the servos act on the platens' and rings' sums
+# over every rank's contacts. The restarts continue a 2-rank checkpoint taken
+# in the shear.
+foreach(n 1 2 4)
+  cemdem_mpi_test(triaxial_${n} triaxial_small ${n})
+endforeach()
+foreach(n 1 4)
+  cemdem_mpi_test(restart_triaxial_2_to_${n} triaxial_small ${n} --restart-from 2 --stop 9000)
+endforeach()
+
+# The slabs cut anew as the drifting block crowds into one of them.
+cemdem_mpi_test(rebalance_2 drift_rebalance 2 --expect "slabs cut anew")
 
 # The slabs on their own: no MPI.
 cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)

@@ -2,6 +2,7 @@
 """One distributed run against the serial run of the same case (tests/distributed).
 
 usage: compare_runs.py CEMDEM CASE.prm RANKS [--restart-from RANKS_A --stop STEP]
+                      [--expect TEXT]
 
 Runs CASE serially (no mpirun) and under `mpirun -np RANKS`; with
 --restart-from, the distributed run is one of RANKS_A ranks stopped with a
@@ -9,7 +10,8 @@ checkpoint after STEP steps and continued on RANKS ranks. Passes when the
 final states (final_state.csv: positions, velocities and spins at 17 digits)
 and the bond events are the same bytes, and history.csv is the same but for
 the energy tallies, which the ranks sum in their own order: those agree to
-1e-9 of the largest term of the energy balance.
+1e-9 of the largest term of the energy balance. With --expect, the
+distributed run's output must also contain TEXT (a note it prints).
 """
 import csv, os, shutil, subprocess, sys, tempfile
 
@@ -24,6 +26,7 @@ def mpirun(n, args, ok=(0,)):
     r = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if r.returncode not in ok:
         sys.exit("failed (%d): %s\n%s" % (r.returncode, " ".join(cmd), r.stdout))
+    return r.stdout
 
 
 def rows(path):
@@ -50,8 +53,12 @@ def main():
             mpirun(ranks, [cemdem, "run", case, "-o", dist, "--quiet", "--restart",
                            os.path.join(dist, "checkpoint.h5")])
         else:
-            mpirun(ranks, [cemdem, "run", case, "-o", dist, "--quiet"])
+            said = mpirun(ranks, [cemdem, "run", case, "-o", dist, "--quiet"])
         failures = []
+        if "--expect" in sys.argv:
+            text = sys.argv[sys.argv.index("--expect") + 1]
+            if restart_from or text not in said:
+                failures.append("the distributed run did not say '%s':\n%s" % (text, said))
         for name in ["final_state.csv", "bond_events.csv"]:
             a, b = os.path.join(serial, name), os.path.join(dist, name)
             if not os.path.exists(a):

@@ -45,3 +45,26 @@ TEST_CASE("ghosts go to the slabs within the width, across the periodic faces", 
   s.ghost_ranks({4.0, 0.5, 0.5}, 2.0, near); // 1.95 m from slab 0, 2.05 m from slab 3
   CHECK(near == std::vector<int>{0, 2});
 }
+
+TEST_CASE("a re-cut puts equal counts in the slabs again, along the same axis", "[distributed]") {
+  std::vector<Vec3> x;
+  for (int k = 0; k < 100; ++k)
+    x.push_back({0.1 * k, 0.01 * k, 0.0});
+  Slabs s(x, Domain{}, 4);
+  // The particles crowd into the last quarter: x in [7.6, 9.58] m.
+  std::vector<double> c;
+  for (Vec3& p : x) {
+    p.x = 7.6 + 0.02 * p.x;
+    c.push_back(p.x);
+  }
+  std::vector<int> before(4, 0);
+  for (const Vec3& p : x)
+    ++before[s.owner(p)];
+  CHECK(before == std::vector<int>{0, 0, 0, 100});
+  s.recut(c);
+  CHECK(s.axis() == 0);
+  std::vector<int> after(4, 0);
+  for (const Vec3& p : x)
+    ++after[s.owner(p)];
+  CHECK(after == std::vector<int>{25, 25, 25, 25});
+}

@@ -1,0 +1,293 @@
+#include "distributed/triaxial_case.h"
+
+#include "dem/bonded_law.h"
+#include "dem/error.h"
+#include "dem/interrupt.h"
+#include "distributed/assemble.h"
+#include "distributed/exchange.h"
+#include "snapshot/hdf5_archive.h"
+#include "triaxial/measurements.h"
+#include "triaxial/run_checkpoint.h"
+#include "triaxial/stage_runner.h"
+#include "triaxial/triaxial_cell.h"
+#include "triaxial/triaxial_output.h"
+#include "triaxial/triaxial_run.h"
+#include "triaxial/triaxial_setup.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+namespace cemdem::distributed {
+
+namespace {
+
+// What a case asks for that does not run under mpirun, refused before
+// anything is written.
+void refuse_unsupported(ParameterSet& prm, const TriaxialCaseSettings& cs) {
+  if (cs.fe_shell) {
+    Subsection s(prm, "Triaxial");
+    prm.fail("lateral boundary",
+             "'fe shell' does not run under mpirun yet; use 'stacked walls' or run without mpirun");
+  }
+  if (cs.effects && !cs.effects->empty())
+    throw Error(prm.source() + ": the optional effects (subsection Effects) do not run under "
+                               "mpirun yet; run this case without it");
+  for (std::size_t k = 0; k < cs.run.stages.size(); ++k) {
+    const Stage& g = cs.run.stages[k];
+    if (g.type != Stage::Type::probe && g.probe_strains.empty() && !g.cement_for_probe)
+      continue;
+    Subsection s(prm, "Triaxial");
+    Subsection st(prm, "Stages");
+    Subsection sk(prm, "Stage " + std::to_string(k + 1));
+    prm.fail(g.type == Stage::Type::probe ? "type" : "probe at axial strains",
+             "shear-wave probes do not run under mpirun yet; run this case without mpirun");
+  }
+}
+
+// The state of `from` (simulation, cell control, gauges) into `to`, a
+// system set up the same way.
+void copy_state(const TriaxialSystem& from, TriaxialSystem& to) {
+  MemoryArchive a;
+  from.sim.save(a);
+  from.run->save(a);
+  to.sim.load(a);
+  to.run->load(a);
+}
+
+// `rebalance`: Exchange's threshold [-].
+std::unique_ptr<Exchange> decompose(Simulation& sim, double rebalance) {
+  auto e = std::make_unique<Exchange>(Slabs(sim.particles.x, sim.domain, ranks()), ghost_width(sim),
+                                      rebalance);
+  e->decompose(sim);
+  return e;
+}
+
+// The stage loop's outputs and checkpoints on rank 0, on the whole state
+// assembled from the ranks whenever one of them reads it; every call is
+// collective.
+class DistributedSink final : public StageSink {
+public:
+  // `whole`, `out`, `checkpoints`: rank 0's (null elsewhere).
+  DistributedSink(TriaxialSystem& local, std::unique_ptr<Exchange>& exchange, TriaxialSystem* whole,
+                  TriaxialOutput* out, RunCheckpoints* checkpoints)
+      : local_(local), exchange_(exchange), whole_(whole), out_(out), checkpoints_(checkpoints) {}
+
+  // The whole state on rank 0: particles, pairs, bonds and events,
+  // boundaries (assemble.h), the cell's control and the gauges.
+  void sync() {
+    assemble(local_.sim, *exchange_, whole_ ? &whole_->sim : nullptr);
+    if (whole_) {
+      MemoryArchive a;
+      local_.run->save(a);
+      whole_->run->load(a);
+    }
+  }
+
+  void begin_stage(std::size_t number, const Stage& g) override {
+    if (out_)
+      out_->begin_stage(number, g);
+  }
+  void end_stage(std::size_t number) override {
+    sync();
+    if (out_)
+      out_->end_stage(number);
+  }
+  void begin_shear() override {
+    sync();
+    if (out_)
+      out_->begin_shear();
+  }
+  void record(std::size_t stage) override {
+    sync();
+    if (out_) {
+      out_->record(stage);
+      checkpoints_->recorded();
+    }
+  }
+  void snapshot() override {
+    sync();
+    if (out_)
+      out_->snapshot();
+  }
+  void set_bond_installation(const nlohmann::json& report) override {
+    if (out_)
+      out_->set_bond_installation(report);
+  }
+  void add_summary(const std::string& key, const nlohmann::json& value) override {
+    if (out_)
+      out_->add_summary(key, value);
+  }
+  std::size_t probe_snapshot(int, double, std::size_t) override {
+    throw Error("shear-wave probes do not run under mpirun");
+  }
+
+  void top_of_iteration() override {
+    // Rank 0's signal and checkpoint decision for every rank: one broadcast.
+    struct Decision {
+      int sig;
+      std::uint8_t looks, stops;
+    } d{};
+    if (checkpoints_) {
+      d.sig = interrupt_signal();
+      d.looks = checkpoints_->looks_at_state(d.sig);
+      d.stops = checkpoints_->stops(d.sig);
+    }
+    Bytes b;
+    put(b, d);
+    d = Reader(broadcast(std::move(b))).get<Decision>();
+    if (d.looks)
+      sync();
+    if (checkpoints_)
+      checkpoints_->top_of_iteration(d.sig); // throws Interrupted when it stops
+    else if (d.stops)
+      throw Interrupted("stopped at step " + std::to_string(local_.sim.steps_done()),
+                        d.sig != 0 ? 4 : 3);
+  }
+
+  double unbalanced_force_ratio() override {
+    sync();
+    Bytes b;
+    if (whole_)
+      put(b, cemdem::unbalanced_force_ratio(whole_->sim));
+    return Reader(broadcast(std::move(b))).get<double>();
+  }
+
+  void change_whole(const std::function<void()>& change) override {
+    // Rank 0's whole state takes the events so far; then every rank holds
+    // the whole state, changes it as a serial run does, and cuts anew.
+    sync();
+    assemble_everywhere(local_.sim, *exchange_);
+    change();
+    if (whole_) {
+      auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&whole_->sim.pair_interaction());
+      std::vector<BondFailureEvent> pending;
+      if (law)
+        pending = law->take_events();
+      copy_state(local_, *whole_);
+      if (law)
+        law->append_events(pending);
+    }
+    exchange_ = decompose(local_.sim, local_.cs.simulation.rebalance_threshold);
+  }
+
+  // The end of the stages: the final state checked and written.
+  void finish() {
+    sync();
+    if (checkpoints_)
+      checkpoints_->finish();
+  }
+
+private:
+  TriaxialSystem& local_;
+  std::unique_ptr<Exchange>& exchange_;
+  TriaxialSystem* whole_;
+  TriaxialOutput* out_;
+  RunCheckpoints* checkpoints_;
+};
+
+[[noreturn]] void fail_all(const std::exception& e, TriaxialOutput* out,
+                           RunCheckpoints* checkpoints) {
+  // std::fprintf: the other ranks' std::cerr is silenced (apps/main.cc).
+  if (out && dynamic_cast<const Error*>(&e)) {
+    try {
+      out->fail(e.what(), checkpoints ? checkpoints->keep_last_good() : "");
+    } catch (const std::exception& f) {
+      std::fprintf(stderr, "cemdem: error: %s\n", f.what());
+    }
+  } else {
+    std::fprintf(stderr, "cemdem: error (rank %d): %s\n", rank(), e.what());
+  }
+  abort_all(1);
+}
+
+} // namespace
+
+void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
+                       const membrane::MembraneParameters& sleeve) {
+  // Every rank reads and checks the case and sets the whole system up as a
+  // serial run does, its particles kept in id order; rank 0 a second one,
+  // the whole state its outputs are written from.
+  TriaxialSystem local(prm, options, sleeve);
+  refuse_unsupported(prm, local.cs);
+  local.sim.neighbor_search().set_sort_interval(0);
+  const bool root = rank() == 0;
+  std::unique_ptr<TriaxialSystem> whole;
+  if (root) {
+    whole = std::make_unique<TriaxialSystem>(prm, options, sleeve);
+    whole->sim.neighbor_search().set_sort_interval(0);
+  }
+  // A checkpoint holds the whole state: every rank reads it, whatever the
+  // number of ranks that wrote it.
+  const std::unique_ptr<Hdf5Archive> resume = open_resume(options);
+  const std::string obstacle = checkpoints_possible(prm, local.sim, local.cs, options);
+  const std::filesystem::path checkpoint_file = options.output_dir / "checkpoint.h5";
+  StageLoop loop;
+  if (resume) {
+    local.sim.load(*resume);
+    local.run->load(*resume);
+    loop.load(*resume);
+    if (whole) {
+      whole->sim.load(*resume);
+      whole->run->load(*resume);
+    }
+  }
+  std::unique_ptr<TriaxialOutput> out;
+  if (root) {
+    std::filesystem::create_directories(options.output_dir);
+    remove_temporaries(checkpoint_file);
+    if (!resume)
+      std::filesystem::remove(checkpoint_file);
+    out = std::make_unique<TriaxialOutput>(options.output_dir, whole->sim, *whole->cell,
+                                           whole->run->gauge(), resume.get());
+  }
+  const InterruptGuard interrupt_guard;
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::unique_ptr<RunCheckpoints> checkpoints;
+  std::unique_ptr<Exchange> exchange;
+  try {
+    if (!resume) {
+      const SpecimenReport rep = generate_in_cell(*local.run, local.cs, prm, options);
+      if (whole) {
+        copy_state(local, *whole);
+        first_output(*out, rep);
+      }
+    } else if (root) {
+      std::cerr << "cemdem: restarting from " << options.restart.string() << " at step "
+                << local.sim.steps_done() << " (stage " << loop.stage + 1 << ") on " << ranks()
+                << " ranks\n";
+    }
+    if (root)
+      checkpoints = std::make_unique<RunCheckpoints>(
+          RunCheckpoints::Setup{checkpoint_file, local.cs.checkpoint.interval,
+                                options.stop_after_steps, obstacle,
+                                restart_command(options, checkpoint_file), resume != nullptr},
+          whole->sim, *whole->cell, *out, [&](StateArchive& a) {
+            put_case_identity(a, options.parameters, options.case_file);
+            whole->sim.save(a);
+            whole->run->save(a);
+            loop.save(a);
+            out->save(a);
+          });
+    exchange = decompose(local.sim, local.cs.simulation.rebalance_threshold);
+    DistributedSink sink(local, exchange, whole.get(), out.get(), checkpoints.get());
+    StageRunner stages(*local.run, sink, loop, local.cs.run, options.output_dir);
+    stages.run();
+    sink.finish();
+  } catch (const Interrupted&) {
+    throw; // on every rank at the same step
+  } catch (const std::exception& e) {
+    fail_all(e, out.get(), checkpoints.get());
+  }
+  if (root) {
+    try {
+      const double wall_time =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      out->finish(options, wall_time);
+    } catch (const std::exception& e) {
+      fail_all(e, nullptr, nullptr);
+    }
+  }
+}
+
+} // namespace cemdem::distributed

@@ -1,0 +1,30 @@
+#pragma once
+// `mpirun -np N cemdem run CASE.prm` for the scenario "triaxial" with the
+// stacked-wall membrane: the case, files, summary and checkpoints of a
+// serial run, its grains decomposed over the ranks in slabs
+// (distributed/slabs.h).
+//
+// What stays replicated: every rank generates the whole specimen as a
+// serial run does (the generation is a few thousand steps of the serial
+// loop on every rank), and a bond installation gathers the whole state on
+// every rank, installs the bonds there as a serial run does, and cuts the
+// slabs anew. Between these, each rank steps its slab; the platens' and
+// rings' sums over their contacts are taken over every rank's contacts in
+// the serial order (one gather per step for all of them), so that every
+// rank's servos move alike and as in the serial run. Rank 0 assembles the
+// whole state for every history row, snapshot, checkpoint and the summary,
+// and decides the checkpoints (and signals) for all ranks.
+//
+// Refused under mpirun: the FE sleeve, shear-wave probes, optional effects.
+
+#include "dem/parameters.h"
+#include "dem/run_options.h"
+#include "fem_membrane/membrane.h"
+
+namespace cemdem::distributed {
+
+// Collective: every rank calls it with the same parameters.
+void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
+                       const membrane::MembraneParameters& sleeve);
+
+} // namespace cemdem::distributed
