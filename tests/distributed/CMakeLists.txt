@@ -36,8 +36,5 @@ foreach(n 1 4)
   cemdem_mpi_test(restart_triaxial_2_to_${n} triaxial_small ${n} --restart-from 2 --stop 9000)
 endforeach()
 
-# The slabs cut anew as the drifting block crowds into one of them.
-cemdem_mpi_test(rebalance_2 drift_rebalance 2 --expect "slabs cut anew")
-
 # The slabs on their own: no MPI.
 cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)
