@@ -252,11 +252,23 @@ double BoundaryContacts::servo_stiffness(const MaterialTable& materials,
                                          std::uint16_t boundary_material, double dt) const {
   double k = 0;
   for_each_sorted([&](const Contact& c) {
-    const PairMaterial& m = materials.pair(boundary_material, c.material);
-    k += law_->normal_stiffness(m, c.radius, c.overlap) +
-         law_->normal_damping(m, c.radius, c.mass, c.overlap) / dt;
+    const auto [kn, cn] = cemdem::servo_terms(*law_, materials.pair(boundary_material, c.material),
+                                              c.radius, c.overlap, c.mass);
+    k += servo_stiffness_term(kn, cn, dt);
   });
   return k;
+}
+
+std::vector<std::array<double, 2>>
+BoundaryContacts::servo_terms(const MaterialTable& materials,
+                              std::uint16_t boundary_material) const {
+  std::vector<std::array<double, 2>> t;
+  t.reserve(old_.size());
+  for_each_sorted([&](const Contact& c) {
+    t.push_back(cemdem::servo_terms(*law_, materials.pair(boundary_material, c.material), c.radius,
+                                    c.overlap, c.mass));
+  });
+  return t;
 }
 
 } // namespace cemdem

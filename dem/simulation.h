@@ -55,6 +55,9 @@ public:
   // adds the pairs' dissipation over the step dt [s].
   virtual void pair_forces(Simulation& sim, std::vector<PairOutput>& out, EnergyTally& dissipated,
                            double dt) = 0;
+  // After the boundaries' add_forces: their sums over every rank's contacts
+  // (Boundary::take_shares).
+  virtual void boundary_sums(Simulation& sim) = 0;
 };
 
 // The cumulative tallies the step adds to, which a distributed run splits
@@ -191,6 +194,7 @@ struct SimulationSettings {
   Vec3 gravity;
   double skin = 0; // 0: 0.2 x smallest radius
   int sort_interval = 20;
+  double rebalance_threshold = 1.2; // max / mean particles per rank (distributed/) [-]
   Domain domain;
 };
 void declare_simulation_parameters(ParameterSet& prm);
