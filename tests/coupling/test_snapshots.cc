@@ -235,8 +235,10 @@ TEST_CASE("a snapshot file in the 1.8 format, many attributes, is continued afte
   CHECK(list[0].label == "first");
   CHECK(list[1].label == "third");
   for (const auto& entry : list)
-    for (int k = 0; k < 20; ++k)
-      CHECK(entry.attributes["note " + std::to_string(k)] == "text " + std::to_string(k));
+    for (int k = 0; k < 20; ++k) {
+      const std::string key = "note " + std::to_string(k), want = "text " + std::to_string(k);
+      CHECK(entry.attributes.at(key).get<std::string>() == want);
+    }
   CHECK(read_snapshot(file, 0).particles.size() == 5);
   fs::remove_all(dir);
 }
