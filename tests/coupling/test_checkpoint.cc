@@ -100,6 +100,13 @@ void check_filled(const StateArchive& a) {
   CHECK(a.contains("v"));
 }
 
+// The committed checkpoint the archive tests start from: step = 100.
+void write_step_100(const fs::path& file) {
+  auto a = Hdf5Archive::create(file);
+  a->put_scalar("step", std::uint64_t{100});
+  a->commit();
+}
+
 } // namespace
 
 TEST_CASE("HDF5 archive: every type round-trips bit for bit", "[checkpoint][archive]") {
@@ -126,11 +133,7 @@ TEST_CASE("HDF5 archive: an unfinished write keeps the previous checkpoint",
           "[checkpoint][archive]") {
   const fs::path d = scratch("atomic");
   const fs::path file = d / "checkpoint.h5";
-  {
-    auto a = Hdf5Archive::create(file);
-    a->put_scalar("step", std::uint64_t{100});
-    a->commit();
-  }
+  write_step_100(file);
   {
     // Interrupted: destroyed before commit (as by an exception mid-write).
     auto a = Hdf5Archive::create(file);
@@ -144,11 +147,7 @@ TEST_CASE("HDF5 archive: a write beyond the file-size limit keeps the previous c
           "[checkpoint][archive]") {
   const fs::path d = scratch("efbig");
   const fs::path file = d / "checkpoint.h5";
-  {
-    auto a = Hdf5Archive::create(file);
-    a->put_scalar("step", std::uint64_t{100});
-    a->commit();
-  }
+  write_step_100(file);
   // In a child under RLIMIT_FSIZE = 1 MiB (SIGXFSZ ignored): 8 MB of noise cannot be
   // written; the failure is a WriteError naming the .part, which goes.
   const pid_t pid = ::fork();
@@ -189,11 +188,7 @@ TEST_CASE("HDF5 archive: a write beyond the file-size limit keeps the previous c
 TEST_CASE("HDF5 archive: written in a format whose metadata has checksums",
           "[checkpoint][archive]") {
   const fs::path file = scratch("format") / "checkpoint.h5";
-  {
-    auto a = Hdf5Archive::create(file);
-    a->put_scalar("step", std::uint64_t{100});
-    a->commit();
-  }
+  write_step_100(file);
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   REQUIRE(f >= 0);
   H5F_info2_t info{};
@@ -208,11 +203,7 @@ TEST_CASE("HDF5 archive: a damaged row count is refused before allocation",
           "[checkpoint][archive]") {
   const fs::path d = scratch("row-count");
   const fs::path file = d / "checkpoint.h5";
-  {
-    auto a = Hdf5Archive::create(file);
-    a->put_scalar("step", std::uint64_t{100});
-    a->commit();
-  }
+  write_step_100(file);
   // A chunked dataset claiming 2^45 doubles (256 TiB) with no chunk stored:
   // a row count a damaged file can carry. Allocating it first was std::bad_alloc.
   {
