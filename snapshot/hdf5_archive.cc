@@ -13,7 +13,10 @@ using namespace hdf5_detail;
 namespace {
 
 constexpr const char* kFormat = "cemdem-checkpoint";
-constexpr std::uint64_t kVersion = 1;
+// 2: strings fixed-length (hdf5_detail.h, fixed_string_type); 1, whose
+// strings are variable-length, still reads.
+constexpr std::uint64_t kVersion = 2;
+constexpr std::uint64_t kOldestVersion = 1;
 
 struct Types {
   hid_t file, mem;
@@ -147,10 +150,13 @@ std::unique_ptr<Hdf5Archive> Hdf5Archive::open(const fs::path& path) {
   if (!attrs.contains("format") || attrs["format"] != kFormat)
     throw Error(path.string() + ": not a cemdem checkpoint (no format = \"" + kFormat +
                 "\" attribute)");
-  if (!attrs.contains("version") || attrs["version"] != kVersion)
+  const nlohmann::json version = attrs.value("version", nlohmann::json());
+  if (!version.is_number_unsigned() || version.get<std::uint64_t>() < kOldestVersion ||
+      version.get<std::uint64_t>() > kVersion)
     throw Error(path.string() + ": checkpoint version " +
-                (attrs.contains("version") ? attrs["version"].dump() : std::string("?")) +
-                " is not the version " + std::to_string(kVersion) + " this program reads");
+                (version.is_null() ? std::string("?") : version.dump()) +
+                " is not one this program reads (" + std::to_string(kOldestVersion) + " to " +
+                std::to_string(kVersion) + ")");
   return std::unique_ptr<Hdf5Archive>(new Hdf5Archive(std::move(impl)));
 }
 
@@ -239,13 +245,12 @@ void Hdf5Archive::write_string(const std::string& name, const std::string& s) {
     throw Error(description() + ": archive is not open for writing");
   QuietHdf5 quiet;
   const fs::path& file = impl_->part;
-  Handle t = utf8_string_type(file);
+  Handle t = fixed_string_type(s.size(), file);
   Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, file, "H5Screate");
   Handle ds = checked(H5Dcreate2(impl_->file.get(), name.c_str(), t.get(), space.get(),
                                  impl_->lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
                       H5Dclose, file, "cannot create dataset " + name);
-  const char* p = s.c_str();
-  check(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), file,
+  check(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, s.c_str()), file,
         "cannot write dataset " + name);
   check_io(impl_->file.get(), file);
 }
@@ -255,13 +260,11 @@ std::string Hdf5Archive::read_string(const std::string& name) const {
   QuietHdf5 quiet;
   Handle ds = checked(H5Dopen2(impl_->file.get(), name.c_str(), H5P_DEFAULT), H5Dclose, impl_->path,
                       "cannot open dataset " + name);
-  Handle t = utf8_string_type(impl_->path);
-  char* p = nullptr;
-  check(H5Dread(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), impl_->path,
-        "cannot read dataset " + name);
-  std::string s(p ? p : "");
-  H5free_memory(p);
-  return s;
+  Handle type = checked(H5Dget_type(ds.get()), H5Tclose, impl_->path, "H5Dget_type");
+  return read_string_value(type.get(), impl_->path, "cannot read dataset " + name,
+                           [&](hid_t mt, void* buf) {
+                             return H5Dread(ds.get(), mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+                           });
 }
 
 bool Hdf5Archive::has(const std::string& name) const {

@@ -164,11 +164,58 @@ constexpr hsize_t columns() {
   return std::is_same_v<T, Vec3> ? 3 : 1;
 }
 
-inline Handle utf8_string_type(const fs::path& file) {
+// Strings are written fixed-length: `length` bytes of UTF-8 and a
+// terminating NUL. A variable-length string lives in the file's global heap,
+// which carries no checksum in any HDF5 format, and libhdf5 1.10.8 loops or
+// allocates gigabytes reading a damaged one (tests/fuzz/hdf5_crashes/); a
+// file with no variable-length string has no global heap. The variable-length
+// strings of files written before still read (read_string_value).
+inline Handle fixed_string_type(std::size_t length, const fs::path& file) {
+  Handle t = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "H5Tcopy");
+  check(H5Tset_size(t.get(), length + 1), file, "H5Tset_size");
+  check(H5Tset_strpad(t.get(), H5T_STR_NULLTERM), file, "H5Tset_strpad");
+  check(H5Tset_cset(t.get(), H5T_CSET_UTF8), file, "H5Tset_cset");
+  return t;
+}
+
+inline Handle variable_string_type(const fs::path& file) {
   Handle t = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "H5Tcopy");
   check(H5Tset_size(t.get(), H5T_VARIABLE), file, "H5Tset_size");
   check(H5Tset_cset(t.get(), H5T_CSET_UTF8), file, "H5Tset_cset");
   return t;
+}
+
+// A scalar string of the stored `type`, fixed or variable length, read by
+// `read(memory_type, buffer)` (H5Aread or H5Dread of the attribute or
+// dataset). A fixed length longer than the file is damage, refused before
+// anything is allocated.
+template <typename Read>
+std::string read_string_value(hid_t type, const fs::path& file, const std::string& what,
+                              Read&& read) {
+  if (H5Tis_variable_str(type) > 0) {
+    Handle mt = variable_string_type(file);
+    char* s = nullptr;
+    check(read(mt.get(), static_cast<void*>(&s)), file, what);
+    std::string out(s ? s : "");
+    H5free_memory(s);
+    return out;
+  }
+  const std::size_t size = H5Tget_size(type);
+  std::error_code ec;
+  const std::uintmax_t file_size = fs::file_size(file, ec);
+  if (size == 0 || ec || size > file_size)
+    fail(file, what + ": a string of " + std::to_string(size) + " bytes (damaged)");
+  Handle mt = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "H5Tcopy");
+  check(H5Tset_size(mt.get(), size), file, "H5Tset_size");
+  // libhdf5 converts no character set into another.
+  const H5T_cset_t cset = H5Tget_cset(type);
+  if (cset != H5T_CSET_ASCII && cset != H5T_CSET_UTF8)
+    fail(file, what + ": a string in an unknown character set (damaged)");
+  check(H5Tset_cset(mt.get(), cset), file, "H5Tset_cset");
+  std::string out(size, '\0');
+  check(read(mt.get(), static_cast<void*>(out.data())), file, what);
+  out.resize(std::min(out.size(), out.find('\0')));
+  return out;
 }
 
 // h5py's boolean: an enum of int8 with members FALSE = 0 and TRUE = 1.
@@ -200,9 +247,8 @@ void write_attribute(hid_t obj, const std::string& name, const T& v, const fs::p
 
 inline void write_attribute(hid_t obj, const std::string& name, const std::string& v,
                             const fs::path& file) {
-  Handle t = utf8_string_type(file);
-  const char* s = v.c_str();
-  write_attribute_raw(obj, name, t.get(), t.get(), &s, 1, true, file);
+  Handle t = fixed_string_type(v.size(), file);
+  write_attribute_raw(obj, name, t.get(), t.get(), v.c_str(), 1, true, file);
 }
 
 inline void write_json_attribute(hid_t obj, const std::string& name, const nlohmann::json& v,
@@ -288,26 +334,6 @@ inline std::vector<std::string> attribute_names(hid_t obj, const fs::path& file)
   return names;
 }
 
-// A scalar string attribute, variable or fixed length.
-inline std::string read_string_attribute(hid_t a, hid_t type, const fs::path& file,
-                                         const std::string& what) {
-  if (H5Tis_variable_str(type) > 0) {
-    Handle mt = utf8_string_type(file);
-    char* s = nullptr;
-    check(H5Aread(a, mt.get(), &s), file, what);
-    std::string out(s ? s : "");
-    H5free_memory(s);
-    return out;
-  }
-  const std::size_t size = H5Tget_size(type);
-  Handle mt = checked(H5Tcopy(H5T_C_S1), H5Tclose, file, "H5Tcopy");
-  check(H5Tset_size(mt.get(), size), file, "H5Tset_size");
-  std::string out(size, '\0');
-  check(H5Aread(a, mt.get(), out.data()), file, what);
-  out.resize(std::min(out.size(), out.find('\0')));
-  return out;
-}
-
 // A numeric attribute of `n` values as JSON: one value when the dataspace is
 // scalar, else an array.
 template <typename V>
@@ -360,7 +386,8 @@ inline nlohmann::json read_attribute(hid_t obj, const std::string& name, const f
   case H5T_STRING:
     if (!scalar)
       return nullptr; // arrays of strings: never written by us
-    return read_string_attribute(a.get(), type.get(), file, what);
+    return read_string_value(type.get(), file, what,
+                             [&](hid_t mt, void* buf) { return H5Aread(a.get(), mt, buf); });
   case H5T_INTEGER:
     if (H5Tget_sign(type.get()) == H5T_SGN_NONE) {
       std::vector<std::uint64_t> v(n);

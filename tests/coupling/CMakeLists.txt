@@ -16,3 +16,7 @@ cemdem_add_test(NAME test_checkpoint SOURCES test_checkpoint.cc LIBS cemdem_tria
 target_include_directories(test_checkpoint SYSTEM PRIVATE ${CEMDEM_HDF5_INCLUDE_DIR}
                                                           ${CEMDEM_MPI_INCLUDE_DIR})
 target_link_libraries(test_checkpoint PRIVATE ${CEMDEM_HDF5_LIBRARY})
+# test_snapshots reads the strings of the files it writes (hdf5_strings.h).
+target_include_directories(test_coupling SYSTEM PRIVATE ${CEMDEM_HDF5_INCLUDE_DIR}
+                                                        ${CEMDEM_MPI_INCLUDE_DIR})
+target_link_libraries(test_coupling PRIVATE ${CEMDEM_HDF5_LIBRARY})

@@ -8,6 +8,7 @@
 #include "dem/bond_installation.h"
 #include "dem/bonded_law.h"
 #include "dem/packing.h"
+#include "hdf5_strings.h"
 #include "snapshot/hdf5_archive.h"
 
 #include <catch2/catch.hpp>
@@ -197,6 +198,27 @@ TEST_CASE("HDF5 archive: written in a format whose metadata has checksums",
   // Superblock version 0 (the default, HDF5 1.0) has no checksums; 2 and 3 have.
   CHECK(info.super.version >= 2);
   CHECK(Hdf5Archive::open(file)->get_scalar<std::uint64_t>("step") == 100);
+}
+
+// A variable-length string lives in the file's global heap, which has no
+// checksum and whose damage libhdf5 1.10.8 does not survive (a fuzzed
+// checkpoint hung in H5HG_read for good): the archive writes none.
+TEST_CASE("HDF5 archive: every string is fixed-length, so the file has no global heap",
+          "[checkpoint][archive]") {
+  const fs::path file = scratch("strings") / "checkpoint.h5";
+  {
+    auto a = Hdf5Archive::create(file);
+    a->put_string("case/parameters", R"({"Grain material": {"density": 2650}})");
+    a->put_string("empty", "");
+    a->put_scalar<double>("time", 1.5, "s");
+    a->commit();
+  }
+  const test::StringCount c = test::count_strings(file);
+  CHECK(c.variable == 0);
+  CHECK(c.fixed == 4); // the format attribute, the two strings, the units of "time"
+  auto a = Hdf5Archive::open(file);
+  CHECK(a->get_string("case/parameters") == R"({"Grain material": {"density": 2650}})");
+  CHECK(a->get_string("empty").empty());
 }
 
 TEST_CASE("HDF5 archive: a damaged row count is refused before allocation",

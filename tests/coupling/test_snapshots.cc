@@ -5,6 +5,7 @@
 
 #include "base/error.h"
 #include "dem/simulation.h"
+#include "hdf5_strings.h"
 #include "snapshot/snapshots.h"
 #include "tests/dem/support.h"
 #include "tests/dem_bonds/bond_pair.h"
@@ -240,6 +241,10 @@ TEST_CASE("a snapshot file in the 1.8 format, many attributes, is continued afte
       CHECK(entry.attributes.at(key).get<std::string>() == want);
     }
   CHECK(read_snapshot(file, 0).particles.size() == 5);
+  // Fixed-length strings only: the file has no global heap (hdf5_strings.h).
+  const test::StringCount strings = test::count_strings(file);
+  CHECK(strings.variable == 0);
+  CHECK(strings.fixed > 40); // 20 notes per snapshot, labels, format, units
   fs::remove_all(dir);
 }
 

@@ -1,8 +1,8 @@
 # One target per reader (fuzz_TARGET.cc). Two builds of each:
 #  - always: replay_TARGET, the target with a plain main that feeds it every
 #    file of tests/fuzz/corpus/TARGET (seeds and kept crashers) once; ctest
-#    fuzz_replay:TARGET, label unit (and fuzz_replay_format0:TARGET for the
-#    old-format HDF5 files of tests/fuzz/format0, which are not seeds);
+#    fuzz_replay:TARGET, label unit (and fuzz_replay_older:TARGET for the
+#    old-format HDF5 files of tests/fuzz/older, which are not seeds);
 #  - CEMDEM_FUZZ=ON (clang; scripts/fuzz): fuzz_TARGET, the libFuzzer
 #    program. Every library of that build is compiled with
 #    -fsanitize=fuzzer-no-link,address,undefined (top-level CMakeLists.txt),
@@ -19,10 +19,10 @@ function(cemdem_add_fuzz_target NAME)
   add_test(NAME fuzz_replay:${NAME}
            COMMAND replay_${NAME} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${NAME})
   set_tests_properties(fuzz_replay:${NAME} PROPERTIES LABELS unit)
-  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/format0/${NAME})
-    add_test(NAME fuzz_replay_format0:${NAME}
-             COMMAND replay_${NAME} ${CMAKE_CURRENT_SOURCE_DIR}/format0/${NAME})
-    set_tests_properties(fuzz_replay_format0:${NAME} PROPERTIES LABELS unit)
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/older/${NAME})
+    add_test(NAME fuzz_replay_older:${NAME}
+             COMMAND replay_${NAME} ${CMAKE_CURRENT_SOURCE_DIR}/older/${NAME})
+    set_tests_properties(fuzz_replay_older:${NAME} PROPERTIES LABELS unit)
   endif()
   if(CEMDEM_FUZZ)
     add_executable(fuzz_${NAME} fuzz_${NAME}.cc)
