@@ -14,7 +14,7 @@ namespace {
 std::atomic<int> received{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 
-struct sigaction previous_int, previous_term;
+struct sigaction previous_int, previous_term, previous_usr1;
 
 extern "C" void on_signal(int sig) {
   // Only async-signal-safe calls here: write and _exit.
@@ -40,11 +40,13 @@ InterruptGuard::InterruptGuard() {
   sa.sa_flags = SA_RESTART;
   sigaction(SIGINT, &sa, &previous_int);
   sigaction(SIGTERM, &sa, &previous_term);
+  sigaction(SIGUSR1, &sa, &previous_usr1);
 }
 
 InterruptGuard::~InterruptGuard() {
   sigaction(SIGINT, &previous_int, nullptr);
   sigaction(SIGTERM, &previous_term, nullptr);
+  sigaction(SIGUSR1, &previous_usr1, nullptr);
 }
 
 int interrupt_signal() {
@@ -57,6 +59,8 @@ std::string signal_name(int signal) {
     return "SIGINT";
   case SIGTERM:
     return "SIGTERM";
+  case SIGUSR1:
+    return "SIGUSR1";
   default:
     return "signal " + std::to_string(signal);
   }
