@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <type_traits>
 
 namespace cemdem {
 
@@ -71,6 +73,7 @@ FeSleeve::FeSleeve(const membrane::MembraneParameters& parameters, std::uint16_t
   for (auto ring : {membrane::EndRing::bottom, membrane::EndRing::top})
     for (unsigned int n : m.ring_nodes(ring))
       end_node_[n] = true;
+  contacts_.set_keys_per_particle(max_contacts_per_grain);
   node_force_.assign(m.n_nodes(), {0, 0, 0});
   node_stiffness_.assign(m.n_nodes(), 0.0);
   z_top_ = h0_;
@@ -188,18 +191,14 @@ void FeSleeve::add_forces(Particles& p, const MaterialTable& materials, double d
     find_contacts(p, materials, near.size() * chunk / n_chunks,
                   near.size() * (chunk + 1) / n_chunks, chunks_[chunk]);
   join_chunks(n_chunks);
-  std::size_t through = 0;
-  for (const BoundaryContacts::Request& q : requests_) {
-    const double o = q.overlap / p.radius[q.particle];
-    worst_overlap_ = std::max(worst_overlap_, o);
-    through += o > 1 ? 1 : 0;
-  }
-  most_through_ = std::max(most_through_, through);
   contacts_.begin_step();
   contacts_.apply_all(p, requests_, dt, dissipated, forces_);
-  scatter_reactions(dt);
-  if (!frozen_)
-    check_node_stability(dt);
+  find_contact_terms(p);
+  contacts_.end_step();
+  dt_ = dt;
+  work_before_ = work_;
+  if (!split_) // else take_shares sums every rank's contacts
+    sum_contacts(forces_, scatter_, contact_terms_);
 }
 
 void FeSleeve::update_facet_planes() {
@@ -241,11 +240,9 @@ void FeSleeve::join_chunks(std::size_t n_chunks) {
   }
 }
 
-void FeSleeve::scatter_reactions(double dt) {
-  // The reactions on the nodes, in contact order: the nodal sums do not
-  // depend on the number of threads either.
-  // Each contact's power and radial push first, on all threads; the sums
-  // then run in contact order.
+void FeSleeve::find_contact_terms(const Particles& p) {
+  // Each contact's power and radial push on all threads; the sums over them
+  // then run in contact order, so they do not depend on the number of threads.
   const long n_contacts = static_cast<long>(requests_.size());
   const std::span<const Vec3> f_start = contacts_.previous_forces();
   contact_terms_.resize(requests_.size());
@@ -255,15 +252,21 @@ void FeSleeve::scatter_reactions(double dt) {
     const Vec3& at = scatter_[q].point;
     const double rho = std::hypot(at.x, at.y);
     contact_terms_[q] = {mean_power(f_start[q], f, requests_[q].v_surface),
-                         rho > 0 ? (f.x * at.x + f.y * at.y) / rho : 0.0};
+                         rho > 0 ? (f.x * at.x + f.y * at.y) / rho : 0.0,
+                         requests_[q].overlap / p.radius[requests_[q].particle]};
   }
+}
+
+void FeSleeve::sum_contacts(std::span<const Vec3> forces, std::span<const Scatter> scatter,
+                            std::span<const std::array<double, 3>> terms) {
   std::fill(node_force_.begin(), node_force_.end(), std::array<double, 3>{0, 0, 0});
   std::fill(node_stiffness_.begin(), node_stiffness_.end(), 0.0);
   Vec3 total;
   double power = 0, radial = 0;
-  for (std::size_t q = 0; q < requests_.size(); ++q) {
-    const Vec3& f = forces_[q];
-    const Scatter& c = scatter_[q];
+  std::size_t through = 0;
+  for (std::size_t q = 0; q < forces.size(); ++q) {
+    const Vec3& f = forces[q];
+    const Scatter& c = scatter[q];
     for (int part = 0; part < c.parts; ++part) {
       const auto& nd = facets_[c.facet[part]].node;
       for (int i = 0; i < 3; ++i) {
@@ -276,13 +279,52 @@ void FeSleeve::scatter_reactions(double dt) {
       }
     }
     total -= f;
-    power += contact_terms_[q][0];
-    radial -= contact_terms_[q][1]; // (0 on the axis: subtracting it changes nothing)
+    power += terms[q][0];
+    radial -= terms[q][1]; // (0 on the axis: subtracting it changes nothing)
+    worst_overlap_ = std::max(worst_overlap_, terms[q][2]);
+    through += terms[q][2] > 1 ? 1 : 0;
   }
-  contacts_.end_step();
+  most_through_ = std::max(most_through_, through);
   force_ = total;
   radial_force_ = radial;
-  work_ += power * dt;
+  work_ = work_before_ + power * dt_;
+  if (!frozen_)
+    check_node_stability(dt_);
+}
+
+std::size_t FeSleeve::share_detail_size() const {
+  return sizeof(ShareDetail);
+}
+
+void FeSleeve::contact_shares(const Particles&, std::vector<ContactShare>& out,
+                              std::vector<std::byte>& details) const {
+  static_assert(std::is_trivially_copyable_v<ShareDetail>);
+  for (std::size_t q = 0; q < requests_.size(); ++q) {
+    const std::uint64_t key = requests_[q].key;
+    const auto& [power, radial, depth] = contact_terms_[q];
+    out.push_back({key / max_contacts_per_grain,
+                   static_cast<std::uint32_t>(key % max_contacts_per_grain), forces_[q], radial,
+                   power, scatter_[q].kn, 0.0});
+    const ShareDetail d{scatter_[q], depth};
+    const std::size_t at = details.size();
+    details.resize(at + sizeof d);
+    std::memcpy(details.data() + at, &d, sizeof d);
+  }
+}
+
+void FeSleeve::take_shares(std::span<const ContactShare> all, std::span<const std::byte> details) {
+  const std::size_t n = all.size();
+  shared_forces_.resize(n);
+  shared_scatter_.resize(n);
+  shared_terms_.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    ShareDetail d;
+    std::memcpy(&d, details.data() + q * sizeof d, sizeof d);
+    shared_forces_[q] = all[q].force;
+    shared_scatter_[q] = d.scatter;
+    shared_terms_[q] = {all[q].power, all[q].radial, d.depth};
+  }
+  sum_contacts(shared_forces_, shared_scatter_, shared_terms_);
 }
 
 void FeSleeve::check_node_stability(double dt) const {

@@ -53,6 +53,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 
 namespace cemdem {
 
@@ -105,6 +106,16 @@ public:
   double strain_energy(const Particles& p, const MaterialTable& materials) const override;
   std::size_t contacts() const override { return contacts_.size(); }
   void add_contact_stress(Tensor3& sum) const override;
+  // Distributed runs: every rank holds and steps the whole sleeve, and finds
+  // the contacts of the grains it owns; each contact's share carries how its
+  // reaction spreads over the nodes, so that every rank sums every rank's
+  // contacts onto the nodes in the serial order and steps the same sleeve.
+  std::size_t share_detail_size() const override;
+  void contact_shares(const Particles& p, std::vector<ContactShare>& out,
+                      std::vector<std::byte>& details) const override;
+  void take_shares(std::span<const ContactShare> all, std::span<const std::byte> details) override;
+  std::vector<BoundaryContacts*> contact_histories() override { return {&contacts_}; }
+  void keep_whole_sums(const MaterialTable&) override { split_ = true; }
 
   void follow_platens(double z_bottom, double z_top) override;
   void set_frozen(bool frozen) override { frozen_ = frozen; }
@@ -185,6 +196,11 @@ private:
     double kn;  // tangent normal stiffness [N/m]
     Vec3 point; // contact point: the parts' points by their shares [m]
   };
+  // What a contact's share carries besides its ContactShare (take_shares).
+  struct ShareDetail {
+    Scatter scatter;
+    double depth; // overlap over the grain's radius [-]
+  };
   // One chunk's share of add_forces, kept to not allocate per step; a cache
   // line of its own, or threads filling neighboring chunks share the
   // vectors' end pointers and the search runs at half speed.
@@ -195,11 +211,16 @@ private:
     std::vector<Scatter> scatter;
   };
   // The steps of add_forces after the neighbor update: each facet's plane,
-  // the chunks' contacts joined in grain order, the reactions summed onto the
-  // nodes, and the nodes' stability against their contact stiffness.
+  // the chunks' contacts joined in grain order, each contact's power, radial
+  // push and depth, and the sums over the contacts in their order (this
+  // step's here, or every rank's in the serial order): the reactions on the
+  // nodes, the total, radial force and work, the sleeve's hold on the
+  // grains, then the nodes' stability against their contact stiffness.
   void update_facet_planes();
   void join_chunks(std::size_t n_chunks);
-  void scatter_reactions(double dt);
+  void find_contact_terms(const Particles& p);
+  void sum_contacts(std::span<const Vec3> forces, std::span<const Scatter> scatter,
+                    std::span<const std::array<double, 3>> terms);
   void check_node_stability(double dt) const;
   void find_contacts(const Particles& p, const MaterialTable& materials, std::size_t lo,
                      std::size_t hi, ChunkContacts& out) const;
@@ -212,8 +233,12 @@ private:
   std::vector<BoundaryContacts::Request> requests_;  // this step's contacts, in grain order
   std::vector<Scatter> scatter_;                     // ... and their reactions' weights
   std::vector<Vec3> forces_;                         // ... and their forces on the grains
-  std::vector<std::array<double, 2>> contact_terms_; // ... their power and radial push
-  std::vector<std::size_t> chunk_offset_;            // where each chunk's contacts start
+  std::vector<std::array<double, 3>> contact_terms_; // ... their power, radial push, depth
+  // take_shares' forces, scatter and terms of every rank's contacts.
+  std::vector<Vec3> shared_forces_;
+  std::vector<Scatter> shared_scatter_;
+  std::vector<std::array<double, 3>> shared_terms_;
+  std::vector<std::size_t> chunk_offset_; // where each chunk's contacts start
 
   // Each facet's plane this step: inward . x = offset.
   struct Plane {
@@ -227,6 +252,9 @@ private:
   std::vector<double> node_stiffness_; // sum k w^2 per node [N/m]
 
   bool frozen_ = false;
+  bool split_ = false;                // the contacts are split over MPI ranks (keep_whole_sums)
+  double dt_ = 0;                     // of the last add_forces [s]
+  double work_before_ = 0;            // the work before the last add_forces [J]
   double z_bottom_ = 0, z_top_ = 0;   // platens at the last follow_platens
   double vz_bottom_ = 0, vz_top_ = 0; // their speeds, for the end rings within a step
   double t_platens_ = 0;              // time of the last follow_platens

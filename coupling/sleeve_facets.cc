@@ -140,6 +140,11 @@ void FacetNeighbors::update(const std::vector<Facet>& facets,
     std::vector<std::uint32_t>& items = chunks_[chunk];
     items.clear();
     for (std::size_t k = n * chunk / n_chunks; k < n * (chunk + 1) / n_chunks; ++k) {
+      // A ghost's owner finds its contacts (dem/particles.h).
+      if (p.is_ghost(k)) {
+        start_[k + 1] = static_cast<std::uint32_t>(items.size());
+        continue;
+      }
       const double reach = p.radius[k] + skin, reach2 = reach * reach;
       const auto [first, last] = grid_.candidates(p.x[k]);
       for (const std::uint32_t* f = first; f != last; ++f) {

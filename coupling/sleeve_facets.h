@@ -129,7 +129,7 @@ class FacetNeighbors {
 public:
   void update(const std::vector<Facet>& facets, const std::vector<std::array<double, 3>>& x,
               const Particles& p, double skin, const ParticleDrift* drift = nullptr);
-  // Candidate facets of particle k, in increasing index.
+  // Candidate facets of particle k, in increasing index (none for a ghost).
   std::pair<const std::uint32_t*, const std::uint32_t*> of(std::size_t k) const {
     return {items_.data() + start_[k], items_.data() + start_[k + 1]};
   }

@@ -12,6 +12,7 @@
 #include "dem/state_archive.h"
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -84,7 +85,7 @@ struct ContactShare {
   GlobalId id;
   std::uint32_t part; // the ring of a stack of rings, 0 for a wall
   Vec3 force;         // on the particle [N]
-  double radial;      // outward part of the force on the boundary (rings) [N]
+  double radial;      // outward part of the force on the particle (rings, FE sleeve) [N]
   double power;       // mean_power of the contact (boundary_contacts.h) [W]
   double kn, cn;      // tangent normal stiffness [N/m] and dashpot coefficient [N s/m]
 };
@@ -129,18 +130,24 @@ public:
 
   // Distributed runs. The shares of the contacts of the last add_forces,
   // appended in the order the boundary sums them (none: a boundary that
-  // cannot be split over ranks refuses); the shares of every rank in that
-  // order, to take the sums from instead of this rank's alone; the contact
+  // cannot be split over ranks refuses), and for a boundary that sums more
+  // over its contacts than a ContactShare holds (the FE sleeve: how each
+  // reaction spreads over its nodes), share_detail_size() bytes per share
+  // in the same order; the shares and details of every rank in that order,
+  // to take the sums from instead of this rank's alone; the contact
   // histories, which go with their particles.
-  virtual void contact_shares(const Particles&, std::vector<ContactShare>&) const {
+  virtual std::size_t share_detail_size() const { return 0; }
+  virtual void contact_shares(const Particles&, std::vector<ContactShare>&,
+                              std::vector<std::byte>& /*details*/) const {
     throw Error("boundary '" + name() + "' cannot be split over MPI ranks");
   }
-  virtual void take_shares(std::span<const ContactShare>) {
+  virtual void take_shares(std::span<const ContactShare>, std::span<const std::byte> /*details*/) {
     throw Error("boundary '" + name() + "' cannot be split over MPI ranks");
   }
   virtual std::vector<BoundaryContacts*> contact_histories() { return {}; }
   // Before its contact histories are split over the ranks: keeps what the
-  // boundary will still need of all of them till its next add_forces.
+  // boundary will still need of all of them till its next add_forces. From
+  // then on its sums over its contacts are whole in take_shares only.
   virtual void keep_whole_sums(const MaterialTable&) {}
 
   // Its whole state (position, motion, servo, contact histories, work), for a

@@ -346,7 +346,7 @@ BoundaryContacts::export_selected(const std::function<bool(GlobalId)>& selected)
   static_assert(std::is_trivially_copyable_v<Contact>);
   std::vector<std::byte> out;
   for (const Contact& c : old_)
-    if (selected(c.id)) {
+    if (selected(c.id / keys_per_particle_)) {
       const std::size_t at = out.size();
       out.resize(at + sizeof(Contact));
       std::memcpy(out.data() + at, &c, sizeof(Contact));

@@ -135,6 +135,11 @@ public:
   void save(StateArchive& a) const;
   void load(const StateArchive& a);
 
+  // A boundary that a particle touches at up to n places keys their
+  // histories id * n + the place's rank among the particle's (apply_at);
+  // 1, the default, keys them by the id.
+  void set_keys_per_particle(std::uint64_t n) { keys_per_particle_ = n; }
+
   // Distributed runs (distributed/): the histories of the particles
   // `selected` picks, as bytes to go with them to another rank; their
   // arrival there (a key already here is replaced); none at all.
@@ -186,6 +191,7 @@ private:
   std::vector<BoundaryLaneResult> results_;
   KernelIsa isa_ = KernelIsa::widest;
   std::shared_ptr<const BoundaryLaw> law_;
+  std::uint64_t keys_per_particle_ = 1;
 };
 
 // A batch of apply_all's contacts for BoundaryLaw::forces().

@@ -109,7 +109,8 @@ double PlaneWall::servo_stiffness(const MaterialTable& materials, double dt) con
   return k;
 }
 
-void PlaneWall::contact_shares(const Particles& p, std::vector<ContactShare>& out) const {
+void PlaneWall::contact_shares(const Particles& p, std::vector<ContactShare>& out,
+                               std::vector<std::byte>&) const {
   for (std::size_t q = 0; q < requests_.size(); ++q) {
     const BoundaryContacts::Request& r = requests_[q];
     const auto [kn, cn] = servo_terms(contacts_.law(), *r.material, p.radius[r.particle], r.overlap,
@@ -118,7 +119,7 @@ void PlaneWall::contact_shares(const Particles& p, std::vector<ContactShare>& ou
   }
 }
 
-void PlaneWall::take_shares(std::span<const ContactShare> all) {
+void PlaneWall::take_shares(std::span<const ContactShare> all, std::span<const std::byte>) {
   // The serial run's sums run in particle index order, which is id order in
   // a run whose particles are not re-sorted (the only kind that is split);
   // its servo stiffness sums in key order, the id again.

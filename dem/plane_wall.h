@@ -34,8 +34,9 @@ public:
   void load(const StateArchive& a) override;
   // Stiffness a stress servo of this wall divides by (BoundaryContacts) [N/m].
   double servo_stiffness(const MaterialTable& materials, double dt) const;
-  void contact_shares(const Particles& p, std::vector<ContactShare>& out) const override;
-  void take_shares(std::span<const ContactShare> all) override;
+  void contact_shares(const Particles& p, std::vector<ContactShare>& out,
+                      std::vector<std::byte>& details) const override;
+  void take_shares(std::span<const ContactShare> all, std::span<const std::byte>) override;
   std::vector<BoundaryContacts*> contact_histories() override { return {&contacts_}; }
   void keep_whole_sums(const MaterialTable& materials) override {
     shared_servo_ = contacts_.servo_terms(materials, material_);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <numeric>
 
 namespace cemdem::distributed {
 
@@ -167,15 +168,15 @@ std::size_t Exchange::ghost_partners() const {
       ghost_send_counts_.begin(), ghost_send_counts_.end(), [](int c) { return c > 0; }));
 }
 
-nlohmann::json traffic_report(const Exchange& exchange, double wall) {
+nlohmann::json traffic_report(const Exchange& exchange, const StepTimes& times) {
   struct Row {
     std::uint64_t owned, ghosts, partners;
     Traffic traffic;
-    double wall;
+    StepTimes times;
   };
   Bytes b;
   put(b, Row{exchange.owned(), exchange.ghosts(), exchange.ghost_partners(), exchange.traffic(),
-             wall});
+             times});
   const std::vector<Bytes> parts = gather(b);
   if (rank() != 0)
     return nullptr;
@@ -193,7 +194,9 @@ nlohmann::json traffic_report(const Exchange& exchange, double wall) {
                     {"boundary_bytes_per_step", static_cast<double>(t.boundary_bytes) / steps},
                     {"collectives_per_step", static_cast<double>(t.collectives) / steps},
                     {"collective_s_per_step", t.seconds / steps},
-                    {"wall_s_per_step", r.wall / steps}});
+                    {"wall_s_per_step", r.times.wall / steps},
+                    {"lateral_s_per_step", r.times.lateral / steps},
+                    {"sleeve_steps_s_per_step", r.times.sleeve_steps / steps}});
   }
   return {{"ranks", ranks()}, {"recuts", exchange.recuts()}, {"per_rank", rows}};
 }
@@ -265,8 +268,9 @@ void Exchange::decompose(Simulation& sim) {
 
 void Exchange::split_walls(Simulation& sim, const std::function<bool(GlobalId)>& mine) {
   std::vector<ContactShare> probe;
+  std::vector<std::byte> details;
   for (auto& b : sim.boundaries()) {
-    b->contact_shares(sim.particles, probe); // refuses a boundary that cannot be split
+    b->contact_shares(sim.particles, probe, details); // refuses a boundary that cannot be split
     b->keep_whole_sums(sim.materials);
     for (BoundaryContacts* c : b->contact_histories()) {
       const Bytes bytes = c->export_selected(mine);
@@ -280,28 +284,53 @@ void Exchange::boundary_sums(Simulation& sim) {
   auto& boundaries = sim.boundaries();
   if (boundaries.empty())
     return;
-  // Every boundary's shares in one message: one gather for all of them.
+  // Every boundary's shares and their details in one message: one gather
+  // for all of them.
   Bytes out;
   for (auto& b : boundaries) {
     shares_.clear();
-    b->contact_shares(sim.particles, shares_);
+    details_.clear();
+    b->contact_shares(sim.particles, shares_, details_);
     put_span<ContactShare>(out, shares_);
+    put_span<std::byte>(out, details_);
   }
   const std::vector<Bytes> in = timed(traffic_, [&] { return all_gather(out); });
   traffic_.boundary_bytes += out.size();
   std::vector<Reader> readers;
   for (const Bytes& part : in)
     readers.emplace_back(part);
+  std::vector<ContactShare> sorted;
+  std::vector<std::byte> sorted_details;
   for (auto& b : boundaries) {
     shares_.clear();
-    for (Reader& r : readers)
-      for (const ContactShare& c : r.get_vector<ContactShare>())
-        shares_.push_back(c);
-    // The serial order: by particle id, then the part (ring) of the boundary.
-    std::sort(shares_.begin(), shares_.end(), [](const ContactShare& x, const ContactShare& y) {
-      return x.id != y.id ? x.id < y.id : x.part < y.part;
+    details_.clear();
+    for (Reader& r : readers) {
+      const auto c = r.get_vector<ContactShare>();
+      shares_.insert(shares_.end(), c.begin(), c.end());
+      const auto d = r.get_vector<std::byte>();
+      details_.insert(details_.end(), d.begin(), d.end());
+    }
+    const std::size_t size = b->share_detail_size();
+    if (details_.size() != shares_.size() * size)
+      throw Error("distributed: boundary '" + b->name() + "' sent " +
+                  std::to_string(details_.size()) + " bytes of details for " +
+                  std::to_string(shares_.size()) + " contact shares");
+    // The serial order: by particle id, then the part of the boundary (ring,
+    // or the contact's rank among the particle's).
+    order_.resize(shares_.size());
+    std::iota(order_.begin(), order_.end(), std::size_t{0});
+    std::sort(order_.begin(), order_.end(), [&](std::size_t x, std::size_t y) {
+      const ContactShare &a = shares_[x], &c = shares_[y];
+      return a.id != c.id ? a.id < c.id : a.part < c.part;
     });
-    b->take_shares(shares_);
+    sorted.resize(shares_.size());
+    sorted_details.resize(details_.size());
+    for (std::size_t q = 0; q < order_.size(); ++q) {
+      sorted[q] = shares_[order_[q]];
+      std::copy_n(details_.begin() + static_cast<long>(order_[q] * size), size,
+                  sorted_details.begin() + static_cast<long>(q * size));
+    }
+    b->take_shares(sorted, sorted_details);
   }
 }
 

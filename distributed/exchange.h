@@ -151,13 +151,23 @@ private:
   std::vector<PairOutput> out_all_;
   std::vector<double> send_buf_, recv_buf_;
   std::vector<std::int32_t> broken_here_;
-  std::vector<ContactShare> shares_; // scratch of boundary_sums
+  // Scratch of boundary_sums.
+  std::vector<ContactShare> shares_;
+  std::vector<std::byte> details_;
+  std::vector<std::size_t> order_;
   Traffic traffic_;
 };
 
-// Every rank's owned and ghost counts, partners and Traffic as JSON, on rank
-// 0 (null elsewhere; collective). `wall`: this rank's wall time of the steps [s].
-nlohmann::json traffic_report(const Exchange& exchange, double wall);
+// One rank's wall time of the steps [s], and of that the time in the
+// lateral boundary of a triaxial cell (its contacts and its own motion) and
+// in the FE sleeve's own steps, which every rank makes whole (0 without them).
+struct StepTimes {
+  double wall = 0, lateral = 0, sleeve_steps = 0;
+};
+
+// Every rank's owned and ghost counts, partners, Traffic and StepTimes as
+// JSON, on rank 0 (null elsewhere; collective).
+nlohmann::json traffic_report(const Exchange& exchange, const StepTimes& times);
 
 inline constexpr std::uint32_t kRemote = 0x80000000u;
 

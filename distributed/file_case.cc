@@ -52,7 +52,7 @@ public:
   nlohmann::json distributed_report() override {
     return traffic_report(
         exchange_,
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+        {std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count()});
   }
 
 private:

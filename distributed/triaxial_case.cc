@@ -1,7 +1,7 @@
 #include "distributed/triaxial_case.h"
 
-#include "dem/bonded_law.h"
 #include "base/error.h"
+#include "dem/bonded_law.h"
 #include "dem/interrupt.h"
 #include "distributed/assemble.h"
 #include "distributed/exchange.h"
@@ -25,11 +25,6 @@ namespace {
 // What a case asks for that does not run under mpirun, refused before
 // anything is written.
 void refuse_unsupported(ParameterSet& prm, const TriaxialCaseSettings& cs) {
-  if (cs.fe_sleeve) {
-    Subsection s(prm, "Triaxial");
-    prm.fail("lateral boundary",
-             "'fe sleeve' does not run under mpirun yet; use 'stacked walls' or run without mpirun");
-  }
   if (cs.effects && !cs.effects->empty())
     throw Error(prm.source() + ": the optional effects (subsection Effects) do not run under "
                                "mpirun yet; run this case without it");
@@ -71,7 +66,8 @@ public:
   // `whole`, `out`, `checkpoints`: rank 0's (null elsewhere).
   DistributedSink(TriaxialSystem& local, std::unique_ptr<Exchange>& exchange, TriaxialSystem* whole,
                   TriaxialOutput* out, RunCheckpoints* checkpoints)
-      : local_(local), exchange_(exchange), whole_(whole), out_(out), checkpoints_(checkpoints) {}
+      : local_(local), exchange_(exchange), whole_(whole), out_(out), checkpoints_(checkpoints),
+        lateral_start_(lateral_times()) {}
 
   // The whole state on rank 0: particles, pairs, bonds and events,
   // boundaries (assemble.h), the cell's control and the gauges.
@@ -138,6 +134,8 @@ public:
     d = Reader(broadcast(std::move(b))).get<Decision>();
     if (d.looks)
       sync();
+    if (d.stops)
+      add_traffic(); // the stopped run's summary accounts for it too
     if (checkpoints_)
       checkpoints_->top_of_iteration(d.sig); // throws Interrupted when it stops
     else if (d.stops)
@@ -174,24 +172,38 @@ public:
   }
 
   // The end of the stages: the final state checked and written, with the
-  // ranks' traffic over the run (summary.json, "distributed").
+  // ranks' traffic over the run.
   void finish() {
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const nlohmann::json traffic = traffic_report(*exchange_, wall);
-    if (out_)
-      out_->add_summary("distributed", traffic);
+    add_traffic();
     sync();
     if (checkpoints_)
       checkpoints_->finish();
   }
 
 private:
+  // The ranks' traffic and times so far into summary.json ("distributed").
+  void add_traffic() {
+    const StepTimes lateral = lateral_times();
+    const StepTimes times{
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(),
+        lateral.lateral - lateral_start_.lateral,
+        lateral.sleeve_steps - lateral_start_.sleeve_steps};
+    const nlohmann::json traffic = traffic_report(*exchange_, times);
+    if (out_)
+      out_->add_summary("distributed", traffic);
+  }
+  // This rank's lateral boundary's wall times since the process started.
+  StepTimes lateral_times() const {
+    const nlohmann::json r = local_.cell->lateral().report();
+    return {0, r.value("wall_time_s", 0.0), r.value("wall_time_shell_steps_s", 0.0)};
+  }
+
   TriaxialSystem& local_;
   std::unique_ptr<Exchange>& exchange_;
   TriaxialSystem* whole_;
   TriaxialOutput* out_;
   RunCheckpoints* checkpoints_;
+  StepTimes lateral_start_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 

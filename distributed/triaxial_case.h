@@ -1,7 +1,7 @@
 #pragma once
-// `mpirun -np N cemdem run CASE.prm` for the scenario "triaxial" with the
-// stacked-wall membrane: the case, files, summary and checkpoints of a
-// serial run, its grains decomposed over the ranks in slabs
+// `mpirun -np N cemdem run CASE.prm` for the scenario "triaxial", with the
+// stacked-wall membrane or the FE sleeve: the case, files, summary and
+// checkpoints of a serial run, its grains decomposed over the ranks in slabs
 // (distributed/slabs.h).
 //
 // What stays replicated: every rank generates the whole specimen as a
@@ -11,11 +11,15 @@
 // slabs anew. Between these, each rank steps its slab; the platens' and
 // rings' sums over their contacts are taken over every rank's contacts in
 // the serial order (one gather per step for all of them), so that every
-// rank's servos move alike and as in the serial run. Rank 0 assembles the
+// rank's servos move alike and as in the serial run. The FE sleeve is
+// replicated: every rank steps the whole sleeve under the nodal forces of
+// every rank's contacts, summed in the serial order in that same gather
+// (coupling/fe_sleeve.h); its own step is therefore not divided over the
+// ranks (bench/RESULTS.md, issue 26: the rank count where that tells). Rank 0 assembles the
 // whole state for every history row, snapshot, checkpoint and the summary,
 // and decides the checkpoints (and signals) for all ranks.
 //
-// Refused under mpirun: the FE sleeve, shear-wave probes, optional effects.
+// Refused under mpirun: shear-wave probes, optional effects.
 
 #include "base/parameters.h"
 #include "dem/run_options.h"

@@ -202,7 +202,8 @@ void StackedWalls::sum_shares(std::span<const ContactShare> shares, bool stiffne
   work_ = work_before_ + power * dt_;
 }
 
-void StackedWalls::contact_shares(const Particles& p, std::vector<ContactShare>& out) const {
+void StackedWalls::contact_shares(const Particles& p, std::vector<ContactShare>& out,
+                                  std::vector<std::byte>&) const {
   std::vector<std::size_t> next(rings_.size(), 0);
   for (ContactShare s : shares_) {
     const BoundaryContacts::Request& r = rings_[s.part].requests[next[s.part]++];

@@ -54,8 +54,11 @@ public:
   void add_contact_stress(Tensor3& sum) const override;
   void save(StateArchive& a) const override;
   void load(const StateArchive& a) override;
-  void contact_shares(const Particles& p, std::vector<ContactShare>& out) const override;
-  void take_shares(std::span<const ContactShare> all) override { sum_shares(all, true); }
+  void contact_shares(const Particles& p, std::vector<ContactShare>& out,
+                      std::vector<std::byte>& details) const override;
+  void take_shares(std::span<const ContactShare> all, std::span<const std::byte>) override {
+    sum_shares(all, true);
+  }
   std::vector<BoundaryContacts*> contact_histories() override;
 
   void follow_platens(double z_bottom, double z_top) override;

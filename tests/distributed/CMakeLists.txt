@@ -36,5 +36,15 @@ foreach(n 1 4)
   cemdem_mpi_test(restart_triaxial_2_to_${n} triaxial_small ${n} --restart-from 2 --stop 9000)
 endforeach()
 
+# The same cell with the FE sleeve: every rank steps the whole sleeve under
+# the nodal forces of every rank's contacts; the restarts continue a 2-rank
+# checkpoint taken in the shear (steps 9,300-12,029).
+foreach(n 1 2 4)
+  cemdem_mpi_test(triaxial_fe_${n} triaxial_fe_small ${n})
+endforeach()
+foreach(n 1 4)
+  cemdem_mpi_test(restart_triaxial_fe_2_to_${n} triaxial_fe_small ${n} --restart-from 2 --stop 10500)
+endforeach()
+
 # The slabs on their own: no MPI.
 cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)

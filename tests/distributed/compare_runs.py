@@ -10,7 +10,11 @@ checkpoint after STEP steps and continued on RANKS ranks. Passes when the
 final states (final_state.csv: positions, velocities and spins at 17 digits)
 and the bond events are the same bytes, and history.csv is the same but for
 the energy tallies, which the ranks sum in their own order: those agree to
-1e-9 of the largest term of the energy balance. The distributed run's
+1e-9 of the largest term of the energy balance. Without a restart,
+summary.json is the same too (the tallies as in history.csv) but for what
+measures the run rather than the specimen: wall times, rates, the
+checkpoint's file and the lateral boundary's own list rebuilds (a rank
+rebuilds its list when grains migrate). The distributed run's
 summary.json accounts for its traffic ("distributed"): every particle owned
 by one rank, whole ghost records (x, v, w: 72 B) and pair outputs (72 B)
 sent, no ghosts on one rank, the same steps on every rank. With --expect, the
@@ -35,6 +39,32 @@ def mpirun(n, args, ok=(0,)):
 def rows(path):
     with open(path) as f:
         return list(csv.DictReader(f))
+
+
+# summary.json entries of the run rather than the specimen.
+RUN_KEYS = {"wall_time_s", "wall_time_shell_steps_s", "particle_steps_per_s",
+            "lateral_boundary_time_fraction", "contact_list_builds", "checkpoints", "distributed",
+            "case"}
+
+
+def summary_failures(a, b, scale, path="summary.json"):
+    if isinstance(a, dict) and isinstance(b, dict):
+        failures = []
+        for k in sorted(set(a) | set(b)):
+            if k in RUN_KEYS:
+                continue
+            if k not in a or k not in b:
+                failures.append("%s: %s only in one run" % (path, k))
+            elif k in TALLIES and not isinstance(a[k], (dict, list)):
+                if abs(float(a[k]) - float(b[k])) > 1e-9 * scale:
+                    failures.append("%s/%s: %s vs %s" % (path, k, a[k], b[k]))
+            else:
+                failures += summary_failures(a[k], b[k], scale, path + "/" + k)
+        return failures
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        return [f for i, (x, y) in enumerate(zip(a, b))
+                for f in summary_failures(x, y, scale, "%s[%d]" % (path, i))]
+    return [] if a == b else ["%s: %s vs %s" % (path, a, b)]
 
 
 def traffic_failures(serial, dist, ranks):
@@ -114,6 +144,9 @@ def main():
                     failures.append("step %s: %s %s vs %s" % (ra["step"], k, ra[k], rb[k]))
         if len(ha) != len(hb) or not hb:
             failures.append("history rows: %d serial, %d distributed" % (len(ha), len(hb)))
+        if not restart_from:
+            sa, sb = (json.load(open(os.path.join(x, "summary.json"))) for x in (serial, dist))
+            failures += summary_failures(sa, sb, scale)
         if failures:
             sys.exit("\n".join(failures[:20]))
         print("same trajectory: %s on %d ranks%s" % (
