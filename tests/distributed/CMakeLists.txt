@@ -48,3 +48,11 @@ endforeach()
 
 # The slabs on their own: no MPI.
 cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)
+
+# SIGUSR1 to mpirun (the signal it forwards to every rank without ending the
+# job) in the shear, just after the bonds are installed: exit 4 with a
+# checkpoint, continued on one rank as the serial run; the stacked walls and
+# the FE sleeve.
+foreach(c triaxial_small triaxial_fe_small)
+  cemdem_mpi_test(signal_${c}_2_to_1 ${c} 1 --restart-from 2 --signal-after "bonds on")
+endforeach()

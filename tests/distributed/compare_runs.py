@@ -2,11 +2,14 @@
 """One distributed run against the serial run of the same case (tests/distributed).
 
 usage: compare_runs.py CEMDEM CASE.prm RANKS [--restart-from RANKS_A --stop STEP]
-                      [--expect TEXT]
+                      [--restart-from RANKS_A --signal-after TEXT] [--expect TEXT]
 
 Runs CASE serially (no mpirun) and under `mpirun -np RANKS`; with
 --restart-from, the distributed run is one of RANKS_A ranks stopped with a
-checkpoint after STEP steps and continued on RANKS ranks. Passes when the
+checkpoint after STEP steps and continued on RANKS ranks; with
+--signal-after, the RANKS_A-rank run is stopped instead by SIGUSR1 sent to
+mpirun as soon as it prints TEXT, and must exit with status 4 (interrupted,
+checkpoint written, summary.json "interrupted"). Passes when the
 final states (final_state.csv: positions, velocities and spins at 17 digits)
 and the bond events are the same bytes, and history.csv is the same but for
 the energy tallies, which the ranks sum in their own order: those agree to
@@ -20,7 +23,7 @@ by one rank, whole ghost records (x, v, w: 72 B) and pair outputs (72 B)
 sent, no ghosts on one rank, the same steps on every rank. With --expect, the
 distributed run's output must also contain TEXT (a note it prints).
 """
-import csv, json, os, shutil, subprocess, sys, tempfile
+import csv, json, os, shutil, signal, subprocess, sys, tempfile
 
 # Cumulative sums over pairs or particles: summed per rank, then over ranks.
 TALLIES = {"dissipated_damping", "dissipated_friction", "released_bonds", "work_boundaries",
@@ -34,6 +37,24 @@ def mpirun(n, args, ok=(0,)):
     if r.returncode not in ok:
         sys.exit("failed (%d): %s\n%s" % (r.returncode, " ".join(cmd), r.stdout))
     return r.stdout
+
+
+def mpirun_interrupted(n, args, text):
+    """mpirun -np N ARGS, sent SIGUSR1 when its output shows TEXT: the
+    signal Open MPI forwards to every rank without ending the job."""
+    cmd = ["mpirun", "--oversubscribe", "--allow-run-as-root", "-np", str(n)] + args
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    said, sent = [], False
+    for line in p.stdout:
+        said.append(line)
+        if not sent and text in line:
+            p.send_signal(signal.SIGUSR1)
+            sent = True
+    p.wait()
+    if not sent or p.returncode != 4 or "interrupted by SIGUSR1" not in "".join(said):
+        sys.exit("not interrupted by SIGUSR1 after '%s' (status %d): %s\n%s" %
+                 (text, p.returncode, " ".join(cmd), "".join(said)))
 
 
 def rows(path):
@@ -91,10 +112,13 @@ def traffic_failures(serial, dist, ranks):
 
 def main():
     cemdem, case, ranks = sys.argv[1], sys.argv[2], int(sys.argv[3])
-    restart_from = stop = None
+    restart_from = stop = signal_after = None
     if "--restart-from" in sys.argv:
         restart_from = int(sys.argv[sys.argv.index("--restart-from") + 1])
-        stop = int(sys.argv[sys.argv.index("--stop") + 1])
+        if "--signal-after" in sys.argv:
+            signal_after = sys.argv[sys.argv.index("--signal-after") + 1]
+        else:
+            stop = int(sys.argv[sys.argv.index("--stop") + 1])
     tmp = tempfile.mkdtemp(prefix="cemdem_mpi_")
     try:
         serial, dist = os.path.join(tmp, "serial"), os.path.join(tmp, "dist")
@@ -102,9 +126,17 @@ def main():
                            stderr=subprocess.STDOUT, text=True)
         if r.returncode != 0:
             sys.exit("serial run failed:\n" + r.stdout)
-        if restart_from:
+        if signal_after:
+            mpirun_interrupted(restart_from, [cemdem, "run", case, "-o", dist], signal_after)
+            summary = json.load(open(os.path.join(dist, "summary.json")))
+            if summary.get("status") != "interrupted" or summary.get("signal") != "SIGUSR1":
+                sys.exit("summary.json of the interrupted run: status %s, signal %s" %
+                         (summary.get("status"), summary.get("signal")))
+            stop = summary.get("interrupted_at_step")
+        elif restart_from:
             mpirun(restart_from, [cemdem, "run", case, "-o", dist, "--quiet",
                                   "--stop-after-steps", str(stop)], ok=(3,))
+        if restart_from:
             mpirun(ranks, [cemdem, "run", case, "-o", dist, "--quiet", "--restart",
                            os.path.join(dist, "checkpoint.h5")])
         else:
