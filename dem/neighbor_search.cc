@@ -399,6 +399,8 @@ void NeighborSearch::new_epoch() {
   // another simulation) never matches the epoch of this state.
   static std::atomic<std::uint64_t> last{0};
   epoch_ = ++last;
+  // grown_ counts from the epoch; the growth since the build stays what it was.
+  grown_at_build_ -= grown_;
   travelled_ = grown_ = 0;
 }
 

@@ -46,6 +46,10 @@ double ghost_width(Simulation& sim) {
   double r_max = 0;
   for (double r : sim.particles.radius)
     r_max = std::max(r_max, r);
+  return ghost_width(sim, r_max);
+}
+
+double ghost_width(Simulation& sim, double r_max) {
   return 2.0 * r_max + 2.0 * sim.neighbor_search().skin();
 }
 

@@ -62,6 +62,9 @@ struct BondRecord {
 // The ghost layer: the interaction range 2 r_max + skin, and one more skin
 // for bonded pairs, which stay in the list beyond it until they break [m].
 double ghost_width(Simulation& sim);
+// The same for grains that will grow to radius `r_max` before the next
+// decomposition (a specimen's generation) [m].
+double ghost_width(Simulation& sim, double r_max);
 
 // What one rank sent and how long it spent in the step's collectives,
 // summed over the steps: the measured side of the scaling model

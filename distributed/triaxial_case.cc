@@ -1,13 +1,14 @@
 #include "distributed/triaxial_case.h"
 
-#include "dem/bonded_law.h"
 #include "base/error.h"
+#include "dem/bonded_law.h"
 #include "dem/interrupt.h"
 #include "distributed/assemble.h"
 #include "distributed/exchange.h"
 #include "snapshot/hdf5_archive.h"
 #include "triaxial/measurements.h"
 #include "triaxial/run_checkpoint.h"
+#include "triaxial/specimen_growth.h"
 #include "triaxial/stage_runner.h"
 #include "triaxial/triaxial_cell.h"
 #include "triaxial/triaxial_output.h"
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <string_view>
 
 namespace cemdem::distributed {
 
@@ -27,8 +29,9 @@ namespace {
 void refuse_unsupported(ParameterSet& prm, const TriaxialCaseSettings& cs) {
   if (cs.fe_sleeve) {
     Subsection s(prm, "Triaxial");
-    prm.fail("lateral boundary",
-             "'fe sleeve' does not run under mpirun yet; use 'stacked walls' or run without mpirun");
+    prm.fail(
+        "lateral boundary",
+        "'fe sleeve' does not run under mpirun yet; use 'stacked walls' or run without mpirun");
   }
   if (cs.effects && !cs.effects->empty())
     throw Error(prm.source() + ": the optional effects (subsection Effects) do not run under "
@@ -45,6 +48,26 @@ void refuse_unsupported(ParameterSet& prm, const TriaxialCaseSettings& cs) {
   }
 }
 
+// A memory archive that holds `reference` as the energy balance's
+// reference (Simulation's "energy_initial") whatever the simulation saved
+// into it holds.
+class WithReference final : public MemoryArchive {
+public:
+  explicit WithReference(double reference) : reference_(reference) {}
+
+protected:
+  void write(const std::string& name, ArchiveKind kind, const void* data, std::size_t n,
+             bool scalar, std::string_view units) override {
+    const bool reference =
+        scalar && kind == ArchiveKind::f64 &&
+        (name == "energy_initial" || std::string_view(name).ends_with("/energy_initial"));
+    MemoryArchive::write(name, kind, reference ? &reference_ : data, n, scalar, units);
+  }
+
+private:
+  double reference_; // [J]
+};
+
 // The state of `from` (simulation, cell control, gauges) into `to`, a
 // system set up the same way.
 void copy_state(const TriaxialSystem& from, TriaxialSystem& to) {
@@ -55,12 +78,79 @@ void copy_state(const TriaxialSystem& from, TriaxialSystem& to) {
   to.run->load(a);
 }
 
-// `rebalance`: Exchange's threshold [-].
-std::unique_ptr<Exchange> decompose(Simulation& sim, double rebalance) {
-  auto e = std::make_unique<Exchange>(Slabs(sim.particles.x, sim.domain, ranks()), ghost_width(sim),
-                                      rebalance);
+// The same, `to` keeping its energy balance's reference: rank 0's whole
+// state took it at the end of the generation, which the ranks' parts
+// never did (generate_decomposed).
+void copy_state_keeping_reference(const TriaxialSystem& from, TriaxialSystem& to) {
+  WithReference a(to.sim.energy().initial);
+  from.sim.save(a);
+  from.run->save(a);
+  to.sim.load(a);
+  to.run->load(a);
+}
+
+// `rebalance`: Exchange's threshold [-]; `width`: the ghost layer [m].
+std::unique_ptr<Exchange> decompose(Simulation& sim, double rebalance, double width) {
+  auto e =
+      std::make_unique<Exchange>(Slabs(sim.particles.x, sim.domain, ranks()), width, rebalance);
   e->decompose(sim);
   return e;
+}
+
+std::unique_ptr<Exchange> decompose(Simulation& sim, double rebalance) {
+  return decompose(sim, rebalance, ghost_width(sim));
+}
+
+// The whole state on rank 0 (`whole`, null elsewhere; collective):
+// particles, pairs, bonds and events, boundaries (assemble.h), the cell's
+// control and the gauges.
+void gather_whole(TriaxialSystem& local, Exchange& exchange, TriaxialSystem* whole) {
+  assemble(local.sim, exchange, whole ? &whole->sim : nullptr);
+  if (whole) {
+    MemoryArchive a;
+    local.run->save(a);
+    whole->run->load(a);
+  }
+}
+
+// The specimen generated over the ranks (collective). Every rank places the
+// grains as a serial run does (random sequential addition, replicated: a
+// small part of the set-up, bench/RESULTS.md), decomposes them before the
+// first step and steps its slab through the growth and the relaxation. Rank
+// 0's whole state then takes the report, the energy balance's reference and
+// the time step as a serial run does; every rank takes the time step from
+// it (the reference stays rank 0's: copy_state_keeping_reference).
+SpecimenReport generate_decomposed(TriaxialSystem& local, TriaxialSystem* whole,
+                                   std::unique_ptr<Exchange>& exchange, ParameterSet& prm,
+                                   const RunOptions& options) {
+  const TriaxialCaseSettings& cs = local.cs;
+  if (options.progress && whole)
+    std::cerr << "cemdem: generating " << cs.specimen.particle_count() << " grains on " << ranks()
+              << " ranks\n";
+  grow_specimen(*local.run, cs.grain, cs.specimen, [&](double r_max) {
+    // What the steps do not change (time step settings, energy reference,
+    // the search's parameters) into rank 0's whole state, once.
+    if (whole)
+      copy_state(local, *whole);
+    exchange =
+        decompose(local.sim, cs.simulation.rebalance_threshold, ghost_width(local.sim, r_max));
+  });
+  local.run->gauge().zero();
+  gather_whole(local, *exchange, whole);
+  double time_step = 0; // [s]
+  SpecimenReport rep;
+  if (whole) {
+    whole->sim.rebase_energy();
+    rep = specimen_report(*whole->run, cs.specimen);
+    apply_time_step(cs.simulation, whole->sim, prm);
+    time_step = whole->sim.time_step();
+  }
+  // An error above is rank 0's alone: it stops every rank (fail_all) while
+  // they wait here.
+  Bytes b;
+  put(b, time_step);
+  local.sim.set_time_step(Reader(broadcast(std::move(b))).get<double>());
+  return rep;
 }
 
 // The stage loop's outputs and checkpoints on rank 0, on the whole state
@@ -73,16 +163,7 @@ public:
                   TriaxialOutput* out, RunCheckpoints* checkpoints)
       : local_(local), exchange_(exchange), whole_(whole), out_(out), checkpoints_(checkpoints) {}
 
-  // The whole state on rank 0: particles, pairs, bonds and events,
-  // boundaries (assemble.h), the cell's control and the gauges.
-  void sync() {
-    assemble(local_.sim, *exchange_, whole_ ? &whole_->sim : nullptr);
-    if (whole_) {
-      MemoryArchive a;
-      local_.run->save(a);
-      whole_->run->load(a);
-    }
-  }
+  void sync() { gather_whole(local_, *exchange_, whole_); }
 
   void begin_stage(std::size_t number, const Stage& g) override {
     if (out_)
@@ -164,7 +245,7 @@ public:
       std::vector<BondFailureEvent> pending;
       if (law)
         pending = law->take_events();
-      copy_state(local_, *whole_);
+      copy_state_keeping_reference(local_, *whole_);
       if (law)
         law->append_events(pending);
     }
@@ -256,15 +337,15 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   std::unique_ptr<Exchange> exchange;
   try {
     if (!resume) {
-      const SpecimenReport rep = generate_in_cell(*local.run, local.cs, prm, options);
-      if (whole) {
-        copy_state(local, *whole);
+      const SpecimenReport rep = generate_decomposed(local, whole.get(), exchange, prm, options);
+      if (whole)
         first_output(*out, rep);
-      }
-    } else if (root) {
-      std::cerr << "cemdem: restarting from " << options.restart.string() << " at step "
-                << local.sim.steps_done() << " (stage " << loop.stage + 1 << ") on " << ranks()
-                << " ranks\n";
+    } else {
+      if (root)
+        std::cerr << "cemdem: restarting from " << options.restart.string() << " at step "
+                  << local.sim.steps_done() << " (stage " << loop.stage + 1 << ") on " << ranks()
+                  << " ranks\n";
+      exchange = decompose(local.sim, local.cs.simulation.rebalance_threshold);
     }
     if (root)
       checkpoints = std::make_unique<RunCheckpoints>(
@@ -278,7 +359,6 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
             loop.save(a);
             out->save(a);
           });
-    exchange = decompose(local.sim, local.cs.simulation.rebalance_threshold);
     DistributedSink sink(local, exchange, whole.get(), out.get(), checkpoints.get());
     StageRunner stages(*local.run, sink, loop, local.cs.run, options.output_dir);
     stages.run();

@@ -4,11 +4,11 @@
 // serial run, its grains decomposed over the ranks in slabs
 // (distributed/slabs.h).
 //
-// What stays replicated: every rank generates the whole specimen as a
-// serial run does (the generation is a few thousand steps of the serial
-// loop on every rank), and a bond installation gathers the whole state on
-// every rank, installs the bonds there as a serial run does, and cuts the
-// slabs anew. Between these, each rank steps its slab; the platens' and
+// The specimen's generation runs decomposed: every rank places the grains
+// as a serial run does (replicated), then steps its slab through their
+// growth and relaxation. What stays replicated: a bond installation gathers
+// the whole state on every rank, installs the bonds there as a serial run
+// does, and cuts the slabs anew. Otherwise each rank steps its slab; the platens' and
 // rings' sums over their contacts are taken over every rank's contacts in
 // the serial order (one gather per step for all of them), so that every
 // rank's servos move alike and as in the serial run. Rank 0 assembles the

@@ -1,4 +1,4 @@
-#include "triaxial/specimen.h"
+#include "triaxial/specimen_growth.h"
 
 #include "base/error.h"
 #include "base/parameters.h"
@@ -117,7 +117,8 @@ std::vector<Vec3> place_without_overlap(const std::vector<double>& r, double R, 
 
 } // namespace
 
-SpecimenReport generate_specimen(TriaxialRun& run, std::uint16_t grain, const SpecimenOptions& o) {
+void grow_specimen(TriaxialRun& run, std::uint16_t grain, const SpecimenOptions& o,
+                   const std::function<void(double)>& distribute) {
   Simulation& sim = run.sim();
   TriaxialCell& cell = run.cell();
   const double R = 0.5 * o.diameter(), H = o.height();
@@ -153,11 +154,11 @@ SpecimenReport generate_specimen(TriaxialRun& run, std::uint16_t grain, const Sp
   // The step of the smallest grains at their smallest; kept while they grow.
   sim.set_time_step(0.2 * sim.stable_time_step());
   const double rmax_full = r_full.front();
-  SpecimenReport rep;
   for (std::size_t s = 1; s <= o.growth_steps; ++s) {
     const double f = c + (1.0 - c) * static_cast<double>(s) / static_cast<double>(o.growth_steps);
     Particles& p = sim.particles;
     const double rho = real.density * sim.density_scaling();
+    // By global id: a distributed run's ghosts grow as their owners do.
     for (std::size_t k = 0; k < p.size(); ++k) {
       const double r = f * r_full[p.id[k]];
       p.radius[k] = r;
@@ -166,6 +167,14 @@ SpecimenReport generate_specimen(TriaxialRun& run, std::uint16_t grain, const Sp
     }
     // The neighbor list counts the growth against its skin like motion.
     sim.neighbor_search().note_growth((1.0 - c) * rmax_full / static_cast<double>(o.growth_steps));
+    if (s == 1) {
+      // What the first step would do first (the cell is held: its control
+      // sets no speed), so that a distributed run decomposes a state with
+      // its list and forces, as it decomposes a running one.
+      sim.initialise();
+      if (distribute)
+        distribute(rmax_full);
+    }
     run.step();
   }
   for (std::size_t s = 0; s < o.relax_steps; ++s)
@@ -175,13 +184,14 @@ SpecimenReport generate_specimen(TriaxialRun& run, std::uint16_t grain, const Sp
     v = {};
   for (Vec3& w : sim.particles.w)
     w = {};
-  // The balance of the test starts here: growing the grains and stopping them
-  // changed their energy by hand, not through any force.
-  sim.rebase_energy();
+}
 
+SpecimenReport specimen_report(const TriaxialRun& run, const SpecimenOptions& o) {
+  const Simulation& sim = run.sim();
   const ContactStatistics cs = contact_statistics(sim);
-  rep.particles = n;
-  rep.porosity = 1.0 - solid_volume(sim.particles) / cell.lateral().enclosed_volume();
+  SpecimenReport rep;
+  rep.particles = sim.particles.size();
+  rep.porosity = 1.0 - solid_volume(sim.particles) / run.cell().lateral().enclosed_volume();
   rep.coordination = cs.coordination;
   rep.floaters = cs.floaters;
   rep.mean_overlap = cs.mean_overlap;
@@ -194,6 +204,14 @@ SpecimenReport generate_specimen(TriaxialRun& run, std::uint16_t grain, const Sp
     throw Error(m.str());
   }
   return rep;
+}
+
+SpecimenReport generate_specimen(TriaxialRun& run, std::uint16_t grain, const SpecimenOptions& o) {
+  grow_specimen(run, grain, o, {});
+  // The balance of the test starts here: growing the grains and stopping them
+  // changed their energy by hand, not through any force.
+  run.sim().rebase_energy();
+  return specimen_report(run, o);
 }
 
 } // namespace cemdem

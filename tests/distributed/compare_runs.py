@@ -13,7 +13,8 @@ the energy tallies, which the ranks sum in their own order: those agree to
 1e-9 of the largest term of the energy balance. The distributed run's
 summary.json accounts for its traffic ("distributed"): every particle owned
 by one rank, whole ghost records (x, v, w: 72 B) and pair outputs (72 B)
-sent, no ghosts on one rank, the same steps on every rank. With --expect, the
+sent, no ghosts on one rank, the same steps on every rank, and every step
+of the run among them (a triaxial specimen's generation is decomposed too). With --expect, the
 distributed run's output must also contain TEXT (a note it prints).
 """
 import csv, json, os, shutil, subprocess, sys, tempfile
@@ -37,7 +38,7 @@ def rows(path):
         return list(csv.DictReader(f))
 
 
-def traffic_failures(serial, dist, ranks):
+def traffic_failures(serial, dist, ranks, whole_run):
     s, d = (json.load(open(os.path.join(x, "summary.json"))) for x in (serial, dist))
     particles = s["particles"] if "particles" in s else s["specimen"]["particles"]
     t = d.get("distributed")
@@ -54,6 +55,10 @@ def traffic_failures(serial, dist, ranks):
             total = r[k] * r["steps"]
             if abs(total - 72 * round(total / 72)) > 1e-6 * max(total, 1):
                 failures.append("%s %s is not whole records of 72 B" % (k, r[k]))
+    # Every step of the run decomposed, a triaxial specimen's generation
+    # included (a restarted run counts its own steps only).
+    if whole_run and "steps" in d and rows[0]["steps"] != d["steps"]:
+        failures.append("%d of the run's %d steps decomposed" % (rows[0]["steps"], d["steps"]))
     if ranks == 1 and (rows[0]["ghosts"] or rows[0]["ghost_bytes_per_step"]):
         failures.append("one rank holds ghosts: %s" % rows[0])
     return failures
@@ -95,7 +100,7 @@ def main():
                 la = la[:1] + la[len(la) - len(lb) + 1:]
             if la != lb:
                 failures.append(name + " differs")
-        failures += traffic_failures(serial, dist, ranks)
+        failures += traffic_failures(serial, dist, ranks, not restart_from)
         ha, hb = rows(os.path.join(serial, "history.csv")), rows(os.path.join(dist, "history.csv"))
         # A restarted run's history starts with a row at the checkpoint's
         # step, which the serial run may not have written: rows by step.
