@@ -315,3 +315,22 @@ TEST_CASE("Two grains growing towards each other touch at the step their radii c
   }
   CHECK(first == 151);
 }
+
+TEST_CASE("Positions set from elsewhere keep the growth since the last build", "[dem][neighbor]") {
+  // A distributed run's part of a list (distributed/exchange.cc) starts a new
+  // epoch with the positions of the build it came from: the radii grown
+  // since that build still count against the skin, as they do in the run
+  // that built it.
+  Particles p;
+  p.add(0, {0, 0, 0}, 0.01, 2650, 0);
+  p.add(1, {0.1, 0, 0}, 0.01, 2650, 0);
+  NeighborSearch search(0.002, 0);
+  PairList list;
+  search.build(p, Domain{}, list);
+  search.note_growth(0.0006); // 0.6 mm of the 1 mm (half the skin) allowed
+  REQUIRE(!search.needs_rebuild(p));
+  search.set_positions_at_build(search.positions_at_build(), search.builds());
+  CHECK(!search.needs_rebuild(p));
+  search.note_growth(0.0006); // 1.2 mm since the build
+  CHECK(search.needs_rebuild(p));
+}
