@@ -348,7 +348,17 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   std::unique_ptr<Exchange> exchange;
   try {
     if (!resume) {
-      const SpecimenReport rep = generate_decomposed(local, whole.get(), exchange, prm, options);
+      SpecimenReport rep;
+      if (local.cs.fe_sleeve) {
+        // Replicated: the decomposed generation does not give the FE
+        // sleeve's serial bits yet (history from the first row on).
+        rep = generate_in_cell(*local.run, local.cs, prm, options);
+        if (whole)
+          copy_state(local, *whole);
+        exchange = decompose(local.sim, local.cs.simulation.rebalance_threshold);
+      } else {
+        rep = generate_decomposed(local, whole.get(), exchange, prm, options);
+      }
       if (whole)
         first_output(*out, rep);
     } else {
