@@ -25,26 +25,22 @@ foreach(n 1 4)
   cemdem_mpi_test(restart_bonded_2_to_${n} bonded_walls ${n} --restart-from 2 --stop 250)
 endforeach()
 
-# The stacked-wall triaxial cell: generation, consolidation, bonds and
-# shear with bonds breaking; the servos act on the platens' and rings' sums
-# over every rank's contacts. The restarts continue a 2-rank checkpoint taken
-# in the shear.
-foreach(n 1 2 4)
-  cemdem_mpi_test(triaxial_${n} triaxial_small ${n})
-endforeach()
-foreach(n 1 4)
-  cemdem_mpi_test(restart_triaxial_2_to_${n} triaxial_small ${n} --restart-from 2 --stop 9000)
-endforeach()
-
-# The same cell with the FE sleeve: every rank steps the whole sleeve under
-# the nodal forces of every rank's contacts; the restarts continue a 2-rank
-# checkpoint taken in the shear (steps 9,300-12,029).
-foreach(n 1 2 4)
-  cemdem_mpi_test(triaxial_fe_${n} triaxial_fe_small ${n})
-endforeach()
-foreach(n 1 4)
-  cemdem_mpi_test(restart_triaxial_fe_2_to_${n} triaxial_fe_small ${n} --restart-from 2 --stop 10500)
-endforeach()
+# A triaxial cell on 1, 2 and 4 ranks (generation, consolidation, bonds and
+# shear with bonds breaking), and a 2-rank checkpoint taken in the shear
+# after STOP steps continued on 1 and 4: the stacked walls, whose servos act
+# on the platens' and rings' sums over every rank's contacts, and the FE
+# sleeve, which every rank steps whole under the nodal forces of every rank's
+# contacts.
+function(cemdem_mpi_triaxial_tests NAME CASE STOP)
+  foreach(n 1 2 4)
+    cemdem_mpi_test(${NAME}_${n} ${CASE} ${n})
+  endforeach()
+  foreach(n 1 4)
+    cemdem_mpi_test(restart_${NAME}_2_to_${n} ${CASE} ${n} --restart-from 2 --stop ${STOP})
+  endforeach()
+endfunction()
+cemdem_mpi_triaxial_tests(triaxial triaxial_small 9000)
+cemdem_mpi_triaxial_tests(triaxial_fe triaxial_fe_small 10500)
 
 # The slabs on their own: no MPI.
 cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)
