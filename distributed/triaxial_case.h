@@ -4,20 +4,22 @@
 // checkpoints of a serial run, its grains decomposed over the ranks in slabs
 // (distributed/slabs.h).
 //
-// The specimen's generation runs decomposed: every rank places the grains
-// as a serial run does (replicated), then steps its slab through their
-// growth and relaxation. What stays replicated: a bond installation gathers
-// the whole state on every rank, installs the bonds there as a serial run
-// does, and cuts the slabs anew. Otherwise each rank steps its slab; the platens' and
-// rings' sums over their contacts are taken over every rank's contacts in
-// the serial order (one gather per step for all of them), so that every
-// rank's servos move alike and as in the serial run. The FE sleeve is
-// replicated: every rank steps the whole sleeve under the nodal forces of
-// every rank's contacts, summed in the serial order in that same gather
+// The specimen's generation runs decomposed with the stacked walls: every
+// rank places the grains as a serial run does (replicated), then steps its
+// slab through their growth and relaxation. With the FE sleeve every rank
+// still generates the whole specimen (the decomposed generation does not
+// give its serial bits yet). A bond installation gathers the whole state on
+// every rank, installs the bonds there as a serial run does, and cuts the
+// slabs anew. Otherwise each rank steps its slab; the platens' and rings'
+// sums over their contacts are taken over every rank's contacts in the
+// serial order (one gather per step for all of them), so that every rank's
+// servos move alike and as in the serial run. The FE sleeve is replicated:
+// every rank steps the whole sleeve under the nodal forces of every rank's
+// contacts, summed in the serial order in that same gather
 // (coupling/fe_sleeve.h); its own step is therefore not divided over the
-// ranks (bench/RESULTS.md, issue 26: the rank count where that tells). Rank 0 assembles the
-// whole state for every history row, snapshot, checkpoint and the summary,
-// and decides the checkpoints (and signals) for all ranks.
+// ranks (bench/RESULTS.md, issue 26: the rank count where that tells). Rank
+// 0 assembles the whole state for every history row, snapshot, checkpoint
+// and the summary, and decides the checkpoints (and signals) for all ranks.
 //
 // Refused under mpirun: shear-wave probes, optional effects.
 
