@@ -63,9 +63,8 @@ private:
 };
 
 // The state of `from` (simulation, cell control, gauges) into `to`, a
-// system set up the same way.
-void copy_state(const TriaxialSystem& from, TriaxialSystem& to) {
-  MemoryArchive a;
+// system set up the same way, through the archive `a`.
+void copy_state(const TriaxialSystem& from, TriaxialSystem& to, MemoryArchive&& a = {}) {
   from.sim.save(a);
   from.run->save(a);
   to.sim.load(a);
@@ -76,11 +75,7 @@ void copy_state(const TriaxialSystem& from, TriaxialSystem& to) {
 // state took it at the end of the generation, which the ranks' parts
 // never did (generate_decomposed).
 void copy_state_keeping_reference(const TriaxialSystem& from, TriaxialSystem& to) {
-  WithReference a(to.sim.energy().initial);
-  from.sim.save(a);
-  from.run->save(a);
-  to.sim.load(a);
-  to.run->load(a);
+  copy_state(from, to, WithReference(to.sim.energy().initial));
 }
 
 // `rebalance`: Exchange's threshold [-]; `width`: the ghost layer [m].
