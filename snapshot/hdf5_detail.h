@@ -421,7 +421,10 @@ inline nlohmann::json read_attributes(hid_t obj, const fs::path& file) {
 // ---- datasets -------------------------------------------------------------
 
 // A dataset of `rows` x `cols` elements (rank 0: a scalar, 1: cols == 1, else 2),
-// shuffled and deflated in chunks of at most ~1 MiB when it has rows.
+// shuffled and deflated in chunks of at most ~1 MiB when it has rows. Each
+// deflated chunk carries a Fletcher-32 checksum, checked before it is
+// inflated: libhdf5 reads a damaged deflated chunk past its buffers
+// (tests/fuzz/hdf5_crashes).
 inline void write_dataset_raw(hid_t group, const char* name, hid_t file_type, hid_t mem_type,
                               std::size_t element_bytes, const void* data, int rank, hsize_t rows,
                               hsize_t cols, const char* units, const fs::path& file,
@@ -438,6 +441,7 @@ inline void write_dataset_raw(hid_t group, const char* name, hid_t file_type, hi
     check(H5Pset_chunk(dcpl.get(), rank, chunk), file, "H5Pset_chunk");
     check(H5Pset_shuffle(dcpl.get()), file, "H5Pset_shuffle");
     check(H5Pset_deflate(dcpl.get(), kDeflateLevel), file, "H5Pset_deflate");
+    check(H5Pset_fletcher32(dcpl.get()), file, "H5Pset_fletcher32");
   }
   Handle ds =
       checked(H5Dcreate2(group, name, file_type, space.get(), lcpl, dcpl.get(), H5P_DEFAULT),

@@ -379,9 +379,9 @@ Handle compact_attributes() {
 
 Handle create_checked(const std::filesystem::path& name) {
   Handle fapl(checked_fapl(), H5Pclose);
-  if (H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST) < 0) {
+  if (H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST) < 0) {
     H5Eclear2(H5E_DEFAULT);
-    throw Error("HDF5: cannot select the 1.8 file format");
+    throw Error("HDF5: cannot select the 1.10 file format");
   }
   // The root group's attributes (a snapshot file's format and version) too.
   Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);

@@ -41,14 +41,15 @@ void commit_io(hid_t file, const std::filesystem::path& name, bool durable);
 // Closes `file`; throws WriteError naming `name` when its last writes
 // failed, Error when HDF5 refuses.
 void close_checked(Handle& file, const std::filesystem::path& name);
-// H5Fcreate through the driver in the 1.8 format (superblock 2: the
-// superblock and object headers carry checksums that libhdf5 verifies before
-// parsing, so damaged metadata is refused instead of read into a crash,
-// tests/fuzz/hdf5_crashes); throws WriteError (the file cannot be made) or
+// H5Fcreate through the driver in the 1.10 format (superblock 3: the
+// superblock, object headers and chunk indexes carry checksums that libhdf5
+// verifies before parsing, so damaged metadata is refused instead of read
+// into a crash, tests/fuzz/hdf5_crashes; the 1.8 format still indexed chunks
+// with an unchecked B-tree); throws WriteError (the file cannot be made) or
 // Error naming `name`. Files opened for appending keep their format.
 Handle create_checked(const std::filesystem::path& name);
 // Creation properties for every group cemdem writes: its attributes stay in
-// the object header however many there are. The 1.8 format would move more
+// the object header however many there are. The 1.8 format and later move more
 // than 8 into dense storage (a fractal heap), whose H5Ocopy of
 // variable-length strings segfaults in libhdf5 1.10.8 (a snapshot file
 // continued after a restart).

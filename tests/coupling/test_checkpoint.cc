@@ -8,6 +8,7 @@
 #include "dem/bond_installation.h"
 #include "dem/bonded_law.h"
 #include "dem/packing.h"
+#include "hdf5_chunks.h"
 #include "hdf5_strings.h"
 #include "snapshot/hdf5_archive.h"
 
@@ -195,9 +196,28 @@ TEST_CASE("HDF5 archive: written in a format whose metadata has checksums",
   H5F_info2_t info{};
   REQUIRE(H5Fget_info2(f, &info) >= 0);
   H5Fclose(f);
-  // Superblock version 0 (the default, HDF5 1.0) has no checksums; 2 and 3 have.
-  CHECK(info.super.version >= 2);
+  // Superblock version 0 (the default, HDF5 1.0) has no checksums; 2 (the
+  // 1.8 format) and 3 (1.10) have, and 3 comes with checksummed chunk indexes.
+  CHECK(info.super.version >= 3);
   CHECK(Hdf5Archive::open(file)->get_scalar<std::uint64_t>("step") == 100);
+}
+
+// A damaged chunk index or deflated chunk read libhdf5 1.10.8 past its own
+// buffers (tests/fuzz/hdf5_crashes): every chunk is checksummed, and so is
+// every index.
+TEST_CASE("HDF5 archive: every chunk and chunk index carries a checksum",
+          "[checkpoint][archive]") {
+  const fs::path file = scratch("chunks") / "checkpoint.h5";
+  {
+    auto a = Hdf5Archive::create(file);
+    fill(*a);
+    a->commit();
+  }
+  const test::ChunkCount c = test::count_chunks(file);
+  CHECK(c.chunked >= 5);
+  CHECK(c.checksummed == c.chunked);
+  CHECK(c.btree1_index == 0);
+  check_filled(*Hdf5Archive::open(file));
 }
 
 // A variable-length string lives in the file's global heap, which has no

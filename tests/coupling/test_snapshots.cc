@@ -5,6 +5,7 @@
 
 #include "base/error.h"
 #include "dem/simulation.h"
+#include "hdf5_chunks.h"
 #include "hdf5_strings.h"
 #include "snapshot/snapshots.h"
 #include "tests/dem/support.h"
@@ -207,14 +208,14 @@ TEST_CASE("an unclosed snapshot file stays .part and is readable", "[snapshots]"
   fs::remove_all(dir);
 }
 
-// Files are written in the 1.8 format (checksummed metadata; test_checkpoint
+// Files are written in the 1.10 format (checksummed metadata; test_checkpoint
 // checks the superblock) with every group's attributes compact: a restart
 // continues a file whose snapshots carry many string attributes (H5Ocopy of
 // dense attributes segfaults in libhdf5 1.10.8), and the copies read back as
 // written.
-TEST_CASE("a snapshot file in the 1.8 format, many attributes, is continued after a restart",
+TEST_CASE("a snapshot file in the 1.10 format, many attributes, is continued after a restart",
           "[snapshots]") {
-  const fs::path dir = scratch_dir("snapshots-v18");
+  const fs::path dir = scratch_dir("snapshots-v110");
   const fs::path file = dir / "snapshots.h5";
   SmallSystem s;
   nlohmann::json attributes = nlohmann::json::object();
@@ -245,6 +246,11 @@ TEST_CASE("a snapshot file in the 1.8 format, many attributes, is continued afte
   const test::StringCount strings = test::count_strings(file);
   CHECK(strings.variable == 0);
   CHECK(strings.fixed > 40); // 20 notes per snapshot, labels, format, units
+  // The snapshot copied into the continued file keeps its checksums (hdf5_chunks.h).
+  const test::ChunkCount chunks = test::count_chunks(file);
+  CHECK(chunks.chunked >= 6);
+  CHECK(chunks.checksummed == chunks.chunked);
+  CHECK(chunks.btree1_index == 0);
   fs::remove_all(dir);
 }
 

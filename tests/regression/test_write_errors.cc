@@ -206,7 +206,7 @@ TEST_CASE("write errors: a file-size limit that the first checkpoint exceeds", "
 
 TEST_CASE("write errors: a file-size limit that a checkpoint with bonds exceeds",
           "[write-errors]") {
-  check_file_size_limit("checkpoint", 720'000, "checkpoint.h5.part", true);
+  check_file_size_limit("checkpoint", 480'000, "checkpoint.h5.part", true);
 }
 
 TEST_CASE("write errors: a file-size limit that snapshots.h5 exceeds", "[write-errors]") {
