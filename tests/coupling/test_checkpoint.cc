@@ -205,8 +205,7 @@ TEST_CASE("HDF5 archive: written in a format whose metadata has checksums",
 // A damaged chunk index or deflated chunk read libhdf5 1.10.8 past its own
 // buffers (tests/fuzz/hdf5_crashes): every chunk is checksummed, and so is
 // every index.
-TEST_CASE("HDF5 archive: every chunk and chunk index carries a checksum",
-          "[checkpoint][archive]") {
+TEST_CASE("HDF5 archive: every chunk and chunk index carries a checksum", "[checkpoint][archive]") {
   const fs::path file = scratch("chunks") / "checkpoint.h5";
   {
     auto a = Hdf5Archive::create(file);
