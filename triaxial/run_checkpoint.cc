@@ -302,10 +302,12 @@ void RunCheckpoints::top_of_iteration(int sig) {
   }
   if (sig != 0)
     stop_on_signal(sig, now);
-  if (stop)
+  if (stop) {
+    out_.stopped(setup_.restart_command);
     throw Interrupted("stopped after step " + std::to_string(now) +
                       " as asked (--stop-after-steps); continue with --restart " +
                       setup_.file.string());
+  }
 }
 
 void RunCheckpoints::finish() {

@@ -350,24 +350,33 @@ void TriaxialOutput::fail(const std::string& why, const std::string& checkpoint)
               (checkpoint.empty() ? std::string() : ", the last good checkpoint is " + checkpoint));
 }
 
-void TriaxialOutput::interrupted(const std::string& signal, const std::string& restart,
+void TriaxialOutput::record_stop(const std::string& status, const std::string& restart,
                                  const std::string& why_not) {
   history_.flush();
   if (events_)
     events_->flush();
   if (profiles_)
     profiles_->flush();
-  summary_["status"] = "interrupted";
+  summary_["status"] = status;
   summary_["scenario"] = "triaxial";
   summary_["steps"] = sim_.steps_done();
-  summary_["signal"] = signal;
-  summary_["interrupted_at_step"] = sim_.steps_done();
+  summary_[status + "_at_step"] = sim_.steps_done();
   summary_["restartable"] = !restart.empty();
   if (!restart.empty())
     summary_["restart"] = restart;
   else
     summary_["not_restartable_because"] = why_not;
   write_atomically(dir_ / "summary.json", [&](std::ostream& o) { o << summary_.dump(2) << '\n'; });
+}
+
+void TriaxialOutput::interrupted(const std::string& signal, const std::string& restart,
+                                 const std::string& why_not) {
+  summary_["signal"] = signal;
+  record_stop("interrupted", restart, why_not);
+}
+
+void TriaxialOutput::stopped(const std::string& restart) {
+  record_stop("stopped", restart, "");
 }
 
 WriteError TriaxialOutput::write_failed(const WriteError& e, const std::string& checkpoint,

@@ -71,6 +71,9 @@ public:
   // case cannot save its state, `why_not`.
   void interrupted(const std::string& signal, const std::string& restart,
                    const std::string& why_not);
+  // Records a run stopped as asked (--stop-after-steps) in summary.json
+  // (status "stopped", the step) with the command `restart` that continues it.
+  void stopped(const std::string& restart);
   // A write that failed (a full disk): records it in summary.json when that
   // still can be written, and returns the error to throw, its message
   // completed with what is kept: `checkpoint` ("" when none) and the command
@@ -81,6 +84,10 @@ public:
 
 private:
   void load(const StateArchive& a);
+  // summary.json of a run that stops before its end, restartable with
+  // `restart` ("": not, because `why_not`).
+  void record_stop(const std::string& status, const std::string& restart,
+                   const std::string& why_not);
   void write_plots() const;
   nlohmann::json state_attributes() const;
   // Drains the bond law's failure events into bond_events.csv.

@@ -79,7 +79,12 @@ void check_restart(int threads, std::size_t stop_at) {
   REQUIRE(stopped.status == 3);
   CHECK_THAT(stopped.output, Catch::Contains("--restart " + (d / "checkpoint.h5").string()));
   REQUIRE(fs::exists(d / "checkpoint.h5"));
-  CHECK_FALSE(fs::exists(d / "summary.json")); // not finished
+  REQUIRE(fs::exists(d / "summary.json")); // what stopped it, and how to go on
+  const auto summary = nlohmann::json::parse(std::ifstream(d / "summary.json"));
+  CHECK(summary["status"] == "stopped");
+  CHECK(summary["stopped_at_step"].get<std::size_t>() >= stop_at);
+  CHECK_THAT(summary["restart"].get<std::string>(),
+             Catch::Contains("--restart " + (d / "checkpoint.h5").string()));
   CHECK(fs::exists(d / "history.csv.part"));
   const std::size_t at = cemdem::Hdf5Archive::open(d / "checkpoint.h5")
                              ->get_scalar<std::size_t>("simulation/steps_done");
