@@ -335,6 +335,14 @@ void NeighborSearch::sort_particles(Particles& p, const std::vector<std::size_t>
   p.reorder(order);
 }
 
+void NeighborSearch::sort_particles_by_id(Particles& p) {
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  p.reorder(order);
+}
+
 bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) {
   const std::size_t n = p.size();
   if (n > std::numeric_limits<std::uint32_t>::max() - 1)
@@ -358,7 +366,12 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
 
   std::vector<std::size_t> cell_of = cell_of_particles(grid, p);
   bool reordered = false;
-  if (sort_every_ > 0 && builds_ % static_cast<std::size_t>(sort_every_) == 0 && n > 1) {
+  if (by_id_) {
+    sort_particles_by_id(p);
+    cell_of = cell_of_particles(grid, p);
+    reordered = true;
+    by_id_ = false;
+  } else if (sort_every_ > 0 && builds_ % static_cast<std::size_t>(sort_every_) == 0 && n > 1) {
     sort_particles(p, cell_of);
     cell_of = cell_of_particles(grid, p);
     reordered = true;

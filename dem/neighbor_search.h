@@ -27,9 +27,14 @@ public:
   double skin() const { return skin_; }
   void set_skin(double s) { skin_ = s; }
   void set_sort_interval(int rebuilds) { sort_every_ = rebuilds; }
+  int sort_interval() const { return sort_every_; }
 
   // Forces a rebuild at the next step (e.g. after the radii changed).
   void invalidate() { forced_ = true; }
+  // The next build puts the particles in increasing id order, whatever the
+  // sort interval: the order a distributed run keeps on its ranks, for a
+  // state a serial run sorted along its grid (distributed/id_order.h).
+  void sort_by_id_at_next_build() { by_id_ = true; }
   // The radii grew by up to dr since the last call [m]: growth closes gaps
   // like motion, so it counts against the skin and goes into drift().
   void note_growth(double dr) { grown_ += dr; }
@@ -70,6 +75,7 @@ public:
 
 private:
   void sort_particles(Particles& p, const std::vector<std::size_t>& cell_of);
+  void sort_particles_by_id(Particles& p);
   void new_epoch();
 
   double skin_;
@@ -77,6 +83,7 @@ private:
   std::size_t builds_ = 0;
   std::vector<Vec3> x_at_build_;
   bool forced_ = false;
+  bool by_id_ = false; // sort_by_id_at_next_build()
   // drift(): builds since the epoch began add their displacement to
   // travelled_; 0 is no epoch yet (the first build starts one).
   std::uint64_t epoch_ = 0;

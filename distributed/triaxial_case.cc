@@ -5,6 +5,7 @@
 #include "dem/interrupt.h"
 #include "distributed/assemble.h"
 #include "distributed/exchange.h"
+#include "distributed/id_order.h"
 #include "snapshot/hdf5_archive.h"
 #include "triaxial/measurements.h"
 #include "triaxial/run_checkpoint.h"
@@ -323,9 +324,11 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     local.sim.load(*resume);
     local.run->load(*resume);
     loop.load(*resume);
+    put_in_id_order(local.sim);
     if (whole) {
       whole->sim.load(*resume);
       whole->run->load(*resume);
+      put_in_id_order(whole->sim);
     }
   }
   std::unique_ptr<TriaxialOutput> out;

@@ -40,10 +40,15 @@ function(cemdem_mpi_triaxial_tests NAME CASE STOP)
   endforeach()
 endfunction()
 cemdem_mpi_triaxial_tests(triaxial triaxial_small 9000)
+# A serial run's checkpoint, its grains sorted along the grid, continued on
+# 2 ranks as on 1 (distributed/id_order.h).
+cemdem_mpi_test(restart_sorted_serial_to_2 triaxial_small 2 --from-sorted-serial 9000)
 cemdem_mpi_triaxial_tests(triaxial_fe triaxial_fe_small 10500)
 
 # The slabs on their own: no MPI.
 cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)
+# A serial checkpoint's grid-sorted state put in id order: no MPI either.
+cemdem_add_test(NAME test_id_order SOURCES test_id_order.cc LIBS cemdem_distributed)
 
 # SIGUSR1 to mpirun (the signal it forwards to every rank without ending the
 # job) in the shear, just after the bonds are installed: exit 4 with a

@@ -3,6 +3,7 @@
 
 usage: compare_runs.py CEMDEM CASE.prm RANKS [--restart-from RANKS_A --stop STEP]
                       [--restart-from RANKS_A --signal-after TEXT] [--expect TEXT]
+                      [--from-sorted-serial STEP]
 
 Runs CASE serially (no mpirun) and under `mpirun -np RANKS`; with
 --restart-from, the distributed run is one of RANKS_A ranks stopped with a
@@ -22,7 +23,12 @@ summary.json accounts for its traffic ("distributed"): every particle owned
 by one rank, whole ghost records (x, v, w: 72 B) and pair outputs (72 B)
 sent, no ghosts on one rank, the same steps on every rank, and every step
 of the run among them (a triaxial specimen's generation is decomposed too). With --expect, the
-distributed run's output must also contain TEXT (a note it prints).
+distributed run's output must also contain TEXT (a note it prints). With
+--from-sorted-serial, the serial run re-sorts its particles along the grid
+(`Neighbor search/sort interval = 5`) and stops with a checkpoint after
+STEP steps; that checkpoint continued under mpirun on one rank is the
+reference the continuation on RANKS ranks must equal (the serial run
+continued serially goes on sorting, so its sums run in another order).
 """
 import csv, json, os, shutil, signal, subprocess, sys, tempfile
 
@@ -124,14 +130,24 @@ def main():
             signal_after = sys.argv[sys.argv.index("--signal-after") + 1]
         else:
             stop = int(sys.argv[sys.argv.index("--stop") + 1])
+    from_sorted = None
+    if "--from-sorted-serial" in sys.argv:
+        from_sorted = int(sys.argv[sys.argv.index("--from-sorted-serial") + 1])
     tmp = tempfile.mkdtemp(prefix="cemdem_mpi_")
     try:
         serial, dist = os.path.join(tmp, "serial"), os.path.join(tmp, "dist")
-        r = subprocess.run([cemdem, "run", case, "-o", serial, "--quiet"], stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, text=True)
-        if r.returncode != 0:
+        sort = ["--set", "Neighbor search/sort interval=5"] if from_sorted else []
+        stop_serial = ["--stop-after-steps", str(from_sorted)] if from_sorted else []
+        r = subprocess.run([cemdem, "run", case, "-o", serial, "--quiet"] + sort + stop_serial,
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if r.returncode != (3 if from_sorted else 0):
             sys.exit("serial run failed:\n" + r.stdout)
-        if signal_after:
+        if from_sorted:
+            shutil.copytree(serial, dist)
+            for d, n in ((serial, 1), (dist, ranks)):
+                mpirun(n, [cemdem, "run", case, "-o", d, "--quiet", "--restart",
+                           os.path.join(d, "checkpoint.h5")] + sort)
+        elif signal_after:
             mpirun_interrupted(restart_from, [cemdem, "run", case, "-o", dist], signal_after)
             summary = json.load(open(os.path.join(dist, "summary.json")))
             if summary.get("status") != "interrupted" or summary.get("signal") != "SIGUSR1":
@@ -144,7 +160,7 @@ def main():
         if restart_from:
             mpirun(ranks, [cemdem, "run", case, "-o", dist, "--quiet", "--restart",
                            os.path.join(dist, "checkpoint.h5")])
-        else:
+        elif not from_sorted:
             said = mpirun(ranks, [cemdem, "run", case, "-o", dist, "--quiet"])
         failures = []
         if "--expect" in sys.argv:
@@ -165,7 +181,8 @@ def main():
         # The FE sleeve's specimen is generated replicated on every rank
         # (distributed/triaxial_case.cc): only its stages are decomposed.
         replicated = "fe sleeve" in open(case).read()
-        failures += traffic_failures(serial, dist, ranks, not restart_from and not replicated)
+        failures += traffic_failures(serial, dist, ranks,
+                                     not restart_from and not from_sorted and not replicated)
         ha, hb = rows(os.path.join(serial, "history.csv")), rows(os.path.join(dist, "history.csv"))
         # A restarted run's history starts with a row at the checkpoint's
         # step, which the serial run may not have written: rows by step.
@@ -184,14 +201,16 @@ def main():
                     failures.append("step %s: %s %s vs %s" % (ra["step"], k, ra[k], rb[k]))
         if len(ha) != len(hb) or not hb:
             failures.append("history rows: %d serial, %d distributed" % (len(ha), len(hb)))
-        if not restart_from:
+        if not restart_from and not from_sorted:
             sa, sb = (json.load(open(os.path.join(x, "summary.json"))) for x in (serial, dist))
             failures += summary_failures(sa, sb, scale)
         if failures:
             sys.exit("\n".join(failures[:20]))
         print("same trajectory: %s on %d ranks%s" % (
             os.path.basename(case), ranks,
-            " (restarted from %d ranks at step %d)" % (restart_from, stop) if restart_from else ""))
+            " (restarted from %d ranks at step %d)" % (restart_from, stop) if restart_from else
+            " (continuing a sorted serial run's step %d, as on 1 rank)" % from_sorted
+            if from_sorted else ""))
     finally:
         shutil.rmtree(tmp)
 
