@@ -7,8 +7,10 @@
 #include "triaxial/triaxial_run.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <sstream>
 #include <unordered_map>
 
@@ -41,6 +43,16 @@ void declare_specimen_parameters(ParameterSet& prm) {
                       "Steps over which the grains grow to full size [-].");
   prm.declare_integer("relax steps", 2000, 0, 100000000,
                       "Steps of relaxation at full size before consolidation [-].");
+  prm.declare_selection(
+      "grain numbering", "by size", "by size|by position",
+      "The grains' global ids: 'by size' numbers them largest first, in the order they are "
+      "placed; 'by position' along a grid of cells two largest diameters wide (z, then y, then "
+      "x), so that grains close in id are close in space. The ids fix the order of the sums "
+      "(so the last bits of a run) and, under mpirun, where each grain's data sits in memory: "
+      "the ranks keep their grains in id order, and numbering by position keeps a grain's "
+      "neighbours near it in memory, which a specimen far larger than the processor cache "
+      "needs (bench/RESULTS.md, 'Grain numbering'). A serial run re-sorts its grains along "
+      "its grid anyway (Neighbor search/sort interval).");
 }
 
 SpecimenOptions parse_specimen_parameters(ParameterSet& prm) {
@@ -56,6 +68,9 @@ SpecimenOptions parse_specimen_parameters(ParameterSet& prm) {
   o.seed = static_cast<std::uint64_t>(prm.get_integer("seed"));
   o.growth_steps = static_cast<std::size_t>(prm.get_integer("growth steps"));
   o.relax_steps = static_cast<std::size_t>(prm.get_integer("relax steps"));
+  o.numbering = prm.get("grain numbering") == "by position"
+                    ? SpecimenOptions::Numbering::by_position
+                    : SpecimenOptions::Numbering::by_size;
   if (!(o.gsd.d_max >= o.gsd.d_min))
     prm.fail("d max", "must not be smaller than 'd min'");
   if (o.porosity < 0.30 || o.porosity > 0.50)
@@ -115,31 +130,71 @@ std::vector<Vec3> place_without_overlap(const std::vector<double>& r, double R, 
   return x;
 }
 
+// The placement's order of the grains along a grid of cells of `cell` [m]:
+// cells by z, then y, then x, grains within a cell in placement order.
+std::vector<std::size_t> order_by_position(const std::vector<Vec3>& x, double cell) {
+  auto c = [&](double v) { return static_cast<long>(std::floor(v / cell)); };
+  std::vector<std::size_t> order(x.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const std::array<long, 3> ka{c(x[a].z), c(x[a].y), c(x[a].x)};
+    const std::array<long, 3> kb{c(x[b].z), c(x[b].y), c(x[b].x)};
+    return ka < kb;
+  });
+  return order;
+}
+
+template <typename T>
+std::vector<T> permuted(const std::vector<T>& v, const std::vector<std::size_t>& order) {
+  std::vector<T> out;
+  out.reserve(v.size());
+  for (std::size_t k : order)
+    out.push_back(v[k]);
+  return out;
+}
+
 } // namespace
+
+PlacedGrains place_grains(const SpecimenOptions& o) {
+  const double R = 0.5 * o.diameter(), H = o.height();
+  const std::size_t n = o.particle_count();
+  PlacedGrains g;
+  Rng rng(o.seed);
+  g.r_full.resize(n);
+  for (double& r : g.r_full)
+    r = 0.5 * o.gsd.diameter(uniform01(rng));
+  std::sort(g.r_full.begin(), g.r_full.end(), std::greater<>());
+
+  // Place at a solid fraction random sequential addition reaches easily.
+  g.scale = std::min(1.0, std::cbrt(0.22 / (1.0 - o.porosity)));
+  g.r.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    g.r[k] = g.scale * g.r_full[k];
+  g.x = place_without_overlap(g.r, R, H, rng);
+  if (o.numbering == SpecimenOptions::Numbering::by_position && n > 0) {
+    const std::vector<std::size_t> order = order_by_position(g.x, 2.0 * 2.0 * g.r_full.front());
+    g.x = permuted(g.x, order);
+    g.r = permuted(g.r, order);
+    g.r_full = permuted(g.r_full, order);
+  }
+  return g;
+}
 
 void grow_specimen(TriaxialRun& run, std::uint16_t grain, const SpecimenOptions& o,
                    const std::function<void(double)>& distribute) {
   Simulation& sim = run.sim();
   TriaxialCell& cell = run.cell();
-  const double R = 0.5 * o.diameter(), H = o.height();
   const std::size_t n = o.particle_count();
   if (n < 10)
     throw Error("specimen: the cell holds only " + std::to_string(n) + " grains");
   if (!sim.particles.empty())
     throw Error("specimen: the simulation already holds particles");
 
-  Rng rng(o.seed);
-  std::vector<double> r_full(n);
-  for (double& r : r_full)
-    r = 0.5 * o.gsd.diameter(uniform01(rng));
-  std::sort(r_full.begin(), r_full.end(), std::greater<>());
-
-  // Place at a solid fraction random sequential addition reaches easily.
-  const double c = std::min(1.0, std::cbrt(0.22 / (1.0 - o.porosity)));
-  std::vector<double> r0(n);
-  for (std::size_t k = 0; k < n; ++k)
-    r0[k] = c * r_full[k];
-  const std::vector<Vec3> x = place_without_overlap(r0, R, H, rng);
+  const PlacedGrains placed = place_grains(o);
+  const std::vector<double>& r_full = placed.r_full;
+  const std::vector<double>& r0 = placed.r;
+  const std::vector<Vec3>& x = placed.x;
+  const double c = placed.scale;
 
   const Material real = sim.materials[grain];
   Material gen = real;
@@ -153,7 +208,7 @@ void grow_specimen(TriaxialRun& run, std::uint16_t grain, const SpecimenOptions&
   cell.hold();
   // The step of the smallest grains at their smallest; kept while they grow.
   sim.set_time_step(0.2 * sim.stable_time_step());
-  const double rmax_full = r_full.front();
+  const double rmax_full = *std::max_element(r_full.begin(), r_full.end());
   for (std::size_t s = 1; s <= o.growth_steps; ++s) {
     const double f = c + (1.0 - c) * static_cast<double>(s) / static_cast<double>(o.growth_steps);
     Particles& p = sim.particles;

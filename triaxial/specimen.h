@@ -29,6 +29,11 @@ struct SpecimenOptions {
   std::uint64_t seed = 1;
   std::size_t growth_steps = 4000;
   std::size_t relax_steps = 2000;
+  // The grains' global ids after placement: by size (largest first, the
+  // order of placement) or by position (along a grid of cells of two largest
+  // diameters, so that ids close together are grains close together).
+  enum class Numbering { by_size, by_position };
+  Numbering numbering = Numbering::by_size;
 
   double diameter() const { return diameter_over_d50 * d50; }
   double height() const { return height_over_d50 * d50; }

@@ -8,8 +8,21 @@
 #include "triaxial/specimen.h"
 
 #include <functional>
+#include <vector>
 
 namespace cemdem {
+
+// The grains of the generation as placed, before they grow, in the order of
+// their global ids (SpecimenOptions::numbering): positions [m], radii as
+// placed [m], radii at full size [m], and the ratio of the two [-].
+struct PlacedGrains {
+  std::vector<Vec3> x;
+  std::vector<double> r, r_full;
+  double scale = 1;
+};
+// Random sequential addition at a solid fraction it reaches easily, of the
+// grains a cylinder of the options' size holds at their porosity.
+PlacedGrains place_grains(const SpecimenOptions& o);
 
 // The grains placed, grown and relaxed in the held cell, at rest.
 // `distribute`, when given, is called once, before the first step, with the

@@ -43,6 +43,9 @@ cemdem_mpi_triaxial_tests(triaxial triaxial_small 9000)
 # A serial run's checkpoint, its grains sorted along the grid, continued on
 # 2 ranks as on 1 (distributed/id_order.h).
 cemdem_mpi_test(restart_sorted_serial_to_2 triaxial_small 2 --from-sorted-serial 9000)
+# The grains numbered by position (Triaxial/Specimen/grain numbering).
+cemdem_mpi_test(triaxial_by_position_2 triaxial_small 2
+                --set "Triaxial/Specimen/grain numbering=by position")
 cemdem_mpi_triaxial_tests(triaxial_fe triaxial_fe_small 10500)
 
 # The slabs on their own: no MPI.

@@ -3,7 +3,7 @@
 
 usage: compare_runs.py CEMDEM CASE.prm RANKS [--restart-from RANKS_A --stop STEP]
                       [--restart-from RANKS_A --signal-after TEXT] [--expect TEXT]
-                      [--from-sorted-serial STEP]
+                      [--from-sorted-serial STEP] [--set KEY=VALUE ...]
 
 Runs CASE serially (no mpirun) and under `mpirun -np RANKS`; with
 --restart-from, the distributed run is one of RANKS_A ranks stopped with a
@@ -29,6 +29,7 @@ distributed run's output must also contain TEXT (a note it prints). With
 STEP steps; that checkpoint continued under mpirun on one rank is the
 reference the continuation on RANKS ranks must equal (the serial run
 continued serially goes on sorting, so its sums run in another order).
+Each --set is passed to every run.
 """
 import csv, json, os, shutil, signal, subprocess, sys, tempfile
 
@@ -130,6 +131,11 @@ def main():
             signal_after = sys.argv[sys.argv.index("--signal-after") + 1]
         else:
             stop = int(sys.argv[sys.argv.index("--stop") + 1])
+    # --set KEY=VALUE, any number: for every run of the case.
+    run = [cemdem, "run", case]
+    for k, a in enumerate(sys.argv):
+        if a == "--set":
+            run += ["--set", sys.argv[k + 1]]
     from_sorted = None
     if "--from-sorted-serial" in sys.argv:
         from_sorted = int(sys.argv[sys.argv.index("--from-sorted-serial") + 1])
@@ -138,30 +144,30 @@ def main():
         serial, dist = os.path.join(tmp, "serial"), os.path.join(tmp, "dist")
         sort = ["--set", "Neighbor search/sort interval=5"] if from_sorted else []
         stop_serial = ["--stop-after-steps", str(from_sorted)] if from_sorted else []
-        r = subprocess.run([cemdem, "run", case, "-o", serial, "--quiet"] + sort + stop_serial,
+        r = subprocess.run(run + ["-o", serial, "--quiet"] + sort + stop_serial,
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         if r.returncode != (3 if from_sorted else 0):
             sys.exit("serial run failed:\n" + r.stdout)
         if from_sorted:
             shutil.copytree(serial, dist)
             for d, n in ((serial, 1), (dist, ranks)):
-                mpirun(n, [cemdem, "run", case, "-o", d, "--quiet", "--restart",
+                mpirun(n, run + ["-o", d, "--quiet", "--restart",
                            os.path.join(d, "checkpoint.h5")] + sort)
         elif signal_after:
-            mpirun_interrupted(restart_from, [cemdem, "run", case, "-o", dist], signal_after)
+            mpirun_interrupted(restart_from, run + ["-o", dist], signal_after)
             summary = json.load(open(os.path.join(dist, "summary.json")))
             if summary.get("status") != "interrupted" or summary.get("signal") != "SIGUSR1":
                 sys.exit("summary.json of the interrupted run: status %s, signal %s" %
                          (summary.get("status"), summary.get("signal")))
             stop = summary.get("interrupted_at_step")
         elif restart_from:
-            mpirun(restart_from, [cemdem, "run", case, "-o", dist, "--quiet",
+            mpirun(restart_from, run + ["-o", dist, "--quiet",
                                   "--stop-after-steps", str(stop)], ok=(3,))
         if restart_from:
-            mpirun(ranks, [cemdem, "run", case, "-o", dist, "--quiet", "--restart",
+            mpirun(ranks, run + ["-o", dist, "--quiet", "--restart",
                            os.path.join(dist, "checkpoint.h5")])
         elif not from_sorted:
-            said = mpirun(ranks, [cemdem, "run", case, "-o", dist, "--quiet"])
+            said = mpirun(ranks, run + ["-o", dist, "--quiet"])
         failures = []
         if "--expect" in sys.argv:
             text = sys.argv[sys.argv.index("--expect") + 1]
