@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 #include <unordered_map>
+#include <utility>
 
 namespace cemdem {
 
@@ -44,31 +45,22 @@ double half_volume(double rbar, double r, double h) {
   return std::max(cyl - inside, 0.0);
 }
 
-BondCarrier& bond_carrier(Simulation& sim) {
-  BondCarrier* law = sim.pair_interaction().bond_carrier();
+// `what`: the task that needs the bonds, for the message.
+const BondCarrier& bond_carrier(const Simulation& sim, const char* what) {
+  const BondCarrier* law = sim.pair_interaction().bond_carrier();
   if (!law)
-    throw Error("bond installation: the pair law '" + sim.pair_interaction().name() +
+    throw Error(std::string(what) + ": the pair law '" + sim.pair_interaction().name() +
                 "' carries no bonds");
   return *law;
 }
-const BondCarrier& bond_carrier(const Simulation& sim) {
-  const BondCarrier* law = sim.pair_interaction().bond_carrier();
-  if (!law)
-    throw Error("cement content: the pair law '" + sim.pair_interaction().name() +
-                "' carries no bonds");
-  return *law;
+BondCarrier& bond_carrier(Simulation& sim) {
+  bond_carrier(std::as_const(sim), "bond installation");
+  return *sim.pair_interaction().bond_carrier();
 }
 
 void require_packing(const Simulation& sim, const char* what) {
   if (sim.particles.empty())
     throw Error(std::string(what) + ": no packing exists yet (the simulation has no particles)");
-}
-
-double grain_volume(const Particles& p) {
-  double v = 0;
-  for (double r : p.radius)
-    v += 4.0 / 3.0 * kPi * r * r * r;
-  return v;
 }
 
 // Centre distance of each candidate.
@@ -114,10 +106,21 @@ double bond_radius_for_cement_content(double cc, double d50, double cn, const Ce
   return 0.5 * (lo + hi);
 }
 
+double grain_volume(std::span<const double> radii) {
+  double v = 0;
+  for (double r : radii)
+    v += 4.0 / 3.0 * kPi * r * r * r;
+  return v;
+}
+
 double median_diameter_by_mass(const Particles& p) {
-  if (p.empty())
+  return median_diameter_by_mass(p.radius);
+}
+
+double median_diameter_by_mass(std::span<const double> radii) {
+  if (radii.empty())
     throw Error("median diameter: no particles");
-  std::vector<double> r(p.radius.begin(), p.radius.end());
+  std::vector<double> r(radii.begin(), radii.end());
   std::sort(r.begin(), r.end());
   double total = 0;
   for (double v : r)
@@ -175,33 +178,86 @@ std::vector<BondCandidate> bond_candidates(const Simulation& sim, double gap_tol
   return c;
 }
 
-BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOptions& o,
-                                     const CementProperties& cem) {
+CandidateGeometry candidate_geometry(const Simulation& sim, const BondCandidate& c) {
+  const PairList& pl = sim.pairs();
+  return {sim.particles.radius[pl.i[c.pair]], sim.particles.radius[pl.j[c.pair]],
+          pair_distance(sim, c.pair)};
+}
+
+std::vector<std::size_t> chosen_candidates(std::size_t n, double fraction, std::uint64_t seed) {
+  std::vector<std::size_t> k(n);
+  for (std::size_t q = 0; q < n; ++q)
+    k[q] = q;
+  // Fisher–Yates on mt19937_64: portable, unlike std::shuffle.
+  std::mt19937_64 rng(seed);
+  for (std::size_t m = n; m > 1; --m) {
+    const std::size_t r = static_cast<std::size_t>(rng() % static_cast<std::uint64_t>(m));
+    std::swap(k[m - 1], k[r]);
+  }
+  const std::size_t take =
+      static_cast<std::size_t>(std::llround(fraction * static_cast<double>(n)));
+  k.resize(std::min(take, n));
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+double bond_radius(const BondInstallationOptions& o, GlobalId a, GlobalId b, double ra, double rb) {
+  const double rmin = std::min(ra, rb);
+  const double rbar = o.radius_mode == BondInstallationOptions::Radius::multiplier
+                          ? o.radius_multiplier * rmin
+                          : o.radius;
+  if (rbar > rmin)
+    throw Error("bond installation: bond radius " + num(rbar) +
+                " m is larger than the smaller sphere (radius " + num(rmin) + " m) of particles " +
+                std::to_string(a) + " and " + std::to_string(b));
+  return rbar;
+}
+
+Bond new_bond(const BondInstallationOptions& o, GlobalId a, GlobalId b, double ra, double rb,
+              const Vec3& d) {
+  Bond bond;
+  bond.gid_a = a;
+  bond.gid_b = b;
+  bond.set_radius(bond_radius(o, a, b, ra, rb));
+  bond.kn = o.kn;
+  bond.ks = o.ks;
+  bond.sigma_c = o.sigma_c;
+  bond.tau_c = o.tau_c;
+  bond.moment_factor = o.moment_factor;
+  bond.n = d / norm(d);
+  return bond;
+}
+
+void check_installation(const Simulation& sim, const BondInstallationOptions& o) {
   validate(o);
   require_packing(sim, "bond installation");
-  BondCarrier& law = bond_carrier(sim);
+  bond_carrier(sim, "bond installation");
   if (o.gap_tolerance > sim.neighbor_search().skin())
     throw Error("bond installation: gap tolerance " + num(o.gap_tolerance) +
                 " m exceeds the Verlet skin " + num(sim.neighbor_search().skin()) +
                 " m; pairs farther apart are not in the list");
+}
+
+void set_counts(BondInstallationReport& r, std::size_t candidates, std::size_t installed,
+                std::size_t particles) {
+  r.candidates = candidates;
+  r.installed = installed;
+  r.fraction = candidates ? static_cast<double>(installed) / static_cast<double>(candidates) : 0.0;
+  r.coordination = 2.0 * static_cast<double>(candidates) / static_cast<double>(particles);
+}
+
+BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOptions& o,
+                                     const CementProperties& cem) {
+  check_installation(sim, o);
+  BondCarrier& law = bond_carrier(sim);
   refresh_pairs(sim);
   const Particles& p = sim.particles;
   const PairList& pl = sim.pairs();
 
-  std::vector<BondCandidate> cand = bond_candidates(sim, o.gap_tolerance);
-  const std::size_t n = cand.size();
-  // Fisher–Yates on mt19937_64: portable, unlike std::shuffle.
-  std::mt19937_64 rng(o.seed);
-  for (std::size_t k = n; k > 1; --k) {
-    const std::size_t r = static_cast<std::size_t>(rng() % static_cast<std::uint64_t>(k));
-    std::swap(cand[k - 1], cand[r]);
-  }
-  const std::size_t take =
-      static_cast<std::size_t>(std::llround(o.fraction * static_cast<double>(n)));
-  cand.resize(std::min(take, n));
-  std::sort(cand.begin(), cand.end(), [](const BondCandidate& u, const BondCandidate& v) {
-    return u.a != v.a ? u.a < v.a : u.b < v.b;
-  });
+  const std::vector<BondCandidate> all = bond_candidates(sim, o.gap_tolerance);
+  std::vector<BondCandidate> cand;
+  for (std::size_t k : chosen_candidates(all.size(), o.fraction, o.seed))
+    cand.push_back(all[k]);
 
   // Build every bond first; change nothing until all are valid.
   std::vector<Bond> made;
@@ -212,28 +268,9 @@ BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOpti
     const bool a_is_i = p.id[i] == c.a;
     const std::uint32_t ia = a_is_i ? i : j, ib = a_is_i ? j : i;
     const double ra = p.radius[ia], rb = p.radius[ib];
-    const double rmin = std::min(ra, rb);
-    const double rbar = o.radius_mode == BondInstallationOptions::Radius::multiplier
-                            ? o.radius_multiplier * rmin
-                            : o.radius;
-    if (rbar > rmin)
-      throw Error("bond installation: bond radius " + num(rbar) +
-                  " m is larger than the smaller sphere (radius " + num(rmin) +
-                  " m) of particles " + std::to_string(c.a) + " and " + std::to_string(c.b));
     const Vec3 d = sim.domain.minimum_image(p.x[ib] - p.x[ia]);
-    const double dist = norm(d);
-    Bond b;
-    b.gid_a = c.a;
-    b.gid_b = c.b;
-    b.set_radius(rbar);
-    b.kn = o.kn;
-    b.ks = o.ks;
-    b.sigma_c = o.sigma_c;
-    b.tau_c = o.tau_c;
-    b.moment_factor = o.moment_factor;
-    b.n = d / dist;
-    volume += bond_cement_volume(rbar, ra, rb, dist);
-    made.push_back(b);
+    made.push_back(new_bond(o, c.a, c.b, ra, rb, d));
+    volume += bond_cement_volume(made.back().radius, ra, rb, norm(d));
   }
   // The optional effects may change the new bonds (in id order, the order
   // of `made`); add_bond() checks them after that.
@@ -261,10 +298,7 @@ BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOpti
     sim.pairs().state[cand[k].pair].bond = law.add_bond(made[k]);
 
   BondInstallationReport rep;
-  rep.candidates = n;
-  rep.installed = made.size();
-  rep.fraction = n ? static_cast<double>(made.size()) / static_cast<double>(n) : 0.0;
-  rep.coordination = 2.0 * static_cast<double>(n) / static_cast<double>(p.size());
+  set_counts(rep, all.size(), made.size(), p.size());
   rep.cement_volume = volume;
   rep.cement_content = realised_cement_content(sim, cem);
   rep.stable_time_step = sim.stable_time_step();
@@ -273,7 +307,7 @@ BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOpti
 
 double realised_cement_content(const Simulation& sim, const CementProperties& c) {
   require_packing(sim, "cement content");
-  const BondCarrier& law = bond_carrier(sim);
+  const BondCarrier& law = bond_carrier(sim, "cement content");
   const Particles& p = sim.particles;
   std::unordered_map<GlobalId, std::size_t> index;
   index.reserve(p.size());
@@ -287,7 +321,7 @@ double realised_cement_content(const Simulation& sim, const CementProperties& c)
     const double dist = norm(sim.domain.minimum_image(p.x[ib->second] - p.x[ia->second]));
     v += bond_cement_volume(b.radius, p.radius[ia->second], p.radius[ib->second], dist);
   }
-  return c.specific_gravity_cement * v / (c.specific_gravity_grains * grain_volume(p));
+  return c.specific_gravity_cement * v / (c.specific_gravity_grains * grain_volume(p.radius));
 }
 
 double calibrate_bond_radius(const Simulation& sim, double gap_tolerance, double cc,
@@ -295,26 +329,25 @@ double calibrate_bond_radius(const Simulation& sim, double gap_tolerance, double
   require_packing(sim, "cement calibration");
   if (!(cc > 0))
     throw Error("cement calibration: cement content must be positive, got " + num(cc));
-  const std::vector<BondCandidate> cand = bond_candidates(sim, gap_tolerance);
-  if (cand.empty())
+  std::vector<CandidateGeometry> geo;
+  for (const BondCandidate& k : bond_candidates(sim, gap_tolerance))
+    geo.push_back(candidate_geometry(sim, k));
+  return calibrate_bond_radius(geo, grain_volume(sim.particles.radius), cc, c);
+}
+
+double calibrate_bond_radius(std::span<const CandidateGeometry> geo, double grain_volume, double cc,
+                             const CementProperties& c) {
+  if (!(cc > 0))
+    throw Error("cement calibration: cement content must be positive, got " + num(cc));
+  if (geo.empty())
     throw Error("cement calibration: no contacts within the gap tolerance to bond");
-  const Particles& p = sim.particles;
-  const PairList& pl = sim.pairs();
-  struct Geo {
-    double ra, rb, dist;
-  };
-  std::vector<Geo> geo;
-  geo.reserve(cand.size());
   double rmin = std::numeric_limits<double>::max();
-  for (const BondCandidate& k : cand) {
-    const double ra = p.radius[pl.i[k.pair]], rb = p.radius[pl.j[k.pair]];
-    geo.push_back({ra, rb, pair_distance(sim, k.pair)});
-    rmin = std::min({rmin, ra, rb});
-  }
-  const double grains = c.specific_gravity_grains * grain_volume(p);
+  for (const CandidateGeometry& g : geo)
+    rmin = std::min({rmin, g.ra, g.rb});
+  const double grains = c.specific_gravity_grains * grain_volume;
   auto content = [&](double rbar) {
     double v = 0;
-    for (const Geo& g : geo)
+    for (const CandidateGeometry& g : geo)
       v += bond_cement_volume(rbar, g.ra, g.rb, g.dist);
     return c.specific_gravity_cement * v / grains;
   };
@@ -322,7 +355,7 @@ double calibrate_bond_radius(const Simulation& sim, double gap_tolerance, double
   if (cc > cmax)
     throw Error("cement content " + num(cc) + " needs bonds wider than the particles: bonds " +
                 "as wide as the smallest sphere (radius " + num(rmin) + " m) on all " +
-                std::to_string(cand.size()) + " contacts hold only " + num(cmax));
+                std::to_string(geo.size()) + " contacts hold only " + num(cmax));
   double lo = 0, hi = rmin;
   for (int it = 0; it < 200 && hi - lo > 1e-15 * rmin; ++it) {
     const double mid = 0.5 * (lo + hi);
@@ -437,6 +470,19 @@ BondParameters parse_bond_parameters(ParameterSet& prm) {
 BondInstallationOptions resolve_bond_options(const BondParameters& bp, Simulation& sim) {
   require_packing(sim, "bond installation");
   refresh_pairs(sim);
+  SpecimenForBonds s;
+  s.d50 = median_diameter_by_mass(sim.particles);
+  s.coordination = [&] {
+    return 2.0 * static_cast<double>(bond_candidates(sim, bp.gap_tolerance).size()) /
+           static_cast<double>(sim.particles.size());
+  };
+  s.calibrate = [&](double cc) {
+    return calibrate_bond_radius(sim, bp.gap_tolerance, cc, bp.cement);
+  };
+  return resolve_bond_options(bp, s);
+}
+
+BondInstallationOptions resolve_bond_options(const BondParameters& bp, const SpecimenForBonds& s) {
   BondInstallationOptions o;
   o.sigma_c = bp.normal_strength;
   o.tau_c = bp.shear_strength;
@@ -444,20 +490,17 @@ BondInstallationOptions resolve_bond_options(const BondParameters& bp, Simulatio
   o.gap_tolerance = bp.gap_tolerance;
   o.fraction = bp.fraction;
   o.seed = static_cast<std::uint64_t>(bp.seed);
-  const double d50 = median_diameter_by_mass(sim.particles);
+  const double d50 = s.d50;
   double ref_radius;
   if (bp.radius_from == "cement content") {
     if (!(bp.fraction > 0))
       throw Error("bonds: a cement content needs a positive bonded fraction");
     const double cc_full = bp.cement_content / bp.fraction;
     o.radius_mode = BondInstallationOptions::Radius::absolute;
-    if (bp.calibration == "mean field") {
-      const double cn = 2.0 * static_cast<double>(bond_candidates(sim, bp.gap_tolerance).size()) /
-                        static_cast<double>(sim.particles.size());
-      o.radius = bond_radius_for_cement_content(cc_full, d50, cn, bp.cement);
-    } else {
-      o.radius = calibrate_bond_radius(sim, bp.gap_tolerance, cc_full, bp.cement);
-    }
+    if (bp.calibration == "mean field")
+      o.radius = bond_radius_for_cement_content(cc_full, d50, s.coordination(), bp.cement);
+    else
+      o.radius = s.calibrate(cc_full);
     ref_radius = o.radius;
   } else if (bp.radius_from == "radius multiplier") {
     o.radius_mode = BondInstallationOptions::Radius::multiplier;
@@ -476,6 +519,19 @@ BondInstallationOptions resolve_bond_options(const BondParameters& bp, Simulatio
     o.ks = stiffness_per_area(bp.shear_stiffness, ref_radius);
   }
   return o;
+}
+
+CaseBonds install_case_bonds(Simulation& sim, const BondParameters& bp) {
+  CaseBonds b;
+  b.options = resolve_bond_options(bp, sim);
+  b.report = install_bonds(sim, b.options, bp.cement);
+  limit_time_step_to_bonds(sim, b.report.stable_time_step);
+  return b;
+}
+
+void limit_time_step_to_bonds(Simulation& sim, double stable_time_step) {
+  if (sim.time_step() > 0.5 * stable_time_step)
+    sim.set_time_step(0.5 * stable_time_step);
 }
 
 } // namespace cemdem

@@ -61,6 +61,8 @@
 #include "dem/simulation.h"
 
 #include <cstdint>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -86,6 +88,10 @@ double bond_radius_for_cement_content(double cc, double d50, double cn,
 
 // Median grain diameter by mass of the particles [m].
 double median_diameter_by_mass(const Particles& p);
+// The same of grains of these radii [m] (any order).
+double median_diameter_by_mass(std::span<const double> radii);
+// Volume of the spheres of these radii [m], summed in their order [m^3].
+double grain_volume(std::span<const double> radii);
 
 struct BondInstallationOptions {
   enum class Radius { multiplier, absolute };
@@ -122,6 +128,33 @@ struct BondCandidate {
 };
 std::vector<BondCandidate> bond_candidates(const Simulation& sim, double gap_tolerance);
 
+// What a candidate's cement volume depends on: the radii of a and b and their
+// centre distance [m].
+struct CandidateGeometry {
+  double ra, rb, dist;
+};
+CandidateGeometry candidate_geometry(const Simulation& sim, const BondCandidate& c);
+
+// The candidates bonded, as indices into the n candidates sorted by ids, in
+// increasing order: the first round(f n) of the Fisher–Yates shuffle on
+// mt19937_64(seed). `fraction`: f [-].
+std::vector<std::size_t> chosen_candidates(std::size_t n, double fraction, std::uint64_t seed);
+
+// R̄ [m] of a bond between particles a and b of radii ra, rb [m]; throws
+// Error when it is wider than the smaller sphere.
+double bond_radius(const BondInstallationOptions& o, GlobalId a, GlobalId b, double ra, double rb);
+// The bond a -> b of the options, stress-free and aligned with d, the centre
+// of b minus the centre of a (minimum image) [m]; throws as bond_radius.
+Bond new_bond(const BondInstallationOptions& o, GlobalId a, GlobalId b, double ra, double rb,
+              const Vec3& d);
+
+// What install_bonds refuses before it changes anything: bad options, an
+// empty packing, a law without bonds, a gap tolerance above the skin.
+void check_installation(const Simulation& sim, const BondInstallationOptions& o);
+// The report's counts of `installed` bonds on `candidates` among `particles`.
+void set_counts(BondInstallationReport& r, std::size_t candidates, std::size_t installed,
+                std::size_t particles);
+
 // Installs bonds on the simulation, whose pair law must carry bonds
 // (PairInteraction::bond_carrier()). Throws Error (changing nothing) on bad options, an
 // empty packing, a gap tolerance above the skin, or a bond wider than its spheres.
@@ -137,6 +170,10 @@ double realised_cement_content(const Simulation& sim, const CementProperties& c 
 // exactly. Throws Error when cc needs bonds wider than the smallest spheres.
 double calibrate_bond_radius(const Simulation& sim, double gap_tolerance, double cc,
                              const CementProperties& c = {});
+// The same from the geometry of the candidates, in the order of their ids,
+// and the volume of the grains [m^3].
+double calibrate_bond_radius(std::span<const CandidateGeometry> candidates, double grain_volume,
+                             double cc, const CementProperties& c = {});
 
 // k̄ = K / (π R̄_ref²): stiffness per unit area from a bond stiffness [Pa/m].
 inline double stiffness_per_area(double k_bond, double reference_radius) {
@@ -174,5 +211,27 @@ BondParameters parse_bond_parameters(ParameterSet& prm);
 // radius from the cement content, stiffness per unit area from N/m).
 // Rebuilds the pair list first, as install_bonds does.
 BondInstallationOptions resolve_bond_options(const BondParameters& bp, Simulation& sim);
+
+// What the options depend on in the specimen, asked for only when the
+// parameters need it.
+struct SpecimenForBonds {
+  double d50 = 0;                             // median diameter by mass [m]
+  std::function<double()> coordination;       // 2 candidates / particles [-]
+  std::function<double(double cc)> calibrate; // R̄ holding cc on all candidates [m]
+};
+BondInstallationOptions resolve_bond_options(const BondParameters& bp, const SpecimenForBonds& s);
+
+// A case's bonds on the simulation: the options for it, the bonds installed,
+// and the time step lowered as limit_time_step_to_bonds does.
+struct CaseBonds {
+  BondInstallationOptions options;
+  BondInstallationReport report;
+};
+CaseBonds install_case_bonds(Simulation& sim, const BondParameters& bp);
+// Stiff bonds may need a shorter step than the contacts alone. Their limit
+// 2/omega_max is a stability bound (not the Rayleigh wave criterion the
+// safety factor is for): half of it is margin enough. `stable_time_step`:
+// of the system with the bonds [s].
+void limit_time_step_to_bonds(Simulation& sim, double stable_time_step);
 
 } // namespace cemdem

@@ -17,7 +17,10 @@
 
 namespace cemdem {
 
-std::int32_t BondedHertzMindlinLaw::add_bond(Bond b) {
+namespace {
+
+// `b` checked and made intact and stress-free, as the store takes a new bond.
+Bond fresh_bond(Bond b) {
   auto check = [&](double v, const char* what) {
     if (!(v > 0) || !std::isfinite(v))
       throw Error(std::string("parallel bond between particles ") + std::to_string(b.gid_a) +
@@ -36,16 +39,31 @@ std::int32_t BondedHertzMindlinLaw::add_bond(Bond b) {
                 std::to_string(b.moment_factor));
   if (b.gid_a == b.gid_b)
     throw Error("parallel bond of particle " + std::to_string(b.gid_a) + " with itself");
-  if (bonds_.size() >= static_cast<std::size_t>(INT32_MAX))
-    throw Error("too many bonds for PairState.bond");
   b.set_radius(b.radius);
   b.fn = 0;
   b.fs = {};
   b.mt = 0;
   b.mb = {};
   b.state = BondState::intact;
+  return b;
+}
+
+} // namespace
+
+std::int32_t BondedHertzMindlinLaw::add_bond(Bond b) {
+  b = fresh_bond(b);
+  if (bonds_.size() >= static_cast<std::size_t>(INT32_MAX))
+    throw Error("too many bonds for PairState.bond");
   bonds_.push_back(b);
   return static_cast<std::int32_t>(bonds_.size() - 1);
+}
+
+std::int32_t BondedHertzMindlinLaw::set_bond(std::size_t index, Bond b) {
+  if (index >= bonds_.size())
+    throw Error("bond " + std::to_string(index) + " is beyond the bond store (" +
+                std::to_string(bonds_.size()) + " bonds)");
+  bonds_[index] = fresh_bond(b);
+  return static_cast<std::int32_t>(index);
 }
 
 std::int32_t BondedHertzMindlinLaw::find_bond(GlobalId a, GlobalId b) const {

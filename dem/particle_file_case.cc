@@ -146,11 +146,8 @@ void add_walls(ParameterSet& prm, Simulation& sim, std::uint16_t wall_material,
 
 // Cements the packing as read, at t = 0, and halves the time step below the
 // bonds' stable one when it is above; returns the installation report.
-nlohmann::json install_case_bonds(Simulation& sim, const BondParameters& bp) {
-  const BondInstallationOptions bo = resolve_bond_options(bp, sim);
-  const BondInstallationReport r = install_bonds(sim, bo, bp.cement);
-  if (sim.time_step() > 0.5 * r.stable_time_step)
-    sim.set_time_step(0.5 * r.stable_time_step);
+nlohmann::json cement_packing(Simulation& sim, const BondParameters& bp) {
+  const BondInstallationReport r = install_case_bonds(sim, bp).report;
   return {{"candidates", r.candidates},
           {"installed", r.installed},
           {"fraction", r.fraction},
@@ -408,7 +405,7 @@ ParticleFileSetup set_up_particle_file_case(ParameterSet& prm, const RunOptions&
   // contacts; bond outputs are for cemented runs.)
   setup.cemented = bp.install;
   if (bp.install)
-    setup.bond_report = install_case_bonds(sim, bp);
+    setup.bond_report = cement_packing(sim, bp);
   // After the bonds: they may have lowered the step.
   setup.plan = plan_steps(prm, fc, sim.time_step());
 

@@ -75,10 +75,13 @@ double Simulation::rayleigh_time_step() const {
 }
 
 double Simulation::stable_time_step() const {
-  double dt = rayleigh_time_step();
-  const double k_per_m = law_->max_stiffness_per_mass(particles, pairs_);
-  if (k_per_m > 0)
-    dt = std::min(dt, 2.0 / std::sqrt(k_per_m));
+  return stable_time_step(rayleigh_time_step(), law_->max_stiffness_per_mass(particles, pairs_));
+}
+
+double Simulation::stable_time_step(double rayleigh_step, double stiffness_per_mass) {
+  double dt = rayleigh_step;
+  if (stiffness_per_mass > 0)
+    dt = std::min(dt, 2.0 / std::sqrt(stiffness_per_mass));
   return dt;
 }
 

@@ -86,6 +86,7 @@ public:
   const std::vector<std::unique_ptr<Boundary>>& boundaries() const { return boundaries_; }
 
   NeighborSearch& neighbor_search() { return search_; }
+  const NeighborSearch& neighbor_search() const { return search_; }
   const PairList& pairs() const { return pairs_; }
   PairList& pairs() { return pairs_; }
 
@@ -95,6 +96,9 @@ public:
   // Largest step the system accepts: the Rayleigh step, or less when a law
   // (e.g. stiff bonds) needs it [s].
   double stable_time_step() const;
+  // The same from its parts: the Rayleigh step [s] and the largest stiffness
+  // per mass a law reports (PairInteraction::max_stiffness_per_mass) [1/s^2].
+  static double stable_time_step(double rayleigh_step, double stiffness_per_mass);
   // Sets the time step; refuses one above the stable limit.
   void set_time_step(double dt);
   double time_step() const { return dt_; }

@@ -7,6 +7,7 @@ add_library(cemdem_distributed STATIC
   exchange.cc
   migration.cc
   assemble.cc
+  bond_installation.cc
   file_case.cc
   triaxial_case.cc)
 target_include_directories(cemdem_distributed PUBLIC ${PROJECT_SOURCE_DIR})

@@ -122,12 +122,11 @@ void unpack(const std::vector<Bytes>& parts, Simulation& local, Simulation& into
   Simulation* whole = &into;
   // The boundaries' own state is every rank's (their sums are taken over
   // all ranks' contacts every step): rank 0's, with every rank's contacts.
-  if (whole != &local)
-    for (std::size_t k = 0; k < local.boundaries().size(); ++k) {
-      MemoryArchive a;
-      local.boundaries()[k]->save(a);
-      whole->boundaries()[k]->load(a);
-    }
+  for (std::size_t k = 0; k < local.boundaries().size(); ++k) {
+    MemoryArchive a;
+    local.boundaries()[k]->save(a);
+    whole->boundaries()[k]->load(a);
+  }
   std::vector<Migrant> owned;
   std::vector<Vec3> at_build;
   std::vector<PairPart> pairs;
@@ -196,12 +195,6 @@ void assemble(Simulation& local, Exchange& exchange, Simulation* whole) {
   const std::vector<Bytes> parts = gather(pack(local, exchange));
   if (whole)
     unpack(parts, local, *whole);
-}
-
-void assemble_everywhere(Simulation& local, Exchange& exchange) {
-  const std::vector<Bytes> parts = all_gather(pack(local, exchange));
-  unpack(parts, local, local);
-  local.set_exchange(nullptr);
 }
 
 } // namespace cemdem::distributed

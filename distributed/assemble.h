@@ -20,9 +20,5 @@ namespace cemdem::distributed {
 // their outputs, bonds and failure events, wall contacts and reactions,
 // tallies (summed in rank order) and clock.
 void assemble(Simulation& local, Exchange& exchange, Simulation* whole);
-// Collective: the whole state on every rank, in `local` itself, which is
-// then a serial simulation (no exchange; the state a bond installation or a
-// new decomposition starts from).
-void assemble_everywhere(Simulation& local, Exchange& exchange);
 
 } // namespace cemdem::distributed

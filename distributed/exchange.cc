@@ -205,6 +205,56 @@ nlohmann::json traffic_report(const Exchange& exchange, const StepTimes& times) 
   return {{"ranks", ranks()}, {"recuts", exchange.recuts()}, {"per_rank", rows}};
 }
 
+PairList Exchange::bonded_pairs_of_owned(Simulation& sim) {
+  const int me = rank(), n_ranks = ranks();
+  auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction());
+  if (!law)
+    throw Error("distributed: the pair law '" + sim.pair_interaction().name() +
+                "' carries no bonds");
+  const PairList& computed = sim.pairs();
+  // Per rank, the bond index of each pair whose outputs go there (in the
+  // order of those), and the records of the bonded ones.
+  std::vector<Bytes> out(n_ranks);
+  std::vector<std::int32_t> index;
+  std::vector<BondRecord> records;
+  for (int d = 0; d < n_ranks; ++d) {
+    if (d == me)
+      continue;
+    index.clear();
+    records.clear();
+    for (std::uint32_t q : send_outputs_[d]) {
+      const std::int32_t b = computed.state[q].bond;
+      index.push_back(b);
+      if (b >= 0)
+        records.push_back({b, law->bonds()[static_cast<std::size_t>(b)]});
+    }
+    put_span<std::int32_t>(out[d], index);
+    put_span<BondRecord>(out[d], records);
+  }
+  const std::vector<Bytes> in = all_to_all(out);
+  std::vector<std::int32_t> remote; // by slot of the received outputs
+  for (int s = 0; s < n_ranks; ++s) {
+    if (s == me)
+      continue;
+    Reader r(in[s]);
+    const auto b = r.get_vector<std::int32_t>();
+    remote.insert(remote.end(), b.begin(), b.end());
+    for (const BondRecord& rec : r.get_vector<BondRecord>())
+      law->bonds()[static_cast<std::size_t>(rec.index)] = rec.bond;
+  }
+  PairList bonded;
+  for (std::size_t q = 0; q < gather_.size(); ++q) {
+    const std::uint32_t f = from_[q];
+    const std::int32_t b = f & kRemote ? remote[f & ~kRemote] : computed.state[f].bond;
+    if (b < 0)
+      continue;
+    bonded.i.push_back(gather_.i[q]);
+    bonded.j.push_back(gather_.j[q]);
+    bonded.state.emplace_back().bond = b;
+  }
+  return bonded;
+}
+
 void Exchange::rebuild(Simulation& sim) {
   check_finite(sim);
   rebalance(sim);

@@ -102,6 +102,13 @@ public:
                    double dt) override;
   void boundary_sums(Simulation& sim) override;
 
+  // Every bonded pair of an owned particle, ordered by (i, j) as one serial
+  // list would hold them: those computed here, and those the rank owning
+  // the lower id computes, whose bond indices and records come in (one
+  // all-to-all; the records go into this rank's bond store). What a sum
+  // over a particle's bonds in the serial order needs (collective).
+  PairList bonded_pairs_of_owned(Simulation& sim);
+
   std::size_t owned() const { return owned_; }
   std::size_t ghosts() const { return owner_.size() - owned_; }
   const Slabs& slabs() const { return slabs_; }

@@ -1,9 +1,9 @@
 #include "distributed/triaxial_case.h"
 
 #include "base/error.h"
-#include "dem/bonded_law.h"
 #include "dem/interrupt.h"
 #include "distributed/assemble.h"
+#include "distributed/bond_installation.h"
 #include "distributed/exchange.h"
 #include "snapshot/hdf5_archive.h"
 #include "triaxial/measurements.h"
@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <string_view>
 
 namespace cemdem::distributed {
 
@@ -42,40 +41,14 @@ void refuse_unsupported(ParameterSet& prm, const TriaxialCaseSettings& cs) {
   }
 }
 
-// A memory archive that holds `reference` as the energy balance's
-// reference (Simulation's "energy_initial") whatever the simulation saved
-// into it holds.
-class WithReference final : public MemoryArchive {
-public:
-  explicit WithReference(double reference) : reference_(reference) {}
-
-protected:
-  void write(const std::string& name, ArchiveKind kind, const void* data, std::size_t n,
-             bool scalar, std::string_view units) override {
-    const bool reference =
-        scalar && kind == ArchiveKind::f64 &&
-        (name == "energy_initial" || std::string_view(name).ends_with("/energy_initial"));
-    MemoryArchive::write(name, kind, reference ? &reference_ : data, n, scalar, units);
-  }
-
-private:
-  double reference_; // [J]
-};
-
 // The state of `from` (simulation, cell control, gauges) into `to`, a
-// system set up the same way, through the archive `a`.
-void copy_state(const TriaxialSystem& from, TriaxialSystem& to, MemoryArchive&& a = {}) {
+// system set up the same way.
+void copy_state(const TriaxialSystem& from, TriaxialSystem& to) {
+  MemoryArchive a;
   from.sim.save(a);
   from.run->save(a);
   to.sim.load(a);
   to.run->load(a);
-}
-
-// The same, `to` keeping its energy balance's reference: rank 0's whole
-// state took it at the end of the generation, which the ranks' parts
-// never did (generate_decomposed).
-void copy_state_keeping_reference(const TriaxialSystem& from, TriaxialSystem& to) {
-  copy_state(from, to, WithReference(to.sim.energy().initial));
 }
 
 // `rebalance`: Exchange's threshold [-]; `width`: the ghost layer [m].
@@ -108,7 +81,8 @@ void gather_whole(TriaxialSystem& local, Exchange& exchange, TriaxialSystem* who
 // first step and steps its slab through the growth and the relaxation. Rank
 // 0's whole state then takes the report, the energy balance's reference and
 // the time step as a serial run does; every rank takes the time step from
-// it (the reference stays rank 0's: copy_state_keeping_reference).
+// it (the reference stays rank 0's: only its whole state's energy balance
+// is ever read).
 SpecimenReport generate_decomposed(TriaxialSystem& local, TriaxialSystem* whole,
                                    std::unique_ptr<Exchange>& exchange, ParameterSet& prm,
                                    const RunOptions& options) {
@@ -226,24 +200,8 @@ public:
     return Reader(broadcast(std::move(b))).get<double>();
   }
 
-  void change_whole(const std::function<void()>& change) override {
-    // Rank 0's whole state takes the events so far; then every rank holds
-    // the whole state, changes it as a serial run does, and cuts anew.
-    sync();
-    assemble_everywhere(local_.sim, *exchange_);
-    change();
-    if (whole_) {
-      auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&whole_->sim.pair_interaction());
-      std::vector<BondFailureEvent> pending;
-      if (law)
-        pending = law->take_events();
-      copy_state_keeping_reference(local_, *whole_);
-      if (law)
-        law->append_events(pending);
-    }
-    const Traffic so_far = exchange_->traffic();
-    exchange_ = decompose(local_.sim, local_.cs.simulation.rebalance_threshold);
-    exchange_->add_traffic(so_far);
+  CaseBonds install_bonds(Simulation& sim, const BondParameters& bp) override {
+    return install_case_bonds(sim, *exchange_, whole_ ? &whole_->sim : nullptr, bp);
   }
 
   // The end of the stages: the final state checked and written, with the

@@ -159,17 +159,9 @@ void StageRunner::probes_due(std::size_t number, const Stage& g, double slack) {
 
 void StageRunner::install_bonds(std::size_t number) {
   Simulation& sim = run_.sim();
-  BondInstallationOptions bo;
-  BondInstallationReport r;
-  out_.change_whole([&] {
-    bo = resolve_bond_options(s_.bonds, sim);
-    r = cemdem::install_bonds(sim, bo, s_.bonds.cement);
-    // Stiff bonds may need a shorter step than the contacts alone. Their
-    // limit 2/omega_max is a stability bound (not the Rayleigh wave
-    // criterion the safety factor is for): half of it is margin enough.
-    if (sim.time_step() > 0.5 * r.stable_time_step)
-      sim.set_time_step(0.5 * r.stable_time_step);
-  });
+  const CaseBonds installed = out_.install_bonds(sim, s_.bonds);
+  const BondInstallationOptions& bo = installed.options;
+  const BondInstallationReport& r = installed.report;
   out_.set_bond_installation(
       {{"stage", number},
        {"candidates", r.candidates},

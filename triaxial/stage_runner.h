@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -58,9 +57,9 @@ public:
   virtual void top_of_iteration() = 0;
   // unbalanced_force_ratio (triaxial/measurements.h) of the whole state.
   virtual double unbalanced_force_ratio() = 0;
-  // Runs `change` (a bond installation) with the whole state in the run's
-  // simulation.
-  virtual void change_whole(const std::function<void()>& change) = 0;
+  // The bonds of `bp` on the run's simulation `sim`, as install_case_bonds
+  // (dem/bond_installation.h) installs them on a serial run.
+  virtual CaseBonds install_bonds(Simulation& sim, const BondParameters& bp) = 0;
 };
 
 class SerialStageSink final : public StageSink {
@@ -77,7 +76,9 @@ public:
   std::size_t probe_snapshot(int id, double time, std::size_t reference) override;
   void top_of_iteration() override;
   double unbalanced_force_ratio() override;
-  void change_whole(const std::function<void()>& change) override { change(); }
+  CaseBonds install_bonds(Simulation& sim, const BondParameters& bp) override {
+    return install_case_bonds(sim, bp);
+  }
 
 private:
   const Simulation& sim_;

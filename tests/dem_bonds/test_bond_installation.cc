@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <set>
@@ -114,6 +115,7 @@ void installation_fraction_and_cement(const Packing& pk);
 void installation_mean_field(const Packing& pk);
 void installation_reproducible(const Packing& pk);
 void installation_bad_input(const Packing& pk);
+void installation_from_pieces(const Packing& pk);
 } // namespace
 
 // One test case with sections, so that ctest's one process per test case
@@ -131,6 +133,9 @@ TEST_CASE("Bond installation on a 5,000-particle packing", "[bonds][installation
   }
   SECTION("bad input throws a clear Error and installs nothing") {
     installation_bad_input(pk);
+  }
+  SECTION("the pieces a distributed installation makes its choices from") {
+    installation_from_pieces(pk);
   }
 }
 
@@ -227,6 +232,52 @@ void installation_reproducible(const Packing& pk) {
   CHECK(a == b);
   CHECK(a != c);
   CHECK(a.size() == c.size());
+}
+
+void installation_from_pieces(const Packing& pk) {
+  // distributed/bond_installation.cc makes the serial choices from the
+  // candidates' ids and geometry and the grains' radii alone, and puts the
+  // k-th chosen candidate by ids at store index k: with the particles in id
+  // order (as a distributed run keeps them), the serial installation must
+  // give exactly that.
+  auto sim = make_sim(pk);
+  sim->neighbor_search().set_sort_interval(0);
+  sim->neighbor_search().build(sim->particles, sim->domain, sim->pairs());
+  REQUIRE(std::is_sorted(sim->particles.id.begin(), sim->particles.id.end()));
+  const double gap = 0.002; // [m]
+  const std::vector<BondCandidate> cand = bond_candidates(*sim, gap);
+  std::vector<CandidateGeometry> geo;
+  for (const BondCandidate& c : cand)
+    geo.push_back(candidate_geometry(*sim, c));
+  const double rbar = calibrate_bond_radius(geo, grain_volume(sim->particles.radius), 0.04);
+  CHECK(rbar == calibrate_bond_radius(*sim, gap, 0.04));
+
+  const std::vector<std::size_t> all = chosen_candidates(cand.size(), 1.0, 5);
+  REQUIRE(all.size() == cand.size());
+  for (std::size_t k = 0; k < all.size(); ++k)
+    CHECK(all[k] == k);
+  BondInstallationOptions o = base_options();
+  o.radius = rbar;
+  o.gap_tolerance = gap;
+  o.fraction = 0.4;
+  o.seed = 99;
+  const std::vector<std::size_t> chosen = chosen_candidates(cand.size(), o.fraction, o.seed);
+  CHECK(chosen.size() ==
+        static_cast<std::size_t>(std::llround(0.4 * static_cast<double>(cand.size()))));
+  CHECK(std::adjacent_find(chosen.begin(), chosen.end(), std::greater_equal<>()) == chosen.end());
+  const BondInstallationReport rep = install_bonds(*sim, o);
+  CHECK(rep.candidates == cand.size());
+  const auto& bonds = dynamic_cast<BondedHertzMindlinLaw&>(sim->pair_interaction()).bonds();
+  REQUIRE(bonds.size() == chosen.size());
+  double volume = 0;
+  for (std::size_t k = 0; k < chosen.size(); ++k) {
+    const BondCandidate& c = cand[chosen[k]];
+    CHECK(bonds[k].gid_a == c.a);
+    CHECK(bonds[k].gid_b == c.b);
+    const CandidateGeometry& g = geo[chosen[k]];
+    volume += bond_cement_volume(bond_radius(o, c.a, c.b, g.ra, g.rb), g.ra, g.rb, g.dist);
+  }
+  CHECK(volume == rep.cement_volume);
 }
 
 void installation_bad_input(const Packing& pk) {

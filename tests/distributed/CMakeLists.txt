@@ -42,6 +42,16 @@ endfunction()
 cemdem_mpi_triaxial_tests(triaxial triaxial_small 9000)
 cemdem_mpi_triaxial_tests(triaxial_fe triaxial_fe_small 10500)
 
+# The bonds installed on the decomposed state (distributed/bond_installation.h):
+# half of the candidates within a gap tolerance, with the bond radius
+# calibrated on every rank's candidates, and R̄ = 0.4 min(Ra, Rb) on 70 % of
+# them with the stiffness per bond (from every rank's D50); bond store
+# indices in bond_events.csv.
+foreach(n 2 4)
+  cemdem_mpi_test(triaxial_fraction_${n} triaxial_fraction ${n})
+  cemdem_mpi_test(triaxial_multiplier_${n} triaxial_multiplier ${n})
+endforeach()
+
 # The slabs on their own: no MPI.
 cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)
 

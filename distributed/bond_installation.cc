@@ -1,0 +1,218 @@
+#include "distributed/bond_installation.h"
+
+#include "base/error.h"
+#include "dem/bonded_law.h"
+#include "dem/effects/registry.h"
+#include "distributed/assemble.h"
+
+#include <algorithm>
+
+namespace cemdem::distributed {
+
+namespace {
+
+// A candidate as it goes to rank 0.
+struct Candidate {
+  GlobalId a, b;
+  CandidateGeometry geo;
+};
+
+struct Grain {
+  GlobalId id;
+  double radius; // [m]
+};
+
+// What rank 0 decides for every rank.
+struct Decision {
+  BondInstallationOptions options;
+  std::uint64_t candidates, installed, particles;
+  double cement_volume; // of the new bonds [m^3]
+};
+
+// One of a rank's new bonds: its candidate (index in the rank's list) and
+// its index in the bond store.
+struct Placement {
+  std::uint64_t candidate;
+  std::int32_t index;
+};
+
+BondedHertzMindlinLaw& bonded_law(Simulation& sim) {
+  auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction());
+  if (!law)
+    throw Error("bond installation: the pair law '" + sim.pair_interaction().name() +
+                "' carries no bonds");
+  if (const ActiveEffects* fx = law->effects(); fx && !fx->empty())
+    throw Error("bond installation: the optional effects do not run under mpirun");
+  return *law;
+}
+
+// This rank's candidates and owned grains, for rank 0.
+Bytes pack(const Simulation& local, const std::vector<BondCandidate>& cand) {
+  std::vector<Candidate> c;
+  c.reserve(cand.size());
+  for (const BondCandidate& k : cand)
+    c.push_back({k.a, k.b, candidate_geometry(local, k)});
+  std::vector<Grain> g;
+  const Particles& p = local.particles;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (!p.is_ghost(k))
+      g.push_back({p.id[k], p.radius[k]});
+  Bytes b;
+  put_span<Candidate>(b, c);
+  put_span<Grain>(b, g);
+  return b;
+}
+
+// Rank 0: the serial installation's choices from every rank's candidates
+// and grains (`parts`, in rank order); `placements` receives each rank's
+// new bonds. `whole`: the assembled state, for the checks on the options;
+// `store`: the bonds in the store before [-].
+Decision decide(const std::vector<Bytes>& parts, const BondParameters& bp, const Simulation& whole,
+                std::size_t store, std::vector<std::vector<Placement>>& placements) {
+  struct Entry {
+    Candidate c;
+    std::uint32_t rank;
+    std::uint64_t local;
+  };
+  std::vector<Entry> cand;
+  std::vector<Grain> grains;
+  for (std::size_t s = 0; s < parts.size(); ++s) {
+    Reader r(parts[s]);
+    const auto c = r.get_vector<Candidate>();
+    for (std::size_t k = 0; k < c.size(); ++k)
+      cand.push_back({c[k], static_cast<std::uint32_t>(s), k});
+    const auto g = r.get_vector<Grain>();
+    grains.insert(grains.end(), g.begin(), g.end());
+  }
+  // The serial orders: candidates by ids (each pair is computed on one rank
+  // only, so the keys are unique), grains by id.
+  std::sort(cand.begin(), cand.end(), [](const Entry& u, const Entry& v) {
+    return u.c.a != v.c.a ? u.c.a < v.c.a : u.c.b < v.c.b;
+  });
+  std::sort(grains.begin(), grains.end(),
+            [](const Grain& u, const Grain& v) { return u.id < v.id; });
+  std::vector<double> radii(grains.size());
+  for (std::size_t k = 0; k < grains.size(); ++k)
+    radii[k] = grains[k].radius;
+  std::vector<Grain>().swap(grains);
+
+  SpecimenForBonds s;
+  s.d50 = median_diameter_by_mass(radii);
+  s.coordination = [&] {
+    return 2.0 * static_cast<double>(cand.size()) / static_cast<double>(radii.size());
+  };
+  s.calibrate = [&](double cc) {
+    std::vector<CandidateGeometry> geo;
+    geo.reserve(cand.size());
+    for (const Entry& e : cand)
+      geo.push_back(e.c.geo);
+    return calibrate_bond_radius(geo, grain_volume(radii), cc, bp.cement);
+  };
+  Decision d{};
+  d.options = resolve_bond_options(bp, s);
+  check_installation(whole, d.options);
+
+  const std::vector<std::size_t> chosen =
+      chosen_candidates(cand.size(), d.options.fraction, d.options.seed);
+  placements.assign(parts.size(), {});
+  for (std::size_t k = 0; k < chosen.size(); ++k) {
+    const Entry& e = cand[chosen[k]];
+    const CandidateGeometry& g = e.c.geo;
+    d.cement_volume +=
+        bond_cement_volume(bond_radius(d.options, e.c.a, e.c.b, g.ra, g.rb), g.ra, g.rb, g.dist);
+    placements[e.rank].push_back({e.local, static_cast<std::int32_t>(store + k)});
+  }
+  if (store + chosen.size() > static_cast<std::size_t>(INT32_MAX))
+    throw Error("too many bonds for PairState.bond");
+  d.candidates = cand.size();
+  d.installed = chosen.size();
+  d.particles = radii.size();
+  return d;
+}
+
+// Rank 0's decision and each rank's placements, on every rank (collective).
+Decision receive_decision(const Decision* made, std::vector<std::vector<Placement>>& placements,
+                          std::vector<Placement>& mine) {
+  std::vector<Bytes> out(static_cast<std::size_t>(ranks()));
+  if (made)
+    for (std::size_t d = 0; d < out.size(); ++d) {
+      put(out[d], *made);
+      put_span<Placement>(out[d], placements[d]);
+    }
+  std::vector<std::vector<Placement>>().swap(placements);
+  const std::vector<Bytes> in = all_to_all(out);
+  Reader r(in[0]);
+  const auto d = r.get<Decision>();
+  mine = r.get_vector<Placement>();
+  return d;
+}
+
+// The stable time step of the whole system with the bonds [s] (collective).
+double stable_time_step(Simulation& local, Exchange& exchange, BondedHertzMindlinLaw& law) {
+  const PairList bonded = exchange.bonded_pairs_of_owned(local);
+  const double k = max(law.max_stiffness_per_mass(local.particles, bonded));
+  const double rayleigh = -max(-local.rayleigh_time_step());
+  return Simulation::stable_time_step(rayleigh, k);
+}
+
+} // namespace
+
+CaseBonds install_case_bonds(Simulation& local, Exchange& exchange, Simulation* whole,
+                             const BondParameters& bp) {
+  BondedHertzMindlinLaw& law = bonded_law(local);
+  const std::size_t store = law.bonds().size();
+  // The serial installation rebuilds the list twice (resolve_bond_options,
+  // install_bonds) on particles that do not move between: one rebuild here,
+  // and the serial build count, which a checkpoint keeps.
+  exchange.rebuild(local);
+  NeighborSearch& search = local.neighbor_search();
+  search.set_positions_at_build(search.positions_at_build(), search.builds() + 1);
+  // The last step's outputs are of the old list; the next step makes them anew.
+  local.set_pair_output(std::vector<PairOutput>(local.pairs().size()));
+
+  const std::vector<BondCandidate> cand = bond_candidates(local, bp.gap_tolerance);
+  std::vector<Bytes> parts = gather(pack(local, cand));
+  std::vector<std::vector<Placement>> placements;
+  Decision made{};
+  if (whole)
+    made = decide(parts, bp, *whole, store, placements);
+  std::vector<Bytes>().swap(parts);
+  std::vector<Placement> mine;
+  const Decision d = receive_decision(whole ? &made : nullptr, placements, mine);
+
+  // Local order is id order: the candidate's i is its a (bond_candidates).
+  const Particles& p = local.particles;
+  PairList& pairs = local.pairs();
+  law.bonds().resize(store + d.installed);
+  for (const Placement& m : mine) {
+    const BondCandidate& c = cand[m.candidate];
+    const std::uint32_t i = pairs.i[c.pair], j = pairs.j[c.pair];
+    if (p.id[i] != c.a)
+      throw Error("distributed: the particles are not in increasing id order");
+    const Vec3 x = local.domain.minimum_image(p.x[j] - p.x[i]);
+    pairs.state[c.pair].bond =
+        law.set_bond(static_cast<std::size_t>(m.index),
+                     new_bond(d.options, c.a, c.b, p.radius[i], p.radius[j], x));
+  }
+  const double stable = stable_time_step(local, exchange, law);
+  limit_time_step_to_bonds(local, stable);
+
+  if (whole)
+    bonded_law(*whole).bonds().resize(store + d.installed);
+  assemble(local, exchange, whole);
+  CaseBonds result{d.options, {}};
+  if (whole) {
+    limit_time_step_to_bonds(*whole, stable);
+    BondInstallationReport& r = result.report;
+    set_counts(r, d.candidates, d.installed, d.particles);
+    r.cement_volume = d.cement_volume;
+    r.cement_content = realised_cement_content(*whole, bp.cement);
+    r.stable_time_step = stable;
+  }
+  Bytes b;
+  put(b, result.report);
+  result.report = Reader(broadcast(std::move(b))).get<BondInstallationReport>();
+  return result;
+}
+
+} // namespace cemdem::distributed
