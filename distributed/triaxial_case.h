@@ -8,12 +8,11 @@
 // rank places the grains as a serial run does (replicated), then steps its
 // slab through their growth and relaxation. With the FE sleeve every rank
 // still generates the whole specimen (the decomposed generation does not
-// give its serial bits yet). A bond installation gathers the whole state on
-// every rank, installs the bonds there as a serial run does, and cuts the
-// slabs anew. Otherwise each rank steps its slab; the platens' and rings'
-// sums over their contacts are taken over every rank's contacts in the
-// serial order (one gather per step for all of them), so that every rank's
-// servos move alike and as in the serial run. The FE sleeve is replicated:
+// give its serial bits yet). A bond installation runs on the decomposed
+// state (distributed/bond_installation.h). Each rank steps its slab; the
+// platens' and rings' sums over their contacts are taken over every rank's
+// contacts in the serial order (one gather per step for all of them), so
+// that every rank's servos move alike and as in the serial run. The FE sleeve is replicated:
 // every rank steps the whole sleeve under the nodal forces of every rank's
 // contacts, summed in the serial order in that same gather
 // (coupling/fe_sleeve.h); its own step is therefore not divided over the
