@@ -53,7 +53,9 @@ struct PairRecord {
 };
 
 // A bond's record, going with the pair that carries it (PairState::bond
-// indexes the bond store, which every rank holds whole).
+// indexes the bond store, which every rank holds at its whole size; an entry
+// is current only on the rank computing its pair, and on the rank owning
+// the pair's other grain right after a bond installation).
 struct BondRecord {
   std::int32_t index;
   Bond bond;
