@@ -53,7 +53,9 @@ struct PairRecord {
 };
 
 // A bond's record, going with the pair that carries it (PairState::bond
-// indexes the bond store, which every rank holds whole).
+// indexes the bond store, which every rank holds at its whole size; an entry
+// is current only on the rank computing its pair, and on the rank owning
+// the pair's other grain right after a bond installation).
 struct BondRecord {
   std::int32_t index;
   Bond bond;
@@ -101,6 +103,13 @@ public:
   void pair_forces(Simulation& sim, std::vector<PairOutput>& out, EnergyTally& dissipated,
                    double dt) override;
   void boundary_sums(Simulation& sim) override;
+
+  // Every bonded pair of an owned particle, ordered by (i, j) as one serial
+  // list would hold them: those computed here, and those the rank owning
+  // the lower id computes, whose bond indices and records come in (one
+  // all-to-all; the records go into this rank's bond store). What a sum
+  // over a particle's bonds in the serial order needs (collective).
+  PairList bonded_pairs_of_owned(Simulation& sim);
 
   std::size_t owned() const { return owned_; }
   std::size_t ghosts() const { return owner_.size() - owned_; }
