@@ -6,6 +6,8 @@
 // checkpoint past libhdf5's buffers: tests/fuzz/hdf5_crashes). What
 // test_checkpoint and test_snapshots check of the files cemdem writes.
 
+#include "hdf5_objects.h"
+
 #include <hdf5.h>
 
 #include <filesystem>
@@ -38,23 +40,10 @@ inline void count_dataset(hid_t ds, ChunkCount& c) {
 
 inline ChunkCount count_chunks(const std::filesystem::path& file) {
   ChunkCount c;
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0)
-    return c;
-  H5Ovisit(
-      f, H5_INDEX_NAME, H5_ITER_NATIVE,
-      [](hid_t root, const char* name, const H5O_info_t* info, void* data) -> herr_t {
-        if (info->type != H5O_TYPE_DATASET)
-          return 0;
-        const hid_t ds = H5Dopen2(root, name, H5P_DEFAULT);
-        if (ds < 0)
-          return -1;
-        count_dataset(ds, *static_cast<ChunkCount*>(data));
-        H5Dclose(ds);
-        return 0;
-      },
-      &c);
-  H5Fclose(f);
+  for_each_object(file, [&](hid_t obj, H5O_type_t type) {
+    if (type == H5O_TYPE_DATASET)
+      count_dataset(obj, c);
+  });
   return c;
 }
 

@@ -11,6 +11,7 @@
 #include "hdf5_chunks.h"
 #include "hdf5_strings.h"
 #include "snapshot/hdf5_archive.h"
+#include "tests/dem_bonds/shaken_packing.h"
 
 #include <catch2/catch.hpp>
 #include <hdf5.h>
@@ -294,42 +295,10 @@ const Packing& packing() {
   return pk;
 }
 
-// A bonded, periodic packing shaken by random velocities, set up from
-// scratch; `prepare` also installs the bonds and the initial velocities (a
-// resumed run gets both from the archive instead).
+// The packing shaken, set up from scratch; `prepare` false: the set-up
+// only (a resumed run gets its state from the archive).
 std::unique_ptr<Simulation> bonded_system(bool prepare) {
-  auto sim = std::make_unique<Simulation>();
-  Material m;
-  m.friction = 0.31;
-  m.damping_normal = m.damping_shear = 0.1;
-  const auto mat = sim->materials.add(m);
-  sim->set_pair_interaction(std::make_unique<BondedHertzMindlinLaw>());
-  if (!prepare)
-    return sim;
-  const Packing& pk = packing();
-  add_to_particles(pk, sim->particles, mat);
-  sim->domain = pk.domain;
-  sim->neighbor_search().set_skin(4e-4);
-  sim->neighbor_search().set_sort_interval(1);
-  BondInstallationOptions o;
-  o.radius_mode = BondInstallationOptions::Radius::absolute;
-  o.radius = 0.045;
-  o.kn = 5e8 / (std::numbers::pi * o.radius * o.radius);
-  o.ks = 1e9 / (std::numbers::pi * o.radius * o.radius);
-  o.sigma_c = o.tau_c = 1.5e6;
-  o.gap_tolerance = 2e-4;
-  o.fraction = 0.8;
-  o.seed = 5;
-  install_bonds(*sim, o);
-  std::mt19937_64 rng(99);
-  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5; };
-  for (std::size_t k = 0; k < sim->particles.size(); ++k) {
-    sim->particles.v[k] = Vec3{u(), u(), u()} * 0.5;
-    sim->particles.w[k] = Vec3{u(), u(), u()} * 2.0;
-  }
-  sim->set_time_step(0.2 * sim->stable_time_step());
-  sim->initialise();
-  return sim;
+  return test::shaken_bonded_packing(prepare ? &packing() : nullptr);
 }
 
 BondedHertzMindlinLaw& law(Simulation& s) {

@@ -4,10 +4,8 @@
 // gives the same forces up to the summation order. No MPI.
 #include "distributed/id_order.h"
 
-#include "dem/bond_installation.h"
-#include "dem/bonded_law.h"
-#include "dem/packing.h"
 #include "dem/state_archive.h"
+#include "tests/dem_bonds/shaken_packing.h"
 
 #include <catch2/catch.hpp>
 
@@ -17,51 +15,22 @@
 #include <cstring>
 #include <map>
 #include <memory>
-#include <numbers>
-#include <random>
 
 using namespace cemdem;
 
 namespace {
 
-// A bonded periodic packing shaken by random velocities, re-sorted along the
-// grid at every rebuild; `prepare` false: set up only to load a state into.
+// The shaken packing of test_checkpoint, re-sorted along the grid at every
+// rebuild; `prepare` false: set up only to load a state into.
 std::unique_ptr<Simulation> sorted_system(bool prepare) {
-  auto sim = std::make_unique<Simulation>();
-  Material m;
-  m.friction = 0.31;
-  m.damping_normal = m.damping_shear = 0.1;
-  const auto mat = sim->materials.add(m);
-  sim->set_pair_interaction(std::make_unique<BondedHertzMindlinLaw>());
-  if (!prepare)
-    return sim;
-  PackingOptions po;
-  po.particles = 300;
-  po.seed = 11;
-  const Packing pk = build_packing(po);
-  add_to_particles(pk, sim->particles, mat);
-  sim->domain = pk.domain;
-  sim->neighbor_search().set_skin(4e-4);
-  sim->neighbor_search().set_sort_interval(1);
-  BondInstallationOptions o;
-  o.radius_mode = BondInstallationOptions::Radius::absolute;
-  o.radius = 0.045;
-  o.kn = 5e8 / (std::numbers::pi * o.radius * o.radius);
-  o.ks = 1e9 / (std::numbers::pi * o.radius * o.radius);
-  o.sigma_c = o.tau_c = 1.5e6;
-  o.gap_tolerance = 2e-4;
-  o.fraction = 0.5;
-  o.seed = 3;
-  install_bonds(*sim, o);
-  std::mt19937_64 rng(17);
-  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5; };
-  for (std::size_t k = 0; k < sim->particles.size(); ++k) {
-    sim->particles.v[k] = Vec3{u(), u(), u()} * 0.5;
-    sim->particles.w[k] = Vec3{u(), u(), u()} * 2.0;
-  }
-  sim->set_time_step(0.2 * sim->stable_time_step());
-  sim->initialise();
-  return sim;
+  static const Packing pk = [] {
+    PackingOptions po;
+    po.particles = 300;
+    po.seed = 11;
+    return build_packing(po);
+  }();
+  return test::shaken_bonded_packing(prepare ? &pk : nullptr,
+                                     {.fraction = 0.5, .bond_seed = 3, .motion_seed = 17});
 }
 
 bool same(const Vec3& a, const Vec3& b) {
