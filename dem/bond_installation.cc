@@ -327,8 +327,6 @@ double realised_cement_content(const Simulation& sim, const CementProperties& c)
 double calibrate_bond_radius(const Simulation& sim, double gap_tolerance, double cc,
                              const CementProperties& c) {
   require_packing(sim, "cement calibration");
-  if (!(cc > 0))
-    throw Error("cement calibration: cement content must be positive, got " + num(cc));
   std::vector<CandidateGeometry> geo;
   for (const BondCandidate& k : bond_candidates(sim, gap_tolerance))
     geo.push_back(candidate_geometry(sim, k));
