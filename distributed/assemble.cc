@@ -5,6 +5,7 @@
 #include "dem/neighbor_search.h"
 
 #include <algorithm>
+#include <numeric>
 #include <span>
 
 namespace cemdem::distributed {
@@ -22,39 +23,40 @@ struct Tallies {
   double work_gravity, released;
 };
 
+// Appends `n` values made by `item(k)`, k < n, as put_span() writes a span,
+// without a vector between.
+template <typename T, typename F>
+void put_each(Bytes& b, std::size_t n, F&& item) {
+  put(b, static_cast<std::uint64_t>(n));
+  for (std::size_t k = 0; k < n; ++k)
+    put<T>(b, item(k));
+}
+
 // This rank's part: owned particles with their positions at the last build,
 // computed pairs, the bonds it holds or saw break, failure events, walls,
-// tallies.
+// tallies; written straight into a buffer of its final size, so that
+// packing holds this rank's state once more, not twice.
 Bytes pack(Simulation& local, Exchange& exchange) {
   const Particles& p = local.particles;
-  std::vector<Migrant> owned;
-  std::vector<Vec3> at_build;
-  const std::vector<Vec3>& xb = local.neighbor_search().positions_at_build();
+  std::vector<std::uint32_t> owned;
+  owned.reserve(p.size());
   for (std::size_t k = 0; k < p.size(); ++k)
-    if (!p.is_ghost(k)) {
-      owned.push_back({p.id[k], p.x[k], p.v[k], p.w[k], p.f[k], p.t[k], p.radius[k], p.mass[k],
-                       p.inertia[k], p.material[k], p.fixed[k]});
-      at_build.push_back(xb[k]);
-    }
+    if (!p.is_ghost(k))
+      owned.push_back(static_cast<std::uint32_t>(k));
   const PairList& pairs = local.pairs();
-  const auto out = local.pair_output();
-  std::vector<PairPart> pp;
-  pp.reserve(pairs.size());
-  for (std::size_t q = 0; q < pairs.size(); ++q)
-    pp.push_back({p.id[pairs.i[q]], p.id[pairs.j[q]], pairs.state[q], out[q]});
 
   auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&local.pair_interaction());
-  std::vector<BondRecord> bonds;
   std::vector<BondFailureEvent> events;
+  std::vector<std::int32_t> bonds;
   if (law) {
     events = law->take_events();
     for (const BondFailureEvent& e : events)
       exchange.note_broken(static_cast<std::int32_t>(e.bond));
     for (const PairState& s : pairs.state)
       if (s.bond >= 0)
-        bonds.push_back({s.bond, law->bonds()[static_cast<std::size_t>(s.bond)]});
+        bonds.push_back(s.bond);
     for (std::int32_t b : exchange.broken_here())
-      bonds.push_back({b, law->bonds()[static_cast<std::size_t>(b)]});
+      bonds.push_back(b);
   }
   const StepTallies t = local.tallies();
   const Tallies tallies{t.dissipated, t.work_gravity, law ? law->energy_released() : 0.0};
@@ -64,30 +66,29 @@ Bytes pack(Simulation& local, Exchange& exchange) {
     for (BoundaryContacts* c : w->contact_histories())
       walls.push_back(c->export_selected([](GlobalId) { return true; }));
 
-  // The buffer at its final size from the start, each part freed once in
-  // it: appended to a growing buffer, the parts and the buffer's doubling
-  // held up to three times this rank's state.
-  const auto span_size = [](const auto& v) {
-    return sizeof(std::uint64_t) + std::span(v).size_bytes();
-  };
-  std::size_t size = span_size(owned) + span_size(at_build) + span_size(pp) + span_size(bonds) +
-                     span_size(events) + sizeof(Tallies);
+  constexpr std::size_t count = sizeof(std::uint64_t);
+  std::size_t size = count + owned.size() * sizeof(Migrant) + count + owned.size() * sizeof(Vec3) +
+                     count + pairs.size() * sizeof(PairPart) + count +
+                     bonds.size() * sizeof(BondRecord) + count +
+                     events.size() * sizeof(BondFailureEvent) + sizeof(Tallies);
   for (const Bytes& w : walls)
-    size += span_size(w);
+    size += count + w.size();
   Bytes b;
   b.reserve(size);
-  const auto move_in = [&b]<typename T>(std::vector<T>& v) {
-    put_span<T>(b, v);
-    std::vector<T>().swap(v);
-  };
-  move_in(owned);
-  move_in(at_build);
-  move_in(pp);
-  move_in(bonds);
-  move_in(events);
+  put_each<Migrant>(b, owned.size(), [&](std::size_t k) { return migrant(p, owned[k]); });
+  const std::vector<Vec3>& xb = local.neighbor_search().positions_at_build();
+  put_each<Vec3>(b, owned.size(), [&](std::size_t k) { return xb[owned[k]]; });
+  const auto out = local.pair_output();
+  put_each<PairPart>(b, pairs.size(), [&](std::size_t q) {
+    return PairPart{p.id[pairs.i[q]], p.id[pairs.j[q]], pairs.state[q], out[q]};
+  });
+  put_each<BondRecord>(b, bonds.size(), [&](std::size_t k) {
+    return BondRecord{bonds[k], law->bonds()[static_cast<std::size_t>(bonds[k])]};
+  });
+  put_span<BondFailureEvent>(b, events);
   put(b, tallies);
-  for (Bytes& w : walls)
-    move_in(w);
+  for (const Bytes& w : walls)
+    put_span<std::byte>(b, w);
   return b;
 }
 
@@ -105,7 +106,9 @@ void unpack_pairs(std::vector<PairPart> pp, Simulation& whole) {
     return u.a != v.a ? u.a < v.a : u.b < v.b;
   });
   PairList& pairs = whole.pairs();
-  pairs = PairList{};
+  pairs.i.reserve(pp.size());
+  pairs.j.reserve(pp.size());
+  pairs.state.reserve(pp.size());
   std::vector<PairOutput> out;
   out.reserve(pp.size());
   for (const PairPart& x : pp) {
@@ -114,87 +117,126 @@ void unpack_pairs(std::vector<PairPart> pp, Simulation& whole) {
     pairs.state.push_back(x.state);
     out.push_back(x.out);
   }
+  std::vector<PairPart>().swap(pp);
   index_pairs(whole.particles.size(), pairs);
   whole.set_pair_output(std::move(out));
 }
 
-void unpack(const std::vector<Bytes>& parts, Simulation& local, Simulation& into) {
-  Simulation* whole = &into;
-  // The boundaries' own state is every rank's (their sums are taken over
-  // all ranks' contacts every step): rank 0's, with every rank's contacts.
-  for (std::size_t k = 0; k < local.boundaries().size(); ++k) {
-    MemoryArchive a;
-    local.boundaries()[k]->save(a);
-    whole->boundaries()[k]->load(a);
+// Rank 0's assembly of the ranks' parts, taken one at a time (add) and
+// made into the whole state (finish). The whole state's particles and
+// pairs are dropped first: rank 0 then holds its own part, what it has
+// read of the parts and the part it reads, never the old whole state too.
+class Assembly {
+public:
+  Assembly(Simulation& local, Simulation& whole)
+      : local_(local), whole_(whole),
+        law_(dynamic_cast<BondedHertzMindlinLaw*>(&whole.pair_interaction())) {
+    // The boundaries' own state is every rank's (their sums are taken over
+    // all ranks' contacts every step): rank 0's, with every rank's contacts.
+    for (std::size_t k = 0; k < local.boundaries().size(); ++k) {
+      MemoryArchive a;
+      local.boundaries()[k]->save(a);
+      whole.boundaries()[k]->load(a);
+    }
+    for (auto& w : whole.boundaries())
+      for (BoundaryContacts* c : w->contact_histories())
+        c->clear();
+    whole.particles = Particles{};
+    whole.pairs() = PairList{};
+    whole.set_pair_output({});
   }
-  std::vector<Migrant> owned;
-  std::vector<Vec3> at_build;
-  std::vector<PairPart> pairs;
-  std::vector<BondFailureEvent> events;
-  StepTallies sum;
-  double released = 0;
-  auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&whole->pair_interaction());
-  for (auto& w : whole->boundaries())
-    for (BoundaryContacts* c : w->contact_histories())
-      c->clear();
-  for (const Bytes& part : parts) {
+
+  void add(const Bytes& part) {
     Reader r(part);
-    for (const Migrant& m : r.get_vector<Migrant>())
-      owned.push_back(m);
-    for (const Vec3& x : r.get_vector<Vec3>())
-      at_build.push_back(x);
-    for (const PairPart& x : r.get_vector<PairPart>())
-      pairs.push_back(x);
-    for (const BondRecord& b : r.get_vector<BondRecord>())
-      law->bonds()[static_cast<std::size_t>(b.index)] = b.bond;
-    for (const BondFailureEvent& e : r.get_vector<BondFailureEvent>())
-      events.push_back(e);
+    r.append_to(owned_);
+    r.append_to(at_build_);
+    r.append_to(pairs_);
+    for (auto n = r.get<std::uint64_t>(); n > 0; --n) {
+      const auto b = r.get<BondRecord>();
+      law_->bonds()[static_cast<std::size_t>(b.index)] = b.bond;
+    }
+    r.append_to(events_);
     const auto t = r.get<Tallies>();
-    sum.dissipated += t.dissipated;
-    sum.work_gravity += t.work_gravity;
-    released += t.released;
-    for (auto& w : whole->boundaries())
+    sum_.dissipated += t.dissipated;
+    sum_.work_gravity += t.work_gravity;
+    released_ += t.released;
+    for (auto& w : whole_.boundaries())
       for (BoundaryContacts* c : w->contact_histories())
         c->import(r.get_vector<std::byte>());
   }
-  // Particles in id order, as the serial run with 'sort interval' 0 has them.
-  std::vector<std::size_t> order(owned.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    order[k] = k;
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return owned[a].id < owned[b].id; });
-  Particles p;
-  std::vector<Vec3> xb;
-  for (std::size_t k : order) {
-    append_attributes(p, owned[k]);
-    xb.push_back(at_build[k]);
+
+  void finish() {
+    // Particles in id order, as the serial run with 'sort interval' 0 has them.
+    std::vector<std::size_t> order(owned_.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return owned_[a].id < owned_[b].id; });
+    Particles& p = whole_.particles;
+    reserve(p, order.size());
+    std::vector<Vec3> xb;
+    xb.reserve(order.size());
+    for (std::size_t k : order) {
+      append_attributes(p, owned_[k]);
+      xb.push_back(at_build_[k]);
+    }
+    std::vector<Migrant>().swap(owned_);
+    std::vector<Vec3>().swap(at_build_);
+    unpack_pairs(std::move(pairs_), whole_);
+    whole_.neighbor_search().set_positions_at_build(std::move(xb),
+                                                    local_.neighbor_search().builds());
+    whole_.set_tallies(sum_);
+    whole_.set_clock(local_.time(), local_.steps_done());
+    if (law_) {
+      // The serial order: by step, then by pair (lower id, higher id).
+      const auto key = [](const BondFailureEvent& e) {
+        return std::tuple(e.step, std::min(e.gid_a, e.gid_b), std::max(e.gid_a, e.gid_b));
+      };
+      std::sort(
+          events_.begin(), events_.end(),
+          [&](const BondFailureEvent& a, const BondFailureEvent& b) { return key(a) < key(b); });
+      law_->append_events(events_);
+      law_->set_energy_released(released_);
+      // The clock of the next force evaluation, as the ranks' laws will count it.
+      law_->set_clock(local_.steps_done() + 1, local_.time() + local_.time_step());
+    }
   }
-  whole->particles = std::move(p);
-  unpack_pairs(std::move(pairs), *whole);
-  whole->neighbor_search().set_positions_at_build(std::move(xb), local.neighbor_search().builds());
-  whole->set_tallies(sum);
-  whole->set_clock(local.time(), local.steps_done());
-  if (law) {
-    // The serial order: by step, then by pair (lower id, higher id).
-    const auto key = [](const BondFailureEvent& e) {
-      return std::tuple(e.step, std::min(e.gid_a, e.gid_b), std::max(e.gid_a, e.gid_b));
-    };
-    std::sort(
-        events.begin(), events.end(),
-        [&](const BondFailureEvent& a, const BondFailureEvent& b) { return key(a) < key(b); });
-    law->append_events(events);
-    law->set_energy_released(released);
-    // The clock of the next force evaluation, as the ranks' laws will count it.
-    law->set_clock(local.steps_done() + 1, local.time() + local.time_step());
+
+private:
+  static void reserve(Particles& p, std::size_t n) {
+    p.id.reserve(n);
+    for (auto* v : {&p.x, &p.v, &p.w, &p.f, &p.t})
+      v->reserve(n);
+    for (auto* v : {&p.radius, &p.mass, &p.inertia})
+      v->reserve(n);
+    p.material.reserve(n);
+    p.fixed.reserve(n);
   }
-}
+
+  Simulation& local_;
+  Simulation& whole_;
+  BondedHertzMindlinLaw* law_;
+  std::vector<Migrant> owned_;
+  std::vector<Vec3> at_build_;
+  std::vector<PairPart> pairs_;
+  std::vector<BondFailureEvent> events_;
+  StepTallies sum_;
+  double released_ = 0;
+};
 
 } // namespace
 
 void assemble(Simulation& local, Exchange& exchange, Simulation* whole) {
-  const std::vector<Bytes> parts = gather(pack(local, exchange));
-  if (whole)
-    unpack(parts, local, *whole);
+  Bytes mine = pack(local, exchange);
+  if (!whole) {
+    gather_each(std::move(mine), [](Bytes&&) {});
+    return;
+  }
+  Assembly assembly(local, *whole);
+  gather_each(std::move(mine), [&](Bytes&& part) {
+    const Bytes held = std::move(part); // freed once read
+    assembly.add(held);
+  });
+  assembly.finish();
 }
 
 } // namespace cemdem::distributed

@@ -2,6 +2,7 @@
 
 #include "base/error.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <limits>
 #include <mpi.h>
@@ -13,6 +14,17 @@ namespace {
 void check(int code, const char* what) {
   if (code != MPI_SUCCESS)
     throw Error(std::string("MPI: ") + what + " failed");
+}
+
+// The collectives' int counts and displacements: the sum of `counts` must
+// be one too.
+void check_total(const std::vector<int>& counts, const char* what) {
+  std::uint64_t total = 0;
+  for (int c : counts)
+    total += static_cast<std::uint64_t>(c);
+  if (total > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+    throw Error(std::string("MPI: ") + what + " of " + std::to_string(total) +
+                " bytes in all, more than 2 GiB");
 }
 } // namespace
 
@@ -59,6 +71,8 @@ std::vector<Bytes> all_to_all(const std::vector<Bytes>& out) {
   }
   check(MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, MPI_COMM_WORLD),
         "MPI_Alltoall");
+  check_total(scount, "an all-to-all");
+  check_total(rcount, "an all-to-all");
   std::exclusive_scan(scount.begin(), scount.end(), sdispl.begin(), 0);
   std::exclusive_scan(rcount.begin(), rcount.end(), rdispl.begin(), 0);
   Bytes send(static_cast<std::size_t>(sdispl[n - 1] + scount[n - 1]));
@@ -103,29 +117,46 @@ std::uint64_t sum(std::uint64_t here) {
   return r;
 }
 
-std::vector<Bytes> gather(const Bytes& mine) {
+void gather_each(Bytes mine, const std::function<void(Bytes&&)>& take, std::size_t piece) {
+  piece = std::clamp<std::size_t>(piece, 1, std::numeric_limits<int>::max());
   const int n = ranks();
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(n), displ(n);
-  check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
-  std::exclusive_scan(counts.begin(), counts.end(), displ.begin(), 0);
-  Bytes all(rank() == 0 ? static_cast<std::size_t>(displ[n - 1] + counts[n - 1]) : 0);
-  check(MPI_Gatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displ.data(), MPI_BYTE,
-                    0, MPI_COMM_WORLD),
-        "MPI_Gatherv");
+  if (rank() != 0) {
+    std::uint64_t size = mine.size();
+    check(MPI_Send(&size, 1, MPI_UINT64_T, 0, 0, MPI_COMM_WORLD), "MPI_Send");
+    for (std::size_t at = 0; at < mine.size(); at += piece)
+      check(MPI_Send(mine.data() + at, static_cast<int>(std::min(piece, mine.size() - at)),
+                     MPI_BYTE, 0, 0, MPI_COMM_WORLD),
+            "MPI_Send");
+    return;
+  }
+  take(std::move(mine));
+  for (int s = 1; s < n; ++s) {
+    std::uint64_t size = 0;
+    check(MPI_Recv(&size, 1, MPI_UINT64_T, s, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+    Bytes part(size);
+    for (std::size_t at = 0; at < part.size(); at += piece)
+      check(MPI_Recv(part.data() + at, static_cast<int>(std::min(piece, part.size() - at)),
+                     MPI_BYTE, s, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+            "MPI_Recv");
+    take(std::move(part));
+  }
+}
+
+std::vector<Bytes> gather(Bytes mine) {
   std::vector<Bytes> out;
-  if (rank() == 0)
-    for (int s = 0; s < n; ++s)
-      out.emplace_back(all.begin() + displ[s], all.begin() + displ[s] + counts[s]);
+  gather_each(std::move(mine), [&out](Bytes&& part) { out.push_back(std::move(part)); });
   return out;
 }
 
 std::vector<Bytes> all_gather(const Bytes& mine) {
   const int n = ranks();
+  if (mine.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw Error("MPI: an all-gather of a part of more than 2 GiB");
   int count = static_cast<int>(mine.size());
   std::vector<int> counts(n), displ(n);
   check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
         "MPI_Allgather");
+  check_total(counts, "an all-gather");
   std::exclusive_scan(counts.begin(), counts.end(), displ.begin(), 0);
   Bytes all(static_cast<std::size_t>(displ[n - 1] + counts[n - 1]));
   check(MPI_Allgatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displ.data(),
@@ -137,11 +168,15 @@ std::vector<Bytes> all_gather(const Bytes& mine) {
   return out;
 }
 
-Bytes broadcast(Bytes from_root) {
+Bytes broadcast(Bytes from_root, std::size_t piece) {
+  piece = std::clamp<std::size_t>(piece, 1, std::numeric_limits<int>::max());
   std::uint64_t n = from_root.size();
   check(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Bcast");
   from_root.resize(n);
-  check(MPI_Bcast(from_root.data(), static_cast<int>(n), MPI_BYTE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  for (std::size_t at = 0; at < from_root.size(); at += piece)
+    check(MPI_Bcast(from_root.data() + at, static_cast<int>(std::min(piece, from_root.size() - at)),
+                    MPI_BYTE, 0, MPI_COMM_WORLD),
+          "MPI_Bcast");
   return from_root;
 }
 
@@ -158,9 +193,13 @@ std::vector<double> sum_in_rank_order(const std::vector<double>& here) {
   return s;
 }
 
+void Reader::ended_early() {
+  throw Error("MPI: a message ended early");
+}
+
 void Reader::take(void* to, std::size_t n) {
-  if (at_ + n > b_.size())
-    throw Error("MPI: a message ended early");
+  if (n > b_.size() - at_)
+    ended_early();
   std::memcpy(to, b_.data() + at_, n);
   at_ += n;
 }

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -45,12 +46,20 @@ void all_to_all_doubles(const std::vector<double>& send, const std::vector<int>&
 bool any(bool here);
 double max(double here);
 std::uint64_t sum(std::uint64_t here);
+// Every rank's bytes to rank 0, handed to `take` there one rank at a time in
+// rank order (rank 0's own first), so that rank 0 holds one rank's part at a
+// time beside what it makes of them; `take` is not called elsewhere. A part
+// may exceed 2 GiB (MPI counts are ints): it travels in pieces of at most
+// `piece` bytes. A whole state gathered for output reaches 2 GiB in all at
+// about 1.6 million bonded grains (bench/RESULTS.md, issue 26).
+void gather_each(Bytes mine, const std::function<void(Bytes&&)>& take,
+                 std::size_t piece = std::size_t{1} << 30);
 // Every rank's bytes on rank 0, in rank order (empty elsewhere).
-std::vector<Bytes> gather(const Bytes& mine);
+std::vector<Bytes> gather(Bytes mine);
 // Every rank's bytes on every rank, in rank order.
 std::vector<Bytes> all_gather(const Bytes& mine);
-// Rank 0's bytes on every rank.
-Bytes broadcast(Bytes from_root);
+// Rank 0's bytes on every rank (any size: in pieces of at most `piece`).
+Bytes broadcast(Bytes from_root, std::size_t piece = std::size_t{1} << 30);
 // The ranks' values summed on every rank in rank order: the same bits for
 // a given rank count, whatever the order the messages arrive in.
 std::vector<double> sum_in_rank_order(const std::vector<double>& here);
@@ -89,10 +98,21 @@ public:
     take(v.data(), v.size() * sizeof(T));
     return v;
   }
+  // Reads a vector as get_vector() does, appended to `to` (no copy between).
+  template <typename T>
+  void append_to(std::vector<T>& to) {
+    const auto n = get<std::uint64_t>();
+    if (n > (b_.size() - at_) / sizeof(T))
+      ended_early();
+    const std::size_t at = to.size();
+    to.resize(at + n);
+    take(to.data() + at, n * sizeof(T));
+  }
   bool done() const { return at_ == b_.size(); }
 
 private:
   void take(void* to, std::size_t n);
+  [[noreturn]] static void ended_early();
   std::span<const std::byte> b_;
   std::size_t at_ = 0;
 };

@@ -42,8 +42,10 @@ struct Migrant {
   std::uint8_t fixed;
 };
 
-// Appends a migrant's attributes to `p` (every attribute but the ghost flag,
-// which the serial form of the state leaves empty).
+// Particle k of `p` as a migrant, and a migrant's attributes appended to `p`
+// (every attribute but the ghost flag, which the serial form of the state
+// leaves empty).
+Migrant migrant(const Particles& p, std::size_t k);
 void append_attributes(Particles& p, const Migrant& m);
 
 // The history of one pair by the global ids of its particles (a < b).

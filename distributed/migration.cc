@@ -25,12 +25,12 @@ void append_attributes(Particles& p, const Migrant& m) {
   p.fixed.push_back(m.fixed);
 }
 
-namespace {
-
 Migrant migrant(const Particles& p, std::size_t k) {
   return {p.id[k],     p.x[k],    p.v[k],       p.w[k],        p.f[k],    p.t[k],
           p.radius[k], p.mass[k], p.inertia[k], p.material[k], p.fixed[k]};
 }
+
+namespace {
 
 void append(Particles& p, const Migrant& m, std::uint8_t ghost) {
   append_attributes(p, m);

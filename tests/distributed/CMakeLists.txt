@@ -5,11 +5,14 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_program(CEMDEM_MPIRUN mpirun REQUIRED)
 
+# TIMEOUT: a 4-rank test takes under a minute on 2 idle cores, but 4
+# oversubscribed ranks that busy-poll fall 10x behind at a load of 10-14
+# (other tests, builds): 300 s timed those out.
 function(cemdem_mpi_test NAME CASE RANKS)
   add_test(NAME mpi_${NAME}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py
                    $<TARGET_FILE:cemdem> ${CMAKE_CURRENT_SOURCE_DIR}/${CASE}.prm ${RANKS} ${ARGN})
-  set_tests_properties(mpi_${NAME} PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2)
+  set_tests_properties(mpi_${NAME} PROPERTIES LABELS mpi TIMEOUT 900 PROCESSORS 2)
 endfunction()
 
 foreach(n 1 2 4)
@@ -57,6 +60,16 @@ foreach(n 2 4)
   cemdem_mpi_test(triaxial_fraction_${n} triaxial_fraction ${n})
   cemdem_mpi_test(triaxial_multiplier_${n} triaxial_multiplier ${n})
 endforeach()
+
+# The byte collectives in pieces (a whole state passes MPI's int counts at
+# about 1.6 million bonded grains), on 3 ranks.
+add_executable(test_communicator test_communicator.cc)
+target_link_libraries(test_communicator PRIVATE cemdem_distributed cemdem_warnings)
+target_include_directories(test_communicator PRIVATE ${PROJECT_SOURCE_DIR})
+add_test(NAME mpi_communicator_3
+         COMMAND ${CEMDEM_MPIRUN} --oversubscribe --allow-run-as-root -np 3
+                 $<TARGET_FILE:test_communicator>)
+set_tests_properties(mpi_communicator_3 PROPERTIES LABELS mpi TIMEOUT 120 PROCESSORS 2)
 
 # The slabs on their own: no MPI.
 cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)

@@ -1,0 +1,77 @@
+// The collectives of distributed/communicator.h on bytes, under mpirun (3
+// ranks): parts split into pieces smaller than themselves arrive whole, in
+// rank order, on rank 0; a broadcast in pieces arrives whole on every rank;
+// a message read past its end is refused. The pieces stand in for MPI's int
+// counts, which a whole state gathered for output passes at about 1.6
+// million bonded grains. Exit status 0 when every check holds on every rank.
+
+#include "base/error.h"
+#include "distributed/communicator.h"
+
+#include <cstdio>
+#include <string>
+
+using namespace cemdem::distributed;
+
+namespace {
+
+int failures = 0;
+
+void expect(bool ok, const std::string& what) {
+  if (!ok) {
+    std::fprintf(stderr, "test_communicator (rank %d): %s\n", rank(), what.c_str());
+    ++failures;
+  }
+}
+
+// Rank r's part: 11 r + 3 bytes (rank 0: 3; none empty but one, below), each
+// a function of the rank and its position.
+Bytes part_of(int r) {
+  Bytes b(static_cast<std::size_t>(r == 2 ? 0 : 11 * r + 3));
+  for (std::size_t k = 0; k < b.size(); ++k)
+    b[k] = static_cast<std::byte>((31 * r + 7 * k) & 0xff);
+  return b;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  MpiSession mpi(argc, argv);
+  for (std::size_t piece : {std::size_t{1}, std::size_t{4}, std::size_t{7}, std::size_t{1} << 30}) {
+    const std::string at = " (pieces of " + std::to_string(piece) + " bytes)";
+    int next = 0;
+    gather_each(
+        part_of(rank()),
+        [&](Bytes&& got) {
+          expect(rank() == 0, "gather_each handed a part to a rank other than 0" + at);
+          expect(got == part_of(next), "rank " + std::to_string(next) + "'s part differs" + at);
+          ++next;
+        },
+        piece);
+    expect(rank() != 0 || next == ranks(), "rank 0 got " + std::to_string(next) + " parts" + at);
+
+    Bytes from_root = rank() == 0 ? part_of(3) : Bytes{};
+    expect(broadcast(std::move(from_root), piece) == part_of(3), "the broadcast differs" + at);
+  }
+  const std::vector<Bytes> all = gather(part_of(rank()));
+  expect(all.size() == (rank() == 0 ? static_cast<std::size_t>(ranks()) : 0),
+         "gather: " + std::to_string(all.size()) + " parts");
+  for (std::size_t r = 0; r < all.size(); ++r)
+    expect(all[r] == part_of(static_cast<int>(r)), "gather: part " + std::to_string(r));
+
+  Bytes b;
+  put_span<double>(b, std::vector<double>{1.5, -2.0, 3.25});
+  std::vector<double> into{7.0};
+  Reader(b).append_to(into);
+  expect(into == std::vector<double>{7.0, 1.5, -2.0, 3.25}, "append_to");
+  b.pop_back();
+  bool refused = false;
+  try {
+    Reader(b).append_to(into);
+  } catch (const cemdem::Error&) {
+    refused = true;
+  }
+  expect(refused, "a truncated vector was read");
+
+  return failures == 0 ? 0 : 1;
+}
