@@ -40,10 +40,11 @@ void run_scenario(DealParameterSet& prm, const RunOptions& options) {
   const std::string scenario = prm.get("scenario");
   if (scenario != "triaxial" && !options.distributed &&
       (!options.restart.empty() || options.stop_after_steps > 0))
-    throw Error(prm.source() +
-                ": --restart and --stop-after-steps are for the triaxial "
-                "scenario and, under mpirun, 'particles from file', not '" +
-                scenario + "'");
+    throw Error(
+        prm.source() + ": --restart and --stop-after-steps are for the scenario " +
+        (scenario == "particles from file"
+             ? "'particles from file' under mpirun only (mpirun -np 1 will do)"
+             : "'triaxial' and, under mpirun, 'particles from file', not '" + scenario + "'"));
   if (options.distributed && scenario != "particles from file" && scenario != "triaxial")
     throw Error(prm.source() +
                 ": under mpirun only the scenarios 'particles from file' and 'triaxial' run "

@@ -148,6 +148,13 @@ TEST_CASE("a bad command line is refused in one line before anything is written"
       {"run -q -o " + out.string(), "case"},
       {"run " + good + " -q -o " + out.string() + " --frobnicate", "--frobnicate"},
       {"", "subcommand"},
+      {"run " + good + " -q -o " + out.string() + " --stop-after-steps 10",
+       "two_sphere_impact.prm: --restart and --stop-after-steps are for the scenario "
+       "'particles from file' under mpirun only"},
+      {"run " + source + "/cases/membrane/inflation.prm -q -o " + out.string() +
+           " --stop-after-steps 10",
+       "inflation.prm: --restart and --stop-after-steps are for the scenario 'triaxial' and, "
+       "under mpirun, 'particles from file', not 'membrane'"},
       {"gap fidelity -q --reference " + source + "/cases/gap/reference_study_dem.csv --campaign " +
            source + "/cases/gap/campaign_study_quick.prm --runs-by " + source + "/README.md -o " +
            out.string(),
