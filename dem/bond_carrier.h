@@ -28,7 +28,7 @@ struct BondFailureEvent {
   double tau = 0;         // τ at failure [Pa]
   double loading = 0;     // the loading state set by the driver (e.g. axial strain)
   double energy = 0;      // elastic energy that left with the bond [J]
-  std::uint32_t bond = 0; // index in the bond store
+  std::uint32_t bond = 0; // index in the store of a serial run (Bond::serial)
   GlobalId gid_a = 0, gid_b = 0;
 };
 

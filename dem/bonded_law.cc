@@ -51,19 +51,16 @@ Bond fresh_bond(Bond b) {
 } // namespace
 
 std::int32_t BondedHertzMindlinLaw::add_bond(Bond b) {
+  return add_bond(b, static_cast<std::uint32_t>(bonds_.size()));
+}
+
+std::int32_t BondedHertzMindlinLaw::add_bond(Bond b, std::uint32_t serial) {
   b = fresh_bond(b);
   if (bonds_.size() >= static_cast<std::size_t>(INT32_MAX))
     throw Error("too many bonds for PairState.bond");
+  b.serial = serial;
   bonds_.push_back(b);
   return static_cast<std::int32_t>(bonds_.size() - 1);
-}
-
-std::int32_t BondedHertzMindlinLaw::set_bond(std::size_t index, Bond b) {
-  if (index >= bonds_.size())
-    throw Error("bond " + std::to_string(index) + " is beyond the bond store (" +
-                std::to_string(bonds_.size()) + " bonds)");
-  bonds_[index] = fresh_bond(b);
-  return static_cast<std::int32_t>(index);
 }
 
 std::int32_t BondedHertzMindlinLaw::find_bond(GlobalId a, GlobalId b) const {
@@ -208,6 +205,7 @@ void BondedHertzMindlinLaw::load(const StateArchive& a) {
       if (state[k] > 2)
         throw Error(a.description() + ": bond " + std::to_string(k) + " has an unknown state");
       Bond& b = bonds_[k];
+      b.serial = static_cast<std::uint32_t>(k);
       b.gid_a = ga[k];
       b.gid_b = gb[k];
       b.radius = radius[k];
@@ -390,7 +388,7 @@ void BondedHertzMindlinLaw::take_failures(const Domain& domain, double dt) {
                 0.5 * dt *
                     (dot(parallel_bond::force_on_b(f.start), f.v_rel) +
                      dot(parallel_bond::moment_on_b(f.start), f.spin_rel));
-    ev.bond = f.bond;
+    ev.bond = bonds_[f.bond].serial;
     ev.gid_a = f.start.gid_a;
     ev.gid_b = f.start.gid_b;
     released_ += ev.energy;

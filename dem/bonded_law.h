@@ -132,9 +132,9 @@ public:
   // index; the caller sets PairState.bond of the pair to it. Throws Error on a
   // non-positive radius, stiffness or strength.
   std::int32_t add_bond(Bond b) override;
-  // The same at `index` of a store already that large (a distributed run's
-  // installation, which gives each rank's bonds their serial indices).
-  std::int32_t set_bond(std::size_t index, Bond b);
+  // The same for a bond whose serial index (Bond::serial) is `serial`: a
+  // distributed run's installation, which gives each rank its own bonds.
+  std::int32_t add_bond(Bond b, std::uint32_t serial);
   void reserve_bonds(std::size_t more) override { bonds_.reserve(bonds_.size() + more); }
   // Index of the bond between these two particles (either order), or -1.
   std::int32_t find_bond(GlobalId a, GlobalId b) const override;

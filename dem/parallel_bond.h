@@ -121,6 +121,10 @@ struct Bond {
   Vec3 mb;                       // M̄b on b [N m]
   Vec3 n;                        // the normal fs, mb were last aligned with (a -> b)
   BondState state = BondState::intact;
+  // The bond's index in the store of a serial run of the case, which failure
+  // events and outputs name it by: its own index there; a rank of a
+  // distributed run holds only its own bonds (distributed/exchange.h).
+  std::uint32_t serial = 0;
 
   bool intact() const { return state == BondState::intact; }
 

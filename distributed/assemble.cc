@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <numeric>
 #include <span>
+#include <unordered_set>
 
 namespace cemdem::distributed {
 
@@ -36,7 +37,7 @@ void put_each(Bytes& b, std::size_t n, F&& item) {
 // computed pairs, the bonds it holds or saw break, failure events, walls,
 // tallies; written straight into a buffer of its final size, so that
 // packing holds this rank's state once more, not twice.
-Bytes pack(Simulation& local, Exchange& exchange) {
+Bytes pack(Simulation& local) {
   const Particles& p = local.particles;
   std::vector<std::uint32_t> owned;
   owned.reserve(p.size());
@@ -49,14 +50,21 @@ Bytes pack(Simulation& local, Exchange& exchange) {
   std::vector<BondFailureEvent> events;
   std::vector<std::int32_t> bonds;
   if (law) {
-    events = law->take_events();
-    for (const BondFailureEvent& e : events)
-      exchange.note_broken(static_cast<std::int32_t>(e.bond));
     for (const PairState& s : pairs.state)
       if (s.bond >= 0)
         bonds.push_back(s.bond);
-    for (std::int32_t b : exchange.broken_here())
-      bonds.push_back(b);
+    // The bonds that broke here since the last assembly: rank 0 keeps their
+    // final state from now on, and this rank's next rebuild drops them
+    // (Exchange::keep_own_bonds).
+    events = law->take_events();
+    std::unordered_set<std::uint32_t> failed;
+    for (const BondFailureEvent& e : events)
+      failed.insert(e.bond);
+    const std::vector<Bond>& store = law->bonds();
+    if (!failed.empty())
+      for (std::size_t k = 0; k < store.size(); ++k)
+        if (!store[k].intact() && failed.contains(store[k].serial))
+          bonds.push_back(static_cast<std::int32_t>(k));
   }
   const StepTallies t = local.tallies();
   const Tallies tallies{t.dissipated, t.work_gravity, law ? law->energy_released() : 0.0};
@@ -80,10 +88,15 @@ Bytes pack(Simulation& local, Exchange& exchange) {
   put_each<Vec3>(b, owned.size(), [&](std::size_t k) { return xb[owned[k]]; });
   const auto out = local.pair_output();
   put_each<PairPart>(b, pairs.size(), [&](std::size_t q) {
-    return PairPart{p.id[pairs.i[q]], p.id[pairs.j[q]], pairs.state[q], out[q]};
+    PairPart x{p.id[pairs.i[q]], p.id[pairs.j[q]], pairs.state[q], out[q]};
+    if (x.state.bond >= 0) // the whole state's store is the serial one
+      x.state.bond =
+          static_cast<std::int32_t>(law->bonds()[static_cast<std::size_t>(x.state.bond)].serial);
+    return x;
   });
   put_each<BondRecord>(b, bonds.size(), [&](std::size_t k) {
-    return BondRecord{bonds[k], law->bonds()[static_cast<std::size_t>(bonds[k])]};
+    const Bond& bond = law->bonds()[static_cast<std::size_t>(bonds[k])];
+    return BondRecord{static_cast<std::int32_t>(bond.serial), bond};
   });
   put_span<BondFailureEvent>(b, events);
   put(b, tallies);
@@ -225,8 +238,8 @@ private:
 
 } // namespace
 
-void assemble(Simulation& local, Exchange& exchange, Simulation* whole) {
-  Bytes mine = pack(local, exchange);
+void assemble(Simulation& local, Simulation* whole) {
+  Bytes mine = pack(local);
   if (!whole) {
     gather_each(std::move(mine), [](Bytes&&) {});
     return;

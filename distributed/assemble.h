@@ -19,6 +19,6 @@ namespace cemdem::distributed {
 // rank's simulation was; it receives the particles (in id order), pairs and
 // their outputs, bonds and failure events, wall contacts and reactions,
 // tallies (summed in rank order) and clock.
-void assemble(Simulation& local, Exchange& exchange, Simulation* whole);
+void assemble(Simulation& local, Simulation* whole);
 
 } // namespace cemdem::distributed

@@ -160,7 +160,8 @@ double stable_time_step(Simulation& local, Exchange& exchange, BondedHertzMindli
 CaseBonds install_case_bonds(Simulation& local, Exchange& exchange, Simulation* whole,
                              const BondParameters& bp) {
   BondedHertzMindlinLaw& law = bonded_law(local);
-  const std::size_t store = law.bonds().size();
+  // The serial store's size: rank 0's whole one (each rank holds its own bonds).
+  const std::size_t store = whole ? bonded_law(*whole).bonds().size() : 0;
   // The serial installation rebuilds the list twice (resolve_bond_options,
   // install_bonds) on particles that do not move between: one rebuild here,
   // and the serial build count, which a checkpoint keeps.
@@ -183,7 +184,7 @@ CaseBonds install_case_bonds(Simulation& local, Exchange& exchange, Simulation* 
   // Local order is id order: the candidate's i is its a (bond_candidates).
   const Particles& p = local.particles;
   PairList& pairs = local.pairs();
-  law.bonds().resize(store + d.installed);
+  law.reserve_bonds(mine.size());
   for (const Placement& m : mine) {
     const BondCandidate& c = cand[m.candidate];
     const std::uint32_t i = pairs.i[c.pair], j = pairs.j[c.pair];
@@ -191,15 +192,15 @@ CaseBonds install_case_bonds(Simulation& local, Exchange& exchange, Simulation* 
       throw Error("distributed: the particles are not in increasing id order");
     const Vec3 x = local.domain.minimum_image(p.x[j] - p.x[i]);
     pairs.state[c.pair].bond =
-        law.set_bond(static_cast<std::size_t>(m.index),
-                     new_bond(d.options, c.a, c.b, p.radius[i], p.radius[j], x));
+        law.add_bond(new_bond(d.options, c.a, c.b, p.radius[i], p.radius[j], x),
+                     static_cast<std::uint32_t>(m.index));
   }
   const double stable = stable_time_step(local, exchange, law);
   limit_time_step_to_bonds(local, stable);
 
   if (whole)
     bonded_law(*whole).bonds().resize(store + d.installed);
-  assemble(local, exchange, whole);
+  assemble(local, whole);
   CaseBonds result{d.options, {}};
   if (whole) {
     limit_time_step_to_bonds(*whole, stable);

@@ -20,19 +20,16 @@
 // once); rank 0 gathers them (ids, radii, distance: 40 B each) and every
 // owned grain's radius (16 B), makes the choices as the serial code makes
 // them (the same functions, on the same numbers in the same order), and
-// sends each rank which of its candidates to bond and at which store index.
-// Each rank makes its bonds and sizes its store to the whole (the contract
-// of exchange.h: PairState::bond indexes one global store; the entries of
-// bonds other ranks carry are not current on a rank, as for the bonds they
-// step). The stable time step is a maximum over particles of sums over each
-// particle's bonds: each rank sums its owned particles' bonds in the serial
-// order (Exchange::bonded_pairs_of_owned brings the bonds other ranks
-// compute), and the largest value over the ranks is the serial one (a
-// ghost's partial sum of positive terms, rounded in the same order, never
-// exceeds its owner's whole one). Rank 0's assembled state (assemble.h), from
-// which the outputs are written, takes the bonds in one gather; the realised
-// cement content counts every bond of the store, broken ones whose grains
-// may now sit on any two ranks included, and is taken there.
+// sends each rank which of its candidates to bond and at which index of the
+// serial store. Each rank adds its bonds to its own store with those serial
+// indices (exchange.h, BondRecord). The stable time step is a maximum over particles of sums over
+// each particle's bonds: each rank sums its owned particles' bonds in the serial order
+// (Exchange::bonded_pairs_of_owned brings the bonds other ranks compute), and the largest value
+// over the ranks is the serial one (a ghost's partial sum of positive terms, rounded in the same
+// order, never exceeds its owner's whole one). Rank 0's assembled state (assemble.h), from which
+// the outputs are written, takes the bonds in one gather; the realised cement content counts every
+// bond of the store, broken ones whose grains may now sit on any two ranks included, and is taken
+// there.
 
 #include "dem/bond_installation.h"
 #include "distributed/exchange.h"

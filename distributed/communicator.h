@@ -51,7 +51,7 @@ std::uint64_t sum(std::uint64_t here);
 // time beside what it makes of them; `take` is not called elsewhere. A part
 // may exceed 2 GiB (MPI counts are ints): it travels in pieces of at most
 // `piece` bytes. A whole state gathered for output reaches 2 GiB in all at
-// about 1.6 million bonded grains (bench/RESULTS.md, issue 26).
+// about 1.7 million bonded grains (1.2 kB each; bench/RESULTS.md, issue 26).
 void gather_each(Bytes mine, const std::function<void(Bytes&&)>& take,
                  std::size_t piece = std::size_t{1} << 30);
 // Every rank's bytes on rank 0, in rank order (empty elsewhere).

@@ -212,8 +212,8 @@ PairList Exchange::bonded_pairs_of_owned(Simulation& sim) {
     throw Error("distributed: the pair law '" + sim.pair_interaction().name() +
                 "' carries no bonds");
   const PairList& computed = sim.pairs();
-  // Per rank, the bond index of each pair whose outputs go there (in the
-  // order of those), and the records of the bonded ones.
+  // Per rank, whether each pair whose outputs go there is bonded (0) or not
+  // (-1), in the order of those, and the records of the bonded ones.
   std::vector<Bytes> out(n_ranks);
   std::vector<std::int32_t> index;
   std::vector<BondRecord> records;
@@ -224,9 +224,11 @@ PairList Exchange::bonded_pairs_of_owned(Simulation& sim) {
     records.clear();
     for (std::uint32_t q : send_outputs_[d]) {
       const std::int32_t b = computed.state[q].bond;
-      index.push_back(b);
-      if (b >= 0)
-        records.push_back({b, law->bonds()[static_cast<std::size_t>(b)]});
+      index.push_back(b < 0 ? -1 : 0);
+      if (b >= 0) {
+        const Bond& bond = law->bonds()[static_cast<std::size_t>(b)];
+        records.push_back({static_cast<std::int32_t>(bond.serial), bond});
+      }
     }
     put_span<std::int32_t>(out[d], index);
     put_span<BondRecord>(out[d], records);
@@ -237,12 +239,26 @@ PairList Exchange::bonded_pairs_of_owned(Simulation& sim) {
     if (s == me)
       continue;
     Reader r(in[s]);
-    const auto b = r.get_vector<std::int32_t>();
-    remote.insert(remote.end(), b.begin(), b.end());
-    for (const BondRecord& rec : r.get_vector<BondRecord>())
-      law->bonds()[static_cast<std::size_t>(rec.index)] = rec.bond;
+    const std::size_t first = remote.size();
+    r.append_to(remote);
+    // The bonded ones' records, in the same order, into this rank's store.
+    const auto got = r.get_vector<BondRecord>();
+    law->reserve_bonds(got.size());
+    std::size_t next = 0;
+    for (std::size_t k = first; k < remote.size(); ++k)
+      if (remote[k] >= 0) {
+        if (next == got.size())
+          throw Error("distributed: fewer bond records than bonded pairs from rank " +
+                      std::to_string(s));
+        remote[k] = static_cast<std::int32_t>(law->bonds().size());
+        law->bonds().push_back(got[next++].bond);
+      }
   }
   PairList bonded;
+  const std::size_t n_bonded = law->bonds().size(); // an upper bound
+  bonded.i.reserve(n_bonded);
+  bonded.j.reserve(n_bonded);
+  bonded.state.reserve(n_bonded);
   for (std::size_t q = 0; q < gather_.size(); ++q) {
     const std::uint32_t f = from_[q];
     const std::int32_t b = f & kRemote ? remote[f & ~kRemote] : computed.state[f].bond;

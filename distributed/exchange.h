@@ -54,10 +54,11 @@ struct PairRecord {
   PairState state;
 };
 
-// A bond's record, going with the pair that carries it (PairState::bond
-// indexes the bond store, which every rank holds at its whole size; an entry
-// is current only on the rank computing its pair, and on the rank owning
-// the pair's other grain right after a bond installation).
+// A bond's record, going with the pair that carries it. `index` is its
+// serial index (Bond::serial), by which it is known between ranks: a rank's
+// bond store holds its own bonds only, and PairState::bond indexes that
+// store. A rank's own bonds are those of the pairs it computes and those
+// that broke on it since the output last took their failure events.
 struct BondRecord {
   std::int32_t index;
   Bond bond;
@@ -108,9 +109,9 @@ public:
 
   // Every bonded pair of an owned particle, ordered by (i, j) as one serial
   // list would hold them: those computed here, and those the rank owning
-  // the lower id computes, whose bond indices and records come in (one
-  // all-to-all; the records go into this rank's bond store). What a sum
-  // over a particle's bonds in the serial order needs (collective).
+  // the lower id computes, whose bond records come in (one all-to-all; they
+  // join this rank's bond store until its next rebuild). What a sum over a
+  // particle's bonds in the serial order needs (collective).
   PairList bonded_pairs_of_owned(Simulation& sim);
 
   std::size_t owned() const { return owned_; }
@@ -122,11 +123,6 @@ public:
   void add_traffic(const Traffic& t);
   // Ranks this one sends ghosts to.
   std::size_t ghost_partners() const;
-
-  // The bond records of the bonds that broke on this rank: the only copy of
-  // their final state (migration.cc keeps it up to date).
-  const std::vector<std::int32_t>& broken_here() const { return broken_here_; }
-  void note_broken(std::int32_t bond) { broken_here_.push_back(bond); }
 
 private:
   // New cuts when the owned counts are out of balance (collective).
@@ -142,6 +138,9 @@ private:
   // and work stay with rank 0.
   void split_walls(Simulation& sim, const std::function<bool(GlobalId)>& mine);
   void exchange_remote_pairs(Simulation& sim);
+  // Drops from the bond store every bond that is not this rank's own
+  // (BondRecord) and renumbers PairState::bond: after each new list.
+  void keep_own_bonds(Simulation& sim);
   void check_finite(const Simulation& sim) const;
 
   Slabs slabs_;
@@ -164,7 +163,6 @@ private:
   std::vector<std::uint32_t> from_;
   std::vector<PairOutput> out_all_;
   std::vector<double> send_buf_, recv_buf_;
-  std::vector<std::int32_t> broken_here_;
   // Scratch of boundary_sums.
   std::vector<ContactShare> shares_;
   std::vector<std::byte> details_;

@@ -36,7 +36,7 @@ public:
     const std::size_t now = local_.steps_done();
     if (options_.stop_after_steps == 0 || now < options_.stop_after_steps)
       return;
-    assemble(local_, exchange_, whole_);
+    assemble(local_, whole_);
     if (whole_) {
       std::filesystem::create_directories(options_.output_dir);
       write_checkpoint(*whole_, options_);
@@ -46,7 +46,7 @@ public:
                       "; continue with --restart (on any number of ranks)");
   }
   Simulation* whole() override {
-    assemble(local_, exchange_, whole_);
+    assemble(local_, whole_);
     return whole_;
   }
   nlohmann::json distributed_report() override {

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <numeric>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace cemdem::distributed {
 
@@ -87,8 +89,12 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
       continue;
     }
     pairs_to[d].push_back(r);
-    if (s.bond >= 0)
-      bonds_to[d].push_back({s.bond, law->bonds()[static_cast<std::size_t>(s.bond)]});
+    if (s.bond >= 0) {
+      // Known by its serial index between ranks.
+      const Bond& b = law->bonds()[static_cast<std::size_t>(s.bond)];
+      pairs_to[d].back().state.bond = static_cast<std::int32_t>(b.serial);
+      bonds_to[d].push_back({static_cast<std::int32_t>(b.serial), b});
+    }
   }
   std::vector<Bytes> out(n_ranks);
   for (int d = 0; d < n_ranks; ++d) {
@@ -112,10 +118,17 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
     Reader r(in[s]);
     for (const Migrant& m : r.get_vector<Migrant>())
       staying.push_back(m);
-    for (const PairRecord& rec : r.get_vector<PairRecord>())
-      kept.push_back(rec);
-    for (const BondRecord& b : r.get_vector<BondRecord>())
-      law->bonds()[static_cast<std::size_t>(b.index)] = b.bond;
+    const std::size_t first = kept.size();
+    r.append_to(kept);
+    // The bonds join this rank's store; their pairs index them there.
+    std::unordered_map<std::int32_t, std::int32_t> local;
+    for (const BondRecord& b : r.get_vector<BondRecord>()) {
+      local[b.index] = static_cast<std::int32_t>(law->bonds().size());
+      law->bonds().push_back(b.bond);
+    }
+    for (std::size_t q = first; q < kept.size(); ++q)
+      if (kept[q].state.bond >= 0)
+        kept[q].state.bond = local.at(kept[q].state.bond);
     for (auto& b : sim.boundaries())
       for (BoundaryContacts* c : b->contact_histories())
         c->import(r.get_vector<std::byte>());
@@ -233,6 +246,7 @@ void Exchange::make_lists(Simulation& sim, const std::vector<PairRecord>& kept) 
                 " bonded pairs are farther apart than the ghost layer (" + std::to_string(width_) +
                 " m); their bonds would be lost");
   index_pairs(n, computed);
+  keep_own_bonds(sim);
   exchange_remote_pairs(sim);
 }
 
@@ -250,7 +264,34 @@ void Exchange::take_list(Simulation& sim, const std::vector<PairRecord>& pairs) 
     computed.state.push_back(r.state);
   }
   index_pairs(p.size(), computed);
+  keep_own_bonds(sim);
   exchange_remote_pairs(sim);
+}
+
+void Exchange::keep_own_bonds(Simulation& sim) {
+  BondedHertzMindlinLaw* law = bonded_law(sim);
+  if (!law)
+    return;
+  std::vector<Bond>& store = law->bonds();
+  std::vector<Bond> own;
+  own.reserve(
+      static_cast<std::size_t>(std::count_if(sim.pairs().state.begin(), sim.pairs().state.end(),
+                                             [](const PairState& s) { return s.bond >= 0; })));
+  for (PairState& s : sim.pairs().state)
+    if (s.bond >= 0) {
+      own.push_back(store[static_cast<std::size_t>(s.bond)]);
+      s.bond = static_cast<std::int32_t>(own.size() - 1);
+    }
+  // A bond that broke here is the pair's no more, but its final state is
+  // the output's until it takes the failure event (distributed/assemble.cc).
+  std::unordered_set<std::uint32_t> failed;
+  for (const BondFailureEvent& e : law->events())
+    failed.insert(e.bond);
+  if (!failed.empty())
+    for (const Bond& b : store)
+      if (!b.intact() && failed.contains(b.serial))
+        own.push_back(b);
+  store = std::move(own);
 }
 
 void Exchange::exchange_remote_pairs(Simulation& sim) {

@@ -67,8 +67,8 @@ std::unique_ptr<Exchange> decompose(Simulation& sim, double rebalance) {
 // The whole state on rank 0 (`whole`, null elsewhere; collective):
 // particles, pairs, bonds and events, boundaries (assemble.h), the cell's
 // control and the gauges.
-void gather_whole(TriaxialSystem& local, Exchange& exchange, TriaxialSystem* whole) {
-  assemble(local.sim, exchange, whole ? &whole->sim : nullptr);
+void gather_whole(TriaxialSystem& local, TriaxialSystem* whole) {
+  assemble(local.sim, whole ? &whole->sim : nullptr);
   if (whole) {
     MemoryArchive a;
     local.run->save(a);
@@ -100,7 +100,7 @@ SpecimenReport generate_decomposed(TriaxialSystem& local, TriaxialSystem* whole,
         decompose(local.sim, cs.simulation.rebalance_threshold, ghost_width(local.sim, r_max));
   });
   local.run->gauge().zero();
-  gather_whole(local, *exchange, whole);
+  gather_whole(local, whole);
   double time_step = 0; // [s]
   SpecimenReport rep;
   if (whole) {
@@ -128,7 +128,7 @@ public:
       : local_(local), exchange_(exchange), whole_(whole), out_(out), checkpoints_(checkpoints),
         lateral_start_(lateral_times()) {}
 
-  void sync() { gather_whole(local_, *exchange_, whole_); }
+  void sync() { gather_whole(local_, whole_); }
 
   void begin_stage(std::size_t number, const Stage& g) override {
     if (out_)

@@ -62,7 +62,7 @@ foreach(n 2 4)
 endforeach()
 
 # The byte collectives in pieces (a whole state passes MPI's int counts at
-# about 1.6 million bonded grains), on 3 ranks.
+# about 1.7 million bonded grains), on 3 ranks.
 add_executable(test_communicator test_communicator.cc)
 target_link_libraries(test_communicator PRIVATE cemdem_distributed cemdem_warnings)
 target_include_directories(test_communicator PRIVATE ${PROJECT_SOURCE_DIR})
@@ -70,6 +70,10 @@ add_test(NAME mpi_communicator_3
          COMMAND ${CEMDEM_MPIRUN} --oversubscribe --allow-run-as-root -np 3
                  $<TARGET_FILE:test_communicator>)
 set_tests_properties(mpi_communicator_3 PROPERTIES LABELS mpi TIMEOUT 120 PROCESSORS 2)
+add_test(NAME mpi_communicator_large_2
+         COMMAND ${CEMDEM_MPIRUN} --oversubscribe --allow-run-as-root -np 2
+                 $<TARGET_FILE:test_communicator> --large)
+set_tests_properties(mpi_communicator_large_2 PROPERTIES LABELS "mpi;slow" TIMEOUT 600 PROCESSORS 2)
 
 # The slabs on their own: no MPI.
 cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)

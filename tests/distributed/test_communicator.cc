@@ -2,8 +2,10 @@
 // ranks): parts split into pieces smaller than themselves arrive whole, in
 // rank order, on rank 0; a broadcast in pieces arrives whole on every rank;
 // a message read past its end is refused. The pieces stand in for MPI's int
-// counts, which a whole state gathered for output passes at about 1.6
-// million bonded grains. Exit status 0 when every check holds on every rank.
+// counts, which a whole state gathered for output passes at about 1.7
+// million bonded grains. With --large (label slow: 2 GiB on two ranks), the
+// last rank's part is 2^31 + 13 bytes, sent in the default pieces. Exit
+// status 0 when every check holds on every rank.
 
 #include "base/error.h"
 #include "distributed/communicator.h"
@@ -35,8 +37,36 @@ Bytes part_of(int r) {
 
 } // namespace
 
+// A part beyond MPI's int counts from the last rank, its bytes checked on
+// rank 0 without a second copy.
+void large_part() {
+  constexpr std::size_t size = (std::size_t{1} << 31) + 13;
+  const auto byte = [](std::size_t k) {
+    return static_cast<std::byte>((k * 131 + k / 4099) & 0xff);
+  };
+  Bytes mine;
+  if (rank() == ranks() - 1) {
+    mine.resize(size);
+    for (std::size_t k = 0; k < size; ++k)
+      mine[k] = byte(k);
+  }
+  int next = 0;
+  gather_each(std::move(mine), [&](Bytes&& got) {
+    const bool last = next == ranks() - 1;
+    bool same = got.size() == (last ? size : 0);
+    for (std::size_t k = 0; same && k < got.size(); ++k)
+      same = got[k] == byte(k);
+    expect(same, "rank " + std::to_string(next) + "'s large part differs");
+    ++next;
+  });
+}
+
 int main(int argc, char** argv) {
   MpiSession mpi(argc, argv);
+  if (argc > 1 && std::string(argv[1]) == "--large") {
+    large_part();
+    return failures == 0 ? 0 : 1;
+  }
   for (std::size_t piece : {std::size_t{1}, std::size_t{4}, std::size_t{7}, std::size_t{1} << 30}) {
     const std::string at = " (pieces of " + std::to_string(piece) + " bytes)";
     int next = 0;
