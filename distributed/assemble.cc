@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <numeric>
 #include <span>
-#include <unordered_set>
 
 namespace cemdem::distributed {
 
@@ -57,14 +56,8 @@ Bytes pack(Simulation& local) {
     // final state from now on, and this rank's next rebuild drops them
     // (Exchange::keep_own_bonds).
     events = law->take_events();
-    std::unordered_set<std::uint32_t> failed;
-    for (const BondFailureEvent& e : events)
-      failed.insert(e.bond);
-    const std::vector<Bond>& store = law->bonds();
-    if (!failed.empty())
-      for (std::size_t k = 0; k < store.size(); ++k)
-        if (!store[k].intact() && failed.contains(store[k].serial))
-          bonds.push_back(static_cast<std::int32_t>(k));
+    for (std::int32_t k : broken_bonds_of(*law, events))
+      bonds.push_back(k);
   }
   const StepTallies t = local.tallies();
   const Tallies tallies{t.dissipated, t.work_gravity, law ? law->energy_released() : 0.0};

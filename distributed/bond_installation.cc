@@ -30,7 +30,7 @@ struct Decision {
 };
 
 // One of a rank's new bonds: its candidate (index in the rank's list) and
-// its index in the bond store.
+// its index in the serial bond store (Bond::serial).
 struct Placement {
   std::uint64_t candidate;
   std::int32_t index;

@@ -20,6 +20,7 @@
 // with the history of the pairs it computes (contact, bond record) and of
 // its wall contacts; then the ghosts and pair lists are made anew.
 
+#include "dem/bond_carrier.h"
 #include "dem/parallel_bond.h"
 #include "dem/simulation.h"
 #include "distributed/communicator.h"
@@ -29,7 +30,12 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
+
+namespace cemdem {
+class BondedHertzMindlinLaw;
+}
 
 namespace cemdem::distributed {
 
@@ -63,6 +69,12 @@ struct BondRecord {
   std::int32_t index;
   Bond bond;
 };
+
+// The store indices of the broken bonds in `law`'s store that `events`
+// name: bonds that broke on this rank, whose final state is the output's
+// until an assembly takes the events.
+std::vector<std::int32_t> broken_bonds_of(const BondedHertzMindlinLaw& law,
+                                          std::span<const BondFailureEvent> events);
 
 // The ghost layer: the interaction range 2 r_max + skin, and one more skin
 // for bonded pairs, which stay in the list beyond it until they break [m].

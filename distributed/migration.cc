@@ -284,14 +284,24 @@ void Exchange::keep_own_bonds(Simulation& sim) {
     }
   // A bond that broke here is the pair's no more, but its final state is
   // the output's until it takes the failure event (distributed/assemble.cc).
-  std::unordered_set<std::uint32_t> failed;
-  for (const BondFailureEvent& e : law->events())
-    failed.insert(e.bond);
-  if (!failed.empty())
-    for (const Bond& b : store)
-      if (!b.intact() && failed.contains(b.serial))
-        own.push_back(b);
+  for (std::int32_t k : broken_bonds_of(*law, law->events()))
+    own.push_back(store[static_cast<std::size_t>(k)]);
   store = std::move(own);
+}
+
+std::vector<std::int32_t> broken_bonds_of(const BondedHertzMindlinLaw& law,
+                                          std::span<const BondFailureEvent> events) {
+  std::vector<std::int32_t> found;
+  if (events.empty())
+    return found;
+  std::unordered_set<std::uint32_t> failed;
+  for (const BondFailureEvent& e : events)
+    failed.insert(e.bond);
+  const std::vector<Bond>& store = law.bonds();
+  for (std::size_t k = 0; k < store.size(); ++k)
+    if (!store[k].intact() && failed.contains(store[k].serial))
+      found.push_back(static_cast<std::int32_t>(k));
+  return found;
 }
 
 void Exchange::exchange_remote_pairs(Simulation& sim) {
