@@ -105,7 +105,9 @@ bool FacetNeighbors::stale(const std::vector<std::array<double, 3>>& x, const Pa
   if (drift)
     if (const double a = mark_.approach(*drift); std::isfinite(a))
       return a + std::sqrt(dn) >= skin;
-  if (!std::equal(ids_.begin(), ids_.end(), p.id.begin()))
+  // A rank's grain that was a ghost at the build has no candidates: the
+  // same ids with another owner are another list (distributed/).
+  if (!std::equal(ids_.begin(), ids_.end(), p.id.begin()) || p.ghost != ghosts_)
     return true;
   // A growing radius (specimen generation) eats into the skin like motion.
   // Maxima are exact in any order: the same answer on any number of threads.
@@ -171,6 +173,7 @@ void FacetNeighbors::update(const std::vector<Facet>& facets,
     items_.insert(items_.end(), chunks_[chunk].begin(), chunks_[chunk].end());
   }
   ids_ = p.id;
+  ghosts_ = p.ghost;
   x_particles_ = p.x;
   radii_ = p.radius;
   x_nodes_ = x;

@@ -146,6 +146,7 @@ private:
   std::vector<std::uint32_t> start_{0}, items_, near_;
   std::vector<std::vector<std::uint32_t>> chunks_ = std::vector<std::vector<std::uint32_t>>(64);
   std::vector<GlobalId> ids_;
+  std::vector<std::uint8_t> ghosts_;
   std::vector<Vec3> x_particles_;
   std::vector<double> radii_;
   std::vector<std::array<double, 3>> x_nodes_;

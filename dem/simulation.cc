@@ -442,9 +442,16 @@ void declare_simulation_parameters(ParameterSet& prm) {
                         "rebuilds, for memory locality (0: never) [-].");
     prm.declare_double("rebalance threshold", 1.2, 1.0, 1e300,
                        "Under mpirun: at a list rebuild where the largest number of particles "
-                       "a rank owns exceeds this multiple of the mean, the slabs are cut anew "
-                       "with as many particles in each (the trajectory stays the same bits); "
-                       "a large value (1e300) never re-cuts [-].");
+                       "a rank owns exceeds this multiple of the mean, the space is cut anew "
+                       "with as many particles in each rank's box (the trajectory stays the "
+                       "same bits); a large value (1e300) never re-cuts [-].");
+    prm.declare_selection("decomposition", "bisection", "bisection|slabs",
+                          "Under mpirun: how the space is cut into one box per rank. "
+                          "'bisection': recursive coordinate bisection, each cut across the "
+                          "axis its particles spread farthest along (boxes near cubes: the "
+                          "fewest ghosts beyond 2 ranks); 'slabs': every cut across one axis "
+                          "(at most two neighbours per rank). Either gives the same trajectory "
+                          "bits; only the traffic differs.");
   }
   {
     Subsection s(prm, "Domain");
@@ -477,6 +484,7 @@ SimulationSettings parse_simulation_parameters(ParameterSet& prm) {
     st.skin = prm.get_double("skin");
     st.sort_interval = static_cast<int>(prm.get_integer("sort interval"));
     st.rebalance_threshold = prm.get_double("rebalance threshold");
+    st.decomposition = prm.get("decomposition");
   }
   {
     Subsection s(prm, "Integration");

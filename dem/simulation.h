@@ -199,6 +199,7 @@ struct SimulationSettings {
   double skin = 0; // 0: 0.2 x smallest radius
   int sort_interval = 20;
   double rebalance_threshold = 1.2; // max / mean particles per rank (distributed/) [-]
+  std::string decomposition = "bisection"; // "bisection" or "slabs" (distributed/)
   Domain domain;
 };
 void declare_simulation_parameters(ParameterSet& prm);

@@ -3,7 +3,7 @@
 # StepExchange (dem/simulation.h) and the ghost flags of its particles.
 add_library(cemdem_distributed STATIC
   communicator.cc
-  slabs.cc
+  decomposition.cc
   exchange.cc
   migration.cc
   assemble.cc

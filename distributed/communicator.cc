@@ -88,15 +88,47 @@ std::vector<Bytes> all_to_all(const std::vector<Bytes>& out) {
   return in;
 }
 
-void all_to_all_doubles(const std::vector<double>& send, const std::vector<int>& send_counts,
-                        std::vector<double>& recv, const std::vector<int>& recv_counts) {
-  const int n = ranks();
-  std::vector<int> sdispl(n), rdispl(n);
-  std::exclusive_scan(send_counts.begin(), send_counts.end(), sdispl.begin(), 0);
-  std::exclusive_scan(recv_counts.begin(), recv_counts.end(), rdispl.begin(), 0);
-  check(MPI_Alltoallv(send.data(), send_counts.data(), sdispl.data(), MPI_DOUBLE, recv.data(),
-                      recv_counts.data(), rdispl.data(), MPI_DOUBLE, MPI_COMM_WORLD),
-        "MPI_Alltoallv");
+int exchange_with_partners(const std::vector<double>& send, const std::vector<int>& send_counts,
+                           std::vector<double>& recv, const std::vector<int>& recv_counts) {
+  // A tag of its own: these messages never match another exchange's.
+  constexpr int kTag = 7;
+  const int n = ranks(), me = rank();
+  std::vector<MPI_Request> requests;
+  requests.reserve(2 * static_cast<std::size_t>(n));
+  std::size_t at = 0;
+  for (int s = 0; s < n; ++s) {
+    if (recv_counts[s] > 0 && s != me) {
+      requests.emplace_back();
+      check(MPI_Irecv(recv.data() + at, recv_counts[s], MPI_DOUBLE, s, kTag, MPI_COMM_WORLD,
+                      &requests.back()),
+            "MPI_Irecv");
+    }
+    at += static_cast<std::size_t>(recv_counts[s]);
+  }
+  int partners = 0;
+  at = 0;
+  for (int d = 0; d < n; ++d) {
+    if (send_counts[d] > 0 && d != me) {
+      requests.emplace_back();
+      check(MPI_Isend(send.data() + at, send_counts[d], MPI_DOUBLE, d, kTag, MPI_COMM_WORLD,
+                      &requests.back()),
+            "MPI_Isend");
+      ++partners;
+    }
+    at += static_cast<std::size_t>(send_counts[d]);
+  }
+  if (send_counts[me] != recv_counts[me])
+    throw Error("distributed: a rank's own part changes size in the exchange");
+  if (send_counts[me] > 0) {
+    const auto own = [&](const std::vector<int>& counts) {
+      return std::accumulate(counts.begin(), counts.begin() + me, std::size_t{0});
+    };
+    std::copy_n(send.begin() + static_cast<std::ptrdiff_t>(own(send_counts)), send_counts[me],
+                recv.begin() + static_cast<std::ptrdiff_t>(own(recv_counts)));
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
+        "MPI_Waitall");
+  return partners;
 }
 
 bool any(bool here) {

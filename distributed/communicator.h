@@ -40,9 +40,13 @@ int ranks();
 // result[s] (out.size() == ranks()).
 std::vector<Bytes> all_to_all(const std::vector<Bytes>& out);
 // The same for doubles with the counts known on both sides (the refresh of
-// ghosts, the pair outputs): `recv` must already hold the sum of recv_counts.
-void all_to_all_doubles(const std::vector<double>& send, const std::vector<int>& send_counts,
-                        std::vector<double>& recv, const std::vector<int>& recv_counts);
+// ghosts, the pair outputs: each rank's send count to d is d's receive
+// count from it), in messages to and from the ranks with a nonzero count
+// only: a rank's partners, not every rank, as an MPI_Alltoallv would visit.
+// `recv` must already hold the sum of recv_counts. Returns the number of
+// ranks this rank sent to.
+int exchange_with_partners(const std::vector<double>& send, const std::vector<int>& send_counts,
+                           std::vector<double>& recv, const std::vector<int>& recv_counts);
 bool any(bool here);
 double max(double here);
 std::uint64_t sum(std::uint64_t here);

@@ -20,19 +20,21 @@ constexpr int kDoublesPerGhost = 9;  // x, v, w
 constexpr int kDoublesPerOutput = 9; // force, torque_i, torque_j
 static_assert(sizeof(PairOutput) == kDoublesPerOutput * sizeof(double));
 
-// Runs `collective`, adding its time to `t`.
+// Runs `communication`, adding its time to `t`; a collective by default.
 template <class F>
-auto timed(Traffic& t, F&& collective) {
+auto timed(Traffic& t, F&& communication, bool collective = true) {
   const auto start = std::chrono::steady_clock::now();
   struct Stop {
     Traffic& t;
     std::chrono::steady_clock::time_point start;
+    bool collective;
     ~Stop() {
       t.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      ++t.collectives;
+      if (collective)
+        ++t.collectives;
     }
-  } stop{t, start};
-  return collective();
+  } stop{t, start, collective};
+  return communication();
 }
 
 std::uint64_t bytes_of(const std::vector<int>& counts_in_doubles) {
@@ -65,8 +67,13 @@ void Exchange::after_drift(Simulation& sim) {
   for (int c : ghost_recv_counts_)
     in += static_cast<std::size_t>(c);
   recv_buf_.resize(in);
-  timed(traffic_,
-        [&] { all_to_all_doubles(send_buf_, ghost_send_counts_, recv_buf_, ghost_recv_counts_); });
+  traffic_.messages += static_cast<std::uint64_t>(timed(
+      traffic_,
+      [&] {
+        return exchange_with_partners(send_buf_, ghost_send_counts_, recv_buf_,
+                                      ghost_recv_counts_);
+      },
+      false));
   ++traffic_.steps;
   traffic_.ghost_bytes += bytes_of(ghost_send_counts_);
   std::size_t at = 0;
@@ -97,8 +104,12 @@ void Exchange::pair_forces(Simulation& sim, std::vector<PairOutput>& out, Energy
   for (int c : out_recv_counts_)
     in += static_cast<std::size_t>(c);
   recv_buf_.resize(in);
-  timed(traffic_,
-        [&] { all_to_all_doubles(send_buf_, out_send_counts_, recv_buf_, out_recv_counts_); });
+  traffic_.messages += static_cast<std::uint64_t>(timed(
+      traffic_,
+      [&] {
+        return exchange_with_partners(send_buf_, out_send_counts_, recv_buf_, out_recv_counts_);
+      },
+      false));
   traffic_.output_bytes += bytes_of(out_send_counts_);
 
   out_all_.resize(gather_.size());
@@ -134,22 +145,20 @@ void Exchange::rebalance(Simulation& sim) {
   if (!(most > rebalance_ * mean))
     return;
   const Particles& p = sim.particles;
-  std::vector<double> mine;
+  std::vector<Vec3> mine;
   mine.reserve(owned_);
   for (std::size_t k = 0; k < p.size(); ++k)
     if (!p.is_ghost(k))
-      mine.push_back((sim.domain.any_periodic() ? sim.domain.wrap(p.x[k]) : p.x[k])[slabs_.axis()]);
+      mine.push_back(p.x[k]);
   Bytes b;
-  put_span<double>(b, mine);
-  std::vector<double> all;
-  for (const Bytes& part : all_gather(b)) {
-    const auto c = Reader(part).get_vector<double>();
-    all.insert(all.end(), c.begin(), c.end());
-  }
-  slabs_.recut(std::move(all));
+  put_span<Vec3>(b, mine);
+  std::vector<Vec3> all;
+  for (const Bytes& part : all_gather(b))
+    Reader(part).append_to(all);
+  cuts_.recut(all);
   ++recuts_;
   if (rank() == 0)
-    std::cerr << "cemdem: note: slabs cut anew at step " << sim.steps_done() << ": a rank owned "
+    std::cerr << "cemdem: note: " << to_string(cuts_.kind()) << " cut anew at step " << sim.steps_done() << ": a rank owned "
               << most / mean << " x the mean number of particles (rebalance threshold "
               << rebalance_ << ")\n";
 }
@@ -164,6 +173,7 @@ void Exchange::add_traffic(const Traffic& t) {
   traffic_.output_bytes += t.output_bytes;
   traffic_.boundary_bytes += t.boundary_bytes;
   traffic_.collectives += t.collectives;
+  traffic_.messages += t.messages;
   traffic_.seconds += t.seconds;
 }
 
@@ -197,12 +207,16 @@ nlohmann::json traffic_report(const Exchange& exchange, const StepTimes& times) 
                     {"output_bytes_per_step", static_cast<double>(t.output_bytes) / steps},
                     {"boundary_bytes_per_step", static_cast<double>(t.boundary_bytes) / steps},
                     {"collectives_per_step", static_cast<double>(t.collectives) / steps},
-                    {"collective_s_per_step", t.seconds / steps},
+                    {"messages_per_step", static_cast<double>(t.messages) / steps},
+                    {"communication_s_per_step", t.seconds / steps},
                     {"wall_s_per_step", r.times.wall / steps},
                     {"lateral_s_per_step", r.times.lateral / steps},
                     {"sleeve_steps_s_per_step", r.times.sleeve_steps / steps}});
   }
-  return {{"ranks", ranks()}, {"recuts", exchange.recuts()}, {"per_rank", rows}};
+  return {{"ranks", ranks()},
+          {"decomposition", to_string(exchange.decomposition().kind())},
+          {"recuts", exchange.recuts()},
+          {"per_rank", rows}};
 }
 
 PairList Exchange::bonded_pairs_of_owned(Simulation& sim) {
@@ -282,8 +296,8 @@ void Exchange::rebuild(Simulation& sim) {
 }
 
 void Exchange::decompose(Simulation& sim) {
-  if (ranks() != slabs_.ranks())
-    throw Error("distributed: " + std::to_string(slabs_.ranks()) + " slabs for " +
+  if (ranks() != cuts_.ranks())
+    throw Error("distributed: " + std::to_string(cuts_.ranks()) + " boxes for " +
                 std::to_string(ranks()) + " ranks");
   const int me = rank();
   Particles& p = sim.particles;
@@ -293,7 +307,7 @@ void Exchange::decompose(Simulation& sim) {
     if (k > 0 && !(p.id[k - 1] < p.id[k]))
       throw Error("distributed: the particles are not in increasing id order");
     // Where the last build left it (wrapped): a position in the box.
-    dest[k] = slabs_.owner(sim.domain.any_periodic() ? sim.domain.wrap(p.x[k]) : p.x[k]);
+    dest[k] = cuts_.owner(sim.domain.any_periodic() ? sim.domain.wrap(p.x[k]) : p.x[k]);
     if (dest[k] == me)
       owned.push_back({p.id[k], p.x[k], p.v[k], p.w[k], p.f[k], p.t[k], p.radius[k], p.mass[k],
                        p.inertia[k], p.material[k], p.fixed[k]});

@@ -16,7 +16,7 @@
 // A step: the ghosts' positions, velocities and spins after the drift (one
 // all-to-all), the rebuild decision over all ranks, the pair outputs of the
 // pairs whose higher-id particle another rank owns (one all-to-all). At a
-// rebuild, every owned particle whose slab changed moves to its new owner
+// rebuild, every owned particle whose box changed moves to its new owner
 // with the history of the pairs it computes (contact, bond record) and of
 // its wall contacts; then the ghosts and pair lists are made anew.
 
@@ -24,7 +24,7 @@
 #include "dem/parallel_bond.h"
 #include "dem/simulation.h"
 #include "distributed/communicator.h"
-#include "distributed/slabs.h"
+#include "distributed/decomposition.h"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -83,26 +83,26 @@ double ghost_width(Simulation& sim);
 // decomposition (a specimen's generation) [m].
 double ghost_width(Simulation& sim, double r_max);
 
-// What one rank sent and how long it spent in the step's collectives,
-// summed over the steps: the measured side of the scaling model
-// (bench/mpi/weak_scaling.py).
+// What one rank sent and how long it spent communicating, summed over the
+// steps: the measured side of the scaling model (bench/mpi/weak_scaling.py).
 struct Traffic {
   std::uint64_t steps = 0;
   std::uint64_t ghost_bytes = 0;    // ghost refresh: x, v, w of each ghost sent [B]
   std::uint64_t output_bytes = 0;   // outputs of pairs whose j another rank owns [B]
   std::uint64_t boundary_bytes = 0; // this rank's boundary contact shares [B]
   std::uint64_t collectives = 0;    // MPI collective calls
-  double seconds = 0;               // inside them, waiting for the others included [s]
+  std::uint64_t messages = 0;       // point-to-point messages to partners (ghosts, outputs)
+  double seconds = 0;               // in both, waiting for the others included [s]
 };
 
 class Exchange final : public StepExchange {
 public:
-  // `ghost_width`: how far beyond its slab a rank holds ghosts [m]; at least
+  // `ghost_width`: how far beyond its box a rank holds ghosts [m]; at least
   // the interaction range 2 r_max + skin.
-  // `rebalance`: the slabs are cut anew at a rebuild where the largest
+  // `rebalance`: the space is cut anew at a rebuild where the largest
   // count of owned particles exceeds this multiple of the mean [-].
-  Exchange(Slabs slabs, double ghost_width, double rebalance)
-      : slabs_(std::move(slabs)), width_(ghost_width), rebalance_(rebalance) {}
+  Exchange(Decomposition cuts, double ghost_width, double rebalance)
+      : cuts_(std::move(cuts)), width_(ghost_width), rebalance_(rebalance) {}
 
   // From a state every rank holds whole (set up the same way on every rank,
   // particles in id order; fresh or loaded from a checkpoint): keeps what
@@ -128,7 +128,7 @@ public:
 
   std::size_t owned() const { return owned_; }
   std::size_t ghosts() const { return owner_.size() - owned_; }
-  const Slabs& slabs() const { return slabs_; }
+  const Decomposition& decomposition() const { return cuts_; }
   std::size_t recuts() const { return recuts_; }
   const Traffic& traffic() const { return traffic_; }
   // Counts `t` as this exchange's own (a decomposition that replaces another).
@@ -155,7 +155,7 @@ private:
   void keep_own_bonds(Simulation& sim);
   void check_finite(const Simulation& sim) const;
 
-  Slabs slabs_;
+  Decomposition cuts_;
   double width_;     // [m]
   double rebalance_; // [-]
   std::size_t recuts_ = 0;

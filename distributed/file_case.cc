@@ -89,8 +89,10 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
 
   try {
     Simulation& sim = *setup.sim;
-    Exchange exchange(Slabs(sim.particles.x, sim.domain, ranks()), ghost_width(sim),
-                      parse_simulation_parameters(prm).rebalance_threshold);
+    const SimulationSettings st = parse_simulation_parameters(prm);
+    Exchange exchange(
+        Decomposition(sim.particles.x, sim.domain, ranks(), cut_kind(st.decomposition)),
+        ghost_width(sim), st.rebalance_threshold);
     exchange.decompose(sim);
     RankStepper stepper(sim, exchange, whole ? whole->sim.get() : nullptr, options);
     run_particle_file_steps(setup, stepper, options);

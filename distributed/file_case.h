@@ -1,7 +1,7 @@
 #pragma once
 // `mpirun -np N cemdem run CASE.prm` for the scenario "particles from file"
 // (dem/particle_file_case.h): the same case, files and summary, its
-// particles decomposed over the ranks in slabs (distributed/slabs.h).
+// particles decomposed over the ranks (distributed/decomposition.h).
 
 #include "base/parameters.h"
 #include "dem/run_options.h"

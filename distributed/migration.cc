@@ -62,7 +62,7 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
       continue;
     if (sim.domain.any_periodic())
       p.x[k] = sim.domain.wrap(p.x[k]);
-    dest[k] = slabs_.owner(p.x[k]);
+    dest[k] = cuts_.owner(p.x[k]);
   }
   // Per destination: the particles, the pairs they compute, their bonds,
   // then each wall's contacts.
@@ -139,12 +139,12 @@ void Exchange::make_ghosts(Simulation& sim, std::vector<Migrant> owned) {
   const int me = rank(), n_ranks = ranks();
   std::sort(owned.begin(), owned.end(),
             [](const Migrant& a, const Migrant& b) { return a.id < b.id; });
-  // Each owned particle to every rank whose slab is within the ghost width.
+  // Each owned particle to every rank whose box is within the ghost width.
   std::vector<std::vector<Migrant>> to(n_ranks);
   std::vector<int> near;
   for (const Migrant& m : owned) {
     near.clear();
-    slabs_.ghost_ranks(m.x, width_, near);
+    cuts_.ghost_ranks(m.x, width_, near);
     for (int d : near)
       to[d].push_back(m);
   }

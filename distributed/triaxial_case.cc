@@ -52,16 +52,18 @@ void copy_state(const TriaxialSystem& from, TriaxialSystem& to) {
   to.run->load(a);
 }
 
-// `rebalance`: Exchange's threshold [-]; `width`: the ghost layer [m].
-std::unique_ptr<Exchange> decompose(Simulation& sim, double rebalance, double width) {
-  auto e =
-      std::make_unique<Exchange>(Slabs(sim.particles.x, sim.domain, ranks()), width, rebalance);
+// `st`: the decomposition's kind and rebalance threshold; `width`: the
+// ghost layer [m].
+std::unique_ptr<Exchange> decompose(Simulation& sim, const SimulationSettings& st, double width) {
+  auto e = std::make_unique<Exchange>(
+      Decomposition(sim.particles.x, sim.domain, ranks(), cut_kind(st.decomposition)), width,
+      st.rebalance_threshold);
   e->decompose(sim);
   return e;
 }
 
-std::unique_ptr<Exchange> decompose(Simulation& sim, double rebalance) {
-  return decompose(sim, rebalance, ghost_width(sim));
+std::unique_ptr<Exchange> decompose(Simulation& sim, const SimulationSettings& st) {
+  return decompose(sim, st, ghost_width(sim));
 }
 
 // The whole state on rank 0 (`whole`, null elsewhere; collective):
@@ -79,7 +81,7 @@ void gather_whole(TriaxialSystem& local, TriaxialSystem* whole) {
 // The specimen generated over the ranks (collective). Every rank places the
 // grains as a serial run does (random sequential addition, replicated: a
 // small part of the set-up, bench/RESULTS.md), decomposes them before the
-// first step and steps its slab through the growth and the relaxation. Rank
+// first step and steps its box through the growth and the relaxation. Rank
 // 0's whole state then takes the report, the energy balance's reference and
 // the time step as a serial run does; every rank takes the time step from
 // it (the reference stays rank 0's: only its whole state's energy balance
@@ -97,7 +99,7 @@ SpecimenReport generate_decomposed(TriaxialSystem& local, TriaxialSystem* whole,
     if (whole)
       copy_state(local, *whole);
     exchange =
-        decompose(local.sim, cs.simulation.rebalance_threshold, ghost_width(local.sim, r_max));
+        decompose(local.sim, cs.simulation, ghost_width(local.sim, r_max));
   });
   local.run->gauge().zero();
   gather_whole(local, whole);
@@ -311,7 +313,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
         rep = generate_in_cell(*local.run, local.cs, prm, options);
         if (whole)
           copy_state(local, *whole);
-        exchange = decompose(local.sim, local.cs.simulation.rebalance_threshold);
+        exchange = decompose(local.sim, local.cs.simulation);
       } else {
         rep = generate_decomposed(local, whole.get(), exchange, prm, options);
       }
@@ -322,7 +324,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
         std::cerr << "cemdem: restarting from " << options.restart.string() << " at step "
                   << local.sim.steps_done() << " (stage " << loop.stage + 1 << ") on " << ranks()
                   << " ranks\n";
-      exchange = decompose(local.sim, local.cs.simulation.rebalance_threshold);
+      exchange = decompose(local.sim, local.cs.simulation);
     }
     if (root)
       checkpoints = std::make_unique<RunCheckpoints>(

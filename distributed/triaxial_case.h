@@ -1,15 +1,15 @@
 #pragma once
 // `mpirun -np N cemdem run CASE.prm` for the scenario "triaxial", with the
 // stacked-wall membrane or the FE sleeve: the case, files, summary and
-// checkpoints of a serial run, its grains decomposed over the ranks in slabs
-// (distributed/slabs.h).
+// checkpoints of a serial run, its grains decomposed over the ranks
+// (distributed/decomposition.h).
 //
 // The specimen's generation runs decomposed with the stacked walls: every
 // rank places the grains as a serial run does (replicated), then steps its
-// slab through their growth and relaxation. With the FE sleeve every rank
+// box through their growth and relaxation. With the FE sleeve every rank
 // still generates the whole specimen (the decomposed generation does not
 // give its serial bits yet). A bond installation runs on the decomposed
-// state (distributed/bond_installation.h). Each rank steps its slab; the
+// state (distributed/bond_installation.h). Each rank steps its box; the
 // platens' and rings' sums over their contacts are taken over every rank's
 // contacts in the serial order (one gather per step for all of them), so
 // that every rank's servos move alike and as in the serial run. The FE sleeve is replicated:

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Weak-scaling model of cemdem's slab decomposition for 1-1,024 ranks.
+"""Weak-scaling model of cemdem's decomposition (slabs or bisection) for 1-1,024 ranks.
 
 usage: weak_scaling.py SUMMARY_2RANKS.json [SUMMARY_4RANKS.json]
                        [--rate-serial R] [--rate-2ranks R] [--per-rank N]
@@ -19,20 +19,22 @@ weak-scaled specimen with N = per-rank x P grains:
   cube    the specimen grows in every direction, cut in slabs: a slab's
           thickness falls as P^(-1/3) x (per-rank volume)^(1/3), its ghosts
           grow as P^(2/3), and past ghost width = slab thickness the slabs fail;
-  rcb     the same cube cut in near-cubic subdomains (recursive bisection,
-          not implemented): ghosts n((1 + 2w/a)^3 - 1), 26 partners.
+  rcb     the same cube cut in near-cubic boxes (`Neighbor search/
+          decomposition = bisection`, the default): ghosts n((1 + 2w/a)^3 - 1),
+          26 partners.
 
 Communication per step and rank (the exchange of distributed/exchange.h):
-the ghost refresh and the pair outputs (two MPI_Alltoallv), the rebuild
-decision (MPI_Allreduce) and, in the triaxial cell, the boundary shares
-(MPI_Allgatherv of 64 B per boundary contact; the particles-from-file
-packing has none). Network assumptions (a typical InfiniBand EDR/HDR
+the ghost refresh and the pair outputs (point-to-point messages to the
+partners only, exchange_with_partners; before session 23 two MPI_Alltoallv,
+kept in the table for comparison), the rebuild decision (MPI_Allreduce)
+and, in the triaxial cell, the boundary shares (MPI_Allgatherv of 64 B per
+boundary contact; the particles-from-file packing has none). Network assumptions (a typical InfiniBand EDR/HDR
 cluster, stated, not measured): latency L = 1.5 us per message between
 nodes, 0.3 us inside a node, bandwidth B = 10 GB/s per node link, 16 ranks
 per node (64 nodes = 1,024 ranks). An Alltoallv over P ranks is costed as
 P - 1 message latencies (Open MPI's pairwise exchange visits every rank, even
-with zero counts) plus its bytes over B; the neighbour-only form (what
-LIGGGHTS and LAMMPS send: 2 or 26 partners) as partners x L.
+with zero counts) plus its bytes over B; the partners-only form (cemdem's
+now, and what LIGGGHTS and LAMMPS send: 2 or 26 partners) as partners x L.
 """
 import argparse, json, math
 
@@ -52,8 +54,10 @@ def measured(path):
     faces = 2
     ghost_b = sum(r["ghost_bytes_per_step"] for r in rows) / len(rows)
     out_b = sum(r["output_bytes_per_step"] for r in rows) / len(rows)
+    partners = sum(r["ghost_partners"] for r in rows) / len(rows)
     return {"ranks": d["ranks"], "n": n, "ghosts": g, "faces": faces,
-            "ghost_bytes": ghost_b, "output_bytes": out_b}
+            "ghost_bytes": ghost_b, "output_bytes": out_b, "partners": partners,
+            "decomposition": d.get("decomposition", "slabs")}
 
 
 def latency(p):
@@ -94,9 +98,10 @@ def main():
     n = a.per_rank or m2["n"]
     print("measured (50k packing):")
     for x in m:
-        print("  %d ranks: %.0f owned, %.0f ghosts (%d faces), %.0f B ghost refresh + %.0f B "
-              "pair outputs per step and rank" % (x["ranks"], x["n"], x["ghosts"], x["faces"],
-                                                  x["ghost_bytes"], x["output_bytes"]))
+        print("  %d ranks, %s: %.0f owned, %.0f ghosts, %.1f partners, %.0f B ghost refresh + "
+              "%.0f B pair outputs per step and rank" % (
+                  x["ranks"], x["decomposition"], x["n"], x["ghosts"], x["partners"],
+                  x["ghost_bytes"], x["output_bytes"]))
     print("model inputs: t_c = %.3g s per particle-step, a ghost costs alpha = %.2f owned "
           "particles, %.0f B per ghost per step, %.0f ghosts per slab face, %.0f grains per rank"
           % (t_c, alpha, b_ghost, g_face, n))
@@ -130,8 +135,16 @@ def main():
         return math.pi * d * h + math.pi * d * d / 2
 
     t1 = t_c * n
-    print("\nP, nodes | column: ghosts, ms/step, eff. (alltoallv / neighbour) | cube in slabs: "
-          "eff. | rcb: ghosts, eff. (neighbour) | triaxial column + boundary shares: eff.")
+    # The model's rcb ghosts beside a measured bisection of the packing
+    # itself (n grains per rank of the measured box, not the weak scaling's).
+    for x in m:
+        if x["decomposition"] == "bisection" and x["ranks"] > 2:
+            a_box = x["n"] ** (1 / 3)
+            print("  %d ranks, bisection of the measured box: %.0f ghosts measured; a cube of "
+                  "its %.0f grains with 26 neighbours would have %.0f" % (
+                      x["ranks"], x["ghosts"], x["n"], (a_box + 2 * w) ** 3 - a_box ** 3))
+    print("\nP, nodes | column: ghosts, ms/step, eff. (alltoallv / partners) | cube in slabs: "
+          "eff. | rcb: ghosts, eff. | triaxial column + boundary shares: eff.")
     for p in [1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024]:
         gc, pc = ghosts("column", p)
         tc_a = step_time(p, n, gc, pc, b_ghost, t_c, alpha, None, False)
@@ -141,7 +154,7 @@ def main():
                 if math.isfinite(gs) else 0.0)
         gr, pr = ghosts("rcb", p)
         tr = step_time(p, n, gr if p > 1 else 0, pr, b_ghost, t_c, alpha, None, True)
-        tb = step_time(p, n, gc, pc, b_ghost, t_c, alpha, boundary, False)
+        tb = step_time(p, n, gc, pc, b_ghost, t_c, alpha, boundary, True)
         print("%5d %4d | %6.0f %7.3f %5.2f / %5.2f | %s | %6.0f %5.2f | %5.2f" % (
             p, max(1, p // RANKS_PER_NODE), gc, tc_a * 1e3, t1 / tc_a, t1 / tc_n,
             "%5.2f" % cube if cube else " fails", gr if p > 1 else 0, t1 / tr, t1 / tb))

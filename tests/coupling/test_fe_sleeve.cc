@@ -220,6 +220,35 @@ TEST_CASE("the neighbor list finds the closest facet that brute force finds", "[
   CHECK(list.builds() < static_cast<std::size_t>(rounds));
 }
 
+// Under mpirun a rebuild may make a rank's ghost its own without changing
+// which grains it holds or where they are (the grain crossed into its box):
+// the ghost had no candidates, so the list must be made anew, or the grain
+// passes through the sleeve unseen.
+TEST_CASE("a ghost that becomes the rank's own grain gets its facets", "[fe_sleeve]") {
+  membrane::Membrane m(sleeve_parameters(1.0, 1.0, 24, 12));
+  std::vector<std::array<unsigned, 4>> cells(m.n_cells());
+  for (unsigned c = 0; c < m.n_cells(); ++c)
+    cells[c] = m.cell_nodes(c);
+  const std::vector<Facet> facets = split_cells(cells);
+  const std::vector<std::array<double, 3>> x = m.positions();
+  Particles p;
+  p.add(0, {0.98, 0.0, 0.5}, 0.05, 1000, 0); // 0.03 m into the sleeve of radius 1
+  p.add(1, {0.0, 0.0, 0.5}, 0.05, 1000, 0);
+  p.ghost = {1, 0};
+  FacetNeighbors list;
+  list.update(facets, x, p, 0.02);
+  {
+    const auto [first, last] = list.of(0);
+    REQUIRE(first == last);
+  }
+  p.ghost = {0, 0};
+  list.update(facets, x, p, 0.02);
+  CHECK(list.builds() == 2);
+  const auto [first, last] = list.of(0);
+  CHECK(first != last);
+  CHECK(list.near() == std::vector<std::uint32_t>{0});
+}
+
 // An undamped grain bounces inside a sleeve that an internal pressure keeps
 // inflated: kinetic energy of grain and sleeve + strain energy of the sleeve
 // and of the contact - work of the pressure is constant. The leapfrog

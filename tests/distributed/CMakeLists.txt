@@ -76,7 +76,7 @@ add_test(NAME mpi_communicator_large_2
 set_tests_properties(mpi_communicator_large_2 PROPERTIES LABELS "mpi;slow" TIMEOUT 600 PROCESSORS 2)
 
 # The slabs on their own: no MPI.
-cemdem_add_test(NAME test_slabs SOURCES test_slabs.cc LIBS cemdem_distributed)
+cemdem_add_test(NAME test_decomposition SOURCES test_decomposition.cc LIBS cemdem_distributed)
 # A serial checkpoint's grid-sorted state put in id order: no MPI either.
 cemdem_add_test(NAME test_id_order SOURCES test_id_order.cc LIBS cemdem_distributed)
 
