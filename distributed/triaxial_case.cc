@@ -178,8 +178,8 @@ public:
     } d{};
     if (checkpoints_) {
       d.sig = interrupt_signal();
-      d.looks = checkpoints_->looks_at_state(d.sig);
-      d.stops = checkpoints_->stops(d.sig);
+      d.looks = checkpoints_->looks_at_state(d.sig, local_.sim.steps_done());
+      d.stops = checkpoints_->stops(d.sig, local_.sim.steps_done());
     }
     Bytes b;
     put(b, d);
@@ -189,7 +189,7 @@ public:
     if (d.stops)
       add_traffic(); // the stopped run's summary accounts for it too
     if (checkpoints_)
-      checkpoints_->top_of_iteration(d.sig); // throws Interrupted when it stops
+      checkpoints_->top_of_iteration(d.sig, local_.sim.steps_done()); // throws when it stops
     else if (d.stops)
       throw Interrupted("stopped at step " + std::to_string(local_.sim.steps_done()),
                         d.sig != 0 ? 4 : 3);

@@ -269,28 +269,27 @@ void RunCheckpoints::stop_on_signal(int sig, std::uint64_t now) {
   throw Interrupted(at + "; checkpoint written; continue with: " + setup_.restart_command, 4);
 }
 
-bool RunCheckpoints::stops(int sig) const {
-  const std::uint64_t now = sim_.steps_done();
+bool RunCheckpoints::stops(int sig, std::uint64_t now) const {
   return !skip_top_ &&
          (sig != 0 || (setup_.stop_after_steps > 0 && now >= setup_.stop_after_steps));
 }
 
-bool RunCheckpoints::looks_at_state(int sig) const {
-  const std::uint64_t now = sim_.steps_done();
+bool RunCheckpoints::looks_at_state(int sig, std::uint64_t now) const {
   const bool due = enabled() && setup_.interval > 0 && now % setup_.interval == 0;
-  return !skip_top_ && (recorded_ || due || stops(sig));
+  return !skip_top_ && (recorded_ || due || stops(sig, now));
 }
 
-void RunCheckpoints::top_of_iteration(int sig) {
+void RunCheckpoints::top_of_iteration() { top_of_iteration(interrupt_signal(), sim_.steps_done()); }
+
+void RunCheckpoints::top_of_iteration(int sig, std::uint64_t now) {
   if (skip_top_) {
     skip_top_ = false;
     return;
   }
-  if (!looks_at_state(sig))
+  if (!looks_at_state(sig, now))
     return;
-  const std::uint64_t now = sim_.steps_done();
   const bool due = enabled() && setup_.interval > 0 && now % setup_.interval == 0;
-  const bool stop = stops(sig);
+  const bool stop = stops(sig, now);
   check_stable(sim_, cell_);
   recorded_ = false;
   if (enabled() && (due || stop)) {

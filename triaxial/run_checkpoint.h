@@ -96,13 +96,15 @@ public:
   // checks a state just recorded and keeps it (in memory, or in the file when
   // a checkpoint is due); stops the run (Interrupted) on SIGINT or SIGTERM or
   // at --stop-after-steps, with a checkpoint.
-  void top_of_iteration() { top_of_iteration(interrupt_signal()); }
-  // The same with the signal `sig` (0: none) read by the caller, and what it
-  // will do then: whether it looks at the state, whether it stops the run (a
-  // distributed run decides both on rank 0 for every rank).
-  void top_of_iteration(int sig);
-  bool looks_at_state(int sig) const;
-  bool stops(int sig) const;
+  void top_of_iteration();
+  // The same with the signal `sig` (0: none) read by the caller at step
+  // `now`, and what it will do then: whether it looks at the state, whether
+  // it stops the run. A distributed run decides on rank 0 for every rank at
+  // the ranks' step; the state this object looks at is assembled only when
+  // it looks (its step is that of its last assembly until then).
+  void top_of_iteration(int sig, std::uint64_t now);
+  bool looks_at_state(int sig, std::uint64_t now) const;
+  bool stops(int sig, std::uint64_t now) const;
   // The end of the stages: the state is checked and written.
   void finish();
   // A failed write (a full disk): the error to throw, with what is kept.

@@ -30,7 +30,8 @@ endforeach()
 
 # A triaxial cell on 1, 2 and 4 ranks (generation, consolidation, bonds and
 # shear with bonds breaking), and a 2-rank checkpoint taken in the shear
-# after STOP steps continued on 1 and 4: the stacked walls, whose servos act
+# after STOP steps (between two history rows) continued on 1 and 4: the
+# stacked walls, whose servos act
 # on the platens' and rings' sums over every rank's contacts, and the FE
 # sleeve, which every rank steps whole under the nodal forces of every rank's
 # contacts.
@@ -42,14 +43,17 @@ function(cemdem_mpi_triaxial_tests NAME CASE STOP)
     cemdem_mpi_test(restart_${NAME}_2_to_${n} ${CASE} ${n} --restart-from 2 --stop ${STOP})
   endforeach()
 endfunction()
-cemdem_mpi_triaxial_tests(triaxial triaxial_small 9000)
+cemdem_mpi_triaxial_tests(triaxial triaxial_small 9050)
 # A serial run's checkpoint, its grains sorted along the grid, continued on
 # 2 ranks as on 1 (distributed/id_order.h).
 cemdem_mpi_test(restart_sorted_serial_to_2 triaxial_small 2 --from-sorted-serial 9000)
+# Checkpoints every 250 steps, at the serial run's steps (rank 0's whole
+# state is assembled only for history rows, every 100).
+cemdem_mpi_test(checkpoints_triaxial_2 triaxial_small 2 --set "Checkpoint/interval=250")
 # The grains numbered by position (Triaxial/Specimen/grain numbering).
 cemdem_mpi_test(triaxial_by_position_2 triaxial_small 2
                 --set "Triaxial/Specimen/grain numbering=by position")
-cemdem_mpi_triaxial_tests(triaxial_fe triaxial_fe_small 10500)
+cemdem_mpi_triaxial_tests(triaxial_fe triaxial_fe_small 10550)
 
 # The bonds installed on the decomposed state (distributed/bond_installation.h):
 # half of the candidates within a gap tolerance, with the bond radius

@@ -10,7 +10,8 @@ Runs CASE serially (no mpirun) and under `mpirun -np RANKS`; with
 checkpoint after STEP steps and continued on RANKS ranks; with
 --signal-after, the RANKS_A-rank run is stopped instead by SIGUSR1 sent to
 mpirun as soon as it prints TEXT, and must exit with status 4 (interrupted,
-checkpoint written, summary.json "interrupted"). Passes when the
+checkpoint written, summary.json "interrupted"); a checkpoint of
+--stop-after-steps must be at STEP itself. Passes when the
 final states (final_state.csv: positions, velocities and spins at 17 digits)
 and the bond events are the same bytes, and history.csv is the same but for
 the energy tallies, which the ranks sum in their own order: those agree to
@@ -18,7 +19,8 @@ the energy tallies, which the ranks sum in their own order: those agree to
 summary.json is the same too (the tallies as in history.csv) but for what
 measures the run rather than the specimen: wall times, rates, the
 checkpoint's file and the lateral boundary's own list rebuilds (a rank
-rebuilds its list when grains migrate). The distributed run's
+rebuilds its list when grains migrate); the checkpoints of an interval are
+written as often and the last at the same step. The distributed run's
 summary.json accounts for its traffic ("distributed"): every particle owned
 by one rank, whole ghost records (x, v, w: 72 B) and pair outputs (72 B)
 sent, no ghosts on one rank, the same steps on every rank, and every step
@@ -163,6 +165,13 @@ def main():
         elif restart_from:
             mpirun(restart_from, run + ["-o", dist, "--quiet",
                                   "--stop-after-steps", str(stop)], ok=(3,))
+            # At the step asked for, not at the next history row (a triaxial
+            # run's summary says where; a particles-from-file run writes none).
+            stopped = os.path.join(dist, "summary.json")
+            at = json.load(open(stopped))["checkpoints"]["step"] if os.path.exists(stopped) else stop
+            if at != stop:
+                sys.exit("--stop-after-steps %d under mpirun wrote its checkpoint at step %d"
+                         % (stop, at))
         if restart_from:
             mpirun(ranks, run + ["-o", dist, "--quiet", "--restart",
                            os.path.join(dist, "checkpoint.h5")])
@@ -210,6 +219,12 @@ def main():
         if not restart_from and not from_sorted:
             sa, sb = (json.load(open(os.path.join(x, "summary.json"))) for x in (serial, dist))
             failures += summary_failures(sa, sb, scale)
+            # The checkpoints of an interval at the serial run's steps.
+            ca, cb = sa.get("checkpoints", {}), sb.get("checkpoints", {})
+            if (ca.get("writes"), ca.get("step")) != (cb.get("writes"), cb.get("step")):
+                failures.append("checkpoints: %s writes, the last at step %s, serially; %s and %s "
+                                "distributed" % (ca.get("writes"), ca.get("step"),
+                                                 cb.get("writes"), cb.get("step")))
         if failures:
             sys.exit("\n".join(failures[:20]))
         print("same trajectory: %s on %d ranks%s" % (
