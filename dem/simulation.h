@@ -198,7 +198,7 @@ struct SimulationSettings {
   Vec3 gravity;
   double skin = 0; // 0: 0.2 x smallest radius
   int sort_interval = 20;
-  double rebalance_threshold = 1.2; // max / mean particles per rank (distributed/) [-]
+  double rebalance_threshold = 1.2;        // max / mean particles per rank (distributed/) [-]
   std::string decomposition = "bisection"; // "bisection" or "slabs" (distributed/)
   Domain domain;
 };

@@ -21,15 +21,18 @@ CutKind cut_kind(const std::string& name) {
   throw Error("distributed: decomposition '" + name + "' is neither 'slabs' nor 'bisection'");
 }
 
-std::string to_string(CutKind kind) { return kind == CutKind::slabs ? "slabs" : "bisection"; }
+std::string to_string(CutKind kind) {
+  return kind == CutKind::slabs ? "slabs" : "bisection";
+}
 
-Decomposition::Decomposition(std::span<const Vec3> x, const Domain& domain, int ranks,
-                             CutKind kind)
+Decomposition::Decomposition(std::span<const Vec3> x, const Domain& domain, int ranks, CutKind kind)
     : kind_(kind), domain_(domain), ranks_(std::max(ranks, 1)) {
   build(x, true);
 }
 
-void Decomposition::recut(std::span<const Vec3> x) { build(x, false); }
+void Decomposition::recut(std::span<const Vec3> x) {
+  build(x, false);
+}
 
 void Decomposition::build(std::span<const Vec3> given, bool choose_slab_axis) {
   std::vector<Vec3> wrapped;
@@ -66,8 +69,8 @@ int Decomposition::split(std::vector<std::uint32_t>& subset, std::span<const Vec
   // in increasing order (ties go up with it); with no particle, mid-box.
   double at = 0;
   if (!subset.empty()) {
-    const std::size_t n_low = subset.size() * static_cast<std::size_t>(lower) /
-                              static_cast<std::size_t>(ranks);
+    const std::size_t n_low =
+        subset.size() * static_cast<std::size_t>(lower) / static_cast<std::size_t>(ranks);
     std::vector<double> c(subset.size());
     for (std::size_t k = 0; k < subset.size(); ++k)
       c[k] = x[subset[k]][axis];

@@ -70,8 +70,7 @@ void Exchange::after_drift(Simulation& sim) {
   traffic_.messages += static_cast<std::uint64_t>(timed(
       traffic_,
       [&] {
-        return exchange_with_partners(send_buf_, ghost_send_counts_, recv_buf_,
-                                      ghost_recv_counts_);
+        return exchange_with_partners(send_buf_, ghost_send_counts_, recv_buf_, ghost_recv_counts_);
       },
       false));
   ++traffic_.steps;
@@ -158,9 +157,9 @@ void Exchange::rebalance(Simulation& sim) {
   cuts_.recut(all);
   ++recuts_;
   if (rank() == 0)
-    std::cerr << "cemdem: note: " << to_string(cuts_.kind()) << " cut anew at step " << sim.steps_done() << ": a rank owned "
-              << most / mean << " x the mean number of particles (rebalance threshold "
-              << rebalance_ << ")\n";
+    std::cerr << "cemdem: note: " << to_string(cuts_.kind()) << " cut anew at step "
+              << sim.steps_done() << ": a rank owned " << most / mean
+              << " x the mean number of particles (rebalance threshold " << rebalance_ << ")\n";
 }
 
 bool Exchange::rebuild_due(bool here) {

@@ -98,8 +98,7 @@ SpecimenReport generate_decomposed(TriaxialSystem& local, TriaxialSystem* whole,
     // the search's parameters) into rank 0's whole state, once.
     if (whole)
       copy_state(local, *whole);
-    exchange =
-        decompose(local.sim, cs.simulation, ghost_width(local.sim, r_max));
+    exchange = decompose(local.sim, cs.simulation, ghost_width(local.sim, r_max));
   });
   local.run->gauge().zero();
   gather_whole(local, whole);
@@ -306,17 +305,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   std::unique_ptr<Exchange> exchange;
   try {
     if (!resume) {
-      SpecimenReport rep;
-      if (local.cs.fe_sleeve) {
-        // Replicated: the decomposed generation does not give the FE
-        // sleeve's serial bits yet (history from the first row on).
-        rep = generate_in_cell(*local.run, local.cs, prm, options);
-        if (whole)
-          copy_state(local, *whole);
-        exchange = decompose(local.sim, local.cs.simulation);
-      } else {
-        rep = generate_decomposed(local, whole.get(), exchange, prm, options);
-      }
+      const SpecimenReport rep = generate_decomposed(local, whole.get(), exchange, prm, options);
       if (whole)
         first_output(*out, rep);
     } else {

@@ -4,11 +4,9 @@
 // checkpoints of a serial run, its grains decomposed over the ranks
 // (distributed/decomposition.h).
 //
-// The specimen's generation runs decomposed with the stacked walls: every
-// rank places the grains as a serial run does (replicated), then steps its
-// box through their growth and relaxation. With the FE sleeve every rank
-// still generates the whole specimen (the decomposed generation does not
-// give its serial bits yet). A bond installation runs on the decomposed
+// The specimen's generation runs decomposed: every rank places the grains as
+// a serial run does (replicated), then steps its box through their growth
+// and relaxation, with either lateral boundary. A bond installation runs on the decomposed
 // state (distributed/bond_installation.h). Each rank steps its box; the
 // platens' and rings' sums over their contacts are taken over every rank's
 // contacts in the serial order (one gather per step for all of them), so

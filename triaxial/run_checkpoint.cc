@@ -279,7 +279,9 @@ bool RunCheckpoints::looks_at_state(int sig, std::uint64_t now) const {
   return !skip_top_ && (recorded_ || due || stops(sig, now));
 }
 
-void RunCheckpoints::top_of_iteration() { top_of_iteration(interrupt_signal(), sim_.steps_done()); }
+void RunCheckpoints::top_of_iteration() {
+  top_of_iteration(interrupt_signal(), sim_.steps_done());
+}
 
 void RunCheckpoints::top_of_iteration(int sig, std::uint64_t now) {
   if (skip_top_) {

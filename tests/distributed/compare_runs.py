@@ -193,11 +193,7 @@ def main():
                 la = la[:1] + la[len(la) - len(lb) + 1:]
             if la != lb:
                 failures.append(name + " differs")
-        # The FE sleeve's specimen is generated replicated on every rank
-        # (distributed/triaxial_case.cc): only its stages are decomposed.
-        replicated = "fe sleeve" in open(case).read()
-        failures += traffic_failures(serial, dist, ranks,
-                                     not restart_from and not from_sorted and not replicated)
+        failures += traffic_failures(serial, dist, ranks, not restart_from and not from_sorted)
         ha, hb = rows(os.path.join(serial, "history.csv")), rows(os.path.join(dist, "history.csv"))
         # A restarted run's history starts with a row at the checkpoint's
         # step, which the serial run may not have written: rows by step.

@@ -9,8 +9,8 @@
 
 using cemdem::Domain;
 using cemdem::Vec3;
-using cemdem::distributed::CutKind;
 using cemdem::distributed::cut_kind;
+using cemdem::distributed::CutKind;
 using cemdem::distributed::Decomposition;
 
 namespace {
@@ -95,8 +95,8 @@ TEST_CASE("bisection cuts each box across its own widest axis", "[distributed]")
   // against 7 m of x); each quarter across x again (7 m against 3.6 m).
   const auto planes = b.planes();
   REQUIRE(planes.size() == 7);
-  const std::vector<std::pair<int, double>> expected{{0, 8.0}, {1, 1.2 * 4}, {0, 4.0}, {0, 4.0},
-                                                     {1, 1.2 * 4}, {0, 12.0}, {0, 12.0}};
+  const std::vector<std::pair<int, double>> expected{{0, 8.0},     {1, 1.2 * 4}, {0, 4.0}, {0, 4.0},
+                                                     {1, 1.2 * 4}, {0, 12.0},    {0, 12.0}};
   for (std::size_t k = 0; k < planes.size(); ++k) {
     CHECK(planes[k].axis == expected[k].first);
     CHECK(planes[k].at == expected[k].second);
