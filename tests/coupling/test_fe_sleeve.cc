@@ -29,6 +29,14 @@ double hertz_force(const Material& a, const Material& b, double radius, double o
   return 4.0 / 3.0 / inv * std::sqrt(radius) * std::pow(overlap, 1.5);
 }
 
+// The triangles the sleeve's contacts are found on: each cell split in two.
+std::vector<Facet> facets_of(const membrane::Membrane& m) {
+  std::vector<std::array<unsigned, 4>> cells(m.n_cells());
+  for (unsigned c = 0; c < m.n_cells(); ++c)
+    cells[c] = m.cell_nodes(c);
+  return split_cells(cells);
+}
+
 } // namespace
 
 TEST_CASE("closest point on a triangle agrees with dense sampling", "[fe_sleeve]") {
@@ -171,10 +179,7 @@ TEST_CASE("a grain in an outward pocket of the sleeve feels the rim, not a penet
 
 TEST_CASE("the neighbor list finds the closest facet that brute force finds", "[fe_sleeve]") {
   membrane::Membrane m(sleeve_parameters(1.0, 1.0, 24, 12));
-  std::vector<std::array<unsigned, 4>> cells(m.n_cells());
-  for (unsigned c = 0; c < m.n_cells(); ++c)
-    cells[c] = m.cell_nodes(c);
-  const std::vector<Facet> facets = split_cells(cells);
+  const std::vector<Facet> facets = facets_of(m);
   std::vector<std::array<double, 3>> x = m.positions();
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
@@ -226,10 +231,7 @@ TEST_CASE("the neighbor list finds the closest facet that brute force finds", "[
 // passes through the sleeve unseen.
 TEST_CASE("a ghost that becomes the rank's own grain gets its facets", "[fe_sleeve]") {
   membrane::Membrane m(sleeve_parameters(1.0, 1.0, 24, 12));
-  std::vector<std::array<unsigned, 4>> cells(m.n_cells());
-  for (unsigned c = 0; c < m.n_cells(); ++c)
-    cells[c] = m.cell_nodes(c);
-  const std::vector<Facet> facets = split_cells(cells);
+  const std::vector<Facet> facets = facets_of(m);
   const std::vector<std::array<double, 3>> x = m.positions();
   Particles p;
   p.add(0, {0.98, 0.0, 0.5}, 0.05, 1000, 0); // 0.03 m into the sleeve of radius 1
