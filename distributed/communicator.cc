@@ -93,6 +93,8 @@ int exchange_with_partners(const std::vector<double>& send, const std::vector<in
   // A tag of its own: these messages never match another exchange's.
   constexpr int kTag = 7;
   const int n = ranks(), me = rank();
+  if (send_counts[me] != recv_counts[me])
+    throw Error("distributed: a rank's own part changes size in the exchange");
   std::vector<MPI_Request> requests;
   requests.reserve(2 * static_cast<std::size_t>(n));
   std::size_t at = 0;
@@ -117,8 +119,6 @@ int exchange_with_partners(const std::vector<double>& send, const std::vector<in
     }
     at += static_cast<std::size_t>(send_counts[d]);
   }
-  if (send_counts[me] != recv_counts[me])
-    throw Error("distributed: a rank's own part changes size in the exchange");
   if (send_counts[me] > 0) {
     const auto own = [&](const std::vector<int>& counts) {
       return std::accumulate(counts.begin(), counts.begin() + me, std::size_t{0});
