@@ -93,8 +93,6 @@ int exchange_with_partners(const std::vector<double>& send, const std::vector<in
   // A tag of its own: these messages never match another exchange's.
   constexpr int kTag = 7;
   const int n = ranks(), me = rank();
-  if (send_counts[me] != recv_counts[me])
-    throw Error("distributed: a rank's own part changes size in the exchange");
   std::vector<MPI_Request> requests;
   requests.reserve(2 * static_cast<std::size_t>(n));
   std::size_t at = 0;
@@ -118,13 +116,6 @@ int exchange_with_partners(const std::vector<double>& send, const std::vector<in
       ++partners;
     }
     at += static_cast<std::size_t>(send_counts[d]);
-  }
-  if (send_counts[me] > 0) {
-    const auto own = [&](const std::vector<int>& counts) {
-      return std::accumulate(counts.begin(), counts.begin() + me, std::size_t{0});
-    };
-    std::copy_n(send.begin() + static_cast<std::ptrdiff_t>(own(send_counts)), send_counts[me],
-                recv.begin() + static_cast<std::ptrdiff_t>(own(recv_counts)));
   }
   check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
         "MPI_Waitall");

@@ -41,8 +41,9 @@ int ranks();
 std::vector<Bytes> all_to_all(const std::vector<Bytes>& out);
 // The same for doubles with the counts known on both sides (the refresh of
 // ghosts, the pair outputs: each rank's send count to d is d's receive
-// count from it), in messages to and from the ranks with a nonzero count
-// only: a rank's partners, not every rank, as an MPI_Alltoallv would visit.
+// count from it; a rank sends nothing to itself), in messages to and from
+// the ranks with a nonzero count only: a rank's partners, not every rank, as
+// an MPI_Alltoallv would visit.
 // `recv` must already hold the sum of recv_counts. Returns the number of
 // ranks this rank sent to.
 int exchange_with_partners(const std::vector<double>& send, const std::vector<int>& send_counts,

@@ -60,7 +60,7 @@ void Decomposition::build(std::span<const Vec3> given, bool choose_slab_axis) {
 int Decomposition::split(std::vector<std::uint32_t>& subset, std::span<const Vec3> x,
                          const Box& box, int first_rank, int ranks) {
   const int self = static_cast<int>(nodes_.size());
-  nodes_.push_back({box, first_rank, ranks});
+  nodes_.push_back({box, first_rank});
   if (ranks == 1)
     return self;
   const int axis = kind_ == CutKind::slabs ? slab_axis_ : widest(subset, x, box);

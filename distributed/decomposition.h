@@ -72,9 +72,9 @@ private:
   };
   struct Node {
     Box box;
-    int first_rank = 0, ranks = 1;
-    int axis = -1; // -1: a leaf
-    double at = 0; // the plane [m]
+    int first_rank = 0; // a leaf's rank
+    int axis = -1;      // -1: a leaf
+    double at = 0;      // the plane [m]
     int low = -1, high = -1;
   };
 
