@@ -17,6 +17,7 @@ add_library(cemdem_dem STATIC
   particle_file.cc
   deep_overlap.cc
   vtk_output.cc
+  grain_series.cc
   progress.cc
   particle_file_case.cc
   energy_output.cc

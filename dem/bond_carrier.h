@@ -79,9 +79,15 @@ void write_bond_event_row(std::ostream& out, const BondFailureEvent& e);
 // in tension/normal, 2 broken in shear), bond radius [m], Fn [N] (> 0
 // compression), |Fs| [N], σ and τ [Pa] (their values at failure for broken
 // bonds), and gid_a, gid_b. A VTK XML UnstructuredGrid (.vtu), ASCII, written
-// atomically. Bonds whose particles are absent are skipped.
+// atomically. Bonds whose particles are absent are skipped. `which`: every
+// bond of the store, or only its intact or only its broken ones (a
+// distributed run's pieces: each rank's intact bonds, and the broken ones of
+// the whole state).
+enum class BondSelection { all, intact, broken };
 void write_bonds_vtu(const std::filesystem::path& path, const Particles& p, const Domain& domain,
-                     const BondCarrier& law);
+                     const BondCarrier& law, BondSelection which = BondSelection::all);
+// The .pvtu that lists `pieces` (relative to its directory) of write_bonds_vtu().
+void write_bonds_pvtu(const std::filesystem::path& path, const std::vector<std::string>& pieces);
 
 // Writes all `events` to `path` atomically (write, then rename).
 void write_bond_events_csv(const std::filesystem::path& path,

@@ -280,7 +280,8 @@ BondInstallationReport install_bonds(Simulation& sim, const BondInstallationOpti
       const std::uint32_t i = pl.i[cand[k].pair], j = pl.j[cand[k].pair];
       const bool a_is_i = p.id[i] == cand[k].a;
       const std::uint32_t ia = a_is_i ? i : j, ib = a_is_i ? j : i;
-      sites[k] = {&sim.materials.pair(p.material[ia], p.material[ib]), p.radius[ia], p.radius[ib]};
+      sites[k] = {&sim.materials.pair(p.material[ia], p.material[ib]), p.radius[ia], p.radius[ib],
+                  k};
     }
     fx->on_bonds_installed(made, sites, o.seed);
   }

@@ -4,6 +4,7 @@
 #include "base/error.h"
 #include "dem/atomic_file.h"
 #include "dem/bonded_law_kernel.inc"
+#include "dem/vtk_output.h"
 
 #include <omp.h>
 
@@ -471,8 +472,44 @@ void write_bond_events_csv(const std::filesystem::path& path,
   });
 }
 
+namespace {
+
+// The cell data of a bonds .vtu, in the order written; the .pvtu takes its
+// headers from here too.
+struct BondArray {
+  PvtuArray head;
+  void (*print)(std::ostream&, const Bond&);
+};
+const BondArray bond_arrays[] = {
+    {{"Int32", "state", 1}, [](std::ostream& o, const Bond& b) { o << static_cast<int>(b.state); }},
+    {{"Float64", "radius", 1}, [](std::ostream& o, const Bond& b) { o << b.radius; }},
+    {{"Float64", "normal_force", 1}, [](std::ostream& o, const Bond& b) { o << b.fn; }},
+    {{"Float64", "shear_force", 1},
+     [](std::ostream& o, const Bond& b) { o << std::sqrt(norm2(b.fs)); }},
+    {{"Float64", "sigma", 1},
+     [](std::ostream& o, const Bond& b) { o << parallel_bond::stresses(b).sigma; }},
+    {{"Float64", "tau", 1},
+     [](std::ostream& o, const Bond& b) { o << parallel_bond::stresses(b).tau; }},
+    {{"UInt64", "gid_a", 1}, [](std::ostream& o, const Bond& b) { o << b.gid_a; }},
+    {{"UInt64", "gid_b", 1}, [](std::ostream& o, const Bond& b) { o << b.gid_b; }},
+};
+
+bool selected(const Bond& b, BondSelection which) {
+  switch (which) {
+  case BondSelection::intact:
+    return b.intact();
+  case BondSelection::broken:
+    return !b.intact();
+  case BondSelection::all:
+    break;
+  }
+  return true;
+}
+
+} // namespace
+
 void write_bonds_vtu(const std::filesystem::path& path, const Particles& p, const Domain& domain,
-                     const BondCarrier& law) {
+                     const BondCarrier& law, BondSelection which) {
   std::unordered_map<GlobalId, std::size_t> index;
   index.reserve(p.size());
   for (std::size_t k = 0; k < p.size(); ++k)
@@ -484,6 +521,8 @@ void write_bonds_vtu(const std::filesystem::path& path, const Particles& p, cons
   std::vector<Line> lines;
   lines.reserve(law.bonds().size());
   for (const Bond& b : law.bonds()) {
+    if (!selected(b, which))
+      continue;
     const auto ia = index.find(b.gid_a), ib = index.find(b.gid_b);
     if (ia == index.end() || ib == index.end())
       continue;
@@ -512,22 +551,24 @@ void write_bonds_vtu(const std::filesystem::path& path, const Particles& p, cons
     for (std::size_t k = 0; k < lines.size(); ++k)
       out << "3\n"; // VTK_LINE
     out << "</DataArray>\n</Cells>\n<CellData Scalars=\"state\">\n";
-    auto array = [&](const char* type, const char* name, auto&& value) {
-      out << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" format=\"ascii\">\n";
-      for (const Line& l : lines)
-        out << value(*l.bond) << '\n';
+    for (const BondArray& a : bond_arrays) {
+      out << "<DataArray type=\"" << a.head.type << "\" Name=\"" << a.head.name
+          << "\" format=\"ascii\">\n";
+      for (const Line& l : lines) {
+        a.print(out, *l.bond);
+        out << '\n';
+      }
       out << "</DataArray>\n";
-    };
-    array("Int32", "state", [](const Bond& b) { return static_cast<int>(b.state); });
-    array("Float64", "radius", [](const Bond& b) { return b.radius; });
-    array("Float64", "normal_force", [](const Bond& b) { return b.fn; });
-    array("Float64", "shear_force", [](const Bond& b) { return std::sqrt(norm2(b.fs)); });
-    array("Float64", "sigma", [](const Bond& b) { return parallel_bond::stresses(b).sigma; });
-    array("Float64", "tau", [](const Bond& b) { return parallel_bond::stresses(b).tau; });
-    array("UInt64", "gid_a", [](const Bond& b) { return b.gid_a; });
-    array("UInt64", "gid_b", [](const Bond& b) { return b.gid_b; });
+    }
     out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   });
+}
+
+void write_bonds_pvtu(const std::filesystem::path& path, const std::vector<std::string>& pieces) {
+  std::vector<PvtuArray> heads;
+  for (const BondArray& a : bond_arrays)
+    heads.push_back(a.head);
+  write_pvtu(path, heads, true, pieces);
 }
 
 } // namespace cemdem

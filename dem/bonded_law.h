@@ -177,8 +177,11 @@ public:
   // bond installation; null: none.
   void set_effects(std::shared_ptr<const ActiveEffects> effects) { effects_ = std::move(effects); }
   const ActiveEffects* effects() const override { return effects_.get(); }
-  // The effects' per-pair records; PairState.effect indexes them.
+  // The effects' per-pair records; PairState.effect indexes them. A
+  // distributed run's ranks move a record with its pair (distributed/):
+  // records no pair refers to are dropped at the next force evaluation.
   const std::vector<PairEffectRecord>& effect_records() const { return records_; }
+  std::vector<PairEffectRecord>& effect_records() { return records_; }
 
 private:
   // Advances the bonds' clock and splits the pairs into bonded_ and free_;

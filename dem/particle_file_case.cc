@@ -6,12 +6,12 @@
 #include "dem/bond_installation.h"
 #include "dem/effects/registry.h"
 #include "dem/energy_output.h"
+#include "dem/grain_series.h"
 #include "dem/laws/registry.h"
 #include "dem/particle_file.h"
 #include "dem/plane_wall.h"
 #include "dem/progress.h"
 #include "dem/simulation.h"
-#include "dem/vtk_output.h"
 
 #include <algorithm>
 #include <chrono>
@@ -184,8 +184,7 @@ class RunOutput {
 public:
   RunOutput(const std::filesystem::path& dir, Simulation& sim, BondCarrier* bonded,
             const std::vector<GlobalId>& tracked)
-      : sim_(sim), bonded_(bonded), tracked_(tracked), vtk_(dir / "vtk", "particles"),
-        vtk_bonds_(dir / "vtk", "bonds"),
+      : sim_(sim), bonded_(bonded), tracked_(tracked), paraview_(dir / "vtk"),
         events_(bonded ? std::make_unique<GrowingFile>(dir / "bond_events.csv") : nullptr),
         history_(dir / "history.csv") {
     if (events_)
@@ -193,13 +192,8 @@ public:
     write_history_header();
   }
 
-  void snapshot() {
-    vtk_.write_particles(sim_.particles, sim_.time());
-    if (bonded_) {
-      write_bonds_vtu(vtk_bonds_.next_file(), sim_.particles, sim_.domain, *bonded_);
-      vtk_bonds_.add(sim_.time());
-    }
-  }
+  GrainSeries& paraview() { return paraview_; }
+  void snapshot() { paraview_.write(sim_, bonded_); }
 
   // One row of history.csv (and the bond failures since the last row).
   void record() {
@@ -256,7 +250,7 @@ private:
   Simulation& sim_;
   BondCarrier* bonded_;
   const std::vector<GlobalId>& tracked_;
-  VtkSeries vtk_, vtk_bonds_;
+  GrainSeries paraview_;
   std::unique_ptr<GrowingFile> events_;
   GrowingFile history_;
 };
@@ -273,10 +267,16 @@ double run_steps(CaseStepper& stepper, const StepPlan& plan, std::size_t first_s
     last_good = whole->particles;
   const auto wall_start = std::chrono::steady_clock::now();
   Progress progress("run", options.progress && whole);
-  if (out) {
+  // Rank 0 writes a snapshot while the other ranks write their pieces of it.
+  const auto snapshot_now = [&] {
+    if (out)
+      out->snapshot();
+    else
+      stepper.write_pieces({}, {});
+  };
+  if (out)
     out->record();
-    out->snapshot();
-  }
+  snapshot_now();
   try {
     for (std::size_t s = first_step; s <= plan.total; ++s) {
       stepper.step();
@@ -299,8 +299,8 @@ double run_steps(CaseStepper& stepper, const StepPlan& plan, std::size_t first_s
         d << "t = " << std::setprecision(4) << whole->time() << " s";
         progress.update(static_cast<double>(s) / static_cast<double>(plan.total), d.str());
       }
-      if (whole && snapshot)
-        out->snapshot();
+      if (snapshot)
+        snapshot_now();
     }
   } catch (const WriteError&) {
     throw; // nothing more is written
@@ -315,10 +315,10 @@ double run_steps(CaseStepper& stepper, const StepPlan& plan, std::size_t first_s
     throw Error(std::string(e.what()) + "; the last good state is in " +
                 (options.output_dir / "last_good_state.csv").string());
   }
+  progress.finish();
+  snapshot_now();
   if (!out)
     return 0;
-  progress.finish();
-  out->snapshot();
   out->commit();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 }
@@ -426,6 +426,12 @@ void run_particle_file_steps(const ParticleFileSetup& setup, CaseStepper& steppe
     bonded = setup.cemented ? whole->pair_interaction().bond_carrier() : nullptr;
     std::filesystem::create_directories(options.output_dir);
     out = std::make_unique<RunOutput>(options.output_dir, *whole, bonded, setup.file.tracked);
+    if (stepper.pieces() > 0)
+      out->paraview().write_in_pieces(
+          stepper.pieces(),
+          [&](const std::filesystem::path& particle_dir, const std::filesystem::path& bond_dir) {
+            stepper.write_pieces(particle_dir, bond_dir);
+          });
   }
   // From the step after the state's (a restarted run's is not 0).
   const double wall = run_steps(stepper, setup.plan, setup.sim->steps_done() + 1, out, options);

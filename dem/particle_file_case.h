@@ -64,6 +64,13 @@ public:
   virtual Simulation* whole() = 0;
   // What summary.json adds under "distributed" (null: nothing); collective.
   virtual nlohmann::json distributed_report() { return nullptr; }
+  // A distributed run's ParaView snapshots in pieces (dem/grain_series.h):
+  // the ranks, each writing one (0: the whole files of a serial run), and
+  // the collective write of the pieces (GrainSeries::PieceWriter), which
+  // the ranks where whole() is null call where rank 0 writes a snapshot.
+  virtual int pieces() const { return 0; }
+  virtual void write_pieces(const std::filesystem::path& /*particle_dir*/,
+                            const std::filesystem::path& /*bond_dir*/) {}
 };
 // Runs the plan: history.csv, bond events and snapshots as it goes, then
 // summary.json, all written from whole() (nothing where it is null).

@@ -31,27 +31,60 @@ void base64(std::string& out, const unsigned char* d, std::size_t n) {
   }
 }
 
+// One encoded data array of a .vtu: its header and its values.
+struct EncodedArray {
+  PvtuArray head;
+  std::string data; // base64 of the binary block
+};
+
 template <typename T>
-void array(std::string& out, const char* type, const char* name, int components,
-           const std::vector<T>& data) {
+EncodedArray encode(const char* type, const char* name, int components,
+                    const std::vector<T>& data) {
+  EncodedArray a{{type, name, components}, {}};
+  append_vtk_binary(a.data, data.data(), data.size() * sizeof(T));
+  return a;
+}
+
+void append(std::string& out, const EncodedArray& a) {
   out += "<DataArray type=\"";
-  out += type;
+  out += a.head.type;
   out += "\" Name=\"";
-  out += name;
-  out += "\" NumberOfComponents=\"" + std::to_string(components) + "\" format=\"binary\">\n";
-  append_vtk_binary(out, data.data(), data.size() * sizeof(T));
+  out += a.head.name;
+  out += "\" NumberOfComponents=\"" + std::to_string(a.head.components) + "\" format=\"binary\">\n";
+  out += a.data;
   out += "\n</DataArray>\n";
 }
 
-std::vector<double> flatten(const std::vector<Vec3>& v) {
+template <typename T, typename F>
+std::vector<T> column(const std::vector<std::uint32_t>& rows, F&& value) {
+  std::vector<T> out;
+  out.reserve(rows.size());
+  for (std::uint32_t k : rows)
+    out.push_back(static_cast<T>(value(k)));
+  return out;
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& v, const std::vector<std::uint32_t>& rows) {
   std::vector<double> out;
-  out.reserve(3 * v.size());
-  for (const Vec3& a : v) {
-    out.push_back(a.x);
-    out.push_back(a.y);
-    out.push_back(a.z);
+  out.reserve(3 * rows.size());
+  for (std::uint32_t k : rows) {
+    out.push_back(v[k].x);
+    out.push_back(v[k].y);
+    out.push_back(v[k].z);
   }
   return out;
+}
+
+// The point data of a particle .vtu, of the rows `rows` of `p`, in the
+// order written; the .pvtu takes its headers from here too.
+std::vector<EncodedArray> point_data(const Particles& p, const std::vector<std::uint32_t>& rows) {
+  return {encode("Float64", "radius", 1, column<double>(rows, [&](auto k) { return p.radius[k]; })),
+          encode("Int64", "id", 1, column<std::int64_t>(rows, [&](auto k) { return p.id[k]; })),
+          encode("Int32", "material", 1,
+                 column<std::int32_t>(rows, [&](auto k) { return p.material[k]; })),
+          encode("Float64", "velocity", 3, flatten(p.v, rows)),
+          encode("Float64", "angular_velocity", 3, flatten(p.w, rows)),
+          encode("Float64", "force", 3, flatten(p.f, rows))};
 }
 
 } // namespace
@@ -72,25 +105,23 @@ VtkSeries::VtkSeries(std::filesystem::path dir, std::string name)
   pvd_ = dir_ / (name_ + ".pvd");
 }
 
-void VtkSeries::write_particles(const Particles& p, double time) {
-  const std::string file = name_ + "_" + std::to_string(entries_.size()) + ".vtu";
-  const std::size_t n = p.size();
+void write_particles_vtu(const std::filesystem::path& path, const Particles& p) {
+  std::vector<std::uint32_t> rows;
+  rows.reserve(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (!p.is_ghost(k))
+      rows.push_back(static_cast<std::uint32_t>(k));
+  const std::size_t n = rows.size();
   std::string s;
   s.reserve(200 * n + 4096);
   s += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
        "byte_order=\"LittleEndian\" header_type=\"UInt32\">\n<UnstructuredGrid>\n";
-  s += "<Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" +
-       std::to_string(n) + "\">\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
-  array(s, "Float64", "radius", 1, p.radius);
-  std::vector<std::int64_t> ids(p.id.begin(), p.id.end());
-  array(s, "Int64", "id", 1, ids);
-  std::vector<std::int32_t> mat(p.material.begin(), p.material.end());
-  array(s, "Int32", "material", 1, mat);
-  array(s, "Float64", "velocity", 3, flatten(p.v));
-  array(s, "Float64", "angular_velocity", 3, flatten(p.w));
-  array(s, "Float64", "force", 3, flatten(p.f));
+  s += "<Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(n) +
+       "\">\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+  for (const EncodedArray& a : point_data(p, rows))
+    append(s, a);
   s += "</PointData>\n<Points>\n";
-  array(s, "Float64", "Points", 3, flatten(p.x));
+  append(s, encode("Float64", "Points", 3, flatten(p.x, rows)));
   s += "</Points>\n<Cells>\n";
   std::vector<std::int32_t> conn(n), offs(n);
   std::vector<std::uint8_t> types(n, 1); // VTK_VERTEX
@@ -98,13 +129,59 @@ void VtkSeries::write_particles(const Particles& p, double time) {
     conn[k] = static_cast<std::int32_t>(k);
     offs[k] = static_cast<std::int32_t>(k + 1);
   }
-  array(s, "Int32", "connectivity", 1, conn);
-  array(s, "Int32", "offsets", 1, offs);
-  array(s, "UInt8", "types", 1, types);
+  append(s, encode("Int32", "connectivity", 1, conn));
+  append(s, encode("Int32", "offsets", 1, offs));
+  append(s, encode("UInt8", "types", 1, types));
   s += "</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
-  write_atomically(dir_ / file, [&](std::ostream& o) { o << s; });
-  entries_.emplace_back(time, file);
-  write_pvd();
+  write_atomically(path, [&](std::ostream& o) { o << s; });
+}
+
+void write_particles_pvtu(const std::filesystem::path& path,
+                          const std::vector<std::string>& pieces) {
+  std::vector<PvtuArray> heads;
+  for (const EncodedArray& a : point_data(Particles{}, {}))
+    heads.push_back(a.head);
+  write_pvtu(path, heads, false, pieces);
+}
+
+void write_pvtu(const std::filesystem::path& path, const std::vector<PvtuArray>& arrays,
+                bool cell_data, const std::vector<std::string>& pieces) {
+  write_atomically(path, [&](std::ostream& o) {
+    const char* data = cell_data ? "PCellData" : "PPointData";
+    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"0.1\" "
+         "byte_order=\"LittleEndian\" header_type=\"UInt32\">\n"
+         "<PUnstructuredGrid GhostLevel=\"0\">\n<"
+      << data << ">\n";
+    for (const PvtuArray& a : arrays)
+      o << "<PDataArray type=\"" << a.type << "\" Name=\"" << a.name << "\" NumberOfComponents=\""
+        << a.components << "\"/>\n";
+    o << "</" << data << ">\n<PPoints>\n<PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n"
+      << "</PPoints>\n";
+    for (const std::string& p : pieces)
+      o << "<Piece Source=\"" << p << "\"/>\n";
+    o << "</PUnstructuredGrid>\n</VTKFile>\n";
+  });
+}
+
+std::filesystem::path piece_file(const std::filesystem::path& dir, int rank) {
+  std::string r = std::to_string(rank);
+  r.insert(0, r.size() < 4 ? 4 - r.size() : 0, '0');
+  return dir / ("rank_" + r + ".vtu");
+}
+
+std::vector<std::string> piece_sources(const std::filesystem::path& pvtu,
+                                       const std::vector<std::filesystem::path>& files) {
+  std::vector<std::string> out;
+  out.reserve(files.size());
+  for (const std::filesystem::path& f : files)
+    out.push_back(f.lexically_relative(pvtu.parent_path()).generic_string());
+  return out;
+}
+
+void VtkSeries::write_particles(const Particles& p, double time) {
+  const std::filesystem::path file = next_file();
+  write_particles_vtu(file, p);
+  add(time);
 }
 
 std::filesystem::path VtkSeries::next_file() const {
@@ -116,13 +193,31 @@ void VtkSeries::add(double time) {
   write_pvd();
 }
 
+std::filesystem::path VtkSeries::next_piece_dir() const {
+  return dir_ / (name_ + "_" + std::to_string(entries_.size()));
+}
+
+std::filesystem::path VtkSeries::next_pvtu() const {
+  return dir_ / (name_ + "_" + std::to_string(entries_.size()) + ".pvtu");
+}
+
+void VtkSeries::add_pieces(double time) {
+  entries_.emplace_back(time, next_pvtu().filename().string());
+  write_pvd();
+}
+
 void VtkSeries::restore(std::vector<std::pair<double, std::string>> entries) {
   entries_ = std::move(entries);
   write_pvd();
-  // The numbers go on without gaps, so the first missing one ends the stale tail.
+  // The numbers go on without gaps, so the first missing one ends the stale
+  // tail; a snapshot is a .vtu, or a .pvtu with its directory of pieces.
   for (std::size_t k = entries_.size();; ++k) {
+    const std::string stem = name_ + "_" + std::to_string(k);
     std::error_code ec;
-    if (!std::filesystem::remove(dir_ / (name_ + "_" + std::to_string(k) + ".vtu"), ec))
+    const bool vtu = std::filesystem::remove(dir_ / (stem + ".vtu"), ec);
+    const bool pvtu = std::filesystem::remove(dir_ / (stem + ".pvtu"), ec);
+    const bool pieces = std::filesystem::remove_all(dir_ / stem, ec) > 0;
+    if (!vtu && !pvtu && !pieces)
       break;
   }
 }

@@ -9,6 +9,7 @@ add_library(cemdem_distributed STATIC
   assemble.cc
   id_order.cc
   bond_installation.cc
+  pieces.cc
   file_case.cc
   triaxial_case.cc)
 target_include_directories(cemdem_distributed PUBLIC ${PROJECT_SOURCE_DIR})

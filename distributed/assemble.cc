@@ -33,8 +33,8 @@ void put_each(Bytes& b, std::size_t n, F&& item) {
 }
 
 // This rank's part: owned particles with their positions at the last build,
-// computed pairs, the bonds it holds or saw break, failure events, walls,
-// tallies; written straight into a buffer of its final size, so that
+// computed pairs and their effect records, the bonds it holds or saw break,
+// failure events, walls, tallies; written straight into a buffer of its final size, so that
 // packing holds this rank's state once more, not twice.
 Bytes pack(Simulation& local) {
   const Particles& p = local.particles;
@@ -48,10 +48,14 @@ Bytes pack(Simulation& local) {
   auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&local.pair_interaction());
   std::vector<BondFailureEvent> events;
   std::vector<std::int32_t> bonds;
+  std::vector<std::int32_t> records; // the pairs' effect records, in pair order
   if (law) {
-    for (const PairState& s : pairs.state)
+    for (const PairState& s : pairs.state) {
       if (s.bond >= 0)
         bonds.push_back(s.bond);
+      if (s.effect >= 0)
+        records.push_back(s.effect);
+    }
     // The bonds that broke here since the last assembly: rank 0 keeps their
     // final state from now on, and this rank's next rebuild drops them
     // (Exchange::keep_own_bonds).
@@ -70,6 +74,7 @@ Bytes pack(Simulation& local) {
   constexpr std::size_t count = sizeof(std::uint64_t);
   std::size_t size = count + owned.size() * sizeof(Migrant) + count + owned.size() * sizeof(Vec3) +
                      count + pairs.size() * sizeof(PairPart) + count +
+                     records.size() * sizeof(PairEffectRecord) + count +
                      bonds.size() * sizeof(BondRecord) + count +
                      events.size() * sizeof(BondFailureEvent) + sizeof(Tallies);
   for (const Bytes& w : walls)
@@ -80,12 +85,18 @@ Bytes pack(Simulation& local) {
   const std::vector<Vec3>& xb = local.neighbor_search().positions_at_build();
   put_each<Vec3>(b, owned.size(), [&](std::size_t k) { return xb[owned[k]]; });
   const auto out = local.pair_output();
+  std::int32_t record = 0;
   put_each<PairPart>(b, pairs.size(), [&](std::size_t q) {
     PairPart x{p.id[pairs.i[q]], p.id[pairs.j[q]], pairs.state[q], out[q]};
     if (x.state.bond >= 0) // the whole state's store is the serial one
       x.state.bond =
           static_cast<std::int32_t>(law->bonds()[static_cast<std::size_t>(x.state.bond)].serial);
+    if (x.state.effect >= 0) // this part's records, in pair order
+      x.state.effect = record++;
     return x;
+  });
+  put_each<PairEffectRecord>(b, records.size(), [&](std::size_t k) {
+    return law->effect_records()[static_cast<std::size_t>(records[k])];
   });
   put_each<BondRecord>(b, bonds.size(), [&](std::size_t k) {
     const Bond& bond = law->bonds()[static_cast<std::size_t>(bonds[k])];
@@ -156,7 +167,13 @@ public:
     Reader r(part);
     r.append_to(owned_);
     r.append_to(at_build_);
+    const std::size_t first = pairs_.size();
     r.append_to(pairs_);
+    const auto base = static_cast<std::int32_t>(records_.size());
+    r.append_to(records_);
+    for (std::size_t q = first; q < pairs_.size(); ++q)
+      if (pairs_[q].state.effect >= 0)
+        pairs_[q].state.effect += base;
     for (auto n = r.get<std::uint64_t>(); n > 0; --n) {
       const auto b = r.get<BondRecord>();
       law_->bonds()[static_cast<std::size_t>(b.index)] = b.bond;
@@ -201,6 +218,7 @@ public:
           events_.begin(), events_.end(),
           [&](const BondFailureEvent& a, const BondFailureEvent& b) { return key(a) < key(b); });
       law_->append_events(events_);
+      law_->effect_records() = std::move(records_);
       law_->set_energy_released(released_);
       // The clock of the next force evaluation, as the ranks' laws will count it.
       law_->set_clock(local_.steps_done() + 1, local_.time() + local_.time_step());
@@ -224,12 +242,18 @@ private:
   std::vector<Migrant> owned_;
   std::vector<Vec3> at_build_;
   std::vector<PairPart> pairs_;
+  std::vector<PairEffectRecord> records_;
   std::vector<BondFailureEvent> events_;
   StepTallies sum_;
   double released_ = 0;
 };
 
 } // namespace
+
+void drop_loaded_events(Simulation& local) {
+  if (BondCarrier* law = local.pair_interaction().bond_carrier())
+    law->take_events();
+}
 
 void assemble(Simulation& local, Simulation* whole) {
   Bytes mine = pack(local);

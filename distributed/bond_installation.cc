@@ -26,6 +26,7 @@ struct Grain {
 struct Decision {
   BondInstallationOptions options;
   std::uint64_t candidates, installed, particles;
+  std::uint64_t store;  // bonds in the store before
   double cement_volume; // of the new bonds [m^3]
 };
 
@@ -41,8 +42,6 @@ BondedHertzMindlinLaw& bonded_law(Simulation& sim) {
   if (!law)
     throw Error("bond installation: the pair law '" + sim.pair_interaction().name() +
                 "' carries no bonds");
-  if (const ActiveEffects* fx = law->effects(); fx && !fx->empty())
-    throw Error("bond installation: the optional effects do not run under mpirun");
   return *law;
 }
 
@@ -126,6 +125,7 @@ Decision decide(const std::vector<Bytes>& parts, const BondParameters& bp, const
     throw Error("too many bonds for PairState.bond");
   d.candidates = cand.size();
   d.installed = chosen.size();
+  d.store = store;
   d.particles = radii.size();
   return d;
 }
@@ -184,17 +184,30 @@ CaseBonds install_case_bonds(Simulation& local, Exchange& exchange, Simulation* 
   // Local order is id order: the candidate's i is its a (bond_candidates).
   const Particles& p = local.particles;
   PairList& pairs = local.pairs();
-  law.reserve_bonds(mine.size());
+  std::vector<Bond> bonds;
+  std::vector<BondSite> sites;
+  bonds.reserve(mine.size());
+  sites.reserve(mine.size());
   for (const Placement& m : mine) {
     const BondCandidate& c = cand[m.candidate];
     const std::uint32_t i = pairs.i[c.pair], j = pairs.j[c.pair];
     if (p.id[i] != c.a)
       throw Error("distributed: the particles are not in increasing id order");
     const Vec3 x = local.domain.minimum_image(p.x[j] - p.x[i]);
-    pairs.state[c.pair].bond =
-        law.add_bond(new_bond(d.options, c.a, c.b, p.radius[i], p.radius[j], x),
-                     static_cast<std::uint32_t>(m.index));
+    bonds.push_back(new_bond(d.options, c.a, c.b, p.radius[i], p.radius[j], x));
+    // Its place among all new bonds in id order: the serial store index
+    // (Placement) less the bonds before.
+    sites.push_back({&local.materials.pair(p.material[i], p.material[j]), p.radius[i], p.radius[j],
+                     static_cast<std::uint64_t>(m.index) - d.store});
   }
+  // The effects change each bond by itself, its site and its place, so each
+  // rank's bonds come out as in the serial installation.
+  if (const ActiveEffects* fx = law.effects(); fx && !fx->empty())
+    fx->on_bonds_installed(bonds, sites, d.options.seed);
+  law.reserve_bonds(mine.size());
+  for (std::size_t k = 0; k < mine.size(); ++k)
+    pairs.state[cand[mine[k].candidate].pair].bond =
+        law.add_bond(bonds[k], static_cast<std::uint32_t>(mine[k].index));
   const double stable = stable_time_step(local, exchange, law);
   limit_time_step_to_bonds(local, stable);
 

@@ -70,6 +70,10 @@ struct BondRecord {
   Bond bond;
 };
 
+// A pair's effect record (dem/bonded_law.h) goes with the pair too: in a
+// message, PairState::effect indexes the message's records, and the
+// receiver appends them to its store and renumbers.
+
 // The store indices of the broken bonds in `law`'s store that `events`
 // name: bonds that broke on this rank, whose final state is the output's
 // until an assembly takes the events.

@@ -2,10 +2,10 @@
 
 #include "base/error.h"
 #include "dem/bond_carrier.h"
-#include "dem/effects/registry.h"
 #include "dem/particle_file_case.h"
 #include "distributed/assemble.h"
 #include "distributed/exchange.h"
+#include "distributed/pieces.h"
 #include "snapshot/hdf5_archive.h"
 #include "triaxial/run_checkpoint.h"
 
@@ -49,6 +49,11 @@ public:
     assemble(local_, whole_);
     return whole_;
   }
+  int pieces() const override { return ranks(); }
+  void write_pieces(const std::filesystem::path& particle_dir,
+                    const std::filesystem::path& bond_dir) override {
+    write_own_pieces(local_, particle_dir, bond_dir);
+  }
   nlohmann::json distributed_report() override {
     return traffic_report(
         exchange_,
@@ -69,11 +74,6 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
   // Every rank sets the whole case up, as a serial run does, with the
   // particles in id order: the decomposition starts from identical states.
   ParticleFileSetup setup = set_up_particle_file_case(prm, options, true);
-  if (setup.sim->pair_interaction().bond_carrier() &&
-      setup.sim->pair_interaction().bond_carrier()->effects() &&
-      !setup.sim->pair_interaction().bond_carrier()->effects()->empty())
-    throw Error(prm.source() + ": the optional effects (subsection Effects) do not run under "
-                               "mpirun yet; run this case without it");
   std::unique_ptr<ParticleFileSetup> whole;
   if (rank() == 0)
     whole = std::make_unique<ParticleFileSetup>(set_up_particle_file_case(prm, options, true));
@@ -83,6 +83,7 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
     const auto a = open_checkpoint(options.restart, options.parameters, options.former_spellings,
                                    options.parameter_defaults);
     setup.sim->load(*a);
+    drop_loaded_events(*setup.sim);
     if (whole)
       whole->sim->load(*a);
   }

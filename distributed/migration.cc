@@ -76,6 +76,7 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
     }
   std::vector<std::vector<PairRecord>> pairs_to(n_ranks);
   std::vector<std::vector<BondRecord>> bonds_to(n_ranks);
+  std::vector<std::vector<PairEffectRecord>> records_to(n_ranks);
   BondedHertzMindlinLaw* law = bonded_law(sim);
   const PairList& pairs = sim.pairs();
   for (std::size_t q = 0; q < pairs.size(); ++q) {
@@ -95,6 +96,10 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
       pairs_to[d].back().state.bond = static_cast<std::int32_t>(b.serial);
       bonds_to[d].push_back({static_cast<std::int32_t>(b.serial), b});
     }
+    if (s.effect >= 0) {
+      pairs_to[d].back().state.effect = static_cast<std::int32_t>(records_to[d].size());
+      records_to[d].push_back(law->effect_records()[static_cast<std::size_t>(s.effect)]);
+    }
   }
   std::vector<Bytes> out(n_ranks);
   for (int d = 0; d < n_ranks; ++d) {
@@ -103,6 +108,7 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
     put_span<Migrant>(out[d], go[d]);
     put_span<PairRecord>(out[d], pairs_to[d]);
     put_span<BondRecord>(out[d], bonds_to[d]);
+    put_span<PairEffectRecord>(out[d], records_to[d]);
     const auto to_d = [&](GlobalId g) {
       const std::size_t k = index_of(p.id, g);
       return k < n && dest[k] == d;
@@ -129,6 +135,16 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
     for (std::size_t q = first; q < kept.size(); ++q)
       if (kept[q].state.bond >= 0)
         kept[q].state.bond = local.at(kept[q].state.bond);
+    // The effect records likewise, after those this rank holds.
+    const std::vector<PairEffectRecord> records = r.get_vector<PairEffectRecord>();
+    if (!records.empty()) {
+      std::vector<PairEffectRecord>& store = law->effect_records();
+      const auto base = static_cast<std::int32_t>(store.size());
+      store.insert(store.end(), records.begin(), records.end());
+      for (std::size_t q = first; q < kept.size(); ++q)
+        if (kept[q].state.effect >= 0)
+          kept[q].state.effect += base;
+    }
     for (auto& b : sim.boundaries())
       for (BoundaryContacts* c : b->contact_histories())
         c->import(r.get_vector<std::byte>());

@@ -6,6 +6,7 @@
 #include "distributed/bond_installation.h"
 #include "distributed/exchange.h"
 #include "distributed/id_order.h"
+#include "distributed/pieces.h"
 #include "snapshot/hdf5_archive.h"
 #include "triaxial/measurements.h"
 #include "triaxial/run_checkpoint.h"
@@ -27,9 +28,6 @@ namespace {
 // What a case asks for that does not run under mpirun, refused before
 // anything is written.
 void refuse_unsupported(ParameterSet& prm, const TriaxialCaseSettings& cs) {
-  if (cs.effects && !cs.effects->empty())
-    throw Error(prm.source() + ": the optional effects (subsection Effects) do not run under "
-                               "mpirun yet; run this case without it");
   for (std::size_t k = 0; k < cs.run.stages.size(); ++k) {
     const Stage& g = cs.run.stages[k];
     if (g.type != Stage::Type::probe && g.probe_strains.empty() && !g.cement_for_probe)
@@ -156,6 +154,8 @@ public:
     sync();
     if (out_)
       out_->snapshot();
+    else
+      write_own_pieces(local_.sim, {}, {});
   }
   void set_bond_installation(const nlohmann::json& report) override {
     if (out_)
@@ -283,6 +283,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     local.sim.load(*resume);
     local.run->load(*resume);
     loop.load(*resume);
+    drop_loaded_events(local.sim);
     put_in_id_order(local.sim);
     if (whole) {
       whole->sim.load(*resume);
@@ -298,6 +299,10 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       std::filesystem::remove(checkpoint_file);
     out = std::make_unique<TriaxialOutput>(options.output_dir, whole->sim, *whole->cell,
                                            whole->run->gauge(), resume.get());
+    out->paraview().write_in_pieces(ranks(), [&](const std::filesystem::path& particle_dir,
+                                                 const std::filesystem::path& bond_dir) {
+      write_own_pieces(local.sim, particle_dir, bond_dir);
+    });
   }
   const InterruptGuard interrupt_guard;
   const auto wall_start = std::chrono::steady_clock::now();
@@ -308,6 +313,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       const SpecimenReport rep = generate_decomposed(local, whole.get(), exchange, prm, options);
       if (whole)
         first_output(*out, rep);
+      else
+        write_own_pieces(local.sim, {}, {});
     } else {
       if (root)
         std::cerr << "cemdem: restarting from " << options.restart.string() << " at step "

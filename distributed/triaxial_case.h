@@ -16,9 +16,14 @@
 // (coupling/fe_sleeve.h); its own step is therefore not divided over the
 // ranks (bench/RESULTS.md, issue 26: the rank count where that tells). Rank
 // 0 assembles the whole state for every history row, snapshot, checkpoint
-// and the summary, and decides the checkpoints (and signals) for all ranks.
+// and the summary, and decides the checkpoints (and signals) for all ranks;
+// the ParaView snapshots are written in pieces, each rank its own grains and
+// bonds (distributed/pieces.h).
 //
-// Refused under mpirun: shear-wave probes, optional effects.
+// The optional effects run as in a serial run, their pair records going
+// with their pairs; refused: the bond strength scatter, whose one stream
+// over every new bond the ranks installing their own bonds cannot draw
+// (distributed/bond_installation.h), and the shear-wave probes.
 
 #include "base/parameters.h"
 #include "dem/run_options.h"

@@ -57,8 +57,7 @@ TriaxialOutput::TriaxialOutput(const std::filesystem::path& dir, Simulation& sim
                                TriaxialCell& cell, const StrainGauge& gauge,
                                const StateArchive* resume)
     : dir_(dir), sim_(sim), cell_(cell), history_(open_history(dir, resume)),
-      vtk_(dir / "vtk", "particles"), vtk_bonds_(dir / "vtk", "bonds"),
-      snapshots_(open_snapshots(dir, resume)), gauge_(gauge) {
+      paraview_(dir / "vtk"), snapshots_(open_snapshots(dir, resume)), gauge_(gauge) {
   std::ostream& h = history_.stream();
   h << std::setprecision(10);
   if (resume) {
@@ -107,8 +106,8 @@ void TriaxialOutput::save(StateArchive& a) {
   a.put_scalar("has_profiles", profiles_ != nullptr);
   a.put_scalar("profiles_bytes", static_cast<std::uint64_t>(profiles_ ? profiles_->bytes() : 0));
   a.put_scalar("snapshots", snapshots_.size());
-  put_series(a, "vtk_particles", vtk_.entries());
-  put_series(a, "vtk_bonds", vtk_bonds_.entries());
+  put_series(a, "vtk_particles", paraview_.particles().entries());
+  put_series(a, "vtk_bonds", paraview_.bonds().entries());
   put_series(a, "vtk_lateral", cell_.lateral().paraview_frames());
   a.put_scalar("stage_number", stage_number_);
   a.put_scalar("stage_ended", stage_ended_);
@@ -134,8 +133,8 @@ void TriaxialOutput::load(const StateArchive& a) {
   // part of the output state: those two start anew, as they did then.
   if (a.contains("has_profiles") && a.get_scalar<bool>("has_profiles"))
     open_profiles(a.get_scalar<std::uint64_t>("profiles_bytes"));
-  vtk_.restore(get_series(a, "vtk_particles"));
-  vtk_bonds_.restore(get_series(a, "vtk_bonds"));
+  paraview_.particles().restore(get_series(a, "vtk_particles"));
+  paraview_.bonds().restore(get_series(a, "vtk_bonds"));
   if (a.contains("vtk_lateral_times"))
     cell_.lateral().continue_paraview(dir_ / "vtk", get_series(a, "vtk_lateral"));
   stage_number_ = a.get_scalar<std::size_t>("stage_number");
@@ -265,11 +264,7 @@ void TriaxialOutput::write_bond_events() {
 }
 
 void TriaxialOutput::snapshot() {
-  if (const BondCarrier* law = sim_.pair_interaction().bond_carrier()) {
-    write_bonds_vtu(vtk_bonds_.next_file(), sim_.particles, sim_.domain, *law);
-    vtk_bonds_.add(sim_.time());
-  }
-  vtk_.write_particles(sim_.particles, sim_.time());
+  paraview_.write(sim_, sim_.pair_interaction().bond_carrier());
   cell_.lateral().write_paraview(dir_ / "vtk", sim_.time());
   const double ea = gauge_.axial_strain();
   std::ostringstream label;

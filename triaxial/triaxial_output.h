@@ -8,9 +8,9 @@
 
 #include "base/error.h"
 #include "dem/atomic_file.h"
+#include "dem/grain_series.h"
 #include "dem/run_options.h"
 #include "dem/state_archive.h"
-#include "dem/vtk_output.h"
 #include "snapshot/snapshots.h"
 #include "triaxial/specimen.h"
 #include "triaxial/stages.h"
@@ -50,6 +50,9 @@ public:
   // ParaView files and an HDF5 snapshot (labelled by stage; attributes stage,
   // axial_strain, volumetric_strain, q, p, ...) of the current state.
   void snapshot();
+  // The particles' and bonds' ParaView series (for a distributed run's
+  // GrainSeries::write_in_pieces).
+  GrainSeries& paraview() { return paraview_; }
   // A snapshot of a shear-wave probe (HDF5 only), labelled "probe ID, t = ..."
   // with the attributes of snapshot() and probe = {id, time [s since the start
   // of the probe], reference: index of the probe's start snapshot; SIZE_MAX
@@ -101,8 +104,7 @@ private:
   Simulation& sim_;
   TriaxialCell& cell_;
   GrowingFile history_;
-  VtkSeries vtk_;
-  VtkSeries vtk_bonds_;
+  GrainSeries paraview_;
   SnapshotFile snapshots_;
   const StrainGauge& gauge_;
   const Stage* stage_ = nullptr;

@@ -12,7 +12,8 @@
 // this effect, so that the choice of the bonded contacts (the seed's own
 // stream) is the same with and without the scatter. The bonds are drawn in
 // the order of their global ids: the same bonds get the same strengths for
-// any thread count or particle order.
+// any thread count, particle order or number of MPI ranks (each rank's bonds
+// take the draws of their places in that order, BondSite::place).
 
 #include "base/parameters.h"
 #include "dem/effects/effect.h"
@@ -20,6 +21,7 @@
 
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 namespace cemdem {
 namespace {
@@ -73,12 +75,20 @@ public:
   }
   double magnitude() const override { return cov_; }
 
-  void on_bonds_installed(std::span<Bond> bonds, std::span<const BondSite>,
+  void on_bonds_installed(std::span<Bond> bonds, std::span<const BondSite> sites,
                           std::uint64_t seed) const override {
     const double m = shape_of_cov(cov_);
     const double scale = 1.0 / std::tgamma(1.0 + 1.0 / m);
     Rng rng(seed ^ kStream);
-    for (Bond& b : bonds) {
+    std::uint64_t drawn = 0; // places of the stream drawn so far
+    for (std::size_t k = 0; k < bonds.size(); ++k) {
+      Bond& b = bonds[k];
+      // The draw of the bond's place in the stream: a rank's own bonds of a
+      // distributed installation skip those of the other ranks.
+      if (sites[k].place < drawn)
+        throw std::logic_error("bond strength scatter: the new bonds are not in id order");
+      rng.discard(sites[k].place - drawn);
+      drawn = sites[k].place + 1;
       // U on (0, 1): never 0 or 1, so the factor is positive and finite.
       const double u = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
       const double x = scale * std::pow(-std::log(u), 1.0 / m);

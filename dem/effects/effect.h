@@ -91,6 +91,10 @@ struct MomentHistory {
 struct BondSite {
   const PairMaterial* material = nullptr;
   double radius_a = 0, radius_b = 0; // [m]
+  // The bond's place among all the installation's new bonds in the order of
+  // their global ids: a draw keyed by it is the same however the bonds are
+  // split (a distributed run's ranks each pass their own).
+  std::uint64_t place = 0;
 };
 
 class Effect {
@@ -125,7 +129,9 @@ public:
   }
   // New bonds, in the order of their global ids (a, then b), with the sites
   // they join; `seed` is the installation's (Bonds/seed). Called before the
-  // bonds enter the store, so they are still checked after the change.
+  // bonds enter the store, so they are still checked after the change. A
+  // distributed run passes each rank's own bonds: a change that depends on
+  // a bond's rank among all of them takes it from BondSite::place.
   virtual void on_bonds_installed(std::span<Bond>, std::span<const BondSite>,
                                   std::uint64_t seed) const {
     (void)seed;

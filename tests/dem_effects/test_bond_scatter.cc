@@ -28,14 +28,23 @@ double shape(double cov) {
   return 0.5 * (lo + hi);
 }
 
-// n bonds of unit strength through the effect's installation hook.
-std::vector<double> factors(double cov, std::size_t n, std::uint64_t seed) {
+// Bonds of unit strength at the places `places` among an installation's
+// new bonds (by default 0, 1, ..., n - 1: all of them) through the effect's
+// installation hook.
+std::vector<double> factors(double cov, std::size_t n, std::uint64_t seed,
+                            std::vector<std::uint64_t> places = {}) {
+  if (places.empty())
+    for (std::size_t k = 0; k < n; ++k)
+      places.push_back(k);
+  n = places.size();
   const auto fx = effects_from(switch_on("bond strength scatter", cov));
   std::vector<Bond> bonds(n);
   for (Bond& b : bonds)
     b.sigma_c = b.tau_c = 1;
   const PairMaterial m;
-  std::vector<BondSite> sites(n, BondSite{&m, 0.1, 0.1});
+  std::vector<BondSite> sites;
+  for (std::uint64_t place : places)
+    sites.push_back({&m, 0.1, 0.1, place});
   fx->on_bonds_installed(bonds, sites, seed);
   std::vector<double> x(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -126,4 +135,20 @@ TEST_CASE("The same seed gives the same bond strengths, for any thread count",
     changed += std::get<2>(one[k]) != std::get<2>(plain[k]);
   }
   CHECK(changed == one.size());
+}
+
+TEST_CASE("A part of the new bonds gets the strengths the whole installation gives it",
+          "[effects][scatter]") {
+  // A distributed run's rank installs its own bonds, known by their places
+  // among all new bonds in id order (BondSite::place).
+  const std::vector<double> all = factors(0.4, 1000, 11);
+  std::vector<std::uint64_t> part;
+  for (std::uint64_t k = 3; k < 1000; k += 7)
+    part.push_back(k);
+  const std::vector<double> mine = factors(0.4, 0, 11, part);
+  REQUIRE(mine.size() == part.size());
+  for (std::size_t k = 0; k < part.size(); ++k)
+    CHECK(mine[k] == all[part[k]]);
+  // Places out of id order are a caller's error, not other draws.
+  CHECK_THROWS_AS(factors(0.4, 0, 11, {5, 2}), std::logic_error);
 }

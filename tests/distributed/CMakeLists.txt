@@ -65,6 +65,24 @@ foreach(n 2 4)
   cemdem_mpi_test(triaxial_multiplier_${n} triaxial_multiplier ${n})
 endforeach()
 
+# The optional effects: at the bonds' installation on each rank's own bonds
+# (cement contact stiffness, which changes the run: 1,264 bond failures
+# instead of 359; the strength scatter, each bond taking the draw of its
+# place among all new bonds), in the force loop with per-pair records that
+# go with their pairs (cement friction, rolling resistance), and continued
+# from a 2-rank checkpoint.
+set(CEMDEM_EFFECTS_ON
+    --set "Effects/cement contact stiffness/radius fraction=0.5"
+    --set "Effects/bond strength scatter/coefficient of variation=0.5"
+    --set "Effects/cement friction/friction increase=0.3"
+    --set "Effects/rolling resistance/coefficient=0.2")
+foreach(n 2 4)
+  cemdem_mpi_test(triaxial_effects_${n} triaxial_small ${n} ${CEMDEM_EFFECTS_ON})
+endforeach()
+cemdem_mpi_test(restart_triaxial_effects_2_to_4 triaxial_small 4 --restart-from 2 --stop 9050
+                ${CEMDEM_EFFECTS_ON})
+cemdem_mpi_test(bonded_migration_effects_4 bonded_drift 4 ${CEMDEM_EFFECTS_ON})
+
 # The byte collectives in pieces (a whole state passes MPI's int counts at
 # about 1.7 million bonded grains), on 3 ranks.
 add_executable(test_communicator test_communicator.cc)

@@ -15,7 +15,10 @@ checkpoint written, summary.json "interrupted"); a checkpoint of
 final states (final_state.csv: positions, velocities and spins at 17 digits)
 and the bond events are the same bytes, and history.csv is the same but for
 the energy tallies, which the ranks sum in their own order: those agree to
-1e-9 of the largest term of the energy balance. Without a restart,
+1e-9 of the largest term of the energy balance. The ParaView series of
+the grains are in pieces, one per rank (and the broken bonds'), which
+together hold every serial .vtu's records, bit for bit (grains by id, bonds
+as a multiset of their lines). Without a restart,
 summary.json is the same too (the tallies as in history.csv) but for what
 measures the run rather than the specimen: wall times, rates, the
 checkpoint's file and the lateral boundary's own list rebuilds (a rank
@@ -124,6 +127,99 @@ def traffic_failures(serial, dist, ranks, whole_run):
     return failures
 
 
+SIZES = {"Float64": 8, "Int64": 8, "UInt64": 8, "Int32": 4, "UInt8": 1}
+
+
+def vtu_records(path):
+    """The points of a .vtu as hashable records: for a binary particle file,
+    id -> the bytes of every point array; for an ASCII bonds file, a sorted
+    list of each cell's two points and cell data as text."""
+    import base64, struct
+    import xml.etree.ElementTree as ET
+    piece = ET.parse(path).getroot().find("UnstructuredGrid/Piece")
+    if piece.find("CellData") is not None:  # bonds: line cells
+        pts = piece.find("Points/DataArray").text.split()
+        cols = [a.text.split() for a in piece.find("CellData")]
+        n = int(piece.get("NumberOfCells"))
+        return sorted(tuple(pts[6 * c:6 * c + 6]) + tuple(col[c] for col in cols)
+                      for c in range(n))
+    arrays = list(piece.find("PointData")) + [piece.find("Points/DataArray")]
+    n = int(piece.get("NumberOfPoints"))
+    cols, ids = [], None
+    for a in arrays:
+        raw = base64.b64decode(a.text.strip())
+        data = raw[4:4 + struct.unpack("<I", raw[:4])[0]]
+        w = SIZES[a.get("type")] * int(a.get("NumberOfComponents", "1"))
+        col = [data[w * k:w * (k + 1)] for k in range(n)]
+        if a.get("Name") == "id":
+            ids = [struct.unpack("<q", c)[0] for c in col]
+        cols.append(col)
+    return {ids[k]: tuple(c[k] for c in cols) for k in range(n)}
+
+
+def snapshot_records(path, name):
+    """vtu_records() of a .vtu, or of the pieces of a .pvtu together, with
+    the number of pieces (None for a .vtu); the records are None when a grain
+    is in two pieces."""
+    import xml.etree.ElementTree as ET
+    if not path.endswith(".pvtu"):
+        return vtu_records(path), None
+    sources = [s.get("Source") for s in ET.parse(path).getroot().iter("Piece")]
+    union = {} if name == "particles" else []
+    for src in sources:
+        r = vtu_records(os.path.join(os.path.dirname(path), src))
+        if name == "bonds":
+            union += r
+        elif set(r) & set(union):
+            return None, len(sources)
+        else:
+            union.update(r)
+    return (sorted(union) if name == "bonds" else union), len(sources)
+
+
+def paraview_failures(serial, dist, ranks, restarted):
+    """The distributed run's ParaView series: every snapshot in pieces, one
+    per rank of the run that wrote it (`ranks`: the rank counts allowed;
+    bonds: and one piece of the broken ones), which together hold the serial
+    run's .vtu of the same time. A restarted particles-from-file run begins
+    its series anew with the checkpoint's state, which the serial run has
+    not written: when `restarted`, snapshots pair by time."""
+    import xml.etree.ElementTree as ET
+    failures = []
+    for name in ("particles", "bonds"):
+        pa, pb = (os.path.join(x, "vtk", name + ".pvd") for x in (serial, dist))
+        if not os.path.exists(pa):
+            continue
+        ea, eb = ([(d.get("timestep"), d.get("file")) for d in ET.parse(p).getroot().iter("DataSet")]
+                  for p in (pa, pb))
+        if restarted:
+            at = dict(ea)
+            eb = [(t, f) for t, f in eb if t in at]
+            ea = [(t, at[t]) for t, _ in eb]
+        if [t for t, _ in ea] != [t for t, _ in eb] or not eb:
+            failures.append("%s.pvd: times %s serially, %s distributed" % (name, ea, eb))
+            continue
+        # Nothing past the series (a restart removes what followed its checkpoint).
+        listed = sum(1 for _ in ET.parse(pb).getroot().iter("DataSet"))
+        stale = [f for f in os.listdir(os.path.join(dist, "vtk"))
+                 if f.startswith(name + "_") and
+                 int(f[len(name) + 1:].split(".")[0]) >= listed]
+        if stale:
+            failures.append("vtk/: %s beyond %s.pvd" % (sorted(stale), name))
+        for (t, fa), (_, fb) in zip(ea, eb):
+            ra, _ = snapshot_records(os.path.join(serial, "vtk", fa), name)
+            rb, pieces = snapshot_records(os.path.join(dist, "vtk", fb), name)
+            if not restarted and pieces is None:
+                failures.append("%s: not in pieces" % fb)
+            if pieces is not None and pieces - (name == "bonds") not in ranks:
+                failures.append("%s: %d pieces on %s ranks" % (fb, pieces, ranks))
+            if rb is None:
+                failures.append("%s: grains in two pieces" % fb)
+            elif ra != rb:
+                failures.append("%s: differs from the serial %s" % (fb, fa))
+    return failures
+
+
 def main():
     cemdem, case, ranks = sys.argv[1], sys.argv[2], int(sys.argv[3])
     restart_from = stop = signal_after = None
@@ -194,6 +290,8 @@ def main():
             if la != lb:
                 failures.append(name + " differs")
         failures += traffic_failures(serial, dist, ranks, not restart_from and not from_sorted)
+        failures += paraview_failures(serial, dist, {ranks, restart_from or ranks},
+                                      bool(restart_from or from_sorted))
         ha, hb = rows(os.path.join(serial, "history.csv")), rows(os.path.join(dist, "history.csv"))
         # A restarted run's history starts with a row at the checkpoint's
         # step, which the serial run may not have written: rows by step.
