@@ -31,27 +31,15 @@ void base64(std::string& out, const unsigned char* d, std::size_t n) {
   }
 }
 
-// One encoded data array of a .vtu: its header and its values.
-struct EncodedArray {
-  PvtuArray head;
-  std::string data; // base64 of the binary block
-};
-
+// One data array of a .vtu, binary, appended to `out`.
 template <typename T>
-EncodedArray encode(const char* type, const char* name, int components,
-                    const std::vector<T>& data) {
-  EncodedArray a{{type, name, components}, {}};
-  append_vtk_binary(a.data, data.data(), data.size() * sizeof(T));
-  return a;
-}
-
-void append(std::string& out, const EncodedArray& a) {
+void append(std::string& out, const PvtuArray& head, const std::vector<T>& data) {
   out += "<DataArray type=\"";
-  out += a.head.type;
+  out += head.type;
   out += "\" Name=\"";
-  out += a.head.name;
-  out += "\" NumberOfComponents=\"" + std::to_string(a.head.components) + "\" format=\"binary\">\n";
-  out += a.data;
+  out += head.name;
+  out += "\" NumberOfComponents=\"" + std::to_string(head.components) + "\" format=\"binary\">\n";
+  append_vtk_binary(out, data.data(), data.size() * sizeof(T));
   out += "\n</DataArray>\n";
 }
 
@@ -75,16 +63,24 @@ std::vector<double> flatten(const std::vector<Vec3>& v, const std::vector<std::u
   return out;
 }
 
-// The point data of a particle .vtu, of the rows `rows` of `p`, in the
-// order written; the .pvtu takes its headers from here too.
-std::vector<EncodedArray> point_data(const Particles& p, const std::vector<std::uint32_t>& rows) {
-  return {encode("Float64", "radius", 1, column<double>(rows, [&](auto k) { return p.radius[k]; })),
-          encode("Int64", "id", 1, column<std::int64_t>(rows, [&](auto k) { return p.id[k]; })),
-          encode("Int32", "material", 1,
-                 column<std::int32_t>(rows, [&](auto k) { return p.material[k]; })),
-          encode("Float64", "velocity", 3, flatten(p.v, rows)),
-          encode("Float64", "angular_velocity", 3, flatten(p.w, rows)),
-          encode("Float64", "force", 3, flatten(p.f, rows))};
+// The point data of a particle .vtu, in the order append_point_data()
+// writes them; the .pvtu lists them too.
+const std::vector<PvtuArray> point_arrays = {
+    {"Float64", "radius", 1},           {"Int64", "id", 1},
+    {"Int32", "material", 1},           {"Float64", "velocity", 3},
+    {"Float64", "angular_velocity", 3}, {"Float64", "force", 3}};
+
+// The point data of the rows `rows` of `p`, one array at a time (a
+// snapshot's string holds every array once, no copy of them beside).
+void append_point_data(std::string& out, const Particles& p,
+                       const std::vector<std::uint32_t>& rows) {
+  const std::vector<PvtuArray>& a = point_arrays;
+  append(out, a[0], column<double>(rows, [&](auto k) { return p.radius[k]; }));
+  append(out, a[1], column<std::int64_t>(rows, [&](auto k) { return p.id[k]; }));
+  append(out, a[2], column<std::int32_t>(rows, [&](auto k) { return p.material[k]; }));
+  append(out, a[3], flatten(p.v, rows));
+  append(out, a[4], flatten(p.w, rows));
+  append(out, a[5], flatten(p.f, rows));
 }
 
 } // namespace
@@ -118,10 +114,9 @@ void write_particles_vtu(const std::filesystem::path& path, const Particles& p) 
        "byte_order=\"LittleEndian\" header_type=\"UInt32\">\n<UnstructuredGrid>\n";
   s += "<Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(n) +
        "\">\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
-  for (const EncodedArray& a : point_data(p, rows))
-    append(s, a);
+  append_point_data(s, p, rows);
   s += "</PointData>\n<Points>\n";
-  append(s, encode("Float64", "Points", 3, flatten(p.x, rows)));
+  append(s, {"Float64", "Points", 3}, flatten(p.x, rows));
   s += "</Points>\n<Cells>\n";
   std::vector<std::int32_t> conn(n), offs(n);
   std::vector<std::uint8_t> types(n, 1); // VTK_VERTEX
@@ -129,19 +124,16 @@ void write_particles_vtu(const std::filesystem::path& path, const Particles& p) 
     conn[k] = static_cast<std::int32_t>(k);
     offs[k] = static_cast<std::int32_t>(k + 1);
   }
-  append(s, encode("Int32", "connectivity", 1, conn));
-  append(s, encode("Int32", "offsets", 1, offs));
-  append(s, encode("UInt8", "types", 1, types));
+  append(s, {"Int32", "connectivity", 1}, conn);
+  append(s, {"Int32", "offsets", 1}, offs);
+  append(s, {"UInt8", "types", 1}, types);
   s += "</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   write_atomically(path, [&](std::ostream& o) { o << s; });
 }
 
 void write_particles_pvtu(const std::filesystem::path& path,
                           const std::vector<std::string>& pieces) {
-  std::vector<PvtuArray> heads;
-  for (const EncodedArray& a : point_data(Particles{}, {}))
-    heads.push_back(a.head);
-  write_pvtu(path, heads, false, pieces);
+  write_pvtu(path, point_arrays, false, pieces);
 }
 
 void write_pvtu(const std::filesystem::path& path, const std::vector<PvtuArray>& arrays,
