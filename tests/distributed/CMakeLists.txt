@@ -83,6 +83,20 @@ cemdem_mpi_test(restart_triaxial_effects_2_to_4 triaxial_small 4 --restart-from 
                 ${CEMDEM_EFFECTS_ON})
 cemdem_mpi_test(bonded_migration_effects_4 bonded_drift 4 ${CEMDEM_EFFECTS_ON})
 
+# A rank other than 0 that cannot write its ParaView piece (a file-size
+# limit on rank 1 only; the TCP transport, since Open MPI's shared-memory one
+# would hit the limit first): one error naming the rank, the file and the
+# reason, the last good state kept (tests/regression/test_write_errors.cc
+# for a serial run's files).
+add_test(NAME mpi_piece_write_error_2
+         COMMAND ${CEMDEM_MPIRUN} --oversubscribe --allow-run-as-root --mca btl self,tcp -np 2
+                 ${CMAKE_CURRENT_SOURCE_DIR}/rank_file_limit.sh 1 20 $<TARGET_FILE:cemdem>
+                 run ${CMAKE_CURRENT_SOURCE_DIR}/triaxial_small.prm
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/piece_write_error -q)
+set_tests_properties(mpi_piece_write_error_2 PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+                     PASS_REGULAR_EXPRESSION
+                     "error: rank 1: cannot write [^ ]*particles_0/rank_0001.vtu: File too large; no checkpoint was written; the last good state is in")
+
 # The byte collectives in pieces (a whole state passes MPI's int counts at
 # about 1.7 million bonded grains), on 3 ranks.
 add_executable(test_communicator test_communicator.cc)
