@@ -35,19 +35,21 @@ void GrainSeries::write_pieces(const Simulation& sim, const BondCarrier* law) {
     std::filesystem::create_directories(bond_dir);
   }
   write_pieces_(particle_dir, law ? bond_dir : std::filesystem::path());
-  std::vector<std::filesystem::path> particle_files, bond_files;
-  for (int r = 0; r < pieces_; ++r) {
-    particle_files.push_back(piece_file(particle_dir, r));
-    bond_files.push_back(piece_file(bond_dir, r));
-  }
+  const auto pieces_in = [&](const std::filesystem::path& dir) {
+    std::vector<std::filesystem::path> files;
+    for (int r = 0; r < pieces_; ++r)
+      files.push_back(piece_file(dir, r));
+    return files;
+  };
   if (law) {
+    std::vector<std::filesystem::path> bond_files = pieces_in(bond_dir);
     bond_files.push_back(bond_dir / "broken.vtu");
     write_bonds_vtu(bond_files.back(), sim.particles, sim.domain, *law, BondSelection::broken);
     write_bonds_pvtu(bonds_.next_pvtu(), piece_sources(bonds_.next_pvtu(), bond_files));
     bonds_.add_pieces(sim.time());
   }
   write_particles_pvtu(particles_.next_pvtu(),
-                       piece_sources(particles_.next_pvtu(), particle_files));
+                       piece_sources(particles_.next_pvtu(), pieces_in(particle_dir)));
   particles_.add_pieces(sim.time());
 }
 

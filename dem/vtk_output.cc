@@ -176,8 +176,12 @@ void VtkSeries::write_particles(const Particles& p, double time) {
   add(time);
 }
 
+std::string VtkSeries::stem(std::size_t k) const {
+  return name_ + "_" + std::to_string(k);
+}
+
 std::filesystem::path VtkSeries::next_file() const {
-  return dir_ / (name_ + "_" + std::to_string(entries_.size()) + ".vtu");
+  return dir_ / (stem(entries_.size()) + ".vtu");
 }
 
 void VtkSeries::add(double time) {
@@ -186,11 +190,11 @@ void VtkSeries::add(double time) {
 }
 
 std::filesystem::path VtkSeries::next_piece_dir() const {
-  return dir_ / (name_ + "_" + std::to_string(entries_.size()));
+  return dir_ / stem(entries_.size());
 }
 
 std::filesystem::path VtkSeries::next_pvtu() const {
-  return dir_ / (name_ + "_" + std::to_string(entries_.size()) + ".pvtu");
+  return dir_ / (stem(entries_.size()) + ".pvtu");
 }
 
 void VtkSeries::add_pieces(double time) {
@@ -204,11 +208,11 @@ void VtkSeries::restore(std::vector<std::pair<double, std::string>> entries) {
   // The numbers go on without gaps, so the first missing one ends the stale
   // tail; a snapshot is a .vtu, or a .pvtu with its directory of pieces.
   for (std::size_t k = entries_.size();; ++k) {
-    const std::string stem = name_ + "_" + std::to_string(k);
+    const std::string s = stem(k);
     std::error_code ec;
-    const bool vtu = std::filesystem::remove(dir_ / (stem + ".vtu"), ec);
-    const bool pvtu = std::filesystem::remove(dir_ / (stem + ".pvtu"), ec);
-    const bool pieces = std::filesystem::remove_all(dir_ / stem, ec) > 0;
+    const bool vtu = std::filesystem::remove(dir_ / (s + ".vtu"), ec);
+    const bool pvtu = std::filesystem::remove(dir_ / (s + ".pvtu"), ec);
+    const bool pieces = std::filesystem::remove_all(dir_ / s, ec) > 0;
     if (!vtu && !pvtu && !pieces)
       break;
   }

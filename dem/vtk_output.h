@@ -42,6 +42,8 @@ public:
 
 private:
   void write_pvd() const;
+  // NAME_<k>: snapshot k's file name without its extension, or its pieces' directory.
+  std::string stem(std::size_t k) const;
 
   std::filesystem::path dir_, pvd_;
   std::string name_;

@@ -34,8 +34,8 @@ void put_each(Bytes& b, std::size_t n, F&& item) {
 
 // This rank's part: owned particles with their positions at the last build,
 // computed pairs and their effect records, the bonds it holds or saw break,
-// failure events, walls, tallies; written straight into a buffer of its final size, so that
-// packing holds this rank's state once more, not twice.
+// failure events, walls, tallies; written straight into a buffer of its
+// final size, so that packing holds this rank's state once more, not twice.
 Bytes pack(Simulation& local) {
   const Particles& p = local.particles;
   std::vector<std::uint32_t> owned;

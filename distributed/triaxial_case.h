@@ -20,10 +20,9 @@
 // the ParaView snapshots are written in pieces, each rank its own grains and
 // bonds (distributed/pieces.h).
 //
-// The optional effects run as in a serial run, their pair records going
-// with their pairs; refused: the bond strength scatter, whose one stream
-// over every new bond the ranks installing their own bonds cannot draw
-// (distributed/bond_installation.h), and the shear-wave probes.
+// The optional effects run as in a serial run: the installation's effects
+// on each rank's own bonds (each with its place among all new bonds), the
+// pair records going with their pairs. Refused: shear-wave probes.
 
 #include "base/parameters.h"
 #include "dem/run_options.h"
