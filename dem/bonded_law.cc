@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <iomanip>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <unordered_map>
 
@@ -124,6 +125,16 @@ void BondedHertzMindlinLaw::save(StateArchive& a) const {
     a.put("mb", mb, "N m");
     a.put("n", nn, "1");
     a.put("state", state);
+    // A rank's store (distributed/exchange.h) holds a part of the serial
+    // store: its bonds keep their serial indices. A whole store's are its own.
+    std::vector<std::uint32_t> serial(n);
+    bool whole = true;
+    for (std::size_t k = 0; k < n; ++k) {
+      serial[k] = bonds_[k].serial;
+      whole = whole && serial[k] == k;
+    }
+    if (!whole)
+      a.put("serial", serial);
   }
   {
     ArchiveScope s(a, "pending_events");
@@ -196,17 +207,21 @@ void BondedHertzMindlinLaw::load(const StateArchive& a) {
     const auto nn = a.get_array<Vec3>("n");
     const auto state = a.get_array<std::uint8_t>("state");
     const std::size_t n = ga.size();
+    std::vector<std::uint32_t> serial(n);
+    std::iota(serial.begin(), serial.end(), std::uint32_t{0});
+    if (a.contains("serial"))
+      serial = a.get_array<std::uint32_t>("serial");
     same(n,
          {gb.size(), radius.size(), area.size(), inertia.size(), polar.size(), kn.size(), ks.size(),
           sc.size(), tc.size(), mf.size(), fn.size(), fs.size(), mt.size(), mb.size(), nn.size(),
-          state.size()},
+          state.size(), serial.size()},
          "bond");
     bonds_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       if (state[k] > 2)
         throw Error(a.description() + ": bond " + std::to_string(k) + " has an unknown state");
       Bond& b = bonds_[k];
-      b.serial = static_cast<std::uint32_t>(k);
+      b.serial = serial[k];
       b.gid_a = ga[k];
       b.gid_b = gb[k];
       b.radius = radius[k];

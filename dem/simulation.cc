@@ -281,6 +281,10 @@ void Simulation::save(StateArchive& a) const {
     a.put("inertia", p.inertia, "kg m^2");
     a.put("material", p.material);
     a.put("fixed", p.fixed);
+    // A rank's part of a distributed run (a restore point's, never a
+    // checkpoint's: those hold the whole state).
+    if (!p.ghost.empty())
+      a.put("ghost", p.ghost);
   }
   a.put_scalar("time", time_, "s");
   a.put_scalar("steps_done", step_);
@@ -356,12 +360,16 @@ void Simulation::load(const StateArchive& a) {
     a.get("inertia", p.inertia);
     a.get("material", p.material);
     a.get("fixed", p.fixed);
+    if (a.contains("ghost"))
+      a.get("ghost", p.ghost);
     const std::size_t n = p.id.size();
     for (std::size_t len :
          {p.x.size(), p.v.size(), p.w.size(), p.f.size(), p.t.size(), p.radius.size(),
           p.mass.size(), p.inertia.size(), p.material.size(), p.fixed.size()})
       if (len != n)
         throw Error(a.description() + ": particle arrays of different lengths");
+    if (!p.ghost.empty() && p.ghost.size() != n)
+      throw Error(a.description() + ": particle arrays of different lengths");
     for (std::uint16_t m : p.material)
       if (m >= materials.size())
         throw Error(a.description() + ": a particle has material " + std::to_string(m) +

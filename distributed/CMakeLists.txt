@@ -10,6 +10,7 @@ add_library(cemdem_distributed STATIC
   id_order.cc
   bond_installation.cc
   pieces.cc
+  probe_system.cc
   file_case.cc
   triaxial_case.cc)
 target_include_directories(cemdem_distributed PUBLIC ${PROJECT_SOURCE_DIR})

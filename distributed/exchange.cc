@@ -176,6 +176,25 @@ void Exchange::add_traffic(const Traffic& t) {
   traffic_.seconds += t.seconds;
 }
 
+Exchange Exchange::saved() const {
+  Exchange e = *this;
+  for (auto* v : {&e.send_buf_, &e.recv_buf_})
+    std::vector<double>().swap(*v);
+  std::vector<PairOutput>().swap(e.out_all_);
+  std::vector<ContactShare>().swap(e.shares_);
+  std::vector<std::byte>().swap(e.details_);
+  std::vector<std::size_t>().swap(e.order_);
+  return e;
+}
+
+void Exchange::restore(const Exchange& saved) {
+  const Traffic traffic = traffic_;
+  const std::size_t recuts = recuts_;
+  *this = saved;
+  traffic_ = traffic;
+  recuts_ = recuts;
+}
+
 std::size_t Exchange::ghost_partners() const {
   return static_cast<std::size_t>(std::count_if(
       ghost_send_counts_.begin(), ghost_send_counts_.end(), [](int c) { return c > 0; }));

@@ -137,6 +137,10 @@ public:
   const Traffic& traffic() const { return traffic_; }
   // Counts `t` as this exchange's own (a decomposition that replaces another).
   void add_traffic(const Traffic& t);
+  // A copy for a restore point (without the scratch of a step), and the
+  // return to it: what was sent and recut in between stays counted.
+  Exchange saved() const;
+  void restore(const Exchange& saved);
   // Ranks this one sends ghosts to.
   std::size_t ghost_partners() const;
 

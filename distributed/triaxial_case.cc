@@ -7,6 +7,7 @@
 #include "distributed/exchange.h"
 #include "distributed/id_order.h"
 #include "distributed/pieces.h"
+#include "distributed/probe_system.h"
 #include "snapshot/hdf5_archive.h"
 #include "triaxial/measurements.h"
 #include "triaxial/run_checkpoint.h"
@@ -24,21 +25,6 @@
 namespace cemdem::distributed {
 
 namespace {
-
-// What a case asks for that does not run under mpirun, refused before
-// anything is written.
-void refuse_unsupported(ParameterSet& prm, const TriaxialCaseSettings& cs) {
-  for (std::size_t k = 0; k < cs.run.stages.size(); ++k) {
-    const Stage& g = cs.run.stages[k];
-    if (g.type != Stage::Type::probe && g.probe_strains.empty() && !g.cement_for_probe)
-      continue;
-    Subsection s(prm, "Triaxial");
-    Subsection st(prm, "Stages");
-    Subsection sk(prm, "Stage " + std::to_string(k + 1));
-    prm.fail(g.type == Stage::Type::probe ? "type" : "probe at axial strains",
-             "shear-wave probes do not run under mpirun yet; run this case without mpirun");
-  }
-}
 
 // The state of `from` (simulation, cell control, gauges) into `to`, a
 // system set up the same way.
@@ -125,6 +111,11 @@ public:
   DistributedSink(TriaxialSystem& local, std::unique_ptr<Exchange>& exchange, TriaxialSystem* whole,
                   TriaxialOutput* out, RunCheckpoints* checkpoints)
       : local_(local), exchange_(exchange), whole_(whole), out_(out), checkpoints_(checkpoints),
+        probes_(local.sim,
+                [this]() -> const Simulation* {
+                  sync();
+                  return whole_ ? &whole_->sim : nullptr;
+                }),
         lateral_start_(lateral_times()) {}
 
   void sync() { gather_whole(local_, whole_); }
@@ -165,8 +156,17 @@ public:
     if (out_)
       out_->add_summary(key, value);
   }
-  std::size_t probe_snapshot(int, double, std::size_t) override {
-    throw Error("shear-wave probes do not run under mpirun");
+  std::size_t probe_snapshot(int id, double time, std::size_t reference) override {
+    sync();
+    Bytes b;
+    if (out_)
+      put(b, static_cast<std::uint64_t>(out_->probe_snapshot(id, time, reference)));
+    return Reader(broadcast(std::move(b))).get<std::uint64_t>();
+  }
+  ProbeSystem& probe_system() override { return probes_; }
+  std::unique_ptr<StatePoint> state_point() override {
+    return std::make_unique<PartRestorePoint>(*local_.run, exchange_,
+                                              whole_ ? whole_->run.get() : nullptr);
   }
 
   void top_of_iteration() override {
@@ -238,6 +238,7 @@ private:
   TriaxialSystem* whole_;
   TriaxialOutput* out_;
   RunCheckpoints* checkpoints_;
+  DistributedProbeSystem probes_;
   StepTimes lateral_start_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
@@ -265,7 +266,6 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   // serial run does, its particles kept in id order; rank 0 a second one,
   // the whole state its outputs are written from.
   TriaxialSystem local(prm, options, sleeve);
-  refuse_unsupported(prm, local.cs);
   local.sim.neighbor_search().set_sort_interval(0);
   const bool root = rank() == 0;
   std::unique_ptr<TriaxialSystem> whole;
@@ -335,9 +335,11 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
             out->save(a);
           });
     DistributedSink sink(local, exchange, whole.get(), out.get(), checkpoints.get());
-    StageRunner stages(*local.run, sink, loop, local.cs.run, options.output_dir);
+    StageRunner stages(*local.run, sink, loop, local.cs.run,
+                       root ? options.output_dir : std::filesystem::path{});
     stages.run();
     sink.finish();
+    stages.write_probe_results();
   } catch (const Interrupted&) {
     throw; // on every rank at the same step
   } catch (const std::exception& e) {

@@ -15,6 +15,7 @@ add_library(cemdem_triaxial STATIC
   triaxial_case.cc
   run_checkpoint.cc
   restore_point.cc
+  probe_system.cc
   travel_time.cc
   power_law_fit.cc
   swave_probe.cc

@@ -6,18 +6,18 @@
 
 namespace cemdem {
 
-void RestorePoint::save(const TriaxialRun& run) {
+void RestorePoint::save() {
   archive_.clear();
-  run.sim().save(archive_);
-  run.save(archive_);
+  run_.sim().save(archive_);
+  run_.save(archive_);
   saved_ = true;
 }
 
-void RestorePoint::restore(TriaxialRun& run) const {
+void RestorePoint::restore() {
   if (!saved_)
     throw Error("restore: no state saved");
-  run.sim().load(archive_);
-  run.load(archive_);
+  run_.sim().load(archive_);
+  run_.load(archive_);
 }
 
 } // namespace cemdem

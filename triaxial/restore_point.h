@@ -7,7 +7,8 @@
 // pair list and history, neighbor search, the pair law's bond store, every
 // boundary; TriaxialRun::save: the cell's control law and the strain gauges), kept in a
 // MemoryArchive. Restoring loads it into the same objects, so references to the boundaries stay
-// valid.
+// valid. A distributed run keeps each rank's part and its exchange
+// (distributed/probe_system.h).
 
 #include "dem/state_archive.h"
 
@@ -15,13 +16,23 @@ namespace cemdem {
 
 class TriaxialRun;
 
-class RestorePoint {
+// A state to return to.
+class StatePoint {
 public:
-  void save(const TriaxialRun& run);
+  virtual ~StatePoint() = default;
+  virtual void save() = 0;
   // Throws Error when nothing was saved.
-  void restore(TriaxialRun& run) const;
+  virtual void restore() = 0;
+};
+
+class RestorePoint final : public StatePoint {
+public:
+  explicit RestorePoint(TriaxialRun& run) : run_(run) {}
+  void save() override;
+  void restore() override;
 
 private:
+  TriaxialRun& run_;
   MemoryArchive archive_;
   bool saved_ = false;
 };

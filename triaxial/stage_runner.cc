@@ -15,6 +15,9 @@
 
 namespace cemdem {
 
+SerialStageSink::SerialStageSink(TriaxialRun& run, TriaxialOutput& out, RunCheckpoints& checkpoints)
+    : run_(run), sim_(run.sim()), probes_(run.sim()), out_(out), checkpoints_(checkpoints) {}
+
 void SerialStageSink::begin_stage(std::size_t number, const Stage& g) {
   out_.begin_stage(number, g);
 }
@@ -40,6 +43,9 @@ void SerialStageSink::add_summary(const std::string& key, const nlohmann::json& 
 std::size_t SerialStageSink::probe_snapshot(int id, double time, std::size_t reference) {
   return out_.probe_snapshot(id, time, reference);
 }
+std::unique_ptr<StatePoint> SerialStageSink::state_point() {
+  return std::make_unique<RestorePoint>(run_);
+}
 void SerialStageSink::top_of_iteration() {
   checkpoints_.top_of_iteration();
 }
@@ -49,7 +55,10 @@ double SerialStageSink::unbalanced_force_ratio() {
 
 StageRunner::StageRunner(TriaxialRun& run, StageSink& out, StageLoop& loop,
                          const StageRunSettings& settings, const std::filesystem::path& output_dir)
-    : run_(run), out_(out), loop_(loop), s_(settings), swave_(output_dir) {}
+    : run_(run), out_(out), loop_(loop), s_(settings) {
+  if (!output_dir.empty())
+    swave_.emplace(output_dir);
+}
 
 void StageRunner::run() {
   for (; loop_.stage < s_.stages.size(); ++loop_.stage, loop_.started = false) {
@@ -179,32 +188,45 @@ void StageRunner::install_bonds(std::size_t number) {
 }
 
 void StageRunner::probe(std::size_t number, bool during_shear, bool cement) {
-  Simulation& sim = run_.sim();
+  ProbeSystem& sys = out_.probe_system();
+  if (!before_probe_) {
+    before_probe_ = out_.state_point();
+    rested_ = out_.state_point();
+  }
   ProbeInfo info;
   info.stage = number;
   info.during_shear = during_shear;
   info.state = run_.cell().state();
   info.axial_strain = run_.axial_strain();
-  info.time = sim.time();
-  before_probe_.save(run_);
+  info.time = run_.sim().time();
+  before_probe_->save();
   if (cement)
     install_bonds(number);
-  const BondCarrier* carrier = sim.pair_interaction().bond_carrier();
-  const bool bonds = carrier && carrier->counts().total() > 0;
+  std::vector<double> bonds{0.0};
+  if (const Simulation* whole = sys.whole())
+    if (const BondCarrier* carrier = whole->pair_interaction().bond_carrier())
+      bonds[0] = static_cast<double>(carrier->counts().total());
+  sys.share(bonds);
   info.history =
-      !bonds ? "uncemented" : (loop_.sigma_bonded == loop_.confining_stress ? "LBC" : "CBL");
-  info.cement_content = bonds ? s_.bonds.cement_content : 0.0;
-  const int id = swave_.next_id();
+      bonds[0] == 0 ? "uncemented" : (loop_.sigma_bonded == loop_.confining_stress ? "LBC" : "CBL");
+  info.cement_content = bonds[0] > 0 ? s_.bonds.cement_content : 0.0;
+  const int id = ++probes_;
+  std::size_t steps = 0;
   ProbeHooks hooks;
-  hooks.step = [&] { run_.step(); };
-  hooks.save = [&] { rested_.save(run_); };
-  hooks.restore = [&] { rested_.restore(run_); };
+  hooks.step = [&] {
+    run_.step();
+    ++steps;
+  };
+  hooks.save = [&] { rested_->save(); };
+  hooks.restore = [&] { rested_->restore(); };
   hooks.snapshot = [&](double t, std::size_t ref) { return out_.probe_snapshot(id, t, ref); };
-  const ProbeOutcome o = run_swave_probe(sim, run_.cell(), s_.swave, s_.d50, hooks);
-  before_probe_.restore(run_);
+  ProbeOutcome o = run_swave_probe(sys, run_.cell(), s_.swave, s_.d50, hooks);
+  o.steps = steps;
+  before_probe_->restore();
   if (cement)
     loop_.sigma_bonded = -1;
-  swave_.add(info, o);
+  if (swave_)
+    swave_->add(info, o);
   if (s_.progress)
     std::cerr << "cemdem: probe " << id << " (" << info.history << ", p = " << info.state.p() / 1e3
               << " kPa, axial strain " << 100 * info.axial_strain << " %): Vs = " << o.analysis.vs
@@ -213,10 +235,10 @@ void StageRunner::probe(std::size_t number, bool during_shear, bool cement) {
 }
 
 void StageRunner::write_probe_results() {
-  if (swave_.empty())
+  if (!swave_ || swave_->empty())
     return;
-  out_.add_summary("swave", swave_.summary());
-  swave_.write_plots();
+  out_.add_summary("swave", swave_->summary());
+  swave_->write_plots();
 }
 
 } // namespace cemdem

@@ -4,6 +4,7 @@
 // and meeting the checkpoints (RunCheckpoints) at the top of each iteration.
 
 #include "dem/bond_installation.h"
+#include "triaxial/probe_system.h"
 #include "triaxial/restore_point.h"
 #include "triaxial/stages.h"
 #include "triaxial/swave_output.h"
@@ -12,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,7 +55,12 @@ public:
   virtual void snapshot() = 0;
   virtual void set_bond_installation(const nlohmann::json& report) = 0;
   virtual void add_summary(const std::string& key, const nlohmann::json& value) = 0;
+  // A snapshot of a probe's state (TriaxialOutput::probe_snapshot): its index,
+  // on every rank.
   virtual std::size_t probe_snapshot(int id, double time, std::size_t reference) = 0;
+  // What a probe runs on, and a state it returns to (a new one per call).
+  virtual ProbeSystem& probe_system() = 0;
+  virtual std::unique_ptr<StatePoint> state_point() = 0;
   // RunCheckpoints::top_of_iteration.
   virtual void top_of_iteration() = 0;
   // unbalanced_force_ratio (triaxial/measurements.h) of the whole state.
@@ -64,8 +72,7 @@ public:
 
 class SerialStageSink final : public StageSink {
 public:
-  SerialStageSink(const Simulation& sim, TriaxialOutput& out, RunCheckpoints& checkpoints)
-      : sim_(sim), out_(out), checkpoints_(checkpoints) {}
+  SerialStageSink(TriaxialRun& run, TriaxialOutput& out, RunCheckpoints& checkpoints);
   void begin_stage(std::size_t number, const Stage& g) override;
   void end_stage(std::size_t number) override;
   void begin_shear() override;
@@ -74,6 +81,8 @@ public:
   void set_bond_installation(const nlohmann::json& report) override;
   void add_summary(const std::string& key, const nlohmann::json& value) override;
   std::size_t probe_snapshot(int id, double time, std::size_t reference) override;
+  ProbeSystem& probe_system() override { return probes_; }
+  std::unique_ptr<StatePoint> state_point() override;
   void top_of_iteration() override;
   double unbalanced_force_ratio() override;
   CaseBonds install_bonds(Simulation& sim, const BondParameters& bp) override {
@@ -81,7 +90,9 @@ public:
   }
 
 private:
+  TriaxialRun& run_;
   const Simulation& sim_;
+  SerialProbeSystem probes_;
   TriaxialOutput& out_;
   RunCheckpoints& checkpoints_;
 };
@@ -89,6 +100,8 @@ private:
 class StageRunner {
 public:
   // `loop`: where the run is (fresh, or loaded from a checkpoint).
+  // `output_dir`: where the probes' results go; empty: this process writes
+  // none (a distributed run's ranks but 0).
   StageRunner(TriaxialRun& run, StageSink& out, StageLoop& loop, const StageRunSettings& settings,
               const std::filesystem::path& output_dir);
 
@@ -113,8 +126,9 @@ private:
   StageSink& out_;
   StageLoop& loop_;
   const StageRunSettings& s_;
-  SwaveOutput swave_;
-  RestorePoint before_probe_, rested_;
+  std::optional<SwaveOutput> swave_;
+  int probes_ = 0; // run so far
+  std::unique_ptr<StatePoint> before_probe_, rested_;
 };
 
 } // namespace cemdem

@@ -40,7 +40,7 @@ int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
   const int id = static_cast<int>(rows_.size()) + 1;
   rows_.push_back({id, info, o.frequency, o.analysis, o.sweep, o.snapshots, o.rest_speed,
                    o.ambient_peak, o.bonds_broken, o.static_shear, o.rested, o.recorded,
-                   o.mobilised_contacts});
+                   o.mobilised_contacts, o.steps});
   const auto sw = dir_ / "swave";
   std::filesystem::create_directories(sw);
   const std::string name = probe_name(id);
@@ -176,6 +176,7 @@ nlohmann::json SwaveOutput::summary() const {
                            {"sigma_radial_recorded", w.recorded.sigma_radial},
                            {"mobilised_contacts", w.mobilised_contacts},
                            {"bonds_broken", w.bonds_broken},
+                           {"steps", w.steps},
                            {"sweep", w.sweep},
                            {"snapshots", w.snapshots}});
     if (!w.info.during_shear)

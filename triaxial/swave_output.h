@@ -25,7 +25,8 @@
 // sigma_*_rested / sigma_*_recorded: the boundary stresses at the end of the
 // rest and of the record (p, sigma_axial, sigma_radial are those before the
 // rest); mobilised_contacts: the fraction of unbonded contacts at their
-// Coulomb limit after the rest (measurements.h).
+// Coulomb limit after the rest (measurements.h); steps (summary.json): the
+// steps the probe made, its rest and every run, all undone after it.
 //
 // Fits: one per group of isotropic probes (not during shear) of one load–cement
 // history ("uncemented", "LBC", "CBL") and cement content, over the mean
@@ -84,6 +85,7 @@ private:
     StaticShear static_shear;
     CellState rested, recorded;
     double mobilised_contacts;
+    std::size_t steps;
   };
   void write_vs_csv() const;
   std::filesystem::path dir_;

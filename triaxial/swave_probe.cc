@@ -8,7 +8,6 @@
 #include <limits>
 #include <numbers>
 #include <unordered_map>
-#include <utility>
 
 namespace cemdem {
 
@@ -92,95 +91,84 @@ double Pulse::velocity(double t) const {
   return amplitude * std::sin(2.0 * std::numbers::pi * frequency * t);
 }
 
-namespace {
-
-// Local indices of `ids`, refreshed when the particles were re-sorted.
-class Tracker {
-public:
-  Tracker(const Particles& p, const std::vector<GlobalId>& ids) : p_(p), ids_(ids) { refresh(); }
-  void refresh() {
-    std::unordered_map<GlobalId, std::size_t> where;
-    where.reserve(ids_.size());
-    for (GlobalId id : ids_)
-      where.emplace(id, p_.size());
-    for (std::size_t k = 0; k < p_.size(); ++k)
-      if (auto it = where.find(p_.id[k]); it != where.end())
-        it->second = k;
-    index_.clear();
-    for (GlobalId id : ids_) {
-      const std::size_t k = where[id];
-      if (k == p_.size())
-        throw Error("shear-wave probe: particle " + std::to_string(id) + " has gone");
-      index_.push_back(k);
-    }
+void share_geometry(ProbeSystem& sys, ProbeGeometry& g) {
+  std::vector<GlobalId> ids{g.source.size()};
+  ids.insert(ids.end(), g.source.begin(), g.source.end());
+  ids.push_back(g.receivers.size());
+  for (const auto& r : g.receivers) {
+    ids.push_back(r.size());
+    ids.insert(ids.end(), r.begin(), r.end());
   }
-  // True when every tracked index still holds its particle.
-  bool valid() const {
-    for (std::size_t q = 0; q < ids_.size(); ++q)
-      if (index_[q] >= p_.size() || p_.id[index_[q]] != ids_[q])
-        return false;
-    return true;
-  }
-  const std::vector<std::size_t>& index() const { return index_; }
+  std::vector<double> at = g.receiver_z;
+  at.insert(at.end(), g.receiver_r.begin(), g.receiver_r.end());
+  sys.share(ids);
+  sys.share(at);
+  std::size_t k = 0;
+  auto take = [&](std::vector<GlobalId>& to) {
+    const auto n = static_cast<std::size_t>(ids.at(k++));
+    to.assign(ids.begin() + static_cast<std::ptrdiff_t>(k),
+              ids.begin() + static_cast<std::ptrdiff_t>(k + n));
+    k += n;
+  };
+  take(g.source);
+  g.receivers.resize(static_cast<std::size_t>(ids.at(k++)));
+  for (auto& r : g.receivers)
+    take(r);
+  const std::size_t n = g.receivers.size();
+  g.receiver_z.assign(at.begin(), at.begin() + static_cast<std::ptrdiff_t>(n));
+  g.receiver_r.assign(at.begin() + static_cast<std::ptrdiff_t>(n), at.end());
+}
 
-private:
-  const Particles& p_;
-  const std::vector<GlobalId>& ids_;
-  std::vector<std::size_t> index_;
-};
-
-} // namespace
-
-ProbeTraces run_probe(Simulation& sim, const ProbeGeometry& g, const Pulse& pulse,
+ProbeTraces run_probe(ProbeSystem& sys, const ProbeGeometry& g, const Pulse& pulse,
                       double record_time, const std::function<void()>& step,
                       const std::function<void(double)>& at_step) {
+  Simulation& sim = sys.sim();
   Particles& p = sim.particles;
-  std::vector<GlobalId> rec_ids;
-  std::vector<std::size_t> rec_of; // receiver of each tracked particle
+  // The source's grains, then the receivers' (rec_of: the receiver of each).
+  const std::size_t ns = g.source.size();
+  std::vector<GlobalId> ids = g.source;
+  std::vector<std::size_t> rec_of;
   for (std::size_t r = 0; r < g.receivers.size(); ++r)
     for (GlobalId id : g.receivers[r]) {
-      rec_ids.push_back(id);
+      ids.push_back(id);
       rec_of.push_back(r);
     }
-  Tracker src(p, g.source), rec(p, rec_ids);
-  std::unordered_map<GlobalId, double> x0;
-  std::unordered_map<GlobalId, std::uint8_t> fixed0;
-  for (std::size_t k : src.index()) {
-    x0[p.id[k]] = p.x[k].x;
-    fixed0[p.id[k]] = p.fixed[k];
-  }
-  for (std::size_t k : rec.index())
-    x0[p.id[k]] = p.x[k].x;
+  LocalGrains grains(sim, std::move(ids));
+  const std::vector<GrainSample> start = sys.sample(grains);
 
   ProbeTraces tr;
   tr.ux.resize(g.receivers.size());
   tr.vx.resize(g.receivers.size());
   auto sample = [&](double t) {
-    if (!src.valid() || !rec.valid()) {
-      src.refresh();
-      rec.refresh();
-    }
+    const std::vector<GrainSample> now = sys.sample(grains);
     tr.t.push_back(t);
     double ux = 0, vx = 0;
-    for (std::size_t k : src.index()) {
-      ux += p.x[k].x - x0[p.id[k]];
-      vx += p.v[k].x;
+    for (std::size_t q = 0; q < ns; ++q) {
+      ux += now[q].x.x - start[q].x.x;
+      vx += now[q].v.x;
     }
-    const double n = static_cast<double>(src.index().size());
+    const double n = static_cast<double>(ns);
     tr.source_ux.push_back(ux / n);
     tr.source_vx.push_back(vx / n);
     const std::size_t nr = g.receivers.size();
     std::vector<double> u(nr, 0.0), w(nr, 0.0);
-    for (std::size_t q = 0; q < rec.index().size(); ++q) {
-      const std::size_t k = rec.index()[q];
-      u[rec_of[q]] += p.x[k].x - x0[p.id[k]];
-      w[rec_of[q]] += p.v[k].x;
+    for (std::size_t q = ns; q < now.size(); ++q) {
+      u[rec_of[q - ns]] += now[q].x.x - start[q].x.x;
+      w[rec_of[q - ns]] += now[q].v.x;
     }
     for (std::size_t r = 0; r < nr; ++r) {
       const double m = static_cast<double>(g.receivers[r].size());
       tr.ux[r].push_back(u[r] / m);
       tr.vx[r].push_back(w[r] / m);
     }
+  };
+  // Every copy of a source grain this process holds, ghosts too: what reads
+  // a ghost before its next refresh sees the motion its owner is given.
+  auto drive = [&](const auto& set) {
+    grains.update();
+    for (std::size_t q = 0; q < ns; ++q)
+      for (std::size_t k : grains.copies(q))
+        set(k, q);
   };
 
   const double dt = sim.time_step();
@@ -190,26 +178,22 @@ ProbeTraces run_probe(Simulation& sim, const ProbeGeometry& g, const Pulse& puls
   bool driving = true;
   for (std::size_t s = 0; s < steps; ++s) {
     const double t = static_cast<double>(s) * dt;
-    if (!src.valid())
-      src.refresh();
     if (driving) {
       // The drift of this step moves the zone by v(t + dt/2) dt.
       const double v = pulse.velocity(t + 0.5 * dt);
-      for (std::size_t k : src.index()) {
+      drive([&](std::size_t k, std::size_t) {
         p.fixed[k] = 1;
         p.v[k] = {v, 0, 0};
         p.w[k] = {};
-      }
+      });
     }
     step();
     const double t1 = static_cast<double>(s + 1) * dt;
     if (driving && t1 >= pulse_end) {
-      if (!src.valid())
-        src.refresh();
-      for (std::size_t k : src.index()) {
-        p.fixed[k] = fixed0[p.id[k]];
+      drive([&](std::size_t k, std::size_t q) {
+        p.fixed[k] = start[q].fixed;
         p.v[k] = {};
-      }
+      });
       driving = false;
     }
     sample(t1);
@@ -217,6 +201,13 @@ ProbeTraces run_probe(Simulation& sim, const ProbeGeometry& g, const Pulse& puls
       at_step(t1);
   }
   return tr;
+}
+
+ProbeTraces run_probe(Simulation& sim, const ProbeGeometry& g, const Pulse& pulse,
+                      double record_time, const std::function<void()>& step,
+                      const std::function<void(double)>& at_step) {
+  SerialProbeSystem sys(sim);
+  return run_probe(sys, g, pulse, record_time, step, at_step);
 }
 
 ProbeAnalysis analyze_probe(const ProbeTraces& tr, const ProbeGeometry& g, const PickOptions& pick,

@@ -25,7 +25,7 @@
 // at the start.
 //
 // Particles are tracked by global id: a neighbor-list rebuild may re-sort
-// them during the probe.
+// them during the probe, or move them to another rank (probe_system.h).
 //
 // The probe itself never changes the boundary controls: the driver holds the
 // platens and the lateral boundary still (the wave lasts milliseconds; a servo
@@ -33,6 +33,7 @@
 // it (triaxial_case.cc).
 
 #include "dem/particles.h"
+#include "triaxial/probe_system.h"
 #include "triaxial/travel_time.h"
 
 #include <functional>
@@ -80,10 +81,18 @@ struct Pulse {
   double velocity(double t) const;
 };
 
+// Rank 0's geometry on every rank (collective).
+void share_geometry(ProbeSystem& sys, ProbeGeometry& g);
+
 // Runs the probe for `record_time` [s]. `step` advances the whole system by
 // one time step (boundaries included); `at_step` is called after each step
 // with the time since the start (for snapshots). The source particles are
-// released at the end of the pulse and their `fixed` flags restored.
+// released at the end of the pulse and their `fixed` flags restored. Every
+// rank gets the same traces (collective).
+ProbeTraces run_probe(ProbeSystem& sys, const ProbeGeometry& g, const Pulse& pulse,
+                      double record_time, const std::function<void()>& step,
+                      const std::function<void(double)>& at_step = {});
+// The same on a serial simulation.
 ProbeTraces run_probe(Simulation& sim, const ProbeGeometry& g, const Pulse& pulse,
                       double record_time, const std::function<void()>& step,
                       const std::function<void(double)>& at_step = {});

@@ -108,35 +108,58 @@ namespace {
 
 // The rest before a probe: damped steps with the cell held, then the state the
 // pulse starts from (mean grain speed, boundary stresses, contacts at their
-// Coulomb limit).
-void rest_before_probe(Simulation& sim, TriaxialCell& cell, const SwaveSettings& s,
-                       const ProbeHooks& hooks, ProbeOutcome& o) {
+// Coulomb limit, intact bonds) and the probe's grains, chosen on it.
+std::size_t rest_before_probe(ProbeSystem& sys, TriaxialCell& cell, const SwaveSettings& s,
+                              double d50, const ProbeHooks& hooks, ProbeOutcome& o) {
+  Simulation& sim = sys.sim();
   const auto steps = static_cast<std::size_t>(std::ceil(s.rest_time / sim.time_step()));
   const double keep = std::exp(-5.0 * sim.time_step() / std::max(s.rest_time, 1e-300));
-  Particles& p = sim.particles;
   damped_steps(sim, steps, keep, [&] {
     cell.hold();
     hooks.step();
   });
-  double speed = 0;
-  for (std::size_t q = 0; q < p.size(); ++q)
-    speed += norm(p.v[q]);
-  o.rest_speed = p.size() ? speed / static_cast<double>(p.size()) : 0.0;
   o.rested = cell.state();
-  o.mobilised_contacts = mobilised_contact_fraction(sim, 0.99);
+  std::vector<double> rested(3, 0.0); // mean speed [m/s], mobilised contacts [-], intact bonds
+  if (const Simulation* whole = sys.whole()) {
+    const Particles& p = whole->particles;
+    double speed = 0;
+    for (std::size_t q = 0; q < p.size(); ++q)
+      speed += norm(p.v[q]);
+    const BondCarrier* law = whole->pair_interaction().bond_carrier();
+    rested = {p.size() ? speed / static_cast<double>(p.size()) : 0.0,
+              mobilised_contact_fraction(*whole, 0.99),
+              law ? static_cast<double>(law->counts().intact) : 0.0};
+    o.geometry = select_probe_geometry(
+        p, cell.bottom().point().z, cell.top().point().z,
+        s.zone_diameter_fraction * 2.0 * cell.lateral().mean_radius(), s.zone_thickness_d50 * d50,
+        s.receivers, s.per_receiver, force_carrying_counts(*whole));
+  }
+  sys.share(rested);
+  share_geometry(sys, o.geometry);
+  o.rest_speed = rested[0];
+  o.mobilised_contacts = rested[1];
+  return static_cast<std::size_t>(rested[2]);
+}
+
+// Intact bonds of the whole state (collective).
+std::size_t intact_bonds(ProbeSystem& sys) {
+  std::vector<double> n{0.0};
+  if (const Simulation* whole = sys.whole())
+    if (const BondCarrier* law = whole->pair_interaction().bond_carrier())
+      n[0] = static_cast<double>(law->counts().intact);
+  sys.share(n);
+  return static_cast<std::size_t>(n[0]);
 }
 
 } // namespace
 
-ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSettings& s,
+ProbeOutcome run_swave_probe(ProbeSystem& sys, TriaxialCell& cell, const SwaveSettings& s,
                              double d50, const ProbeHooks& hooks) {
+  Simulation& sim = sys.sim();
   ProbeOutcome o;
-  rest_before_probe(sim, cell, s, hooks, o);
+  const std::size_t intact = rest_before_probe(sys, cell, s, d50, hooks, o);
   hooks.save();
   const double z_bottom = cell.bottom().point().z, z_top = cell.top().point().z;
-  o.geometry = select_probe_geometry(
-      sim.particles, z_bottom, z_top, s.zone_diameter_fraction * 2.0 * cell.lateral().mean_radius(),
-      s.zone_thickness_d50 * d50, s.receivers, s.per_receiver, force_carrying_counts(sim));
   const std::size_t start =
       hooks.snapshot ? hooks.snapshot(0.0, std::numeric_limits<std::size_t>::max()) : 0;
   o.snapshots.push_back(start);
@@ -152,7 +175,7 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
   if (!s.sweep.empty()) {
     double best = -1;
     for (double f : s.sweep) {
-      const ProbeTraces tr = run_probe(sim, o.geometry, {f, s.amplitude}, s.record_time, held_step);
+      const ProbeTraces tr = run_probe(sys, o.geometry, {f, s.amplitude}, s.record_time, held_step);
       hooks.restore();
       const double r = analyze(tr, f).response;
       o.sweep.push_back({f, r});
@@ -165,7 +188,7 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
   auto measure = [&](double f, bool with_snapshots) {
     ProbeTraces ambient;
     if (s.subtract_ambient) {
-      ambient = run_probe(sim, o.geometry, {f, 0.0}, s.record_time, held_step);
+      ambient = run_probe(sys, o.geometry, {f, 0.0}, s.record_time, held_step);
       hooks.restore();
       o.ambient_peak = 0;
       for (const auto& u : ambient.ux)
@@ -181,13 +204,11 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
         ++next;
       }
     };
-    const BondCarrier* law = sim.pair_interaction().bond_carrier();
-    const std::size_t intact = law ? law->counts().intact : 0;
-    o.traces = run_probe(sim, o.geometry, {f, s.amplitude}, s.record_time, held_step,
+    o.traces = run_probe(sys, o.geometry, {f, s.amplitude}, s.record_time, held_step,
                          with_snapshots ? std::function<void(double)>(at_step)
                                         : std::function<void(double)>());
-    if (law)
-      o.bonds_broken = intact - law->counts().intact;
+    if (intact > 0)
+      o.bonds_broken = intact - intact_bonds(sys);
     o.recorded = cell.state();
     hooks.restore();
     if (s.subtract_ambient)
@@ -210,7 +231,7 @@ ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSet
     st.time = s.static_time;
     st.grip = s.zone_thickness_d50 * d50;
     st.clearance = d50;
-    o.static_shear = run_static_shear(sim, z_bottom, z_top, cell.lateral().mean_radius(), st,
+    o.static_shear = run_static_shear(sys, z_bottom, z_top, cell.lateral().mean_radius(), st,
                                       held_step, hooks.restore);
   }
   return o;

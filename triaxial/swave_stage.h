@@ -100,13 +100,15 @@ struct ProbeOutcome {
   // Bonds the pulse broke (an elastic probe breaks none; undone by the restore).
   std::size_t bonds_broken = 0;
   StaticShear static_shear; // when asked for (strain 0 otherwise)
+  // Steps the probe made: the rest and every run, each undone after it [-].
+  std::size_t steps = 0;
 };
 
-// Runs the probe from the current state of `sim` in `cell` with the boundaries
+// Runs the probe from the current state of `sys` in `cell` with the boundaries
 // held: rest, hooks.save(), then the runs, each followed by hooks.restore().
 // The driver returns to its own pre-probe state afterwards. `d50` sets the
-// zone thickness.
-ProbeOutcome run_swave_probe(Simulation& sim, TriaxialCell& cell, const SwaveSettings& s,
+// zone thickness. Collective; every rank gets the same outcome.
+ProbeOutcome run_swave_probe(ProbeSystem& sys, TriaxialCell& cell, const SwaveSettings& s,
                              double d50, const ProbeHooks& hooks);
 
 } // namespace cemdem

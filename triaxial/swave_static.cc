@@ -108,43 +108,84 @@ Tensor3 displacement_gradient(const std::vector<std::pair<Vec3, Vec3>>& pts) {
 
 } // namespace
 
-StaticShear run_static_shear(Simulation& sim, double z_bottom, double z_top, double cell_radius,
+namespace {
+
+// The grains within a grip's thickness of either end at the start, by id,
+// with their start heights [m] and Particles::fixed, on every rank.
+struct Grips {
+  std::unordered_map<GlobalId, double> z0;
+  std::vector<GlobalId> ids;
+  std::vector<double> fixed0;
+};
+
+Grips share_grips(ProbeSystem& sys, const Simulation* whole, double lo, double hi) {
+  std::vector<GlobalId> ids;
+  std::vector<double> at; // start heights, then the fixed flags
+  if (whole) {
+    const Particles& p = whole->particles;
+    std::vector<double> fixed;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (p.x[k].z < lo || p.x[k].z > hi) {
+        ids.push_back(p.id[k]);
+        at.push_back(p.x[k].z);
+        fixed.push_back(p.fixed[k]);
+      }
+    at.insert(at.end(), fixed.begin(), fixed.end());
+  }
+  sys.share(ids);
+  sys.share(at);
+  Grips g;
+  g.ids = ids;
+  g.z0.reserve(ids.size());
+  for (std::size_t q = 0; q < ids.size(); ++q)
+    g.z0.emplace(ids[q], at[q]);
+  g.fixed0.assign(at.begin() + static_cast<std::ptrdiff_t>(ids.size()), at.end());
+  return g;
+}
+
+} // namespace
+
+StaticShear run_static_shear(ProbeSystem& sys, double z_bottom, double z_top, double cell_radius,
                              const StaticShearSettings& s, const std::function<void()>& step,
                              const std::function<void()>& restore) {
+  Simulation& sim = sys.sim();
   Particles& p = sim.particles;
   const double z_mid = 0.5 * (z_bottom + z_top);
   const double lo = z_bottom + s.grip, hi = z_top - s.grip;
-  const std::unordered_set<GlobalId> ids =
-      region_ids(p, lo + s.clearance, hi - s.clearance, s.region * cell_radius);
-  if (ids.size() < 10)
-    throw Error("static shear: " + std::to_string(ids.size()) +
+  std::unordered_set<GlobalId> ids;
+  std::vector<double> region{0.0}; // grains in the region
+  if (const Simulation* whole = sys.whole()) {
+    ids = region_ids(whole->particles, lo + s.clearance, hi - s.clearance, s.region * cell_radius);
+    region[0] = static_cast<double>(ids.size());
+  }
+  sys.share(region);
+  if (region[0] < 10)
+    throw Error("static shear: " + std::to_string(static_cast<std::size_t>(region[0])) +
                 " grains in the measuring region; at least 10 are needed");
   const double dt = sim.time_step();
   const auto half = static_cast<std::size_t>(std::ceil(0.5 * s.time / dt));
   const double keep = std::exp(-10.0 * dt / s.time);
 
+  // The displacements and the pair sum are read from the whole state (rank
+  // 0's); every rank moves its own grains.
   auto run = [&](double gamma) {
+    const Simulation* whole = sys.whole();
     std::unordered_map<GlobalId, Vec3> x0;
-    std::unordered_map<GlobalId, std::uint8_t> fixed0;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      x0[p.id[k]] = p.x[k];
-      fixed0[p.id[k]] = p.fixed[k];
-    }
+    if (whole)
+      for (std::size_t k = 0; k < whole->particles.size(); ++k)
+        if (ids.count(whole->particles.id[k]))
+          x0[whole->particles.id[k]] = whole->particles.x[k];
+    const Grips grips = share_grips(sys, whole, lo, hi);
     const double rate = gamma / (static_cast<double>(half) * dt); // [1/s]
     // By the start height: a neighbor-list rebuild may re-sort the particles.
-    auto gripped = [&](std::size_t k) {
-      const double z = x0.at(p.id[k]).z;
-      return z < lo || z > hi;
-    };
+    auto gripped = [&](std::size_t k) { return grips.z0.count(p.id[k]) > 0; };
     auto set_grips = [&](double r) {
-      for (std::size_t k = 0; k < p.size(); ++k) {
-        const double z = x0.at(p.id[k]).z;
-        if (gripped(k)) {
+      for (std::size_t k = 0; k < p.size(); ++k)
+        if (auto it = grips.z0.find(p.id[k]); it != grips.z0.end()) {
           p.fixed[k] = 1;
-          p.v[k] = {r * (z - z_mid), 0, 0};
+          p.v[k] = {r * (it->second - z_mid), 0, 0};
           p.w[k] = {};
         }
-      }
     };
     for (std::size_t k = 0; k < p.size(); ++k)
       if (!gripped(k))
@@ -160,13 +201,20 @@ StaticShear run_static_shear(Simulation& sim, double z_bottom, double z_top, dou
     });
     damped_steps(sim, half, keep, held(0.0),
                  [&](std::size_t k) { return gripped(k) ? p.v[k] : Vec3{}; });
+    std::unordered_map<GlobalId, std::size_t> grip_of;
+    for (std::size_t q = 0; q < grips.ids.size(); ++q)
+      grip_of.emplace(grips.ids[q], q);
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (auto it = grip_of.find(p.id[k]); it != grip_of.end())
+        p.fixed[k] = static_cast<std::uint8_t>(grips.fixed0[it->second]);
     RunResult r;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      if (ids.count(p.id[k]))
-        r.moved[p.id[k]] = p.x[k] - x0.at(p.id[k]);
-      p.fixed[k] = fixed0.at(p.id[k]);
+    if (const Simulation* end = sys.whole()) {
+      const Particles& e = end->particles;
+      for (std::size_t k = 0; k < e.size(); ++k)
+        if (ids.count(e.id[k]))
+          r.moved[e.id[k]] = e.x[k] - x0.at(e.id[k]);
+      r.sum = region_pair_sum(*end, ids);
     }
-    r.sum = region_pair_sum(sim, ids);
     return r;
   };
 
@@ -176,24 +224,42 @@ StaticShear run_static_shear(Simulation& sim, double z_bottom, double z_top, dou
   restore();
 
   StaticShear o;
-  double mass = 0;
-  std::vector<std::pair<Vec3, Vec3>> pts; // (position, displacement)
-  for (std::size_t k = 0; k < p.size(); ++k)
-    if (ids.count(p.id[k])) {
-      pts.emplace_back(p.x[k], sheared.moved.at(p.id[k]) - still.moved.at(p.id[k]));
-      mass += p.mass[k];
-    }
-  const Tensor3 grad = displacement_gradient(pts);
-  o.strain = grad[0][2] + grad[2][0];
-  o.grains = pts.size();
-  const double radius = s.region * cell_radius;
-  const double volume = std::numbers::pi * radius * radius * (hi - lo - 2 * s.clearance);
-  const double ds =
-      -0.5 * ((sheared.sum[0][2] + sheared.sum[2][0]) - (still.sum[0][2] + still.sum[2][0]));
-  o.modulus = o.strain != 0 ? ds / (volume * o.strain) : 0.0;
-  o.density = mass / volume;
-  o.vs = o.modulus > 0 ? std::sqrt(o.modulus / o.density) : 0.0;
+  std::vector<double> found(5, 0.0); // strain, modulus, density, vs, grains
+  if (const Simulation* whole = sys.whole()) {
+    const Particles& w = whole->particles;
+    double mass = 0;
+    std::vector<std::pair<Vec3, Vec3>> pts; // (position, displacement)
+    for (std::size_t k = 0; k < w.size(); ++k)
+      if (ids.count(w.id[k])) {
+        pts.emplace_back(w.x[k], sheared.moved.at(w.id[k]) - still.moved.at(w.id[k]));
+        mass += w.mass[k];
+      }
+    const Tensor3 grad = displacement_gradient(pts);
+    o.strain = grad[0][2] + grad[2][0];
+    o.grains = pts.size();
+    const double radius = s.region * cell_radius;
+    const double volume = std::numbers::pi * radius * radius * (hi - lo - 2 * s.clearance);
+    const double ds =
+        -0.5 * ((sheared.sum[0][2] + sheared.sum[2][0]) - (still.sum[0][2] + still.sum[2][0]));
+    o.modulus = o.strain != 0 ? ds / (volume * o.strain) : 0.0;
+    o.density = mass / volume;
+    o.vs = o.modulus > 0 ? std::sqrt(o.modulus / o.density) : 0.0;
+    found = {o.strain, o.modulus, o.density, o.vs, static_cast<double>(o.grains)};
+  }
+  sys.share(found);
+  o.strain = found[0];
+  o.modulus = found[1];
+  o.density = found[2];
+  o.vs = found[3];
+  o.grains = static_cast<std::size_t>(found[4]);
   return o;
+}
+
+StaticShear run_static_shear(Simulation& sim, double z_bottom, double z_top, double cell_radius,
+                             const StaticShearSettings& s, const std::function<void()>& step,
+                             const std::function<void()>& restore) {
+  SerialProbeSystem sys(sim);
+  return run_static_shear(sys, z_bottom, z_top, cell_radius, s, step, restore);
 }
 
 } // namespace cemdem

@@ -33,6 +33,7 @@
 // along x, the probe's.
 
 #include "dem/particles.h"
+#include "triaxial/probe_system.h"
 
 #include <functional>
 
@@ -61,6 +62,13 @@ struct StaticShear {
 // whole system one step with the boundaries held; `restore` returns to the
 // state the runs start from (both runs start from it and it is restored after
 // each). Throws Error when the region holds fewer than 10 grains.
+// Collective: the region and the grips are chosen, and the displacements
+// and pair sums read, on the whole state (ProbeSystem::whole); every rank
+// moves its own grains and gets the result.
+StaticShear run_static_shear(ProbeSystem& sys, double z_bottom, double z_top, double cell_radius,
+                             const StaticShearSettings& s, const std::function<void()>& step,
+                             const std::function<void()>& restore);
+// The same on a serial simulation.
 StaticShear run_static_shear(Simulation& sim, double z_bottom, double z_top, double cell_radius,
                              const StaticShearSettings& s, const std::function<void()>& step,
                              const std::function<void()>& restore);

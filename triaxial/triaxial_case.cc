@@ -330,7 +330,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
                                loop.save(a);
                                out.save(a);
                              });
-  SerialStageSink sink(sim, out, checkpoints);
+  SerialStageSink sink(run, out, checkpoints);
   StageRunner stages(run, sink, loop, cs.run, options.output_dir);
   try {
     stages.run();

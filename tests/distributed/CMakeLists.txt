@@ -83,6 +83,24 @@ cemdem_mpi_test(restart_triaxial_effects_2_to_4 triaxial_small 4 --restart-from 
                 ${CEMDEM_EFFECTS_ON})
 cemdem_mpi_test(bonded_migration_effects_4 bonded_drift 4 ${CEMDEM_EFFECTS_ON})
 
+# Shear-wave probes (distributed/probe_system.h): after the consolidation on
+# bonds installed for the probe alone, and during the shear, each retuned to
+# a wavelength; a frequency sweep; and a pulse so strong (20 m/s) that grains
+# cross rebuilds and ranks and 747 bonds break within a probe, which the
+# restore points must undo (each rank's part, its exchange, rank 0's whole
+# state): vs.csv, the waveforms and every snapshot the serial run's bits.
+foreach(n 2 4)
+  cemdem_mpi_test(swave_${n} swave_small ${n})
+endforeach()
+cemdem_mpi_test(swave_sweep_3 swave_small 3
+                --set "Triaxial/Shear wave probe/frequency sweep=250, 400")
+cemdem_mpi_test(swave_breaking_4 swave_small 4 --set "Triaxial/Shear wave probe/amplitude=20"
+                --set "Triaxial/Shear wave probe/wavelength over D50=0")
+# The static shear beside the probes: the grips and the region chosen on
+# rank 0's whole state, the grips' start heights on every rank.
+cemdem_mpi_test(swave_static_2 swave_small 2 --set "Triaxial/Shear wave probe/static shear strain=1e-4"
+                --set "Triaxial/Shear wave probe/static shear time=0.01")
+
 # A rank other than 0 that cannot write its ParaView piece (a file-size
 # limit on rank 1 only; the TCP transport, since Open MPI's shared-memory one
 # would hit the limit first): one error naming the rank, the file and the

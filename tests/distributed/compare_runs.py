@@ -12,14 +12,16 @@ checkpoint after STEP steps and continued on RANKS ranks; with
 mpirun as soon as it prints TEXT, and must exit with status 4 (interrupted,
 checkpoint written, summary.json "interrupted"); a checkpoint of
 --stop-after-steps must be at STEP itself. Passes when the
-final states (final_state.csv: positions, velocities and spins at 17 digits)
-and the bond events are the same bytes, and history.csv is the same but for
+final states (final_state.csv: positions, velocities and spins at 17 digits),
+the bond events and the shear-wave probes' results (vs.csv, swave/*.csv)
+are the same bytes, and history.csv is the same but for
 the energy tallies, which the ranks sum in their own order: those agree to
 1e-9 of the largest term of the energy balance. The ParaView series of
 the grains are in pieces, one per rank (and the broken bonds'), which
 together hold every serial .vtu's records, bit for bit (grains by id, bonds
-as a multiset of their lines). Without a restart,
-summary.json is the same too (the tallies as in history.csv) but for what
+as a multiset of their lines). Without a restart, every dataset of
+snapshots.h5 is the same bits, and summary.json is the same too (the
+tallies as in history.csv) but for what
 measures the run rather than the specimen: wall times, rates, the
 checkpoint's file and the lateral boundary's own list rebuilds (a rank
 rebuilds its list when grains migrate); the checkpoints of an interval are
@@ -119,9 +121,12 @@ def traffic_failures(serial, dist, ranks, whole_run):
             if abs(total - 72 * round(total / 72)) > 1e-6 * max(total, 1):
                 failures.append("%s %s is not whole records of 72 B" % (k, r[k]))
     # Every step of the run decomposed, a triaxial specimen's generation
-    # included (a restarted run counts its own steps only).
-    if whole_run and "steps" in d and rows[0]["steps"] != d["steps"]:
-        failures.append("%d of the run's %d steps decomposed" % (rows[0]["steps"], d["steps"]))
+    # and the shear-wave probes' steps (undone after each) included (a
+    # restarted run counts its own steps only).
+    probed = sum(p["steps"] for p in d.get("swave", {}).get("probes", []))
+    if whole_run and "steps" in d and rows[0]["steps"] != d["steps"] + probed:
+        failures.append("%d of the run's %d steps and its probes' %d decomposed" %
+                        (rows[0]["steps"], d["steps"], probed))
     if ranks == 1 and (rows[0]["ghosts"] or rows[0]["ghost_bytes_per_step"]):
         failures.append("one rank holds ghosts: %s" % rows[0])
     return failures
@@ -175,6 +180,24 @@ def snapshot_records(path, name):
         else:
             union.update(r)
     return (sorted(union) if name == "bonds" else union), len(sources)
+
+
+def snapshot_failures(serial, dist):
+    """Every dataset and attribute of snapshots.h5 (grains, contacts, bonds;
+    a shear-wave probe's snapshots too) the same bits as the serial run's:
+    h5diff without a tolerance (hdf5-tools, scripts/setup)."""
+    pa, pb = (os.path.join(x, "snapshots.h5") for x in (serial, dist))
+    if not os.path.exists(pa):
+        return []
+    if not shutil.which("h5diff"):
+        return ["h5diff not found (hdf5-tools: scripts/setup installs it)"]
+    r = subprocess.run(["h5diff", pa, pb], stdout=subprocess.PIPE,
+                       stderr=subprocess.STDOUT, text=True)
+    if r.returncode != 0:
+        said = [l for l in r.stdout.splitlines() if l.startswith(("dataset:", "attribute:"))
+                or "differences found" in l or "rror" in l]
+        return ["snapshots.h5 differs from the serial run's: " + "; ".join(said[:8])]
+    return []
 
 
 def paraview_failures(serial, dist, ranks, restarted):
@@ -278,9 +301,17 @@ def main():
             text = sys.argv[sys.argv.index("--expect") + 1]
             if restart_from or text not in said:
                 failures.append("the distributed run did not say '%s':\n%s" % (text, said))
-        for name in ["final_state.csv", "bond_events.csv"]:
+        # The shear-wave probes' results and waveforms too.
+        probes = ["vs.csv"] + [os.path.join("swave", f) for f in
+                               sorted(os.listdir(os.path.join(serial, "swave")))
+                               if f.endswith(".csv")] \
+            if os.path.isdir(os.path.join(serial, "swave")) and not restart_from else []
+        for name in ["final_state.csv", "bond_events.csv"] + probes:
             a, b = os.path.join(serial, name), os.path.join(dist, name)
             if not os.path.exists(a):
+                continue
+            if not os.path.exists(b):
+                failures.append(name + " is missing")
                 continue
             la, lb = open(a, "rb").read().splitlines(), open(b, "rb").read().splitlines()
             # A restarted run's bond events start after the last history row
@@ -292,6 +323,8 @@ def main():
         failures += traffic_failures(serial, dist, ranks, not restart_from and not from_sorted)
         failures += paraview_failures(serial, dist, {ranks, restart_from or ranks},
                                       bool(restart_from or from_sorted))
+        if not restart_from and not from_sorted:
+            failures += snapshot_failures(serial, dist)
         ha, hb = rows(os.path.join(serial, "history.csv")), rows(os.path.join(dist, "history.csv"))
         # A restarted run's history starts with a row at the checkpoint's
         # step, which the serial run may not have written: rows by step.
