@@ -252,21 +252,17 @@ double BoundaryContacts::servo_stiffness(const MaterialTable& materials,
                                          std::uint16_t boundary_material, double dt) const {
   double k = 0;
   for_each_sorted([&](const Contact& c) {
-    const auto [kn, cn] = cemdem::servo_terms(*law_, materials.pair(boundary_material, c.material),
-                                              c.radius, c.overlap, c.mass);
-    k += servo_stiffness_term(kn, cn, dt);
+    k += servo_stiffness_term(*law_, materials, boundary_material,
+                              {c.radius, c.overlap, c.mass, c.material}, dt);
   });
   return k;
 }
 
-std::vector<std::array<double, 2>>
-BoundaryContacts::servo_terms(const MaterialTable& materials,
-                              std::uint16_t boundary_material) const {
-  std::vector<std::array<double, 2>> t;
+std::vector<ServoInput> BoundaryContacts::servo_inputs() const {
+  std::vector<ServoInput> t;
   t.reserve(old_.size());
   for_each_sorted([&](const Contact& c) {
-    t.push_back(cemdem::servo_terms(*law_, materials.pair(boundary_material, c.material), c.radius,
-                                    c.overlap, c.mass));
+    t.push_back({c.radius, c.overlap, c.mass, c.material});
   });
   return t;
 }

@@ -57,6 +57,22 @@ inline double servo_stiffness_term(double kn, double cn, double dt) {
   return kn + cn / dt;
 }
 
+// A contact as its servo_terms read it, by the grain's material: the terms
+// are taken with the materials the servo sees when it asks, which a
+// specimen's generation changes between its last step and the first step
+// under a servo.
+struct ServoInput {
+  double radius, overlap, mass; // of the grain [m], [m], [kg]
+  std::uint16_t material;       // the grain's
+};
+inline double servo_stiffness_term(const BoundaryLaw& law, const MaterialTable& materials,
+                                   std::uint16_t boundary_material, const ServoInput& c,
+                                   double dt) {
+  const auto [kn, cn] =
+      servo_terms(law, materials.pair(boundary_material, c.material), c.radius, c.overlap, c.mass);
+  return servo_stiffness_term(kn, cn, dt);
+}
+
 class BoundaryContacts {
 public:
   BoundaryContacts();
@@ -127,9 +143,8 @@ public:
   // overshoots every step and chatters [N/m].
   double servo_stiffness(const MaterialTable& materials, std::uint16_t boundary_material,
                          double dt) const;
-  // Each contact's servo_terms, in the key order servo_stiffness sums them.
-  std::vector<std::array<double, 2>> servo_terms(const MaterialTable& materials,
-                                                 std::uint16_t boundary_material) const;
+  // Each contact's ServoInput, in the key order servo_stiffness sums them.
+  std::vector<ServoInput> servo_inputs() const;
 
   // The contact histories, for checkpoints (Boundary::save).
   void save(StateArchive& a) const;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace cemdem {
 
@@ -104,22 +105,27 @@ double PlaneWall::servo_stiffness(const MaterialTable& materials, double dt) con
   if (!shared_)
     return contacts_.servo_stiffness(materials, material_, dt);
   double k = 0;
-  for (const auto& [kn, cn] : shared_servo_)
-    k += servo_stiffness_term(kn, cn, dt);
+  for (const ServoInput& c : shared_servo_)
+    k += servo_stiffness_term(contacts_.law(), materials, material_, c, dt);
   return k;
 }
 
 void PlaneWall::contact_shares(const Particles& p, std::vector<ContactShare>& out,
-                               std::vector<std::byte>&) const {
+                               std::vector<std::byte>& details) const {
   for (std::size_t q = 0; q < requests_.size(); ++q) {
     const BoundaryContacts::Request& r = requests_[q];
-    const auto [kn, cn] = servo_terms(contacts_.law(), *r.material, p.radius[r.particle], r.overlap,
-                                      p.mass[r.particle]);
-    out.push_back({r.key, 0, forces_[q], 0.0, 0.0, kn, cn});
+    out.push_back({r.key, 0, forces_[q], 0.0, 0.0, 0.0, 0.0});
+    ServoInput c{}; // its padding too: the bytes travel
+    c.radius = p.radius[r.particle];
+    c.overlap = r.overlap;
+    c.mass = p.mass[r.particle];
+    c.material = p.material[r.particle];
+    const auto* b = reinterpret_cast<const std::byte*>(&c);
+    details.insert(details.end(), b, b + sizeof c);
   }
 }
 
-void PlaneWall::take_shares(std::span<const ContactShare> all, std::span<const std::byte>) {
+void PlaneWall::take_shares(std::span<const ContactShare> all, std::span<const std::byte> details) {
   // The serial run's sums run in particle index order, which is id order in
   // a run whose particles are not re-sorted (the only kind that is split);
   // its servo stiffness sums in key order, the id again.
@@ -127,7 +133,7 @@ void PlaneWall::take_shares(std::span<const ContactShare> all, std::span<const s
   shared_servo_.resize(all.size());
   for (std::size_t q = 0; q < all.size(); ++q) {
     forces[q] = all[q].force;
-    shared_servo_[q] = {all[q].kn, all[q].cn};
+    std::memcpy(&shared_servo_[q], details.data() + q * sizeof(ServoInput), sizeof(ServoInput));
   }
   finish(forces);
   shared_ = true;

@@ -36,10 +36,12 @@ public:
   double servo_stiffness(const MaterialTable& materials, double dt) const;
   void contact_shares(const Particles& p, std::vector<ContactShare>& out,
                       std::vector<std::byte>& details) const override;
-  void take_shares(std::span<const ContactShare> all, std::span<const std::byte>) override;
+  // Each share's ServoInput in its details.
+  std::size_t share_detail_size() const override { return sizeof(ServoInput); }
+  void take_shares(std::span<const ContactShare> all, std::span<const std::byte> details) override;
   std::vector<BoundaryContacts*> contact_histories() override { return {&contacts_}; }
-  void keep_whole_sums(const MaterialTable& materials) override {
-    shared_servo_ = contacts_.servo_terms(materials, material_);
+  void keep_whole_sums(const MaterialTable&) override {
+    shared_servo_ = contacts_.servo_inputs();
     shared_ = true;
   }
 
@@ -65,7 +67,7 @@ private:
   double work_before_ = 0, dt_ = 0;
   // The servo terms of every rank's contacts (take_shares), in id order;
   // used while `shared_`, till the next add_forces.
-  std::vector<std::array<double, 2>> shared_servo_;
+  std::vector<ServoInput> shared_servo_;
   bool shared_ = false;
   BoundaryContacts contacts_;
   // The reaction and work of the last add_forces from the forces on the

@@ -106,6 +106,12 @@ SwaveSettings parse_swave_parameters(ParameterSet& prm) {
 
 namespace {
 
+// Intact bonds of a whole state.
+double intact_of(const Simulation& whole) {
+  const BondCarrier* law = whole.pair_interaction().bond_carrier();
+  return law ? static_cast<double>(law->counts().intact) : 0.0;
+}
+
 // The rest before a probe: damped steps with the cell held, then the state the
 // pulse starts from (mean grain speed, boundary stresses, contacts at their
 // Coulomb limit, intact bonds) and the probe's grains, chosen on it.
@@ -125,10 +131,8 @@ std::size_t rest_before_probe(ProbeSystem& sys, TriaxialCell& cell, const SwaveS
     double speed = 0;
     for (std::size_t q = 0; q < p.size(); ++q)
       speed += norm(p.v[q]);
-    const BondCarrier* law = whole->pair_interaction().bond_carrier();
     rested = {p.size() ? speed / static_cast<double>(p.size()) : 0.0,
-              mobilised_contact_fraction(*whole, 0.99),
-              law ? static_cast<double>(law->counts().intact) : 0.0};
+              mobilised_contact_fraction(*whole, 0.99), intact_of(*whole)};
     o.geometry = select_probe_geometry(
         p, cell.bottom().point().z, cell.top().point().z,
         s.zone_diameter_fraction * 2.0 * cell.lateral().mean_radius(), s.zone_thickness_d50 * d50,
@@ -145,8 +149,7 @@ std::size_t rest_before_probe(ProbeSystem& sys, TriaxialCell& cell, const SwaveS
 std::size_t intact_bonds(ProbeSystem& sys) {
   std::vector<double> n{0.0};
   if (const Simulation* whole = sys.whole())
-    if (const BondCarrier* law = whole->pair_interaction().bond_carrier())
-      n[0] = static_cast<double>(law->counts().intact);
+    n[0] = intact_of(*whole);
   sys.share(n);
   return static_cast<std::size_t>(n[0]);
 }

@@ -54,6 +54,12 @@ cemdem_mpi_test(checkpoints_triaxial_2 triaxial_small 2 --set "Checkpoint/interv
 cemdem_mpi_test(triaxial_by_position_2 triaxial_small 2
                 --set "Triaxial/Specimen/grain numbering=by position")
 cemdem_mpi_triaxial_tests(triaxial_fe triaxial_fe_small 10550)
+# The platens' servo unclamped from the first step of the consolidation,
+# where the grains have just changed from their generation material to
+# their own: the servo stiffness of every rank's contacts is taken with the
+# materials of the step it is asked in, as a serial run takes it (with the
+# materials of the contacts' step it was half the serial run's speed).
+cemdem_mpi_test(triaxial_servo_unclamped_2 triaxial_small 2 --set "Triaxial/servo max speed=5")
 
 # The bonds installed on the decomposed state (distributed/bond_installation.h):
 # half of the candidates within a gap tolerance, with the bond radius
@@ -96,6 +102,10 @@ cemdem_mpi_test(swave_sweep_3 swave_small 3
                 --set "Triaxial/Shear wave probe/frequency sweep=250, 400")
 cemdem_mpi_test(swave_breaking_4 swave_small 4 --set "Triaxial/Shear wave probe/amplitude=20"
                 --set "Triaxial/Shear wave probe/wavelength over D50=0")
+# A probe during the shear in the FE sleeve (replicated on every rank, its
+# state in each rank's restore point).
+cemdem_mpi_test(swave_fe_2 triaxial_fe_small 2
+                --set "Triaxial/Stages/Stage 3/probe at axial strains=0.0015")
 # The static shear beside the probes: the grips and the region chosen on
 # rank 0's whole state, the grips' start heights on every rank.
 cemdem_mpi_test(swave_static_2 swave_small 2 --set "Triaxial/Shear wave probe/static shear strain=1e-4"
