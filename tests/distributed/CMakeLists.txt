@@ -111,6 +111,18 @@ cemdem_mpi_test(swave_fe_2 triaxial_fe_small 2
 cemdem_mpi_test(swave_static_2 swave_small 2 --set "Triaxial/Shear wave probe/static shear strain=1e-4"
                 --set "Triaxial/Shear wave probe/static shear time=0.01")
 
+# A probe that fails on rank 0's whole state (its receivers cannot be
+# chosen) while the other ranks wait for its geometry: one error, the last
+# good state kept, no rank left waiting.
+add_test(NAME mpi_swave_error_2
+         COMMAND ${CEMDEM_MPIRUN} --oversubscribe --allow-run-as-root -np 2 $<TARGET_FILE:cemdem>
+                 run ${CMAKE_CURRENT_SOURCE_DIR}/swave_small.prm
+                 --set "Triaxial/Shear wave probe/particles per receiver=1000"
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/swave_error -q)
+set_tests_properties(mpi_swave_error_2 PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+                     PASS_REGULAR_EXPRESSION
+                     "error: shear-wave probe: too few particles for receiver 1; the last good state is in")
+
 # A rank other than 0 that cannot write its ParaView piece (a file-size
 # limit on rank 1 only; the TCP transport, since Open MPI's shared-memory one
 # would hit the limit first): one error naming the rank, the file and the
