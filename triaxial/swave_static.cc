@@ -110,15 +110,15 @@ Tensor3 displacement_gradient(const std::vector<std::pair<Vec3, Vec3>>& pts) {
 
 namespace {
 
-// The grains within a grip's thickness of either end at the start, by id,
-// with their start heights [m] and Particles::fixed, on every rank.
-struct Grips {
-  std::unordered_map<GlobalId, double> z0;
-  std::vector<GlobalId> ids;
-  std::vector<double> fixed0;
+// The grains within a grip's thickness of either end at the start, by id:
+// their start heights [m] and Particles::fixed, on every rank.
+struct Grip {
+  double z0;
+  std::uint8_t fixed;
 };
 
-Grips share_grips(ProbeSystem& sys, const Simulation* whole, double lo, double hi) {
+std::unordered_map<GlobalId, Grip> share_grips(ProbeSystem& sys, const Simulation* whole, double lo,
+                                               double hi) {
   std::vector<GlobalId> ids;
   std::vector<double> at; // start heights, then the fixed flags
   if (whole) {
@@ -134,13 +134,35 @@ Grips share_grips(ProbeSystem& sys, const Simulation* whole, double lo, double h
   }
   sys.share(ids);
   sys.share(at);
-  Grips g;
-  g.ids = ids;
-  g.z0.reserve(ids.size());
+  std::unordered_map<GlobalId, Grip> grips;
+  grips.reserve(ids.size());
   for (std::size_t q = 0; q < ids.size(); ++q)
-    g.z0.emplace(ids[q], at[q]);
-  g.fixed0.assign(at.begin() + static_cast<std::ptrdiff_t>(ids.size()), at.end());
-  return g;
+    grips.emplace(ids[q], Grip{at[q], static_cast<std::uint8_t>(at[ids.size() + q])});
+  return grips;
+}
+
+// G, ρ and Vs of the region `ids` of volume [m^3] from the two runs, on the
+// whole state they started from.
+StaticShear static_modulus(const Simulation& whole, const std::unordered_set<GlobalId>& ids,
+                           const RunResult& sheared, const RunResult& still, double volume) {
+  StaticShear o;
+  const Particles& w = whole.particles;
+  double mass = 0;
+  std::vector<std::pair<Vec3, Vec3>> pts; // (position, displacement)
+  for (std::size_t k = 0; k < w.size(); ++k)
+    if (ids.count(w.id[k])) {
+      pts.emplace_back(w.x[k], sheared.moved.at(w.id[k]) - still.moved.at(w.id[k]));
+      mass += w.mass[k];
+    }
+  const Tensor3 grad = displacement_gradient(pts);
+  o.strain = grad[0][2] + grad[2][0];
+  o.grains = pts.size();
+  const double ds =
+      -0.5 * ((sheared.sum[0][2] + sheared.sum[2][0]) - (still.sum[0][2] + still.sum[2][0]));
+  o.modulus = o.strain != 0 ? ds / (volume * o.strain) : 0.0;
+  o.density = mass / volume;
+  o.vs = o.modulus > 0 ? std::sqrt(o.modulus / o.density) : 0.0;
+  return o;
 }
 
 } // namespace
@@ -175,15 +197,15 @@ StaticShear run_static_shear(ProbeSystem& sys, double z_bottom, double z_top, do
       for (std::size_t k = 0; k < whole->particles.size(); ++k)
         if (ids.count(whole->particles.id[k]))
           x0[whole->particles.id[k]] = whole->particles.x[k];
-    const Grips grips = share_grips(sys, whole, lo, hi);
+    const std::unordered_map<GlobalId, Grip> grips = share_grips(sys, whole, lo, hi);
     const double rate = gamma / (static_cast<double>(half) * dt); // [1/s]
     // By the start height: a neighbor-list rebuild may re-sort the particles.
-    auto gripped = [&](std::size_t k) { return grips.z0.count(p.id[k]) > 0; };
+    auto gripped = [&](std::size_t k) { return grips.count(p.id[k]) > 0; };
     auto set_grips = [&](double r) {
       for (std::size_t k = 0; k < p.size(); ++k)
-        if (auto it = grips.z0.find(p.id[k]); it != grips.z0.end()) {
+        if (auto it = grips.find(p.id[k]); it != grips.end()) {
           p.fixed[k] = 1;
-          p.v[k] = {r * (it->second - z_mid), 0, 0};
+          p.v[k] = {r * (it->second.z0 - z_mid), 0, 0};
           p.w[k] = {};
         }
     };
@@ -201,12 +223,9 @@ StaticShear run_static_shear(ProbeSystem& sys, double z_bottom, double z_top, do
     });
     damped_steps(sim, half, keep, held(0.0),
                  [&](std::size_t k) { return gripped(k) ? p.v[k] : Vec3{}; });
-    std::unordered_map<GlobalId, std::size_t> grip_of;
-    for (std::size_t q = 0; q < grips.ids.size(); ++q)
-      grip_of.emplace(grips.ids[q], q);
     for (std::size_t k = 0; k < p.size(); ++k)
-      if (auto it = grip_of.find(p.id[k]); it != grip_of.end())
-        p.fixed[k] = static_cast<std::uint8_t>(grips.fixed0[it->second]);
+      if (auto it = grips.find(p.id[k]); it != grips.end())
+        p.fixed[k] = it->second.fixed;
     RunResult r;
     if (const Simulation* end = sys.whole()) {
       const Particles& e = end->particles;
@@ -226,24 +245,9 @@ StaticShear run_static_shear(ProbeSystem& sys, double z_bottom, double z_top, do
   StaticShear o;
   std::vector<double> found(5, 0.0); // strain, modulus, density, vs, grains
   if (const Simulation* whole = sys.whole()) {
-    const Particles& w = whole->particles;
-    double mass = 0;
-    std::vector<std::pair<Vec3, Vec3>> pts; // (position, displacement)
-    for (std::size_t k = 0; k < w.size(); ++k)
-      if (ids.count(w.id[k])) {
-        pts.emplace_back(w.x[k], sheared.moved.at(w.id[k]) - still.moved.at(w.id[k]));
-        mass += w.mass[k];
-      }
-    const Tensor3 grad = displacement_gradient(pts);
-    o.strain = grad[0][2] + grad[2][0];
-    o.grains = pts.size();
     const double radius = s.region * cell_radius;
-    const double volume = std::numbers::pi * radius * radius * (hi - lo - 2 * s.clearance);
-    const double ds =
-        -0.5 * ((sheared.sum[0][2] + sheared.sum[2][0]) - (still.sum[0][2] + still.sum[2][0]));
-    o.modulus = o.strain != 0 ? ds / (volume * o.strain) : 0.0;
-    o.density = mass / volume;
-    o.vs = o.modulus > 0 ? std::sqrt(o.modulus / o.density) : 0.0;
+    o = static_modulus(*whole, ids, sheared, still,
+                       std::numbers::pi * radius * radius * (hi - lo - 2 * s.clearance));
     found = {o.strain, o.modulus, o.density, o.vs, static_cast<double>(o.grains)};
   }
   sys.share(found);
