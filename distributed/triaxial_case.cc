@@ -291,6 +291,11 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       put_in_id_order(whole->sim);
     }
   }
+  // The probes so far on every rank, so that a checkpoint that cannot give
+  // them stops every rank alike; rank 0's writes.
+  SwaveOutput swave(options.output_dir);
+  if (resume)
+    swave.load(*resume);
   std::unique_ptr<TriaxialOutput> out;
   if (root) {
     std::filesystem::create_directories(options.output_dir);
@@ -299,6 +304,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       std::filesystem::remove(checkpoint_file);
     out = std::make_unique<TriaxialOutput>(options.output_dir, whole->sim, *whole->cell,
                                            whole->run->gauge(), resume.get());
+
     out->paraview().write_in_pieces(ranks(), [&](const std::filesystem::path& particle_dir,
                                                  const std::filesystem::path& bond_dir) {
       write_own_pieces(local.sim, particle_dir, bond_dir);
@@ -333,10 +339,10 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
             whole->run->save(a);
             loop.save(a);
             out->save(a);
+            swave.save(a);
           });
     DistributedSink sink(local, exchange, whole.get(), out.get(), checkpoints.get());
-    StageRunner stages(*local.run, sink, loop, local.cs.run,
-                       root ? options.output_dir : std::filesystem::path{});
+    StageRunner stages(*local.run, sink, loop, local.cs.run, root ? &swave : nullptr);
     stages.run();
     sink.finish();
     stages.write_probe_results();

@@ -54,11 +54,8 @@ double SerialStageSink::unbalanced_force_ratio() {
 }
 
 StageRunner::StageRunner(TriaxialRun& run, StageSink& out, StageLoop& loop,
-                         const StageRunSettings& settings, const std::filesystem::path& output_dir)
-    : run_(run), out_(out), loop_(loop), s_(settings) {
-  if (!output_dir.empty())
-    swave_.emplace(output_dir);
-}
+                         const StageRunSettings& settings, SwaveOutput* swave)
+    : run_(run), out_(out), loop_(loop), s_(settings), swave_(swave) {}
 
 void StageRunner::run() {
   for (; loop_.stage < s_.stages.size(); ++loop_.stage, loop_.started = false) {
@@ -210,7 +207,7 @@ void StageRunner::probe(std::size_t number, bool during_shear, bool cement) {
   info.history =
       bonds[0] == 0 ? "uncemented" : (loop_.sigma_bonded == loop_.confining_stress ? "LBC" : "CBL");
   info.cement_content = bonds[0] > 0 ? s_.bonds.cement_content : 0.0;
-  const int id = ++probes_;
+  const int id = swave_ ? swave_->next_id() : 0; // rank 0 names the probes it writes
   std::size_t steps = 0;
   ProbeHooks hooks;
   hooks.step = [&] {

@@ -14,7 +14,6 @@
 
 #include <filesystem>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -100,10 +99,10 @@ private:
 class StageRunner {
 public:
   // `loop`: where the run is (fresh, or loaded from a checkpoint).
-  // `output_dir`: where the probes' results go; empty: this process writes
-  // none (a distributed run's ranks but 0).
+  // `swave`: the probes' results, with those of the run before a restart;
+  // null: this process writes none (a distributed run's ranks but 0).
   StageRunner(TriaxialRun& run, StageSink& out, StageLoop& loop, const StageRunSettings& settings,
-              const std::filesystem::path& output_dir);
+              SwaveOutput* swave);
 
   // Runs the stages from loop.stage to the last.
   void run();
@@ -126,8 +125,7 @@ private:
   StageSink& out_;
   StageLoop& loop_;
   const StageRunSettings& s_;
-  std::optional<SwaveOutput> swave_;
-  int probes_ = 0; // run so far
+  SwaveOutput* swave_;
   std::unique_ptr<StatePoint> before_probe_, rested_;
 };
 

@@ -1,6 +1,8 @@
 #include "triaxial/swave_output.h"
 
+#include "base/error.h"
 #include "dem/atomic_file.h"
+#include "dem/state_archive.h"
 #include "triaxial/power_law_fit.h"
 
 #include <cmath>
@@ -8,6 +10,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <span>
 #include <sstream>
 
 namespace cemdem {
@@ -32,9 +35,143 @@ double json_number(double x) {
   return std::isfinite(x) ? x : 0.0;
 }
 
+// A checkpoint's copy of the probes so far: every field, the doubles to
+// the bit (JSON writes the shortest form that reads back the same), a
+// non-finite one as null.
+nlohmann::json exact(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+double exact_from(const nlohmann::json& j) {
+  return j.is_null() ? std::nan("") : j.get<double>();
+}
+nlohmann::json exact(std::span<const double> v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (double x : v)
+    j.push_back(exact(x));
+  return j;
+}
+std::vector<double> exact_vector(const nlohmann::json& j) {
+  std::vector<double> v;
+  for (const auto& x : j)
+    v.push_back(exact_from(x));
+  return v;
+}
+nlohmann::json exact(const CellState& c) {
+  return {exact(c.height), exact(c.volume), exact(c.sigma_axial), exact(c.sigma_radial)};
+}
+CellState cell_state_from(const nlohmann::json& j) {
+  return {exact_from(j.at(0)), exact_from(j.at(1)), exact_from(j.at(2)), exact_from(j.at(3))};
+}
+nlohmann::json exact(const PairVelocities& v) {
+  return {{"velocity", exact(v.velocity)}, {"mean", exact(v.mean)}, {"valid", v.valid}};
+}
+PairVelocities pair_velocities_from(const nlohmann::json& j) {
+  return {exact_vector(j.at("velocity")), exact_from(j.at("mean")),
+          j.at("valid").get<std::size_t>()};
+}
+
 } // namespace
 
 SwaveOutput::SwaveOutput(std::filesystem::path dir) : dir_(std::move(dir)) {}
+
+void SwaveOutput::save(StateArchive& a) const {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const Row& w : rows_) {
+    const ProbeAnalysis& an = w.analysis;
+    const StaticShear& st = w.static_shear;
+    nlohmann::json sweep = nlohmann::json::array();
+    for (const auto& [f, r] : w.sweep)
+      sweep.push_back({exact(f), exact(r)});
+    rows.push_back(
+        {{"id", w.id},
+         {"stage", w.info.stage},
+         {"during_shear", w.info.during_shear},
+         {"history", w.info.history},
+         {"cement_content", exact(w.info.cement_content)},
+         {"state", exact(w.info.state)},
+         {"axial_strain", exact(w.info.axial_strain)},
+         {"time", exact(w.info.time)},
+         {"frequency", exact(w.frequency)},
+         {"arrival", exact(an.arrival)},
+         {"distance", exact(an.distance)},
+         {"delay_sts", exact(an.delay_sts)},
+         {"delay_cc", exact(an.delay_cc)},
+         {"vs_sts", exact(an.vs_sts)},
+         {"vs_cc", exact(an.vs_cc)},
+         {"ls", exact(std::vector<double>{an.vs_sts_ls, an.vs_cc_ls, an.vs_sts_std, an.vs_cc_std,
+                                          an.vs, an.response})},
+         {"picks_disagree", an.picks_disagree},
+         {"sweep", sweep},
+         {"snapshots", w.snapshots},
+         {"rest_speed", exact(w.rest_speed)},
+         {"ambient_peak", exact(w.ambient_peak)},
+         {"bonds_broken", w.bonds_broken},
+         {"static_shear",
+          {exact(st.strain), exact(st.modulus), exact(st.density), exact(st.vs), st.grains}},
+         {"rested", exact(w.rested)},
+         {"recorded", exact(w.recorded)},
+         {"mobilised_contacts", exact(w.mobilised_contacts)},
+         {"steps", w.steps}});
+  }
+  ArchiveScope s(a, "swave_output");
+  a.put_string("probes", rows.dump());
+}
+
+void SwaveOutput::load(const StateArchive& a) {
+  ArchiveScope s(a, "swave_output");
+  rows_.clear();
+  if (!a.contains("probes")) // a checkpoint of a run that had not probed
+    return;
+  try {
+    for (const auto& j : nlohmann::json::parse(a.get_string("probes"))) {
+      Row w{};
+      w.id = j.at("id").get<int>();
+      w.info.stage = j.at("stage").get<std::size_t>();
+      w.info.during_shear = j.at("during_shear").get<bool>();
+      w.info.history = j.at("history").get<std::string>();
+      w.info.cement_content = exact_from(j.at("cement_content"));
+      w.info.state = cell_state_from(j.at("state"));
+      w.info.axial_strain = exact_from(j.at("axial_strain"));
+      w.info.time = exact_from(j.at("time"));
+      w.frequency = exact_from(j.at("frequency"));
+      ProbeAnalysis& an = w.analysis;
+      an.arrival = exact_vector(j.at("arrival"));
+      an.distance = exact_vector(j.at("distance"));
+      an.delay_sts = exact_vector(j.at("delay_sts"));
+      an.delay_cc = exact_vector(j.at("delay_cc"));
+      an.vs_sts = pair_velocities_from(j.at("vs_sts"));
+      an.vs_cc = pair_velocities_from(j.at("vs_cc"));
+      const std::vector<double> ls = exact_vector(j.at("ls"));
+      an.vs_sts_ls = ls.at(0);
+      an.vs_cc_ls = ls.at(1);
+      an.vs_sts_std = ls.at(2);
+      an.vs_cc_std = ls.at(3);
+      an.vs = ls.at(4);
+      an.response = ls.at(5);
+      an.picks_disagree = j.at("picks_disagree").get<bool>();
+      for (const auto& f : j.at("sweep"))
+        w.sweep.push_back({exact_from(f.at(0)), exact_from(f.at(1))});
+      w.snapshots = j.at("snapshots").get<std::vector<std::size_t>>();
+      w.rest_speed = exact_from(j.at("rest_speed"));
+      w.ambient_peak = exact_from(j.at("ambient_peak"));
+      w.bonds_broken = j.at("bonds_broken").get<std::size_t>();
+      const auto& st = j.at("static_shear");
+      w.static_shear = {exact_from(st.at(0)), exact_from(st.at(1)), exact_from(st.at(2)),
+                        exact_from(st.at(3)), st.at(4).get<std::size_t>()};
+      w.rested = cell_state_from(j.at("rested"));
+      w.recorded = cell_state_from(j.at("recorded"));
+      w.mobilised_contacts = exact_from(j.at("mobilised_contacts"));
+      w.steps = j.at("steps").get<std::size_t>();
+      if (w.id != static_cast<int>(rows_.size()) + 1 || w.analysis.arrival.empty())
+        throw Error("probe " + std::to_string(w.id) + " out of order");
+      rows_.push_back(std::move(w));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(a.description() + ": swave_output/probes: " + e.what());
+  } catch (const Error& e) {
+    throw Error(a.description() + ": swave_output/probes: " + e.what());
+  }
+}
 
 int SwaveOutput::add(const ProbeInfo& info, const ProbeOutcome& o) {
   const int id = static_cast<int>(rows_.size()) + 1;

@@ -50,6 +50,8 @@
 
 namespace cemdem {
 
+class StateArchive;
+
 struct ProbeInfo {
   std::size_t stage = 0;
   bool during_shear = false;
@@ -68,6 +70,11 @@ public:
   int add(const ProbeInfo& info, const ProbeOutcome& outcome);
   bool empty() const { return rows_.empty(); }
   int next_id() const { return static_cast<int>(rows_.size()) + 1; }
+  // Every probe so far into a checkpoint, and back: a restarted run goes on
+  // with the next probe id and writes the whole series (vs.csv, summary,
+  // plots). Throws Error naming the archive when what it holds is not a series.
+  void save(StateArchive& a) const;
+  void load(const StateArchive& a);
   // "probes" and "fits" for summary.json.
   nlohmann::json summary() const;
   void write_plots() const;

@@ -310,6 +310,9 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     std::filesystem::remove(checkpoint_file); // an earlier run's, whose outputs are replaced
   }
   TriaxialOutput out(options.output_dir, sim, cell, run.gauge(), resume.get());
+  SwaveOutput swave(options.output_dir);
+  if (resume)
+    swave.load(*resume);
   // From here on SIGINT and SIGTERM stop the run at the next step of the
   // stage loop (a specimen being generated is finished first) with a checkpoint.
   const InterruptGuard interrupt_guard;
@@ -329,9 +332,10 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
                                run.save(a);
                                loop.save(a);
                                out.save(a);
+                               swave.save(a);
                              });
   SerialStageSink sink(run, out, checkpoints);
-  StageRunner stages(run, sink, loop, cs.run, options.output_dir);
+  StageRunner stages(run, sink, loop, cs.run, &swave);
   try {
     stages.run();
     checkpoints.finish();

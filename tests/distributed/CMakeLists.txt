@@ -98,6 +98,9 @@ cemdem_mpi_test(bonded_migration_effects_4 bonded_drift 4 ${CEMDEM_EFFECTS_ON})
 foreach(n 2 4)
   cemdem_mpi_test(swave_${n} swave_small ${n})
 endforeach()
+# Stopped on 2 ranks between the probe after the consolidation and those of
+# the shear, continued on 3: the whole series (vs.csv, every waveform).
+cemdem_mpi_test(restart_swave_2_to_3 swave_small 3 --restart-from 2 --stop 7600)
 cemdem_mpi_test(swave_sweep_3 swave_small 3
                 --set "Triaxial/Shear wave probe/frequency sweep=250, 400")
 cemdem_mpi_test(swave_breaking_4 swave_small 4 --set "Triaxial/Shear wave probe/amplitude=20"

@@ -301,11 +301,12 @@ def main():
             text = sys.argv[sys.argv.index("--expect") + 1]
             if restart_from or text not in said:
                 failures.append("the distributed run did not say '%s':\n%s" % (text, said))
-        # The shear-wave probes' results and waveforms too.
+        # The shear-wave probes' results and waveforms too (a restarted run
+        # writes the whole series, the probes before its checkpoint included).
         probes = ["vs.csv"] + [os.path.join("swave", f) for f in
                                sorted(os.listdir(os.path.join(serial, "swave")))
                                if f.endswith(".csv")] \
-            if os.path.isdir(os.path.join(serial, "swave")) and not restart_from else []
+            if os.path.isdir(os.path.join(serial, "swave")) else []
         for name in ["final_state.csv", "bond_events.csv"] + probes:
             a, b = os.path.join(serial, name), os.path.join(dist, name)
             if not os.path.exists(a):

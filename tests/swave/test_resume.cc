@@ -9,6 +9,7 @@
 #include "snapshot/snapshots.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <sstream>
@@ -91,4 +92,34 @@ TEST_CASE("A shear resumes exactly after shear-wave probes", "[swave][resume]") 
     }
   }
   CHECK(probes == 2);
+}
+
+TEST_CASE("A run stopped between its probes and restarted writes the whole series",
+          "[swave][resume][restart]") {
+  const auto whole = scratch_dir("swave-series-whole");
+  const auto split = scratch_dir("swave-series-split");
+  REQUIRE(run_cemdem("run " + kCase + " -q --threads 1 -o " + whole.string()).status == 0);
+  // Step 5000: after the probe at 0, before the one at 0.1 % axial strain.
+  REQUIRE(run_cemdem("run " + kCase + " -q --threads 1 -o " + split.string() +
+                     " --stop-after-steps 5000")
+              .status == 3);
+  REQUIRE(run_cemdem("run " + kCase + " -q --threads 1 -o " + split.string() + " --restart " +
+                     (split / "checkpoint.h5").string())
+              .status == 0);
+  const auto text = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  // Both probes, numbered on, the first one's waveforms not overwritten by
+  // the second's, and the summary's series as one run's.
+  CHECK(text(split / "vs.csv") == text(whole / "vs.csv"));
+  for (const char* probe : {"probe_001.csv", "probe_002.csv"})
+    CHECK(text(split / "swave" / probe) == text(whole / "swave" / probe));
+  const auto swave = [&](const std::filesystem::path& dir) {
+    return nlohmann::json::parse(text(dir / "summary.json")).at("swave");
+  };
+  CHECK(swave(split) == swave(whole));
+  CHECK(swave(split).at("probes").size() == 2);
 }
