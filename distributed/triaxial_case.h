@@ -22,7 +22,9 @@
 //
 // The optional effects run as in a serial run: the installation's effects
 // on each rank's own bonds (each with its place among all new bonds), the
-// pair records going with their pairs. Refused: shear-wave probes.
+// pair records going with their pairs. The shear-wave probes run on each
+// rank's part, with restore points of it and of rank 0's whole state
+// (distributed/probe_system.h).
 
 #include "base/parameters.h"
 #include "dem/run_options.h"
