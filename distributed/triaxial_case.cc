@@ -243,6 +243,23 @@ private:
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+// A whole checkpoint into every rank's system and rank 0's whole one
+// (null elsewhere), particles in id order; the ranks drop its unwritten bond
+// events, which rank 0's whole state writes.
+void load_checkpoint(const Hdf5Archive& a, TriaxialSystem& local, TriaxialSystem* whole,
+                     StageLoop& loop) {
+  local.sim.load(a);
+  local.run->load(a);
+  loop.load(a);
+  drop_loaded_events(local.sim);
+  put_in_id_order(local.sim);
+  if (whole) {
+    whole->sim.load(a);
+    whole->run->load(a);
+    put_in_id_order(whole->sim);
+  }
+}
+
 [[noreturn]] void fail_all(const std::exception& e, TriaxialOutput* out,
                            RunCheckpoints* checkpoints) {
   // std::fprintf: the other ranks' std::cerr is silenced (apps/main.cc).
@@ -279,18 +296,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   const std::string obstacle = checkpoints_possible(prm, local.sim, local.cs, options);
   const std::filesystem::path checkpoint_file = options.output_dir / "checkpoint.h5";
   StageLoop loop;
-  if (resume) {
-    local.sim.load(*resume);
-    local.run->load(*resume);
-    loop.load(*resume);
-    drop_loaded_events(local.sim);
-    put_in_id_order(local.sim);
-    if (whole) {
-      whole->sim.load(*resume);
-      whole->run->load(*resume);
-      put_in_id_order(whole->sim);
-    }
-  }
+  if (resume)
+    load_checkpoint(*resume, local, whole.get(), loop);
   // The probes so far on every rank, so that a checkpoint that cannot give
   // them stops every rank alike; rank 0's writes.
   SwaveOutput swave(options.output_dir);
