@@ -36,8 +36,12 @@ std::vector<GrainSample> DistributedProbeSystem::sample(LocalGrains& g) {
   sample_owned(g, local_.particles, all);
   Bytes mine;
   for (std::size_t q = 0; q < n; ++q)
-    if (g.owned(q) < local_.particles.size())
-      put(mine, Slot{q, all[q]});
+    if (g.owned(q) < local_.particles.size()) {
+      Slot slot{}; // its padding too: the bytes travel
+      slot.q = q;
+      slot.s = all[q];
+      put(mine, slot);
+    }
   std::vector<bool> found(n, false);
   std::size_t count = 0;
   for (const Bytes& part : all_gather(mine)) {
