@@ -111,8 +111,10 @@ std::uint16_t add_materials(ParameterSet& prm, Simulation& sim) {
   return sim.materials.add(parse_material_parameters(prm, "wall"));
 }
 
-// Reads the subsection and adds the file's spheres to sim.
-FileCase read_particles_section(ParameterSet& prm, const RunOptions& options, Simulation& sim) {
+// Reads the subsection and adds the file's spheres to sim; `records`
+// receives the file's lines, for the walls' check.
+FileCase read_particles_section(ParameterSet& prm, const RunOptions& options, Simulation& sim,
+                                std::vector<ParticleRecord>& records) {
   Subsection s(prm, "Particles from file");
   FileCase fc;
   const std::string file = prm.get("particle file");
@@ -121,38 +123,27 @@ FileCase read_particles_section(ParameterSet& prm, const RunOptions& options, Si
   fc.path = file;
   if (fc.path.is_relative())
     fc.path = options.case_file.parent_path() / fc.path;
-  fc.records = read_particle_file(fc.path, sim.materials.size());
-  for (std::size_t k = 0; k < fc.records.size(); ++k) {
-    const ParticleRecord& r = fc.records[k];
+  records = read_particle_file(fc.path, sim.materials.size());
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const ParticleRecord& r = records[k];
     sim.particles.add(k, r.x, r.radius, sim.materials[r.material].density, r.material, r.v, r.w);
   }
   fc.end_time = prm.get_double("end time");
   fc.output_interval = prm.get_double("output interval");
   fc.vtk_interval = prm.get_double("vtk interval");
-  fc.tracked = parse_ids(prm, "tracked particles", fc.records.size());
+  fc.tracked = parse_ids(prm, "tracked particles", records.size());
   return fc;
 }
 
-void add_walls(ParameterSet& prm, Simulation& sim, std::uint16_t wall_material,
-               const FileCase& fc) {
+void add_walls(ParameterSet& prm, Simulation& sim, std::uint16_t wall_material, const FileCase& fc,
+               const std::vector<ParticleRecord>& records) {
   auto walls = parse_plane_wall_parameters(prm, wall_material);
   std::vector<PlaneWall*> seen;
   for (const auto& w : walls)
     seen.push_back(w.get());
-  check_walls_clear(prm, seen, fc.records, fc.path);
+  check_walls_clear(prm, seen, records, fc.path);
   for (auto& w : walls)
     sim.add_boundary(std::move(w));
-}
-
-// Cements the packing as read, at t = 0, and halves the time step below the
-// bonds' stable one when it is above; returns the installation report.
-nlohmann::json cement_packing(Simulation& sim, const BondParameters& bp) {
-  const BondInstallationReport r = install_case_bonds(sim, bp).report;
-  return {{"candidates", r.candidates},
-          {"installed", r.installed},
-          {"fraction", r.fraction},
-          {"cement_content", r.cement_content},
-          {"stable_time_step", r.stable_time_step}};
 }
 
 StepPlan plan_steps(ParameterSet& prm, const FileCase& fc, double dt) {
@@ -382,38 +373,59 @@ void write_summary(const Simulation& sim, const StepPlan& plan, const RunOptions
 
 } // namespace
 
-ParticleFileSetup set_up_particle_file_case(ParameterSet& prm, const RunOptions& options,
-                                            bool id_order) {
+ParticleFileSetup read_particle_file_case(ParameterSet& prm, const RunOptions& options,
+                                          bool id_order) {
   ParticleFileSetup setup;
   Simulation& sim = *setup.sim;
   const std::uint16_t wall_material = add_materials(prm, sim);
-  setup.file = read_particles_section(prm, options, sim);
-  const FileCase& fc = setup.file;
-  add_walls(prm, sim, wall_material, fc);
+  std::vector<ParticleRecord> records;
+  setup.file = read_particles_section(prm, options, sim, records);
+  add_walls(prm, sim, wall_material, setup.file, records);
   const SimulationSettings settings = parse_simulation_parameters(prm);
   // The pair law before the time step: a law's own stiffness may bound it.
-  const BondParameters bp = parse_bond_parameters(prm);
+  setup.bonds = parse_bond_parameters(prm);
   const auto effects = std::make_shared<const ActiveEffects>(parse_effects(prm));
+  // (The bonded law also serves an uncemented run whose effects act on the
+  // contacts; bond outputs are for cemented runs.)
   sim.set_pair_interaction(
-      make_pair_law(parse_laws(prm), bp.install, effects, !sim.boundaries().empty()));
+      make_pair_law(parse_laws(prm), setup.bonds.install, effects, !sim.boundaries().empty()));
   apply_simulation_settings(settings, sim, prm);
   if (id_order)
     sim.neighbor_search().set_sort_interval(0);
+  return setup;
+}
 
-  // Cement the packing as read, at t = 0, when asked (subsection Bonds).
-  // (The bonded law also serves an uncemented run whose effects act on the
-  // contacts; bond outputs are for cemented runs.)
-  setup.cemented = bp.install;
-  if (bp.install)
-    setup.bond_report = cement_packing(sim, bp);
-  // After the bonds: they may have lowered the step.
-  setup.plan = plan_steps(prm, fc, sim.time_step());
+nlohmann::json bond_installation_json(const BondInstallationReport& r) {
+  return {{"candidates", r.candidates},
+          {"installed", r.installed},
+          {"fraction", r.fraction},
+          {"cement_content", r.cement_content},
+          {"stable_time_step", r.stable_time_step}};
+}
 
-  sim.initialise();
+void plan_particle_file_steps(ParameterSet& prm, ParticleFileSetup& setup) {
+  setup.plan = plan_steps(prm, setup.file, setup.sim->time_step());
+}
+
+void check_initial_energy(const Simulation& sim, const FileCase& fc) {
   if (!energy_finite(sim.energy()))
     throw Error(fc.path.string() +
                 ": the energy of the initial state is not finite (velocities, spins or "
                 "overlaps too large for a double)");
+}
+
+ParticleFileSetup set_up_particle_file_case(ParameterSet& prm, const RunOptions& options,
+                                            bool id_order) {
+  ParticleFileSetup setup = read_particle_file_case(prm, options, id_order);
+  Simulation& sim = *setup.sim;
+  // Cement the packing as read, at t = 0, when asked (subsection Bonds); the
+  // installation halves the time step below the bonds' stable one.
+  if (setup.bonds.install)
+    setup.bond_report = bond_installation_json(install_case_bonds(sim, setup.bonds).report);
+  // After the bonds: they may have lowered the step.
+  plan_particle_file_steps(prm, setup);
+  sim.initialise();
+  check_initial_energy(sim, setup.file);
   return setup;
 }
 
@@ -423,7 +435,7 @@ void run_particle_file_steps(const ParticleFileSetup& setup, CaseStepper& steppe
   std::unique_ptr<RunOutput> out;
   BondCarrier* bonded = nullptr;
   if (whole) {
-    bonded = setup.cemented ? whole->pair_interaction().bond_carrier() : nullptr;
+    bonded = setup.bonds.install ? whole->pair_interaction().bond_carrier() : nullptr;
     std::filesystem::create_directories(options.output_dir);
     out = std::make_unique<RunOutput>(options.output_dir, *whole, bonded, setup.file.tracked);
     if (stepper.pieces() > 0)

@@ -6,6 +6,7 @@
 // file, in global id order, at full precision).
 
 #include "base/parameters.h"
+#include "dem/bond_installation.h"
 #include "dem/particle_file.h"
 #include "dem/run_options.h"
 #include "dem/simulation.h"
@@ -24,7 +25,6 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options);
 // What the subsection "Particles from file" asks for.
 struct FileCase {
   std::filesystem::path path; // the particle file
-  std::vector<ParticleRecord> records;
   double end_time = 0;        // [s]
   double output_interval = 0; // [s], 0: 200 rows
   double vtk_interval = 0;    // [s], 0: first and last state
@@ -44,13 +44,25 @@ struct ParticleFileSetup {
   std::unique_ptr<Simulation> sim = std::make_unique<Simulation>();
   FileCase file;
   StepPlan plan;
-  bool cemented = false;      // bonds installed (subsection Bonds)
+  BondParameters bonds;       // subsection Bonds; bonds.install: the packing is cemented
   nlohmann::json bond_report; // the installation's, for summary.json
 };
 // `id_order`: the particles stay in global id order ('sort interval' 0), as
 // a distributed run needs them (distributed/exchange.h).
 ParticleFileSetup set_up_particle_file_case(ParameterSet& prm, const RunOptions& options,
                                             bool id_order);
+
+// The parts of set_up_particle_file_case, for a distributed run, which
+// cements and initialises the packing decomposed: the case read and checked,
+// with its spheres, walls, pair law and settings (no list, no bond, no
+// force yet); the installation's report as summary.json gives it; the
+// steps planned with the time step the bonds left; the initial state's
+// energy checked (Error naming the particle file when it is not finite).
+ParticleFileSetup read_particle_file_case(ParameterSet& prm, const RunOptions& options,
+                                          bool id_order);
+nlohmann::json bond_installation_json(const BondInstallationReport& r);
+void plan_particle_file_steps(ParameterSet& prm, ParticleFileSetup& setup);
+void check_initial_energy(const Simulation& sim, const FileCase& fc);
 
 // What run_particle_file_steps() drives: the serial simulation, or one rank
 // of a distributed run.

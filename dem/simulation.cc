@@ -121,13 +121,20 @@ void Simulation::set_density_scaling(double factor) {
 void Simulation::initialise() {
   if (dt_ <= 0)
     set_time_step(0.2 * stable_time_step());
-  search_.build(particles, domain, pairs_);
+  if (exchange_)
+    exchange_->rebuild(*this);
+  else
+    search_.build(particles, domain, pairs_);
   // The forces of the initial state: no time passes, so no shear increment
   // and no dissipation (the first step adds the first increment).
   const double dt = dt_;
   dt_ = 0;
   compute_forces();
   dt_ = dt;
+  take_initial_state();
+}
+
+void Simulation::take_initial_state() {
   const EnergyBalance e = energy();
   energy_initial_ =
       e.kinetic_translational + e.kinetic_rotational + e.strain_pairs + e.strain_boundaries;

@@ -133,7 +133,14 @@ public:
   double density_scaling() const { return density_scaling_; }
 
   // Forces of the initial state, energy reference; call once before stepping.
+  // A rank's part of a distributed run builds its list through the exchange,
+  // as at a rebuild.
   void initialise();
+  // What initialise() ends with: the present state's energy becomes the
+  // balance's reference and the state counts as initialised. For rank 0's
+  // whole state of a distributed run, whose initial forces the ranks made
+  // (distributed/assemble.h).
+  void take_initial_state();
   void step();
   void run(std::size_t steps) {
     for (std::size_t s = 0; s < steps; ++s)

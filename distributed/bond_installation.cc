@@ -175,9 +175,16 @@ CaseBonds install_case_bonds(Simulation& local, Exchange& exchange, Simulation* 
   std::vector<Bytes> parts = gather(pack(local, cand));
   std::vector<std::vector<Placement>> placements;
   Decision made{};
-  if (whole)
-    made = decide(parts, bp, *whole, store, placements);
+  std::string refused;
+  if (whole) {
+    try {
+      made = decide(parts, bp, *whole, store, placements);
+    } catch (const Error& e) {
+      refused = e.what();
+    }
+  }
   std::vector<Bytes>().swap(parts);
+  raise_everywhere(refused);
   std::vector<Placement> mine;
   const Decision d = receive_decision(whole ? &made : nullptr, placements, mine);
 

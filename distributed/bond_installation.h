@@ -40,8 +40,8 @@ namespace cemdem::distributed {
 // rank's part of the run, decomposed by `exchange`; `whole`: rank 0's
 // assembled state (null elsewhere), which receives the new state. Returns
 // the options and report on every rank. An error (bad options, bonds wider
-// than their spheres) is thrown on rank 0 before any rank changes anything,
-// while the others wait for its decision.
+// than their spheres) is found on rank 0 before any rank changes anything
+// and thrown on every rank (ErrorEverywhere, exchange.h).
 CaseBonds install_case_bonds(Simulation& local, Exchange& exchange, Simulation* whole,
                              const BondParameters& bp);
 

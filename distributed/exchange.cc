@@ -310,6 +310,15 @@ void Exchange::rebuild(Simulation& sim) {
   make_lists(sim, kept);
 }
 
+void raise_everywhere(const std::string& message) {
+  Bytes b;
+  if (rank() == 0)
+    put_span<char>(b, message);
+  const std::vector<char> m = Reader(broadcast(std::move(b))).get_vector<char>();
+  if (!m.empty())
+    throw ErrorEverywhere(std::string(m.begin(), m.end()));
+}
+
 void Exchange::decompose(Simulation& sim) {
   if (ranks() != cuts_.ranks())
     throw Error("distributed: " + std::to_string(cuts_.ranks()) + " boxes for " +

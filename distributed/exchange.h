@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace cemdem {
@@ -107,6 +108,17 @@ struct UnstableEverywhere : Error {
         here(std::move(i)) {}
   std::optional<Instability> here;
 };
+
+// An error rank 0 met where the other ranks waited for its decision (bad
+// bond options, an initial state that is not finite), thrown on every rank
+// alike: rank 0 reports it as a serial run would, the others stop without
+// a word of their own.
+struct ErrorEverywhere : Error {
+  using Error::Error;
+};
+// Collective: rank 0's `message` ("" when it met no error; ignored
+// elsewhere) on every rank, thrown there as ErrorEverywhere.
+void raise_everywhere(const std::string& message);
 
 class Exchange final : public StepExchange {
 public:

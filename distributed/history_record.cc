@@ -111,19 +111,10 @@ bool PartLastGood::check(const TriaxialSystem& local, std::optional<Instability>
   return true;
 }
 
-void PartLastGood::stop(const std::optional<Instability>& here, TriaxialOutput* out) {
-  Bytes b;
-  put(b, static_cast<std::uint8_t>(here.has_value()));
-  if (here) {
-    put(b, here->id);
-    put_span<char>(b, std::span<const char>(here->message.data(), here->message.size()));
-  }
-  const std::vector<Bytes> found = gather(std::move(b));
+void PartLastGood::hand_to(TriaxialOutput* out) const {
   const std::vector<Bytes> parts = gather(kept_);
-  if (!out) {
-    broadcast(Bytes{}); // rank 0 never sends: it ends every rank once it has written
-    abort_all(1);
-  }
+  if (!out)
+    return;
   std::vector<Migrant> grains;
   for (const Bytes& part : parts) {
     Reader r(part);
@@ -136,6 +127,21 @@ void PartLastGood::stop(const std::optional<Instability>& here, TriaxialOutput* 
   for (const Migrant& m : grains)
     append_attributes(last, m);
   out->set_last_good(std::move(last));
+}
+
+void PartLastGood::stop(const std::optional<Instability>& here, TriaxialOutput* out) {
+  Bytes b;
+  put(b, static_cast<std::uint8_t>(here.has_value()));
+  if (here) {
+    put(b, here->id);
+    put_span<char>(b, std::span<const char>(here->message.data(), here->message.size()));
+  }
+  const std::vector<Bytes> found = gather(std::move(b));
+  hand_to(out);
+  if (!out) {
+    broadcast(Bytes{}); // rank 0 never sends: it ends every rank once it has written
+    abort_all(1);
+  }
   GlobalId first = std::numeric_limits<GlobalId>::max();
   std::string message;
   for (const Bytes& f : found) {

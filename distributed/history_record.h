@@ -38,6 +38,9 @@ public:
   // order, into `out` as the last good state and throws the instability of
   // the lowest grain id; the other ranks wait for it to stop them.
   [[noreturn]] void stop(const std::optional<Instability>& here, TriaxialOutput* out);
+  // Collective: rank 0 (`out`; null elsewhere) puts the parts kept last, in
+  // id order, into `out` as the last good state.
+  void hand_to(TriaxialOutput* out) const;
 
 private:
   void keep(const Simulation& local);

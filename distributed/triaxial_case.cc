@@ -160,6 +160,9 @@ public:
       whole_->sim.set_clock(local_.sim.time(), local_.sim.steps_done());
     last_good_.stop(here, out_);
   }
+  // Every rank: rank 0's output takes the parts of the last good record as
+  // its last good state, the one a serial run's output holds.
+  void hand_last_good() { last_good_.hand_to(out_); }
   void snapshot() override {
     // The stage loop snapshots a stage's end right after end_stage(), on
     // the state it has just assembled.
@@ -382,11 +385,20 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
       stages.run();
     } catch (const UnstableEverywhere& e) {
       sink.stop_unstable(e.here);
+    } catch (const ErrorEverywhere&) {
+      sink.hand_last_good();
+      throw;
     }
     sink.finish();
     stages.write_probe_results();
   } catch (const Interrupted&) {
     throw; // on every rank at the same step
+  } catch (const ErrorEverywhere& e) {
+    // On every rank alike: rank 0 writes the failure and reports it as a
+    // serial run does (TriaxialOutput::fail throws), the others end with it.
+    if (out)
+      out->fail(e.what(), checkpoints ? checkpoints->keep_last_good() : "");
+    throw;
   } catch (const std::exception& e) {
     fail_all(e, out.get(), checkpoints.get());
   }

@@ -154,6 +154,27 @@ foreach(n 2 4)
   set_tests_properties(mpi_unstable_${n} PROPERTIES LABELS mpi TIMEOUT 900 PROCESSORS 2)
 endforeach()
 
+# Bond options rank 0 refuses while the other ranks wait for its choice
+# (a cement content no bond narrower than its spheres holds): in the shear
+# of a triaxial, the serial run's error and last good state (the grains of
+# its last history row; the checkpoint it names may be an earlier one); at
+# the set-up of a cemented packing, the serial run's one error and no abort.
+add_test(NAME mpi_triaxial_bad_bonds_2
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_failure.py
+                 $<TARGET_FILE:cemdem> ${CMAKE_CURRENT_SOURCE_DIR}/triaxial_small.prm 2
+                 --older-checkpoint --set "Bonds/cement content=0.99"
+                 --set "Bonds/bonded fraction=0.1")
+set_tests_properties(mpi_triaxial_bad_bonds_2 PROPERTIES LABELS mpi TIMEOUT 900 PROCESSORS 2)
+add_test(NAME mpi_file_bad_bonds_2
+         COMMAND ${CEMDEM_MPIRUN} --oversubscribe --allow-run-as-root -np 2 $<TARGET_FILE:cemdem>
+                 run ${CMAKE_CURRENT_SOURCE_DIR}/bonded_walls.prm
+                 --set "Bonds/cement content=0.99" --set "Bonds/bonded fraction=0.1"
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/file_bad_bonds -q)
+set_tests_properties(mpi_file_bad_bonds_2 PROPERTIES LABELS mpi TIMEOUT 300 PROCESSORS 2
+                     PASS_REGULAR_EXPRESSION
+                     "cemdem: error: cement content 9.9 needs bonds wider than the particles"
+                     FAIL_REGULAR_EXPRESSION "MPI_ABORT|error \\(rank")
+
 # The byte collectives in pieces (a whole state passes MPI's int counts at
 # about 1.7 million bonded grains), on 3 ranks.
 add_executable(test_communicator test_communicator.cc)

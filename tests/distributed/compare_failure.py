@@ -1,22 +1,35 @@
 #!/usr/bin/env python3
-"""An unstable distributed run against the same serial run (tests/distributed).
+"""A failing distributed run against the same serial run (tests/distributed).
 
-usage: compare_failure.py CEMDEM CASE.prm RANKS [--set KEY=VALUE ...]
+usage: compare_failure.py CEMDEM CASE.prm RANKS [--older-checkpoint] [--set KEY=VALUE ...]
 
 Runs CASE serially with the particles in id order ('sort interval' 0, the
 order every rank keeps) and under `mpirun -np RANKS`, each with the --set
-options, which must make it unstable. Passes when both exit with status 1
+options, which must make it fail (unstable, or an error rank 0 meets while
+the others wait for it). Passes when both exit with status 1
 and the distributed run, like the serial one, prints one error, from rank 0
 (no rank's own, no abort of one rank before rank 0 has written), with the
 serial run's words (the same step, particle and cause), and writes what the
 serial run writes: summary.json "failed" at the same step and the same last
-good state, last_good_state.csv to the byte.
+good state, last_good_state.csv to the byte. With --older-checkpoint the
+error's last good checkpoint may be an earlier one than the serial run's:
+a serial run keeps the whole state of every history row in memory and
+writes it when it fails, a distributed one only the grains (the checkpoint
+it names is the last it wrote).
 """
-import json, os, shutil, subprocess, sys, tempfile
+import json, os, re, shutil, subprocess, sys, tempfile
+
+CHECKPOINT = re.compile(r", the last good checkpoint is DIR/checkpoint.h5 \(step (\d+)\)")
 
 
 def errors(output, directory):
     return [l.replace(directory, "DIR") for l in output.splitlines() if "cemdem: error" in l]
+
+
+def checkpoint_steps(lines):
+    """The lines without their checkpoint clause, and the clause's steps."""
+    steps = [int(m.group(1)) for l in lines for m in CHECKPOINT.finditer(l)]
+    return [CHECKPOINT.sub("", l) for l in lines], steps
 
 
 def main():
@@ -40,6 +53,10 @@ def main():
             failures.append("exit status: serial %d, distributed %d (both must be 1)" %
                             (s.returncode, d.returncode))
         es, ed = errors(s.stdout, serial), errors(d.stdout, dist)
+        if "--older-checkpoint" in sys.argv:
+            (es, cs), (ed, cd) = checkpoint_steps(es), checkpoint_steps(ed)
+            if len(cs) != 1 or len(cd) != 1 or cd[0] > cs[0]:
+                failures.append("last good checkpoints: serial at %s, distributed at %s" % (cs, cd))
         if len(es) != 1 or es != ed:
             failures.append("errors:\n  serial %s\n  distributed %s" % (es, ed))
         if "MPI_ABORT was invoked on rank" in d.stdout and \
