@@ -32,82 +32,118 @@ void put_each(Bytes& b, std::size_t n, F&& item) {
     put<T>(b, item(k));
 }
 
+// The range of `n` items in chunk `c` of `k`.
+std::pair<std::size_t, std::size_t> chunk_range(std::size_t n, std::size_t c, std::size_t k) {
+  return {n * c / k, n * (c + 1) / k};
+}
+
 // This rank's part: owned particles with their positions at the last build,
 // computed pairs and their effect records, the bonds it holds or saw break,
-// failure events, walls, tallies; written straight into a buffer of its
-// final size, so that packing holds this rank's state once more, not twice.
-Bytes pack(Simulation& local) {
-  const Particles& p = local.particles;
-  std::vector<std::uint32_t> owned;
-  owned.reserve(p.size());
-  for (std::size_t k = 0; k < p.size(); ++k)
-    if (!p.is_ghost(k))
-      owned.push_back(static_cast<std::uint32_t>(k));
-  const PairList& pairs = local.pairs();
-
-  auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&local.pair_interaction());
-  std::vector<BondFailureEvent> events;
-  std::vector<std::int32_t> bonds;
-  std::vector<std::int32_t> records; // the pairs' effect records, in pair order
-  if (law) {
-    for (const PairState& s : pairs.state) {
-      if (s.bond >= 0)
-        bonds.push_back(s.bond);
-      if (s.effect >= 0)
-        records.push_back(s.effect);
+// failure events, walls, tallies. Made in chunks of at most about
+// kChunkBytes, each a range of the particles, of the pairs (with their
+// records) and of the bonds, the first with the events, tallies and walls
+// too: a rank holds one chunk of its part beside its state, not the whole
+// part (1.5 kB per bonded grain, the largest consumer at a non-root rank's
+// peak: bench/RESULTS.md, session 27).
+class PartChunks {
+public:
+  explicit PartChunks(Simulation& local)
+      : local_(local), law_(dynamic_cast<BondedHertzMindlinLaw*>(&local.pair_interaction())) {
+    const Particles& p = local.particles;
+    owned_.reserve(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (!p.is_ghost(k))
+        owned_.push_back(static_cast<std::uint32_t>(k));
+    if (law_) {
+      for (const PairState& st : local.pairs().state)
+        if (st.bond >= 0)
+          bonds_.push_back(st.bond);
+      // The bonds that broke here since the last assembly: rank 0 keeps their
+      // final state from now on, and this rank's next rebuild drops them
+      // (Exchange::keep_own_bonds).
+      events_ = law_->take_events();
+      for (std::int32_t k : broken_bonds_of(*law_, events_))
+        bonds_.push_back(k);
     }
-    // The bonds that broke here since the last assembly: rank 0 keeps their
-    // final state from now on, and this rank's next rebuild drops them
-    // (Exchange::keep_own_bonds).
-    events = law->take_events();
-    for (std::int32_t k : broken_bonds_of(*law, events))
-      bonds.push_back(k);
+    const StepTallies t = local.tallies();
+    tallies_ = {t.dissipated, t.work_gravity, law_ ? law_->energy_released() : 0.0};
+    for (auto& w : local.boundaries())
+      for (BoundaryContacts* c : w->contact_histories())
+        walls_.push_back(c->export_selected([](GlobalId) { return true; }));
+    const std::size_t bytes = owned_.size() * (sizeof(Migrant) + sizeof(Vec3)) +
+                              local.pairs().size() * sizeof(PairPart) +
+                              bonds_.size() * sizeof(BondRecord);
+    count_ = std::max<std::size_t>(1, (bytes + kChunkBytes - 1) / kChunkBytes);
   }
-  const StepTallies t = local.tallies();
-  const Tallies tallies{t.dissipated, t.work_gravity, law ? law->energy_released() : 0.0};
 
-  std::vector<Bytes> walls;
-  for (auto& w : local.boundaries())
-    for (BoundaryContacts* c : w->contact_histories())
-      walls.push_back(c->export_selected([](GlobalId) { return true; }));
+  std::size_t count() const { return count_; }
 
-  constexpr std::size_t count = sizeof(std::uint64_t);
-  std::size_t size = count + owned.size() * sizeof(Migrant) + count + owned.size() * sizeof(Vec3) +
-                     count + pairs.size() * sizeof(PairPart) + count +
-                     records.size() * sizeof(PairEffectRecord) + count +
-                     bonds.size() * sizeof(BondRecord) + count +
-                     events.size() * sizeof(BondFailureEvent) + sizeof(Tallies);
-  for (const Bytes& w : walls)
-    size += count + w.size();
-  Bytes b;
-  b.reserve(size);
-  put_each<Migrant>(b, owned.size(), [&](std::size_t k) { return migrant(p, owned[k]); });
-  const std::vector<Vec3>& xb = local.neighbor_search().positions_at_build();
-  put_each<Vec3>(b, owned.size(), [&](std::size_t k) { return xb[owned[k]]; });
-  const auto out = local.pair_output();
-  std::int32_t record = 0;
-  put_each<PairPart>(b, pairs.size(), [&](std::size_t q) {
-    PairPart x{p.id[pairs.i[q]], p.id[pairs.j[q]], pairs.state[q], out[q]};
-    if (x.state.bond >= 0) // the whole state's store is the serial one
-      x.state.bond =
-          static_cast<std::int32_t>(law->bonds()[static_cast<std::size_t>(x.state.bond)].serial);
-    if (x.state.effect >= 0) // this part's records, in pair order
-      x.state.effect = record++;
-    return x;
-  });
-  put_each<PairEffectRecord>(b, records.size(), [&](std::size_t k) {
-    return law->effect_records()[static_cast<std::size_t>(records[k])];
-  });
-  put_each<BondRecord>(b, bonds.size(), [&](std::size_t k) {
-    const Bond& bond = law->bonds()[static_cast<std::size_t>(bonds[k])];
-    return BondRecord{static_cast<std::int32_t>(bond.serial), bond};
-  });
-  put_span<BondFailureEvent>(b, events);
-  put(b, tallies);
-  for (const Bytes& w : walls)
-    put_span<std::byte>(b, w);
-  return b;
-}
+  Bytes chunk(std::size_t c) const {
+    const Particles& p = local_.particles;
+    const PairList& pairs = local_.pairs();
+    const auto [p0, p1] = chunk_range(owned_.size(), c, count_);
+    const auto [q0, q1] = chunk_range(pairs.size(), c, count_);
+    const auto [b0, b1] = chunk_range(bonds_.size(), c, count_);
+    std::vector<std::int32_t> records; // the chunk's pairs' effect records, in pair order
+    for (std::size_t q = q0; q < q1; ++q)
+      if (pairs.state[q].effect >= 0)
+        records.push_back(pairs.state[q].effect);
+    const bool first = c == 0;
+
+    constexpr std::size_t count = sizeof(std::uint64_t);
+    std::size_t size = 6 * count + (p1 - p0) * (sizeof(Migrant) + sizeof(Vec3)) +
+                       (q1 - q0) * sizeof(PairPart) + records.size() * sizeof(PairEffectRecord) +
+                       (b1 - b0) * sizeof(BondRecord) + 1;
+    if (first) {
+      size += events_.size() * sizeof(BondFailureEvent) + sizeof(Tallies);
+      for (const Bytes& w : walls_)
+        size += count + w.size();
+    }
+    Bytes b;
+    b.reserve(size);
+    put_each<Migrant>(b, p1 - p0, [&](std::size_t k) { return migrant(p, owned_[p0 + k]); });
+    const std::vector<Vec3>& xb = local_.neighbor_search().positions_at_build();
+    put_each<Vec3>(b, p1 - p0, [&](std::size_t k) { return xb[owned_[p0 + k]]; });
+    const auto out = local_.pair_output();
+    std::int32_t record = 0;
+    put_each<PairPart>(b, q1 - q0, [&](std::size_t k) {
+      const std::size_t q = q0 + k;
+      PairPart x{p.id[pairs.i[q]], p.id[pairs.j[q]], pairs.state[q], out[q]};
+      if (x.state.bond >= 0) // the whole state's store is the serial one
+        x.state.bond =
+            static_cast<std::int32_t>(law_->bonds()[static_cast<std::size_t>(x.state.bond)].serial);
+      if (x.state.effect >= 0) // this chunk's records, in pair order
+        x.state.effect = record++;
+      return x;
+    });
+    put_each<PairEffectRecord>(b, records.size(), [&](std::size_t k) {
+      return law_->effect_records()[static_cast<std::size_t>(records[k])];
+    });
+    put_each<BondRecord>(b, b1 - b0, [&](std::size_t k) {
+      const Bond& bond = law_->bonds()[static_cast<std::size_t>(bonds_[b0 + k])];
+      return BondRecord{static_cast<std::int32_t>(bond.serial), bond};
+    });
+    put(b, static_cast<std::uint8_t>(first));
+    if (first) {
+      put_span<BondFailureEvent>(b, events_);
+      put(b, tallies_);
+      for (const Bytes& w : walls_)
+        put_span<std::byte>(b, w);
+    }
+    return b;
+  }
+
+private:
+  static constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+  Simulation& local_;
+  BondedHertzMindlinLaw* law_;
+  std::vector<std::uint32_t> owned_;
+  std::vector<std::int32_t> bonds_;
+  std::vector<BondFailureEvent> events_;
+  Tallies tallies_{};
+  std::vector<Bytes> walls_;
+  std::size_t count_ = 1;
+};
 
 std::size_t index_of(const std::vector<GlobalId>& ids, GlobalId g) {
   return static_cast<std::size_t>(std::lower_bound(ids.begin(), ids.end(), g) - ids.begin());
@@ -163,6 +199,7 @@ public:
     whole.set_pair_output({});
   }
 
+  // A chunk of a rank's part (PartChunks), in the order made.
   void add(const Bytes& part) {
     Reader r(part);
     r.append_to(owned_);
@@ -178,6 +215,8 @@ public:
       const auto b = r.get<BondRecord>();
       law_->bonds()[static_cast<std::size_t>(b.index)] = b.bond;
     }
+    if (r.get<std::uint8_t>() == 0)
+      return; // a later chunk of a rank's part
     r.append_to(events_);
     const auto t = r.get<Tallies>();
     sum_.dissipated += t.dissipated;
@@ -256,13 +295,15 @@ void drop_loaded_events(Simulation& local) {
 }
 
 void assemble(Simulation& local, Simulation* whole) {
-  Bytes mine = pack(local);
+  const PartChunks mine(local);
+  std::size_t next = 0;
+  const auto make = [&] { return mine.chunk(next++); };
   if (!whole) {
-    gather_each(std::move(mine), [](Bytes&&) {});
+    gather_chunks(mine.count(), make, [](Bytes&&) {});
     return;
   }
   Assembly assembly(local, *whole);
-  gather_each(std::move(mine), [&](Bytes&& part) {
+  gather_chunks(mine.count(), make, [&](Bytes&& part) {
     const Bytes held = std::move(part); // freed once read
     assembly.add(held);
   });

@@ -148,29 +148,53 @@ std::vector<std::int64_t> sum(const std::vector<std::int64_t>& here) {
   return r;
 }
 
-void gather_each(Bytes mine, const std::function<void(Bytes&&)>& take, std::size_t piece) {
+namespace {
+
+// A size, then the bytes in pieces of at most `piece` (MPI counts are ints).
+void send_in_pieces(const Bytes& b, std::size_t piece) {
+  std::uint64_t size = b.size();
+  check(MPI_Send(&size, 1, MPI_UINT64_T, 0, 0, MPI_COMM_WORLD), "MPI_Send");
+  for (std::size_t at = 0; at < b.size(); at += piece)
+    check(MPI_Send(b.data() + at, static_cast<int>(std::min(piece, b.size() - at)), MPI_BYTE, 0,
+                   0, MPI_COMM_WORLD),
+          "MPI_Send");
+}
+
+Bytes receive_in_pieces(int from, std::size_t piece) {
+  std::uint64_t size = 0;
+  check(MPI_Recv(&size, 1, MPI_UINT64_T, from, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+  Bytes b(size);
+  for (std::size_t at = 0; at < b.size(); at += piece)
+    check(MPI_Recv(b.data() + at, static_cast<int>(std::min(piece, b.size() - at)), MPI_BYTE, from,
+                   0, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+          "MPI_Recv");
+  return b;
+}
+
+} // namespace
+
+void gather_chunks(std::size_t count, const std::function<Bytes()>& next,
+                   const std::function<void(Bytes&&)>& take, std::size_t piece) {
   piece = std::clamp<std::size_t>(piece, 1, std::numeric_limits<int>::max());
-  const int n = ranks();
   if (rank() != 0) {
-    std::uint64_t size = mine.size();
-    check(MPI_Send(&size, 1, MPI_UINT64_T, 0, 0, MPI_COMM_WORLD), "MPI_Send");
-    for (std::size_t at = 0; at < mine.size(); at += piece)
-      check(MPI_Send(mine.data() + at, static_cast<int>(std::min(piece, mine.size() - at)),
-                     MPI_BYTE, 0, 0, MPI_COMM_WORLD),
-            "MPI_Send");
+    const std::uint64_t n = count;
+    check(MPI_Send(&n, 1, MPI_UINT64_T, 0, 0, MPI_COMM_WORLD), "MPI_Send");
+    for (std::size_t c = 0; c < count; ++c)
+      send_in_pieces(next(), piece);
     return;
   }
-  take(std::move(mine));
-  for (int s = 1; s < n; ++s) {
-    std::uint64_t size = 0;
-    check(MPI_Recv(&size, 1, MPI_UINT64_T, s, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
-    Bytes part(size);
-    for (std::size_t at = 0; at < part.size(); at += piece)
-      check(MPI_Recv(part.data() + at, static_cast<int>(std::min(piece, part.size() - at)),
-                     MPI_BYTE, s, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
-            "MPI_Recv");
-    take(std::move(part));
+  for (std::size_t c = 0; c < count; ++c)
+    take(next());
+  for (int s = 1; s < ranks(); ++s) {
+    std::uint64_t n = 0;
+    check(MPI_Recv(&n, 1, MPI_UINT64_T, s, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+    for (std::uint64_t c = 0; c < n; ++c)
+      take(receive_in_pieces(s, piece));
   }
+}
+
+void gather_each(Bytes mine, const std::function<void(Bytes&&)>& take, std::size_t piece) {
+  gather_chunks(1, [&mine] { return std::move(mine); }, take, piece);
 }
 
 std::vector<Bytes> gather(Bytes mine) {

@@ -62,6 +62,12 @@ std::vector<std::int64_t> sum(const std::vector<std::int64_t>& here);
 // about 1.7 million bonded grains (1.2 kB each; bench/RESULTS.md, issue 26).
 void gather_each(Bytes mine, const std::function<void(Bytes&&)>& take,
                  std::size_t piece = std::size_t{1} << 30);
+// The same for a part made in `count` chunks, one at a time by `next`, so
+// that a rank holds one chunk of its part, not all of it: rank 0 is handed
+// every rank's chunks in rank order, each rank's in the order made.
+void gather_chunks(std::size_t count, const std::function<Bytes()>& next,
+                   const std::function<void(Bytes&&)>& take,
+                   std::size_t piece = std::size_t{1} << 30);
 // Every rank's bytes on rank 0, in rank order (empty elsewhere).
 std::vector<Bytes> gather(Bytes mine);
 // Every rank's bytes on every rank, in rank order.

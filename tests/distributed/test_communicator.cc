@@ -1,6 +1,7 @@
 // The collectives of distributed/communicator.h on bytes, under mpirun (3
 // ranks): parts split into pieces smaller than themselves arrive whole, in
-// rank order, on rank 0; a broadcast in pieces arrives whole on every rank;
+// rank order, on rank 0, and so do parts made in chunks; a broadcast in
+// pieces arrives whole on every rank;
 // a message read past its end is refused. The pieces stand in for MPI's int
 // counts, which a whole state gathered for output passes at about 1.7
 // million bonded grains. With --large (label slow: 2 GiB on two ranks), the
@@ -85,6 +86,36 @@ int main(int argc, char** argv) {
     Bytes from_root = rank() == 0 ? part_of(3) : Bytes{};
     expect(broadcast(std::move(from_root), piece) == part_of(3), "the broadcast differs" + at);
   }
+  // Rank r's part in r + 1 chunks (rank 2's chunks all empty), made one at a
+  // time: rank 0 takes them in rank order, each rank's in the order made.
+  {
+    const auto chunk_of = [](int r, int c) {
+      Bytes b = part_of(r);
+      b.push_back(static_cast<std::byte>(c));
+      if (r == 2)
+        b.clear();
+      return b;
+    };
+    int made = 0;
+    std::vector<std::pair<int, int>> expected;
+    for (int r = 0; r < ranks(); ++r)
+      for (int c = 0; c <= r; ++c)
+        expected.emplace_back(r, c);
+    std::size_t next = 0;
+    gather_chunks(
+        static_cast<std::size_t>(rank() + 1), [&] { return chunk_of(rank(), made++); },
+        [&](Bytes&& got) {
+          const bool known = next < expected.size();
+          expect(known && got == chunk_of(expected[next].first, expected[next].second),
+                 "gather_chunks: chunk " + std::to_string(next) + " differs");
+          ++next;
+        },
+        5);
+    expect(made == rank() + 1, "gather_chunks made " + std::to_string(made) + " chunks");
+    expect(rank() != 0 || next == expected.size(),
+           "gather_chunks: rank 0 got " + std::to_string(next) + " chunks");
+  }
+
   const std::vector<Bytes> all = gather(part_of(rank()));
   expect(all.size() == (rank() == 0 ? static_cast<std::size_t>(ranks()) : 0),
          "gather: " + std::to_string(all.size()) + " parts");
