@@ -8,8 +8,10 @@
 // count); it costs rank 0 the whole state's memory and one gather per
 // snapshot, stage end, probe and checkpoint (a history row is a reduction:
 // distributed/history_record.h), and stops paying where those gathers near
-// the time of the steps between them (bench/RESULTS.md, session 26).
-// Parallel HDF5 is the next step.
+// the time of the steps between them (bench/RESULTS.md, session 26). The
+// other ranks send their parts in chunks of about 1 MiB, made one at a
+// time, so that sending costs them no copy of their whole part. Parallel
+// HDF5 is the next step.
 
 #include "dem/simulation.h"
 #include "distributed/exchange.h"
