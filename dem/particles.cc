@@ -27,7 +27,7 @@ std::size_t Particles::add(GlobalId gid, const Vec3& pos, double r, double densi
 namespace {
 template <typename T>
 void permute(std::vector<T>& a, std::span<const std::size_t> new_to_old) {
-  std::vector<T> b(a.size());
+  std::vector<T> b(new_to_old.size());
   for (std::size_t i = 0; i < new_to_old.size(); ++i)
     b[i] = a[new_to_old[i]];
   a.swap(b);

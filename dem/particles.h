@@ -43,7 +43,8 @@ public:
   std::size_t add(GlobalId gid, const Vec3& pos, double r, double density, std::uint16_t mat,
                   const Vec3& vel = {}, const Vec3& omega = {});
 
-  // Applies the permutation new_index -> old_index to every attribute.
+  // Applies the permutation new_index -> old_index to every attribute; a
+  // shorter `new_to_old` keeps the particles it names only.
   void reorder(std::span<const std::size_t> new_to_old);
 
   void zero_forces();

@@ -136,6 +136,12 @@ public:
   // rebuilds come at the serial run's steps. The cumulative tallies
   // (dissipation, work, released bond energy) stay with rank 0.
   void decompose(Simulation& sim);
+  // For that whole state, before decompose(): drops what this rank will
+  // neither own nor hold as a ghost, with the pairs, outputs, positions at
+  // the build, bonds, effect records and wall contacts of what it drops, so
+  // that a rank holds a whole checkpoint only while it reads it (local: no
+  // message). decompose() then keeps what it would have kept of the whole.
+  void keep_near(Simulation& sim) const;
 
   void after_drift(Simulation& sim) override;
   bool rebuild_due(bool here) override;

@@ -122,27 +122,38 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
     whole = std::move(read_particle_file_case(prm, options, true).sim);
   const SimulationSettings st = parse_simulation_parameters(prm);
   Simulation& sim = *setup.sim;
+  const auto cut_space = [&] {
+    return std::make_unique<Exchange>(
+        Decomposition(sim.particles.x, sim.domain, ranks(), cut_kind(st.decomposition)),
+        ghost_width(sim), st.rebalance_threshold);
+  };
   // A checkpoint holds the whole state: every rank reads it, whatever the
-  // number of ranks that wrote it.
+  // number of ranks that wrote it, and keeps what is near its box before the
+  // next rank of its machine reads it.
+  std::unique_ptr<Exchange> exchange;
   if (!options.restart.empty()) {
-    const auto a = open_checkpoint(options.restart, options.parameters, options.former_spellings,
-                                   options.parameter_defaults);
-    sim.load(*a);
-    drop_loaded_events(sim);
+    one_rank_per_machine_at_a_time([&] {
+      const auto a = open_checkpoint(options.restart, options.parameters, options.former_spellings,
+                                     options.parameter_defaults);
+      sim.load(*a);
+      drop_loaded_events(sim);
+      if (a->contains(kBondReportEntry))
+        setup.bond_report = nlohmann::json::parse(a->get_string(kBondReportEntry));
+      if (whole)
+        whole->load(*a);
+      exchange = cut_space();
+      exchange->keep_near(sim);
+    });
     plan_particle_file_steps(prm, setup);
-    if (a->contains(kBondReportEntry))
-      setup.bond_report = nlohmann::json::parse(a->get_string(kBondReportEntry));
-    if (whole)
-      whole->load(*a);
+  } else {
+    exchange = cut_space();
   }
-  Exchange exchange(Decomposition(sim.particles.x, sim.domain, ranks(), cut_kind(st.decomposition)),
-                    ghost_width(sim), st.rebalance_threshold);
-  exchange.decompose(sim);
-  RankStepper stepper(sim, exchange, whole.get(), options, setup.bond_report);
+  exchange->decompose(sim);
+  RankStepper stepper(sim, *exchange, whole.get(), options, setup.bond_report);
   // Bad bond options and an initial state that is not finite: one error,
   // as a serial run gives it (ErrorEverywhere), before anything is written.
   if (options.restart.empty())
-    cement_and_initialise(prm, setup, exchange, stepper, whole.get());
+    cement_and_initialise(prm, setup, *exchange, stepper, whole.get());
 
   try {
     run_particle_file_steps(setup, stepper, options);

@@ -3,6 +3,7 @@
 
 #include "base/error.h"
 #include "dem/bonded_law.h"
+#include "dem/boundary_contacts.h"
 #include "dem/neighbor_search.h"
 #include "dem/plane_wall.h"
 
@@ -377,6 +378,79 @@ void Exchange::exchange_remote_pairs(Simulation& sim) {
     from_.push_back(x.from);
   }
   index_pairs(p.size(), gather_);
+}
+
+void Exchange::keep_near(Simulation& sim) const {
+  const int me = rank();
+  Particles& p = sim.particles;
+  constexpr std::uint32_t kDropped = ~std::uint32_t{0};
+  std::vector<std::size_t> kept;
+  std::vector<std::uint32_t> new_index(p.size(), kDropped);
+  std::vector<int> near;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    bool here = cuts_.owner(p.x[k]) == me;
+    if (!here) {
+      near.clear();
+      cuts_.ghost_ranks(p.x[k], width_, near);
+      here = std::binary_search(near.begin(), near.end(), me);
+    }
+    if (here) {
+      new_index[k] = static_cast<std::uint32_t>(kept.size());
+      kept.push_back(k);
+    }
+  }
+
+  NeighborSearch& search = sim.neighbor_search();
+  std::vector<Vec3> at_build;
+  if (search.positions_at_build().size() == p.size())
+    for (std::size_t k : kept)
+      at_build.push_back(search.positions_at_build()[k]);
+
+  // The pairs between particles kept, in their order, with their bonds and
+  // effect records renumbered in a store of their own (a bond keeps its
+  // serial index).
+  BondedHertzMindlinLaw* law = bonded_law(sim);
+  const PairList& list = sim.pairs();
+  const auto out = sim.pair_output();
+  PairList pairs;
+  std::vector<PairOutput> pair_out;
+  std::vector<Bond> bonds;
+  std::vector<PairEffectRecord> records;
+  for (std::size_t q = 0; q < list.size(); ++q) {
+    const std::uint32_t a = new_index[list.i[q]], b = new_index[list.j[q]];
+    if (a == kDropped || b == kDropped)
+      continue;
+    PairState st = list.state[q];
+    if (st.bond >= 0) {
+      bonds.push_back(law->bonds()[static_cast<std::size_t>(st.bond)]);
+      st.bond = static_cast<std::int32_t>(bonds.size() - 1);
+    }
+    if (st.effect >= 0) {
+      records.push_back(law->effect_records()[static_cast<std::size_t>(st.effect)]);
+      st.effect = static_cast<std::int32_t>(records.size() - 1);
+    }
+    pairs.i.push_back(a);
+    pairs.j.push_back(b);
+    pairs.state.push_back(st);
+    pair_out.push_back(q < out.size() ? out[q] : PairOutput{});
+  }
+  if (law) {
+    law->bonds() = std::move(bonds);
+    law->effect_records() = std::move(records);
+  }
+  p.reorder(kept);
+  index_pairs(p.size(), pairs);
+  sim.pairs() = std::move(pairs);
+  sim.set_pair_output(std::move(pair_out));
+  search.set_positions_at_build(std::move(at_build), search.builds());
+  const std::vector<GlobalId>& ids = p.id;
+  for (auto& w : sim.boundaries())
+    for (BoundaryContacts* c : w->contact_histories()) {
+      const Bytes bytes = c->export_selected(
+          [&](GlobalId g) { return std::binary_search(ids.begin(), ids.end(), g); });
+      c->clear();
+      c->import(bytes);
+    }
 }
 
 } // namespace cemdem::distributed

@@ -39,16 +39,16 @@ void copy_state(const TriaxialSystem& from, TriaxialSystem& to) {
 
 // `st`: the decomposition's kind and rebalance threshold; `width`: the
 // ghost layer [m].
-std::unique_ptr<Exchange> decompose(Simulation& sim, const SimulationSettings& st, double width) {
-  auto e = std::make_unique<Exchange>(
+std::unique_ptr<Exchange> cut_space(Simulation& sim, const SimulationSettings& st, double width) {
+  return std::make_unique<Exchange>(
       Decomposition(sim.particles.x, sim.domain, ranks(), cut_kind(st.decomposition)), width,
       st.rebalance_threshold);
-  e->decompose(sim);
-  return e;
 }
 
-std::unique_ptr<Exchange> decompose(Simulation& sim, const SimulationSettings& st) {
-  return decompose(sim, st, ghost_width(sim));
+std::unique_ptr<Exchange> decompose(Simulation& sim, const SimulationSettings& st, double width) {
+  auto e = cut_space(sim, st, width);
+  e->decompose(sim);
+  return e;
 }
 
 // The whole state on rank 0 (`whole`, null elsewhere; collective):
@@ -323,13 +323,19 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     whole->sim.neighbor_search().set_sort_interval(0);
   }
   // A checkpoint holds the whole state: every rank reads it, whatever the
-  // number of ranks that wrote it.
+  // number of ranks that wrote it, and keeps what is near its box before the
+  // next rank of its machine reads it.
   const std::unique_ptr<Hdf5Archive> resume = open_resume(options);
   const std::string obstacle = checkpoints_possible(prm, local.sim, local.cs, options);
   const std::filesystem::path checkpoint_file = options.output_dir / "checkpoint.h5";
   StageLoop loop;
+  std::unique_ptr<Exchange> exchange;
   if (resume)
-    load_checkpoint(*resume, local, whole.get(), loop);
+    one_rank_per_machine_at_a_time([&] {
+      load_checkpoint(*resume, local, whole.get(), loop);
+      exchange = cut_space(local.sim, local.cs.simulation, ghost_width(local.sim));
+      exchange->keep_near(local.sim);
+    });
   // The probes so far on every rank, so that a checkpoint that cannot give
   // them stops every rank alike; rank 0's writes.
   SwaveOutput swave(options.output_dir);
@@ -351,7 +357,6 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
   const InterruptGuard interrupt_guard;
   const auto wall_start = std::chrono::steady_clock::now();
   std::unique_ptr<RunCheckpoints> checkpoints;
-  std::unique_ptr<Exchange> exchange;
   try {
     if (!resume) {
       const SpecimenReport rep = generate_decomposed(local, whole.get(), exchange, prm, options);
@@ -364,7 +369,7 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
         std::cerr << "cemdem: restarting from " << options.restart.string() << " at step "
                   << local.sim.steps_done() << " (stage " << loop.stage + 1 << ") on " << ranks()
                   << " ranks\n";
-      exchange = decompose(local.sim, local.cs.simulation);
+      exchange->decompose(local.sim);
     }
     if (root)
       checkpoints = std::make_unique<RunCheckpoints>(
