@@ -277,19 +277,48 @@ private:
 
 // A whole checkpoint into every rank's system and rank 0's whole one
 // (null elsewhere), particles in id order; the ranks drop its unwritten bond
-// events, which rank 0's whole state writes.
-void load_checkpoint(const Hdf5Archive& a, TriaxialSystem& local, TriaxialSystem* whole,
-                     StageLoop& loop) {
-  local.sim.load(a);
-  local.run->load(a);
-  loop.load(a);
-  drop_loaded_events(local.sim);
-  put_in_id_order(local.sim);
-  if (whole) {
-    whole->sim.load(a);
-    whole->run->load(a);
-    put_in_id_order(whole->sim);
+// events, which rank 0's whole state writes. Collective: the ranks of a
+// machine read it one after another, each keeping what is near its box
+// (Exchange::keep_near) before the next one reads; returns the exchange
+// that cuts the space for its decomposition.
+std::unique_ptr<Exchange> load_checkpoint(const Hdf5Archive& a, TriaxialSystem& local,
+                                          TriaxialSystem* whole, StageLoop& loop) {
+  std::unique_ptr<Exchange> exchange;
+  one_rank_per_machine_at_a_time([&] {
+    local.sim.load(a);
+    local.run->load(a);
+    loop.load(a);
+    drop_loaded_events(local.sim);
+    put_in_id_order(local.sim);
+    if (whole) {
+      whole->sim.load(a);
+      whole->run->load(a);
+      put_in_id_order(whole->sim);
+    }
+    exchange = cut_space(local.sim, local.cs.simulation, ghost_width(local.sim));
+    exchange->keep_near(local.sim);
+  });
+  return exchange;
+}
+
+// The stage loop on every rank (collective): rank 0's outputs and
+// checkpoints (`whole`, `out`, `checkpoints`, `swave`: null elsewhere) on
+// the state assembled or reduced from the ranks (DistributedSink).
+void run_stages(TriaxialSystem& local, std::unique_ptr<Exchange>& exchange, TriaxialSystem* whole,
+                TriaxialOutput* out, RunCheckpoints* checkpoints, StageLoop& loop,
+                SwaveOutput* swave) {
+  DistributedSink sink(local, exchange, whole, out, checkpoints);
+  StageRunner stages(*local.run, sink, loop, local.cs.run, swave);
+  try {
+    stages.run();
+  } catch (const UnstableEverywhere& e) {
+    sink.stop_unstable(e.here);
+  } catch (const ErrorEverywhere&) {
+    sink.hand_last_good();
+    throw;
   }
+  sink.finish();
+  stages.write_probe_results();
 }
 
 [[noreturn]] void fail_all(const std::exception& e, TriaxialOutput* out,
@@ -323,19 +352,14 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
     whole->sim.neighbor_search().set_sort_interval(0);
   }
   // A checkpoint holds the whole state: every rank reads it, whatever the
-  // number of ranks that wrote it, and keeps what is near its box before the
-  // next rank of its machine reads it.
+  // number of ranks that wrote it.
   const std::unique_ptr<Hdf5Archive> resume = open_resume(options);
   const std::string obstacle = checkpoints_possible(prm, local.sim, local.cs, options);
   const std::filesystem::path checkpoint_file = options.output_dir / "checkpoint.h5";
   StageLoop loop;
   std::unique_ptr<Exchange> exchange;
   if (resume)
-    one_rank_per_machine_at_a_time([&] {
-      load_checkpoint(*resume, local, whole.get(), loop);
-      exchange = cut_space(local.sim, local.cs.simulation, ghost_width(local.sim));
-      exchange->keep_near(local.sim);
-    });
+    exchange = load_checkpoint(*resume, local, whole.get(), loop);
   // The probes so far on every rank, so that a checkpoint that cannot give
   // them stops every rank alike; rank 0's writes.
   SwaveOutput swave(options.output_dir);
@@ -384,18 +408,8 @@ void run_triaxial_case(ParameterSet& prm, const RunOptions& options,
             out->save(a);
             swave.save(a);
           });
-    DistributedSink sink(local, exchange, whole.get(), out.get(), checkpoints.get());
-    StageRunner stages(*local.run, sink, loop, local.cs.run, root ? &swave : nullptr);
-    try {
-      stages.run();
-    } catch (const UnstableEverywhere& e) {
-      sink.stop_unstable(e.here);
-    } catch (const ErrorEverywhere&) {
-      sink.hand_last_good();
-      throw;
-    }
-    sink.finish();
-    stages.write_probe_results();
+    run_stages(local, exchange, whole.get(), out.get(), checkpoints.get(), loop,
+               root ? &swave : nullptr);
   } catch (const Interrupted&) {
     throw; // on every rank at the same step
   } catch (const ErrorEverywhere& e) {
