@@ -26,6 +26,7 @@ add_library(cemdem_dem STATIC
   bonded_law.cc
   bonded_law_effects.cc
   bond_installation.cc
+  selected_rows.cc
   state_archive.cc
   effects/effect.cc
   effects/registry.cc

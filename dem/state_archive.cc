@@ -96,6 +96,19 @@ void MemoryArchive::read(const std::string& name, ArchiveKind kind, void* data,
     std::memcpy(data, e.bytes.data(), e.bytes.size());
 }
 
+void MemoryArchive::read_range(const std::string& name, ArchiveKind kind, std::size_t first,
+                               std::size_t n, void* data) const {
+  const Entry& e = entry(name);
+  if (e.kind != kind || e.scalar)
+    mismatch(name, e.kind, e.scalar, kind, false);
+  if (first + n > e.n)
+    throw Error(description() + ": entry '" + name + "' has " + std::to_string(e.n) +
+                " elements, not " + std::to_string(first + n));
+  const std::size_t size = archive_element_size(kind);
+  if (n > 0)
+    std::memcpy(data, e.bytes.data() + first * size, n * size);
+}
+
 void MemoryArchive::write_string(const std::string& name, const std::string& s) {
   if (entries_.count(name))
     throw Error(description() + ": entry '" + name + "' written twice");

@@ -114,6 +114,11 @@ public:
   std::string get_string(std::string_view name) const { return read_string(full(name)); }
 
   bool contains(std::string_view name) const { return has(full(name)); }
+  // Element count of the array `name` of T, without reading it.
+  template <typename T>
+  std::size_t size_of(std::string_view name) const {
+    return count(full(name), archive_kind<T>(), false);
+  }
 
   // The prefix every name is resolved under ("" or "a/b/").
   const std::string& prefix() const { return prefix_; }
@@ -131,6 +136,10 @@ protected:
   virtual std::size_t count(const std::string& name, ArchiveKind kind, bool scalar) const = 0;
   // Copies the `n` elements (n as count() gave) into `data`.
   virtual void read(const std::string& name, ArchiveKind kind, void* data, std::size_t n) const = 0;
+  // Copies elements [first, first + n) of the array `name` into `data`
+  // (a part of it in memory: SelectedRows).
+  virtual void read_range(const std::string& name, ArchiveKind kind, std::size_t first,
+                          std::size_t n, void* data) const = 0;
   virtual void write_string(const std::string& name, const std::string& s) = 0;
   virtual std::string read_string(const std::string& name) const = 0;
   virtual bool has(const std::string& name) const = 0;
@@ -141,6 +150,7 @@ protected:
 
 private:
   friend class MemoryArchive; // copy_to() writes into another archive
+  friend class SelectedRows;  // reads the archive it shows
   std::string full(std::string_view name) const { return prefix_ + std::string(name); }
   std::string prefix_;
 };
@@ -183,6 +193,8 @@ protected:
              bool scalar, std::string_view units) override;
   std::size_t count(const std::string& name, ArchiveKind kind, bool scalar) const override;
   void read(const std::string& name, ArchiveKind kind, void* data, std::size_t n) const override;
+  void read_range(const std::string& name, ArchiveKind kind, std::size_t first, std::size_t n,
+                  void* data) const override;
   void write_string(const std::string& name, const std::string& s) override;
   std::string read_string(const std::string& name) const override;
   bool has(const std::string& name) const override { return entries_.count(name) > 0; }

@@ -12,6 +12,7 @@ add_library(cemdem_distributed STATIC
   bond_installation.cc
   pieces.cc
   probe_system.cc
+  checkpoint_part.cc
   file_case.cc
   triaxial_case.cc)
 target_include_directories(cemdem_distributed PUBLIC ${PROJECT_SOURCE_DIR})

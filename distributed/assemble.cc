@@ -289,11 +289,6 @@ private:
 
 } // namespace
 
-void drop_loaded_events(Simulation& local) {
-  if (BondCarrier* law = local.pair_interaction().bond_carrier())
-    law->take_events();
-}
-
 void assemble(Simulation& local, Simulation* whole) {
   const PartChunks mine(local);
   std::size_t next = 0;

@@ -24,10 +24,4 @@ namespace cemdem::distributed {
 // tallies (summed in rank order) and clock.
 void assemble(Simulation& local, Simulation* whole);
 
-// For a rank's state loaded from a whole checkpoint: drops the bond failure
-// events the checkpoint holds but had not written. Rank 0's whole state,
-// loaded from it too, writes them; every rank would otherwise send them
-// again at the next assembly.
-void drop_loaded_events(Simulation& local);
-
 } // namespace cemdem::distributed

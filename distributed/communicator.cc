@@ -4,11 +4,7 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <exception>
 #include <limits>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 #include <mpi.h>
 #include <numeric>
 
@@ -200,35 +196,6 @@ void gather_chunks(std::size_t count, const std::function<Bytes()>& next,
 void gather_each(Bytes mine, const std::function<void(Bytes&&)>& take, std::size_t piece) {
   gather_chunks(
       1, [&mine] { return std::move(mine); }, take, piece);
-}
-
-void one_rank_per_machine_at_a_time(const std::function<void()>& f) {
-  MPI_Comm machine = MPI_COMM_NULL;
-  check(MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank(), MPI_INFO_NULL, &machine),
-        "MPI_Comm_split_type");
-  int me = 0, n = 0;
-  MPI_Comm_rank(machine, &me);
-  MPI_Comm_size(machine, &n);
-  std::exception_ptr failed;
-  for (int turn = 0; turn < n; ++turn) {
-    if (turn == me) {
-      try {
-        f();
-      } catch (...) {
-        failed = std::current_exception();
-      }
-#ifdef __GLIBC__
-      // What `f` freed back to the system before the next rank's turn:
-      // glibc keeps large freed blocks in the heap once its mmap threshold
-      // has risen to their size.
-      malloc_trim(0);
-#endif
-    }
-    check(MPI_Barrier(machine), "MPI_Barrier");
-  }
-  MPI_Comm_free(&machine);
-  if (failed)
-    std::rethrow_exception(failed);
 }
 
 std::vector<Bytes> gather(Bytes mine) {

@@ -78,13 +78,6 @@ Bytes broadcast(Bytes from_root, std::size_t piece = std::size_t{1} << 30);
 // a given rank count, whatever the order the messages arrive in.
 std::vector<double> sum_in_rank_order(const std::vector<double>& here);
 
-// Collective: runs `f` on the ranks of each machine (those sharing its
-// memory) one after another, in rank order, and on different machines at
-// once: for what holds a whole state for a while (a checkpoint read before
-// a rank keeps its part), so that a machine holds one at a time. An
-// exception `f` throws is thrown on its rank once every rank has run.
-void one_rank_per_machine_at_a_time(const std::function<void()>& f);
-
 // Appends / reads trivially copyable values to and from a byte buffer.
 inline void put_bytes(Bytes& b, const void* p, std::size_t n) {
   const std::size_t at = b.size();

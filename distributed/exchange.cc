@@ -56,6 +56,12 @@ double ghost_width(Simulation& sim, double r_max) {
   return 2.0 * r_max + 2.0 * sim.neighbor_search().skin();
 }
 
+std::unique_ptr<Exchange> cut_space(std::span<const Vec3> x, const Domain& domain,
+                                    const SimulationSettings& st, double width) {
+  return std::make_unique<Exchange>(Decomposition(x, domain, ranks(), cut_kind(st.decomposition)),
+                                    width, st.rebalance_threshold);
+}
+
 void Exchange::after_drift(Simulation& sim) {
   Particles& p = sim.particles;
   send_buf_.clear();

@@ -30,6 +30,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -88,6 +89,13 @@ double ghost_width(Simulation& sim);
 // decomposition (a specimen's generation) [m].
 double ghost_width(Simulation& sim, double r_max);
 
+class Exchange;
+// The exchange of a run with settings `st` (the decomposition's kind and
+// rebalance threshold), its space cut over the ranks at the particles `x`
+// in `domain`; `width`: the ghost layer [m].
+std::unique_ptr<Exchange> cut_space(std::span<const Vec3> x, const Domain& domain,
+                                    const SimulationSettings& st, double width);
+
 // What one rank sent and how long it spent communicating, summed over the
 // steps: the measured side of the scaling model (bench/mpi/weak_scaling.py).
 struct Traffic {
@@ -138,10 +146,15 @@ public:
   void decompose(Simulation& sim);
   // For that whole state, before decompose(): drops what this rank will
   // neither own nor hold as a ghost, with the pairs, outputs, positions at
-  // the build, bonds, effect records and wall contacts of what it drops, so
-  // that a rank holds a whole checkpoint only while it reads it (local: no
-  // message). decompose() then keeps what it would have kept of the whole.
+  // the build, bonds, effect records and wall contacts of what it drops
+  // (local: no message); the bonds and effect records it keeps go in the
+  // order of their pairs. decompose() then keeps what it would have kept of
+  // the whole. On a part read from a checkpoint (load_part) it drops
+  // nothing but the wall contacts of others and puts the stores in order.
   void keep_near(Simulation& sim) const;
+  // Whether this rank will own or hold as a ghost a particle at `x`: what
+  // keep_near() keeps.
+  bool near(const Vec3& x) const;
 
   void after_drift(Simulation& sim) override;
   bool rebuild_due(bool here) override;

@@ -5,6 +5,7 @@
 #include "dem/particle_file_case.h"
 #include "distributed/assemble.h"
 #include "distributed/bond_installation.h"
+#include "distributed/checkpoint_part.h"
 #include "distributed/exchange.h"
 #include "distributed/pieces.h"
 #include "snapshot/hdf5_archive.h"
@@ -122,31 +123,23 @@ void run_particle_file_case(ParameterSet& prm, const RunOptions& options) {
     whole = std::move(read_particle_file_case(prm, options, true).sim);
   const SimulationSettings st = parse_simulation_parameters(prm);
   Simulation& sim = *setup.sim;
-  const auto cut_space = [&] {
-    return std::make_unique<Exchange>(
-        Decomposition(sim.particles.x, sim.domain, ranks(), cut_kind(st.decomposition)),
-        ghost_width(sim), st.rebalance_threshold);
-  };
-  // A checkpoint holds the whole state: every rank reads it, whatever the
-  // number of ranks that wrote it, and keeps what is near its box before the
-  // next rank of its machine reads it.
+  // A checkpoint holds the whole state: every rank reads its part of it
+  // (load_part), whatever the number of ranks that wrote it; rank 0 the
+  // whole too.
   std::unique_ptr<Exchange> exchange;
   if (!options.restart.empty()) {
-    one_rank_per_machine_at_a_time([&] {
-      const auto a = open_checkpoint(options.restart, options.parameters, options.former_spellings,
-                                     options.parameter_defaults);
-      sim.load(*a);
-      drop_loaded_events(sim);
-      if (a->contains(kBondReportEntry))
-        setup.bond_report = nlohmann::json::parse(a->get_string(kBondReportEntry));
-      if (whole)
-        whole->load(*a);
-      exchange = cut_space();
-      exchange->keep_near(sim);
-    });
+    const auto a = open_checkpoint(options.restart, options.parameters, options.former_spellings,
+                                   options.parameter_defaults);
+    exchange = load_part(*a, sim, st);
+    // The stores in the order a decomposition keeps them.
+    exchange->keep_near(sim);
+    if (a->contains(kBondReportEntry))
+      setup.bond_report = nlohmann::json::parse(a->get_string(kBondReportEntry));
+    if (whole)
+      whole->load(*a);
     plan_particle_file_steps(prm, setup);
   } else {
-    exchange = cut_space();
+    exchange = cut_space(sim.particles.x, sim.domain, st, ghost_width(sim));
   }
   exchange->decompose(sim);
   RankStepper stepper(sim, *exchange, whole.get(), options, setup.bond_report);

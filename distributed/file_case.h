@@ -7,7 +7,8 @@
 // built, cements the pairs it computes (distributed/bond_installation.h)
 // and computes their first forces: no rank holds the whole list or bond
 // store (rank 0 its whole state for output, distributed/assemble.h). A
-// restart reads the whole checkpoint on every rank.
+// restart reads each rank's part of the checkpoint
+// (distributed/checkpoint_part.h), rank 0 the whole too.
 
 #include "base/parameters.h"
 #include "dem/run_options.h"

@@ -380,21 +380,23 @@ void Exchange::exchange_remote_pairs(Simulation& sim) {
   index_pairs(p.size(), gather_);
 }
 
-void Exchange::keep_near(Simulation& sim) const {
+bool Exchange::near(const Vec3& x) const {
   const int me = rank();
+  if (cuts_.owner(x) == me)
+    return true;
+  thread_local std::vector<int> others;
+  others.clear();
+  cuts_.ghost_ranks(x, width_, others);
+  return std::binary_search(others.begin(), others.end(), me);
+}
+
+void Exchange::keep_near(Simulation& sim) const {
   Particles& p = sim.particles;
   constexpr std::uint32_t kDropped = ~std::uint32_t{0};
   std::vector<std::size_t> kept;
   std::vector<std::uint32_t> new_index(p.size(), kDropped);
-  std::vector<int> near;
   for (std::size_t k = 0; k < p.size(); ++k) {
-    bool here = cuts_.owner(p.x[k]) == me;
-    if (!here) {
-      near.clear();
-      cuts_.ghost_ranks(p.x[k], width_, near);
-      here = std::binary_search(near.begin(), near.end(), me);
-    }
-    if (here) {
+    if (near(p.x[k])) {
       new_index[k] = static_cast<std::uint32_t>(kept.size());
       kept.push_back(k);
     }

@@ -4,6 +4,7 @@
 #include "dem/interrupt.h"
 #include "distributed/assemble.h"
 #include "distributed/bond_installation.h"
+#include "distributed/checkpoint_part.h"
 #include "distributed/exchange.h"
 #include "distributed/history_record.h"
 #include "distributed/id_order.h"
@@ -37,16 +38,8 @@ void copy_state(const TriaxialSystem& from, TriaxialSystem& to) {
   to.run->load(a);
 }
 
-// `st`: the decomposition's kind and rebalance threshold; `width`: the
-// ghost layer [m].
-std::unique_ptr<Exchange> cut_space(Simulation& sim, const SimulationSettings& st, double width) {
-  return std::make_unique<Exchange>(
-      Decomposition(sim.particles.x, sim.domain, ranks(), cut_kind(st.decomposition)), width,
-      st.rebalance_threshold);
-}
-
 std::unique_ptr<Exchange> decompose(Simulation& sim, const SimulationSettings& st, double width) {
-  auto e = cut_space(sim, st, width);
+  auto e = cut_space(sim.particles.x, sim.domain, st, width);
   e->decompose(sim);
   return e;
 }
@@ -275,29 +268,23 @@ private:
   double assembly_ = 0; // [s]
 };
 
-// A whole checkpoint into every rank's system and rank 0's whole one
-// (null elsewhere), particles in id order; the ranks drop its unwritten bond
-// events, which rank 0's whole state writes. Collective: the ranks of a
-// machine read it one after another, each keeping what is near its box
-// (Exchange::keep_near) before the next one reads; returns the exchange
-// that cuts the space for its decomposition.
+// A whole checkpoint: each rank's part of it into its system (load_part),
+// particles in id order, and the whole into rank 0's whole system (null
+// elsewhere). Returns the exchange that cuts the space for the
+// decomposition.
 std::unique_ptr<Exchange> load_checkpoint(const Hdf5Archive& a, TriaxialSystem& local,
                                           TriaxialSystem* whole, StageLoop& loop) {
-  std::unique_ptr<Exchange> exchange;
-  one_rank_per_machine_at_a_time([&] {
-    local.sim.load(a);
-    local.run->load(a);
-    loop.load(a);
-    drop_loaded_events(local.sim);
-    put_in_id_order(local.sim);
-    if (whole) {
-      whole->sim.load(a);
-      whole->run->load(a);
-      put_in_id_order(whole->sim);
-    }
-    exchange = cut_space(local.sim, local.cs.simulation, ghost_width(local.sim));
-    exchange->keep_near(local.sim);
-  });
+  auto exchange = load_part(a, local.sim, local.cs.simulation);
+  local.run->load(a);
+  loop.load(a);
+  put_in_id_order(local.sim);
+  // The stores in the order a decomposition keeps them.
+  exchange->keep_near(local.sim);
+  if (whole) {
+    whole->sim.load(a);
+    whole->run->load(a);
+    put_in_id_order(whole->sim);
+  }
   return exchange;
 }
 

@@ -240,6 +240,29 @@ void Hdf5Archive::read(const std::string& name, ArchiveKind kind, void* data, st
         "cannot read dataset " + name);
 }
 
+void Hdf5Archive::read_range(const std::string& name, ArchiveKind kind, std::size_t first,
+                             std::size_t n, void* data) const {
+  const std::size_t total = count(name, kind, false);
+  if (first + n > total)
+    throw Error(description() + ": entry '" + name + "' has " + std::to_string(total) +
+                " elements, not " + std::to_string(first + n));
+  if (n == 0)
+    return;
+  QuietHdf5 quiet;
+  Handle ds = checked(H5Dopen2(impl_->file.get(), name.c_str(), H5P_DEFAULT), H5Dclose, impl_->path,
+                      "cannot open dataset " + name);
+  Handle file_space =
+      checked(H5Dget_space(ds.get()), H5Sclose, impl_->path, "cannot read dataset " + name);
+  const int rank = kind == ArchiveKind::vec3 ? 2 : 1;
+  const hsize_t start[2] = {first, 0}, rows[2] = {n, 3};
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, rows, nullptr),
+        impl_->path, "cannot select rows of dataset " + name);
+  Handle mem_space =
+      checked(H5Screate_simple(rank, rows, nullptr), H5Sclose, impl_->path, "H5Screate_simple");
+  check(H5Dread(ds.get(), types_of(kind).mem, mem_space.get(), file_space.get(), H5P_DEFAULT, data),
+        impl_->path, "cannot read dataset " + name);
+}
+
 void Hdf5Archive::write_string(const std::string& name, const std::string& s) {
   if (!impl_->writing || impl_->committed)
     throw Error(description() + ": archive is not open for writing");

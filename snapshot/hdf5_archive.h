@@ -46,6 +46,8 @@ protected:
              bool scalar, std::string_view units) override;
   std::size_t count(const std::string& name, ArchiveKind kind, bool scalar) const override;
   void read(const std::string& name, ArchiveKind kind, void* data, std::size_t n) const override;
+  void read_range(const std::string& name, ArchiveKind kind, std::size_t first, std::size_t n,
+                  void* data) const override;
   void write_string(const std::string& name, const std::string& s) override;
   std::string read_string(const std::string& name) const override;
   bool has(const std::string& name) const override;

@@ -8,6 +8,7 @@
 #include "dem/bond_installation.h"
 #include "dem/bonded_law.h"
 #include "dem/packing.h"
+#include "dem/selected_rows.h"
 #include "hdf5_chunks.h"
 #include "hdf5_strings.h"
 #include "snapshot/hdf5_archive.h"
@@ -386,4 +387,65 @@ TEST_CASE("Loading into a differently set-up Simulation is refused", "[checkpoin
   plain.materials.add(Material{});
   CHECK_THAT(error_of([&] { plain.load(mem); }),
              Catch::Contains("saved with the pair law 'hertz-mindlin+parallel-bond'"));
+}
+
+// A view of rows (dem/selected_rows.h): the rows chosen, in the order
+// chosen, across the blocks it reads them in, from memory and from a file
+// alike; arrays of another length, scalars and strings as they are.
+TEST_CASE("a view of rows reads the chosen rows of an archive", "[checkpoint][archive]") {
+  constexpr std::size_t n = 3 * SelectedRows::kBlock + 17;
+  std::vector<std::uint32_t> ids(n);
+  std::vector<Vec3> x(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    ids[k] = static_cast<std::uint32_t>(7 * k + 1);
+    x[k] = {1.0 / static_cast<double>(k + 1), -static_cast<double>(k), 0.5};
+  }
+  const std::vector<double> short_array{1, 2, 3};
+  const auto write = [&](StateArchive& a) {
+    ArchiveScope s(a, "table");
+    a.put("id", ids);
+    a.put("x", x, "m");
+    a.put("short", short_array);
+    a.put_scalar("count", std::uint64_t{n});
+    a.put_string("name", "grains");
+  };
+  // Unsorted, repeated, spread over every block, the last row included.
+  const std::vector<std::size_t> rows{
+      n - 1, 5, 2 * SelectedRows::kBlock + 3, 5, 0, SelectedRows::kBlock - 1, SelectedRows::kBlock};
+  const auto check = [&](const StateArchive& base) {
+    SelectedRows view(base);
+    view.select("table/", n, rows);
+    view.replace("table/given", std::vector<std::int32_t>{-4, 9});
+    ArchiveScope s(view, "table");
+    const auto got_ids = view.get_array<std::uint32_t>("id");
+    const auto got_x = view.get_array<Vec3>("x");
+    REQUIRE(got_ids.size() == rows.size());
+    REQUIRE(got_x.size() == rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      CHECK(got_ids[k] == 7 * rows[k] + 1);
+      CHECK(std::memcmp(&got_x[k], &x[rows[k]], sizeof(Vec3)) == 0);
+    }
+    CHECK(view.size_of<std::uint32_t>("id") == rows.size());
+    CHECK(view.get_array<double>("short") == short_array);
+    CHECK(view.get_scalar<std::uint64_t>("count") == n);
+    CHECK(view.get_string("name") == "grains");
+    CHECK(view.get_array<std::int32_t>("given") == std::vector<std::int32_t>{-4, 9});
+    CHECK(view.contains("given"));
+    CHECK_THAT(error_of([&] { view.get_array<double>("given"); }),
+               Catch::Contains("'table/given'"));
+    CHECK_THAT(error_of([&] { view.put("id", ids); }), Catch::Contains("read-only"));
+  };
+  MemoryArchive memory;
+  write(memory);
+  check(memory);
+
+  const fs::path file = scratch("rows") / "checkpoint.h5";
+  {
+    auto a = Hdf5Archive::create(file);
+    write(*a);
+    a->commit();
+  }
+  check(*Hdf5Archive::open(file));
+  CHECK_THAT(error_of([&] { SelectedRows(memory).select("table/", n, {n}); }),
+             Catch::Contains("beyond its"));
 }
