@@ -17,16 +17,25 @@ void SelectedRows::select(const std::string& prefix, std::size_t length,
   selections_.push_back({this->prefix() + prefix, length, std::move(rows)});
 }
 
-const SelectedRows::Selection* SelectedRows::selection_of(const std::string& name, ArchiveKind kind,
-                                                          bool scalar) const {
-  if (scalar || kind == ArchiveKind::string)
+const SelectedRows::Selection* SelectedRows::selection_of(const std::string& name) const {
+  const std::optional<Shape> stored = base_.shape(name);
+  if (!stored || stored->scalar || stored->kind == ArchiveKind::string)
     return nullptr;
   for (const Selection& s : selections_) {
     const bool under = s.prefix.ends_with('/') ? name.starts_with(s.prefix) : name == s.prefix;
-    if (under && base_.has(name) && base_.count(name, kind, false) == s.length)
+    if (under && stored->n == s.length)
       return &s;
   }
   return nullptr;
+}
+
+std::optional<StateArchive::Shape> SelectedRows::shape(const std::string& name) const {
+  if (const auto it = given_.find(name); it != given_.end())
+    return Shape{it->second.kind, false, it->second.n};
+  std::optional<Shape> s = base_.shape(name);
+  if (const Selection* sel = selection_of(name))
+    s->n = sel->rows.size();
+  return s;
 }
 
 const SelectedRows::Given* SelectedRows::given(const std::string& name, ArchiveKind kind) const {
@@ -51,8 +60,10 @@ std::size_t SelectedRows::count(const std::string& name, ArchiveKind kind, bool 
   if (!scalar)
     if (const Given* g = given(name, kind))
       return g->n;
-  if (const Selection* s = selection_of(name, kind, scalar))
+  if (const Selection* s = selection_of(name)) {
+    base_.count(name, kind, scalar); // the kind and shape asked for
     return s->rows.size();
+  }
   return base_.count(name, kind, scalar);
 }
 
@@ -63,7 +74,7 @@ void SelectedRows::read(const std::string& name, ArchiveKind kind, void* data,
       std::memcpy(data, g->bytes.data(), g->bytes.size());
     return;
   }
-  const Selection* s = selection_of(name, kind, false);
+  const Selection* s = selection_of(name);
   if (!s) {
     base_.read(name, kind, data, n);
     return;
@@ -93,7 +104,7 @@ void SelectedRows::read(const std::string& name, ArchiveKind kind, void* data,
 
 void SelectedRows::read_range(const std::string& name, ArchiveKind kind, std::size_t first,
                               std::size_t n, void* data) const {
-  if (given(name, kind) || selection_of(name, kind, false)) {
+  if (given(name, kind) || selection_of(name)) {
     std::vector<std::byte> all(count(name, kind, false) * archive_element_size(kind));
     read(name, kind, all.data(), count(name, kind, false));
     if (first + n > all.size() / std::max<std::size_t>(archive_element_size(kind), 1))

@@ -55,6 +55,7 @@ protected:
   bool has(const std::string& name) const override {
     return given_.count(name) > 0 || base_.has(name);
   }
+  std::optional<Shape> shape(const std::string& name) const override;
 
 private:
   struct Selection {
@@ -67,8 +68,9 @@ private:
     std::size_t n;
     std::vector<std::byte> bytes;
   };
-  // The selection that applies to the array `name` of `kind`, if any.
-  const Selection* selection_of(const std::string& name, ArchiveKind kind, bool scalar) const;
+  // The selection that applies to `name`, if any: an array under its
+  // prefix with its length.
+  const Selection* selection_of(const std::string& name) const;
   const Given* given(const std::string& name, ArchiveKind kind) const;
 
   const StateArchive& base_;

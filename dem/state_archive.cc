@@ -96,6 +96,13 @@ void MemoryArchive::read(const std::string& name, ArchiveKind kind, void* data,
     std::memcpy(data, e.bytes.data(), e.bytes.size());
 }
 
+std::optional<StateArchive::Shape> MemoryArchive::shape(const std::string& name) const {
+  const auto it = entries_.find(name);
+  if (it == entries_.end())
+    return std::nullopt;
+  return Shape{it->second.kind, it->second.scalar, it->second.n};
+}
+
 void MemoryArchive::read_range(const std::string& name, ArchiveKind kind, std::size_t first,
                                std::size_t n, void* data) const {
   const Entry& e = entry(name);

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -69,6 +70,14 @@ public:
     const std::string n = full(name);
     std::vector<T> v(count(n, archive_kind<T>(), false));
     read(n, archive_kind<T>(), v.data(), v.size());
+    return v;
+  }
+  // Elements [first, first + n) of the array `name`: a long array read in
+  // blocks.
+  template <typename T>
+  std::vector<T> get_range(std::string_view name, std::size_t first, std::size_t n) const {
+    std::vector<T> v(n);
+    read_range(full(name), archive_kind<T>(), first, n, v.data());
     return v;
   }
   template <typename T>
@@ -136,13 +145,21 @@ protected:
   virtual std::size_t count(const std::string& name, ArchiveKind kind, bool scalar) const = 0;
   // Copies the `n` elements (n as count() gave) into `data`.
   virtual void read(const std::string& name, ArchiveKind kind, void* data, std::size_t n) const = 0;
-  // Copies elements [first, first + n) of the array `name` into `data`
-  // (a part of it in memory: SelectedRows).
+  // Copies elements [first, first + n) of the array `name` into `data`;
+  // throws Error beyond its end.
   virtual void read_range(const std::string& name, ArchiveKind kind, std::size_t first,
                           std::size_t n, void* data) const = 0;
   virtual void write_string(const std::string& name, const std::string& s) = 0;
   virtual std::string read_string(const std::string& name) const = 0;
   virtual bool has(const std::string& name) const = 0;
+  // The kind, shape and element count of `name`; nullopt when it is absent
+  // or of a type no archive writes.
+  struct Shape {
+    ArchiveKind kind;
+    bool scalar;
+    std::size_t n;
+  };
+  virtual std::optional<Shape> shape(const std::string& name) const = 0;
 
   [[noreturn]] void missing(const std::string& name) const;
   [[noreturn]] void mismatch(const std::string& name, ArchiveKind stored, bool stored_scalar,
@@ -198,6 +215,7 @@ protected:
   void write_string(const std::string& name, const std::string& s) override;
   std::string read_string(const std::string& name) const override;
   bool has(const std::string& name) const override { return entries_.count(name) > 0; }
+  std::optional<Shape> shape(const std::string& name) const override;
 
 private:
   struct Entry {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -74,30 +75,24 @@ void show(SelectedRows& view, const StateArchive& a, const PartRows& rows) {
                  std::vector<std::uint32_t>(rows.bonds.begin(), rows.bonds.end()));
 }
 
-// The particles `exchange` keeps here, the pairs between them and what
-// those carry.
-PartRows rows_near(const StateArchive& a, const Exchange& exchange) {
+// The particles at `x` (the whole's positions) that `exchange` keeps here,
+// the pairs between them and what those carry.
+PartRows rows_near(const StateArchive& a, const Exchange& exchange, std::span<const Vec3> x) {
   PartRows rows;
   constexpr std::uint32_t kDropped = ~std::uint32_t{0};
-  std::vector<std::uint32_t> new_index;
-  {
-    const auto x = a.get_array<Vec3>(in(kParticles, "position"));
-    new_index.assign(x.size(), kDropped);
-    for (std::size_t k = 0; k < x.size(); ++k)
-      if (exchange.near(x[k])) {
-        new_index[k] = static_cast<std::uint32_t>(rows.particles.size());
-        rows.particles.push_back(k);
-      }
-  }
-  const auto i = a.get_array<std::uint32_t>(in(kPairs, "i"));
-  const auto j = a.get_array<std::uint32_t>(in(kPairs, "j"));
-  const auto bond = a.get_array<std::int32_t>(in(kPairs, "bond"));
-  const auto effect = a.contains(in(kPairs, "effect"))
-                          ? a.get_array<std::int32_t>(in(kPairs, "effect"))
-                          : std::vector<std::int32_t>(i.size(), -1);
+  std::vector<std::uint32_t> new_index(x.size(), kDropped);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (exchange.near(x[k])) {
+      new_index[k] = static_cast<std::uint32_t>(rows.particles.size());
+      rows.particles.push_back(k);
+    }
+  const std::size_t pairs = rows_of<std::uint32_t>(a, kPairs, "i");
   const std::size_t bonds = rows_of<GlobalId>(a, kBonds, "gid_a");
   const std::size_t records = rows_of<std::uint8_t>(a, kRecords, "cemented");
-  if (j.size() != i.size() || bond.size() != i.size() || effect.size() != i.size())
+  const bool effects = a.contains(in(kPairs, "effect"));
+  if (a.size_of<std::uint32_t>(in(kPairs, "j")) != pairs ||
+      a.size_of<std::int32_t>(in(kPairs, "bond")) != pairs ||
+      (effects && a.size_of<std::int32_t>(in(kPairs, "effect")) != pairs))
     throw Error(a.description() + ": the pair list has arrays of different lengths");
   // Every pair checked, kept or not, so that a bad checkpoint is every
   // rank's error alike.
@@ -113,20 +108,31 @@ PartRows rows_near(const StateArchive& a, const Exchange& exchange) {
     kept.push_back(static_cast<std::size_t>(k));
     return static_cast<std::int32_t>(kept.size() - 1);
   };
-  for (std::size_t q = 0; q < i.size(); ++q) {
-    if (i[q] >= new_index.size() || j[q] >= new_index.size())
-      throw Error(a.description() + ": pair " + std::to_string(q) + " names a particle beyond " +
-                  std::to_string(new_index.size()));
-    check(q, bond[q], bonds, "bond");
-    check(q, effect[q], records, "effect record");
-    const std::uint32_t ni = new_index[i[q]], nj = new_index[j[q]];
-    if (ni == kDropped || nj == kDropped)
-      continue;
-    rows.pairs.push_back(q);
-    rows.i.push_back(ni);
-    rows.j.push_back(nj);
-    rows.bond.push_back(carry(bond[q], rows.bonds));
-    rows.effect.push_back(carry(effect[q], rows.records));
+  // The index columns in blocks: a rank holds one block of them, not the
+  // whole list's.
+  for (std::size_t first = 0; first < pairs; first += SelectedRows::kBlock) {
+    const std::size_t n = std::min(SelectedRows::kBlock, pairs - first);
+    const auto i = a.get_range<std::uint32_t>(in(kPairs, "i"), first, n);
+    const auto j = a.get_range<std::uint32_t>(in(kPairs, "j"), first, n);
+    const auto bond = a.get_range<std::int32_t>(in(kPairs, "bond"), first, n);
+    const auto effect = effects ? a.get_range<std::int32_t>(in(kPairs, "effect"), first, n)
+                                : std::vector<std::int32_t>(n, -1);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t q = first + k;
+      if (i[k] >= new_index.size() || j[k] >= new_index.size())
+        throw Error(a.description() + ": pair " + std::to_string(q) + " names a particle beyond " +
+                    std::to_string(new_index.size()));
+      check(q, bond[k], bonds, "bond");
+      check(q, effect[k], records, "effect record");
+      const std::uint32_t ni = new_index[i[k]], nj = new_index[j[k]];
+      if (ni == kDropped || nj == kDropped)
+        continue;
+      rows.pairs.push_back(q);
+      rows.i.push_back(ni);
+      rows.j.push_back(nj);
+      rows.bond.push_back(carry(bond[k], rows.bonds));
+      rows.effect.push_back(carry(effect[k], rows.records));
+    }
   }
   return rows;
 }
@@ -142,13 +148,21 @@ std::unique_ptr<Exchange> load_part(const StateArchive& a, Simulation& sim,
     show(view, a, PartRows{});
     sim.load(view);
   }
+  const std::size_t n = rows_of<double>(a, kParticles, "radius");
   double r_max = 0;
-  for (double r : a.get_array<double>(in(kParticles, "radius")))
-    r_max = std::max(r_max, r);
-  auto exchange = cut_space(a.get_array<Vec3>(in(kParticles, "position")), sim.domain, st,
-                            ghost_width(sim, r_max));
+  for (std::size_t first = 0; first < n; first += SelectedRows::kBlock)
+    for (double r : a.get_range<double>(in(kParticles, "radius"), first,
+                                        std::min(SelectedRows::kBlock, n - first)))
+      r_max = std::max(r_max, r);
+  std::unique_ptr<Exchange> exchange;
+  PartRows rows;
+  {
+    const auto x = a.get_array<Vec3>(in(kParticles, "position"));
+    exchange = cut_space(x, sim.domain, st, ghost_width(sim, r_max));
+    rows = rows_near(a, *exchange, x);
+  }
   SelectedRows view(a);
-  show(view, a, rows_near(a, *exchange));
+  show(view, a, rows);
   sim.load(view);
   return exchange;
 }

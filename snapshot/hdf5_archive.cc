@@ -240,6 +240,18 @@ void Hdf5Archive::read(const std::string& name, ArchiveKind kind, void* data, st
         "cannot read dataset " + name);
 }
 
+std::optional<StateArchive::Shape> Hdf5Archive::shape(const std::string& name) const {
+  QuietHdf5 quiet;
+  if (!has(name))
+    return std::nullopt;
+  Handle ds = checked(H5Dopen2(impl_->file.get(), name.c_str(), H5P_DEFAULT), H5Dclose, impl_->path,
+                      "cannot open dataset " + name);
+  Shape s{};
+  if (!stored_kind(ds.get(), s.kind, s.scalar, s.n))
+    return std::nullopt;
+  return s;
+}
+
 void Hdf5Archive::read_range(const std::string& name, ArchiveKind kind, std::size_t first,
                              std::size_t n, void* data) const {
   const std::size_t total = count(name, kind, false);

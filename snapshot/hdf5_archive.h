@@ -51,6 +51,7 @@ protected:
   void write_string(const std::string& name, const std::string& s) override;
   std::string read_string(const std::string& name) const override;
   bool has(const std::string& name) const override;
+  std::optional<Shape> shape(const std::string& name) const override;
 
 private:
   struct Impl;

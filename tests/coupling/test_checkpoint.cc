@@ -434,6 +434,11 @@ TEST_CASE("a view of rows reads the chosen rows of an archive", "[checkpoint][ar
     CHECK_THAT(error_of([&] { view.get_array<double>("given"); }),
                Catch::Contains("'table/given'"));
     CHECK_THAT(error_of([&] { view.put("id", ids); }), Catch::Contains("read-only"));
+    // The archive's own blocks, as a long column is read in them.
+    CHECK(base.get_range<std::uint32_t>("table/id", n - 2, 2) ==
+          std::vector<std::uint32_t>{ids[n - 2], ids[n - 1]});
+    CHECK_THAT(error_of([&] { base.get_range<std::uint32_t>("table/id", n - 1, 2); }),
+               Catch::Contains("'table/id'"));
   };
   MemoryArchive memory;
   write(memory);
