@@ -69,18 +69,35 @@ std::size_t SelectedRows::count(const std::string& name, ArchiveKind kind, bool 
 
 void SelectedRows::read(const std::string& name, ArchiveKind kind, void* data,
                         std::size_t n) const {
+  if (given(name, kind) || selection_of(name))
+    read_range(name, kind, 0, n, data);
+  else
+    base_.read(name, kind, data, n); // scalars too
+}
+
+void SelectedRows::read_range(const std::string& name, ArchiveKind kind, std::size_t first,
+                              std::size_t n, void* data) const {
+  const std::size_t size = archive_element_size(kind);
   if (const Given* g = given(name, kind)) {
+    if (first + n > g->n)
+      throw Error(description() + ": rows beyond the end of '" + name + "'");
     if (n > 0)
-      std::memcpy(data, g->bytes.data(), g->bytes.size());
+      std::memcpy(data, g->bytes.data() + first * size, n * size);
     return;
   }
   const Selection* s = selection_of(name);
   if (!s) {
-    base_.read(name, kind, data, n);
+    base_.read_range(name, kind, first, n, data);
     return;
   }
-  // The rows in increasing order, each with its place in `data`.
-  const std::vector<std::size_t>& rows = s->rows;
+  if (first + n > s->rows.size())
+    throw Error(description() + ": rows beyond the end of '" + name + "'");
+  read_rows(name, kind, std::span(s->rows).subspan(first, n), static_cast<std::byte*>(data));
+}
+
+void SelectedRows::read_rows(const std::string& name, ArchiveKind kind,
+                             std::span<const std::size_t> rows, std::byte* out) const {
+  // The rows in increasing order, each with its place in `out`.
   std::vector<std::size_t> order(rows.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -88,7 +105,6 @@ void SelectedRows::read(const std::string& name, ArchiveKind kind, void* data,
   });
   const std::size_t size = archive_element_size(kind);
   std::vector<std::byte> block;
-  auto* out = static_cast<std::byte*>(data);
   for (std::size_t k = 0; k < order.size();) {
     const std::size_t first = rows[order[k]];
     std::size_t end = k;
@@ -100,20 +116,6 @@ void SelectedRows::read(const std::string& name, ArchiveKind kind, void* data,
     for (; k < end; ++k)
       std::memcpy(out + order[k] * size, block.data() + (rows[order[k]] - first) * size, size);
   }
-}
-
-void SelectedRows::read_range(const std::string& name, ArchiveKind kind, std::size_t first,
-                              std::size_t n, void* data) const {
-  if (given(name, kind) || selection_of(name)) {
-    std::vector<std::byte> all(count(name, kind, false) * archive_element_size(kind));
-    read(name, kind, all.data(), count(name, kind, false));
-    if (first + n > all.size() / std::max<std::size_t>(archive_element_size(kind), 1))
-      throw Error(description() + ": rows beyond the end of '" + name + "'");
-    std::memcpy(data, all.data() + first * archive_element_size(kind),
-                n * archive_element_size(kind));
-    return;
-  }
-  base_.read_range(name, kind, first, n, data);
 }
 
 } // namespace cemdem

@@ -12,6 +12,7 @@
 
 #include <cstring>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,9 @@ private:
   // prefix with its length.
   const Selection* selection_of(const std::string& name) const;
   const Given* given(const std::string& name, ArchiveKind kind) const;
+  // The elements `rows` of the base's array `name`, in that order, into `out`.
+  void read_rows(const std::string& name, ArchiveKind kind, std::span<const std::size_t> rows,
+                 std::byte* out) const;
 
   const StateArchive& base_;
   std::vector<Selection> selections_;

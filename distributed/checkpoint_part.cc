@@ -79,13 +79,7 @@ void show(SelectedRows& view, const StateArchive& a, const PartRows& rows) {
 // the pairs between them and what those carry.
 PartRows rows_near(const StateArchive& a, const Exchange& exchange, std::span<const Vec3> x) {
   PartRows rows;
-  constexpr std::uint32_t kDropped = ~std::uint32_t{0};
-  std::vector<std::uint32_t> new_index(x.size(), kDropped);
-  for (std::size_t k = 0; k < x.size(); ++k)
-    if (exchange.near(x[k])) {
-      new_index[k] = static_cast<std::uint32_t>(rows.particles.size());
-      rows.particles.push_back(k);
-    }
+  const std::vector<std::uint32_t> new_index = exchange.near_index(x, rows.particles);
   const std::size_t pairs = rows_of<std::uint32_t>(a, kPairs, "i");
   const std::size_t bonds = rows_of<GlobalId>(a, kBonds, "gid_a");
   const std::size_t records = rows_of<std::uint8_t>(a, kRecords, "cemented");
@@ -125,7 +119,7 @@ PartRows rows_near(const StateArchive& a, const Exchange& exchange, std::span<co
       check(q, bond[k], bonds, "bond");
       check(q, effect[k], records, "effect record");
       const std::uint32_t ni = new_index[i[k]], nj = new_index[j[k]];
-      if (ni == kDropped || nj == kDropped)
+      if (ni == Exchange::kNotNear || nj == Exchange::kNotNear)
         continue;
       rows.pairs.push_back(q);
       rows.i.push_back(ni);

@@ -155,6 +155,11 @@ public:
   // Whether this rank will own or hold as a ghost a particle at `x`: what
   // keep_near() keeps.
   bool near(const Vec3& x) const;
+  // For particles at `x`: the index among those near() keeps of each
+  // (kNotNear for the others), and in `kept` theirs among `x`, in order.
+  static constexpr std::uint32_t kNotNear = ~std::uint32_t{0};
+  std::vector<std::uint32_t> near_index(std::span<const Vec3> x,
+                                        std::vector<std::size_t>& kept) const;
 
   void after_drift(Simulation& sim) override;
   bool rebuild_due(bool here) override;

@@ -390,17 +390,21 @@ bool Exchange::near(const Vec3& x) const {
   return std::binary_search(others.begin(), others.end(), me);
 }
 
-void Exchange::keep_near(Simulation& sim) const {
-  Particles& p = sim.particles;
-  constexpr std::uint32_t kDropped = ~std::uint32_t{0};
-  std::vector<std::size_t> kept;
-  std::vector<std::uint32_t> new_index(p.size(), kDropped);
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (near(p.x[k])) {
-      new_index[k] = static_cast<std::uint32_t>(kept.size());
+std::vector<std::uint32_t> Exchange::near_index(std::span<const Vec3> x,
+                                                std::vector<std::size_t>& kept) const {
+  std::vector<std::uint32_t> index(x.size(), kNotNear);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (near(x[k])) {
+      index[k] = static_cast<std::uint32_t>(kept.size());
       kept.push_back(k);
     }
-  }
+  return index;
+}
+
+void Exchange::keep_near(Simulation& sim) const {
+  Particles& p = sim.particles;
+  std::vector<std::size_t> kept;
+  const std::vector<std::uint32_t> new_index = near_index(p.x, kept);
 
   NeighborSearch& search = sim.neighbor_search();
   std::vector<Vec3> at_build;
@@ -420,7 +424,7 @@ void Exchange::keep_near(Simulation& sim) const {
   std::vector<PairEffectRecord> records;
   for (std::size_t q = 0; q < list.size(); ++q) {
     const std::uint32_t a = new_index[list.i[q]], b = new_index[list.j[q]];
-    if (a == kDropped || b == kDropped)
+    if (a == kNotNear || b == kNotNear)
       continue;
     PairState st = list.state[q];
     if (st.bond >= 0) {
