@@ -437,15 +437,18 @@ ExactSum BondedHertzMindlinLaw::strain_energy(const Particles& p, const Domain& 
 //            + k_c l_i/sqrt(I_i m_i) + k_c l_i/sqrt(I_i m_j).
 // For two equal spheres in tension this is exactly k/m* (tight). The Hertz
 // stiffness of a bonded contact is covered separately by the Rayleigh step.
-double BondedHertzMindlinLaw::max_stiffness_per_mass(const Particles& p,
-                                                     const PairList& pairs) const {
+double max_bond_stiffness_per_mass(const Particles& p, const PairList& pairs,
+                                   std::span<const Bond> store, std::span<const Bond> more) {
   const std::size_t n = p.size();
   std::vector<double> row_u(n, 0.0), row_t(n, 0.0);
   for (std::size_t q = 0; q < pairs.size(); ++q) {
     const std::int32_t bi = pairs.state[q].bond;
-    if (bi < 0 || !bonds_[static_cast<std::size_t>(bi)].intact())
+    if (bi < 0)
       continue;
-    const Bond& b = bonds_[static_cast<std::size_t>(bi)];
+    const auto k = static_cast<std::size_t>(bi);
+    const Bond& b = k < store.size() ? store[k] : more[k - store.size()];
+    if (!b.intact())
+      continue;
     const std::uint32_t i = pairs.i[q], j = pairs.j[q];
     const double kt = std::max(b.kn, b.ks) * b.area;
     const double kr = std::max(b.kn * b.inertia, b.ks * b.polar);

@@ -98,6 +98,12 @@ struct PairEffectRecord {
   bool initial() const { return !cemented && norm2(moment.m) == 0; }
 };
 
+// Gershgorin bound on the bond part of M^-1 K over the intact bonds of
+// `pairs` [1/s^2]: PairState::bond indexes `store`, and `more` past its end
+// (bonds held elsewhere for the sum: distributed/exchange.h).
+double max_bond_stiffness_per_mass(const Particles& p, const PairList& pairs,
+                                   std::span<const Bond> store, std::span<const Bond> more = {});
+
 class BondedHertzMindlinLaw final : public PairInteraction, public BondCarrier {
 public:
   std::string name() const override { return "hertz-mindlin+parallel-bond"; }
@@ -120,7 +126,9 @@ public:
   ExactSum strain_energy(const Particles& p, const Domain& domain, const MaterialTable& materials,
                          const PairList& pairs) const override;
   // Gershgorin bound on the bond part of M^-1 K (see bonded_law.cc) [1/s^2].
-  double max_stiffness_per_mass(const Particles& p, const PairList& pairs) const override;
+  double max_stiffness_per_mass(const Particles& p, const PairList& pairs) const override {
+    return max_bond_stiffness_per_mass(p, pairs, bonds_);
+  }
   // The bond store (every bond with its state, in store order), the failure
   // events not yet taken, the clock, the loading state and the released energy.
   void save(StateArchive& a) const override;

@@ -353,6 +353,9 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
   // without asking it first (once per build, against a build's cost).
   const double came = largest_displacement(p, x_at_build_);
   KeptHistory kept = history_by_ids(p, pairs);
+  // The old list is the kept history now: freed before the new one is made,
+  // so that a build holds one list beside its candidates, not two.
+  pairs = PairList{};
 
   if (domain.any_periodic())
     for (Vec3& x : p.x)
@@ -379,8 +382,12 @@ bool NeighborSearch::build(Particles& p, const Domain& domain, PairList& pairs) 
   ++builds_;
 
   const CellLists cells = cell_lists(grid, cell_of);
-  const LocalHistory history = history_in_local_indices(p, std::move(kept));
-  fill_pair_list(find_candidates(p, domain, grid, cells, history, skin_), pairs);
+  Candidates candidates = [&] {
+    const LocalHistory history = history_in_local_indices(p, std::move(kept));
+    return find_candidates(p, domain, grid, cells, history, skin_);
+  }();
+  fill_pair_list(candidates, pairs);
+  candidates = Candidates{};
   transpose_pairs(n, pairs);
 
   pairs.set_touching_unknown();

@@ -4,13 +4,13 @@
 namespace cemdem {
 
 namespace {
-template <bool add>
-void gather(const PairList& pairs, std::span<const PairOutput> out, Particles& p) {
+// `output(q)`: the output of pair q.
+template <bool add, typename Output>
+void gather(const PairList& pairs, const Output& output, Particles& p) {
   const std::size_t n = p.size();
   const std::uint32_t* __restrict begin = pairs.begin.data();
   const std::uint32_t* __restrict tbegin = pairs.tbegin.data();
   const std::uint32_t* __restrict tpair = pairs.tpair.data();
-  const PairOutput* __restrict o = out.data();
   Vec3* __restrict pf = p.f.data();
   Vec3* __restrict pt = p.t.data();
 #pragma omp parallel for schedule(static) if (n >= parallel_min_items)
@@ -23,22 +23,28 @@ void gather(const PairList& pairs, std::span<const PairOutput> out, Particles& p
     // In increasing pair order (pairs as j come before those as i): the order
     // a one-thread pair loop adds them in (HertzMindlinLaw::compute_and_assign).
     for (std::uint32_t s = tbegin[k]; s < tbegin[k + 1]; ++s) {
-      const std::uint32_t q = tpair[s];
-      f += o[q].force;
-      t += o[q].torque_j;
+      const PairOutput& o = output(tpair[s]);
+      f += o.force;
+      t += o.torque_j;
     }
     for (std::uint32_t q = begin[k]; q < begin[k + 1]; ++q) {
-      f -= o[q].force;
-      t += o[q].torque_i;
+      const PairOutput& o = output(q);
+      f -= o.force;
+      t += o.torque_i;
     }
     pf[k] = f;
     pt[k] = t;
   }
 }
+// The outputs of a list in one array.
+struct InOrder {
+  const PairOutput* __restrict o;
+  const PairOutput& operator()(std::uint32_t q) const { return o[q]; }
+};
 } // namespace
 
 void gather_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p) {
-  gather<true>(pairs, out, p);
+  gather<true>(pairs, InOrder{out.data()}, p);
 }
 
 void PairInteraction::compute_and_assign(Particles& p, const Domain& domain,
@@ -49,7 +55,22 @@ void PairInteraction::compute_and_assign(Particles& p, const Domain& domain,
 }
 
 void assign_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p) {
-  gather<false>(pairs, out, p);
+  gather<false>(pairs, InOrder{out.data()}, p);
+}
+
+void assign_pair_forces(const PairList& pairs, std::span<const std::uint32_t> from,
+                        std::uint32_t elsewhere, std::span<const PairOutput> here,
+                        std::span<const PairOutput> there, Particles& p) {
+  const std::uint32_t* __restrict f = from.data();
+  const PairOutput* __restrict h = here.data();
+  const PairOutput* __restrict t = there.data();
+  gather<false>(
+      pairs,
+      [=](std::uint32_t q) -> const PairOutput& {
+        const std::uint32_t k = f[q];
+        return k & elsewhere ? t[k & ~elsewhere] : h[k];
+      },
+      p);
 }
 
 } // namespace cemdem

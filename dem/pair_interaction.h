@@ -155,5 +155,12 @@ void gather_pair_forces(const PairList& pairs, std::span<const PairOutput> out, 
 // The same, but sets f and t to the pair sums (as zero_forces() then
 // gather_pair_forces(), bit for bit, in one pass).
 void assign_pair_forces(const PairList& pairs, std::span<const PairOutput> out, Particles& p);
+// The same where pair q's output is here[from[q]], or there[from[q] &
+// ~elsewhere] when from[q] has the bit `elsewhere` (a rank's own outputs and
+// those it received: distributed/exchange.h), without laying them out in one
+// array first.
+void assign_pair_forces(const PairList& pairs, std::span<const std::uint32_t> from,
+                        std::uint32_t elsewhere, std::span<const PairOutput> here,
+                        std::span<const PairOutput> there, Particles& p);
 
 } // namespace cemdem

@@ -8,6 +8,10 @@
 #include <numeric>
 #include <span>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 namespace cemdem::distributed {
 
 namespace {
@@ -234,7 +238,7 @@ public:
     std::sort(order.begin(), order.end(),
               [&](std::size_t a, std::size_t b) { return owned_[a].id < owned_[b].id; });
     Particles& p = whole_.particles;
-    reserve(p, order.size());
+    reserve_attributes(p, order.size());
     std::vector<Vec3> xb;
     xb.reserve(order.size());
     for (std::size_t k : order) {
@@ -265,16 +269,6 @@ public:
   }
 
 private:
-  static void reserve(Particles& p, std::size_t n) {
-    p.id.reserve(n);
-    for (auto* v : {&p.x, &p.v, &p.w, &p.f, &p.t})
-      v->reserve(n);
-    for (auto* v : {&p.radius, &p.mass, &p.inertia})
-      v->reserve(n);
-    p.material.reserve(n);
-    p.fixed.reserve(n);
-  }
-
   Simulation& local_;
   Simulation& whole_;
   BondedHertzMindlinLaw* law_;
@@ -298,6 +292,12 @@ void assemble(Simulation& local, Simulation* whole) {
     return;
   }
   Assembly assembly(local, *whole);
+#ifdef __GLIBC__
+  // The old whole state is freed: its pages go back to the system before
+  // the new one is made (glibc keeps freed pages in the middle of its heap
+  // resident otherwise, and rank 0 peaks at both states' size).
+  malloc_trim(0);
+#endif
   gather_chunks(mine.count(), make, [&](Bytes&& part) {
     const Bytes held = std::move(part); // freed once read
     assembly.add(held);

@@ -147,10 +147,50 @@ Decision receive_decision(const Decision* made, std::vector<std::vector<Placemen
   return d;
 }
 
+// This rank's bonds of the decision `d`, at the candidates `mine` names,
+// into its store. Made, changed by the effects and stored a block at a
+// time: the effects change each bond by itself, its site and its place
+// (so each rank's bonds come out as in the serial installation), and a
+// rank holds one block of new bonds beside its store, not a second store.
+void add_placed_bonds(Simulation& local, BondedHertzMindlinLaw& law, const Decision& d,
+                      const std::vector<BondCandidate>& cand, const std::vector<Placement>& mine) {
+  constexpr std::size_t kBlock = 1 << 16;
+  // Local order is id order: the candidate's i is its a (bond_candidates).
+  const Particles& p = local.particles;
+  PairList& pairs = local.pairs();
+  const ActiveEffects* fx = law.effects();
+  law.reserve_bonds(mine.size());
+  std::vector<Bond> bonds;
+  std::vector<BondSite> sites;
+  for (std::size_t first = 0; first < mine.size(); first += kBlock) {
+    const std::size_t end = std::min(mine.size(), first + kBlock);
+    bonds.clear();
+    sites.clear();
+    for (std::size_t k = first; k < end; ++k) {
+      const BondCandidate& c = cand[mine[k].candidate];
+      const std::uint32_t i = pairs.i[c.pair], j = pairs.j[c.pair];
+      if (p.id[i] != c.a)
+        throw Error("distributed: the particles are not in increasing id order");
+      const Vec3 x = local.domain.minimum_image(p.x[j] - p.x[i]);
+      bonds.push_back(new_bond(d.options, c.a, c.b, p.radius[i], p.radius[j], x));
+      // Its place among all new bonds in id order: the serial store index
+      // (Placement) less the bonds before.
+      sites.push_back({&local.materials.pair(p.material[i], p.material[j]), p.radius[i],
+                       p.radius[j], static_cast<std::uint64_t>(mine[k].index) - d.store});
+    }
+    if (fx && !fx->empty())
+      fx->on_bonds_installed(bonds, sites, d.options.seed);
+    for (std::size_t k = first; k < end; ++k)
+      pairs.state[cand[mine[k].candidate].pair].bond =
+          law.add_bond(bonds[k - first], static_cast<std::uint32_t>(mine[k].index));
+  }
+}
+
 // The stable time step of the whole system with the bonds [s] (collective).
 double stable_time_step(Simulation& local, Exchange& exchange, BondedHertzMindlinLaw& law) {
-  const PairList bonded = exchange.bonded_pairs_of_owned(local);
-  const double k = max(law.max_stiffness_per_mass(local.particles, bonded));
+  const Exchange::BondedPairs bonded = exchange.bonded_pairs_of_owned(local);
+  const double k =
+      max(max_bond_stiffness_per_mass(local.particles, bonded.pairs, law.bonds(), bonded.remote));
   const double rayleigh = -max(-local.rayleigh_time_step());
   return Simulation::stable_time_step(rayleigh, k);
 }
@@ -171,7 +211,7 @@ CaseBonds install_case_bonds(Simulation& local, Exchange& exchange, Simulation* 
   // The last step's outputs are of the old list; the next step makes them anew.
   local.set_pair_output(std::vector<PairOutput>(local.pairs().size()));
 
-  const std::vector<BondCandidate> cand = bond_candidates(local, bp.gap_tolerance);
+  std::vector<BondCandidate> cand = bond_candidates(local, bp.gap_tolerance);
   std::vector<Bytes> parts = gather(pack(local, cand));
   std::vector<std::vector<Placement>> placements;
   Decision made{};
@@ -188,33 +228,9 @@ CaseBonds install_case_bonds(Simulation& local, Exchange& exchange, Simulation* 
   std::vector<Placement> mine;
   const Decision d = receive_decision(whole ? &made : nullptr, placements, mine);
 
-  // Local order is id order: the candidate's i is its a (bond_candidates).
-  const Particles& p = local.particles;
-  PairList& pairs = local.pairs();
-  std::vector<Bond> bonds;
-  std::vector<BondSite> sites;
-  bonds.reserve(mine.size());
-  sites.reserve(mine.size());
-  for (const Placement& m : mine) {
-    const BondCandidate& c = cand[m.candidate];
-    const std::uint32_t i = pairs.i[c.pair], j = pairs.j[c.pair];
-    if (p.id[i] != c.a)
-      throw Error("distributed: the particles are not in increasing id order");
-    const Vec3 x = local.domain.minimum_image(p.x[j] - p.x[i]);
-    bonds.push_back(new_bond(d.options, c.a, c.b, p.radius[i], p.radius[j], x));
-    // Its place among all new bonds in id order: the serial store index
-    // (Placement) less the bonds before.
-    sites.push_back({&local.materials.pair(p.material[i], p.material[j]), p.radius[i], p.radius[j],
-                     static_cast<std::uint64_t>(m.index) - d.store});
-  }
-  // The effects change each bond by itself, its site and its place, so each
-  // rank's bonds come out as in the serial installation.
-  if (const ActiveEffects* fx = law.effects(); fx && !fx->empty())
-    fx->on_bonds_installed(bonds, sites, d.options.seed);
-  law.reserve_bonds(mine.size());
-  for (std::size_t k = 0; k < mine.size(); ++k)
-    pairs.state[cand[mine[k].candidate].pair].bond =
-        law.add_bond(bonds[k], static_cast<std::uint32_t>(mine[k].index));
+  add_placed_bonds(local, law, d, cand, mine);
+  std::vector<Placement>().swap(mine);
+  std::vector<BondCandidate>().swap(cand);
   const double stable = stable_time_step(local, exchange, law);
   limit_time_step_to_bonds(local, stable);
 

@@ -117,17 +117,12 @@ void Exchange::pair_forces(Simulation& sim, std::vector<PairOutput>& out, Energy
       false));
   traffic_.output_bytes += bytes_of(out_send_counts_);
 
-  out_all_.resize(gather_.size());
-  for (std::size_t q = 0; q < gather_.size(); ++q) {
-    const std::uint32_t f = from_[q];
-    if (f & kRemote) {
-      const double* r = recv_buf_.data() + static_cast<std::size_t>(f & ~kRemote) * 9;
-      out_all_[q] = {{r[0], r[1], r[2]}, {r[3], r[4], r[5]}, {r[6], r[7], r[8]}};
-    } else {
-      out_all_[q] = out[f];
-    }
+  received_.resize(in / 9);
+  for (std::size_t k = 0; k < received_.size(); ++k) {
+    const double* r = recv_buf_.data() + k * 9;
+    received_[k] = {{r[0], r[1], r[2]}, {r[3], r[4], r[5]}, {r[6], r[7], r[8]}};
   }
-  assign_pair_forces(gather_, out_all_, p);
+  assign_pair_forces(gather_, from_, kRemote, out, received_, p);
 }
 
 void Exchange::check_finite(const Simulation& sim) const {
@@ -181,7 +176,7 @@ Exchange Exchange::saved() const {
   Exchange e = *this;
   for (auto* v : {&e.send_buf_, &e.recv_buf_})
     std::vector<double>().swap(*v);
-  std::vector<PairOutput>().swap(e.out_all_);
+  std::vector<PairOutput>().swap(e.received_);
   std::vector<ContactShare>().swap(e.shares_);
   std::vector<std::byte>().swap(e.details_);
   std::vector<std::size_t>().swap(e.order_);
@@ -240,7 +235,7 @@ nlohmann::json traffic_report(const Exchange& exchange, const StepTimes& times) 
           {"per_rank", rows}};
 }
 
-PairList Exchange::bonded_pairs_of_owned(Simulation& sim) {
+Exchange::BondedPairs Exchange::bonded_pairs_of_owned(Simulation& sim) {
   const int me = rank(), n_ranks = ranks();
   auto* law = dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction());
   if (!law)
@@ -269,6 +264,8 @@ PairList Exchange::bonded_pairs_of_owned(Simulation& sim) {
     put_span<BondRecord>(out[d], records);
   }
   const std::vector<Bytes> in = all_to_all(out);
+  const std::size_t store = law->bonds().size();
+  BondedPairs result;
   std::vector<std::int32_t> remote; // by slot of the received outputs
   for (int s = 0; s < n_ranks; ++s) {
     if (s == me)
@@ -276,21 +273,21 @@ PairList Exchange::bonded_pairs_of_owned(Simulation& sim) {
     Reader r(in[s]);
     const std::size_t first = remote.size();
     r.append_to(remote);
-    // The bonded ones' records, in the same order, into this rank's store.
+    // The bonded ones' records, in the same order, past this rank's store.
     const auto got = r.get_vector<BondRecord>();
-    law->reserve_bonds(got.size());
+    result.remote.reserve(result.remote.size() + got.size());
     std::size_t next = 0;
     for (std::size_t k = first; k < remote.size(); ++k)
       if (remote[k] >= 0) {
         if (next == got.size())
           throw Error("distributed: fewer bond records than bonded pairs from rank " +
                       std::to_string(s));
-        remote[k] = static_cast<std::int32_t>(law->bonds().size());
-        law->bonds().push_back(got[next++].bond);
+        remote[k] = static_cast<std::int32_t>(store + result.remote.size());
+        result.remote.push_back(got[next++].bond);
       }
   }
-  PairList bonded;
-  const std::size_t n_bonded = law->bonds().size(); // an upper bound
+  PairList& bonded = result.pairs;
+  const std::size_t n_bonded = store + result.remote.size(); // an upper bound
   bonded.i.reserve(n_bonded);
   bonded.j.reserve(n_bonded);
   bonded.state.reserve(n_bonded);
@@ -303,7 +300,7 @@ PairList Exchange::bonded_pairs_of_owned(Simulation& sim) {
     bonded.j.push_back(gather_.j[q]);
     bonded.state.emplace_back().bond = b;
   }
-  return bonded;
+  return result;
 }
 
 void Exchange::rebuild(Simulation& sim) {
@@ -313,7 +310,7 @@ void Exchange::rebuild(Simulation& sim) {
   std::vector<Migrant> owned;
   migrate(sim, kept, owned);
   make_ghosts(sim, std::move(owned));
-  make_lists(sim, kept);
+  make_lists(sim, std::move(kept));
 }
 
 void raise_everywhere(const std::string& message) {

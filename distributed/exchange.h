@@ -55,6 +55,8 @@ struct Migrant {
 // leaves empty).
 Migrant migrant(const Particles& p, std::size_t k);
 void append_attributes(Particles& p, const Migrant& m);
+// Room for `n` particles' attributes (all but the ghost flag).
+void reserve_attributes(Particles& p, std::size_t n);
 
 // The history of one pair by the global ids of its particles (a < b).
 struct PairRecord {
@@ -170,10 +172,14 @@ public:
 
   // Every bonded pair of an owned particle, ordered by (i, j) as one serial
   // list would hold them: those computed here, and those the rank owning
-  // the lower id computes, whose bond records come in (one all-to-all; they
-  // join this rank's bond store until its next rebuild). What a sum over a
-  // particle's bonds in the serial order needs (collective).
-  PairList bonded_pairs_of_owned(Simulation& sim);
+  // the lower id computes, whose bond records come in (one all-to-all).
+  // A pair's bond indexes this rank's store, or `remote` past its end. What
+  // a sum over a particle's bonds in the serial order needs (collective).
+  struct BondedPairs {
+    PairList pairs;
+    std::vector<Bond> remote;
+  };
+  BondedPairs bonded_pairs_of_owned(Simulation& sim);
 
   std::size_t owned() const { return owned_; }
   std::size_t ghosts() const { return owner_.size() - owned_; }
@@ -196,7 +202,7 @@ private:
   void migrate(Simulation& sim, std::vector<PairRecord>& kept, std::vector<Migrant>& staying);
   void make_ghosts(Simulation& sim, std::vector<Migrant> owned);
   // A new list from the neighbor search, with the history of `kept`.
-  void make_lists(Simulation& sim, const std::vector<PairRecord>& kept);
+  void make_lists(Simulation& sim, std::vector<PairRecord> kept);
   // The list of `pairs` as they are (ordered by ids, every partner here).
   void take_list(Simulation& sim, const std::vector<PairRecord>& pairs);
   // Keeps the wall contacts of the particles `mine` picks; the reactions
@@ -226,7 +232,7 @@ private:
   // the received outputs.
   PairList gather_;
   std::vector<std::uint32_t> from_;
-  std::vector<PairOutput> out_all_;
+  std::vector<PairOutput> received_; // the outputs of the pairs computed elsewhere
   std::vector<double> send_buf_, recv_buf_;
   // Scratch of boundary_sums.
   std::vector<ContactShare> shares_;

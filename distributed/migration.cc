@@ -14,6 +14,16 @@
 
 namespace cemdem::distributed {
 
+void reserve_attributes(Particles& p, std::size_t n) {
+  p.id.reserve(n);
+  for (auto* v : {&p.x, &p.v, &p.w, &p.f, &p.t})
+    v->reserve(n);
+  for (auto* v : {&p.radius, &p.mass, &p.inertia})
+    v->reserve(n);
+  p.material.reserve(n);
+  p.fixed.reserve(n);
+}
+
 void append_attributes(Particles& p, const Migrant& m) {
   p.id.push_back(m.id);
   p.x.push_back(m.x);
@@ -50,6 +60,39 @@ BondedHertzMindlinLaw* bonded_law(Simulation& sim) {
   return dynamic_cast<BondedHertzMindlinLaw*>(&sim.pair_interaction());
 }
 
+// What rank `r` sent in a migration: its particles to `staying`, their
+// pairs to `kept`, with the bonds and effect records those carry joining
+// this rank's stores, and its wall contacts.
+void take_arrivals(Simulation& sim, BondedHertzMindlinLaw* law, Reader& r,
+                   std::vector<PairRecord>& kept, std::vector<Migrant>& staying) {
+  for (const Migrant& m : r.get_vector<Migrant>())
+    staying.push_back(m);
+  const std::size_t first = kept.size();
+  r.append_to(kept);
+  // The bonds join this rank's store; their pairs index them there.
+  std::unordered_map<std::int32_t, std::int32_t> local;
+  for (const BondRecord& b : r.get_vector<BondRecord>()) {
+    local[b.index] = static_cast<std::int32_t>(law->bonds().size());
+    law->bonds().push_back(b.bond);
+  }
+  for (std::size_t q = first; q < kept.size(); ++q)
+    if (kept[q].state.bond >= 0)
+      kept[q].state.bond = local.at(kept[q].state.bond);
+  // The effect records likewise, after those this rank holds.
+  const std::vector<PairEffectRecord> records = r.get_vector<PairEffectRecord>();
+  if (!records.empty()) {
+    std::vector<PairEffectRecord>& store = law->effect_records();
+    const auto base = static_cast<std::int32_t>(store.size());
+    store.insert(store.end(), records.begin(), records.end());
+    for (std::size_t q = first; q < kept.size(); ++q)
+      if (kept[q].state.effect >= 0)
+        kept[q].state.effect += base;
+  }
+  for (auto& b : sim.boundaries())
+    for (BoundaryContacts* c : b->contact_histories())
+      c->import(r.get_vector<std::byte>());
+}
+
 } // namespace
 
 void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
@@ -68,6 +111,7 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
   // Per destination: the particles, the pairs they compute, their bonds,
   // then each wall's contacts.
   std::vector<std::vector<Migrant>> go(n_ranks);
+  staying.reserve(static_cast<std::size_t>(std::count(dest.begin(), dest.end(), me)));
   for (std::size_t k = 0; k < n; ++k)
     if (dest[k] >= 0) {
       if (dest[k] == me)
@@ -80,6 +124,9 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
   std::vector<std::vector<PairEffectRecord>> records_to(n_ranks);
   BondedHertzMindlinLaw* law = bonded_law(sim);
   const PairList& pairs = sim.pairs();
+  kept.reserve(static_cast<std::size_t>(
+      std::count_if(pairs.state.begin(), pairs.state.end(),
+                    [](const PairState& s) { return s.carries_history(); })));
   for (std::size_t q = 0; q < pairs.size(); ++q) {
     const PairState& s = pairs.state[q];
     if (!s.carries_history())
@@ -119,57 +166,41 @@ void Exchange::migrate(Simulation& sim, std::vector<PairRecord>& kept,
         put_span<std::byte>(out[d], c->export_selected(to_d));
   }
   const std::vector<Bytes> in = all_to_all(out);
-  for (int s = 0; s < n_ranks; ++s) {
-    if (s == me)
-      continue;
-    Reader r(in[s]);
-    for (const Migrant& m : r.get_vector<Migrant>())
-      staying.push_back(m);
-    const std::size_t first = kept.size();
-    r.append_to(kept);
-    // The bonds join this rank's store; their pairs index them there.
-    std::unordered_map<std::int32_t, std::int32_t> local;
-    for (const BondRecord& b : r.get_vector<BondRecord>()) {
-      local[b.index] = static_cast<std::int32_t>(law->bonds().size());
-      law->bonds().push_back(b.bond);
+  for (int s = 0; s < n_ranks; ++s)
+    if (s != me) {
+      Reader r(in[s]);
+      take_arrivals(sim, law, r, kept, staying);
     }
-    for (std::size_t q = first; q < kept.size(); ++q)
-      if (kept[q].state.bond >= 0)
-        kept[q].state.bond = local.at(kept[q].state.bond);
-    // The effect records likewise, after those this rank holds.
-    const std::vector<PairEffectRecord> records = r.get_vector<PairEffectRecord>();
-    if (!records.empty()) {
-      std::vector<PairEffectRecord>& store = law->effect_records();
-      const auto base = static_cast<std::int32_t>(store.size());
-      store.insert(store.end(), records.begin(), records.end());
-      for (std::size_t q = first; q < kept.size(); ++q)
-        if (kept[q].state.effect >= 0)
-          kept[q].state.effect += base;
-    }
-    for (auto& b : sim.boundaries())
-      for (BoundaryContacts* c : b->contact_histories())
-        c->import(r.get_vector<std::byte>());
-  }
 }
 
 void Exchange::make_ghosts(Simulation& sim, std::vector<Migrant> owned) {
   const int me = rank(), n_ranks = ranks();
+  // The owned particles are `owned` since the migration: the old store goes
+  // first, so that a rebuild holds the particles twice at most, not three times.
+  sim.particles = Particles{};
   std::sort(owned.begin(), owned.end(),
             [](const Migrant& a, const Migrant& b) { return a.id < b.id; });
   // Each owned particle to every rank whose box is within the ghost width.
-  std::vector<std::vector<Migrant>> to(n_ranks);
-  std::vector<int> near;
-  for (const Migrant& m : owned) {
-    near.clear();
-    cuts_.ghost_ranks(m.x, width_, near);
-    for (int d : near)
-      to[d].push_back(m);
-  }
   std::vector<Bytes> out(n_ranks);
-  for (int d = 0; d < n_ranks; ++d)
-    if (d != me)
-      put_span<Migrant>(out[d], to[d]);
-  const std::vector<Bytes> in = all_to_all(out);
+  std::vector<std::vector<GlobalId>> sent(n_ranks);
+  {
+    std::vector<std::vector<Migrant>> to(n_ranks);
+    std::vector<int> near;
+    for (const Migrant& m : owned) {
+      near.clear();
+      cuts_.ghost_ranks(m.x, width_, near);
+      for (int d : near)
+        to[d].push_back(m);
+    }
+    for (int d = 0; d < n_ranks; ++d)
+      if (d != me) {
+        put_span<Migrant>(out[d], to[d]);
+        for (const Migrant& m : to[d])
+          sent[d].push_back(m.id);
+      }
+  }
+  std::vector<Bytes> in = all_to_all(out);
+  std::vector<Bytes>().swap(out);
 
   // Owned and ghosts together in increasing id.
   struct Entry {
@@ -177,14 +208,20 @@ void Exchange::make_ghosts(Simulation& sim, std::vector<Migrant> owned) {
     int owner;
   };
   std::vector<Entry> all;
-  all.reserve(owned.size());
+  std::size_t arriving = 0;
+  for (int s = 0; s < n_ranks; ++s)
+    if (s != me)
+      arriving += in[s].size() / sizeof(Migrant);
+  all.reserve(owned.size() + arriving);
   for (const Migrant& m : owned)
     all.push_back({m, me});
+  owned_ = owned.size();
+  std::vector<Migrant>().swap(owned);
   for (int s = 0; s < n_ranks; ++s)
     if (s != me) {
-      Reader r(in[s]);
-      for (const Migrant& m : r.get_vector<Migrant>())
+      for (const Migrant& m : Reader(in[s]).get_vector<Migrant>())
         all.push_back({m, s});
+      Bytes().swap(in[s]);
     }
   std::sort(all.begin(), all.end(), [](const Entry& a, const Entry& b) { return a.m.id < b.m.id; });
   for (std::size_t k = 1; k < all.size(); ++k)
@@ -192,13 +229,15 @@ void Exchange::make_ghosts(Simulation& sim, std::vector<Migrant> owned) {
       throw Error("distributed: particle " + std::to_string(all[k].m.id) +
                   " is owned by two ranks");
   Particles p;
+  reserve_attributes(p, all.size());
   p.ghost.reserve(all.size());
   owner_.clear();
+  owner_.reserve(all.size());
   for (const Entry& e : all) {
     append(p, e.m, e.owner == me ? 0 : 1);
     owner_.push_back(e.owner);
   }
-  owned_ = owned.size();
+  std::vector<Entry>().swap(all);
   sim.particles = std::move(p);
 
   // The refresh lists in message order: each sender packed in increasing
@@ -207,8 +246,8 @@ void Exchange::make_ghosts(Simulation& sim, std::vector<Migrant> owned) {
   send_ghosts_.assign(n_ranks, {});
   recv_ghosts_.assign(n_ranks, {});
   for (int d = 0; d < n_ranks; ++d)
-    for (const Migrant& m : to[d])
-      send_ghosts_[d].push_back(static_cast<std::uint32_t>(index_of(ids, m.id)));
+    for (GlobalId g : sent[d])
+      send_ghosts_[d].push_back(static_cast<std::uint32_t>(index_of(ids, g)));
   for (std::size_t k = 0; k < owner_.size(); ++k)
     if (owner_[k] != me)
       recv_ghosts_[owner_[k]].push_back(static_cast<std::uint32_t>(k));
@@ -220,11 +259,16 @@ void Exchange::make_ghosts(Simulation& sim, std::vector<Migrant> owned) {
   }
 }
 
-void Exchange::make_lists(Simulation& sim, const std::vector<PairRecord>& kept) {
+void Exchange::make_lists(Simulation& sim, std::vector<PairRecord> kept) {
   Particles& p = sim.particles;
   const std::size_t n = p.size();
+  // The old list lives on in `kept`: freed before the search makes the new one.
+  sim.pairs() = PairList{};
   // The history in local indices, as the search takes it over.
   PairList history;
+  history.i.reserve(kept.size());
+  history.j.reserve(kept.size());
+  history.state.reserve(kept.size());
   std::size_t bonded_before = 0;
   for (const PairRecord& r : kept) {
     const std::size_t a = index_of(p.id, r.a), b = index_of(p.id, r.b);
@@ -236,28 +280,33 @@ void Exchange::make_lists(Simulation& sim, const std::vector<PairRecord>& kept) 
     history.j.push_back(static_cast<std::uint32_t>(b));
     history.state.push_back(r.state);
   }
+  std::vector<PairRecord>().swap(kept);
   // The particles are not those of the last build: a new epoch for the
   // boundaries' lists (dem/boundary.h).
   sim.neighbor_search().set_positions_at_build({}, sim.neighbor_search().builds());
-  PairList all;
-  all.i = std::move(history.i);
-  all.j = std::move(history.j);
-  all.state = std::move(history.state);
-  sim.neighbor_search().build(p, sim.domain, all);
-
-  // This rank computes the pairs whose lower id it owns.
+  // This rank computes the pairs whose lower id it owns: those of the list
+  // over its owned grains and ghosts whose i it owns, the list freed after.
   PairList& computed = sim.pairs();
-  computed.i.clear();
-  computed.j.clear();
-  computed.state.clear();
   std::size_t bonded_after = 0;
-  for (std::size_t q = 0; q < all.size(); ++q)
-    if (!p.is_ghost(all.i[q])) {
-      computed.i.push_back(all.i[q]);
-      computed.j.push_back(all.j[q]);
-      computed.state.push_back(all.state[q]);
-      bonded_after += all.state[q].bond >= 0;
-    }
+  {
+    PairList all;
+    all.i = std::move(history.i);
+    all.j = std::move(history.j);
+    all.state = std::move(history.state);
+    sim.neighbor_search().build(p, sim.domain, all);
+    const auto own = static_cast<std::size_t>(
+        std::count_if(all.i.begin(), all.i.end(), [&](std::uint32_t i) { return !p.is_ghost(i); }));
+    computed.i.reserve(own);
+    computed.j.reserve(own);
+    computed.state.reserve(own);
+    for (std::size_t q = 0; q < all.size(); ++q)
+      if (!p.is_ghost(all.i[q])) {
+        computed.i.push_back(all.i[q]);
+        computed.j.push_back(all.j[q]);
+        computed.state.push_back(all.state[q]);
+        bonded_after += all.state[q].bond >= 0;
+      }
+  }
   if (bonded_after != bonded_before)
     throw Error("distributed: " + std::to_string(bonded_before - bonded_after) +
                 " bonded pairs are farther apart than the ghost layer (" + std::to_string(width_) +
