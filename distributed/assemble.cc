@@ -1,16 +1,16 @@
 #include "distributed/assemble.h"
 
+#include "base/error.h"
 #include "dem/bonded_law.h"
 #include "dem/boundary_contacts.h"
 #include "dem/neighbor_search.h"
 
 #include <algorithm>
+#include <deque>
+#include <functional>
 #include <numeric>
+#include <queue>
 #include <span>
-
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
 namespace cemdem::distributed {
 
@@ -153,28 +153,52 @@ std::size_t index_of(const std::vector<GlobalId>& ids, GlobalId g) {
   return static_cast<std::size_t>(std::lower_bound(ids.begin(), ids.end(), g) - ids.begin());
 }
 
-void unpack_pairs(std::vector<PairPart> pp, Simulation& whole) {
+// The pairs of one rank's part, in the order its list holds them: by
+// (lower id, higher id), since a rank keeps its grains in id order and
+// computes the pairs whose lower id it owns. Kept in the chunks they came
+// in, so that a merge frees each chunk once it has taken it.
+using PairRun = std::deque<std::vector<PairPart>>;
+
+// The ranks' runs merged into the whole list, in (lower id, higher id)
+// order as the serial list holds them: rank 0 holds the whole list and
+// what is left of the runs, not the runs beside all of the list.
+void merge_pairs(std::vector<PairRun> runs, std::size_t n, Simulation& whole) {
+  using Key = std::pair<GlobalId, GlobalId>;
+  std::vector<std::size_t> at(runs.size(), 0);
+  const auto key = [&](std::size_t r) {
+    const PairPart& x = runs[r].front()[at[r]];
+    return Key{x.a, x.b};
+  };
+  using Head = std::pair<Key, std::size_t>;
+  std::priority_queue<Head, std::vector<Head>, std::greater<>> heads;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    if (!runs[r].empty())
+      heads.push({key(r), r});
   const std::vector<GlobalId>& ids = whole.particles.id;
-  for (PairPart& x : pp) {
-    x.a = index_of(ids, x.a);
-    x.b = index_of(ids, x.b);
-  }
-  std::sort(pp.begin(), pp.end(), [](const PairPart& u, const PairPart& v) {
-    return u.a != v.a ? u.a < v.a : u.b < v.b;
-  });
   PairList& pairs = whole.pairs();
-  pairs.i.reserve(pp.size());
-  pairs.j.reserve(pp.size());
-  pairs.state.reserve(pp.size());
+  pairs.i.reserve(n);
+  pairs.j.reserve(n);
+  pairs.state.reserve(n);
   std::vector<PairOutput> out;
-  out.reserve(pp.size());
-  for (const PairPart& x : pp) {
-    pairs.i.push_back(static_cast<std::uint32_t>(x.a));
-    pairs.j.push_back(static_cast<std::uint32_t>(x.b));
+  out.reserve(n);
+  while (!heads.empty()) {
+    const auto [k, r] = heads.top();
+    heads.pop();
+    const PairPart& x = runs[r].front()[at[r]];
+    if (x.a >= x.b || (!pairs.i.empty() && Key{ids[pairs.i.back()], ids[pairs.j.back()]} >= k))
+      throw Error("distributed: the pairs of a rank's part are not in id order at (" +
+                  std::to_string(x.a) + ", " + std::to_string(x.b) + ")");
+    pairs.i.push_back(static_cast<std::uint32_t>(index_of(ids, x.a)));
+    pairs.j.push_back(static_cast<std::uint32_t>(index_of(ids, x.b)));
     pairs.state.push_back(x.state);
     out.push_back(x.out);
+    if (++at[r] == runs[r].front().size()) {
+      runs[r].pop_front();
+      at[r] = 0;
+    }
+    if (!runs[r].empty())
+      heads.push({key(r), r});
   }
-  std::vector<PairPart>().swap(pp);
   index_pairs(whole.particles.size(), pairs);
   whole.set_pair_output(std::move(out));
 }
@@ -208,18 +232,23 @@ public:
     Reader r(part);
     r.append_to(owned_);
     r.append_to(at_build_);
-    const std::size_t first = pairs_.size();
-    r.append_to(pairs_);
+    std::vector<PairPart> pairs = r.get_vector<PairPart>();
     const auto base = static_cast<std::int32_t>(records_.size());
     r.append_to(records_);
-    for (std::size_t q = first; q < pairs_.size(); ++q)
-      if (pairs_[q].state.effect >= 0)
-        pairs_[q].state.effect += base;
+    for (PairPart& x : pairs)
+      if (x.state.effect >= 0)
+        x.state.effect += base;
     for (auto n = r.get<std::uint64_t>(); n > 0; --n) {
       const auto b = r.get<BondRecord>();
       law_->bonds()[static_cast<std::size_t>(b.index)] = b.bond;
     }
-    if (r.get<std::uint8_t>() == 0)
+    const bool first = r.get<std::uint8_t>() != 0;
+    if (first || runs_.empty())
+      runs_.emplace_back();
+    pair_count_ += pairs.size();
+    if (!pairs.empty())
+      runs_.back().push_back(std::move(pairs));
+    if (!first)
       return; // a later chunk of a rank's part
     r.append_to(events_);
     const auto t = r.get<Tallies>();
@@ -247,7 +276,7 @@ public:
     }
     std::vector<Migrant>().swap(owned_);
     std::vector<Vec3>().swap(at_build_);
-    unpack_pairs(std::move(pairs_), whole_);
+    merge_pairs(std::move(runs_), pair_count_, whole_);
     whole_.neighbor_search().set_positions_at_build(std::move(xb),
                                                     local_.neighbor_search().builds());
     whole_.set_tallies(sum_);
@@ -274,7 +303,8 @@ private:
   BondedHertzMindlinLaw* law_;
   std::vector<Migrant> owned_;
   std::vector<Vec3> at_build_;
-  std::vector<PairPart> pairs_;
+  std::vector<PairRun> runs_; // each rank's pairs
+  std::size_t pair_count_ = 0;
   std::vector<PairEffectRecord> records_;
   std::vector<BondFailureEvent> events_;
   StepTallies sum_;
@@ -292,12 +322,6 @@ void assemble(Simulation& local, Simulation* whole) {
     return;
   }
   Assembly assembly(local, *whole);
-#ifdef __GLIBC__
-  // The old whole state is freed: its pages go back to the system before
-  // the new one is made (glibc keeps freed pages in the middle of its heap
-  // resident otherwise, and rank 0 peaks at both states' size).
-  malloc_trim(0);
-#endif
   gather_chunks(mine.count(), make, [&](Bytes&& part) {
     const Bytes held = std::move(part); // freed once read
     assembly.add(held);
