@@ -14,6 +14,7 @@
 
 #include <cstring>
 #include <memory>
+#include <numeric>
 #include <omp.h>
 #include <vector>
 
@@ -199,6 +200,65 @@ TEST_CASE("Adding the pairs in the kernel gives the bits of the gather", "[dem][
       CHECK(std::memcmp(&e, &e_g, sizeof e) == 0);
     }
   }
+}
+
+// A rank of a distributed run gathers its particles' forces from the
+// outputs it computed and those it received, each where it is
+// (distributed/exchange.h): that must be the gather of the same outputs in
+// one array, bit for bit, on one thread and two.
+TEST_CASE("The gather from two arrays of outputs gives the bits of the gather from one",
+          "[dem][threads]") {
+  Simulation sim;
+  run_in_loose_lattice(sim, 9);
+  const PairList& pairs = sim.pairs();
+  REQUIRE(pairs.size() > 4 * kPairChunk);
+  HertzMindlinLaw law;
+  Particles p = sim.particles;
+  std::vector<PairOutput> out(pairs.size());
+  EnergyTally e;
+  PairList computed = pairs;
+  law.compute(p, sim.domain, sim.materials, computed, sim.time_step(), out, e);
+  Particles one = p;
+  assign_pair_forces(pairs, out, one);
+
+  // Every third output elsewhere, in reverse order; the others here, shuffled
+  // by a fixed stride.
+  constexpr std::uint32_t kElsewhere = 0x80000000u;
+  std::vector<std::uint32_t> from(pairs.size());
+  std::vector<PairOutput> here, there;
+  std::vector<std::uint32_t> elsewhere;
+  for (std::uint32_t q = 0; q < pairs.size(); ++q)
+    if (q % 3 == 0)
+      elsewhere.push_back(q);
+  for (std::size_t k = elsewhere.size(); k-- > 0;) {
+    from[elsewhere[k]] = kElsewhere | static_cast<std::uint32_t>(there.size());
+    there.push_back(out[elsewhere[k]]);
+  }
+  std::vector<std::uint32_t> local;
+  for (std::uint32_t q = 0; q < pairs.size(); ++q)
+    if (q % 3 != 0)
+      local.push_back(q);
+  REQUIRE(std::gcd(std::size_t{7919}, local.size()) == 1); // the stride is a permutation
+  here.resize(local.size());
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    const std::size_t slot = (k * 7919) % local.size();
+    here[slot] = out[local[k]];
+    from[local[k]] = static_cast<std::uint32_t>(slot);
+  }
+  for (int threads : {1, 2}) {
+    INFO(threads << " thread(s)");
+    Particles two = p;
+    {
+      ThreadCount tc(threads);
+      assign_pair_forces(pairs, from, kElsewhere, here, there, two);
+    }
+    CHECK(same_bits(two.f, one.f));
+    CHECK(same_bits(two.t, one.t));
+  }
+  std::size_t forced = 0;
+  for (const Vec3& f : one.f)
+    forced += norm2(f) > 0;
+  CHECK(forced > one.size() / 2);
 }
 
 // The cemented law computes its unbonded pairs in place, through an index
