@@ -98,6 +98,13 @@ HistoryRecord reduced_history_record(const TriaxialSystem& local, const Triaxial
 void PartLastGood::keep(const Simulation& local) {
   const Particles& p = local.particles;
   kept_.clear();
+  // Exactly the owned grains' room: this is kept beside the state all run long.
+  const std::size_t owned =
+      p.size() -
+      static_cast<std::size_t>(std::count(p.ghost.begin(), p.ghost.end(), std::uint8_t{1}));
+  if (kept_.capacity() > 2 * owned * sizeof(Migrant))
+    Bytes().swap(kept_);
+  kept_.reserve(owned * sizeof(Migrant));
   for (std::size_t k = 0; k < p.size(); ++k)
     if (!p.is_ghost(k))
       put(kept_, migrant(p, k));
