@@ -160,21 +160,52 @@ struct LocalHistory {
   std::vector<std::uint32_t> begin;
 };
 
+// The index of each of `ids` by its value (kNone: not among them): a table by
+// id when the ids are about as many as the particles (a serial run), else
+// the ids sorted with their indices (a rank of a large distributed run
+// holds a few of them, and a table by id would cost it 4 B per grain of
+// the whole specimen at every build).
+class LocalIndex {
+public:
+  explicit LocalIndex(const std::vector<GlobalId>& ids) {
+    GlobalId max_gid = 0;
+    for (GlobalId g : ids)
+      max_gid = std::max(max_gid, g);
+    if (ids.empty())
+      return;
+    if (max_gid / 8 < ids.size()) {
+      table_.assign(max_gid + 1, kNone);
+      for (std::size_t k = 0; k < ids.size(); ++k)
+        table_[ids[k]] = static_cast<std::uint32_t>(k);
+      return;
+    }
+    sorted_.reserve(ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k)
+      sorted_.push_back({ids[k], static_cast<std::uint32_t>(k)});
+    std::sort(sorted_.begin(), sorted_.end());
+  }
+
+  std::uint32_t operator()(GlobalId g) const {
+    if (!table_.empty())
+      return g < table_.size() ? table_[g] : kNone;
+    const auto it =
+        std::lower_bound(sorted_.begin(), sorted_.end(), std::pair<GlobalId, std::uint32_t>{g, 0});
+    return it != sorted_.end() && it->first == g ? it->second : kNone;
+  }
+
+private:
+  std::vector<std::uint32_t> table_;
+  std::vector<std::pair<GlobalId, std::uint32_t>> sorted_;
+};
+
 LocalHistory history_in_local_indices(const Particles& p, KeptHistory kept) {
   const std::size_t n = p.size();
-  GlobalId max_gid = 0;
-  for (GlobalId g : p.id)
-    max_gid = std::max(max_gid, g);
-  std::vector<std::uint32_t> index_of(n ? max_gid + 1 : 0, kNone);
-  for (std::size_t k = 0; k < n; ++k)
-    index_of[p.id[k]] = static_cast<std::uint32_t>(k);
+  const LocalIndex index_of(p.id);
   LocalHistory h;
   std::vector<OldPair>& old = h.pairs;
   old.reserve(kept.size());
   for (auto& [g, s] : kept) {
-    if (g[0] > max_gid || g[1] > max_gid)
-      continue;
-    std::uint32_t a = index_of[g[0]], b = index_of[g[1]];
+    std::uint32_t a = index_of(g[0]), b = index_of(g[1]);
     if (a == kNone || b == kNone)
       continue;
     if (a > b) {

@@ -211,6 +211,13 @@ TEST_CASE("Pair history survives a rebuild with re-sorting, keyed by global ids"
   d.hi = {0.25, 0.25, 0.25};
   d.periodic = {true, true, false};
   Particles p = random_packing(2000, d.lo, d.hi, r0, rng);
+  // Ids numbered as a serial run numbers them, and sparse, as a rank of a
+  // large distributed run holds them: the two ways the search finds a grain
+  // by its id.
+  const GlobalId stride = GENERATE(GlobalId{1}, GlobalId{1000});
+  INFO("ids " << stride << " apart");
+  for (GlobalId& g : p.id)
+    g = g * stride + (stride - 1);
   NeighborSearch ns(skin, 1); // re-sort at every build
   PairList list;
   ns.build(p, d, list);
