@@ -161,18 +161,16 @@ struct LocalHistory {
 };
 
 // The index of each of `ids` by its value (kNone: not among them): a table by
-// id when the ids are about as many as the particles (a serial run), else
+// id when the largest id is under 8 times their number (a serial run), else
 // the ids sorted with their indices (a rank of a large distributed run
 // holds a few of them, and a table by id would cost it 4 B per grain of
 // the whole specimen at every build).
 class LocalIndex {
 public:
   explicit LocalIndex(const std::vector<GlobalId>& ids) {
-    GlobalId max_gid = 0;
-    for (GlobalId g : ids)
-      max_gid = std::max(max_gid, g);
     if (ids.empty())
       return;
+    const GlobalId max_gid = *std::max_element(ids.begin(), ids.end());
     if (max_gid / 8 < ids.size()) {
       table_.assign(max_gid + 1, kNone);
       for (std::size_t k = 0; k < ids.size(); ++k)
